@@ -1,0 +1,3 @@
+"""cyborg: a behaviour controller for modular social robots."""
+
+__version__ = "0.1.0"
