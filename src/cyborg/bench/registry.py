@@ -1,0 +1,50 @@
+"""The benchmark registry.
+
+A benchmark is a function `fn(quick: bool) -> Iterable[Figure]` registered under
+an area (`controller`, `planner`, ...). It measures and returns figures; it
+asserts nothing. `quick=True` is the short form CI runs.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass
+
+# One line per module that registers benchmarks.
+BENCH_MODULES: tuple[str, ...] = (
+    "cyborg.bench.controller_bench",
+    "cyborg.bench.base_bench",
+    "cyborg.bench.emotion_bench",
+)
+
+
+@dataclass(frozen=True, slots=True)
+class Figure:
+    name: str
+    """Dotted name, e.g. 'controller.event_to_active_p99_ms'."""
+    value: float
+    unit: str
+    note: str = ""
+
+
+BenchFn = Callable[[bool], Iterable[Figure]]
+_REGISTRY: dict[str, list[tuple[str, BenchFn]]] = {}
+
+
+def benchmark(area: str) -> Callable[[BenchFn], BenchFn]:
+    def register(fn: BenchFn) -> BenchFn:
+        _REGISTRY.setdefault(area, []).append((fn.__name__, fn))
+        return fn
+
+    return register
+
+
+def load_all() -> dict[str, list[tuple[str, BenchFn]]]:
+    for module_name in BENCH_MODULES:
+        try:
+            importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name != module_name:
+                raise
+    return _REGISTRY

@@ -1,0 +1,1 @@
+"""The `cyborg` command line: one sub-command module per part of the system."""

@@ -1,0 +1,1 @@
+"""The controller: behaviour files, the statechart engine, the controller node, gatekeepers."""

@@ -1,0 +1,73 @@
+"""An asyncio event loop on virtual time.
+
+asyncio asks its selector to wait until the next timer is due; this loop's
+selector polls the real file descriptors and then, instead of sleeping, moves
+virtual time forward by the wait (or by `rate` times the real time waited when
+the simulation is paced). Everything else is stock asyncio, so ordering is
+FIFO per loop iteration and a run is deterministic for the same inputs.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import selectors
+import time
+from typing import Any
+
+
+class _VirtualSelector(selectors.BaseSelector):
+    def __init__(self, loop_ref: VirtualTimeLoop) -> None:
+        self._real = selectors.DefaultSelector()
+        self._loop = loop_ref
+
+    def register(self, fileobj: Any, events: int, data: Any = None) -> selectors.SelectorKey:
+        return self._real.register(fileobj, events, data)
+
+    def unregister(self, fileobj: Any) -> selectors.SelectorKey:
+        return self._real.unregister(fileobj)
+
+    def modify(self, fileobj: Any, events: int, data: Any = None) -> selectors.SelectorKey:
+        return self._real.modify(fileobj, events, data)
+
+    def get_key(self, fileobj: Any) -> selectors.SelectorKey:
+        return self._real.get_key(fileobj)
+
+    def get_map(self) -> Any:
+        return self._real.get_map()
+
+    def close(self) -> None:
+        self._real.close()
+
+    def select(self, timeout: float | None = None) -> list[tuple[selectors.SelectorKey, int]]:
+        loop = self._loop
+        if timeout is not None and timeout <= 0:
+            return self._real.select(0)
+        rate = loop.rate
+        if rate is None:  # as fast as the CPU allows
+            events = self._real.select(0)
+            if events or timeout is None:
+                return events if events or timeout is not None else self._real.select(None)
+            loop.advance(timeout)
+            return events
+        real_timeout = None if timeout is None else timeout / rate
+        start = time.monotonic()
+        events = self._real.select(real_timeout)
+        waited = (time.monotonic() - start) * rate
+        loop.advance(waited if timeout is None else min(waited, timeout) if events else timeout)
+        return events
+
+
+class VirtualTimeLoop(asyncio.SelectorEventLoop):
+    """`time()` is virtual; `rate` None runs flat out, a number paces it to wall time."""
+
+    def __init__(self, rate: float | None = None, start: float = 0.0) -> None:
+        self._now = start
+        self.rate = rate
+        super().__init__(_VirtualSelector(self))
+
+    def time(self) -> float:
+        return self._now
+
+    def advance(self, seconds: float) -> None:
+        if seconds > 0:
+            self._now += seconds

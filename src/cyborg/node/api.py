@@ -1,0 +1,324 @@
+"""The abstract node API: what a module may use, on every middleware.
+
+Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros`) implement the
+abstract methods; the loop helpers (timers, sleep, tasks) are shared because
+every adapter runs a node's callbacks on an asyncio event loop.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import datetime as _dt
+import inspect
+import logging
+import random
+from abc import ABC, abstractmethod
+from collections.abc import Awaitable, Callable, Coroutine
+from dataclasses import dataclass
+from typing import Any, Generic, TypeVar
+
+from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
+from cyborg.node.actions import ClientGoal, ExecuteCallback, ServerGoal
+from cyborg.node.clock import Clock
+
+M = TypeVar("M", bound=Message)
+T = TypeVar("T")
+
+_MISSING: Any = object()
+
+
+class ServiceError(RuntimeError):
+    """A service call failed: the handler raised or returned nothing usable."""
+
+
+class ServiceUnavailable(ServiceError):
+    """No server for the service appeared within the timeout."""
+
+
+@dataclass(frozen=True, slots=True)
+class MessageInfo:
+    """What a subscriber learns besides the message: who published it, where and when."""
+
+    sender: str
+    """The publishing node's name, e.g. '/cyborg_navigation' (ROS: the `callerid`)."""
+    topic: str
+    stamp: float
+    """Receive time on the node's clock (seconds)."""
+
+
+MessageCallback = Callable[[M, MessageInfo], "None | Awaitable[None]"]
+
+
+class Publisher(ABC, Generic[M]):
+    topic: str
+    msg_type: type[M]
+
+    @abstractmethod
+    def publish(self, msg: M) -> None:
+        """Send `msg` to every subscriber; raises MessageError on a wrong type."""
+
+    @abstractmethod
+    def subscriber_count(self) -> int: ...
+
+    @abstractmethod
+    def close(self) -> None: ...
+
+
+class Subscription(ABC):
+    topic: str
+
+    @property
+    @abstractmethod
+    def dropped(self) -> int:
+        """Messages dropped because the queue was full (a slow subscriber)."""
+
+    @abstractmethod
+    def close(self) -> None: ...
+
+
+class ServiceServer(ABC):
+    name: str
+
+    @abstractmethod
+    def close(self) -> None: ...
+
+
+class ActionServer(ABC):
+    """A simple action server: one goal at a time, a new goal preempts the active one."""
+
+    name: str
+
+    @property
+    @abstractmethod
+    def active_goal(self) -> ServerGoal[Any, Any, Any] | None: ...
+
+    @abstractmethod
+    def close(self) -> None: ...
+
+
+class ActionClient(ABC):
+    name: str
+
+    @abstractmethod
+    async def wait_for_server(self, timeout: float) -> bool:
+        """True once the server is reachable; False after `timeout` seconds of node time."""
+
+    @property
+    @abstractmethod
+    def server_available(self) -> bool: ...
+
+    @abstractmethod
+    def send_goal(
+        self,
+        goal: Message,
+        on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
+        on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
+    ) -> ClientGoal[Any, Any, Any]:
+        """Send a goal; the returned handle follows its status until a terminal one."""
+
+    @abstractmethod
+    def close(self) -> None: ...
+
+
+class Timer:
+    """A periodic callback on the node clock; callbacks never overlap."""
+
+    def __init__(self, task: asyncio.Task[None]) -> None:
+        self._task = task
+
+    def cancel(self) -> None:
+        self._task.cancel()
+
+    @property
+    def active(self) -> bool:
+        return not self._task.done()
+
+
+class Node(ABC):
+    """One participant of the system: a module, the controller, a gatekeeper, ..."""
+
+    name: str
+    """The fully qualified node name, e.g. '/cyborg_idle'."""
+    namespace: str
+    clock: Clock
+    log: logging.Logger
+    random: random.Random
+    """A random generator seeded from the system seed and the node name."""
+
+    def __init__(self) -> None:
+        self._tasks: set[asyncio.Task[Any]] = set()
+        self._closed = False
+
+    # -- transport-specific ------------------------------------------------
+    @property
+    @abstractmethod
+    def loop(self) -> asyncio.AbstractEventLoop: ...
+
+    @abstractmethod
+    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
+        """Publish on `topic`; a latched topic hands its last message to late subscribers."""
+
+    @abstractmethod
+    def subscribe(
+        self,
+        topic: str,
+        msg_type: type[M],
+        callback: MessageCallback[M],
+        *,
+        queue_size: int = 100,
+    ) -> Subscription:
+        """Call `callback(msg, info)` for each message; the oldest are dropped past `queue_size`."""
+
+    @abstractmethod
+    def serve(
+        self,
+        name: str,
+        srv_type: type[ServiceSpec],
+        handler: Callable[[Any], Any],
+    ) -> ServiceServer:
+        """Answer a service: `handler(request)` returns the response (or awaits it)."""
+
+    @abstractmethod
+    async def call(
+        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
+    ) -> Any:
+        """Call a service; raises ServiceUnavailable or ServiceError."""
+
+    @abstractmethod
+    def action_server(
+        self,
+        name: str,
+        action_type: type[ActionSpec],
+        execute: ExecuteCallback,
+        *,
+        cancel_by_task: bool = True,
+    ) -> ActionServer:
+        """Serve an action. `execute(goal)` runs as a task per goal; its return value is
+        the result (SUCCEEDED) unless it set another outcome itself. A cancel request
+        cancels the task (PREEMPTED) unless `cancel_by_task` is False, in which case the
+        execute code watches `goal.cancel_requested` and ends the goal itself."""
+
+    @abstractmethod
+    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient: ...
+
+    @abstractmethod
+    def get_param(self, name: str, default: Any = _MISSING) -> Any:
+        """A parameter's value (a copy); KeyError when missing and no default is given."""
+
+    @abstractmethod
+    def set_param(self, name: str, value: Any) -> None: ...
+
+    @abstractmethod
+    def delete_param(self, name: str) -> None: ...
+
+    @abstractmethod
+    def resolve(self, name: str) -> str:
+        """The absolute graph name of `name` for this node."""
+
+    # -- shared loop helpers -------------------------------------------------
+    def now(self) -> float:
+        """Seconds on the node clock (simulated or wall)."""
+        return self.clock.now()
+
+    def datetime(self) -> _dt.datetime:
+        """The clock as a local, naive datetime (what schedules compare against)."""
+        return self.clock.datetime()
+
+    async def sleep(self, seconds: float) -> None:
+        await asyncio.sleep(max(0.0, seconds))
+
+    def spawn(self, coro: Coroutine[Any, Any, T], name: str | None = None) -> asyncio.Task[T]:
+        """Run `coro` as a task owned by this node: cancelled at shutdown, errors logged."""
+        task = self.loop.create_task(coro, name=name)
+        self._tasks.add(task)
+        task.add_done_callback(self._task_done)
+        return task
+
+    def _task_done(self, task: asyncio.Task[Any]) -> None:
+        self._tasks.discard(task)
+        if task.cancelled():
+            return
+        exc = task.exception()
+        if exc is not None:
+            self.log.error("task %s failed: %r", task.get_name(), exc, exc_info=exc)
+
+    def every(self, period: float, callback: Callable[[], Any], *, delay: float | None = None) -> Timer:
+        """Call `callback` every `period` seconds of node time (first after `delay`)."""
+        if not period > 0:
+            raise ValueError(f"timer period must be positive, got {period!r}")
+
+        async def run() -> None:
+            start = self.loop.time()
+            count = 0
+            first = period if delay is None else delay
+            while True:
+                target = start + first + count * period
+                await asyncio.sleep(max(0.0, target - self.loop.time()))
+                count += 1
+                try:
+                    out = callback()
+                    if inspect.isawaitable(out):
+                        await out
+                except asyncio.CancelledError:
+                    raise
+                except Exception:
+                    self.log.exception("timer callback failed")
+
+        return Timer(self.spawn(run(), name=f"{self.name}:timer"))
+
+    def call_later(self, delay: float, callback: Callable[[], Any]) -> asyncio.TimerHandle:
+        return self.loop.call_later(max(0.0, delay), self._guarded, callback)
+
+    def _guarded(self, callback: Callable[[], Any]) -> None:
+        try:
+            out = callback()
+            if inspect.iscoroutine(out):
+                self.spawn(out)
+        except Exception:
+            self.log.exception("callback failed")
+
+    def run_callback(self, callback: Callable[..., Any], *args: Any) -> None:
+        """Run a user callback: log its errors, spawn it if it is a coroutine."""
+        try:
+            out = callback(*args)
+        except Exception:
+            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
+            return
+        if inspect.iscoroutine(out):
+            self.spawn(out)
+
+    @property
+    def closed(self) -> bool:
+        return self._closed
+
+    def shutdown(self) -> None:
+        """Close everything the node opened and cancel its tasks."""
+        if self._closed:
+            return
+        self._closed = True
+        self._close_transport()
+        for task in list(self._tasks):
+            task.cancel()
+
+    @abstractmethod
+    def _close_transport(self) -> None: ...
+
+    async def wait_until(
+        self, predicate: Callable[[], bool], timeout: float, poll: float = 0.01
+    ) -> bool:
+        """Poll `predicate` on the node clock; True as soon as it holds, False on timeout."""
+        deadline = self.loop.time() + timeout
+        while not predicate():
+            if self.loop.time() >= deadline:
+                return False
+            await asyncio.sleep(poll)
+        return True
+
+
+@contextlib.contextmanager
+def suppress_cancel() -> Any:  # pragma: no cover - convenience for modules
+    try:
+        yield
+    except asyncio.CancelledError:
+        pass
