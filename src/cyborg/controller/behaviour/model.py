@@ -70,9 +70,9 @@ class Behaviour:
     source: Path | None = None
     files: tuple[Path, ...] = ()
     """Every file read, the root first, then includes in order."""
-
-    def __post_init__(self) -> None:
-        self._ancestors: dict[str, tuple[str, ...]] = {}
+    _ancestors: dict[str, tuple[str, ...]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
 
     def ancestors(self, name: str) -> tuple[str, ...]:
         """Parents of `name`, innermost first."""

@@ -1,0 +1,182 @@
+"""Draw a behaviour as a graphviz graph (`cyborg graph`, and monitors that show the live state).
+
+Compound and parallel states are clusters (parallel regions dashed), a
+transition is an edge labelled by its event, a parent's transitions are
+drawn from the parent's cluster (they apply to every child), a leaf's label
+shows its action server and resources. The `graphviz` package builds the dot
+text (quoting handled); rendering to .svg/.png runs graphviz's `dot` program.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Set
+from pathlib import Path
+
+import graphviz
+
+from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.errors import CyborgError, NotAvailableError
+
+ACTIVE_FILL = "#ffd54f"
+ACTIVE_CLUSTER_FILL = "#fff3c4"
+LAST_TRANSITION_COLOR = "#d32f2f"
+RENDERED_FORMATS = ("svg", "png", "pdf")
+
+
+def behaviour_to_dot(
+    behaviour: Behaviour,
+    active: Set[str] = frozenset(),
+    last_transition: tuple[str, str, str] | None = None,
+) -> str:
+    """The dot text of `behaviour`; `active` states are highlighted, and the edge of
+    `last_transition` (source state, event, target state) drawn in red."""
+    return _DotBuilder(behaviour, active, last_transition).build()
+
+
+def cluster_name(state: str) -> str:
+    return f"cluster_{state}"
+
+
+class _DotBuilder:
+    def __init__(
+        self,
+        behaviour: Behaviour,
+        active: Set[str],
+        last_transition: tuple[str, str, str] | None,
+    ) -> None:
+        self.b = behaviour
+        self.active = active
+        self.last = last_transition
+        self.graph = graphviz.Digraph(
+            "behaviour",
+            graph_attr={"compound": "true", "rankdir": "LR", "fontname": "Helvetica"},
+            node_attr={"shape": "box", "style": "rounded", "fontname": "Helvetica"},
+            edge_attr={"fontname": "Helvetica", "fontsize": "10"},
+        )
+
+    def build(self) -> str:
+        self.graph.node("__start", label="", shape="point", width="0.15")
+        for state in self.b.top_level():
+            self._add_state(self.graph, state)
+        self._edge("__start", self.b.initial, "", {})
+        for state in self.b.states.values():
+            for event, target in state.transitions.items():
+                self._transition(state, event, target)
+        return self.graph.source
+
+    # -- states ------------------------------------------------------------
+
+    def _add_state(self, graph: graphviz.Digraph, state: StateSpec) -> None:
+        in_parallel = state.parent is not None and self.b.states[state.parent].kind == "parallel"
+        if state.kind == "leaf":
+            attrs = {"tooltip": state.description or state.name}
+            style = "rounded,dashed" if in_parallel else "rounded"
+            if state.name in self.active:
+                attrs.update(fillcolor=ACTIVE_FILL, penwidth="2")
+                style += ",filled"
+            graph.node(state.name, label=self._leaf_label(state), style=style, **attrs)
+            return
+        with graph.subgraph(name=cluster_name(state.name)) as cluster:
+            styles = ["rounded"]
+            if in_parallel:
+                styles.append("dashed")
+            if state.kind == "parallel":
+                styles.append("bold")
+            attrs = {"tooltip": state.description or state.name}
+            if state.name in self.active:
+                styles.append("filled")
+                attrs["fillcolor"] = ACTIVE_CLUSTER_FILL
+            cluster.attr(
+                label=state.name + (" (parallel)" if state.kind == "parallel" else ""),
+                style=",".join(styles),
+                **attrs,
+            )
+            if state.kind == "compound" and state.initial is not None:
+                marker = f"__initial_{state.name}"
+                cluster.node(marker, label="", shape="point", width="0.1")
+                self._edge(marker, state.initial, "", {})
+            for child in state.children:
+                self._add_state(cluster, self.b.states[child])
+
+    @staticmethod
+    def _leaf_label(state: StateSpec) -> str:
+        lines = [state.name]
+        if state.action:
+            lines.append(f"[{state.action}]")
+        lines.extend(
+            f"{resource}: {', '.join(nodes)}" for resource, nodes in state.resources.items()
+        )
+        return "\\n".join(lines)
+
+    # -- edges -------------------------------------------------------------
+
+    def _entry_leaf(self, name: str) -> str:
+        """The node an edge into `name` points at: its first default leaf."""
+        return self.b.initial_leaves(name)[0]
+
+    def _inside(self, node: str, state: str) -> bool:
+        return node == state or state in self.b.ancestors(node)
+
+    def _edge(self, tail: str, head_state: str, label: str, attrs: dict[str, str]) -> None:
+        head = self._entry_leaf(head_state)
+        if self.b.states[head_state].kind != "leaf" and not self._inside(tail, head_state):
+            attrs = {**attrs, "lhead": cluster_name(head_state)}
+        self.graph.edge(tail, head, label=label, **attrs)
+
+    def _transition(self, state: StateSpec, event: str, target: str) -> None:
+        attrs: dict[str, str] = {}
+        if state.kind == "leaf":
+            tail = state.name
+        else:
+            tail = self._entry_leaf(state.name)
+            head = self._entry_leaf(target)
+            if not self._inside(head, state.name):
+                attrs["ltail"] = cluster_name(state.name)
+        if event == "aborted":
+            attrs.update(color="gray50", fontcolor="gray40", style="dashed")
+        elif event == "succeeded":
+            attrs.update(color="darkgreen", fontcolor="darkgreen")
+        if self._is_last(state.name, event, target):
+            attrs.update(color=LAST_TRANSITION_COLOR, fontcolor=LAST_TRANSITION_COLOR)
+            attrs.update(penwidth="2.5", style="bold")
+        self._edge(tail, target, event, attrs)
+
+    def _is_last(self, defined_in: str, event: str, target: str) -> bool:
+        """Whether the last transition taken is this edge (possibly inherited from a parent)."""
+        if self.last is None:
+            return False
+        source, last_event, last_target = self.last
+        if last_event != event or last_target != target or source not in self.b.states:
+            return False
+        for state in (source, *self.b.ancestors(source)):
+            if event in self.b.states[state].transitions:
+                return state == defined_in
+        return False
+
+
+def render(dot: str, out_path: str | Path) -> Path:
+    """Write `dot` to `out_path`: as text for .dot/.gv, else rendered by graphviz's `dot`."""
+    out = Path(out_path)
+    suffix = out.suffix.lower().lstrip(".")
+    if suffix in ("dot", "gv"):
+        out.write_text(dot, encoding="utf-8")
+        return out
+    if suffix not in RENDERED_FORMATS:
+        raise CyborgError(
+            f"cannot draw '{out}': unknown format '.{suffix}'; use .svg, .png, .pdf or .dot"
+        )
+    try:
+        data = graphviz.Source(dot).pipe(format=suffix)
+    except graphviz.ExecutableNotFound as exc:
+        raise NotAvailableError(
+            "drawing .svg/.png needs graphviz's `dot` program: install graphviz "
+            "(Debian/Ubuntu: `apt-get install graphviz`), or write a .dot file"
+        ) from exc
+    except graphviz.CalledProcessError as exc:
+        detail = (exc.stderr or b"").decode(errors="replace").strip()
+        raise CyborgError(f"graphviz failed to draw '{out}': {detail}") from exc
+    try:
+        out.write_bytes(data)
+    except OSError as exc:
+        raise CyborgError(f"cannot write '{out}': {exc.strerror}") from exc
+    return out

@@ -1,0 +1,97 @@
+# The default behaviour of the cyborg: the state graph of the thesis (digest
+# section 8), with the navigation states in their own file.
+#
+# Format reference: docs/behaviour-files.md. Check it with `cyborg check`,
+# draw it with `cyborg graph -o behaviour.svg`.
+#
+# One deliberate deviation from the thesis: the five question states (joke,
+# weather, selfie, simon_says, follower) end `succeeded -> conversation`, not
+# `-> idle`, so that the motivator can keep a conversation going with one
+# question after another (scenario D). The conversation itself ends
+# `succeeded -> idle` once the user has been silent for a while.
+version: 1
+initial: idle
+include: [navigation.yaml]
+
+defaults:
+  server_timeout: 5.0     # the thesis waited 5 s for an action server
+  preempt_timeout: 2.0    # a module gets 2 s to confirm a cancel
+
+states:
+  idle:
+    description: Nothing to do; the robot slowly gets bored (its mood sinks).
+    action: cyborg_idle/idle
+    transitions:
+      music_play: music
+      conversation_detected: conversation
+      conversation_interest: conversation
+      navigation_emotional: navigation_planning
+      navigation_scheduler: navigation_planning
+      navigation_command: navigation_planning
+      aborted: idle
+
+  music:
+    description: Plays some music, then succeeds; a user who talks interrupts it.
+    action: cyborg_music/music
+    resources: {speaker: cyborg_music}
+    limits: {max_duration: 300}
+    transitions:
+      conversation_detected: conversation
+      conversation_interest: conversation
+      succeeded: idle
+      aborted: idle
+
+  conversation:
+    description: Talks with a user; succeeds after a silence.
+    action: cyborg_conversation/conversation
+    # Navigation answers place questions ("where is ...?") inside a conversation.
+    resources: {speaker: [cyborg_conversation, cyborg_navigation]}
+    limits: {max_duration: 600}
+    transitions:
+      joke_tell: joke
+      weather_tell: weather
+      selfie_take: selfie
+      simon_says_play: simon_says
+      follower_follow: follower
+      navigation_information: navigation_talking
+      navigation_feedback: navigation_talking
+      navigation_command: navigation_talking   # talking confirms ("At once.") or refuses
+      succeeded: idle
+      aborted: idle
+
+  # The question states: each asks its question and succeeds; the
+  # conversation goes on (see the deviation above).
+  joke:
+    description: Asks "Do you know any funny jokes?".
+    action: cyborg_joke/joke
+    resources: {speaker: cyborg_joke}
+    limits: {max_duration: 60}
+    transitions: {succeeded: conversation, aborted: idle}
+
+  weather:
+    description: Asks "What do you think of the weather?".
+    action: cyborg_weather/weather
+    resources: {speaker: cyborg_weather}
+    limits: {max_duration: 60}
+    transitions: {succeeded: conversation, aborted: idle}
+
+  selfie:
+    description: Asks "Do you want to take a selfie?".
+    action: cyborg_selfie/selfie
+    resources: {speaker: cyborg_selfie}
+    limits: {max_duration: 60}
+    transitions: {succeeded: conversation, aborted: idle}
+
+  simon_says:
+    description: Asks "Do you want to play Simon says?".
+    action: cyborg_simon_says/simon_says
+    resources: {speaker: cyborg_simon_says}
+    limits: {max_duration: 60}
+    transitions: {succeeded: conversation, aborted: idle}
+
+  follower:
+    description: Asks "Can I follow you?".
+    action: cyborg_follower/follower
+    resources: {speaker: cyborg_follower}
+    limits: {max_duration: 60}
+    transitions: {succeeded: conversation, aborted: idle}

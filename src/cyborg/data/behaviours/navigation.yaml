@@ -1,0 +1,42 @@
+# Navigation (digest section 8): plan where to go, move there (or wander),
+# then talk about the place. Included by default.yaml.
+#
+# The three states sit in the compound state `navigation`, whose
+# `aborted: idle` applies to all of them unless a child says otherwise
+# (navigation_moving talks about being stuck instead).
+version: 1
+
+states:
+  navigation:
+    description: Going somewhere and talking about places.
+    initial: navigation_planning
+    transitions: {aborted: idle}
+    states:
+      navigation_planning:
+        description: Chooses a destination (or wandering) from the event and the mood.
+        action: cyborg_navigation/planning
+        resources: {base: cyborg_navigation, speaker: cyborg_navigation}
+        limits: {max_duration: 30}
+        transitions:
+          navigation_start_moving: navigation_moving
+          navigation_start_wandering: navigation_moving
+
+      navigation_moving:
+        description: Drives to the destination, or wanders while bored or curious.
+        action: cyborg_navigation/moving
+        resources: {base: cyborg_navigation, speaker: cyborg_navigation}
+        limits: {max_duration: 900, preempt_timeout: 3.0}   # stopping the base takes a moment
+        transitions:
+          succeeded: navigation_talking       # arrived
+          aborted: navigation_talking         # stuck: says so
+          navigation_wandering_completed: idle
+
+      navigation_talking:
+        description: Names the place, gives an opinion or offers to show the way.
+        action: cyborg_navigation/talking
+        resources: {base: cyborg_navigation, speaker: cyborg_navigation}
+        limits: {max_duration: 120}
+        transitions:
+          navigation_command: navigation_planning
+          navigation_feedback_completed: conversation
+          succeeded: idle

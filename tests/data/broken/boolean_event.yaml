@@ -1,0 +1,5 @@
+initial: idle
+states:
+  idle:
+    transitions:
+      on: idle

@@ -1,0 +1,9 @@
+initial: idle
+states:
+  idle:
+    transitions: {go: navigation}
+  navigation:
+    transitions: {aborted: idle}
+    states:
+      navigation_planning: {transitions: {done: navigation_moving}}
+      navigation_moving: {transitions: {done: idle}}

@@ -1,0 +1,9 @@
+initial: idle
+states:
+  idle:
+    action: cyborg_idle/idle
+    transitions: {aborted: idle, music_play: music}
+  music:
+    transitions: {succeeded: idle}
+  music:
+    transitions: {aborted: idle}

@@ -1,0 +1,5 @@
+include:
+  - ../include_cycle.yaml
+states:
+  music:
+    transitions: {succeeded: idle}

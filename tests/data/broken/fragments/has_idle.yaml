@@ -1,0 +1,4 @@
+# a fragment that defines 'idle' again
+states:
+  idle:
+    transitions: {music_play: idle}

@@ -1,0 +1,4 @@
+initial: music
+states:
+  music:
+    transitions: {succeeded: idle}

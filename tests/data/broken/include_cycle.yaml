@@ -1,0 +1,5 @@
+initial: idle
+include: [fragments/cycle_b.yaml]
+states:
+  idle:
+    transitions: {music_play: music}

@@ -1,0 +1,5 @@
+initial: idle
+include: [fragments/with_initial.yaml]
+states:
+  idle:
+    transitions: {music_play: music}

@@ -1,0 +1,5 @@
+initial: idle
+states:
+  idle:
+    action: cyborg idle/idle
+    transitions: {aborted: idle}

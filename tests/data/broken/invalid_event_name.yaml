@@ -1,0 +1,6 @@
+initial: idle
+states:
+  idle:
+    transitions: {music-play: music}
+  music:
+    transitions: {succeeded: idle}

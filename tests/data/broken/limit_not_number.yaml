@@ -1,0 +1,6 @@
+initial: idle
+defaults:
+  server_timeout: five
+states:
+  idle:
+    transitions: {}

@@ -1,0 +1,6 @@
+initial: idle
+include:
+  - fragments/no_such_file.yaml
+states:
+  idle:
+    transitions: {}

@@ -1,0 +1,3 @@
+states:
+  idle:
+    transitions: {}

@@ -1,0 +1,7 @@
+initial: idle
+states:
+  idle:
+    action: cyborg_idle/idle
+    transitions: {aborted: idle}
+    resources:
+      speaker: {node: cyborg_idle}

@@ -1,0 +1,3 @@
+initial: idle
+states:
+  idle: cyborg_idle/idle

@@ -1,0 +1,4 @@
+initial: idel
+states:
+  idle:
+    transitions: {}

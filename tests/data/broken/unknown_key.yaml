@@ -1,0 +1,5 @@
+initial: idle
+states:
+  idle:
+    action: cyborg_idle/idle
+    transitons: {aborted: idle}
