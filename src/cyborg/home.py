@@ -7,7 +7,7 @@ from pathlib import Path
 
 
 def home_dir(create: bool = True) -> Path:
-    """The data folder: `$CYBORG_HOME`, else `$XDG_DATA_HOME/cyborg`, else `~/.local/share/cyborg`."""
+    """The data folder: `$CYBORG_HOME`, else `$XDG_DATA_HOME/cyborg`, else ~/.local/share/cyborg."""
     env = os.environ.get("CYBORG_HOME")
     if env:
         path = Path(env).expanduser()

@@ -16,6 +16,8 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.controller_bench",
     "cyborg.bench.base_bench",
     "cyborg.bench.emotion_bench",
+    "cyborg.bench.behaviour_bench",
+    "cyborg.bench.navigation_bench",
 )
 
 

@@ -22,6 +22,9 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.behaviour_commands",
     "cyborg.cli.bench_command",
     "cyborg.cli.demo_command",
+    "cyborg.cli.map_commands",
+    "cyborg.cli.motivator_commands",
+    "cyborg.cli.navigation_commands",
 )
 
 

@@ -214,7 +214,11 @@ class ActionServerCore:
                 self.finish(handle, GoalStatus.ABORTED, None, f"exception in execute: {exc!r}")
 
     def finish(
-        self, handle: ServerGoal[Any, Any, Any], status: GoalStatus, result: Message | None, text: str
+        self,
+        handle: ServerGoal[Any, Any, Any],
+        status: GoalStatus,
+        result: Message | None,
+        text: str,
     ) -> None:
         if handle.done:
             raise InvalidGoalTransition(
@@ -236,7 +240,8 @@ class ActionServerCore:
         allowed = _SERVER_TRANSITIONS.get(handle.status, frozenset())
         if status not in allowed:
             raise InvalidGoalTransition(
-                f"{self.name}: goal {handle.goal_id} cannot go {handle.status.name} -> {status.name}"
+                f"{self.name}: goal {handle.goal_id} cannot go "
+                f"{handle.status.name} -> {status.name}"
             )
         handle.status = status
         handle.status_text = text

@@ -47,7 +47,7 @@ class MessageInfo:
     """Receive time on the node's clock (seconds)."""
 
 
-MessageCallback = Callable[[M, MessageInfo], "None | Awaitable[None]"]
+MessageCallback = Callable[[M, MessageInfo], "Awaitable[None] | None"]
 
 
 class Publisher(ABC, Generic[M]):
@@ -243,7 +243,9 @@ class Node(ABC):
         if exc is not None:
             self.log.error("task %s failed: %r", task.get_name(), exc, exc_info=exc)
 
-    def every(self, period: float, callback: Callable[[], Any], *, delay: float | None = None) -> Timer:
+    def every(
+        self, period: float, callback: Callable[[], Any], *, delay: float | None = None
+    ) -> Timer:
         """Call `callback` every `period` seconds of node time (first after `delay`)."""
         if not period > 0:
             raise ValueError(f"timer period must be positive, got {period!r}")

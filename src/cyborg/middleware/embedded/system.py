@@ -22,7 +22,7 @@ from collections import deque
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
-from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
     ActionServerCore,
@@ -46,7 +46,6 @@ from cyborg.node.api import (
 )
 from cyborg.node.clock import DEFAULT_SIM_START, Clock, SimClock, WallClock
 from cyborg.node.names import is_valid_name, resolve
-from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
 
 M = TypeVar("M", bound=Message)
 T = TypeVar("T")
@@ -146,7 +145,11 @@ class _EmbeddedSubscription(Subscription):
 
 class _EmbeddedService(ServiceServer):
     def __init__(
-        self, node: EmbeddedNode, name: str, srv_type: type[ServiceSpec], handler: Callable[..., Any]
+        self,
+        node: EmbeddedNode,
+        name: str,
+        srv_type: type[ServiceSpec],
+        handler: Callable[..., Any],
     ) -> None:
         self._node = node
         self.name = name
@@ -516,6 +519,11 @@ class EmbeddedSystem:
         pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
         if pending:
             self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+        for task in asyncio.all_tasks(self.loop):
+            if not task.done():  # it swallowed its cancellation: end it as a dying process would
+                task.get_coro().close()
+                task.cancel()
+        self.loop.run_until_complete(asyncio.sleep(0))
         self.loop.run_until_complete(self.loop.shutdown_asyncgens())
         self.loop.close()
 
@@ -532,9 +540,7 @@ class EmbeddedSystem:
         if topic is None:
             topic = self.topics[name] = _Topic(name, msg_type)
         elif topic.msg_type is not msg_type:
-            raise MessageError(
-                f"topic {name} carries {topic.msg_type._type}, not {msg_type._type}"
-            )
+            raise MessageError(f"topic {name} carries {topic.msg_type._type}, not {msg_type._type}")
         return topic
 
     def _wake_waiters(self, name: str) -> None:

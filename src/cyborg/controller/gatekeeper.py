@@ -1,0 +1,68 @@
+"""Gatekeepers: relays in front of output modules (thesis 6.1.1).
+
+A gatekeeper forwards a message from its input topic to its output topic only
+when the publishing node is listed for its resource in `/state_resources`,
+which it re-reads on every state change. It counts what it blocks.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections import Counter
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.controller.ratelimit import RateLimitedLog
+from cyborg.msgs.base import Message
+from cyborg.msgs.cyborg_controller import SystemState
+from cyborg.node.api import MessageInfo, Node
+from cyborg.node.names import base_name
+
+
+class Gatekeeper:
+    def __init__(
+        self,
+        node: Node,
+        resource: str,
+        input_topic: str,
+        output_topic: str,
+        msg_type: type[Message],
+        resources_param: str = topics.STATE_RESOURCES,
+    ) -> None:
+        self.node = node
+        self.resource = resource
+        self._param = resources_param
+        self.allowed: frozenset[str] = frozenset()
+        self.forwarded = 0
+        self.blocked: Counter[str] = Counter()
+        self._rl = RateLimitedLog(node.log, first=3, every=500)
+        self._out = node.publisher(output_topic, msg_type)
+        self._reload()
+        node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change)
+        node.subscribe(input_topic, msg_type, self._on_message, queue_size=1000)
+
+    def _reload(self) -> None:
+        resources: Any = self.node.get_param(self._param, {})
+        nodes = resources.get(self.resource, []) if isinstance(resources, dict) else []
+        if isinstance(nodes, str):
+            nodes = [nodes]
+        self.allowed = frozenset(base_name(str(n)) for n in nodes)
+
+    def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
+        self._reload()
+
+    def _on_message(self, msg: Message, info: MessageInfo) -> None:
+        sender = base_name(info.sender)
+        if sender in self.allowed:
+            self.forwarded += 1
+            self._out.publish(msg)
+            return
+        self.blocked[sender] += 1
+        self._rl.log(
+            logging.INFO,
+            sender,
+            "%s: blocked a message from %s (allowed now: %s)",
+            self.resource,
+            sender,
+            ", ".join(sorted(self.allowed)) or "nobody",
+        )

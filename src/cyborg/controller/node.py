@@ -1,0 +1,293 @@
+"""The controller node: runs a behaviour, starting and preempting modules' actions.
+
+Exactly the digest's section 4, event-driven: on entering a state it writes
+`/state_resources`, publishes `state_change`, sends the module's goal
+(previous_state, event, current_state, EXECUTE) and waits for an outcome or a
+valid event; a valid event cancels the running goal and waits (bounded) for
+PREEMPTED before the next state is entered. Events are handled one at a time
+from a FIFO, so events that arrive during a transition keep their order and are
+judged against the state that is active when their turn comes. Every
+transition is also published on `/cyborg_controller/transition` with its reason
+and timings.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import logging
+import re
+from collections import deque
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+from cyborg.controller import topics
+from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.controller.engine import StatechartEngine, Step
+from cyborg.controller.ratelimit import RateLimitedLog
+from cyborg.controller.runner import LeafRunner, Outcome, state_machine_client
+from cyborg.msgs.cyborg_controller import StateMachineGoal, SystemState, Transition
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import ActionClient, MessageInfo, Node
+from cyborg.node.names import base_name
+
+EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")
+
+
+@dataclass(slots=True)
+class _Pending:
+    event: str
+    sender: str
+    received_at: float
+    outcome: Outcome | None = None
+
+
+@dataclass(slots=True)
+class ControllerStats:
+    transitions: int = 0
+    dropped_invalid: int = 0
+    dropped_malformed: int = 0
+    abandoned_modules: int = 0
+    max_queue: int = 0
+    dropped_by_reason: dict[str, int] = field(default_factory=dict)
+
+
+def join_states(names: tuple[str, ...]) -> str:
+    """How SystemState names a configuration: the leaf, or leaves joined by '+'."""
+    return "+".join(names)
+
+
+class ControllerNode:
+    """Drives `behaviour` on `node`. Call `start()`; the controller then runs by itself."""
+
+    def __init__(self, node: Node, behaviour: Behaviour, *, queue_limit: int = 10_000) -> None:
+        self.node = node
+        self.behaviour = behaviour
+        self.engine = StatechartEngine(behaviour)
+        self.stats = ControllerStats()
+        self._queue: deque[_Pending] = deque()
+        self._queue_limit = queue_limit
+        self._wakeup = asyncio.Event()
+        self._runners: dict[str, LeafRunner] = {}
+        self._clients: dict[str, ActionClient] = {}
+        self._rl = RateLimitedLog(node.log)
+        self._listeners: list[Callable[[Transition], None]] = []
+        self._active_listeners: list[Callable[[LeafRunner], None]] = []
+        self.history: deque[Transition] = deque(maxlen=1000)
+        self._state_pub = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
+        self._transition_pub = node.publisher(topics.TRANSITION, Transition, latch=True)
+        self._sub = node.subscribe(
+            topics.REGISTER_EVENT, String, self._on_event, queue_size=queue_limit
+        )
+        self._task: asyncio.Task[None] | None = None
+        self._current: tuple[str, ...] = ()
+        self._transitioning = False
+        self.ready = asyncio.Event()
+
+    # -- public ----------------------------------------------------------------
+    def start(self) -> asyncio.Task[None]:
+        if self._task is None:
+            self._task = self.node.spawn(self._main(), name="controller")
+        return self._task
+
+    def on_transition(self, callback: Callable[[Transition], None]) -> None:
+        """Call `callback(transition)` in-process after each transition (tests, tools)."""
+        self._listeners.append(callback)
+
+    def on_goal_active(self, callback: Callable[[LeafRunner], None]) -> None:
+        self._active_listeners.append(callback)
+
+    def active_leaves(self) -> tuple[str, ...]:
+        """The leaves of the last entered configuration (during a preemption: the old one)."""
+        return self._current
+
+    @property
+    def in_transition(self) -> bool:
+        """True while exited modules are being preempted."""
+        return self._transitioning
+
+    def current_resources(self) -> dict[str, list[str]]:
+        return self._resources(self.active_leaves())
+
+    def post(self, event: str, sender: str = "") -> None:
+        """Queue an event as if it arrived on register_event (in-process callers)."""
+        self._enqueue(_Pending(event, sender or self.node.name, self.node.now()))
+
+    @property
+    def queue_length(self) -> int:
+        return len(self._queue)
+
+    # -- input -----------------------------------------------------------------
+    def _on_event(self, msg: String, info: MessageInfo) -> None:
+        event = msg.data
+        if not EVENT_NAME.match(event):
+            self.stats.dropped_malformed += 1
+            self._rl.log(
+                logging.WARNING,
+                "malformed",
+                "dropped malformed event %.60r (%d chars) from %s",
+                event,
+                len(event),
+                info.sender,
+            )
+            return
+        if event in OUTCOME_EVENTS:
+            self.stats.dropped_malformed += 1
+            self._rl.log(
+                logging.WARNING,
+                "reserved",
+                "dropped event %r from %s: outcomes are raised by the controller only",
+                event,
+                info.sender,
+            )
+            return
+        self._enqueue(_Pending(event, info.sender, self.node.now()))
+
+    def _post_outcome(self, outcome: Outcome) -> None:
+        self._enqueue(
+            _Pending(outcome.event, self.node.name, self.node.now(), outcome=outcome),
+            front=False,
+        )
+
+    def _enqueue(self, pending: _Pending, front: bool = False) -> None:
+        if len(self._queue) >= self._queue_limit and pending.outcome is None:
+            self.stats.dropped_malformed += 1
+            self._rl.log(logging.WARNING, "overflow", "event queue full: dropped %r", pending.event)
+            return
+        self._queue.append(pending)
+        self.stats.max_queue = max(self.stats.max_queue, len(self._queue))
+        self._wakeup.set()
+
+    # -- the loop --------------------------------------------------------------
+    async def _main(self) -> None:
+        leaves = self.engine.start()
+        self._enter(Step("", (), leaves, (), leaves), previous=(), pending=None, preempt=0.0)
+        self.ready.set()
+        while True:
+            while not self._queue:
+                self._wakeup.clear()
+                await self._wakeup.wait()
+            pending = self._queue.popleft()
+            try:
+                await self._process(pending)
+            except asyncio.CancelledError:
+                raise
+            except Exception:
+                self.node.log.exception("failed to process event %r", pending.event)
+
+    async def _process(self, pending: _Pending) -> None:
+        outcome = pending.outcome
+        origin = None
+        if outcome is not None:
+            runner = self._runners.get(outcome.leaf)
+            if runner is None or runner.token != outcome.token:
+                return  # from a module that was already preempted
+            origin = outcome.leaf
+        before = self.engine.active_leaves()
+        step = self.engine.fire(pending.event, origin=origin)
+        if step is None:
+            self.stats.dropped_invalid += 1
+            key = f"invalid:{pending.event}"
+            self.stats.dropped_by_reason[key] = self.stats.dropped_by_reason.get(key, 0) + 1
+            self._rl.log(
+                logging.INFO,
+                key,
+                "dropped event %r from %s: not valid in %s",
+                pending.event,
+                pending.sender,
+                join_states(before),
+            )
+            if outcome is not None:
+                # an outcome with no transition: the module is done, nothing runs it now
+                self._runners.pop(outcome.leaf, None)
+            return
+        self._transitioning = True
+        try:
+            preempt = await self._exit(step, origin)
+        finally:
+            self._transitioning = False
+        self._enter(step, previous=before, pending=pending, preempt=preempt)
+
+    async def _exit(self, step: Step, origin: str | None) -> float:
+        start = self.node.now()
+        stops = []
+        for leaf in step.exited_leaves:
+            runner = self._runners.pop(leaf, None)
+            if runner is not None and leaf != origin:
+                stops.append(runner.stop())
+            elif runner is not None:
+                runner.stopping = True
+        if stops:
+            results = await asyncio.gather(*stops)
+            self.stats.abandoned_modules += sum(1 for _, confirmed in results if not confirmed)
+        return self.node.now() - start
+
+    def _enter(
+        self, step: Step, previous: tuple[str, ...], pending: _Pending | None, preempt: float
+    ) -> None:
+        node = self.node
+        now_leaves = self._current = self.engine.active_leaves()
+        event = pending.event if pending else ""
+        node.set_param(topics.STATE_RESOURCES, self._resources(now_leaves))
+        from_name = join_states(step.exited_leaves)
+        to_name = join_states(step.entered_leaves)
+        self._state_pub.publish(SystemState(event, from_name, to_name))
+        transition = Transition(
+            event=event,
+            sender=pending.sender if pending else node.name,
+            from_states=previous,
+            to_states=now_leaves,
+            stamp=node.now(),
+            queued_for=(node.now() - pending.received_at) if pending else 0.0,
+            preempt_duration=preempt,
+            note=pending.outcome.note if pending and pending.outcome else "",
+        )
+        self.history.append(transition)
+        if pending is not None:
+            self.stats.transitions += 1
+        self._transition_pub.publish(transition)
+        node.log.info(
+            "%s --%s--> %s (from %s)", from_name or "(start)", event, to_name, transition.sender
+        )
+        for leaf in step.entered_leaves:
+            spec = self.behaviour.states[leaf]
+            client = self._client(spec.action) if spec.action else None
+            runner = LeafRunner(node, spec, client, self._post_outcome, self._goal_active)
+            self._runners[leaf] = runner
+            runner.start(
+                StateMachineGoal(
+                    previous_state=from_name, event=event, current_state=leaf, order="EXECUTE"
+                )
+            )
+        for listener in self._listeners:
+            try:
+                listener(transition)
+            except Exception:
+                node.log.exception("transition listener failed")
+
+    def _goal_active(self, runner: LeafRunner) -> None:
+        for listener in self._active_listeners:
+            listener(runner)
+
+    def _client(self, action: str) -> ActionClient:
+        client = self._clients.get(action)
+        if client is None:
+            client = self._clients[action] = state_machine_client(self.node, action)
+        return client
+
+    def _resources(self, leaves: tuple[str, ...]) -> dict[str, list[str]]:
+        merged: dict[str, list[str]] = {}
+        for leaf in leaves:
+            for state in (leaf, *self.behaviour.ancestors(leaf)):
+                for resource, nodes in self.behaviour.states[state].resources.items():
+                    bucket = merged.setdefault(resource, [])
+                    bucket.extend(base_name(n) for n in nodes if base_name(n) not in bucket)
+        return merged
+
+    def shutdown(self) -> None:
+        for runner in self._runners.values():
+            runner.stopping = True
+            if runner.goal is not None:
+                runner.goal.cancel()
+        self._runners.clear()
+        if self._task is not None:
+            self._task.cancel()
