@@ -1,0 +1,1 @@
+"""The motivator: chooses activities by reward when no module wants control, and explains why."""

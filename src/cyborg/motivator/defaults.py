@@ -1,0 +1,41 @@
+"""The motivational events a new database starts with (the proof-of-concept system).
+
+Rewards are PAD deltas. `navigation_emotional` is the thesis's own (0, +0.05, -0.01).
+`music_play` gives a little less at neutral (R 0.011 against 0.015) so that, as
+in the thesis's scenario A, the robot first wanders and then plays music. The
+five conversation questions share one reward, so only their saturation decides
+between them and they take turns (scenario D).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from cyborg.motivator.formulas import SATURATION_STEP
+
+
+@dataclass(frozen=True, slots=True)
+class EventSpec:
+    state: str
+    event: str
+    reward: tuple[float, float, float]
+    saturation_step: float = SATURATION_STEP
+    description: str = ""
+
+
+_QUESTION = (0.02, 0.02, 0.0)
+
+DEFAULT_EVENTS: tuple[EventSpec, ...] = (
+    EventSpec(
+        "idle",
+        "navigation_emotional",
+        (0.00, 0.05, -0.01),
+        description="move around on its own (thesis reward)",
+    ),
+    EventSpec("idle", "music_play", (0.02, 0.01, 0.00), description="play some music"),
+    EventSpec("conversation", "joke_tell", _QUESTION, description="ask for a joke"),
+    EventSpec("conversation", "weather_tell", _QUESTION, description="talk about the weather"),
+    EventSpec("conversation", "selfie_take", _QUESTION, description="offer a selfie"),
+    EventSpec("conversation", "simon_says_play", _QUESTION, description="offer Simon says"),
+    EventSpec("conversation", "follower_follow", _QUESTION, description="offer to follow"),
+)

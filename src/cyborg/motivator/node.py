@@ -1,0 +1,187 @@
+"""The motivator node: makes the robot do things when no module wants control (digest 6).
+
+It follows `/cyborg_controller/state_change` (the current state is
+`to_system_state`) and `/cyborg_controller/emotional_state`, decides every
+`period` seconds of node time, and acts only as a module does: the chosen event
+goes to `/cyborg_controller/register_event`, its PAD reward to
+`/cyborg_controller/emotional_feedback`. Every decision, chosen or not, goes
+with its breakdown to `/cyborg_motivator/decision` (std_msgs/String holding the
+JSON of `cyborg.motivator.decision`), to the log, to memory and to the database.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections import deque
+from typing import Any
+
+from cyborg.controller.behaviour.model import Behaviour
+from cyborg.motivator.decision import LISTED, EventTable, decide
+from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEvent
+from cyborg.msgs.cyborg_controller import EmotionalFeedback, EmotionalState, SystemState
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo, Node, Subscription, Timer
+
+REGISTER_EVENT_TOPIC = "/cyborg_controller/register_event"
+STATE_CHANGE_TOPIC = "/cyborg_controller/state_change"
+EMOTIONAL_STATE_TOPIC = "/cyborg_controller/emotional_state"
+FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
+DECISION_TOPIC = "/cyborg_motivator/decision"
+
+
+def behaviour_problem(event: StoredEvent, behaviour: Behaviour) -> str | None:
+    """Why the behaviour cannot act on `event` (unknown state, not a transition), or None."""
+    where = f"{event.state}/{event.event}"
+    if event.state not in behaviour.states:
+        return f"{where}: state {event.state!r} is not in the behaviour"
+    if event.event not in behaviour.transitions_of(event.state):
+        return f"{where}: {event.event!r} is not a transition of {event.state!r}"
+    return None
+
+
+class Motivator:
+    """Chooses motivational events on `node` from the events in `store`.
+
+    With a `behaviour`, events it cannot act on are reported at start (log and
+    `problems`) and left out of every decision.
+    """
+
+    def __init__(
+        self,
+        node: Node,
+        store: MotivatorStore,
+        period: float = 2.0,
+        behaviour: Behaviour | None = None,
+        *,
+        keep: int = 50,
+        listed: int = LISTED,
+    ) -> None:
+        self.node = node
+        self.store = store
+        self.behaviour = behaviour
+        self.listed = listed
+        self.state: str | None = None
+        self.pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self.emotion = "neutral"
+        self.decisions: deque[dict[str, Any]] = deque(maxlen=keep)
+        self.problems: list[str] = []
+        self._unsaved = False
+        self._data_version = -1
+        self.table = EventTable([])
+        self.reload()
+
+        self._event_pub = node.publisher(REGISTER_EVENT_TOPIC, String)
+        self._feedback_pub = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+        self._decision_pub = node.publisher(DECISION_TOPIC, String)
+        self._subs: list[Subscription] = [
+            node.subscribe(STATE_CHANGE_TOPIC, SystemState, self._on_state_change),
+            node.subscribe(EMOTIONAL_STATE_TOPIC, EmotionalState, self._on_emotional_state),
+        ]
+        self._timer: Timer = node.every(period, self.decide)
+
+    # -- events ------------------------------------------------------------------
+    def reload(self) -> None:
+        """Read the events again (done by itself when another program changed the file)."""
+        events = self.store.events()
+        self._data_version = self.store.data_version()
+        if self.behaviour is not None:
+            usable: list[StoredEvent] = []
+            self.problems = []
+            for event in events:
+                problem = behaviour_problem(event, self.behaviour)
+                if problem is None:
+                    usable.append(event)
+                else:
+                    self.problems.append(problem)
+                    self.node.log.warning("motivational event left out: %s", problem)
+            events = usable
+        self.table = EventTable(events)
+        self._unsaved = False
+
+    def check_behaviour(self) -> list[str]:
+        """The problems found against the behaviour (empty without one)."""
+        return list(self.problems)
+
+    def _maybe_reload(self) -> None:
+        try:
+            if self.store.data_version() != self._data_version:
+                self.node.log.info("motivational events changed on disk: reloading")
+                self.reload()
+        except MotivatorStoreError as exc:
+            self.node.log.warning("cannot check the motivator database: %s", exc)
+
+    # -- deciding ----------------------------------------------------------------
+    def decide(self) -> dict[str, Any]:
+        """Make one decision now, act on it and return its explanation."""
+        self._maybe_reload()
+        decision = decide(
+            self.table,
+            self.state,
+            self.pad,
+            emotion=self.emotion,
+            stamp=self.node.now(),
+            time=self.node.datetime().isoformat(timespec="seconds"),
+            listed=self.listed,
+        )
+        explanation = decision.explanation
+        if decision.chosen is not None:
+            name = self.table.names[decision.chosen]
+            reward = self.table.rewards[decision.chosen]
+            self._event_pub.publish(String(name))
+            self._feedback_pub.publish(EmotionalFeedback(*(float(v) for v in reward)))
+            self.node.log.info(
+                "motivator in %s chose %s: %s", self.state, name, explanation["reason"]
+            )
+        else:
+            self.node.log.info(
+                "motivator in %s chose nothing: %s", self.state, explanation["reason"]
+            )
+        if explanation["candidates_total"]:
+            # saturations move only in decisions that had something to choose from:
+            # a long activity in a state without motivational events leaves them be
+            self._save(self.table.apply(decision.chosen))
+        self.decisions.append(explanation)
+        self._decision_pub.publish(String(json.dumps(explanation)))
+        try:
+            self.store.add_decision(explanation)
+        except MotivatorStoreError as exc:
+            self.node.log.warning("decision not recorded: %s", exc)
+        return explanation
+
+    def _save(self, before: Any) -> None:
+        if self._unsaved:
+            pairs = [
+                (int(i), float(s))
+                for i, s in zip(self.table.ids, self.table.saturations, strict=True)
+            ]
+        else:
+            pairs = self.table.changed_since(before)
+        if not pairs:
+            return
+        try:
+            self.store.save_saturations(pairs)
+            self._unsaved = False
+            self._data_version = self.store.data_version()
+        except MotivatorStoreError as exc:
+            self._unsaved = True
+            self.node.log.warning("saturations kept in memory only for now: %s", exc)
+
+    # -- inputs ------------------------------------------------------------------
+    def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
+        self.state = msg.to_system_state or None
+
+    def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
+        values = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
+        if not all(math.isfinite(v) for v in values):
+            self.node.log.warning("emotional state from %s ignored: PAD %s", info.sender, values)
+            return
+        self.pad = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
+        self.emotion = msg.to_emotional_state
+
+    def close(self) -> None:
+        self._timer.cancel()
+        for sub in self._subs:
+            sub.close()
+        for pub in (self._event_pub, self._feedback_pub, self._decision_pub):
+            pub.close()

@@ -1,0 +1,334 @@
+"""The motivator's SQLite database: motivational events and the recent decisions.
+
+Created with the default events on first use at `home_dir()/motivator.db`
+unless a path is given. The schema version is SQLite's `user_version`; a file
+of a newer version, a file that is not a database, or a locked one gives a
+`MotivatorStoreError` saying what is wrong and what to do.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import re
+import sqlite3
+from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from cyborg.errors import CyborgError
+from cyborg.home import home_dir
+from cyborg.motivator.defaults import DEFAULT_EVENTS, EventSpec
+from cyborg.motivator.formulas import SATURATION_STEP
+
+SCHEMA_VERSION = 1
+DB_NAME = "motivator.db"
+KEEP_DECISIONS = 200
+"""Decisions kept in the database for `cyborg motivator explain`."""
+
+_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+_SCHEMA = """
+CREATE TABLE events (
+    id INTEGER PRIMARY KEY,
+    state TEXT NOT NULL,
+    event TEXT NOT NULL,
+    reward_pleasure REAL NOT NULL,
+    reward_arousal REAL NOT NULL,
+    reward_dominance REAL NOT NULL,
+    saturation REAL NOT NULL DEFAULT 0 CHECK (saturation BETWEEN 0 AND 1),
+    saturation_step REAL NOT NULL DEFAULT 0.33 CHECK (saturation_step BETWEEN 0 AND 1),
+    description TEXT NOT NULL DEFAULT '',
+    UNIQUE (state, event)
+);
+CREATE TABLE decisions (
+    id INTEGER PRIMARY KEY,
+    stamp REAL NOT NULL,
+    state TEXT NOT NULL,
+    chosen TEXT,
+    explanation TEXT NOT NULL
+);
+"""
+
+
+class MotivatorStoreError(CyborgError):
+    """The motivator database cannot be used as asked."""
+
+
+@dataclass(frozen=True, slots=True)
+class StoredEvent:
+    id: int
+    state: str
+    event: str
+    reward: tuple[float, float, float]
+    saturation: float
+    saturation_step: float
+    description: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "state": self.state,
+            "event": self.event,
+            "reward": list(self.reward),
+            "saturation": self.saturation,
+            "saturation_step": self.saturation_step,
+            "description": self.description,
+        }
+
+
+def default_path() -> Path:
+    return home_dir() / DB_NAME
+
+
+def _check_name(kind: str, value: str) -> str:
+    if not _NAME.match(value):
+        raise MotivatorStoreError(
+            f"{kind} name {value!r} must start with a letter and hold only letters, digits and _"
+        )
+    return value
+
+
+def _check_reward(values: Iterable[float]) -> tuple[float, float, float]:
+    out = tuple(float(v) for v in values)
+    if len(out) != 3:
+        raise MotivatorStoreError("a reward has three values: pleasure, arousal, dominance")
+    for axis, value in zip(("pleasure", "arousal", "dominance"), out, strict=True):
+        if not math.isfinite(value) or abs(value) > 2.0:
+            raise MotivatorStoreError(f"reward {axis} = {value} must be a number within ±2")
+    return out
+
+
+class MotivatorStore:
+    """One connection to a motivator database; `with MotivatorStore() as store: ...`."""
+
+    def __init__(self, path: str | Path | None = None, *, timeout: float = 2.0) -> None:
+        self.path = Path(path) if path is not None else default_path()
+        try:
+            self._conn = sqlite3.connect(self.path, timeout=timeout)
+        except sqlite3.Error as exc:
+            raise MotivatorStoreError(f"cannot open motivator database {self.path}: {exc}") from exc
+        self._conn.row_factory = sqlite3.Row
+        try:
+            self._prepare()
+        except BaseException:
+            self._conn.close()
+            raise
+
+    # -- lifecycle -------------------------------------------------------------
+    def __enter__(self) -> MotivatorStore:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def close(self) -> None:
+        self._conn.close()
+
+    @contextlib.contextmanager
+    def _guard(self, doing: str) -> Iterator[sqlite3.Connection]:
+        """Run one transaction; turn SQLite failures into errors a user can act on."""
+        try:
+            with self._conn:
+                yield self._conn
+        except sqlite3.IntegrityError as exc:
+            raise MotivatorStoreError(f"{doing}: {exc}") from exc
+        except sqlite3.OperationalError as exc:
+            if "locked" in str(exc) or "busy" in str(exc):
+                raise MotivatorStoreError(
+                    f"{doing}: motivator database {self.path} is locked by another program; "
+                    "try again when it is done"
+                ) from exc
+            raise MotivatorStoreError(f"{doing}: {self.path}: {exc}") from exc
+        except sqlite3.DatabaseError as exc:
+            raise MotivatorStoreError(
+                f"{doing}: {self.path} is not a usable motivator database ({exc}); "
+                "move it away to start again with the defaults"
+            ) from exc
+
+    def _prepare(self) -> None:
+        with self._guard("opening the motivator database") as conn:
+            version = conn.execute("PRAGMA user_version").fetchone()[0]
+            tables = {
+                row[0] for row in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
+            }
+            if version > SCHEMA_VERSION:
+                raise MotivatorStoreError(
+                    f"{self.path} has schema {version}, newer than this cyborg's "
+                    f"({SCHEMA_VERSION}); update cyborg or use another file"
+                )
+            if version == 0:
+                if tables:
+                    raise MotivatorStoreError(
+                        f"{self.path} is an SQLite file but not a motivator database "
+                        f"(it has tables {', '.join(sorted(tables))})"
+                    )
+                conn.executescript(_SCHEMA)
+                conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+                self._insert_defaults(conn)
+
+    @staticmethod
+    def _insert_defaults(conn: sqlite3.Connection) -> None:
+        conn.executemany(
+            "INSERT INTO events (state, event, reward_pleasure, reward_arousal, "
+            "reward_dominance, saturation_step, description) VALUES (?, ?, ?, ?, ?, ?, ?)",
+            [
+                (e.state, e.event, *e.reward, e.saturation_step, e.description)
+                for e in DEFAULT_EVENTS
+            ],
+        )
+
+    @property
+    def schema_version(self) -> int:
+        with self._guard("reading the schema version") as conn:
+            return int(conn.execute("PRAGMA user_version").fetchone()[0])
+
+    def data_version(self) -> int:
+        """Changes when another connection commits: the cue to reload the events."""
+        with self._guard("checking for changes") as conn:
+            return int(conn.execute("PRAGMA data_version").fetchone()[0])
+
+    # -- events ----------------------------------------------------------------
+    def events(self, state: str | None = None) -> list[StoredEvent]:
+        """The events (of one state, or all) in the order they were added."""
+        query = "SELECT * FROM events"
+        args: tuple[str, ...] = ()
+        if state is not None:
+            query += " WHERE state = ?"
+            args = (state,)
+        with self._guard("reading events") as conn:
+            rows = conn.execute(query + " ORDER BY id", args).fetchall()
+        return [
+            StoredEvent(
+                row["id"],
+                row["state"],
+                row["event"],
+                (row["reward_pleasure"], row["reward_arousal"], row["reward_dominance"]),
+                row["saturation"],
+                row["saturation_step"],
+                row["description"],
+            )
+            for row in rows
+        ]
+
+    def add_event(
+        self,
+        state: str,
+        event: str,
+        reward_pleasure: float,
+        reward_arousal: float,
+        reward_dominance: float,
+        saturation_step: float = SATURATION_STEP,
+        description: str = "",
+        *,
+        replace: bool = False,
+    ) -> StoredEvent:
+        """Add a motivational event (the thesis's `add_event`); `replace` overwrites one."""
+        _check_name("state", state)
+        _check_name("event", event)
+        reward = _check_reward((reward_pleasure, reward_arousal, reward_dominance))
+        if not (math.isfinite(saturation_step) and 0.0 <= saturation_step <= 1.0):
+            raise MotivatorStoreError(f"saturation step {saturation_step} must be within [0, 1]")
+        with self._guard(f"adding {state}/{event}") as conn:
+            exists = conn.execute(
+                "SELECT id FROM events WHERE state = ? AND event = ?", (state, event)
+            ).fetchone()
+            if exists and not replace:
+                raise MotivatorStoreError(
+                    f"event {event!r} already exists in state {state!r} "
+                    "(--replace / replace=True overwrites it)"
+                )
+            if exists:
+                conn.execute(
+                    "UPDATE events SET reward_pleasure = ?, reward_arousal = ?, "
+                    "reward_dominance = ?, saturation_step = ?, description = ? WHERE id = ?",
+                    (*reward, saturation_step, description, exists["id"]),
+                )
+            else:
+                conn.execute(
+                    "INSERT INTO events (state, event, reward_pleasure, reward_arousal, "
+                    "reward_dominance, saturation_step, description) "
+                    "VALUES (?, ?, ?, ?, ?, ?, ?)",
+                    (state, event, *reward, saturation_step, description),
+                )
+        return next(e for e in self.events(state) if e.event == event)
+
+    def add_events(self, events: Iterable[EventSpec]) -> int:
+        """Add many new events in one transaction (all or none); returns how many."""
+        rows = []
+        for e in events:
+            reward = _check_reward(e.reward)
+            if not 0.0 <= e.saturation_step <= 1.0:
+                raise MotivatorStoreError(f"{e.event}: saturation step must be within [0, 1]")
+            rows.append(
+                (
+                    _check_name("state", e.state),
+                    _check_name("event", e.event),
+                    *reward,
+                    e.saturation_step,
+                    e.description,
+                )
+            )
+        with self._guard("adding events") as conn:
+            conn.executemany(
+                "INSERT INTO events (state, event, reward_pleasure, reward_arousal, "
+                "reward_dominance, saturation_step, description) VALUES (?, ?, ?, ?, ?, ?, ?)",
+                rows,
+            )
+        return len(rows)
+
+    def remove_event(self, state: str, event: str) -> None:
+        with self._guard(f"removing {state}/{event}") as conn:
+            cursor = conn.execute(
+                "DELETE FROM events WHERE state = ? AND event = ?", (state, event)
+            )
+        if cursor.rowcount == 0:
+            raise MotivatorStoreError(f"no motivational event {event!r} in state {state!r}")
+
+    def reset(self, *, saturations_only: bool = False) -> None:
+        """Zero every saturation, or (default) go back to the default events."""
+        with self._guard("resetting the motivator") as conn:
+            if saturations_only:
+                conn.execute("UPDATE events SET saturation = 0")
+                return
+            conn.execute("DELETE FROM events")
+            conn.execute("DELETE FROM decisions")
+            self._insert_defaults(conn)
+
+    def save_saturations(self, values: Iterable[tuple[int, float]]) -> None:
+        """Write (event id, saturation) pairs."""
+        with self._guard("saving saturations") as conn:
+            conn.executemany(
+                "UPDATE events SET saturation = ? WHERE id = ?",
+                [(min(1.0, max(0.0, s)), i) for i, s in values],
+            )
+
+    # -- decisions -------------------------------------------------------------
+    def add_decision(self, explanation: dict[str, Any], keep: int = KEEP_DECISIONS) -> None:
+        """Record one decision (its explanation as JSON) and forget all but the last `keep`."""
+        with self._guard("recording a decision") as conn:
+            cursor = conn.execute(
+                "INSERT INTO decisions (stamp, state, chosen, explanation) VALUES (?, ?, ?, ?)",
+                (
+                    explanation.get("stamp", 0.0),
+                    explanation.get("state") or "",
+                    explanation.get("chosen"),
+                    json.dumps(explanation),
+                ),
+            )
+            conn.execute("DELETE FROM decisions WHERE id <= ?", ((cursor.lastrowid or 0) - keep,))
+
+    def decisions(self, limit: int = 10) -> list[dict[str, Any]]:
+        """The last `limit` decisions, oldest first."""
+        with self._guard("reading decisions") as conn:
+            rows = conn.execute(
+                "SELECT explanation FROM decisions ORDER BY id DESC LIMIT ?", (limit,)
+            ).fetchall()
+        out: list[dict[str, Any]] = []
+        for row in reversed(rows):
+            try:
+                out.append(json.loads(row[0]))
+            except json.JSONDecodeError:
+                continue
+        return out
