@@ -1,0 +1,266 @@
+"""`cyborg places|schedule|sentences|understand`: the navigation module's data and parser."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from collections.abc import Sequence
+from typing import Any
+
+from cyborg.errors import CyborgError
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.map_places import read_goals
+from cyborg.navigation.models import EMOTIONS, PURPOSES, RECURRENCES
+from cyborg.navigation.understanding import understand
+
+
+def _db(args: argparse.Namespace) -> NavigationDatabase:
+    return NavigationDatabase(getattr(args, "db", None))
+
+
+def _print_json(data: Any) -> None:
+    print(json.dumps(data, indent=2, ensure_ascii=False))
+
+
+def _bool(text: str) -> bool:
+    value = text.strip().lower()
+    if value in ("yes", "true", "1", "y"):
+        return True
+    if value in ("no", "false", "0", "n"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected yes or no, got {text!r}")
+
+
+def _table(rows: Sequence[Sequence[object]], header: Sequence[str]) -> None:
+    cells = [list(map(str, header))] + [[str(c) for c in row] for row in rows]
+    widths = [max(len(row[i]) for row in cells) for i in range(len(header))]
+    for row in cells:
+        print("  ".join(c.ljust(w) for c, w in zip(row, widths, strict=True)).rstrip())
+
+
+# -- places --------------------------------------------------------------------
+def _places_list(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        places = db.locations()
+    if args.json:
+        _print_json([p.to_dict() for p in places])
+        return 0
+    _table(
+        [
+            (
+                p.name,
+                f"{p.x:.2f}",
+                f"{p.y:.2f}",
+                f"{p.heading:.0f}",
+                "yes" if p.crowded else "no",
+                f"{p.pleasantness:+.2f}",
+                ", ".join(p.aliases),
+            )
+            for p in places
+        ],
+        ("name", "x [m]", "y [m]", "heading", "crowded", "pleasant", "aliases"),
+    )
+    return 0
+
+
+def _places_add(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        place = db.add_location(
+            args.name,
+            args.x,
+            args.y,
+            args.heading,
+            args.crowded,
+            args.pleasantness,
+            args.alias or (),
+            replace=args.replace,
+        )
+    print(f"place {place.name!r} at ({place.x:.2f}, {place.y:.2f}) m")
+    return 0
+
+
+def _places_remove(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        place = db.remove_location(args.name, force=args.force)
+    print(f"removed place {place.name!r}")
+    return 0
+
+
+def _places_import(args: argparse.Namespace) -> int:
+    goals = read_goals(args.file)
+    if not goals:
+        raise CyborgError(f"{args.file} has no goals to import")
+    added = moved = 0
+    with _db(args) as db:
+        for goal in goals:
+            if db.location(goal.name) is not None:
+                db.move_location(goal.name, goal.x, goal.y, goal.heading)
+                moved += 1
+            else:
+                db.add_location(goal.name, goal.x, goal.y, goal.heading)
+                added += 1
+    if args.json:
+        _print_json({"added": added, "updated": moved, "goals": len(goals)})
+    else:
+        print(f"{len(goals)} goals: {added} places added, {moved} updated")
+    return 0
+
+
+# -- schedule ------------------------------------------------------------------
+def _schedule_list(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        events = db.calendar_events()
+    if args.json:
+        _print_json([e.to_dict() for e in events])
+        return 0
+    _table(
+        [
+            (
+                e.id,
+                e.location,
+                e.start.isoformat(),
+                e.end.isoformat(),
+                e.recurrence or "once",
+                "ignored" if e.ignore else "",
+            )
+            for e in events
+        ],
+        ("id", "place", "start", "end", "repeats", ""),
+    )
+    return 0
+
+
+def _schedule_add(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        event = db.add_event(args.place, args.start, args.end, args.repeat, args.ignore)
+    print(f"calendar event {event.id}: {event.location} {event.start} - {event.end}")
+    return 0
+
+
+def _schedule_remove(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        db.remove_event(args.id)
+    print(f"removed calendar event {args.id}")
+    return 0
+
+
+# -- sentences -----------------------------------------------------------------
+def _sentences_list(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        sentences = db.sentences(args.purpose)
+    if args.json:
+        _print_json([s.to_dict() for s in sentences])
+        return 0
+    _table(
+        [(s.id, s.purpose, s.emotion or "any", s.text) for s in sentences],
+        ("id", "purpose", "emotion", "text"),
+    )
+    return 0
+
+
+def _sentences_add(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        sentence = db.add_sentence(args.text, args.purpose, args.emotion)
+    print(f"sentence {sentence.id}: {sentence.text}")
+    return 0
+
+
+def _sentences_remove(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        db.remove_sentence(args.id)
+    print(f"removed sentence {args.id}")
+    return 0
+
+
+# -- understand ----------------------------------------------------------------
+def _understand(args: argparse.Namespace) -> int:
+    with _db(args) as db:
+        places = db.locations()
+    heard = understand(args.text, places, expecting_answer=args.answer)
+    if args.json:
+        _print_json(heard.to_dict())
+        return 0
+    if heard.event is not None:
+        print(f"{heard.event} {heard.place}")
+    elif heard.intent is not None:
+        print(f"none ({heard.intent} about an unknown place: {heard.place_text or '?'})")
+    else:
+        print("none")
+    if heard.answer is not None:
+        print(f"answer: {heard.answer}")
+    return 0
+
+
+def _common(parser: argparse.ArgumentParser, json_flag: bool = False) -> None:
+    parser.add_argument("--db", metavar="FILE", help="database file (default: in CYBORG_HOME)")
+    if json_flag:
+        parser.add_argument("--json", action="store_true", help="print one JSON document")
+
+
+def register(subparsers: Any) -> None:
+    places = subparsers.add_parser("places", help="known places of the navigation module")
+    psub = places.add_subparsers(dest="places_command", metavar="ACTION", required=True)
+    p = psub.add_parser("list", help="list the places")
+    _common(p, True)
+    p.set_defaults(func=_places_list)
+    p = psub.add_parser("add", help="add a place (metres, degrees)")
+    p.add_argument("name")
+    p.add_argument("x", type=float)
+    p.add_argument("y", type=float)
+    p.add_argument("--heading", type=float, default=0.0, help="degrees (default 0)")
+    p.add_argument("--crowded", type=_bool, default=False, metavar="yes|no")
+    p.add_argument("--pleasantness", type=float, default=0.0, help="-1..1 (default 0)")
+    p.add_argument("--alias", action="append", help="another name (repeatable)")
+    p.add_argument("--replace", action="store_true", help="update the place if it exists")
+    _common(p)
+    p.set_defaults(func=_places_add)
+    p = psub.add_parser("remove", help="remove a place")
+    p.add_argument("name")
+    p.add_argument("--force", action="store_true", help="also remove its calendar events")
+    _common(p)
+    p.set_defaults(func=_places_remove)
+    p = psub.add_parser("import-map", help="make places of the goals of an ARNL .map file")
+    p.add_argument("file", metavar="FILE.map")
+    _common(p, True)
+    p.set_defaults(func=_places_import)
+
+    schedule = subparsers.add_parser("schedule", help="calendar events: where to be when")
+    ssub = schedule.add_subparsers(dest="schedule_command", metavar="ACTION", required=True)
+    p = ssub.add_parser("list", help="list the calendar events")
+    _common(p, True)
+    p.set_defaults(func=_schedule_list)
+    p = ssub.add_parser("add", help="add a calendar event (ISO 8601 times)")
+    p.add_argument("place")
+    p.add_argument("start", help="e.g. 2026-12-14T15:00")
+    p.add_argument("end", help="e.g. 2026-12-14T15:59")
+    p.add_argument("--repeat", choices=RECURRENCES, help="repeat the event (default: once)")
+    p.add_argument("--ignore", action="store_true", help="keep it but do not act on it")
+    _common(p)
+    p.set_defaults(func=_schedule_add)
+    p = ssub.add_parser("remove", help="remove a calendar event")
+    p.add_argument("id", type=int)
+    _common(p)
+    p.set_defaults(func=_schedule_remove)
+
+    sentences = subparsers.add_parser("sentences", help="what the robot says about places")
+    tsub = sentences.add_subparsers(dest="sentences_command", metavar="ACTION", required=True)
+    p = tsub.add_parser("list", help="list the sentences")
+    p.add_argument("--purpose", choices=list(PURPOSES))
+    _common(p, True)
+    p.set_defaults(func=_sentences_list)
+    p = tsub.add_parser("add", help="add a sentence ('LOCATION' stands for the place)")
+    p.add_argument("text")
+    p.add_argument("--purpose", choices=list(PURPOSES), default="opinion")
+    p.add_argument("--emotion", choices=[*EMOTIONS, "any"], default="any")
+    _common(p)
+    p.set_defaults(func=_sentences_add)
+    p = tsub.add_parser("remove", help="remove a sentence")
+    p.add_argument("id", type=int)
+    _common(p)
+    p.set_defaults(func=_sentences_remove)
+
+    p = subparsers.add_parser("understand", help="what the navigation module hears in a text")
+    p.add_argument("text")
+    p.add_argument("--answer", action="store_true", help="read it as an answer (yes/no)")
+    _common(p, True)
+    p.set_defaults(func=_understand)

@@ -1,0 +1,43 @@
+"""What the navigation node and its three action servers share."""
+
+from __future__ import annotations
+
+import asyncio
+from dataclasses import dataclass, field
+from typing import Protocol
+
+from cyborg.navigation.models import Location
+from cyborg.navigation.understanding import Understanding
+
+
+class Outputs(Protocol):
+    """How the servers act on the world: events, speech and emotional feedback."""
+
+    def emit(self, event: str) -> None: ...
+
+    def say(self, text: str) -> None: ...
+
+    def feedback(self, pleasure: float, arousal: float, dominance: float) -> None: ...
+
+
+@dataclass
+class NavigationContext:
+    emotion: str = "neutral"
+    state: str = "idle"
+    position: tuple[float, float] | None = None
+    """the robot's last known position (metres, map frame)"""
+    commanded: Location | None = None
+    """the place of the last command (speech, or a 'yes' to 'show you the way?')"""
+    scheduled: Location | None = None
+    """the place of the last scheduler emission"""
+    topic: Location | None = None
+    """the place of the last information / feedback question"""
+    show_way: bool = False
+    """the command asks to show a user the way (arrival names the place)"""
+    target: Location | None = None
+    """where planning decided to go (None with `wander`)"""
+    wander: bool = False
+    guiding: bool = False
+    """the current trip shows a user the way"""
+    awaiting_answer: bool = False
+    answers: asyncio.Queue[Understanding] = field(default_factory=asyncio.Queue)

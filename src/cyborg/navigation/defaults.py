@@ -1,0 +1,102 @@
+"""The data a fresh navigation database starts with.
+
+Coordinates come from the goals of the default map when it is installed (so
+places and map agree); otherwise from the placeholders below.
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, replace
+
+from cyborg.errors import CyborgError
+from cyborg.navigation.map_places import DEFAULT_MAP, name_key, read_goals
+
+log = logging.getLogger("cyborg.navigation")
+
+
+@dataclass(frozen=True, slots=True)
+class DefaultPlace:
+    name: str
+    aliases: tuple[str, ...]
+    x: float
+    y: float
+    heading: float
+    crowded: bool
+    pleasantness: float
+
+
+# Placeholder coordinates (metres), used only when the default map is missing.
+PLACES: tuple[DefaultPlace, ...] = (
+    DefaultPlace(
+        "information desk", ("info desk", "information", "reception"), 5.0, 5.0, 0.0, True, 0.3
+    ),
+    DefaultPlace("cafeteria", ("cafe", "canteen", "kantina"), 20.0, 5.0, 0.0, True, 0.7),
+    DefaultPlace(
+        "entrance", ("main entrance", "front door", "entrance 1"), 1.0, 2.0, 180.0, True, 0.0
+    ),
+    DefaultPlace("entrance 2", ("second entrance", "back entrance"), 35.0, 2.0, 0.0, False, 0.1),
+    DefaultPlace("el5", ("el 5", "EL5"), 10.0, 18.0, 90.0, False, 0.2),
+    DefaultPlace("el6", ("el 6", "EL6"), 25.0, 18.0, 90.0, False, 0.3),
+    DefaultPlace("waiting area", ("lobby", "waiting room"), 12.0, 8.0, 0.0, True, -0.1),
+    DefaultPlace("elevator", ("lift", "elevators"), 30.0, 10.0, 270.0, False, -0.3),
+    DefaultPlace("home", ("dock", "charger", "charging station"), 3.0, 8.0, 0.0, False, 0.5),
+)
+
+_HOME_TYPES = ("RobotHome", "Dock")
+
+
+def default_places() -> tuple[list[DefaultPlace], bool]:
+    """The default places and whether their coordinates came from the default map."""
+    try:
+        goals = read_goals(DEFAULT_MAP)
+    except CyborgError as exc:
+        log.info("default map not used for the places (%s): placeholder coordinates", exc)
+        return list(PLACES), False
+    by_key = {name_key(g.name): g for g in goals}
+    homes = [g for g in goals if g.kind in _HOME_TYPES]
+    places: list[DefaultPlace] = []
+    matched = 0
+    for place in PLACES:
+        goal = by_key.get(name_key(place.name))
+        if goal is None:
+            for alias in place.aliases:
+                goal = by_key.get(name_key(alias))
+                if goal is not None:
+                    break
+        if goal is None and place.name == "home" and homes:
+            goal = homes[0]
+        if goal is None:
+            log.warning("default map has no goal for %r: placeholder coordinates", place.name)
+            places.append(place)
+            continue
+        matched += 1
+        places.append(replace(place, x=goal.x, y=goal.y, heading=goal.heading))
+    return places, matched == len(PLACES)
+
+
+SENTENCES: tuple[tuple[str, str, str | None], ...] = (
+    # (text, purpose, emotion)
+    ("I am happy about LOCATION.", "opinion", "elated"),
+    ("I like the LOCATION.", "opinion", "elated"),
+    ("I love the LOCATION!", "opinion", "loved"),
+    ("The LOCATION is my favourite place.", "opinion", "loved"),
+    ("The LOCATION is a fine place for a robot like me.", "opinion", "dignified"),
+    ("I hate the LOCATION.", "opinion", "angry"),
+    ("Do not talk to me about the LOCATION.", "opinion", "angry"),
+    ("The LOCATION is boring.", "opinion", "bored"),
+    ("What is this place? A LOCATION you say?", "opinion", "curious"),
+    ("I wonder what happens at the LOCATION.", "opinion", "curious"),
+    ("The LOCATION makes me a little sad.", "opinion", "inhibited"),
+    ("The LOCATION? I am not sure what to think.", "opinion", "puzzled"),
+    ("The LOCATION is alright, I suppose.", "opinion", "unconcerned"),
+    ("The LOCATION is a place.", "opinion", "neutral"),
+    ("I think the LOCATION is nice.", "opinion", "neutral"),
+    ("Human, this is LOCATION.", "show_way", None),
+    ("I think I know where that is, would you like me to show you?", "ask_show_way", None),
+    ("At once.", "confirm", None),
+    ("No. I do not feel like going to the LOCATION.", "refuse", "angry"),
+    ("Okay, maybe another time.", "declined", None),
+    ("I am stuck, I cannot get to the LOCATION.", "stuck", None),
+    ("I am sorry, I don't know that place.", "unknown_place", None),
+)

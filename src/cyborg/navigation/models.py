@@ -1,0 +1,93 @@
+"""The records of the navigation database and the vocabularies they use."""
+
+from __future__ import annotations
+
+import datetime as _dt
+from dataclasses import dataclass, field
+
+EMOTIONS: tuple[str, ...] = (
+    "neutral",
+    "angry",
+    "bored",
+    "curious",
+    "dignified",
+    "elated",
+    "inhibited",
+    "puzzled",
+    "loved",
+    "unconcerned",
+)
+
+PURPOSES: dict[str, str] = {
+    "opinion": "what the robot thinks of a place (chosen by emotion)",
+    "show_way": "said on arrival after showing a user the way",
+    "ask_show_way": "asks whether to show the way after 'where is ...'",
+    "confirm": "accepts a command ('At once.')",
+    "refuse": "refuses a command (when angry)",
+    "declined": "answer to a 'no' after the show-the-way question",
+    "stuck": "the base could not reach the place",
+    "unknown_place": "a question about a place the robot does not know",
+}
+"""What a sentence is for; `LOCATION` in its text is replaced by the place's name."""
+
+RECURRENCES: tuple[str, ...] = ("daily", "weekdays", "weekly")
+
+
+@dataclass(frozen=True, slots=True)
+class Location:
+    id: int
+    name: str
+    x: float
+    """metres, map frame"""
+    y: float
+    heading: float = 0.0
+    """degrees, counter-clockwise from the map's x axis"""
+    crowded: bool = False
+    pleasantness: float = 0.0
+    """-1 (awful) .. 1 (lovely): the pleasure feedback while going there"""
+    aliases: tuple[str, ...] = field(default_factory=tuple)
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "id": self.id,
+            "name": self.name,
+            "aliases": list(self.aliases),
+            "x": self.x,
+            "y": self.y,
+            "heading": self.heading,
+            "crowded": self.crowded,
+            "pleasantness": self.pleasantness,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class CalendarEvent:
+    id: int
+    location: str
+    start: _dt.datetime
+    """naive local time, like the node clock's `datetime()`"""
+    end: _dt.datetime
+    recurrence: str | None = None
+    ignore: bool = False
+
+    def to_dict(self) -> dict[str, object]:
+        return {
+            "id": self.id,
+            "location": self.location,
+            "start": self.start.isoformat(),
+            "end": self.end.isoformat(),
+            "recurrence": self.recurrence,
+            "ignore": self.ignore,
+        }
+
+
+@dataclass(frozen=True, slots=True)
+class Sentence:
+    id: int
+    text: str
+    purpose: str
+    emotion: str | None = None
+    """None: fits every emotion"""
+
+    def to_dict(self) -> dict[str, object]:
+        return {"id": self.id, "text": self.text, "purpose": self.purpose, "emotion": self.emotion}

@@ -1,0 +1,144 @@
+"""The moving state: drive the base to the planned place, or wander (thesis fig. 7.3).
+
+The base is reached only through the rosarnl interface: action `move_base`,
+services `wander` and `stop`. Leaving the state in any way (arrival, failure,
+preemption) leaves the base idle: the goal is cancelled, wandering stopped.
+While moving, the pleasantness of the place (the target, or when wandering the
+nearest known place) is fed back as pleasure.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.msgs.cyborg_controller import StateMachineResult
+from cyborg.msgs.geometry_msgs import Pose, PoseStamped
+from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseGoal
+from cyborg.msgs.std_msgs import Empty, EmptyRequest, Header
+from cyborg.navigation.context import NavigationContext, Outputs
+from cyborg.navigation.models import Location
+from cyborg.navigation.planning import WANDER_EMOTIONS
+from cyborg.node.actions import ServerGoal
+from cyborg.node.api import Node, ServiceError
+
+WANDERING_COMPLETED = "navigation_wandering_completed"
+BASE = "/rosarnl_node"
+
+
+class MovingServer:
+    """The `navigation_moving` action server."""
+
+    def __init__(
+        self,
+        node: Node,
+        ctx: NavigationContext,
+        out: Outputs,
+        places: Callable[[], Sequence[Location]],
+        *,
+        base: str = BASE,
+        server_timeout: float = 5.0,
+        handover_timeout: float = 10.0,
+        feedback_period: float = 5.0,
+        pleasure_gain: float = 0.03,
+        nearby: float = 5.0,
+        poll: float = 0.5,
+    ) -> None:
+        self.node = node
+        self.ctx = ctx
+        self.out = out
+        self._places = places
+        self.base = base
+        self.client = node.action_client(f"{base}/move_base", MoveBaseAction)
+        self.server_timeout = server_timeout
+        self.handover_timeout = handover_timeout
+        self.feedback_period = feedback_period
+        self.pleasure_gain = pleasure_gain
+        self.nearby = nearby
+        self.poll = poll
+
+    async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        if self.ctx.wander:
+            return await self._wander(goal)
+        place = self.ctx.target
+        if place is None:
+            return self._abort(goal, "no place was planned")
+        return await self._drive(goal, place)
+
+    def _abort(self, goal: ServerGoal[Any, Any, Any], why: str) -> StateMachineResult | None:
+        self.node.log.warning("moving: %s", why)
+        goal.abort(StateMachineResult("aborted", why), why)
+        return None
+
+    def _pleasure(self, pleasantness: float) -> None:
+        self.out.feedback(self.pleasure_gain * pleasantness, 0.0, 0.0)
+
+    # -- to a place ------------------------------------------------------------
+    async def _drive(
+        self, goal: ServerGoal[Any, Any, Any], place: Location
+    ) -> StateMachineResult | None:
+        if not await self.client.wait_for_server(self.server_timeout):
+            return self._abort(goal, f"the base ({self.base}/move_base) is not available")
+        target = MoveBaseGoal(
+            PoseStamped(
+                Header(stamp=self.node.now(), frame_id="map"),
+                Pose.from_xy_yaw(place.x, place.y, math.radians(place.heading)),
+            )
+        )
+        handle = self.client.send_goal(target)
+        timer = self.node.every(self.feedback_period, lambda: self._pleasure(place.pleasantness))
+        try:
+            await handle.wait_done()
+        finally:
+            timer.cancel()
+            if not handle.done:
+                handle.cancel()  # preempted: the base must not drive on
+        if handle.status is GoalStatus.SUCCEEDED:
+            return StateMachineResult("succeeded", f"arrived at {place.name}")
+        why = handle.status_text or handle.status.name.lower()
+        return self._abort(goal, f"could not reach {place.name}: {why}")
+
+    # -- wandering -------------------------------------------------------------
+    async def _wander(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        try:
+            await self.node.call(f"{self.base}/wander", Empty, EmptyRequest(), self.server_timeout)
+        except ServiceError as exc:
+            return self._abort(goal, f"the base cannot wander: {exc}")
+        stopped = False
+        try:
+            last_feedback = self.node.now()
+            while self.ctx.emotion in WANDER_EMOTIONS:
+                await self.node.sleep(self.poll)
+                if self.node.now() - last_feedback >= self.feedback_period:
+                    last_feedback = self.node.now()
+                    self._nearby_feedback()
+            await self._stop()
+            stopped = True
+            self.out.emit(WANDERING_COMPLETED)
+            await self.node.sleep(self.handover_timeout)
+            return self._abort(goal, f"the controller did not take {WANDERING_COMPLETED}")
+        finally:
+            if not stopped:
+                self.node.spawn(self._stop(), name="navigation:stop-wander")
+
+    async def _stop(self) -> None:
+        try:
+            await self.node.call(f"{self.base}/stop", Empty, EmptyRequest(), self.server_timeout)
+        except ServiceError as exc:
+            self.node.log.warning("moving: could not stop the base: %r", exc)
+
+    def _nearby_feedback(self) -> None:
+        here = self.ctx.position
+        if here is None:
+            return
+        try:
+            places = self._places()
+        except Exception as exc:
+            self.node.log.warning("moving: no places for feedback: %s", exc)
+            return
+        near = [(math.dist(here, (p.x, p.y)), p) for p in places]
+        near = [(d, p) for d, p in near if d <= self.nearby]
+        if near:
+            self._pleasure(min(near, key=lambda item: item[0])[1].pleasantness)

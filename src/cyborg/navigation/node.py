@@ -1,0 +1,232 @@
+"""The navigation module's node: it listens, detects events and serves the three states.
+
+Speech text: in `idle` or `conversation` a command gives `navigation_command`;
+in `conversation` a question about a place gives `navigation_information` or
+`navigation_feedback` (a question heard in `idle` is kept for a moment: the
+conversation module usually takes the same text as its cue, and the question
+is passed on once the state is `conversation`). While the talking state waits
+for a yes/no, text goes to it. A question about a place it does not know gets
+a polite answer in conversation and no event.
+"""
+
+from __future__ import annotations
+
+import logging
+from typing import Any
+
+from cyborg.errors import CyborgError
+from cyborg.msgs.cyborg_controller import (
+    EmotionalFeedback,
+    EmotionalState,
+    StateMachineAction,
+    SystemState,
+)
+from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
+from cyborg.msgs.std_msgs import String
+from cyborg.navigation.context import NavigationContext
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.models import Location, Sentence
+from cyborg.navigation.moving import MovingServer
+from cyborg.navigation.planning import PlanningServer
+from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
+from cyborg.navigation.scheduler import Scheduler
+from cyborg.navigation.speech import choose, fill
+from cyborg.navigation.talking import TalkingServer
+from cyborg.navigation.understanding import (
+    COMMAND,
+    FEEDBACK,
+    INFORMATION,
+    Understanding,
+    understand,
+)
+from cyborg.node.api import MessageInfo, Node
+
+NODE_NAME = "cyborg_navigation"
+EVENTS_TOPIC = "/cyborg_controller/register_event"
+FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
+SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
+TEXT_TOPIC = "/text_from_speech"
+LISTEN_STATES = frozenset({"idle", "conversation"})
+
+
+class _Outputs:
+    def __init__(self, node: Node) -> None:
+        self.log = node.log
+        self._events = node.publisher(EVENTS_TOPIC, String)
+        self._speech = node.publisher(SPEECH_TOPIC, String)
+        self._feedback = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+
+    def emit(self, event: str) -> None:
+        self.log.info("event %s", event)
+        self._events.publish(String(event))
+
+    def say(self, text: str) -> None:
+        self.log.info("say %r", text)
+        self._speech.publish(String(text))
+
+    def feedback(self, pleasure: float, arousal: float, dominance: float) -> None:
+        self._feedback.publish(EmotionalFeedback(pleasure, arousal, dominance))
+
+
+class NavigationModule:
+    """Wires the database, the parser, the scheduler and the three action servers to a node."""
+
+    def __init__(
+        self,
+        node: Node,
+        db: NavigationDatabase,
+        *,
+        scheduler: Scheduler | None = None,
+        check_period: float = 5.0,
+        handover_timeout: float = 10.0,
+        answer_timeout: float = 30.0,
+        idle_question_window: float = 3.0,
+        feedback_period: float = 5.0,
+    ) -> None:
+        self.node = node
+        self.db = db
+        self.log: logging.Logger = node.log
+        self.ctx = NavigationContext()
+        self.out = _Outputs(node)
+        self.scheduler = scheduler or Scheduler()
+        self.idle_question_window = idle_question_window
+        self._idle_question: tuple[float, Understanding] | None = None
+
+        self.planning = PlanningServer(
+            self.ctx, self.out, self.places, node.random, node.sleep, handover_timeout
+        )
+        self.moving = MovingServer(
+            node,
+            self.ctx,
+            self.out,
+            self.places,
+            handover_timeout=handover_timeout,
+            feedback_period=feedback_period,
+        )
+        self.talking = TalkingServer(
+            self.ctx,
+            self.out,
+            self.sentences,
+            self.find_place,
+            node.random,
+            node.sleep,
+            answer_timeout=answer_timeout,
+            handover_timeout=handover_timeout,
+        )
+        base = node.name.rstrip("/")
+        self._servers = [
+            node.action_server(f"{base}/planning", StateMachineAction, self.planning.execute),
+            node.action_server(f"{base}/moving", StateMachineAction, self.moving.execute),
+            node.action_server(f"{base}/talking", StateMachineAction, self.talking.execute),
+        ]
+        node.subscribe(TEXT_TOPIC, String, self._on_text)
+        node.subscribe("/cyborg_controller/emotional_state", EmotionalState, self._on_emotion)
+        node.subscribe("/cyborg_controller/state_change", SystemState, self._on_state)
+        node.subscribe("/rosarnl_node/amcl_pose", PoseWithCovarianceStamped, self._on_pose)
+        self.timer = node.every(check_period, self.check_schedule, delay=0.5)
+
+    # -- data ----------------------------------------------------------------
+    def places(self) -> list[Location]:
+        return self.db.locations()
+
+    def sentences(self) -> list[Sentence]:
+        return self.db.sentences()
+
+    def find_place(self, name: str) -> Location | None:
+        return self.db.location(name)
+
+    # -- inputs --------------------------------------------------------------
+    def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
+        if msg.to_emotional_state:
+            self.ctx.emotion = msg.to_emotional_state
+
+    def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:
+        position = msg.pose.pose.position
+        self.ctx.position = (position.x, position.y)
+
+    def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        self.ctx.state = msg.to_system_state
+        if msg.event == SCHEDULER_EVENT:
+            self.scheduler.taken()
+        pending, self._idle_question = self._idle_question, None
+        if (
+            pending is not None
+            and msg.to_system_state == "conversation"
+            and self.node.now() - pending[0] <= self.idle_question_window
+        ):
+            self._act(pending[1], "conversation")
+
+    def _on_text(self, msg: String, info: MessageInfo) -> None:
+        try:
+            places = self.places()
+        except CyborgError as exc:
+            self.log.error("cannot read the places: %s", exc)
+            return
+        if self.ctx.awaiting_answer:
+            self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
+            return
+        if self.ctx.state not in LISTEN_STATES:
+            return
+        heard = understand(msg.data, places)
+        self.log.debug("heard %r: %s", msg.data, heard)
+        self._act(heard, self.ctx.state)
+
+    def _act(self, heard: Understanding, state: str) -> None:
+        intent = heard.intent
+        if intent is None:
+            return
+        place = self.find_place(heard.place) if heard.place is not None else None
+        if intent == COMMAND and place is not None:
+            self.ctx.commanded = place
+            self.ctx.show_way = heard.show_way
+            self.out.emit(COMMAND)
+            return
+        if state == "idle" and intent in (INFORMATION, FEEDBACK, COMMAND):
+            # the conversation module takes this text as its cue: pass it on there
+            if intent != COMMAND:
+                self._idle_question = (self.node.now(), heard)
+            return
+        if state != "conversation":
+            return
+        if place is not None and intent in (INFORMATION, FEEDBACK):
+            self.ctx.topic = place
+            self.out.emit(intent)
+        elif place is None and intent in (INFORMATION, COMMAND):
+            self._say("unknown_place", heard.place_text)
+
+    def _say(self, purpose: str, place: str | None) -> None:
+        try:
+            sentences: list[Sentence] = self.sentences()
+        except CyborgError:
+            sentences = []
+        text = fill(choose(sentences, purpose, self.ctx.emotion, self.node.random), place)
+        if text:
+            self.out.say(text)
+
+    # -- schedule ------------------------------------------------------------
+    def check_schedule(self) -> None:
+        try:
+            events = self.db.calendar_events()
+            places = self.places() if events else []
+        except CyborgError as exc:
+            self.log.error("schedule check skipped: %s", exc)
+            return
+        due = self.scheduler.check(
+            self.node.datetime(), self.node.now(), self.ctx.position, self.ctx.state, events, places
+        )
+        if due is not None:
+            self.log.info(
+                "scheduled at %s (%s): %s", due.place.name, due.occurrence.start, due.reason
+            )
+            self.ctx.scheduled = due.place
+            self.out.emit(SCHEDULER_EVENT)
+
+    def close(self) -> None:
+        self.timer.cancel()
+        for server in self._servers:
+            server.close()
+
+
+def start(node: Node, db_path: Any = None, **options: Any) -> NavigationModule:
+    """The navigation module on `node` with the database at `db_path` (default: CYBORG_HOME)."""
+    return NavigationModule(node, NavigationDatabase(db_path), **options)

@@ -1,0 +1,151 @@
+"""The planning state: where to go, by the event that led here and the emotion.
+
+The decision table of the thesis (fig. 7.2, digest section 8); dominance
+feedback in brackets: a command is obeyed (D--: bossed around); a scheduled
+event is kept (D--) unless angry, then a quiet place (D++); the motivator's
+`navigation_emotional` picks by emotion: angry / fear / sad -> a quiet place
+(D++), bored / curious / unconcerned -> wander (D+), loved / dignified /
+neutral / elated -> a crowded place (D++). The thesis's "fear" is `puzzled`
+here, the nearest of our emotions in PAD space.
+"""
+
+from __future__ import annotations
+
+import math
+import random
+from collections.abc import Awaitable, Callable, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+from cyborg.msgs.cyborg_controller import StateMachineResult
+from cyborg.navigation.context import NavigationContext, Outputs
+from cyborg.navigation.models import Location
+from cyborg.node.actions import ServerGoal
+
+COMMAND = "navigation_command"
+SCHEDULER = "navigation_scheduler"
+EMOTIONAL = "navigation_emotional"
+START_MOVING = "navigation_start_moving"
+START_WANDERING = "navigation_start_wandering"
+
+D_PLUS = 0.05
+D_PLUS_PLUS = 0.1
+D_MINUS_MINUS = -0.1
+
+ALONE_EMOTIONS = frozenset({"angry", "puzzled", "inhibited"})
+WANDER_EMOTIONS = frozenset({"bored", "curious", "unconcerned"})
+COMPANY_EMOTIONS = frozenset({"loved", "dignified", "neutral", "elated"})
+
+HERE_RADIUS = 1.0
+"""metres: a place this close is where the robot already is"""
+
+
+class PlanningError(Exception):
+    """No plan possible (e.g. a command without a place)."""
+
+
+@dataclass(frozen=True, slots=True)
+class Plan:
+    wander: bool
+    place: Location | None
+    dominance: float
+    rule: str
+
+
+def plan(
+    event: str,
+    emotion: str,
+    *,
+    commanded: Location | None,
+    scheduled: Location | None,
+    places: Sequence[Location],
+    here: tuple[float, float] | None,
+    rng: random.Random,
+) -> Plan:
+    if event == COMMAND:
+        if commanded is None:
+            raise PlanningError("a command without a place")
+        return Plan(False, commanded, D_MINUS_MINUS, "command: the commanded place")
+    if event == SCHEDULER:
+        if emotion == "angry":
+            return _pick(False, places, here, rng, D_PLUS_PLUS, "scheduler, angry: a quiet place")
+        if scheduled is None:
+            raise PlanningError("a scheduler event without a place")
+        return Plan(False, scheduled, D_MINUS_MINUS, "scheduler: the calendar event's place")
+    if event == EMOTIONAL:
+        if emotion in ALONE_EMOTIONS:
+            return _pick(
+                False, places, here, rng, D_PLUS_PLUS, f"emotional, {emotion}: a quiet place"
+            )
+        if emotion in WANDER_EMOTIONS:
+            return Plan(True, None, D_PLUS, f"emotional, {emotion}: wander")
+        return _pick(True, places, here, rng, D_PLUS_PLUS, f"emotional, {emotion}: a crowded place")
+    raise PlanningError(f"planning does not handle the event {event!r}")
+
+
+def _pick(
+    crowded: bool,
+    places: Sequence[Location],
+    here: tuple[float, float] | None,
+    rng: random.Random,
+    dominance: float,
+    rule: str,
+) -> Plan:
+    """A random place of that crowdedness other than where the robot is; any other
+    place if there is none of that kind; wandering if there is no other place."""
+    elsewhere = [p for p in places if here is None or math.dist(here, (p.x, p.y)) > HERE_RADIUS]
+    kind = [p for p in elsewhere if p.crowded == crowded]
+    pool = kind or elsewhere
+    if not pool:
+        return Plan(True, None, dominance, rule + " (none known: wander)")
+    return Plan(False, rng.choice(pool), dominance, rule)
+
+
+class PlanningServer:
+    """The `navigation_planning` action server."""
+
+    def __init__(
+        self,
+        ctx: NavigationContext,
+        out: Outputs,
+        places: Callable[[], Sequence[Location]],
+        rng: random.Random,
+        sleep: Callable[[float], Awaitable[None]],
+        handover_timeout: float = 10.0,
+    ) -> None:
+        self.ctx = ctx
+        self.out = out
+        self._places = places
+        self.rng = rng
+        self._sleep = sleep
+        self.handover_timeout = handover_timeout
+        self.last_plan: Plan | None = None
+
+    async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        event = str(getattr(goal.goal, "event", ""))
+        ctx = self.ctx
+        try:
+            places = self._places()
+            decision = plan(
+                event,
+                ctx.emotion,
+                commanded=ctx.commanded,
+                scheduled=ctx.scheduled,
+                places=places,
+                here=ctx.position,
+                rng=self.rng,
+            )
+        except Exception as exc:  # PlanningError or an unusable database
+            goal.abort(StateMachineResult("aborted", str(exc)), str(exc))
+            return None
+        self.last_plan = decision
+        self.out.feedback(0.0, 0.0, decision.dominance)
+        ctx.target = decision.place
+        ctx.wander = decision.wander
+        ctx.guiding = event == COMMAND and ctx.show_way
+        ctx.show_way = False
+        self.out.emit(START_WANDERING if decision.wander else START_MOVING)
+        await self._sleep(self.handover_timeout)
+        why = "the controller did not take the plan"
+        goal.abort(StateMachineResult("aborted", why), why)
+        return None

@@ -1,0 +1,149 @@
+"""The talking state: what the robot says about places (thesis 7.7).
+
+By the event that led here and the emotion:
+- `succeeded` (arrived): names the place when it showed a user the way
+  ("Human, this is cafeteria"), else gives an opinion by emotion;
+- `aborted`: says it is stuck;
+- `navigation_feedback`: an opinion, then `navigation_feedback_completed`;
+- `navigation_information`: asks whether to show the way; "yes" (or a command
+  naming a place) -> "At once." and `navigation_command` with that place;
+  "no" or silence -> `navigation_feedback_completed` (back to the conversation);
+- `navigation_command`: refused when angry, otherwise "At once." and
+  `navigation_command` on to planning.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import random
+from collections.abc import Awaitable, Callable, Sequence
+from typing import Any
+
+from cyborg.msgs.cyborg_controller import StateMachineResult
+from cyborg.navigation.context import NavigationContext, Outputs
+from cyborg.navigation.models import Location, Sentence
+from cyborg.navigation.speech import choose, fill
+from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, Understanding
+from cyborg.node.actions import ServerGoal
+
+FEEDBACK_COMPLETED = "navigation_feedback_completed"
+
+
+class TalkingServer:
+    """The `navigation_talking` action server."""
+
+    def __init__(
+        self,
+        ctx: NavigationContext,
+        out: Outputs,
+        sentences: Callable[[], Sequence[Sentence]],
+        find_place: Callable[[str], Location | None],
+        rng: random.Random,
+        sleep: Callable[[float], Awaitable[None]],
+        *,
+        answer_timeout: float = 30.0,
+        handover_timeout: float = 10.0,
+    ) -> None:
+        self.ctx = ctx
+        self.out = out
+        self._sentences = sentences
+        self._find_place = find_place
+        self.rng = rng
+        self._sleep = sleep
+        self.answer_timeout = answer_timeout
+        self.handover_timeout = handover_timeout
+
+    def say(self, purpose: str, place: Location | None) -> str:
+        try:
+            sentences = self._sentences()
+        except Exception:
+            sentences = []  # the built-in sentences stand in
+        chosen = choose(sentences, purpose, self.ctx.emotion, self.rng)
+        text = fill(chosen, place.name if place else None)
+        if text:
+            self.out.say(text)
+        return text
+
+    async def _hand_over(self, goal: ServerGoal[Any, Any, Any], event: str) -> None:
+        """Emit `event` and stay active until the controller preempts us for it."""
+        self.out.emit(event)
+        await self._sleep(self.handover_timeout)
+        why = f"the controller did not take {event}"
+        goal.abort(StateMachineResult("aborted", why), why)
+
+    async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        event = str(getattr(goal.goal, "event", ""))
+        previous = str(getattr(goal.goal, "previous_state", ""))
+        ctx = self.ctx
+        if event == "succeeded":
+            guiding, ctx.guiding = ctx.guiding, False
+            said = self.say("show_way" if guiding else "opinion", ctx.target)
+            return StateMachineResult("succeeded", said)
+        if event == "aborted":
+            ctx.guiding = False
+            return StateMachineResult("succeeded", self.say("stuck", ctx.target))
+        if event == FEEDBACK:
+            self.say("opinion", ctx.topic)
+            await self._hand_over(goal, FEEDBACK_COMPLETED)
+            return None
+        if event == INFORMATION:
+            await self._offer_way(goal, ctx.topic)
+            return None
+        if event == COMMAND:
+            if ctx.emotion == "angry":
+                self.say("refuse", ctx.commanded)
+                if previous == "conversation":
+                    await self._hand_over(goal, FEEDBACK_COMPLETED)
+                    return None
+                return StateMachineResult("succeeded", "refused: angry")
+            self.say("confirm", ctx.commanded)
+            await self._hand_over(goal, COMMAND)
+            return None
+        why = f"talking has nothing to say after {event!r}"
+        goal.abort(StateMachineResult("aborted", why), why)
+        return None
+
+    async def _offer_way(self, goal: ServerGoal[Any, Any, Any], place: Location | None) -> None:
+        ctx = self.ctx
+        while not ctx.answers.empty():
+            ctx.answers.get_nowait()  # stale answers of an earlier question
+        chosen: Location | None = None
+        for _ in range(3):  # a new 'where is ...' instead of an answer asks again
+            ctx.awaiting_answer = True
+            try:
+                self.say("ask_show_way", place)
+                answer = await self._answer()
+            finally:
+                ctx.awaiting_answer = False
+            if answer is None:
+                break
+            named = self._find_place(answer.place) if answer.place is not None else None
+            if answer.event == INFORMATION and named is not None:
+                place = ctx.topic = named
+                continue
+            if answer.event == COMMAND and named is not None:
+                chosen = named
+            elif answer.answer == "yes":
+                chosen = place
+            break
+        if chosen is None:
+            self.say("declined", place)
+            await self._hand_over(goal, FEEDBACK_COMPLETED)
+            return
+        self.say("confirm", chosen)
+        ctx.commanded = chosen
+        ctx.show_way = True
+        await self._hand_over(goal, COMMAND)
+
+    async def _answer(self) -> Understanding | None:
+        """The first answer that says yes, no or names a place; None on silence."""
+        loop = asyncio.get_running_loop()
+        deadline = loop.time() + self.answer_timeout
+        while (left := deadline - loop.time()) > 0:
+            try:
+                heard = await asyncio.wait_for(self.ctx.answers.get(), left)
+            except TimeoutError:
+                return None
+            if heard.answer is not None or heard.event in (COMMAND, INFORMATION):
+                return heard
+        return None

@@ -1,0 +1,160 @@
+"""End to end on simulated time: the real controller with the default behaviour, the
+emotion system, the simulated base on the default map, and the navigation module.
+
+The idle and conversation modules belong to other parts; two stand-ins that
+stay active keep those states (the test sends `conversation_detected` as the
+conversation module would on "hello").
+"""
+
+from __future__ import annotations
+
+import asyncio
+import datetime as dt
+import math
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+pytest.importorskip("cyborg.base.simulator")
+pytest.importorskip("cyborg.controller.node")
+pytest.importorskip("cyborg.emotion.node")
+
+from cyborg.base.default_map import load_default_map
+from cyborg.base.simulator import BaseSimulator
+from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.controller.node import ControllerNode
+from cyborg.emotion.node import EmotionSystem
+from cyborg.middleware.embedded.system import EmbeddedSystem
+from cyborg.msgs.cyborg_controller import StateMachineAction, SystemState
+from cyborg.msgs.std_msgs import String
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.node import NavigationModule
+from cyborg.node.actions import ServerGoal
+from cyborg.node.api import MessageInfo
+
+TOLERANCE = 0.3  # metres: ARNL's goal tolerance is 0.2 m
+
+
+class World:
+    def __init__(self, system: EmbeddedSystem, db: NavigationDatabase) -> None:
+        self.system = system
+        self.db = db
+        self.emotion = EmotionSystem(system.node("cyborg_emotion"))
+        self.controller = ControllerNode(
+            system.node("cyborg_controller"), load_behaviour(default_behaviour_path())
+        )
+        self.base = BaseSimulator(system.node("rosarnl_node"), load_default_map())
+        self.navigation = NavigationModule(system.node("cyborg_navigation"), db)
+        stand_in = system.node("stand_ins")
+        for name in ("/cyborg_idle/idle", "/cyborg_conversation/conversation"):
+            stand_in.action_server(name, StateMachineAction, self._stay)
+        self.user = system.node("user")
+        self.speech: list[str] = []
+        self.states: list[SystemState] = []
+        self._text = self.user.publisher("/text_from_speech", String)
+        self._events = self.user.publisher("/cyborg_controller/register_event", String)
+        self.user.subscribe("/cyborg_text_to_speech/text_to_speech", String, self._heard)
+        self.user.subscribe("/cyborg_controller/state_change", SystemState, self._state)
+        self.controller.start()
+        system.run_for(1.0)
+
+    async def _stay(self, goal: ServerGoal[Any, Any, Any]) -> None:
+        await asyncio.sleep(1e9)
+
+    def _heard(self, msg: String, info: MessageInfo) -> None:
+        self.speech.append(msg.data)
+
+    def _state(self, msg: SystemState, info: MessageInfo) -> None:
+        self.states.append(msg)
+
+    @property
+    def state(self) -> str:
+        return self.states[-1].to_system_state if self.states else ""
+
+    def say(self, text: str) -> None:
+        self._text.publish(String(text))
+        self.system.run_for(0.5)
+
+    def event(self, name: str) -> None:
+        self._events.publish(String(name))
+        self.system.run_for(0.5)
+
+    def wait_state(self, state: str, timeout: float) -> bool:
+        return self.system.run_until(lambda: self.state == state, timeout)
+
+    def wait_said(self, text: str, timeout: float) -> bool:
+        return self.system.run_until(lambda: any(text in s for s in self.speech), timeout)
+
+    def distance_to(self, name: str) -> float:
+        place = self.db.location(name)
+        assert place is not None
+        x, y, _ = self.base.pose
+        return math.hypot(x - place.x, y - place.y)
+
+    def path(self) -> list[tuple[str, str, str]]:
+        return [(s.from_system_state, s.event, s.to_system_state) for s in self.states]
+
+
+@pytest.fixture
+def world(tmp_path: Path) -> Iterator[World]:
+    with EmbeddedSystem(seed=11) as system, NavigationDatabase(tmp_path / "nav.db") as db:
+        yield World(system, db)
+
+
+def test_scenario_c_the_schedule_brings_the_robot_back(tmp_path: Path) -> None:
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    with (
+        EmbeddedSystem(seed=3, start=start) as system,
+        NavigationDatabase(tmp_path / "nav.db") as db,
+    ):
+        db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59", "weekdays")
+        world = World(system, db)
+        assert system.run_until(lambda: world.distance_to("cafeteria") <= TOLERANCE, 300)
+        assert world.wait_state("idle", 10)
+        assert ("idle", "navigation_scheduler", "navigation_planning") in world.path()
+        world.say("go to el6")
+        assert system.run_until(lambda: world.distance_to("el6") <= TOLERANCE, 300)
+        assert world.wait_state("idle", 10)
+        assert system.run_until(lambda: world.distance_to("cafeteria") <= TOLERANCE, 300)
+        schedule = [s for s in world.path() if s[1] == "navigation_scheduler"]
+        assert len(schedule) == 2
+
+
+def test_where_is_the_cafeteria_then_yes_shows_the_way(world: World) -> None:
+    assert world.state == "idle"
+    world.event("conversation_detected")  # the user said "hello"
+    assert world.wait_state("conversation", 5)
+    world.say("Where is the cafeteria?")
+    assert world.wait_said("would you like me to show you?", 10)
+    assert world.state == "navigation_talking"
+    world.say("yes")
+    assert world.wait_said("At once.", 5)
+    assert world.wait_said("Human, this is cafeteria.", 300)
+    assert world.distance_to("cafeteria") <= TOLERANCE
+    assert world.wait_state("idle", 10)
+    assert ("navigation_moving", "succeeded", "navigation_talking") in world.path()
+
+
+def test_go_to_entrance_2_from_idle(world: World) -> None:
+    world.say("go to entrance 2")
+    assert world.wait_state("navigation_moving", 10)
+    assert world.wait_state("idle", 300)
+    assert world.distance_to("entrance 2") <= TOLERANCE
+    assert world.speech  # an opinion about the place
+    assert world.path()[-4:] == [
+        ("idle", "navigation_command", "navigation_planning"),
+        ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+        ("navigation_moving", "succeeded", "navigation_talking"),
+        ("navigation_talking", "succeeded", "idle"),
+    ]
+
+
+def test_an_unreachable_place_says_stuck_and_returns_to_idle(world: World) -> None:
+    # inside the staircase's forbidden area of the default map
+    world.db.add_location("basement stairs", 2.5, 14.5)
+    world.say("go to the basement stairs")
+    assert world.wait_said("I am stuck", 120)
+    assert world.wait_state("idle", 10)
+    assert ("navigation_moving", "aborted", "navigation_talking") in world.path()

@@ -1,0 +1,314 @@
+"""The three action servers and the node's listening, on the embedded middleware
+against a small fake base (a unit test: the real base is in test_e2e)."""
+
+from __future__ import annotations
+
+import datetime as dt
+import math
+import random
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.navigation.defaults import SENTENCES
+from cyborg.navigation.models import Sentence
+from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS
+from cyborg.navigation.speech import choose
+
+from .harness import Harness, distance
+
+
+@pytest.fixture
+def h(tmp_path: Path) -> Iterator[Harness]:
+    harness = Harness(tmp_path)
+    yield harness
+    harness.close()
+
+
+def opinions(emotion: str, place: str) -> set[str]:
+    return {
+        t.replace("LOCATION", place) for t, p, e in SENTENCES if p == "opinion" and e == emotion
+    }
+
+
+# -- planning ------------------------------------------------------------------
+def test_planning_a_command_hands_over_and_waits_to_be_preempted(h: Harness) -> None:
+    h.ctx.commanded = h.place("cafeteria")
+    handle = h.goal("planning", "navigation_command")
+    assert h.wait_event("navigation_start_moving")
+    assert h.rec.feedback[-1].delta_dominance == pytest.approx(D_MINUS_MINUS)
+    assert h.ctx.target == h.place("cafeteria") and not h.ctx.wander
+    h.system.run_for(1.0)
+    assert not handle.done  # the controller preempts it when it takes the event
+    handle.cancel()
+    assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+
+
+def test_planning_by_emotion_wanders_when_bored(h: Harness) -> None:
+    h.emotion("bored")
+    h.goal("planning", "navigation_emotional")
+    assert h.wait_event("navigation_start_wandering")
+    assert h.ctx.wander and h.rec.feedback[-1].delta_dominance == pytest.approx(D_PLUS)
+
+
+def test_planning_without_a_place_aborts(h: Harness) -> None:
+    handle = h.goal("planning", "navigation_command")
+    assert h.wait_done(handle) and handle.status is GoalStatus.ABORTED
+    assert h.rec.events == []
+
+
+def test_planning_gives_up_when_the_controller_never_takes_the_plan(h: Harness) -> None:
+    h.ctx.commanded = h.place("el6")
+    handle = h.goal("planning", "navigation_command")
+    assert h.wait_done(handle, 10) and handle.status is GoalStatus.ABORTED
+
+
+# -- moving --------------------------------------------------------------------
+def test_moving_drives_the_base_to_the_place(h: Harness) -> None:
+    cafe = h.place("cafeteria")
+    h.ctx.target, h.ctx.wander = cafe, False
+    h.base.travel = 12.0
+    handle = h.goal("moving", "navigation_start_moving", "navigation_planning")
+    assert h.wait_done(handle, 30) and handle.status is GoalStatus.SUCCEEDED
+    (sent,) = h.base.goals
+    assert distance(sent, cafe.x, cafe.y) < 1e-9
+    assert sent.target_pose.header.frame_id == "map"
+    assert sent.target_pose.pose.orientation.yaw() == pytest.approx(math.radians(cafe.heading))
+    pleasure = [f.delta_pleasure for f in h.rec.feedback]
+    assert pleasure and all(p == pytest.approx(0.03 * cafe.pleasantness) for p in pleasure)
+
+
+def test_moving_to_an_unreachable_place_aborts_with_the_reason(h: Harness) -> None:
+    el6 = h.place("el6")
+    h.base.unreachable.add((el6.x, el6.y))
+    h.ctx.target, h.ctx.wander = el6, False
+    handle = h.goal("moving", "navigation_start_moving", "navigation_planning")
+    assert h.wait_done(handle) and handle.status is GoalStatus.ABORTED
+    assert "no path" in handle.status_text
+
+
+def test_moving_preempted_cancels_the_base(h: Harness) -> None:
+    h.ctx.target, h.ctx.wander = h.place("el6"), False
+    h.base.travel = 100.0
+    handle = h.goal("moving", "navigation_start_moving", "navigation_planning")
+    h.system.run_for(2.0)
+    handle.cancel()
+    assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+    h.system.run_for(0.5)
+    assert h.base.cancelled == 1
+
+
+def test_moving_without_a_base_aborts(tmp_path: Path) -> None:
+    harness = Harness(tmp_path)
+    try:
+        harness.base.node.shutdown()
+        harness.ctx.target, harness.ctx.wander = harness.place("el6"), False
+        handle = harness.goal("moving", "navigation_start_moving")
+        assert harness.wait_done(handle, 20) and handle.status is GoalStatus.ABORTED
+        assert "not available" in handle.status_text
+    finally:
+        harness.close()
+
+
+def test_wandering_ends_when_the_emotion_leaves_the_wandering_moods(h: Harness) -> None:
+    h.emotion("unconcerned")
+    h.ctx.wander, h.ctx.target = True, None
+    handle = h.goal("moving", "navigation_start_wandering", "navigation_planning")
+    h.system.run_for(10.0)
+    assert h.base.calls == ["wander"] and h.base.wandering
+    h.emotion("curious")  # still a wandering mood
+    h.system.run_for(5.0)
+    assert "navigation_wandering_completed" not in h.rec.events
+    h.emotion("elated")
+    assert h.wait_event("navigation_wandering_completed")
+    assert h.base.calls == ["wander", "stop"] and not h.base.wandering
+    handle.cancel()
+    assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+
+
+def test_wandering_preempted_stops_the_base(h: Harness) -> None:
+    h.emotion("bored")
+    h.ctx.wander = True
+    handle = h.goal("moving", "navigation_start_wandering", "navigation_planning")
+    h.system.run_for(3.0)
+    handle.cancel()
+    assert h.wait_done(handle)
+    h.system.run_for(0.5)
+    assert h.base.calls == ["wander", "stop"]
+
+
+# -- talking -------------------------------------------------------------------
+def test_arriving_to_show_the_way_names_the_place(h: Harness) -> None:
+    h.ctx.target, h.ctx.guiding = h.place("cafeteria"), True
+    handle = h.goal("talking", "succeeded", "navigation_moving")
+    assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
+    assert h.rec.speech == ["Human, this is cafeteria."]
+    assert not h.ctx.guiding
+
+
+@pytest.mark.parametrize("emotion", ["elated", "angry", "curious", "bored", "neutral"])
+def test_arriving_otherwise_gives_an_opinion_by_emotion(h: Harness, emotion: str) -> None:
+    h.emotion(emotion)
+    h.ctx.target, h.ctx.guiding = h.place("entrance 2"), False
+    handle = h.goal("talking", "succeeded", "navigation_moving")
+    assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
+    assert h.rec.speech and h.rec.speech[0] in opinions(emotion, "entrance 2")
+
+
+def test_stuck_after_aborted(h: Harness) -> None:
+    h.ctx.target = h.place("el6")
+    handle = h.goal("talking", "aborted", "navigation_moving")
+    assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
+    assert h.rec.speech == ["I am stuck, I cannot get to the el6."]
+
+
+def test_feedback_gives_an_opinion_then_returns_to_the_conversation(h: Harness) -> None:
+    h.emotion("curious")
+    h.ctx.topic = h.place("el6")
+    h.goal("talking", "navigation_feedback", "conversation")
+    assert h.wait_event("navigation_feedback_completed")
+    assert h.rec.speech[0] in opinions("curious", "el6")
+
+
+def test_information_then_yes_shows_the_way(h: Harness) -> None:
+    h.ctx.topic = h.place("cafeteria")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    assert h.rec.speech == ["I think I know where that is, would you like me to show you?"]
+    h.say("yes please")
+    assert h.wait_event("navigation_command")
+    assert h.rec.speech[-1] == "At once."
+    assert h.ctx.commanded == h.place("cafeteria") and h.ctx.show_way
+    # and planning then takes it as a guided trip
+    h.goal("planning", "navigation_command", "navigation_talking")
+    assert h.wait_event("navigation_start_moving")
+    assert h.ctx.target == h.place("cafeteria") and h.ctx.guiding
+
+
+@pytest.mark.parametrize("answer", ["no thanks", None])
+def test_information_then_no_or_silence_returns_to_the_conversation(
+    h: Harness, answer: str | None
+) -> None:
+    h.ctx.topic = h.place("cafeteria")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    if answer is not None:
+        h.say(answer)
+    assert h.wait_event("navigation_feedback_completed", 15)
+    assert "navigation_command" not in h.rec.events
+    assert h.rec.speech[-1] == "Okay, maybe another time."
+
+
+def test_information_answered_with_another_place(h: Harness) -> None:
+    h.ctx.topic = h.place("cafeteria")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    h.say("where is el6 then?")
+    assert len(h.rec.speech) == 2  # asked again, about el6
+    h.say("yes")
+    assert h.wait_event("navigation_command")
+    assert h.ctx.commanded == h.place("el6")
+
+
+def test_a_command_is_refused_when_angry(h: Harness) -> None:
+    h.emotion("angry")
+    h.ctx.commanded = h.place("el6")
+    handle = h.goal("talking", "navigation_command", "idle")
+    assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
+    assert h.rec.speech == ["No. I do not feel like going to the el6."]
+    assert h.rec.events == []
+
+
+def test_a_command_refused_in_conversation_returns_there(h: Harness) -> None:
+    h.emotion("angry")
+    h.ctx.commanded = h.place("el6")
+    h.goal("talking", "navigation_command", "conversation")
+    assert h.wait_event("navigation_feedback_completed")
+
+
+def test_a_command_is_confirmed_otherwise(h: Harness) -> None:
+    h.emotion("elated")
+    h.ctx.commanded = h.place("el6")
+    h.goal("talking", "navigation_command", "conversation")
+    assert h.wait_event("navigation_command")
+    assert h.rec.speech == ["At once."]
+
+
+def test_talking_after_an_unexpected_event_aborts(h: Harness) -> None:
+    handle = h.goal("talking", "music_play")
+    assert h.wait_done(handle) and handle.status is GoalStatus.ABORTED
+
+
+def test_every_matching_sentence_can_be_chosen_the_last_included() -> None:
+    sentences = [
+        Sentence(1, "a", "opinion", "elated"),
+        Sentence(2, "b", "opinion", "angry"),
+        Sentence(3, "c", "opinion", "elated"),
+        Sentence(4, "d", "opinion", None),
+    ]
+    rng = random.Random(0)
+    assert {choose(sentences, "opinion", "elated", rng) for _ in range(50)} == {"a", "c"}
+    assert {choose(sentences, "opinion", "bored", rng) for _ in range(50)} == {"d"}
+    assert choose([], "stuck", "angry", rng).startswith("I am stuck")  # built-in fallback
+
+
+# -- listening -----------------------------------------------------------------
+def test_a_command_in_idle(h: Harness) -> None:
+    h.state("idle")
+    h.say("go to entrance 2")
+    assert h.rec.events == ["navigation_command"]
+    assert h.ctx.commanded == h.place("entrance 2") and not h.ctx.show_way
+
+
+def test_questions_in_conversation(h: Harness) -> None:
+    h.state("conversation", "conversation_detected")
+    h.say("Where is the cafeteria?")
+    h.say("what do you think of el6")
+    assert h.rec.events == ["navigation_information", "navigation_feedback"]
+    assert h.ctx.topic == h.place("el6")
+
+
+def test_a_question_heard_in_idle_is_passed_on_in_the_conversation(h: Harness) -> None:
+    h.state("idle")
+    h.say("where is the cafeteria")
+    assert h.rec.events == []
+    h.state("conversation", "conversation_detected")
+    assert h.rec.events == ["navigation_information"]
+    assert h.ctx.topic == h.place("cafeteria")
+
+
+def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> None:
+    h.state("conversation", "conversation_detected")
+    h.say("where is the library")
+    h.say("go to the moon")
+    assert h.rec.events == []
+    assert h.rec.speech == ["I am sorry, I don't know that place."] * 2
+
+
+def test_nothing_is_heard_in_other_states(h: Harness) -> None:
+    h.state("music", "music_play")
+    h.say("go to entrance 2")
+    h.say("where is the cafeteria")
+    assert h.rec.events == [] and h.rec.speech == []
+
+
+def test_the_scheduler_sends_the_robot(tmp_path: Path) -> None:
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    harness = Harness(tmp_path, start=start, check_period=1.0)
+    try:
+        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
+        harness.state("idle")
+        assert harness.wait_event("navigation_scheduler")
+        assert harness.ctx.scheduled == harness.place("cafeteria")
+    finally:
+        harness.close()
+
+
+def test_a_broken_database_is_survived(h: Harness) -> None:
+    h.state("idle")
+    h.db.close()  # every read now fails
+    h.say("go to entrance 2")
+    h.module.check_schedule()
+    assert h.rec.events == []
