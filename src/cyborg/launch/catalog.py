@@ -1,0 +1,84 @@
+"""Every module of the system: its node name and how it starts on a node.
+
+A start function takes `(node, config)` and returns the module object (kept
+alive by the launcher). Adding a module to the system is one entry here plus
+its states in the behaviour file.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from cyborg.launch.config import SystemConfig
+from cyborg.node.api import Node
+
+StartFn = Callable[[Node, SystemConfig], Any]
+
+
+@dataclass(frozen=True, slots=True)
+class ModuleSpec:
+    name: str
+    """Short name used on the command line and in options ('controller', 'idle', ...)."""
+    node_name: str
+    """The node's name on the middleware ('cyborg_controller', 'rosarnl_node', ...)."""
+    start: StartFn
+    description: str = ""
+
+
+def _load_behaviour(config: SystemConfig) -> Any:
+    from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+
+    return load_behaviour(config.behaviour_path or default_behaviour_path())
+
+
+def start_controller(node: Node, config: SystemConfig) -> Any:
+    from cyborg.controller.node import ControllerNode
+
+    controller = ControllerNode(node, _load_behaviour(config), **config.module_options("controller"))
+    controller.start()
+    return controller
+
+
+def start_emotion(node: Node, config: SystemConfig) -> Any:
+    from cyborg.emotion.node import EmotionSystem
+    from cyborg.emotion.table import load_config
+
+    options = config.module_options("emotion")
+    return EmotionSystem(node, load_config(options.pop("config", None)), **options)
+
+
+def start_motivator(node: Node, config: SystemConfig) -> Any:
+    from cyborg.motivator.node import Motivator
+    from cyborg.motivator.store import MotivatorStore
+
+    options = config.module_options("motivator")
+    store = MotivatorStore(options.pop("db", config.home / "motivator.db"))
+    return Motivator(node, store, behaviour=_load_behaviour(config), **options)
+
+
+def start_base(node: Node, config: SystemConfig) -> Any:
+    from cyborg.base.arnl_map import read_map
+    from cyborg.base.simulator import BaseSimulator
+
+    return BaseSimulator(node, read_map(config.map_path), **config.module_options("base"))
+
+
+def start_navigation(node: Node, config: SystemConfig) -> Any:
+    from cyborg.navigation.node import start
+
+    options = config.module_options("navigation")
+    return start(node, options.pop("db", config.home / "navigation.db"), **options)
+
+
+MODULES: dict[str, ModuleSpec] = {
+    spec.name: spec
+    for spec in (
+        ModuleSpec("controller", "cyborg_controller", start_controller, "the behaviour statechart"),
+        ModuleSpec("emotion", "cyborg_emotion", start_emotion, "the PAD emotion system"),
+        ModuleSpec("motivator", "cyborg_motivator", start_motivator, "reward-driven activities"),
+        ModuleSpec("base", "rosarnl_node", start_base, "simulated Pioneer LX base (ARNL)"),
+        ModuleSpec("navigation", "cyborg_navigation", start_navigation, "places and moving"),
+    )
+}

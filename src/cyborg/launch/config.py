@@ -1,0 +1,29 @@
+"""What a launched system is made of: files, seed and per-module options."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from cyborg.home import home_dir
+
+
+def default_map_path() -> Path:
+    return Path(__file__).resolve().parent.parent / "data" / "maps" / "glassgarden.map"
+
+
+@dataclass
+class SystemConfig:
+    """Everything the modules of one system need to start."""
+
+    home: Path = field(default_factory=home_dir)
+    behaviour_path: Path | None = None
+    """None: the default behaviour (cyborg.controller.behaviour.loader.default_behaviour_path)."""
+    map_path: Path = field(default_factory=default_map_path)
+    seed: int = 0
+    options: dict[str, dict[str, Any]] = field(default_factory=dict)
+    """Per-module keyword options, by module name (e.g. {'motivator': {'period': 2.0}})."""
+
+    def module_options(self, module: str) -> dict[str, Any]:
+        return dict(self.options.get(module, {}))
