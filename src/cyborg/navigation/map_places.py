@@ -66,7 +66,7 @@ def _goal(goal: Any) -> MapGoal | None:
     kind = str(_field(goal, "type", "Goal"))
     if kind not in PLACE_TYPES:
         return None
-    name = str(_field(goal, "internal_name", "") or _field(goal, "label", "") or "").strip()
+    name = str(_field(goal, "label", "") or _field(goal, "internal_name", "") or "").strip()
     if not name:
         return None
     try:

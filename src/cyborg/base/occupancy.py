@@ -1,0 +1,181 @@
+"""An occupancy grid built from an ARNL map, in metres.
+
+Two layers: `obstacles` (physical: map points, map lines and obstacles added at
+run time) and `forbidden` (forbidden lines and areas: not physical, but the robot
+may not enter them). `blocked` is both, inflated by the robot's radius with a
+Euclidean distance transform (scipy), so a robot whose centre stays in a free
+cell cannot touch an obstacle in any orientation.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+from skimage.draw import polygon as fill_polygon
+
+from cyborg.base.arnl_map import ArnlMap
+
+BoolGrid = npt.NDArray[np.bool_]
+FloatGrid = npt.NDArray[np.float64]
+
+DEFAULT_RESOLUTION = 0.1
+"""Cell size in metres."""
+PIONEER_LX_LENGTH = 0.70
+PIONEER_LX_WIDTH = 0.50
+PIONEER_LX_RADIUS = math.hypot(PIONEER_LX_LENGTH / 2, PIONEER_LX_WIDTH / 2)
+"""Circumscribed radius of the Pioneer LX footprint (0.43 m)."""
+DEFAULT_INFLATION = 0.5
+"""Planning clearance: the circumscribed radius plus a margin for the cell size."""
+
+
+@dataclass
+class OccupancyGrid:
+    """Cells are `[row, col]` = `[y, x]`; cell (0, 0) has its lower-left corner at `origin`."""
+
+    resolution: float
+    origin: tuple[float, float]
+    obstacles: BoolGrid
+    forbidden: BoolGrid
+    inflation: float = DEFAULT_INFLATION
+
+    def __post_init__(self) -> None:
+        self.refresh()
+
+    # -- derived layers --------------------------------------------------------
+    def refresh(self) -> None:
+        """Recompute clearances after the obstacle or forbidden layers changed."""
+        self.obstacle_clearance = self._clearance(self.obstacles)
+        """Distance (m) from each cell centre to the nearest physical obstacle cell,
+        lowered by half a cell diagonal so it never overstates the true distance."""
+        self.clearance = np.minimum(self.obstacle_clearance, self._clearance(self.forbidden))
+        self.blocked: BoolGrid = self.clearance < self.inflation
+        self.version = getattr(self, "version", 0) + 1
+        """Bumped on every change, so planners can cache per grid state."""
+
+    def _clearance(self, layer: BoolGrid) -> FloatGrid:
+        if not layer.any():
+            return np.full(layer.shape, np.inf)
+        dist = ndimage.distance_transform_edt(~layer) * self.resolution
+        out: FloatGrid = np.maximum(dist - self.resolution * math.sqrt(0.5), 0.0)
+        out[layer] = 0.0
+        return out
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (int(self.obstacles.shape[0]), int(self.obstacles.shape[1]))
+
+    # -- coordinates -----------------------------------------------------------
+    def cell_of(self, x: float, y: float) -> tuple[int, int]:
+        """(row, col) of the cell holding the point (x, y) in metres (may be outside)."""
+        return (
+            math.floor((y - self.origin[1]) / self.resolution),
+            math.floor((x - self.origin[0]) / self.resolution),
+        )
+
+    def centre_of(self, row: int, col: int) -> tuple[float, float]:
+        return (
+            self.origin[0] + (col + 0.5) * self.resolution,
+            self.origin[1] + (row + 0.5) * self.resolution,
+        )
+
+    def inside(self, row: int, col: int) -> bool:
+        return 0 <= row < self.obstacles.shape[0] and 0 <= col < self.obstacles.shape[1]
+
+    def is_free(self, x: float, y: float) -> bool:
+        """Whether a robot centred at (x, y) is in free space (away from obstacles and
+        forbidden zones by the inflation radius). Outside the grid is not free."""
+        row, col = self.cell_of(x, y)
+        return self.inside(row, col) and not bool(self.blocked[row, col])
+
+    def clearance_at(self, x: float, y: float) -> float:
+        row, col = self.cell_of(x, y)
+        if not self.inside(row, col):
+            return 0.0
+        return float(self.clearance[row, col])
+
+    def occupied_at(self, x: float, y: float) -> bool:
+        """Whether (x, y) lies in a physical obstacle cell (outside the grid counts)."""
+        row, col = self.cell_of(x, y)
+        return not self.inside(row, col) or bool(self.obstacles[row, col])
+
+    # -- run-time changes ------------------------------------------------------
+    def add_disc(self, x: float, y: float, radius: float) -> None:
+        """Mark a physical obstacle: a disc of `radius` metres at (x, y)."""
+        rows, cols = np.ogrid[: self.shape[0], : self.shape[1]]
+        cx = self.origin[0] + (cols + 0.5) * self.resolution
+        cy = self.origin[1] + (rows + 0.5) * self.resolution
+        disc = (cx - x) ** 2 + (cy - y) ** 2 <= max(radius, self.resolution / 2) ** 2
+        self.obstacles |= disc
+        self.refresh()
+
+    def free_share(self) -> float:
+        return float((~self.blocked).mean())
+
+
+def _mark_segments(
+    layer: BoolGrid, segments: npt.NDArray[np.float64], res: float, origin: tuple[float, float]
+) -> None:
+    """Rasterise segments (metres, rows of x1 y1 x2 y2) by sampling every quarter cell."""
+    if len(segments) == 0:
+        return
+    lengths = np.hypot(segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1])
+    counts = np.maximum(2, np.ceil(lengths / (res / 4)).astype(np.int64) + 1)
+    seg_index = np.repeat(np.arange(len(segments)), counts)
+    starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
+    t = (np.arange(counts.sum()) - np.repeat(starts, counts)) / np.repeat(counts - 1, counts)
+    s = segments[seg_index]
+    xs = s[:, 0] + t * (s[:, 2] - s[:, 0])
+    ys = s[:, 1] + t * (s[:, 3] - s[:, 1])
+    _mark_points(layer, np.column_stack([xs, ys]), res, origin)
+
+
+def _mark_points(
+    layer: BoolGrid, pts: npt.NDArray[np.float64], res: float, origin: tuple[float, float]
+) -> None:
+    if len(pts) == 0:
+        return
+    cols = np.floor((pts[:, 0] - origin[0]) / res).astype(np.int64)
+    rows = np.floor((pts[:, 1] - origin[1]) / res).astype(np.int64)
+    ok = (rows >= 0) & (rows < layer.shape[0]) & (cols >= 0) & (cols < layer.shape[1])
+    layer[rows[ok], cols[ok]] = True
+
+
+def grid_from_map(
+    amap: ArnlMap,
+    resolution: float = DEFAULT_RESOLUTION,
+    inflation: float = DEFAULT_INFLATION,
+    margin: float = 1.0,
+) -> OccupancyGrid:
+    """Rasterise `amap` (mm) into a grid (m) covering its bounds plus `margin` metres."""
+    if not resolution > 0:
+        raise ValueError("resolution must be positive")
+    min_x, min_y, max_x, max_y = (v / 1000.0 for v in amap.bounds())
+    origin = (
+        math.floor((min_x - margin) / resolution) * resolution,
+        math.floor((min_y - margin) / resolution) * resolution,
+    )
+    cols = max(1, math.ceil((max_x + margin - origin[0]) / resolution))
+    rows = max(1, math.ceil((max_y + margin - origin[1]) / resolution))
+    obstacles = np.zeros((rows, cols), dtype=bool)
+    forbidden = np.zeros((rows, cols), dtype=bool)
+    _mark_points(obstacles, amap.points / 1000.0, resolution, origin)
+    _mark_segments(obstacles, amap.lines / 1000.0, resolution, origin)
+    flines = [c.extra for c in amap.forbidden_lines() if c.extra is not None]
+    if flines:
+        _mark_segments(forbidden, np.array(flines, dtype=np.float64) / 1000.0, resolution, origin)
+    for area in amap.forbidden_areas():
+        corners = np.array(area.area_corners()) / 1000.0
+        # cells whose centre lies inside, plus the outline so thin areas still count
+        rr, cc = fill_polygon(
+            (corners[:, 1] - origin[1]) / resolution - 0.5,
+            (corners[:, 0] - origin[0]) / resolution - 0.5,
+            shape=forbidden.shape,
+        )
+        forbidden[rr, cc] = True
+        outline = np.hstack([corners, np.roll(corners, -1, axis=0)])
+        _mark_segments(forbidden, outline, resolution, origin)
+    return OccupancyGrid(resolution, origin, obstacles, forbidden, inflation)

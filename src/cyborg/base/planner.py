@@ -1,0 +1,245 @@
+"""Shortest collision-free paths on an occupancy grid.
+
+The search is scikit-image's `MCP_Geometric` (Dijkstra in Cython over the
+8-connected grid, diagonal steps cost sqrt(2) cells, blocked cells are
+impassable), limited to an ellipse-like region around start and goal that is
+widened until it provably holds the optimum (see `grid_shortest_path`). MCP was
+chosen over pyastar2d, which is A* in C++ but charges a diagonal step the same as
+a straight one, and over scipy's csgraph, which needs the grid turned into a
+sparse graph first (slower than the search itself). The grid path is then
+shortened by string pulling with line-of-sight checks, so the robot drives
+straight lines instead of 45-degree zig-zags.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+from scipy import ndimage
+from skimage.graph import MCP_Geometric
+
+from cyborg.base.occupancy import BoolGrid, OccupancyGrid
+from cyborg.errors import CyborgError
+
+Cell = tuple[int, int]
+
+
+class PlanningError(CyborgError):
+    """No route: `reason` says why (start or goal not free, or no path)."""
+
+    def __init__(self, reason: str) -> None:
+        self.reason = reason
+        super().__init__(reason)
+
+
+@dataclass(frozen=True, slots=True)
+class Route:
+    cells: list[Cell]
+    """The optimal 8-connected grid path, start cell to goal cell."""
+    grid_length_m: float
+    """Its length: straight steps count one cell, diagonal steps sqrt(2) cells."""
+    waypoints: list[tuple[float, float]]
+    """The smoothed path in metres, from the start point to the goal point."""
+    plan_ms: float
+
+    @property
+    def length_m(self) -> float:
+        return polyline_length(self.waypoints)
+
+
+def polyline_length(points: list[tuple[float, float]]) -> float:
+    return sum(math.dist(a, b) for a, b in itertools.pairwise(points))
+
+
+SQRT2 = math.sqrt(2.0)
+_EPS = 1e-9
+
+
+def octile(dr: float | np.ndarray, dc: float | np.ndarray) -> Any:
+    """Length of the shortest 8-connected path on an empty grid (a lower bound)."""
+    dr, dc = np.abs(dr), np.abs(dc)
+    return np.maximum(dr, dc) + (SQRT2 - 1.0) * np.minimum(dr, dc)
+
+
+def component_labels(blocked: BoolGrid) -> npt.NDArray[np.int32]:
+    """8-connected components of the free cells (0 = blocked)."""
+    labels, _ = ndimage.label(~blocked, structure=np.ones((3, 3), dtype=bool))
+    return labels.astype(np.int32, copy=False)
+
+
+def _search_within(
+    blocked: BoolGrid, start: Cell, goal: Cell, bound: float
+) -> tuple[list[Cell], float, bool]:
+    """Dijkstra (MCP) over the cells x with octile(start, x) + octile(x, goal) <= bound,
+    cropped to their bounding box. Returns the path, its cost (inf if none) and whether
+    no free cell of the grid was left out (then the answer holds for the whole grid)."""
+    rows, cols = blocked.shape
+    (sr, sc), (gr, gc) = start, goal
+    # a cell with octile sum <= bound lies within (bound - axis gap) / 2 of the pair
+    reach_r = (bound - abs(sr - gr)) / 2.0
+    reach_c = (bound - abs(sc - gc)) / 2.0
+    r0 = max(0, math.floor(min(sr, gr) - reach_r))
+    r1 = min(rows, math.ceil(max(sr, gr) + reach_r) + 1)
+    c0 = max(0, math.floor(min(sc, gc) - reach_c))
+    c1 = min(cols, math.ceil(max(sc, gc) + reach_c) + 1)
+    rr = np.arange(r0, r1)[:, None]
+    cc = np.arange(c0, c1)[None, :]
+    lower = octile(rr - sr, cc - sc) + octile(rr - gr, cc - gc)
+    outside = lower > bound + _EPS
+    crop = blocked[r0:r1, c0:c1]
+    complete = (r0, r1, c0, c1) == (0, rows, 0, cols) and not bool((outside & ~crop).any())
+    costs = np.where(crop | outside, np.inf, 1.0)
+    mcp = MCP_Geometric(costs, fully_connected=True)
+    local_start, local_goal = (sr - r0, sc - c0), (gr - r0, gc - c0)
+    cumulative, _ = mcp.find_costs([local_start], [local_goal], find_all_ends=True)
+    length = float(cumulative[local_goal])
+    if not math.isfinite(length):
+        return [], math.inf, complete
+    cells = [(int(r) + r0, int(c) + c0) for r, c in mcp.traceback(local_goal)]
+    return cells, length, complete
+
+
+def grid_shortest_path(
+    blocked: BoolGrid,
+    start: Cell,
+    goal: Cell,
+    labels: npt.NDArray[np.int32] | None = None,
+) -> tuple[list[Cell], float]:
+    """The shortest 8-connected path from `start` to `goal` avoiding blocked cells,
+    and its length in cells. Raises PlanningError when there is none.
+
+    Exact, but faster than one Dijkstra over the whole grid: every cell of a path of
+    cost C has octile(start, x) + octile(x, goal) <= C, so a search limited to the
+    cells within a bound B that finds a path of cost <= B has found the optimum.
+    B starts a little above the octile distance and grows (to the cost found, or
+    by a widening slack) until that holds. `labels` (from `component_labels`) lets an
+    unreachable goal fail at once."""
+    for name, (row, col) in (("start", start), ("goal", goal)):
+        if not (0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]):
+            raise PlanningError(f"{name} is outside the map")
+        if blocked[row, col]:
+            raise PlanningError(f"{name} is not in free space")
+    if labels is None:
+        labels = component_labels(blocked)
+    if labels[start] != labels[goal]:
+        raise PlanningError("no collision-free path to the goal")
+    straight = float(octile(start[0] - goal[0], start[1] - goal[1]))
+    slack = max(2.0, 0.02 * straight)
+    bound = straight + slack
+    while True:
+        cells, length, complete = _search_within(blocked, start, goal, bound)
+        if length <= bound + _EPS or (complete and math.isfinite(length)):
+            return cells, length
+        if complete:  # pragma: no cover - excluded by the component check
+            raise PlanningError("no collision-free path to the goal")
+        if math.isfinite(length):
+            bound = length  # the optimum is at most this: the next search is final
+        else:
+            slack *= 4.0
+            bound = straight + slack
+
+
+def segment_clear(grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether every point of the segment a-b (metres) lies in free space."""
+    res = grid.resolution
+    steps = max(2, math.ceil(math.dist(a, b) / (res / 3)) + 1)
+    t = np.linspace(0.0, 1.0, steps)
+    xs = a[0] + t * (b[0] - a[0])
+    ys = a[1] + t * (b[1] - a[1])
+    cols = np.floor((xs - grid.origin[0]) / res).astype(np.int64)
+    rows = np.floor((ys - grid.origin[1]) / res).astype(np.int64)
+    rows_n, cols_n = grid.shape
+    if rows.min() < 0 or cols.min() < 0 or rows.max() >= rows_n or cols.max() >= cols_n:
+        return False
+    return not bool(grid.blocked[rows, cols].any())
+
+
+def smooth(grid: OccupancyGrid, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
+    """String pulling: keep a point only where the straight line from the last kept
+    point to the next one would leave free space."""
+    if len(points) <= 2:
+        return list(points)
+    out = [points[0]]
+    anchor = 0
+    i = 1
+    while i < len(points) - 1:
+        if segment_clear(grid, points[anchor], points[i + 1]):
+            i += 1
+            continue
+        out.append(points[i])
+        anchor = i
+        i += 1
+    out.append(points[-1])
+    return out
+
+
+def nearest_free_cell(grid: OccupancyGrid, x: float, y: float, radius: float) -> Cell | None:
+    """The free cell nearest to (x, y) within `radius` metres, or None."""
+    row, col = grid.cell_of(x, y)
+    if grid.inside(row, col) and not grid.blocked[row, col]:
+        return (row, col)
+    reach = math.ceil(radius / grid.resolution)
+    r0, r1 = max(0, row - reach), min(grid.shape[0], row + reach + 1)
+    c0, c1 = max(0, col - reach), min(grid.shape[1], col + reach + 1)
+    if r0 >= r1 or c0 >= c1:
+        return None
+    window = ~grid.blocked[r0:r1, c0:c1]
+    if not window.any():
+        return None
+    rr, cc = np.nonzero(window)
+    d2 = (rr + r0 - row) ** 2 + (cc + c0 - col) ** 2
+    best = int(np.argmin(d2))
+    if d2[best] > reach**2:
+        return None
+    return (int(rr[best] + r0), int(cc[best] + c0))
+
+
+_LABELS: dict[int, tuple[int, BoolGrid, npt.NDArray[np.int32]]] = {}
+
+
+def _labels_for(grid: OccupancyGrid) -> npt.NDArray[np.int32]:
+    """Component labels of the grid's current state, cached (one entry per grid)."""
+    key = id(grid)
+    cached = _LABELS.get(key)
+    if cached is not None and cached[0] == grid.version and cached[1] is grid.blocked:
+        return cached[2]
+    if len(_LABELS) > 8:
+        _LABELS.clear()
+    labels = component_labels(grid.blocked)
+    _LABELS[key] = (grid.version, grid.blocked, labels)
+    return labels
+
+
+def plan_route(
+    grid: OccupancyGrid,
+    start: tuple[float, float],
+    goal: tuple[float, float],
+    start_tolerance: float = 0.3,
+) -> Route:
+    """Plan from `start` to `goal` (metres). A start just inside the inflated zone (a
+    robot that stopped close to a wall) is moved to the nearest free cell within
+    `start_tolerance`; a goal must be in free space."""
+    began = time.perf_counter()
+    goal_cell = grid.cell_of(*goal)
+    if not grid.inside(*goal_cell):
+        raise PlanningError("goal is outside the map")
+    if grid.blocked[goal_cell]:
+        raise PlanningError(
+            "goal is not in free space (in or too close to an obstacle or a forbidden area)"
+        )
+    start_cell = nearest_free_cell(grid, start[0], start[1], start_tolerance)
+    if start_cell is None:
+        raise PlanningError("start is not in free space (the robot is boxed in)")
+    cells, length = grid_shortest_path(grid.blocked, start_cell, goal_cell, _labels_for(grid))
+    centres = [grid.centre_of(r, c) for r, c in cells]
+    points = [start, *centres[1:-1], goal] if len(centres) >= 2 else [start, goal]
+    if start_cell != grid.cell_of(*start):
+        points.insert(1, centres[0])
+    waypoints = smooth(grid, points)
+    return Route(cells, length * grid.resolution, waypoints, (time.perf_counter() - began) * 1000.0)

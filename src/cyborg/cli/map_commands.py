@@ -1,0 +1,200 @@
+"""`cyborg map info|render|route`: look at an ARNL map and plan on it.
+
+FILE is optional everywhere: without it the shipped Glassgarden map is used.
+Positions on the command line are goal names or `x,y` in millimetres (the map's
+units); `route --json` prints `length_m`, `plan_ms` and `waypoints` (in mm).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+from cyborg.base.arnl_map import ArnlMap, MapError, read_map
+from cyborg.base.default_map import DEFAULT_MAP_PATH
+from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
+from cyborg.base.planner import PlanningError, Route, plan_route
+from cyborg.errors import CyborgError
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser("map", help="inspect ARNL maps, render them, plan routes")
+    sub = parser.add_subparsers(dest="map_command", metavar="SUBCOMMAND", required=True)
+
+    info = sub.add_parser("info", help="counts, goals, forbidden zones and bounds of a map")
+    _add_file(info)
+    info.add_argument("--json", action="store_true", help="print one JSON object")
+    info.set_defaults(func=cmd_info)
+
+    render = sub.add_parser("render", help="draw the map (and a route) to a PNG")
+    _add_file(render)
+    render.add_argument("-o", "--output", required=True, metavar="PNG", help="image to write")
+    render.add_argument("--route", nargs=2, metavar=("FROM", "TO"), help="also draw this route")
+    render.set_defaults(func=cmd_render)
+
+    route = sub.add_parser("route", help="plan the shortest collision-free route")
+    route.add_argument(
+        "positions",
+        nargs="+",
+        metavar="[FILE] FROM TO",
+        help="optional map file, then two goal names or x,y in mm",
+    )
+    route.add_argument("--json", action="store_true", help="print one JSON object")
+    route.add_argument(
+        "--resolution",
+        type=float,
+        default=DEFAULT_RESOLUTION,
+        help="grid cell size in metres (default %(default)s)",
+    )
+    route.add_argument(
+        "--inflation",
+        type=float,
+        default=DEFAULT_INFLATION,
+        help="clearance kept from obstacles in metres (default %(default)s)",
+    )
+    route.set_defaults(func=cmd_route)
+
+
+def _add_file(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", nargs="?", help="ARNL .map file (default: the shipped map)")
+
+
+def _load(file: str | None) -> ArnlMap:
+    return read_map(Path(file) if file else DEFAULT_MAP_PATH)
+
+
+def resolve_position(arnl_map: ArnlMap, text: str) -> tuple[float, float]:
+    """A goal name or `x,y` (mm) as metres."""
+    parts = text.split(",")
+    if len(parts) == 2:
+        try:
+            x, y = float(parts[0]), float(parts[1])
+        except ValueError:
+            pass
+        else:
+            if not (math.isfinite(x) and math.isfinite(y)):
+                raise CyborgError(f"position {text!r} is not finite")
+            return x / 1000.0, y / 1000.0
+    goal = arnl_map.goal(text)
+    return goal.x / 1000.0, goal.y / 1000.0
+
+
+def map_info(arnl_map: ArnlMap) -> dict[str, Any]:
+    min_x, min_y, max_x, max_y = arnl_map.bounds()
+    return {
+        "file": arnl_map.filename,
+        "format": arnl_map.magic,
+        "points": len(arnl_map.points),
+        "lines": len(arnl_map.lines),
+        "goals": [
+            {"name": c.label, "type": c.type, "x": c.x, "y": c.y, "theta": c.theta}
+            for c in arnl_map.goals()
+        ],
+        "goals_by_type": dict(Counter(c.type for c in arnl_map.goals())),
+        "forbidden_areas": len(arnl_map.forbidden_areas()),
+        "forbidden_lines": len(arnl_map.forbidden_lines()),
+        "other_objects": dict(
+            Counter(
+                c.type
+                for c in arnl_map.cairns
+                if not c.is_goal and c.type not in ("ForbiddenArea", "ForbiddenLine")
+            )
+        ),
+        "sensor_points": {k: len(v) for k, v in arnl_map.sensor_points.items()},
+        "bounds": {"min_x": min_x, "min_y": min_y, "max_x": max_x, "max_y": max_y},
+    }
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    info = map_info(_load(args.file))
+    if args.json:
+        print(json.dumps(info))
+        return 0
+    b = info["bounds"]
+    print(f"{info['file']} ({info['format']})")
+    print(f"  points: {info['points']}  lines: {info['lines']}")
+    print(
+        f"  bounds: x {b['min_x']:.0f}..{b['max_x']:.0f} mm,"
+        f" y {b['min_y']:.0f}..{b['max_y']:.0f} mm"
+        f" ({(b['max_x'] - b['min_x']) / 1000:.1f} x {(b['max_y'] - b['min_y']) / 1000:.1f} m)"
+    )
+    by_type = ", ".join(f"{n} {t}" for t, n in sorted(info["goals_by_type"].items())) or "none"
+    print(f"  goals: {len(info['goals'])} ({by_type})")
+    for goal in info["goals"]:
+        print(
+            f"    {goal['name']!r:24} {goal['type']:16} {goal['x']:8.0f} {goal['y']:8.0f}"
+            f" {goal['theta']:6.1f} deg"
+        )
+    print(
+        f"  forbidden areas: {info['forbidden_areas']}  forbidden lines: {info['forbidden_lines']}"
+    )
+    return 0
+
+
+def _plan(
+    arnl_map: ArnlMap,
+    start: str,
+    goal: str,
+    resolution: float = DEFAULT_RESOLUTION,
+    inflation: float = DEFAULT_INFLATION,
+) -> Route:
+    if not (resolution > 0 and math.isfinite(resolution)) or not (inflation >= 0):
+        raise CyborgError("resolution must be positive and inflation not negative")
+    a = resolve_position(arnl_map, start)
+    b = resolve_position(arnl_map, goal)
+    grid = grid_from_map(arnl_map, resolution, inflation)
+    try:
+        return plan_route(grid, a, b)
+    except PlanningError as exc:
+        raise CyborgError(f"no route from {start!r} to {goal!r}: {exc.reason}") from exc
+
+
+def cmd_route(args: argparse.Namespace) -> int:
+    positions: list[str] = args.positions
+    if len(positions) == 3:
+        file, start, goal = positions
+    elif len(positions) == 2:
+        file, (start, goal) = None, positions
+    else:
+        raise CyborgError("usage: cyborg map route [FILE] FROM TO")
+    arnl_map = _load(file)
+    route = _plan(arnl_map, start, goal, args.resolution, args.inflation)
+    waypoints = [[round(x * 1000), round(y * 1000)] for x, y in route.waypoints]
+    if args.json:
+        print(
+            json.dumps(
+                {
+                    "from": start,
+                    "to": goal,
+                    "length_m": round(route.length_m, 3),
+                    "grid_length_m": round(route.grid_length_m, 3),
+                    "plan_ms": round(route.plan_ms, 2),
+                    "waypoints": waypoints,
+                    "waypoints_unit": "mm",
+                }
+            )
+        )
+        return 0
+    print(
+        f"{start} -> {goal}: {route.length_m:.2f} m ({len(waypoints)} waypoints), "
+        f"planned in {route.plan_ms:.1f} ms"
+    )
+    print("  " + "  ".join(f"({x},{y})" for x, y in waypoints))
+    return 0
+
+
+def cmd_render(args: argparse.Namespace) -> int:
+    from cyborg.base.render import render_map  # matplotlib is imported only here
+
+    arnl_map = _load(args.file)
+    route = _plan(arnl_map, *args.route) if args.route else None
+    try:
+        render_map(arnl_map, args.output, route)
+    except OSError as exc:
+        raise MapError(f"cannot write image: {exc.strerror or exc}", args.output) from exc
+    print(f"wrote {args.output}")
+    return 0
