@@ -1,0 +1,59 @@
+"""`cyborg bench [AREA ...] [--json] [--quick]`: every benchmark of the project."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+from typing import Any
+
+from cyborg.bench.registry import load_all
+from cyborg.errors import CyborgError
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "bench", help="run the benchmarks and print their figures", description=__doc__
+    )
+    parser.add_argument("areas", nargs="*", metavar="AREA", help="areas to run (default: all)")
+    parser.add_argument("--json", action="store_true", help="one JSON object per line")
+    parser.add_argument("--quick", action="store_true", help="the short form (CI)")
+    parser.add_argument("--list", action="store_true", help="list the areas and benchmarks")
+    parser.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    registry = load_all()
+    if args.list:
+        for area, benches in sorted(registry.items()):
+            print(f"{area}: {', '.join(name for name, _ in benches)}")
+        return 0
+    unknown = [a for a in args.areas if a not in registry]
+    if unknown:
+        raise CyborgError(
+            f"unknown benchmark area {', '.join(unknown)}; known: {', '.join(sorted(registry))}"
+        )
+    areas = args.areas or sorted(registry)
+    if not args.json:
+        print(f"# {platform.node()}: {platform.processor() or platform.machine()}, "
+              f"Python {platform.python_version()}{' (quick)' if args.quick else ''}")
+    failed = 0
+    for area in areas:
+        for name, fn in registry[area]:
+            try:
+                figures = list(fn(args.quick))
+            except Exception as exc:  # a broken benchmark must not hide the others
+                failed += 1
+                print(f"cyborg: benchmark {area}.{name} failed: {exc!r}", file=sys.stderr)
+                continue
+            for figure in figures:
+                if args.json:
+                    print(json.dumps(
+                        {"name": figure.name, "value": round(figure.value, 6), "unit": figure.unit}
+                    ), flush=True)
+                else:
+                    note = f"  ({figure.note})" if figure.note else ""
+                    print(f"{figure.name:48s} {figure.value:12.3f} {figure.unit}{note}",
+                          flush=True)
+    return 1 if failed else 0
