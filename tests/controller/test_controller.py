@@ -339,3 +339,38 @@ def test_wall_clock_mode_runs_the_same_rules() -> None:
 
 async def _noop() -> None:
     await asyncio.sleep(0)
+
+
+def test_restarted_controller_stops_what_its_predecessor_left_running(
+    system: EmbeddedSystem,
+) -> None:
+    rig = Rig(system)
+    rig.run(0.1)
+    rig.send("music_play")
+    rig.run(1.0)
+    assert rig.modules["music"].running == 1
+    system.nodes["/cyborg_controller"].kill()  # the controller process dies
+    rig.run(1.0)
+    assert rig.modules["music"].running == 1  # modules do not notice a dead client
+    fresh = ControllerNode(system.node("cyborg_controller"), rig.behaviour)
+    fresh.start()
+    rig.run(0.5)
+    assert fresh.active_leaves() == ("idle",)
+    assert rig.modules["music"].running == 0
+    assert rig.modules["idle"].running == 1
+    assert system.params["/state_resources"] == {}
+    rig.send("music_play")
+    rig.run(0.5)
+    assert fresh.active_leaves() == ("music",)
+
+
+def test_flood_of_events_keeps_order_and_invariants(system: EmbeddedSystem) -> None:
+    rig = Rig(system)
+    rig.run(0.1)
+    for _ in range(2000):
+        rig.send("music_play", "talk", "bye", "nonsense")
+    rig.run(2.0)
+    events = [event for event, _ in rig.path()[1:]]
+    assert events == ["music_play", "talk", "bye"] * 2000
+    assert rig.controller.stats.dropped_invalid == 2000
+    assert sum(m.running for m in rig.modules.values()) == 1

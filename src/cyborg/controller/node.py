@@ -158,7 +158,17 @@ class ControllerNode:
         self._wakeup.set()
 
     # -- the loop --------------------------------------------------------------
+    def _cancel_leftover_goals(self) -> None:
+        """A restarted controller first stops whatever its predecessor left running."""
+        for action in sorted(set(self.behaviour.action_servers().values())):
+            try:
+                self._client(action).cancel_all()
+            except NotImplementedError:
+                return
+
     async def _main(self) -> None:
+        self._cancel_leftover_goals()
+        await asyncio.sleep(0)
         leaves = self.engine.start()
         self._enter(Step("", (), leaves, (), leaves), previous=(), pending=None, preempt=0.0)
         self.ready.set()

@@ -162,6 +162,12 @@ class ActionServerCore:
         elif handle.status is GoalStatus.ACTIVE:
             self._request_preempt(handle, "cancel requested")
 
+    def receive_cancel_all(self) -> None:
+        for goal_id in list(self.goals):
+            self.receive_cancel(goal_id)
+        if self.active is not None:
+            self.receive_cancel(self.active.goal_id)
+
     # -- server side ---------------------------------------------------------
     def _request_preempt(self, handle: ServerGoal[Any, Any, Any], why: str) -> None:
         if handle.status is not GoalStatus.ACTIVE:

@@ -117,6 +117,10 @@ class ActionClient(ABC):
     ) -> ClientGoal[Any, Any, Any]:
         """Send a goal; the returned handle follows its status until a terminal one."""
 
+    def cancel_all(self) -> None:
+        """Cancel every goal on the server, whoever sent it (actionlib's empty GoalID)."""
+        raise NotImplementedError
+
     @abstractmethod
     def close(self) -> None: ...
 

@@ -285,6 +285,11 @@ class _EmbeddedActionClient(ActionClient):
         if server is not None:
             self._node.loop.call_soon(server.core.receive_cancel, handle.goal_id)
 
+    def cancel_all(self) -> None:
+        server = self._server
+        if server is not None:
+            self._node.loop.call_soon(server.core.receive_cancel_all)
+
     def close(self) -> None:
         self._closed = True
         self._node.system.action_clients.discard(self)

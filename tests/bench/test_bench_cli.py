@@ -1,0 +1,30 @@
+"""`cyborg bench` runs figures and prints them in the promised format (it asserts no speed)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from cyborg.cli.main import main
+
+
+def test_bench_json_prints_one_object_per_figure(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "controller", "--quick", "--json"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    figures = {row["name"]: row for row in map(json.loads, lines)}
+    for name in (
+        "controller.event_to_active_p50_ms",
+        "controller.event_to_active_p99_ms",
+        "controller.load_1000_states_s",
+        "controller.transitions_per_s_flood",
+    ):
+        assert set(figures[name]) == {"name", "value", "unit"}
+        assert figures[name]["value"] > 0
+    assert figures["controller.flood_invariant_violations"]["value"] == 0
+
+
+def test_unknown_area_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "nonsense"]) == 1
+    err = capsys.readouterr().err
+    assert "unknown benchmark area nonsense" in err and "controller" in err
