@@ -1,0 +1,74 @@
+"""Gatekeepers pass only the messages of the nodes the active state allows."""
+
+from __future__ import annotations
+
+from cyborg.controller.gatekeeper import Gatekeeper
+from cyborg.controller.node import ControllerNode
+from cyborg.middleware.embedded import EmbeddedSystem
+from cyborg.msgs.std_msgs import String
+from tests.controller.scripted import Script, ScriptedModule, build
+
+SPEC = {
+    "idle": {
+        "action": "cyborg_idle/idle",
+        "transitions": {"music_play": "music", "aborted": "idle"},
+    },
+    "music": {
+        "action": "cyborg_music/music",
+        "transitions": {"stop": "idle", "aborted": "idle"},
+        "resources": {"speaker": "cyborg_music"},
+    },
+}
+
+
+def test_gatekeeper_follows_the_active_state(system: EmbeddedSystem) -> None:
+    behaviour = build(SPEC, "idle")
+    ScriptedModule(system.node("cyborg_idle"), "/cyborg_idle/idle", Script("run"))
+    music = system.node("cyborg_music")
+    ScriptedModule(music, "/cyborg_music/music", Script("run"))
+    controller = ControllerNode(system.node("cyborg_controller"), behaviour)
+    gate = Gatekeeper(
+        system.node("cyborg_gatekeeper_speaker"), "speaker", "/speaker/in", "/speaker/out", String
+    )
+    heard: list[tuple[str, str]] = []
+    system.node("speaker_driver").subscribe(
+        "/speaker/out", String, lambda m, i: heard.append((m.data, i.sender))
+    )
+    music_out = music.publisher("/speaker/in", String)
+    idle_out = system.nodes["/cyborg_idle"].publisher("/speaker/in", String)
+    events = system.node("user").publisher("/cyborg_controller/register_event", String)
+    controller.start()
+    system.run_for(0.1)
+
+    music_out.publish(String("la la"))  # idle allows nobody on the speaker
+    system.run_for(0.1)
+    assert heard == []
+    assert gate.blocked["cyborg_music"] == 1
+
+    events.publish(String("music_play"))
+    system.run_for(0.1)
+    music_out.publish(String("do re mi"))
+    idle_out.publish(String("I am bored"))
+    system.run_for(0.1)
+    assert [text for text, _ in heard] == ["do re mi"]
+    assert heard[0][1] == "/cyborg_gatekeeper_speaker"
+    assert gate.blocked["cyborg_idle"] == 1
+    assert gate.allowed == frozenset({"cyborg_music"})
+
+    events.publish(String("stop"))
+    system.run_for(0.1)
+    music_out.publish(String("one more"))
+    system.run_for(0.1)
+    assert len(heard) == 1
+    assert gate.blocked["cyborg_music"] == 2
+    assert gate.forwarded == 1
+
+
+def test_gatekeeper_survives_a_malformed_resource_list(system: EmbeddedSystem) -> None:
+    node = system.node("cyborg_gatekeeper_speaker")
+    node.set_param("/state_resources", ["not", "a", "mapping"])
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    assert gate.allowed == frozenset()
+    node.set_param("/state_resources", {"speaker": "cyborg_music"})
+    gate._reload()
+    assert gate.allowed == frozenset({"cyborg_music"})
