@@ -115,7 +115,15 @@ def test_decides_on_the_node_clock(system: EmbeddedSystem, store: MotivatorStore
     assert all("no motivational events" in d["reason"] for d in controller.decisions)
 
 
+QUESTIONS = ("joke_tell", "weather_tell", "selfie_take", "simon_says_play", "follower_follow")
+
+
 def test_conversation_questions_take_turns(system: EmbeddedSystem, store: MotivatorStore) -> None:
+    # five equally rewarding questions (independent of the shipped defaults' tuning)
+    for event in store.events("conversation"):
+        store.remove_event("conversation", event.event)
+    for event in QUESTIONS:
+        store.add_event("conversation", event, 0.02, 0.02, 0.0)
     controller, _, _ = start(system, store, period=1.0)
     controller.enter("conversation")
     system.run_for(30.05)

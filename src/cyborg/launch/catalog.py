@@ -36,7 +36,9 @@ def _load_behaviour(config: SystemConfig) -> Any:
 def start_controller(node: Node, config: SystemConfig) -> Any:
     from cyborg.controller.node import ControllerNode
 
-    controller = ControllerNode(node, _load_behaviour(config), **config.module_options("controller"))
+    controller = ControllerNode(
+        node, _load_behaviour(config), **config.module_options("controller")
+    )
     controller.start()
     return controller
 
@@ -72,6 +74,54 @@ def start_navigation(node: Node, config: SystemConfig) -> Any:
     return start(node, options.pop("db", config.home / "navigation.db"), **options)
 
 
+def start_idle(node: Node, config: SystemConfig) -> Any:
+    from cyborg.modules.idle import IdleModule
+
+    return IdleModule(node, **config.module_options("idle"))
+
+
+def start_music(node: Node, config: SystemConfig) -> Any:
+    from cyborg.modules.music import MusicModule
+
+    return MusicModule(node, config.home, **config.module_options("music"))
+
+
+def start_conversation(node: Node, config: SystemConfig) -> Any:
+    from cyborg.modules.conversation import ConversationModule
+
+    return ConversationModule(node, **config.module_options("conversation"))
+
+
+def _question_starter(name: str) -> StartFn:
+    def start_question(node: Node, config: SystemConfig) -> Any:
+        from cyborg.modules.questions import QuestionModule
+
+        return QuestionModule(node, name, **config.module_options(name))
+
+    return start_question
+
+
+def start_text_to_speech(node: Node, config: SystemConfig) -> Any:
+    from cyborg.modules.text_to_speech import TextToSpeech
+
+    return TextToSpeech(node, config.home, **config.module_options("text_to_speech"))
+
+
+def start_speaker_gatekeeper(node: Node, config: SystemConfig) -> Any:
+    from cyborg.modules.speaker_gate import speaker_gatekeeper
+
+    return speaker_gatekeeper(node)
+
+
+_QUESTION_LINES = {
+    "joke": "asks for a joke",
+    "weather": "talks about the weather",
+    "selfie": "offers a selfie",
+    "simon_says": "offers Simon says",
+    "follower": "offers to follow",
+}
+
+
 MODULES: dict[str, ModuleSpec] = {
     spec.name: spec
     for spec in (
@@ -80,5 +130,23 @@ MODULES: dict[str, ModuleSpec] = {
         ModuleSpec("motivator", "cyborg_motivator", start_motivator, "reward-driven activities"),
         ModuleSpec("base", "rosarnl_node", start_base, "simulated Pioneer LX base (ARNL)"),
         ModuleSpec("navigation", "cyborg_navigation", start_navigation, "places and moving"),
+        ModuleSpec("idle", "cyborg_idle", start_idle, "the initial state: slowly gets bored"),
+        ModuleSpec("music", "cyborg_music", start_music, "plays a short clip"),
+        ModuleSpec(
+            "conversation", "cyborg_conversation", start_conversation, "talks while a user talks"
+        ),
+        *(
+            ModuleSpec(name, f"cyborg_{name}", _question_starter(name), line)
+            for name, line in _QUESTION_LINES.items()
+        ),
+        ModuleSpec(
+            "text_to_speech", "cyborg_text_to_speech", start_text_to_speech, "speaks utterances"
+        ),
+        ModuleSpec(
+            "gatekeeper_speaker",
+            "cyborg_gatekeeper_speaker",
+            start_speaker_gatekeeper,
+            "lets through speech of the modules the state allows",
+        ),
     )
 }

@@ -4,7 +4,12 @@ Rewards are PAD deltas. `navigation_emotional` is the thesis's own (0, +0.05, -0
 `music_play` gives a little less at neutral (R 0.011 against 0.015) so that, as
 in the thesis's scenario A, the robot first wanders and then plays music. The
 five conversation questions share one reward, so only their saturation decides
-between them and they take turns (scenario D).
+between them and they take turns (scenario D). Their reward (0, +0.03, -0.025)
+(retuned by the proof-of-concept system) has R > 0 only while
+1.2 p_A > p_D, roughly while arousal is not above dominance: the conversation
+module raises arousal for each line a user says and lowers it while the user
+is quiet, so the robot asks its questions in the silences instead of talking
+over a user (see docs/demo.md).
 """
 
 from __future__ import annotations
@@ -23,7 +28,7 @@ class EventSpec:
     description: str = ""
 
 
-_QUESTION = (0.02, 0.02, 0.0)
+_QUESTION = (0.0, 0.03, -0.025)
 
 DEFAULT_EVENTS: tuple[EventSpec, ...] = (
     EventSpec(

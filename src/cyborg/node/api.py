@@ -237,11 +237,13 @@ class Node(ABC):
         task = self.loop.create_task(coro, name=name)
         self._tasks.add(task)
         task.add_done_callback(self._task_done)
+        if self._closed:
+            task.cancel()  # a node that is shutting down starts nothing new
         return task
 
     def _task_done(self, task: asyncio.Task[Any]) -> None:
         self._tasks.discard(task)
-        if task.cancelled():
+        if task.cancelled() or getattr(task, "killed_at_shutdown", False):
             return
         exc = task.exception()
         if exc is not None:

@@ -521,11 +521,15 @@ class EmbeddedSystem:
         for node in list(self.nodes.values()):
             node.shutdown()
         # let cancellations run, then close the loop
-        pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
-        if pending:
-            self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+        for _ in range(2):  # tasks started while others were being cancelled get a second round
+            pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
+            for task in pending:
+                task.cancel()
+            if pending:
+                self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
         for task in asyncio.all_tasks(self.loop):
             if not task.done():  # it swallowed its cancellation: end it as a dying process would
+                task.killed_at_shutdown = True  # type: ignore[attr-defined]
                 task.get_coro().close()
                 task.cancel()
         self.loop.run_until_complete(asyncio.sleep(0))

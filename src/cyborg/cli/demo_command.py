@@ -1,0 +1,383 @@
+"""`cyborg demo`: the whole robot on simulated time, live in the terminal.
+
+    cyborg demo [--speed N] [--script FILE] [--log FILE] [--seed N] [--dashboard]
+
+Interactive in a terminal (a typed line is speech, `/help` lists commands);
+with `--script FILE` (or input from a pipe or a file) the lines are read in
+order and the demo ends after the last one. `--log FILE` writes every record
+(state changes, emotion changes, utterances, motivator decisions, base poses)
+as JSON lines.
+"""
+
+from __future__ import annotations
+
+import argparse
+import asyncio
+import contextlib
+import json
+import logging
+import os
+import stat
+import sys
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any, TextIO
+
+from cyborg.cli.demo_input import HELP, apply_line
+from cyborg.cli.demo_view import LiveView, describe_position
+from cyborg.errors import CyborgError
+from cyborg.home import home_dir
+from cyborg.launch.config import SystemConfig
+from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.launch.recorder import Recorder
+
+EOF_MARK = None
+LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
+"""States in which speech gets an answer (the behaviour graph of the thesis)."""
+SCRIPT_GAP = 0.5
+"""Simulated seconds between two script lines (a person does not type instantly)."""
+
+
+def register(subparsers: Any) -> None:
+    parser = subparsers.add_parser(
+        "demo",
+        help="run the whole robot on simulated time and talk to it",
+        description="Start every module embedded on simulated time and show what the robot "
+        "does. Type a sentence to say it to the robot; /help lists the commands.",
+    )
+    parser.add_argument(
+        "--speed",
+        type=float,
+        default=None,
+        help="simulated seconds per real second (default: 1 when interactive, "
+        "as fast as possible with --script)",
+    )
+    parser.add_argument("--script", metavar="FILE", help="read the input lines from FILE")
+    parser.add_argument("--log", metavar="FILE", help="write every record as JSON lines to FILE")
+    parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
+    parser.add_argument("--host", default="127.0.0.1", help="dashboard address")
+    parser.add_argument("--port", type=int, default=8765, help="dashboard port")
+    parser.set_defaults(func=run_demo)
+
+
+def _check_speed(speed: float | None) -> None:
+    if speed is not None and not (0 < speed <= 1000):
+        raise CyborgError(f"--speed must be above 0 and at most 1000, got {speed:g}")
+
+
+def _stdin_kind() -> str:
+    """'tty', 'pipe', 'file' or 'none'."""
+    try:
+        fd = sys.stdin.fileno()
+    except (AttributeError, ValueError, OSError):
+        return "none"
+    if os.isatty(fd):
+        return "tty"
+    try:
+        mode = os.fstat(fd).st_mode
+    except OSError:
+        return "none"
+    return "file" if stat.S_ISREG(mode) else "pipe"
+
+
+def _read_script(path: str) -> list[str]:
+    try:
+        return Path(path).read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError as exc:
+        raise CyborgError(f"script {path} does not exist") from exc
+    except (OSError, UnicodeDecodeError) as exc:
+        raise CyborgError(f"cannot read script {path}: {exc}") from exc
+
+
+class _ViewLogHandler(logging.Handler):
+    """Module errors as one line in the view: no tracebacks on the user's screen."""
+
+    def __init__(self, view: LiveView) -> None:
+        super().__init__(logging.ERROR)
+        self.view = view
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.view.print(f"  (error in {record.name}: {record.getMessage()})")
+
+
+@contextlib.contextmanager
+def _quiet_logging(view: LiveView, verbose: int) -> Iterator[None]:
+    logger = logging.getLogger("cyborg")
+    if verbose:
+        yield
+        return
+    old = (logger.level, logger.propagate)
+    handler = _ViewLogHandler(view)
+    logger.addHandler(handler)
+    logger.setLevel(logging.ERROR)
+    logger.propagate = False
+    try:
+        yield
+    finally:
+        logger.removeHandler(handler)
+        logger.setLevel(old[0])
+        logger.propagate = old[1]
+
+
+def _in_state(recorder: Recorder, state: str) -> Callable[[], bool]:
+    return lambda: recorder.state == state
+
+
+class DemoSession:
+    def __init__(self, launcher: EmbeddedLauncher, view: LiveView, out: TextIO) -> None:
+        self.launcher = launcher
+        self.view = view
+        self.out = out
+        self.lines: asyncio.Queue[str | None] = asyncio.Queue()
+        self.done = False
+        emotion = launcher.modules.get("emotion")
+        self.emotions: tuple[str, ...] = (
+            tuple(emotion.config.names()) if emotion is not None else ("neutral",)
+        )
+        navigation = launcher.modules.get("navigation")
+        try:
+            self.places = navigation.places() if navigation is not None else []
+        except CyborgError:
+            self.places = []
+
+    def status(self) -> str:
+        rec = self.launcher.recorder
+        p, a, d = rec.pad
+        clock = self.launcher.system.clock.datetime().strftime("%H:%M:%S")
+        speed = self.launcher.system.loop
+        rate = getattr(speed, "rate", None)
+        pace = "max" if rate is None else f"{rate:g}x"
+        return (
+            f"{clock} {rec.state or '...'} | {rec.emotion} P{p:+.2f} A{a:+.2f} D{d:+.2f} | "
+            f"{describe_position(rec.pose, self.places)} | {pace}"
+        )
+
+    async def consume(self, gap: float) -> None:
+        """Apply input lines in order; `/wait` and `/until` hold the next line back."""
+        launcher = self.launcher
+        while True:
+            line = await self.lines.get()
+            if line is EOF_MARK:
+                return
+            if line.strip().startswith("/") and not self.view.tty:
+                self.view.print(f"> {line.strip()}")
+            action = apply_line(line, launcher, self.emotions)
+            state = launcher.recorder.state
+            spoken = line.strip() and not line.strip().startswith(("/", "#"))
+            if spoken and state and state not in LISTENING:
+                await asyncio.sleep(0.01)  # after the "you said" line
+                self.view.print(
+                    f"  (busy in {state}: the robot listens in idle, music and conversation)"
+                )
+            if self.view.tty and (action.wait or action.until_state):
+                what = f"until {action.until_state}" if action.until_state else ""
+                self.view.print(
+                    f"  (waiting {what} up to {action.wait:g} s: lines you type wait too)"
+                )
+            if action.message:
+                for text in action.message.splitlines():
+                    self.view.print(text)
+            if action.quit:
+                return
+            if action.until_state is not None:
+                wanted = action.until_state
+                recorder = launcher.recorder
+                await launcher.user.wait_until(_in_state(recorder, wanted), action.wait, 0.1)
+                if recorder.state != wanted:
+                    self.view.print(f"  (still not in {wanted} after {action.wait:g} s)")
+            elif action.wait:
+                await asyncio.sleep(action.wait)
+            elif line.strip() and gap:
+                await asyncio.sleep(gap)
+
+    # -- input sources ---------------------------------------------------------
+    def feed(self, lines: list[str]) -> None:
+        for line in lines:
+            self.lines.put_nowait(line)
+        self.lines.put_nowait(EOF_MARK)
+
+    def read_pipe(self, fd: int) -> None:
+        loop = self.launcher.system.loop
+        buffer = b""
+
+        def readable() -> None:
+            nonlocal buffer
+            try:
+                chunk = os.read(fd, 4096)
+            except OSError:
+                chunk = b""
+            if not chunk:
+                loop.remove_reader(fd)
+                if buffer:
+                    self.lines.put_nowait(buffer.decode("utf-8", "replace"))
+                self.lines.put_nowait(EOF_MARK)
+                return
+            buffer += chunk
+            *complete, buffer = buffer.split(b"\n")
+            for raw in complete:
+                self.lines.put_nowait(raw.decode("utf-8", "replace"))
+
+        try:
+            loop.add_reader(fd, readable)
+        except OSError:  # not pollable (e.g. /dev/null): read it at once
+            self.feed(sys.stdin.read().splitlines())
+
+    def read_keys(self, fd: int) -> None:
+        """Characters from a terminal in cbreak mode, echoed on the status line."""
+        loop = self.launcher.system.loop
+        view = self.view
+        escape = False
+
+        def readable() -> None:
+            nonlocal escape
+            try:
+                chunk = os.read(fd, 1024).decode("utf-8", "replace")
+            except OSError:
+                chunk = "\x04"
+            for char in chunk:
+                if escape:  # skip an escape sequence (arrow keys ...)
+                    if char.isalpha() or char == "~":
+                        escape = False
+                    continue
+                if char == "\x1b":
+                    escape = True
+                elif char in "\r\n":
+                    line, view.typed = view.typed, ""
+                    if line.strip().startswith("/"):
+                        view.print(f"> {line.strip()}")
+                    self.lines.put_nowait(line)
+                elif char in "\x7f\b":
+                    view.typed = view.typed[:-1]
+                elif char == "\x15":
+                    view.typed = ""
+                elif char == "\x04":
+                    if not view.typed:
+                        self.lines.put_nowait(EOF_MARK)
+                elif char.isprintable():
+                    view.typed += char
+            view.draw_status()
+
+        loop.add_reader(fd, readable)
+
+
+def _open_log(path: str | None) -> TextIO | None:
+    if path is None:
+        return None
+    try:
+        return open(path, "w", encoding="utf-8")
+    except OSError as exc:
+        raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+
+
+def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: LiveView) -> None:
+    try:
+        from cyborg.tools.dashboard import serve_embedded
+    except ImportError:
+        view.print("cyborg demo: the dashboard is not available in this installation")
+        return
+    try:
+        serve_embedded(launcher, host, port)
+    except Exception as exc:  # a busy port must not stop the demo
+        view.print(f"cyborg demo: the dashboard could not start: {exc}")
+        return
+    view.print(f"dashboard: http://{host}:{port}/")
+
+
+def run_demo(args: argparse.Namespace) -> int:
+    _check_speed(args.speed)
+    kind = _stdin_kind()
+    script = _read_script(args.script) if args.script else None
+    if script is None and kind == "file":
+        script = sys.stdin.read().splitlines()
+    interactive = script is None and kind == "tty"
+    speed = args.speed if args.speed is not None else (None if script is not None else 1.0)
+    out = sys.stdout
+    tty_out = interactive and out.isatty()
+    log = _open_log(args.log)
+    view = LiveView(out, interactive_tty=tty_out)
+    launcher: EmbeddedLauncher | None = None
+    saved_tty: Any = None
+    verbose = getattr(args, "verbose", 0)
+    with _quiet_logging(view, verbose):
+        try:
+            config = SystemConfig(home=home_dir(), seed=args.seed)
+            launcher = EmbeddedLauncher(config, speed=speed)
+            session = DemoSession(launcher, view, out)
+            view.status = session.status
+            recorder = launcher.recorder
+            if log is not None:
+                log_file = log
+
+                def write(record: dict[str, Any]) -> None:
+                    log_file.write(json.dumps(record) + "\n")
+
+                recorder.listen(write)
+            recorder.listen(view.on_record)
+            clock = launcher.system.clock
+            launcher.user.every(
+                0.25, lambda: view.tick(recorder.elapsed(), clock.datetime().strftime("%H:%M:%S"))
+            )
+            if interactive:
+                view.print("cyborg demo: the robot is starting. Type /help for commands.")
+            if args.dashboard:
+                _start_dashboard(launcher, args.host, args.port, view)
+            if script is not None:
+                session.feed(script)
+            elif kind == "tty":
+                fd = sys.stdin.fileno()
+                saved_tty = _cbreak(fd)
+                session.read_keys(fd)
+            elif kind == "pipe":
+                session.read_pipe(sys.stdin.fileno())
+            else:
+                session.feed([])
+            gap = SCRIPT_GAP if not interactive else 0.0
+            launcher.system.run(session.consume(gap))
+            launcher.run_for(0.5)
+            view.tick(recorder.elapsed() + 3600, clock.datetime().strftime("%H:%M:%S"))
+            view.close()
+            summary = (
+                f"demo ended after {recorder.elapsed():.0f} s of simulated time: "
+                f"{len(recorder.transitions)} state changes, {len(recorder.utterances)} "
+                f"utterances"
+            )
+            if args.log:
+                summary += f"; log in {args.log}"
+            out.write(summary + "\n")
+        except KeyboardInterrupt:
+            view.close()
+            raise
+        finally:
+            if saved_tty is not None:
+                _restore(sys.stdin.fileno(), saved_tty)
+            if launcher is not None:
+                if not verbose:  # a module's complaint while stopping is no news to the user
+                    logging.getLogger("cyborg").setLevel(logging.CRITICAL)
+                with contextlib.suppress(Exception):
+                    launcher.shutdown()
+            if log is not None:
+                log.close()
+    return 0
+
+
+def _cbreak(fd: int) -> Any:
+    try:
+        import termios
+        import tty
+
+        saved = termios.tcgetattr(fd)
+        tty.setcbreak(fd)
+        return saved
+    except (ImportError, OSError):
+        return None
+
+
+def _restore(fd: int, saved: Any) -> None:
+    with contextlib.suppress(Exception):
+        import termios
+
+        termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+
+
+__all__ = ["HELP", "register", "run_demo"]

@@ -1,0 +1,158 @@
+"""Records what the running system does: state changes, emotion changes, utterances,
+speech heard, motivator decisions and base poses.
+
+A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
+a list (the scenario checks read them) and handed to every listener as a plain
+dict (the demo's live view and its JSON-lines log). Poses are sampled: one
+record when the robot moved 0.25 m or turned 15 degrees since the last one,
+at most one per second, so a 10 Hz pose topic does not flood the log.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Callable
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC
+from cyborg.msgs.cyborg_controller import EmotionalState, Transition
+from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo, Node
+from cyborg.node.names import base_name
+from cyborg.scenarios.handle import EmotionRecord, PoseRecord, TransitionRecord, UtteranceRecord
+
+DECISION_TOPIC = "/cyborg_motivator/decision"
+POSE_TOPIC = "/rosarnl_node/amcl_pose"
+Listener = Callable[[dict[str, Any]], None]
+
+
+class Recorder:
+    def __init__(
+        self, node: Node, *, pose_distance: float = 0.25, pose_angle: float = math.radians(15)
+    ) -> None:
+        self.node = node
+        self.pose_distance = pose_distance
+        self.pose_angle = pose_angle
+        self.transitions: list[TransitionRecord] = []
+        self.utterances: list[UtteranceRecord] = []
+        self.emotions: list[EmotionRecord] = []
+        self.poses: list[PoseRecord] = []
+        self.decisions: list[dict[str, Any]] = []
+        self.heard: list[str] = []
+        self.cut: list[str] = []
+        self.state = ""
+        self.emotion = "neutral"
+        self.pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+        self.pose: tuple[float, float, float] | None = None
+        self._listeners: list[Listener] = []
+        self._t0 = node.loop.time()
+        node.subscribe(topics.TRANSITION, Transition, self._on_transition)
+        node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion, queue_size=1000)
+        node.subscribe(SPEAKING_TOPIC, String, self._on_speaking)
+        node.subscribe(CUT_TOPIC, String, self._on_cut)
+        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
+        node.subscribe(DECISION_TOPIC, String, self._on_decision)
+        node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
+
+    def listen(self, listener: Listener) -> None:
+        self._listeners.append(listener)
+
+    def _time(self) -> str:
+        return self.node.datetime().isoformat(timespec="seconds")
+
+    def _emit(self, kind: str, **fields: Any) -> None:
+        record = {"t": round(self.elapsed(), 3), "time": self._time(), "kind": kind}
+        record.update(fields)
+        for listener in self._listeners:
+            try:
+                listener(record)
+            except Exception:
+                self.node.log.exception("recorder listener failed")
+
+    def start_clock(self) -> None:
+        """Count record times (`t`) from now (loop time: setting the clock does not move it)."""
+        self._t0 = self.node.loop.time()
+
+    def elapsed(self) -> float:
+        """Seconds since `start_clock` (the `t` of a record made now)."""
+        return self.node.loop.time() - self._t0
+
+    # -- inputs ----------------------------------------------------------------
+    def _on_transition(self, msg: Transition, info: MessageInfo) -> None:
+        source = "+".join(msg.from_states)
+        target = "+".join(msg.to_states)
+        record = TransitionRecord(
+            msg.stamp, self._time(), msg.event, source, target, base_name(msg.sender)
+        )
+        self.transitions.append(record)
+        self.state = target
+        self._emit(
+            "state",
+            event=msg.event,
+            from_state=source,
+            to_state=target,
+            sender=record.sender,
+            note=msg.note,
+        )
+
+    def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
+        pad = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
+        self.pad = pad
+        label = msg.to_emotional_state
+        if label != self.emotion or not self.emotions:
+            previous, self.emotion = self.emotion, label
+            self.emotions.append(EmotionRecord(self.node.now(), self._time(), label, previous, pad))
+            self._emit(
+                "emotion",
+                emotion=label,
+                previous=previous,
+                pad=[round(v, 3) for v in pad],
+            )
+
+    def _on_speaking(self, msg: String, info: MessageInfo) -> None:
+        self.utterances.append(UtteranceRecord(self.node.now(), self._time(), msg.data, self.state))
+        self._emit("say", text=msg.data, state=self.state)
+
+    def _on_cut(self, msg: String, info: MessageInfo) -> None:
+        self.cut.append(msg.data)
+        self._emit("cut", text=msg.data, state=self.state)
+
+    def _on_heard(self, msg: String, info: MessageInfo) -> None:
+        self.heard.append(msg.data)
+        self._emit("heard", text=msg.data, state=self.state)
+
+    def _on_decision(self, msg: String, info: MessageInfo) -> None:
+        try:
+            decision = json.loads(msg.data)
+        except ValueError:
+            return
+        if not isinstance(decision, dict):
+            return
+        self.decisions.append(decision)
+        self._emit(
+            "decision",
+            state=decision.get("state"),
+            chosen=decision.get("chosen"),
+            reason=decision.get("reason"),
+            emotion=decision.get("emotion"),
+        )
+
+    def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:
+        pose = msg.pose.pose
+        x, y = pose.position.x, pose.position.y
+        yaw = pose.orientation.yaw()
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            return
+        self.pose = (x, y, yaw)
+        now = self.node.now()
+        if self.poses:
+            last = self.poses[-1]
+            turned = abs(math.remainder(yaw - last.yaw, math.tau))
+            moved = math.hypot(x - last.x, y - last.y)
+            if now - last.stamp < 1.0 or (moved < self.pose_distance and turned < self.pose_angle):
+                return
+        self.poses.append(PoseRecord(now, self._time(), x, y, yaw))
+        self._emit("pose", x=round(x, 3), y=round(y, 3), yaw=round(math.degrees(yaw), 1))

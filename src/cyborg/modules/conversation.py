@@ -1,0 +1,123 @@
+"""The conversation module (`cyborg_conversation`, action `/cyborg_conversation/conversation`).
+
+It is also the detector of conversations: it listens to `/text_from_speech`
+and, in `idle` or `music`, emits `conversation_detected`. It waits `cue_delay`
+seconds first and stays quiet if the state changed meanwhile, because another
+module acted on the same words (a command "go to entrance 2" in idle is the
+navigation module's `navigation_command`, not a conversation).
+
+Active, it greets a user who greeted it, stays while the user keeps talking
+and succeeds after `silence` seconds without speech (counted from the last
+line heard or from entering the state, whichever is later).
+
+Emotional feedback: each line heard excites the robot (`heard_feedback`,
+arousal up); while nobody speaks it calms down (`quiet_feedback` every
+`quiet_period` seconds once the user has been quiet for `quiet_after`). With
+the default motivational events the questions (joke, weather, ...) pay off only
+while arousal is not above dominance, so the motivator lets a talking user
+talk and fills the silences with questions (about 15 s into a silence).
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.modules.speech import Speaker
+from cyborg.msgs.cyborg_controller import (
+    EmotionalFeedback,
+    StateMachineAction,
+    StateMachineResult,
+    SystemState,
+)
+from cyborg.msgs.std_msgs import String
+from cyborg.node.actions import ServerGoal
+from cyborg.node.api import MessageInfo, Node
+
+DETECT_IN = frozenset({"idle", "music"})
+GREETING = re.compile(r"\b(hello|hi|hey|hiya|good (morning|afternoon|evening)|greetings)\b", re.I)
+
+
+class ConversationModule:
+    def __init__(
+        self,
+        node: Node,
+        *,
+        silence: float = 30.0,
+        cue_delay: float = 0.2,
+        greeting: str = "Hello, human! Nice to meet you.",
+        heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
+        quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
+        quiet_after: float = 3.0,
+        quiet_period: float = 2.0,
+    ) -> None:
+        if not (math.isfinite(silence) and silence > 0):
+            raise ValueError(f"conversation silence must be positive, got {silence!r}")
+        self.node = node
+        self.silence = silence
+        self.cue_delay = cue_delay
+        self.greeting = greeting
+        self.state = ""
+        self.last_heard = -math.inf
+        self.last_text = ""
+        self.detected = 0
+        self.heard_feedback = heard_feedback
+        self.quiet_feedback = quiet_feedback
+        self.quiet_after = quiet_after
+        self.quiet_period = quiet_period
+        self.speaker = Speaker(node)
+        self._feedback = node.publisher(topics.EMOTIONAL_FEEDBACK, EmotionalFeedback)
+        self._events = node.publisher(topics.REGISTER_EVENT, String)
+        node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state)
+        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_text)
+        self._server = node.action_server(
+            "/cyborg_conversation/conversation", StateMachineAction, self.execute
+        )
+
+    def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        self.state = msg.to_system_state
+
+    def _on_text(self, msg: String, info: MessageInfo) -> None:
+        text = msg.data.strip()
+        if not text:
+            return
+        self.last_heard = self.node.now()
+        self.last_text = text
+        if self.state in DETECT_IN or self.state == "conversation":
+            self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
+        if self.state in DETECT_IN:
+            state = self.state
+            self.node.call_later(self.cue_delay, lambda: self._cue(state))
+
+    def _cue(self, state: str) -> None:
+        if self.state != state or self.state not in DETECT_IN:
+            return  # someone else took these words
+        self.detected += 1
+        self._events.publish(String("conversation_detected"))
+
+    async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
+        entered = self.node.now()
+        event = str(getattr(goal.goal, "event", ""))
+        if event == "conversation_detected" and GREETING.search(self.last_text):
+            self.speaker.say(self.greeting)
+        calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
+        try:
+            return await self._wait_for_silence(entered)
+        finally:
+            calm.cancel()
+
+    async def _calm_down(self) -> None:
+        while True:
+            await self.node.sleep(self.quiet_period)
+            if self.node.now() - self.last_heard >= self.quiet_after:
+                self._feedback.publish(EmotionalFeedback(*self.quiet_feedback))
+
+    async def _wait_for_silence(self, entered: float) -> StateMachineResult:
+        while True:
+            quiet_since = max(entered, self.last_heard)
+            left = quiet_since + self.silence - self.node.now()
+            if left <= 0:
+                return StateMachineResult("succeeded", f"{self.silence:g} s of silence")
+            await self.node.sleep(left)

@@ -1,0 +1,245 @@
+"""The four scenarios of the thesis (digest section 9, thesis 10.2) as scripts.
+
+Each has a start time, optional calendar entries, a script driving a
+`ScenarioHandle`, the transition sequence it must contain (in order, other
+transitions may come in between) and the checks of table 11.3 it shows.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from itertools import pairwise
+
+from cyborg.scenarios.checks import (
+    Check,
+    Step,
+    acts_on_its_own,
+    emotion_changes,
+    robot_moved,
+    said,
+    state_always_defined,
+    transition,
+    wanders_by_motivator,
+)
+from cyborg.scenarios.handle import ScenarioHandle
+from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
+
+MORNING = dt.datetime(2026, 12, 14, 9, 0)
+
+WANDER: list[Step] = [
+    ("idle", "navigation_emotional", "navigation_planning"),
+    ("navigation_planning", "navigation_start_wandering", "navigation_moving"),
+    ("navigation_moving", "navigation_wandering_completed", "idle"),
+]
+SHOW_THE_WAY: list[Step] = [
+    ("conversation", "navigation_information", "navigation_talking"),
+    ("navigation_talking", "navigation_command", "navigation_planning"),
+    ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+    ("navigation_moving", "succeeded", "navigation_talking"),
+    ("navigation_talking", "succeeded", "idle"),
+]
+GO_SOMEWHERE: list[Step] = [
+    ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+    ("navigation_moving", "succeeded", "navigation_talking"),
+    ("navigation_talking", "succeeded", "idle"),
+]
+COMMON: list[Check] = [
+    Check("the state is always well defined", state_always_defined),
+    Check("the emotion changes", emotion_changes),
+    Check("the robot acts on its own", acts_on_its_own),
+]
+QUESTIONS = ("joke_tell", "weather_tell", "selfie_take", "simon_says_play", "follower_follow")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str
+    title: str
+    script: Callable[[ScenarioHandle], None]
+    expected: list[Step]
+    checks: list[Check]
+    start: dt.datetime = MORNING
+    calendar: list[tuple[str, str, str]] = field(default_factory=list)
+    """(place, start, end) calendar events, ISO local times, repeating on weekdays."""
+
+
+def _greet(handle: ScenarioHandle, states: tuple[str, ...] = ("idle",)) -> bool:
+    return say_in(handle, "Hello", states, "conversation_detected")
+
+
+# -- A ------------------------------------------------------------------------
+def script_a(handle: ScenarioHandle) -> None:
+    if not wait_for(handle, "navigation_wandering_completed", "idle", 600):
+        return
+    if not wait_for(handle, "music_play", "music", 600):
+        return
+    if not wait_for(handle, "succeeded", "idle", 120):
+        return
+    if not _greet(handle):
+        return
+    if say_in(handle, "What do you think of el6?", ("conversation",), "navigation_feedback"):
+        handle.wait_state("conversation", 30)
+    if say_in(handle, "Where is the cafeteria?", ("conversation",), "navigation_information"):
+        follow_the_way(handle)
+    if say_in(handle, "go to entrance 2", ("idle",), "navigation_command"):
+        handle.wait_transition("succeeded", "idle", 400)
+
+
+def _hello_interrupts_music(handle: ScenarioHandle) -> bool:
+    for _ in range(6):
+        if not wait_for(handle, "music_play", "music", 900):
+            return False
+        handle.run_for(3.0)
+        if handle.state != "music":
+            continue
+        seen = len(handle.transitions)
+        handle.say("Hello")
+        if handle.run_until(transition_after(handle, seen, from_state="music"), 3.0):
+            return handle.state == "conversation"
+    return False
+
+
+# -- B ------------------------------------------------------------------------
+def script_b(handle: ScenarioHandle) -> None:
+    if not wait_for(handle, "navigation_wandering_completed", "idle", 600):
+        return
+    if not wait_for(handle, "succeeded", "idle", 600):  # music played to its end
+        return
+    if not wait_for(handle, "navigation_start_wandering", "navigation_moving", 600):
+        return
+    if not _hello_interrupts_music(handle):
+        return
+    if say_in(handle, "Where is el6?", ("conversation",), "navigation_information"):
+        follow_the_way(handle)
+
+
+# -- C ------------------------------------------------------------------------
+def script_c(handle: ScenarioHandle) -> None:
+    if not wait_for(handle, "navigation_scheduler", "navigation_planning", 30):
+        return
+    if not wait_for(handle, "succeeded", "idle", 400):
+        return
+    if not _greet(handle):
+        return
+    if say_in(handle, "Where is el6?", ("conversation",), "navigation_information"):
+        follow_the_way(handle)
+    if wait_for(handle, "navigation_scheduler", "navigation_planning", 400):
+        handle.wait_transition("succeeded", "idle", 400)
+
+
+# -- D ------------------------------------------------------------------------
+def script_d(handle: ScenarioHandle) -> None:
+    if not _greet(handle):
+        return
+    handle.run_until(lambda: _question_count(handle) >= 6, 240)
+
+
+def _question_count(handle: ScenarioHandle) -> int:
+    return sum(1 for t in handle.transitions if t.event in QUESTIONS)
+
+
+def _questions_take_turns(handle: ScenarioHandle) -> bool:
+    asked = [t.event for t in handle.transitions if t.event in QUESTIONS]
+    return len(set(asked)) >= 4 and all(a != b for a, b in pairwise(asked))
+
+
+def _music_stopped_early(handle: ScenarioHandle) -> bool:
+    started = None
+    for t in handle.transitions:
+        if t.to_state == "music":
+            started = t.stamp
+        elif t.from_state == "music" and t.event == "conversation_detected" and started:
+            return t.stamp - started < 20.0
+    return False
+
+
+def _scheduled_twice(handle: ScenarioHandle) -> bool:
+    return sum(1 for t in handle.transitions if t.event == "navigation_scheduler") >= 2
+
+
+SCENARIOS: dict[str, Scenario] = {
+    "A": Scenario(
+        "A",
+        "a user interacts: wander, music, a conversation about places, a command",
+        script_a,
+        [
+            *WANDER,
+            ("idle", "music_play", "music"),
+            ("music", "succeeded", "idle"),
+            ("idle", "conversation_detected", "conversation"),
+            ("conversation", "navigation_feedback", "navigation_talking"),
+            ("navigation_talking", "navigation_feedback_completed", "conversation"),
+            *SHOW_THE_WAY,
+            ("idle", "navigation_command", "navigation_planning"),
+            *GO_SOMEWHERE,
+        ],
+        [
+            *COMMON,
+            Check("the robot wanders because of motivator events", wanders_by_motivator),
+            Check("the map is visible: the robot moves on it", robot_moved),
+            Check("it gives directions", said("would you like me to show you")),
+            Check("it shows known locations", said("this is cafeteria")),
+            Check(
+                "it obeys commands", transition("idle", "navigation_command", "navigation_planning")
+            ),
+        ],
+    ),
+    "B": Scenario(
+        "B",
+        "the robot alone: wandering and music; a user interrupts the music",
+        script_b,
+        [
+            *WANDER,
+            ("idle", "music_play", "music"),
+            ("music", "succeeded", "idle"),
+            ("idle", "navigation_emotional", "navigation_planning"),
+            ("navigation_planning", "navigation_start_wandering", "navigation_moving"),
+            ("idle", "music_play", "music"),
+            ("music", "conversation_detected", "conversation"),
+            *SHOW_THE_WAY,
+        ],
+        [
+            *COMMON,
+            Check("the robot wanders because of motivator events", wanders_by_motivator),
+            Check("a user interrupts music (preemption)", _music_stopped_early),
+            Check("it shows known locations", said("this is el6")),
+        ],
+    ),
+    "C": Scenario(
+        "C",
+        "a schedule: the robot keeps its appointment at the cafeteria",
+        script_c,
+        [
+            ("idle", "navigation_scheduler", "navigation_planning"),
+            *GO_SOMEWHERE,
+            ("idle", "conversation_detected", "conversation"),
+            *SHOW_THE_WAY,
+            ("idle", "navigation_scheduler", "navigation_planning"),
+            *GO_SOMEWHERE,
+        ],
+        [
+            *COMMON[:2],
+            Check("it keeps a schedule", _scheduled_twice),
+            Check("it acts on its emotion: an opinion of the cafeteria", said("cafeteria")),
+            Check("it shows known locations", said("this is el6")),
+            Check("the motivator moves it around", robot_moved),
+        ],
+        start=dt.datetime(2026, 12, 14, 15, 29),
+        calendar=[("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")],
+    ),
+    "D": Scenario(
+        "D",
+        "a conversation: the motivator keeps it going with questions",
+        script_d,
+        [
+            ("idle", "conversation_detected", "conversation"),
+            *[("conversation", "*", "*"), ("*", "succeeded", "conversation")] * 4,
+        ],
+        [
+            *COMMON,
+            Check("it does not ask the same question twice in a row", _questions_take_turns),
+        ],
+    ),
+}

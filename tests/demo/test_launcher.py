@@ -1,0 +1,34 @@
+"""The embedded launcher and its recorder."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import pytest
+
+from cyborg.errors import CyborgError
+from cyborg.launch.catalog import MODULES
+from cyborg.launch.config import SystemConfig
+from cyborg.launch.embedded import EmbeddedLauncher, ordered_modules
+
+
+def test_every_module_starts_and_the_recorder_samples_poses(tmp_path: Path) -> None:
+    config = SystemConfig(home=tmp_path, options={"music": {"duration": 5.0}})
+    with EmbeddedLauncher(config) as launcher:
+        assert set(launcher.modules) == set(MODULES)
+        assert launcher.modules["music"].duration == 5.0
+        launcher.run_for(120)
+        recorder = launcher.recorder
+        assert recorder.transitions[0].to_state == "idle"
+        assert len(recorder.poses) >= 5  # the robot wandered
+        gaps = [b.stamp - a.stamp for a, b in itertools.pairwise(recorder.poses)]
+        assert min(gaps) >= 1.0 - 1e-6  # at most one pose per second
+        assert recorder.decisions and recorder.emotions
+
+
+def test_unknown_modules_are_refused() -> None:
+    with pytest.raises(CyborgError, match="unknown module"):
+        ordered_modules(["idle", "teleporter"])
+    names = [spec.name for spec in ordered_modules()]
+    assert names[-1] == "controller" and names.index("text_to_speech") < names.index("joke")
