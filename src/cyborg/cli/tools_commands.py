@@ -1,0 +1,123 @@
+"""`cyborg dashboard` and `cyborg console`: the operator tools.
+
+`cyborg dashboard` serves the web dashboard. With `ROS_MASTER_URI` set it runs
+the bridge as the ROS node `cyborg_dashboard`; without, it starts the embedded
+demo system in-process, paced at `--speed` simulated seconds per wall second,
+and serves it. `cyborg console`
+attaches to a running dashboard's websocket (`cyborg demo --dashboard`,
+`cyborg dashboard`).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+from cyborg.errors import CyborgError
+from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT, DashboardServer
+
+DEFAULT_URL = f"ws://{DEFAULT_HOST}:{DEFAULT_PORT}/ws"
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    dash = subparsers.add_parser(
+        "dashboard",
+        help="serve the live web dashboard",
+        description="Serve the live web dashboard: on ROS when ROS_MASTER_URI is set, "
+        "else on the embedded demo system run in this process.",
+    )
+    dash.add_argument(
+        "--host",
+        default=DEFAULT_HOST,
+        help=f"address to bind (default {DEFAULT_HOST}; any other address requires a token)",
+    )
+    dash.add_argument("--port", type=int, default=DEFAULT_PORT, help=f"default {DEFAULT_PORT}")
+    dash.add_argument("--token", help="access token (default: none on loopback, else a new one)")
+    dash.add_argument("--behaviour", type=Path, help="behaviour file (default: the shipped one)")
+    dash.add_argument(
+        "--speed",
+        type=float,
+        default=1.0,
+        help="simulated seconds per wall second of the embedded demo (default 1)",
+    )
+    dash.set_defaults(func=run_dashboard)
+
+    console = subparsers.add_parser(
+        "console",
+        help="terminal command tool attached to a running dashboard",
+        description="The command tool: states, emotion, event log and controls, attached "
+        "to a running system through the dashboard's websocket.",
+    )
+    console.add_argument("--url", default=DEFAULT_URL, help=f"websocket (default {DEFAULT_URL})")
+    console.add_argument("--token", help="the dashboard's token, if it has one")
+    console.set_defaults(func=run_console)
+
+
+def run_console(args: argparse.Namespace) -> int:
+    from cyborg.tools.console.app import ConsoleApp
+
+    if not str(args.url).startswith(("ws://", "wss://")):
+        raise CyborgError(f"--url must be a ws:// or wss:// address, got '{args.url}'")
+    ConsoleApp(args.url, args.token).run()
+    return 0
+
+
+def run_dashboard(args: argparse.Namespace) -> int:
+    if not 0 <= args.port <= 65535:
+        raise CyborgError(f"--port must be in 0..65535, got {args.port}")
+    if not args.speed > 0:
+        raise CyborgError(f"--speed must be positive, got {args.speed}")
+    if args.behaviour is not None and not args.behaviour.is_file():
+        raise CyborgError(f"no behaviour file at '{args.behaviour}'")
+    if os.environ.get("ROS_MASTER_URI"):
+        return _dashboard_on_ros(args)
+    from cyborg.launch.config import SystemConfig
+    from cyborg.launch.embedded import EmbeddedLauncher
+    from cyborg.tools.dashboard import serve_embedded
+
+    config = SystemConfig(behaviour_path=args.behaviour)
+    launcher = EmbeddedLauncher(config, speed=args.speed)
+    try:
+        server = serve_embedded(launcher, args.host, args.port, token=args.token)
+        launcher.system.run(_serve(server))
+    except KeyboardInterrupt:
+        return 0
+    finally:
+        launcher.shutdown()
+    return 0
+
+
+def _dashboard_on_ros(args: argparse.Namespace) -> int:
+    """The bridge as its own ROS node `cyborg_dashboard`, serving on that node's loop."""
+    from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+    from cyborg.tools.attach import BRIDGE_NODE, make_bridge
+    from cyborg.tools.dashboard import DashboardServer
+
+    try:
+        process = RosProcess(BRIDGE_NODE)
+    except RosUnavailable as exc:
+        raise CyborgError(f"ROS_MASTER_URI is set, but: {exc}") from exc
+    try:
+        bridge = make_bridge(process.node, behaviour_path=args.behaviour)
+        server = DashboardServer(bridge, process.loop, args.host, args.port, args.token)
+        server.start()
+        process.run(_announce(server))
+        process.run_forever()
+    finally:
+        process.shutdown()
+    return 0
+
+
+async def _announce(server: DashboardServer) -> None:
+    await server.wait_started()
+    console = f"cyborg console --url {server.ws_url}"
+    if server.token:
+        console += f" --token {server.token}"
+    print(f"dashboard: {server.url}  (console: {console})", flush=True)
+
+
+async def _serve(server: DashboardServer) -> None:
+    await _announce(server)
+    assert server.task is not None
+    await server.task

@@ -1,0 +1,1 @@
+"""Operator tools: the bridge node, the web dashboard and the terminal console."""

@@ -1,0 +1,366 @@
+"""The bridge node: everything an operator tool shows, and the commands it may send.
+
+Written on the node API, so it runs the same on the embedded middleware and on
+ROS. It follows the controller (state changes and transitions), the emotion
+system (keeping a PAD history), the motivator's decisions, what the robot says
+and hears, and the base (pose, route, trail); it holds the behaviour graph.
+Viewers read `snapshot()` once and then get every change as a list of
+`(kind, data)` items through `add_listener`.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+from collections import deque
+from collections.abc import Callable
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.controller.behaviour.model import Behaviour
+from cyborg.msgs.cyborg_controller import (
+    EmotionalFeedback,
+    EmotionalState,
+    SystemState,
+    Transition,
+)
+from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
+from cyborg.msgs.std_msgs import Bool, String
+from cyborg.node.api import MessageInfo, Node, Publisher
+from cyborg.tools import graph_view
+from cyborg.tools.commands import (
+    Command,
+    SendEvent,
+    SendSpeech,
+    SetEmotion,
+    SetPad,
+    SwitchEmotions,
+    parse_command,
+)
+from cyborg.tools.route import RouteProvider, RouteTracker
+
+DECISION_TOPIC = "/cyborg_motivator/decision"
+SPOKEN_TOPIC = "/cyborg_text_to_speech/spoken"
+POSE_TOPIC = "/rosarnl_node/amcl_pose"
+GOAL_TOPIC = "/rosarnl_node/current_goal"
+PATH_STATE_TOPIC = "/rosarnl_node/arnl_path_state"
+OUTCOMES = frozenset({"succeeded", "aborted"})
+TRAIL_STEP_M = 0.15
+"""A trail point is kept each time the robot has moved this far."""
+
+Item = tuple[str, Any]
+Listener = Callable[[list[Item]], None]
+
+
+class Bridge:
+    """Run on a node of its own (e.g. `cyborg_dashboard`); see the module docstring."""
+
+    def __init__(
+        self,
+        node: Node,
+        *,
+        behaviour: Behaviour | None = None,
+        behaviour_error: str = "",
+        geometry: dict[str, Any] | None = None,
+        emotions: dict[str, tuple[float, float, float]] | None = None,
+        route_provider: RouteProvider | None = None,
+        arnl_map: Any = None,
+        history: int = 2000,
+        log_size: int = 300,
+        trail_size: int = 2000,
+    ) -> None:
+        self.node = node
+        self.behaviour = behaviour
+        self.emotions = dict(emotions or {})
+        self.geometry = geometry
+        self._listeners: list[Listener] = []
+        self.ack_listener: Callable[[dict[str, Any], float], None] | None = None
+        """Called with a page's `ack` message and its arrival time (the latency benchmark)."""
+        self.state: dict[str, Any] = {
+            "previous": "",
+            "event": "",
+            "current": "",
+            "active": [],
+            "valid": [],
+        }
+        self.last: tuple[str, str, str] | None = None
+        self.emotion: dict[str, Any] = {"previous": "", "current": "", "pad": [0.0, 0.0, 0.0]}
+        self.emotions_enabled: bool | None = None
+        self.pad_history: deque[list[Any]] = deque(maxlen=history)
+        self.transitions: deque[dict[str, Any]] = deque(maxlen=log_size)
+        self.decisions: deque[dict[str, Any]] = deque(maxlen=50)
+        self.utterances: deque[dict[str, Any]] = deque(maxlen=log_size)
+        self.log: deque[dict[str, Any]] = deque(maxlen=log_size)
+        self.pose: dict[str, float] | None = None
+        self.goal: dict[str, float] | None = None
+        self.path_state = ""
+        self.route: list[list[float]] = []
+        self.trail: deque[list[float]] = deque(maxlen=trail_size)
+        self._routes = RouteTracker(route_provider, arnl_map)
+        self.graph: dict[str, Any] = {"svg": "", "error": behaviour_error}
+        if behaviour is not None and not behaviour_error:
+            try:
+                self.graph["svg"] = graph_view.render_svg(graph_view.behaviour_to_dot(behaviour))
+            except graph_view.GraphUnavailable as exc:
+                self.graph["error"] = str(exc)
+        self._pubs: dict[str, Publisher[Any]] = {
+            "event": node.publisher(topics.REGISTER_EVENT, String),
+            "speech": node.publisher(topics.TEXT_FROM_SPEECH, String),
+            "emotion": node.publisher(topics.SET_EMOTIONAL_STATE, String),
+            "pad": node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback),
+            "switch": node.publisher(topics.EMOTIONAL_CONTROLLER, String),
+        }
+        self._subs = [
+            node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change),
+            node.subscribe(topics.TRANSITION, Transition, self._on_transition),
+            node.subscribe(topics.REGISTER_EVENT, String, self._on_event),
+            node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard),
+            node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion),
+            node.subscribe(topics.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_switch_status),
+            node.subscribe(DECISION_TOPIC, String, self._on_decision),
+            node.subscribe(topics.TEXT_TO_SPEECH, String, self._on_say),
+            node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
+            node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose),
+            node.subscribe(GOAL_TOPIC, Pose, self._on_goal),
+            node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state),
+        ]
+
+    # -- viewers -------------------------------------------------------------
+    def add_listener(self, listener: Listener) -> None:
+        self._listeners.append(listener)
+
+    def remove_listener(self, listener: Listener) -> None:
+        if listener in self._listeners:
+            self._listeners.remove(listener)
+
+    def snapshot(self) -> dict[str, Any]:
+        """Everything, JSON-ready: what a viewer needs when it (re)connects."""
+        return {
+            "now": self.node.now(),
+            "state": self.state,
+            "highlight": self._highlight(),
+            "graph": self.graph,
+            "emotion": self.emotion,
+            "emotions_enabled": self.emotions_enabled,
+            "emotion_names": ["neutral", *self.emotions],
+            "events": sorted(self.behaviour.events() - OUTCOMES) if self.behaviour else [],
+            "emotion_table": {k: list(v) for k, v in self.emotions.items()},
+            "pad_history": list(self.pad_history),
+            "transitions": list(self.transitions),
+            "decisions": list(self.decisions),
+            "utterances": list(self.utterances),
+            "log": list(self.log),
+            "map": self.geometry,
+            "pose": self.pose,
+            "goal": self.goal,
+            "path_state": self.path_state,
+            "route": self.route,
+            "trail": list(self.trail),
+        }
+
+    def download_svg(self) -> str:
+        """The current graph with its highlights, as an SVG document."""
+        if self.behaviour is None:
+            raise graph_view.GraphUnavailable(self.graph["error"] or "no behaviour loaded")
+        return graph_view.download_svg(self.behaviour, self.state["active"], self.last)
+
+    def _emit(self, *items: Item) -> None:
+        batch = list(items)
+        for listener in list(self._listeners):
+            try:
+                listener(batch)
+            except Exception:
+                self.node.log.exception("bridge listener failed")
+
+    def _log(self, kind: str, text: str) -> Item:
+        entry = {"t": self.node.now(), "kind": kind, "text": text}
+        self.log.append(entry)
+        return ("log", entry)
+
+    def _highlight(self) -> dict[str, Any]:
+        if self.behaviour is None:
+            return {"nodes": [], "clusters": [], "edge": None}
+        return graph_view.highlight(self.behaviour, self.state["active"], self.last)
+
+    # -- commands ------------------------------------------------------------
+    def command(self, data: Any) -> str:
+        """Check and carry out one JSON command; returns what was done, raises CommandError."""
+        names = tuple(["neutral", *self.emotions]) if self.emotions else ()
+        cmd = parse_command(data, names)
+        done = self._execute(cmd)
+        self.node.log.info("operator: %s", done)
+        self._emit(self._log("command", done))
+        return done
+
+    def _execute(self, cmd: Command) -> str:
+        if isinstance(cmd, SendEvent):
+            self._pubs["event"].publish(String(cmd.name))
+            return f"sent event {cmd.name}"
+        if isinstance(cmd, SendSpeech):
+            self._pubs["speech"].publish(String(cmd.text))
+            return f"sent speech text {cmd.text!r}"
+        if isinstance(cmd, SetEmotion):
+            self._pubs["emotion"].publish(String(cmd.name))
+            return f"set emotion {cmd.name}"
+        if isinstance(cmd, SetPad):
+            self._pubs["pad"].publish(EmotionalFeedback(cmd.pleasure, cmd.arousal, cmd.dominance))
+            return f"set PAD ({cmd.pleasure:+.2f}, {cmd.arousal:+.2f}, {cmd.dominance:+.2f})"
+        assert isinstance(cmd, SwitchEmotions)
+        self._pubs["switch"].publish(String("on" if cmd.on else "off"))
+        return f"switched emotions {'on' if cmd.on else 'off'}"
+
+    # -- controller ----------------------------------------------------------
+    def _on_state_change(self, msg: SystemState, _info: MessageInfo) -> None:
+        current = msg.to_system_state
+        self.state = {
+            **self.state,
+            "previous": msg.from_system_state,
+            "event": msg.event,
+            "current": current,
+        }
+        if not self.state["active"] or "+" not in current:
+            # until the Transition arrives (or without one, e.g. an old controller)
+            leaves = [s for s in current.split("+") if s]
+            if self.behaviour is None or all(s in self.behaviour.states for s in leaves):
+                self.state["active"] = leaves
+        self.state["valid"] = self._valid_events(self.state["active"])
+        self._emit(("state", self.state), ("highlight", self._highlight()))
+
+    def _on_transition(self, msg: Transition, info: MessageInfo) -> None:
+        if self.behaviour is not None:
+            self.last = graph_view.last_transition(self.behaviour, msg.from_states, msg.event)
+        self.state = {
+            **self.state,
+            "active": list(msg.to_states),
+            "valid": self._valid_events(msg.to_states),
+        }
+        entry = {
+            "t": msg.stamp,
+            "event": msg.event,
+            "sender": msg.sender,
+            "from": list(msg.from_states),
+            "to": list(msg.to_states),
+            "queued_for": msg.queued_for,
+            "preempt": msg.preempt_duration,
+            "note": msg.note,
+        }
+        self.transitions.append(entry)
+        text = (
+            f"{'+'.join(msg.from_states) or '(start)'} --{msg.event or 'start'}--> "
+            f"{'+'.join(msg.to_states)}  ({msg.sender})"
+        )
+        self._emit(
+            ("state", self.state),
+            ("highlight", self._highlight()),
+            ("transition", entry),
+            self._log("transition", text),
+        )
+
+    def _valid_events(self, leaves: Any) -> list[str]:
+        """Events the controller would take now (what the page offers as buttons)."""
+        if self.behaviour is None:
+            return []
+        valid: set[str] = set()
+        for leaf in leaves:
+            if leaf in self.behaviour.states:
+                valid.update(self.behaviour.transitions_of(leaf))
+        return sorted(valid - OUTCOMES)
+
+    def _on_event(self, msg: String, info: MessageInfo) -> None:
+        self._emit(self._log("event", f"{msg.data[:80]}  from {info.sender}"))
+
+    # -- emotion -------------------------------------------------------------
+    def _on_emotion(self, msg: EmotionalState, _info: MessageInfo) -> None:
+        pad = [msg.current_pleasure, msg.current_arousal, msg.current_dominance]
+        if not all(math.isfinite(v) for v in pad):
+            self.node.log.warning("ignored an emotional state with a non-finite PAD: %s", pad)
+            return
+        self.emotion = {
+            "previous": msg.from_emotional_state,
+            "current": msg.to_emotional_state,
+            "pad": pad,
+        }
+        sample = [self.node.now(), *pad, msg.to_emotional_state]
+        self.pad_history.append(sample)
+        items: list[Item] = [("emotion", self.emotion), ("pad", sample)]
+        if msg.from_emotional_state != msg.to_emotional_state:
+            items.append(
+                self._log(
+                    "emotion", f"{msg.from_emotional_state or '?'} -> {msg.to_emotional_state}"
+                )
+            )
+        self._emit(*items)
+
+    def _on_switch_status(self, msg: Bool, _info: MessageInfo) -> None:
+        self.emotions_enabled = msg.data
+        self._emit(("emotions_enabled", msg.data))
+
+    # -- motivator -----------------------------------------------------------
+    def _on_decision(self, msg: String, info: MessageInfo) -> None:
+        try:
+            decision = json.loads(msg.data)
+        except ValueError:
+            self.node.log.warning("ignored a decision from %s that is not JSON", info.sender)
+            return
+        if not isinstance(decision, dict):
+            self.node.log.warning("ignored a decision from %s that is not an object", info.sender)
+            return
+        self.decisions.append(decision)
+        self._emit(("decision", decision))
+
+    # -- speech --------------------------------------------------------------
+    def _utterance(self, kind: str, text: str) -> None:
+        entry = {"t": self.node.now(), "kind": kind, "text": text}
+        self.utterances.append(entry)
+        self._emit(("utterance", entry))
+
+    def _on_say(self, msg: String, _info: MessageInfo) -> None:
+        self._utterance("say", msg.data)
+
+    def _on_spoken(self, msg: String, _info: MessageInfo) -> None:
+        self._utterance("spoken", msg.data)
+
+    def _on_heard(self, msg: String, _info: MessageInfo) -> None:
+        self._utterance("heard", msg.data)
+
+    # -- base ----------------------------------------------------------------
+    def _on_pose(self, msg: PoseWithCovarianceStamped, _info: MessageInfo) -> None:
+        pose = msg.pose.pose
+        x, y, yaw = pose.position.x, pose.position.y, pose.orientation.yaw()
+        if not all(math.isfinite(v) for v in (x, y, yaw)):
+            return
+        self.pose = {"x": x, "y": y, "yaw": yaw}
+        items: list[Item] = [("pose", self.pose)]
+        if not self.trail or math.dist(self.trail[-1], (x, y)) >= TRAIL_STEP_M:
+            point = [round(x, 3), round(y, 3)]
+            self.trail.append(point)
+            items.append(("trail", point))
+        route = [[round(a, 3), round(b, 3)] for a, b in self._routes.route((x, y))]
+        if route != self.route:
+            self.route = route
+            items.append(("route", route))
+        self._emit(*items)
+
+    def _on_goal(self, msg: Pose, _info: MessageInfo) -> None:
+        self.goal = {"x": msg.position.x, "y": msg.position.y, "yaw": msg.orientation.yaw()}
+        here = None if self.pose is None else (self.pose["x"], self.pose["y"])
+        self._routes.on_goal(here, (self.goal["x"], self.goal["y"]))
+        self._emit(("goal", self.goal))
+
+    def _on_path_state(self, msg: String, _info: MessageInfo) -> None:
+        self.path_state = msg.data
+        self._routes.on_path_state(msg.data)
+        self._emit(("path_state", msg.data), self._log("base", msg.data))
+
+    def close(self) -> None:
+        for sub in self._subs:
+            sub.close()
+        for pub in self._pubs.values():
+            pub.close()
+        self._listeners.clear()
+
+
+def quiet_loggers() -> None:
+    """uvicorn's access log would print a line per request into the operator's terminal."""
+    logging.getLogger("uvicorn.access").setLevel(logging.WARNING)

@@ -1,0 +1,106 @@
+"""Operator commands as JSON: validation shared by the bridge, the dashboard and the console.
+
+A command is a JSON object with a `cmd` field; `parse_command` checks it and
+returns a typed command or raises `CommandError` with a sentence an operator
+can act on, so bad input from a page or a terminal never reaches a topic.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from dataclasses import dataclass
+from typing import Any
+
+from cyborg.errors import CyborgError
+
+EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")
+MAX_SPEECH_CHARS = 1000
+
+
+class CommandError(CyborgError):
+    """A command an operator sent is malformed or names something unknown."""
+
+
+@dataclass(frozen=True, slots=True)
+class SendEvent:
+    name: str
+
+
+@dataclass(frozen=True, slots=True)
+class SendSpeech:
+    text: str
+
+
+@dataclass(frozen=True, slots=True)
+class SetEmotion:
+    name: str
+
+
+@dataclass(frozen=True, slots=True)
+class SetPad:
+    pleasure: float
+    arousal: float
+    dominance: float
+
+
+@dataclass(frozen=True, slots=True)
+class SwitchEmotions:
+    on: bool
+
+
+Command = SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions
+
+
+def _unit(data: dict[str, Any], key: str) -> float:
+    value = data.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float | str):
+        raise CommandError(f"'{key}' must be a number in [-1, 1]")
+    try:
+        number = float(value)
+    except ValueError:
+        raise CommandError(f"'{key}' must be a number in [-1, 1], got {value!r:.30}") from None
+    if not math.isfinite(number) or not -1.0 <= number <= 1.0:
+        raise CommandError(f"'{key}' must be a number in [-1, 1], got {value!r:.30}")
+    return number
+
+
+def _text(data: dict[str, Any], key: str) -> str:
+    value = data.get(key)
+    if not isinstance(value, str) or not value.strip():
+        raise CommandError(f"'{key}' must be a non-empty text")
+    return value.strip()
+
+
+def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
+    """Check one command; `emotions` (if given) are the names `emotion` accepts."""
+    if not isinstance(data, dict):
+        raise CommandError("a command is a JSON object with a 'cmd' field")
+    kind = data.get("cmd")
+    if kind == "event":
+        name = _text(data, "name")
+        if not EVENT_NAME.match(name):
+            raise CommandError(
+                f"'{name[:40]}' is not an event name (lower case letters, digits and _)"
+            )
+        if name in ("succeeded", "aborted"):
+            raise CommandError(f"'{name}' is an outcome: only the controller raises it")
+        return SendEvent(name)
+    if kind == "speech":
+        text = _text(data, "text")
+        if len(text) > MAX_SPEECH_CHARS:
+            raise CommandError(f"speech text is limited to {MAX_SPEECH_CHARS} characters")
+        return SendSpeech(text)
+    if kind == "emotion":
+        name = _text(data, "name").lower()
+        if emotions and name not in emotions:
+            raise CommandError(f"unknown emotion '{name[:40]}'; known: {', '.join(emotions)}")
+        return SetEmotion(name)
+    if kind == "pad":
+        return SetPad(_unit(data, "pleasure"), _unit(data, "arousal"), _unit(data, "dominance"))
+    if kind == "emotions":
+        on = data.get("on")
+        if not isinstance(on, bool):
+            raise CommandError("'on' must be true or false")
+        return SwitchEmotions(on)
+    raise CommandError(f"unknown command {kind!r:.40}; use event, speech, emotion, pad or emotions")

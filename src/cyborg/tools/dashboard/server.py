@@ -1,0 +1,169 @@
+"""Run the dashboard with uvicorn on the event loop the system already runs.
+
+`serve_embedded` attaches a bridge node to a running embedded system and
+serves on its loop, a `VirtualTimeLoop` in simulated mode: real sockets work
+there because its selector still polls real file descriptors. uvicorn's
+websocket pings are off on virtual (or ROS simulated) time (a ping timeout counted in simulated
+seconds would drop healthy connections) and uvicorn does not take over the
+signals, so Ctrl+C still stops the caller.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import ipaddress
+import logging
+import secrets
+from typing import Any
+
+import uvicorn
+
+from cyborg.errors import CyborgError
+from cyborg.tools.bridge import Bridge
+from cyborg.tools.dashboard.app import create_app
+
+DEFAULT_HOST = "127.0.0.1"
+DEFAULT_PORT = 8765
+log = logging.getLogger(__name__)
+
+
+def runs_on_simulated_time(loop: asyncio.AbstractEventLoop) -> bool:
+    """True for a loop whose clock is not the monotonic one: the embedded `VirtualTimeLoop`
+    and ROS's `/clock`-driven loop both override `time()`."""
+    return type(loop).time is not asyncio.BaseEventLoop.time
+
+
+def is_loopback(host: str) -> bool:
+    if host == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(host).is_loopback
+    except ValueError:
+        return False
+
+
+def choose_token(host: str, token: str | None) -> str | None:
+    """No token on loopback unless one is given; elsewhere the given one or a new one."""
+    if token is not None and not token.strip():
+        raise CyborgError("the dashboard token must not be empty")
+    if token is not None:
+        return token
+    return None if is_loopback(host) else secrets.token_urlsafe(18)
+
+
+class DashboardServer:
+    """The app and its uvicorn server on one loop; `start()` schedules it, `url` says where."""
+
+    def __init__(
+        self,
+        bridge: Bridge,
+        loop: asyncio.AbstractEventLoop,
+        host: str = DEFAULT_HOST,
+        port: int = DEFAULT_PORT,
+        token: str | None = None,
+    ) -> None:
+        if not 0 <= port <= 65535:
+            raise CyborgError(f"port must be in 0..65535, got {port}")
+        self.bridge = bridge
+        self.loop = loop
+        self.host = host
+        self.token = choose_token(host, token)
+        self.app = create_app(bridge, self.token)
+        virtual = runs_on_simulated_time(loop)
+        self.config = uvicorn.Config(
+            self.app,
+            host=host,
+            port=port,
+            lifespan="off",
+            log_level="warning",
+            access_log=False,
+            ws="websockets-sansio",
+            ws_ping_interval=None if virtual else 20.0,
+            ws_ping_timeout=None if virtual else 20.0,
+            timeout_keep_alive=3600 if virtual else 5,
+        )
+        self.server = uvicorn.Server(self.config)
+        self.task: asyncio.Task[None] | None = None
+        self.port = port
+
+    def start(self) -> asyncio.Task[None]:
+        """Schedule serving on the loop (it binds once the loop runs)."""
+        if self.task is None:
+            # owned by the bridge node: the system's shutdown cancels it with the node
+            self.task = self.bridge.node.spawn(self._serve(), name="dashboard")
+        return self.task
+
+    async def _serve(self) -> None:
+        # Server._serve is serve() without its signal capture (see the module docstring)
+        try:
+            await self.server._serve()
+        except SystemExit as exc:  # uvicorn exits when it cannot bind
+            raise CyborgError(
+                f"the dashboard cannot listen on {self.host}:{self.port} (in use, or not allowed)"
+            ) from exc
+
+    @property
+    def started(self) -> bool:
+        return bool(self.server.started)
+
+    async def wait_started(self, timeout: float = 10.0) -> None:
+        """Wait (real seconds) until the socket is bound; raise CyborgError if it failed."""
+        import time
+
+        deadline = time.monotonic() + timeout
+        while not self.server.started:
+            if self.task is not None and self.task.done():
+                self.task.result()
+                raise CyborgError("the dashboard stopped before it started")
+            if time.monotonic() > deadline:
+                raise CyborgError("the dashboard did not start in time")
+            await asyncio.sleep(0.01)
+        servers = getattr(self.server, "servers", [])
+        if servers and servers[0].sockets:
+            self.port = servers[0].sockets[0].getsockname()[1]
+
+    @property
+    def url(self) -> str:
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        suffix = f"/?token={self.token}" if self.token else "/"
+        return f"http://{host}:{self.port}{suffix}"
+
+    @property
+    def ws_url(self) -> str:
+        host = f"[{self.host}]" if ":" in self.host else self.host
+        return f"ws://{host}:{self.port}/ws"
+
+    def stop(self) -> None:
+        self.server.should_exit = True
+
+    async def aclose(self) -> None:
+        self.stop()
+        if self.task is not None:
+            try:
+                await asyncio.wait_for(asyncio.shield(self.task), 5.0)
+            except (TimeoutError, asyncio.CancelledError, CyborgError):
+                self.task.cancel()
+        self.bridge.close()
+
+
+def serve_embedded(
+    launcher: Any,
+    host: str = DEFAULT_HOST,
+    port: int = DEFAULT_PORT,
+    *,
+    token: str | None = None,
+    behaviour_path: Any = None,
+) -> DashboardServer:
+    """Attach a bridge node to the embedded system in `launcher` (or `launcher` itself, an
+    `EmbeddedSystem`) and schedule the dashboard on its loop. Returns at once; the caller
+    keeps running the loop (`system.run_for`, `loop.run_forever`, ...)."""
+    from cyborg.tools.attach import BRIDGE_NODE, find_system, make_bridge
+
+    system = find_system(launcher)
+    if system is None:
+        raise CyborgError("serve_embedded needs an EmbeddedSystem (or a launcher holding one)")
+    bridge = make_bridge(system.node(BRIDGE_NODE), launcher, behaviour_path=behaviour_path)
+    server = DashboardServer(bridge, system.loop, host, port, token)
+    server.start()
+    log.info("dashboard on %s", server.url)
+    return server

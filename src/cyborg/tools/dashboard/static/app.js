@@ -1,0 +1,395 @@
+// The cyborg dashboard: one websocket, a snapshot then deltas, drawn as SVG. No build step.
+"use strict";
+
+const SVGNS = "http://www.w3.org/2000/svg";
+const params = new URLSearchParams(location.search);
+const TOKEN = params.get("token");
+const ACK = params.get("ack") === "1"; // the latency benchmark asks the page to confirm
+const MAX_LOG = 300, MAX_PAD = 2000, PLOT_SAMPLES = 600, MAX_DECISIONS = 20;
+
+let S = null;            // the model: the last snapshot with every delta applied
+let ws = null;
+let backoff = 250;
+let dirty = new Set();
+let frameQueued = false;
+let pendingAcks = [];
+let graphLoaded = "";
+
+const $ = (id) => document.getElementById(id);
+
+function el(tag, attrs = {}, text = "") {
+  const node = document.createElementNS(SVGNS, tag);
+  for (const [k, v] of Object.entries(attrs)) node.setAttribute(k, v);
+  if (text) node.textContent = text;
+  return node;
+}
+
+function fmt(x) { return (x >= 0 ? "+" : "") + Number(x).toFixed(2); }
+function clock(t) {
+  if (t == null) return "";
+  const d = new Date(t * 1000);
+  return d.toTimeString().slice(0, 8);
+}
+
+// -- connection ---------------------------------------------------------------
+function wsUrl() {
+  const proto = location.protocol === "https:" ? "wss:" : "ws:";
+  const base = new URL("ws", location.href.split("?")[0].replace(/[^/]*$/, ""));
+  let url = proto + "//" + base.host + base.pathname;
+  if (TOKEN) url += "?token=" + encodeURIComponent(TOKEN);
+  return url;
+}
+
+function setStatus(kind, text) {
+  const s = $("status");
+  s.className = "status " + kind;
+  s.textContent = text;
+}
+
+function connect() {
+  setStatus("connecting", "connecting…");
+  ws = new WebSocket(wsUrl());
+  ws.onopen = () => { backoff = 250; setStatus("open", "live"); };
+  ws.onmessage = (ev) => onMessage(JSON.parse(ev.data));
+  ws.onclose = (ev) => {
+    if (ev.code === 4401) { setStatus("lost", "token required"); return; }
+    setStatus("lost", "connection lost, retrying…");
+    setTimeout(connect, backoff);
+    backoff = Math.min(backoff * 2, 5000);
+  };
+  ws.onerror = () => {};
+}
+
+let requestId = 0;
+function send(cmd) {
+  if (!ws || ws.readyState !== WebSocket.OPEN) { showReply(false, "not connected"); return; }
+  cmd.id = ++requestId;
+  ws.send(JSON.stringify(cmd));
+}
+
+function showReply(ok, text) {
+  const r = $("reply");
+  r.className = "reply" + (ok ? "" : " bad");
+  r.textContent = text;
+}
+
+// -- the model ----------------------------------------------------------------
+function onMessage(msg) {
+  if (msg.type === "snapshot") {
+    S = msg.data;
+    graphLoaded = "";
+    ["header", "graph", "highlight", "pad", "space", "map", "decisions", "log", "utterances", "controls"]
+      .forEach((k) => dirty.add(k));
+  } else if (msg.type === "delta" && S) {
+    for (const [kind, data] of msg.items) apply(kind, data, msg.seq);
+  } else if (msg.type === "reply") {
+    showReply(msg.ok, msg.ok ? msg.done : msg.error);
+    return;
+  }
+  schedule();
+}
+
+function push(list, item, max) { list.push(item); if (list.length > max) list.splice(0, list.length - max); }
+
+function apply(kind, data, seq) {
+  switch (kind) {
+    case "state": S.state = data; dirty.add("header"); dirty.add("controls");
+      if (ACK) pendingAcks.push({ seq: seq, state: data.current }); break;
+    case "highlight": S.highlight = data; dirty.add("highlight"); break;
+    case "transition": push(S.transitions, data, MAX_LOG); break;
+    case "log": push(S.log, data, MAX_LOG); dirty.add("log"); break;
+    case "emotion": S.emotion = data; dirty.add("header"); dirty.add("space"); break;
+    case "pad": push(S.pad_history, data, MAX_PAD); dirty.add("pad"); dirty.add("space"); break;
+    case "emotions_enabled": S.emotions_enabled = data; dirty.add("header"); break;
+    case "decision": push(S.decisions, data, MAX_DECISIONS); dirty.add("decisions"); break;
+    case "utterance": push(S.utterances, data, MAX_LOG); dirty.add("utterances"); break;
+    case "pose": S.pose = data; dirty.add("robot"); break;
+    case "trail": push(S.trail, data, 2000); dirty.add("trail"); break;
+    case "route": S.route = data; dirty.add("route"); break;
+    case "goal": S.goal = data; dirty.add("route"); break;
+    case "path_state": S.path_state = data; dirty.add("header"); break;
+  }
+}
+
+function schedule() {
+  if (frameQueued) return;
+  frameQueued = true;
+  requestAnimationFrame(render);
+}
+
+function render() {
+  frameQueued = false;
+  if (!S) return;
+  const d = dirty; dirty = new Set();
+  try {
+    if (d.has("header")) renderHeader();
+    if (d.has("graph")) renderGraph();
+    if (d.has("graph") || d.has("highlight")) renderHighlight();
+    if (d.has("controls")) renderControls();
+    if (d.has("pad")) renderPadPlot();
+    if (d.has("space")) renderPadSpace();
+    if (d.has("map")) renderMap();
+    if (d.has("map") || d.has("trail")) renderTrail();
+    if (d.has("map") || d.has("route") || d.has("trail")) renderRoute();
+    if (d.has("map") || d.has("robot")) renderRobot();
+    if (d.has("decisions")) renderDecisions();
+    if (d.has("log")) renderLog($("event-log"), S.log);
+    if (d.has("utterances")) renderLog($("utterances"), S.utterances);
+  } catch (err) {
+    console.error(err);
+    showReply(false, "display error: " + err.message);
+  }
+  if (pendingAcks.length && ws && ws.readyState === WebSocket.OPEN) {
+    for (const a of pendingAcks) ws.send(JSON.stringify({ cmd: "ack", seq: a.seq, state: a.state, t: Date.now() / 1000 }));
+  }
+  pendingAcks = [];
+}
+
+// -- header and controls ------------------------------------------------------
+function renderHeader() {
+  $("previous-state").textContent = S.state.previous || "–";
+  $("last-event").textContent = S.state.event || "–";
+  $("current-state").textContent = S.state.current || "–";
+  $("current-emotion").textContent = S.emotion.current || "–";
+  const pad = S.emotion.pad || [0, 0, 0];
+  $("current-pad").textContent = `(${fmt(pad[0])}, ${fmt(pad[1])}, ${fmt(pad[2])})`;
+  $("emotions-enabled").textContent = S.emotions_enabled == null ? "?" : (S.emotions_enabled ? "on" : "off");
+  $("path-state").textContent = S.path_state || "";
+}
+
+function renderControls() {
+  const list = $("event-names");
+  if (list.childElementCount !== (S.events || []).length) {
+    list.replaceChildren(...(S.events || []).map((e) => { const o = document.createElement("option"); o.value = e; return o; }));
+  }
+  const sel = $("emotion-select");
+  if (sel.childElementCount !== S.emotion_names.length) {
+    sel.replaceChildren(...S.emotion_names.map((e) => { const o = document.createElement("option"); o.value = e; o.textContent = e; return o; }));
+  }
+  const chips = $("valid-events");
+  chips.replaceChildren(...(S.state.valid || []).map((e) => {
+    const b = document.createElement("button");
+    b.type = "button"; b.textContent = e; b.dataset.event = e;
+    b.onclick = () => send({ cmd: "event", name: e });
+    return b;
+  }));
+}
+
+function wireControls() {
+  $("event-form").onsubmit = (ev) => { ev.preventDefault(); send({ cmd: "event", name: $("event-input").value.trim() }); };
+  $("speech-form").onsubmit = (ev) => { ev.preventDefault(); send({ cmd: "speech", text: $("speech-input").value }); $("speech-input").value = ""; };
+  $("emotion-form").onsubmit = (ev) => { ev.preventDefault(); send({ cmd: "emotion", name: $("emotion-select").value }); };
+  $("pad-form").onsubmit = (ev) => {
+    ev.preventDefault();
+    send({ cmd: "pad", pleasure: $("pad-p").value, arousal: $("pad-a").value, dominance: $("pad-d").value });
+  };
+  $("emotions-on").onclick = () => send({ cmd: "emotions", on: true });
+  $("emotions-off").onclick = () => send({ cmd: "emotions", on: false });
+  $("download-svg").href = "graph.svg" + (TOKEN ? "?token=" + encodeURIComponent(TOKEN) : "");
+}
+
+// -- behaviour graph ----------------------------------------------------------
+function renderGraph() {
+  const err = $("graph-error");
+  if (S.graph.error) {
+    err.hidden = false;
+    err.textContent = "The behaviour cannot be shown:\n" + S.graph.error;
+  } else {
+    err.hidden = true;
+  }
+  if (S.graph.svg && S.graph.svg !== graphLoaded) {
+    const doc = new DOMParser().parseFromString(S.graph.svg, "image/svg+xml");
+    const svg = doc.documentElement;
+    svg.removeAttribute("width"); svg.removeAttribute("height");
+    $("graph").replaceChildren(document.importNode(svg, true));
+    graphLoaded = S.graph.svg;
+  } else if (!S.graph.svg) {
+    $("graph").replaceChildren();
+  }
+}
+
+function titleOf(g) { const t = g.querySelector(":scope > title"); return t ? t.textContent : ""; }
+
+function renderHighlight() {
+  const h = S.highlight || { nodes: [], clusters: [], edge: null };
+  const root = $("graph");
+  const nodes = new Set(h.nodes), clusters = new Set(h.clusters);
+  root.querySelectorAll("g.node").forEach((g) => g.classList.toggle("active", nodes.has(titleOf(g))));
+  root.querySelectorAll("g.cluster").forEach((g) => g.classList.toggle("active", clusters.has(titleOf(g))));
+  root.querySelectorAll("g.edge").forEach((g) => {
+    const hit = h.edge && titleOf(g) === h.edge.title &&
+      Array.from(g.querySelectorAll("text")).some((t) => t.textContent === h.edge.label);
+    g.classList.toggle("last", !!hit);
+  });
+  root.dataset.active = h.nodes.join(",");
+}
+
+// -- PAD ----------------------------------------------------------------------
+function renderPadPlot() {
+  const svg = $("pad-plot");
+  const samples = S.pad_history.slice(-PLOT_SAMPLES);
+  svg.dataset.samples = String(S.pad_history.length);
+  const W = 400, H = 180;
+  // the vertical range follows the data (at least +-0.25) so small moods stay visible
+  let top = 0.25;
+  for (const s of samples) for (let k = 1; k <= 3; k++) top = Math.max(top, Math.abs(s[k]));
+  top = Math.min(1, Math.ceil(top * 1.1 * 20) / 20);
+  const yOf = (v) => H / 2 - (v / top) * (H / 2 - 6);
+  const parts = [];
+  for (const v of [-top, -top / 2, 0, top / 2, top]) {
+    parts.push(el("line", { x1: 0, y1: yOf(v), x2: W, y2: yOf(v), stroke: v === 0 ? "#d1d5db" : "#f0f0f0" }));
+  }
+  parts.push(el("text", { x: 2, y: 10, "font-size": 9, fill: "#9ca3af" }, "+" + top.toFixed(2)));
+  parts.push(el("text", { x: 2, y: H - 16, "font-size": 9, fill: "#9ca3af" }, "-" + top.toFixed(2)));
+  if (samples.length) {
+    const t0 = samples[0][0], t1 = samples[samples.length - 1][0];
+    const span = Math.max(t1 - t0, 1e-9);
+    const colors = ["#dc2626", "#16a34a", "#2563eb"];
+    for (let k = 0; k < 3; k++) {
+      const pts = samples.map((s) => {
+        const x = samples.length === 1 ? W : ((s[0] - t0) / span) * W;
+        return x.toFixed(1) + "," + yOf(s[k + 1]).toFixed(1);
+      });
+      if (pts.length === 1) pts.unshift("0," + pts[0].split(",")[1]);
+      parts.push(el("polyline", { points: pts.join(" "), fill: "none", stroke: colors[k], "stroke-width": 1.6, "vector-effect": "non-scaling-stroke", class: "series" }));
+    }
+    parts.push(el("text", { x: W - 4, y: H - 4, "font-size": 10, fill: "#6b7280", "text-anchor": "end" }, `${samples.length} samples over ${span.toFixed(0)} s`));
+  }
+  svg.replaceChildren(...parts);
+}
+
+function renderPadSpace() {
+  const svg = $("pad-space");
+  const parts = [
+    el("rect", { x: -1, y: -1, width: 2, height: 2, fill: "none", stroke: "#d1d5db", "stroke-width": 0.01 }),
+    el("line", { x1: -1, y1: 0, x2: 1, y2: 0, stroke: "#e5e7eb", "stroke-width": 0.008 }),
+    el("line", { x1: 0, y1: -1, x2: 0, y2: 1, stroke: "#e5e7eb", "stroke-width": 0.008 }),
+  ];
+  const size = (d) => 0.025 + 0.02 * (d + 1);
+  for (const [name, pad] of Object.entries(S.emotion_table || {})) {
+    const current = name === S.emotion.current;
+    parts.push(el("circle", { cx: pad[0], cy: -pad[1], r: size(pad[2]), fill: current ? "#f59e0b" : "#9ca3af", class: "named" }));
+    parts.push(el("text", { x: pad[0] + 0.05, y: -pad[1] + 0.03, "font-size": 0.09, fill: current ? "#b45309" : "#4b5563" }, name));
+  }
+  parts.push(el("text", { x: 0.03, y: 0.1, "font-size": 0.08, fill: "#9ca3af" }, "neutral"));
+  const recent = S.pad_history.slice(-40);
+  if (recent.length > 1) {
+    parts.push(el("polyline", { points: recent.map((s) => `${s[1]},${-s[2]}`).join(" "), fill: "none", stroke: "#f87171", "stroke-width": 0.01 }));
+  }
+  const pad = S.emotion.pad || [0, 0, 0];
+  parts.push(el("circle", { id: "pad-point", cx: pad[0], cy: -pad[1], r: size(pad[2]) + 0.01, fill: "#dc2626", stroke: "#fff", "stroke-width": 0.01 }));
+  parts.push(el("text", { x: -1.1, y: 1.12, "font-size": 0.08, fill: "#374151" }, `D ${fmt(pad[2])}`));
+  svg.replaceChildren(...parts);
+}
+
+// -- map ----------------------------------------------------------------------
+function renderMap() {
+  const svg = $("map");
+  const m = S.map;
+  if (!m) { svg.replaceChildren(el("text", { x: 10, y: 20 }, "no map")); return; }
+  const [x0, y0, x1, y1] = m.bounds;
+  const pad = 1;
+  svg.setAttribute("viewBox", `${x0 - pad} ${-y1 - pad} ${x1 - x0 + 2 * pad} ${y1 - y0 + 2 * pad}`);
+  const parts = [];
+  for (const area of m.forbidden_areas) {
+    parts.push(el("polygon", { points: area.corners.map(([x, y]) => `${x},${-y}`).join(" "), fill: "rgba(220,38,38,0.18)", stroke: "#dc2626", "stroke-width": 0.05, class: "forbidden" }));
+  }
+  for (const line of m.forbidden_lines) {
+    const [a, b, c, d] = line.segment;
+    parts.push(el("line", { x1: a, y1: -b, x2: c, y2: -d, stroke: "#dc2626", "stroke-width": 0.12, "stroke-dasharray": "0.3 0.2" }));
+  }
+  const walls = m.walls.map(([a, b, c, d]) => `M${a} ${-b}L${c} ${-d}`).join("");
+  parts.push(el("path", { d: walls, stroke: "#111827", "stroke-width": 0.1, fill: "none", class: "walls" }));
+  if (m.points.length) {
+    parts.push(el("path", { d: m.points.map(([x, y]) => `M${x} ${-y}h0.06`).join(""), stroke: "#374151", "stroke-width": 0.06 }));
+  }
+  for (const g of m.goals) {
+    parts.push(el("circle", { cx: g.x, cy: -g.y, r: 0.25, fill: g.type === "Dock" ? "#7c3aed" : "#059669", class: "goal" }));
+    parts.push(el("text", { x: g.x + 0.35, y: -g.y + 0.2, "font-size": 0.6, fill: "#065f46" }, g.name));
+  }
+  parts.push(el("polyline", { id: "trail", fill: "none", stroke: "#9ca3af", "stroke-width": 0.08 }));
+  parts.push(el("polyline", { id: "route", fill: "none", stroke: "#2563eb", "stroke-width": 0.12, "stroke-dasharray": "0.4 0.2" }));
+  parts.push(el("circle", { id: "goal-marker", r: 0.35, fill: "none", stroke: "#2563eb", "stroke-width": 0.1, visibility: "hidden" }));
+  const robot = el("g", { id: "robot", visibility: "hidden" });
+  robot.append(el("rect", { x: -0.35, y: -0.25, width: 0.7, height: 0.5, rx: 0.1, fill: "#f59e0b", stroke: "#92400e", "stroke-width": 0.05 }));
+  robot.append(el("polygon", { points: "0.1,-0.18 0.45,0 0.1,0.18", fill: "#92400e" }));
+  parts.push(robot);
+  svg.replaceChildren(...parts);
+}
+
+function renderTrail() {
+  const t = $("trail");
+  if (t) t.setAttribute("points", S.trail.map(([x, y]) => `${x},${-y}`).join(" "));
+}
+
+function renderRoute() {
+  const r = $("route");
+  if (r) r.setAttribute("points", (S.route || []).map(([x, y]) => `${x},${-y}`).join(" "));
+  const g = $("goal-marker");
+  if (g && S.goal && S.route && S.route.length) {
+    g.setAttribute("cx", S.goal.x); g.setAttribute("cy", -S.goal.y); g.setAttribute("visibility", "visible");
+  } else if (g) {
+    g.setAttribute("visibility", "hidden");
+  }
+}
+
+function renderRobot() {
+  const r = $("robot");
+  if (!r || !S.pose) return;
+  const { x, y, yaw } = S.pose;
+  r.setAttribute("transform", `translate(${x},${-y}) rotate(${(-yaw * 180) / Math.PI})`);
+  r.setAttribute("visibility", "visible");
+  const svg = $("map");
+  svg.dataset.x = x.toFixed(3); svg.dataset.y = y.toFixed(3);
+}
+
+// -- decisions and logs -------------------------------------------------------
+function cell(tr, text, tag = "td") { const c = document.createElement(tag); c.textContent = text; tr.append(c); }
+
+function renderDecisions() {
+  const box = $("decisions");
+  const items = S.decisions.slice(-6).reverse().map((dec) => {
+    const div = document.createElement("div");
+    div.className = "decision";
+    const head = document.createElement("div");
+    const chosen = dec.chosen ? `chose ${dec.chosen}` : "chose nothing";
+    const pad = dec.pad || [0, 0, 0];
+    head.textContent = `${clock(dec.stamp)}  in ${dec.state ?? "?"}  ${dec.emotion ?? ""} (${pad.map(fmt).join(", ")}): ${chosen}`;
+    const why = document.createElement("div");
+    why.className = "why"; why.textContent = dec.reason || "";
+    div.append(head, why);
+    if ((dec.candidates || []).length) {
+      const table = document.createElement("table");
+      const hr = document.createElement("tr");
+      ["event", "R", "cost", "r_P", "r_A", "r_D", "sat", "verdict"].forEach((h) => cell(hr, h, "th"));
+      table.append(hr);
+      for (const c of dec.candidates.slice(0, 5)) {
+        const tr = document.createElement("tr");
+        if (c.verdict === "chosen") tr.className = "chosen";
+        const r = c.r || [0, 0, 0];
+        cell(tr, c.event); cell(tr, Number(c.R).toFixed(4)); cell(tr, Number(c.cost).toFixed(4));
+        r.forEach((v) => cell(tr, Number(v).toFixed(4)));
+        cell(tr, Number(c.saturation).toFixed(2)); cell(tr, c.verdict || "");
+        table.append(tr);
+      }
+      div.append(table);
+    }
+    return div;
+  });
+  box.replaceChildren(...items);
+}
+
+function renderLog(ol, entries) {
+  const atBottom = ol.scrollTop + ol.clientHeight >= ol.scrollHeight - 4;
+  ol.replaceChildren(...entries.slice(-150).map((e) => {
+    const li = document.createElement("li");
+    li.className = e.kind;
+    const t = document.createElement("span"); t.className = "t"; t.textContent = clock(e.t);
+    li.append(t, document.createTextNode((e.kind === "heard" ? "heard: " : "") + e.text));
+    return li;
+  }));
+  if (atBottom) ol.scrollTop = ol.scrollHeight;
+}
+
+wireControls();
+connect();

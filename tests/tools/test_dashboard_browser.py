@@ -1,0 +1,213 @@
+"""The dashboard in a real headless Chromium (Debian's), driven by playwright.
+
+Screenshots go to `artifacts/` at the repository root.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from cyborg.launch.catalog import MODULES
+from cyborg.msgs.std_msgs import String
+from tests.tools.conftest import ARTIFACTS, CHROMIUM, wait_for
+
+playwright_api = pytest.importorskip("playwright.sync_api")
+if not os.path.exists(CHROMIUM):
+    pytest.skip("needs Debian's chromium (apt-get install chromium)", allow_module_level=True)
+
+# everything but the motivator, whose own choices would race the test's events
+NO_MOTIVATOR = [name for name in MODULES if name != "motivator"]
+CHROMIUM_ARGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Any]:
+    profile = tmp_path_factory.mktemp("chromium-profile")
+    with playwright_api.sync_playwright() as p:
+        context = p.chromium.launch_persistent_context(
+            str(profile),
+            executable_path=CHROMIUM,
+            headless=True,
+            args=CHROMIUM_ARGS,
+            viewport={"width": 1400, "height": 1700},
+        )
+        yield context
+        context.close()
+
+
+@pytest.fixture
+def page(browser: Any) -> Iterator[Any]:
+    page = browser.new_page()
+    errors: list[str] = []
+    page.on("pageerror", lambda exc: errors.append(str(exc)))
+    page.errors = errors
+    yield page
+    page.close()
+    assert not errors, f"JavaScript errors on the page: {errors}"
+
+
+def shot(page: Any, name: str) -> None:
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / f"dashboard-{name}.png"), full_page=True)
+
+
+def active_states(page: Any) -> list[str]:
+    return page.eval_on_selector_all(
+        "#graph g.node.active", "gs => gs.map(g => g.querySelector('title').textContent)"
+    )
+
+
+def test_event_sent_from_the_page_changes_the_active_state(live_system: Any, page: Any) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    assert page.text_content("#status") == "live"
+
+    page.fill("#event-input", "music_play")
+    page.click("#event-form button")
+
+    wait_for(lambda: active_states(page) == ["music"])
+    assert page.text_content("#current-state") == "music"
+    assert page.text_content("#previous-state") == "idle"
+    assert page.text_content("#last-event") == "music_play"
+    # the edge idle --music_play--> music is marked as the last transition
+    last = page.eval_on_selector_all(
+        "#graph g.edge.last", "gs => gs.map(g => g.querySelector('title').textContent)"
+    )
+    assert last == ["idle->music"]
+    # the page's command reached the controller's topic from the bridge node
+    sent = [(m.data, s) for t, m, s in system.received if t.endswith("register_event")]
+    assert ("music_play", "/cyborg_dashboard") in sent
+    wait_for(lambda: "idle --music_play--> music" in page.text_content("#event-log"))
+    shot(page, "event")
+
+
+def test_pad_plot_grows_and_the_emotion_follows(live_system: Any, page: Any) -> None:
+    # no module gives emotional feedback here, so the PAD is exactly what the page sets
+    system = live_system(modules=["emotion", "base"])
+    page.goto(system.url)
+    page.wait_for_selector("#pad-plot polyline.series", state="attached")
+    before = int(page.get_attribute("#pad-plot", "data-samples"))
+
+    page.select_option("#emotion-select", "elated")
+    page.click("#emotion-form button")
+    wait_for(lambda: page.text_content("#current-emotion") == "elated")
+    page.fill("#pad-p", "-0.5")
+    page.fill("#pad-a", "0.6")
+    page.fill("#pad-d", "0.1")
+    page.click("#pad-form button")
+    wait_for(lambda: page.text_content("#current-pad") == "(-0.50, +0.60, +0.10)")
+
+    after = int(page.get_attribute("#pad-plot", "data-samples"))
+    assert after >= before + 2
+    points = page.get_attribute("#pad-plot polyline.series", "points")
+    assert len(points.split()) >= 3
+    # the current point sits at (P, -A) in PAD space
+    assert float(page.get_attribute("#pad-point", "cx")) == pytest.approx(-0.5, abs=1e-3)
+    assert float(page.get_attribute("#pad-point", "cy")) == pytest.approx(-0.6, abs=1e-3)
+    values = system.published("/cyborg_controller/set_emotional_values")
+    assert values and values[-1].delta_arousal == pytest.approx(0.6, abs=1e-6)
+    shot(page, "pad")
+
+
+def test_robot_moves_on_the_map(live_system: Any, page: Any) -> None:
+    # the base alone, so that nothing else (the motivator sending it wandering) steers it
+    system = live_system(speed=10.0, modules=["emotion", "base"])
+    page.goto(system.url)
+    page.wait_for_selector("#map g#robot[visibility=visible]")
+    x0 = float(page.get_attribute("#map", "data-x"))
+    y0 = float(page.get_attribute("#map", "data-y"))
+    assert page.locator("#map .goal").count() >= 5
+    assert page.locator("#map .forbidden").count() >= 1
+
+    def drive() -> None:
+        user = system.launcher.user
+        user.publisher("/rosarnl_node/goalname", String).publish(String("el5"))
+
+    system.call(drive)
+    wait_for(lambda: len((page.get_attribute("#route", "points") or "").split()) >= 2)
+
+    def moved() -> bool:
+        x = float(page.get_attribute("#map", "data-x"))
+        y = float(page.get_attribute("#map", "data-y"))
+        return (x - x0) ** 2 + (y - y0) ** 2 > 2.0**2
+
+    wait_for(moved, timeout=20)
+    trail = page.get_attribute("#trail", "points").split()
+    assert len(trail) >= 5
+    shot(page, "map")
+
+
+def test_lost_connection_reconnects(live_system: Any, page: Any) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    wait_for(lambda: page.text_content("#status") == "live")
+    page.evaluate("ws.close()")
+    wait_for(lambda: page.text_content("#status") != "live", timeout=5)
+    wait_for(lambda: page.text_content("#status") == "live", timeout=10)
+    page.fill("#event-input", "music_play")
+    page.click("#event-form button")
+    wait_for(lambda: active_states(page) == ["music"])
+
+
+def test_invalid_behaviour_shows_the_error(live_system: Any, page: Any, tmp_path: Path) -> None:
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("schema: 1\ninitial: nowhere\nstates:\n  idle:\n    transitions: {go: away}\n")
+    system = live_system(modules=["emotion", "base"], behaviour_path=bad)
+    page.goto(system.url)
+    page.wait_for_selector("#graph-error:not([hidden])")
+    text = page.text_content("#graph-error")
+    assert "cannot be shown" in text and "bad.yaml" in text
+    # the rest of the page still works
+    wait_for(lambda: page.get_attribute("#map", "data-x") not in ("", None))
+    shot(page, "invalid-behaviour")
+
+
+def test_graph_downloads_as_svg_with_the_active_state(live_system: Any, page: Any) -> None:
+    system = live_system()
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    with page.expect_download() as info:
+        page.click("#download-svg")
+    path = info.value.path()
+    svg = Path(path).read_text()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    assert "#ffd54f" in svg  # the active state's fill (cyborg.controller.graph.ACTIVE_FILL)
+
+
+def test_token_is_required_when_set(live_system: Any, page: Any) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR, token="s3cret-token")
+    response = page.goto(system.url.split("?")[0])
+    assert response.status == 401
+    page.goto(system.url)  # the printed URL carries the token
+    wait_for(lambda: page.text_content("#status") == "live")
+    wait_for(lambda: active_states(page) == ["idle"])
+
+
+def test_motivator_decisions_show_their_breakdown(live_system: Any, page: Any) -> None:
+    system = live_system(speed=5.0)  # the whole demo system, motivator included
+    page.goto(system.url)
+    page.wait_for_selector("#decisions table tr.chosen", timeout=20_000)
+    row = page.eval_on_selector(
+        "#decisions table tr.chosen", "tr => Array.from(tr.cells).map(c => c.textContent)"
+    )
+    event, reward, cost = row[0], float(row[1]), float(row[2])
+    assert event in {"navigation_emotional", "music_play"}
+    assert reward > cost >= 0.0  # a chosen event is worth more than it costs
+    assert row[-1] == "chosen"
+    assert "chose " + event in page.text_content("#decisions")
+    shot(page, "decisions")

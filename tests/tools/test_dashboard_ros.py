@@ -1,0 +1,126 @@
+"""`cyborg dashboard` on ROS 1: the bridge as its own node, next to the real controller node.
+
+A rosmaster on a free port, `cyborg ros node controller` and `cyborg dashboard`
+as separate processes; the test talks to the dashboard's websocket only.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import pytest
+import websockets.sync.client
+
+REPO = Path(__file__).resolve().parents[2]
+
+try:
+    import rosgraph  # noqa: F401
+    import rospy  # noqa: F401
+except ImportError:
+    pytest.skip("needs ROS 1 (rospy, rosmaster); see docs/ros.md", allow_module_level=True)
+if shutil.which("rosmaster") is None:
+    pytest.skip("needs rosmaster on PATH", allow_module_level=True)
+
+
+def free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return int(sock.getsockname()[1])
+
+
+def stop(proc: subprocess.Popen[bytes]) -> None:
+    if proc.poll() is None:
+        os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(5)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+
+
+@pytest.fixture
+def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
+    import rosgraph
+
+    master_port, dash_port = free_port(), free_port()
+    uri = f"http://localhost:{master_port}"
+    env = dict(
+        os.environ,
+        ROS_MASTER_URI=uri,
+        ROS_HOME=str(tmp_path / "ros_home"),
+        ROS_LOG_DIR=str(tmp_path / "ros_log"),
+        ROS_HOSTNAME="localhost",
+        CYBORG_HOME=str(tmp_path / "home"),
+    )
+    cyborg = [sys.executable, "-m", "cyborg.cli.main"]
+    procs: list[subprocess.Popen[bytes]] = []
+
+    def start(args: list[str]) -> subprocess.Popen[bytes]:
+        proc = subprocess.Popen(
+            args,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+            cwd=REPO,
+        )
+        procs.append(proc)
+        return proc
+
+    try:
+        start(["rosmaster", "--core", "-p", str(master_port)])
+        deadline = time.monotonic() + 10
+        while not rosgraph.is_master_online(uri):
+            assert time.monotonic() < deadline, "rosmaster did not start"
+            time.sleep(0.1)
+        start([*cyborg, "ros", "node", "controller"])
+        dash = start([*cyborg, "dashboard", "--port", str(dash_port)])
+        assert dash.stdout is not None
+        line = dash.stdout.readline().decode()
+        assert line.startswith("dashboard: http://127.0.0.1:"), line
+        yield {"ws": f"ws://127.0.0.1:{dash_port}/ws"}
+    finally:
+        for proc in reversed(procs):
+            stop(proc)
+
+
+def test_dashboard_follows_and_commands_the_controller_on_ros(ros_system: Any) -> None:
+    with websockets.sync.client.connect(ros_system["ws"]) as ws:
+        snapshot = json.loads(ws.recv(timeout=10))
+        assert snapshot["type"] == "snapshot"
+        assert snapshot["data"]["graph"]["svg"]  # the behaviour came from the default file
+        state = snapshot["data"]["state"]["current"]
+        deadline = time.monotonic() + 20
+        while state != "idle":  # the controller's latched state_change
+            assert time.monotonic() < deadline, "never saw the controller's state"
+            message = json.loads(ws.recv(timeout=20))
+            for kind, data in message.get("items", []):
+                if kind == "state":
+                    state = data["current"]
+        # ROS drops what is published before the subscriber has connected to the bridge's
+        # publisher (no latching on register_event), so the event is sent again until it lands
+        deadline = time.monotonic() + 30
+        next_send = 0.0
+        while state != "music":
+            assert time.monotonic() < deadline, "the event sent from the dashboard had no effect"
+            if time.monotonic() >= next_send:
+                ws.send(json.dumps({"cmd": "event", "name": "music_play"}))
+                next_send = time.monotonic() + 2.0
+            try:
+                message = json.loads(ws.recv(timeout=0.5))
+            except TimeoutError:
+                continue
+            for kind, data in message.get("items", []):
+                if kind == "state":
+                    state = data["current"]
+                    assert data["previous"] in ("idle", "music")
