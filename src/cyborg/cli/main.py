@@ -25,6 +25,9 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.map_commands",
     "cyborg.cli.motivator_commands",
     "cyborg.cli.navigation_commands",
+    "cyborg.cli.tools_commands",
+    "cyborg.cli.scenario_command",
+    "cyborg.cli.ros_commands",
 )
 
 
