@@ -1,0 +1,183 @@
+"""`cyborg ros ...`: the system on ROS 1 (see docs/ros.md).
+
+- `ros up [--master URI] [--sim-time]`: every module as its own node, a master if none runs.
+- `ros node MODULE`: one module of the catalog as a node (what `up` and roslaunch start).
+- `ros genmsgs [--check]`: regenerate the cyborg_controller Python types (CI: --check).
+- `ros env`: the ROS_PACKAGE_PATH that lets rosmsg/roslaunch find the packages.
+- `ros scenario A|B|C|D`: a thesis scenario with every module its own process.
+- `ros clock`: the simulated clock `up --sim-time` runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import time
+from typing import Any
+
+from cyborg.errors import CyborgError
+
+
+def _node_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
+    parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+
+
+def _master_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--master", metavar="URI", help="ROS master (default: $ROS_MASTER_URI or localhost:11311)"
+    )
+    parser.add_argument(
+        "--sim-time", action="store_true", help="use simulated time (/clock, use_sim_time)"
+    )
+
+
+def register(subparsers: Any) -> None:
+    ros = subparsers.add_parser("ros", help="run the system on ROS 1 (one process per module)")
+    sub = ros.add_subparsers(dest="ros_command", metavar="ROS_COMMAND", required=True)
+
+    up = sub.add_parser("up", help="start every module as its own ROS node; Ctrl-C stops all")
+    _master_options(up)
+    up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
+    up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
+    up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
+    _node_options(up)
+    up.set_defaults(func=_up)
+
+    node = sub.add_parser("node", help="run one module of the catalog as a ROS node")
+    node.add_argument("module", help="module name, e.g. controller, idle, base")
+    _master_options(node)
+    _node_options(node)
+    node.set_defaults(func=_node)
+
+    gen = sub.add_parser("genmsgs", help="generate the cyborg_controller Python message types")
+    gen.add_argument("--check", action="store_true", help="fail if the committed files are stale")
+    gen.set_defaults(func=_genmsgs)
+
+    env = sub.add_parser("env", help="print the ROS_PACKAGE_PATH export for rosmsg/roslaunch")
+    env.set_defaults(func=_env)
+
+    scen = sub.add_parser(
+        "scenario", help="run a thesis scenario (A-D) with every module its own ROS process"
+    )
+    scen.add_argument("name", metavar="A|B|C|D")
+    scen.add_argument("--master", metavar="URI", help="ROS master (started when none runs)")
+    scen.add_argument("--speed", type=float, default=10.0, help="simulated seconds per second")
+    scen.add_argument("--seed", type=int, default=0)
+    scen.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    scen.set_defaults(func=_scenario)
+
+    clock = sub.add_parser("clock", help="publish a simulated /clock")
+    clock.add_argument("--speed", type=float, default=1.0, help="0: held until set_speed")
+    clock.add_argument("--start", type=float, help="start, seconds since the epoch (default now)")
+    clock.set_defaults(func=_clock)
+
+
+def _node_args(args: argparse.Namespace) -> list[str]:
+    out = ["--seed", str(args.seed)]
+    if args.behaviour:
+        out += ["--behaviour", args.behaviour]
+    if args.map:
+        out += ["--map", args.map]
+    return out
+
+
+def _up(args: argparse.Namespace) -> int:
+    from cyborg.middleware.ros.launcher import RosLauncher
+
+    if not args.speed > 0:
+        raise CyborgError(f"--speed must be positive, got {args.speed}")
+    start = None
+    if args.start:
+        try:
+            start = dt.datetime.fromisoformat(args.start).timestamp()
+        except ValueError as exc:
+            raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
+    modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
+    launcher = RosLauncher(
+        master_uri=args.master,
+        sim_time=args.sim_time,
+        speed=args.speed,
+        start_time=start,
+        modules=modules,
+        node_args=_node_args(args),
+    )
+    try:
+        launcher.start()
+        print(f"cyborg: {len(launcher.children)} nodes on {launcher.uri}; Ctrl-C stops them")
+        launcher.wait()
+    finally:
+        launcher.stop()
+    return 0
+
+
+def _node(args: argparse.Namespace) -> int:
+    from cyborg.middleware.ros.module_runner import make_config, run_module
+
+    return run_module(
+        args.module,
+        make_config(args.behaviour, args.map, args.seed),
+        master_uri=args.master,
+        sim_time=True if args.sim_time else None,
+    )
+
+
+def _genmsgs(args: argparse.Namespace) -> int:
+    from cyborg.middleware.ros.genmsgs import GenerationError, check, generate
+
+    try:
+        paths = check() if args.check else generate()
+    except GenerationError as exc:
+        raise CyborgError(str(exc)) from exc
+    for path in paths:
+        print(f"{'out of date' if args.check else 'wrote'}: {path}")
+    if args.check and paths:
+        raise CyborgError(f"{len(paths)} generated file(s) out of date: run `cyborg ros genmsgs`")
+    return 0
+
+
+def _env(args: argparse.Namespace) -> int:
+    from cyborg.middleware.ros.launcher import overlay_dir
+    from cyborg.middleware.ros.overlay import build_overlay, package_path
+
+    print(f"export ROS_PACKAGE_PATH={package_path(build_overlay(overlay_dir()))}")
+    return 0
+
+
+def _scenario(args: argparse.Namespace) -> int:
+    import json
+    import logging
+    import sys
+
+    from cyborg.cli.demo_view import format_record
+    from cyborg.middleware.ros.scenarios import run_scenario_ros
+
+    if not getattr(args, "verbose", 0):
+        logging.getLogger("cyborg").setLevel(logging.ERROR)
+        logging.getLogger("rospy").setLevel(logging.ERROR)
+    result = run_scenario_ros(args.name, seed=args.seed, speed=args.speed, master_uri=args.master)
+    if args.json:
+        json.dump(result.to_json(), sys.stdout)
+        sys.stdout.write("\n")
+        return 0 if result.passed else 1
+    print(f"scenario {result.name} over ROS: {result.title}")
+    for record in result.trace:
+        line = format_record(record)
+        if line is not None:
+            print("  " + line)
+    print(f"expected transitions found in order: {result.found} of {len(result.expected)}")
+    for check in result.checks:
+        print(f"  [{'ok' if check.passed else 'FAILED'}] {check.name}")
+    verdict = "PASSED" if result.passed else "FAILED"
+    print(f"{verdict} in {result.wall_seconds:.1f} s ({result.sim_seconds:.0f} s simulated)")
+    return 0 if result.passed else 1
+
+
+def _clock(args: argparse.Namespace) -> int:
+    from cyborg.middleware.ros.clock_publisher import run_clock
+
+    if not args.speed >= 0:
+        raise CyborgError(f"--speed must not be negative, got {args.speed}")
+    run_clock(time.time() if args.start is None else args.start, args.speed)
+    return 0

@@ -1,0 +1,90 @@
+"""The simulated clock of a ROS system: publishes `/clock` for `use_sim_time` nodes.
+
+`cyborg ros up --sim-time` runs it as the node `cyborg_clock`. Simulated time
+starts at `start` and runs `speed` times as fast as wall time, published at
+`rate` Hz. `std_msgs/Float64` on `/cyborg_clock/set_time` (seconds since the
+epoch) jumps the clock (nodes' periodic timers then catch up on the ticks
+they missed); on `/cyborg_clock/set_speed` it changes the speed (0 holds the
+clock: a scenario starts it once every node is up).
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+import time
+from typing import Any
+
+SET_TIME_TOPIC = "/cyborg_clock/set_time"
+SET_SPEED_TOPIC = "/cyborg_clock/set_speed"
+
+
+class SimulatedClock:
+    """Simulated seconds = start + speed * elapsed wall time; speed 0 holds the clock."""
+
+    def __init__(self, start: float, speed: float = 1.0) -> None:
+        if not speed >= 0:
+            raise ValueError(f"clock speed must not be negative, got {speed!r}")
+        self.speed = speed
+        self._lock = threading.Lock()
+        self._base_sim = start
+        self._base_wall = time.monotonic()
+
+    def now(self) -> float:
+        with self._lock:
+            return self._base_sim + (time.monotonic() - self._base_wall) * self.speed
+
+    def jump(self, to: float) -> None:
+        with self._lock:
+            self._base_sim = to
+            self._base_wall = time.monotonic()
+
+    def set_speed(self, speed: float) -> None:
+        if not speed >= 0:
+            return
+        now = self.now()
+        with self._lock:
+            self._base_sim, self._base_wall, self.speed = now, time.monotonic(), speed
+
+
+def run_clock(start: float, speed: float = 1.0, rate: float = 100.0) -> None:
+    """Publish `/clock` until SIGTERM/SIGINT (rospy's own signal handling ends it)."""
+    import rospy
+    from rosgraph_msgs.msg import Clock
+    from std_msgs.msg import Float64
+
+    rospy.init_node("cyborg_clock", disable_signals=True)
+    for sig in (signal.SIGTERM, signal.SIGINT):
+        signal.signal(sig, lambda *_: rospy.signal_shutdown("clock stopped"))
+    clock = SimulatedClock(start, speed)
+    pub = rospy.Publisher("/clock", Clock, queue_size=10, tcp_nodelay=True)
+
+    def on_set(msg: Any) -> None:
+        clock.jump(float(msg.data))
+
+    def on_speed(msg: Any) -> None:
+        clock.set_speed(float(msg.data))
+
+    rospy.Subscriber(SET_TIME_TOPIC, Float64, on_set, queue_size=10, tcp_nodelay=True)
+    rospy.Subscriber(SET_SPEED_TOPIC, Float64, on_speed, queue_size=10, tcp_nodelay=True)
+    period = 1.0 / rate
+    while not rospy.is_shutdown():
+        pub.publish(Clock(clock=rospy.Time.from_sec(clock.now())))
+        time.sleep(period)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry of the overlay's `cyborg_clock` script (roslaunch's ROS arguments are skipped)."""
+    import argparse
+    import sys
+
+    parser = argparse.ArgumentParser(prog="cyborg_clock")
+    parser.add_argument("--speed", type=float, default=1.0, help="0: held until set_speed")
+    parser.add_argument("--start", type=float, help="seconds since the epoch (default: now)")
+    args = parser.parse_args([a for a in (sys.argv[1:] if argv is None else argv) if ":=" not in a])
+    run_clock(time.time() if args.start is None else args.start, args.speed)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

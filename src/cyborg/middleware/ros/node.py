@@ -1,0 +1,305 @@
+"""The node API on ROS 1: one process, one rospy node, one asyncio loop.
+
+rospy allows one `init_node` per process, so `RosProcess` is created once per
+process and owns the single `RosNode`. Everything rospy delivers on its threads
+(messages, service requests, action traffic, `/clock`) is handed to the loop
+with `call_soon_threadsafe`, so module code runs exactly as on the embedded
+middleware. Parameters live on the ROS parameter server.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import logging
+import os
+import random
+import signal
+import zlib
+from collections.abc import Callable, Coroutine
+from typing import Any, TypeVar
+
+from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
+from cyborg.middleware.ros.clock import SimTimeLoop, follow_clock, make_clock
+from cyborg.middleware.ros.services import RosServiceServer, call_service
+from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
+from cyborg.middleware.ros.wall_ticker import WallTicker
+from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
+from cyborg.node.actions import ExecuteCallback
+from cyborg.node.api import (
+    _MISSING,
+    ActionClient,
+    ActionServer,
+    MessageCallback,
+    Node,
+    Publisher,
+    ServiceServer,
+    Subscription,
+)
+from cyborg.node.names import is_valid_name, resolve
+
+M = TypeVar("M", bound=Message)
+T = TypeVar("T")
+
+_PROCESS: Any = None
+"""The process's RosProcess once rospy.init_node ran (there can be only one)."""
+
+
+class RosUnavailable(RuntimeError):
+    """ROS is not installed here, or no master answers at the URI."""
+
+
+def ros_installed() -> bool:
+    try:
+        import actionlib_msgs.msg  # noqa: F401
+        import rosgraph  # noqa: F401
+        import rospy  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def master_online(uri: str | None = None) -> bool:
+    import rosgraph
+
+    return bool(rosgraph.is_master_online(uri))
+
+
+class RosNode(Node):
+    """The one node of a ROS process."""
+
+    def __init__(self, process: RosProcess, name: str, seed: int) -> None:
+        super().__init__()
+        self.process = process
+        self.name = name
+        self.namespace = "/" + name.strip("/").rpartition("/")[0]
+        self.clock = make_clock(process.loop)
+        self.log = logging.getLogger(f"cyborg.node.{name.strip('/').replace('/', '.')}")
+        self.random = random.Random((seed << 32) ^ zlib.crc32(name.encode()))
+        self._closables: list[Any] = []
+        self.ticker = WallTicker(self.call_threadsafe)
+        """Wall-time periodic callbacks (heartbeats, liveness), on this node's loop."""
+
+    @property
+    def loop(self) -> asyncio.AbstractEventLoop:
+        return self.process.loop
+
+    def call_threadsafe(self, callback: Callable[..., Any], *args: Any) -> None:
+        """Run `callback(*args)` on the loop, from any thread; dropped once the loop closed."""
+        try:
+            self.loop.call_soon_threadsafe(self._guarded_call, callback, args)
+        except RuntimeError:
+            pass  # the loop is closed: the process is ending
+
+    def _guarded_call(self, callback: Callable[..., Any], args: tuple[Any, ...]) -> None:
+        if self._closed:
+            return
+        try:
+            callback(*args)
+        except Exception:
+            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
+
+    def resolve(self, name: str) -> str:
+        resolved = resolve(name, self.name, self.namespace)
+        if not is_valid_name(resolved):
+            raise ValueError(f"invalid graph name {name!r}")
+        return resolved
+
+    def _keep(self, thing: T) -> T:
+        self._closables.append(thing)
+        return thing
+
+    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
+        return self._keep(RosPublisher(self, self.resolve(topic), msg_type, latch))
+
+    def subscribe(
+        self,
+        topic: str,
+        msg_type: type[M],
+        callback: MessageCallback[M],
+        *,
+        queue_size: int = 100,
+    ) -> Subscription:
+        return self._keep(
+            RosSubscription(self, self.resolve(topic), msg_type, callback, queue_size)
+        )
+
+    def serve(
+        self, name: str, srv_type: type[ServiceSpec], handler: Callable[[Any], Any]
+    ) -> ServiceServer:
+        return self._keep(RosServiceServer(self, self.resolve(name), srv_type, handler))
+
+    async def call(
+        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
+    ) -> Any:
+        return await call_service(self, self.resolve(name), srv_type, request, timeout)
+
+    def action_server(
+        self,
+        name: str,
+        action_type: type[ActionSpec],
+        execute: ExecuteCallback,
+        *,
+        cancel_by_task: bool = True,
+    ) -> ActionServer:
+        server = RosActionServer(self, self.resolve(name), action_type, execute, cancel_by_task)
+        return self._keep(server)
+
+    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
+        return self._keep(RosActionClient(self, self.resolve(name), action_type))
+
+    def get_param(self, name: str, default: Any = _MISSING) -> Any:
+        import rospy
+
+        resolved = self.resolve(name)
+        try:
+            return rospy.get_param(resolved)
+        except KeyError:
+            if default is _MISSING:
+                raise KeyError(resolved) from None
+            return default
+
+    def set_param(self, name: str, value: Any) -> None:
+        import rospy
+
+        rospy.set_param(self.resolve(name), value)
+
+    def delete_param(self, name: str) -> None:
+        import rospy
+
+        with contextlib.suppress(KeyError):
+            rospy.delete_param(self.resolve(name))
+
+    def _close_transport(self) -> None:
+        self.ticker.stop()
+        for thing in reversed(self._closables):
+            try:
+                thing.close()
+            except Exception as exc:  # rospy may already be shutting down
+                self.log.debug("close of %r failed: %r", thing, exc)
+        self._closables.clear()
+
+
+class RosProcess:
+    """rospy's node for this process plus the asyncio loop its callbacks run on.
+
+    `sim_time=None` follows the parameter server's `/use_sim_time`; True sets it
+    (and follows `/clock`), False forces wall time.
+    """
+
+    def __init__(
+        self,
+        node_name: str,
+        *,
+        master_uri: str | None = None,
+        sim_time: bool | None = None,
+        seed: int = 0,
+        master_timeout: float = 5.0,
+        clock_timeout: float = 30.0,
+    ) -> None:
+        global _PROCESS
+        if _PROCESS is not None:
+            raise RuntimeError(
+                f"this process is already the ROS node {_PROCESS.node_name}: rospy allows one "
+                "node per process"
+            )
+        if not ros_installed():
+            raise RosUnavailable(
+                "ROS 1 is not installed (apt-get install python3-rospy python3-actionlib ...; "
+                "see docs/ros.md)"
+            )
+        import rosgraph
+        import rospy
+
+        if master_uri:
+            os.environ["ROS_MASTER_URI"] = master_uri
+        uri = rosgraph.get_master_uri()
+        if not _wait_master(uri, master_timeout):
+            raise RosUnavailable(f"no ROS master answers at {uri}")
+        if sim_time:
+            rosgraph.Master("/cyborg_setup", master_uri=uri).setParam("/use_sim_time", True)
+        rospy.init_node(node_name, disable_signals=True)
+        _PROCESS = self
+        self.node_name = rospy.get_name()
+        simulated = bool(rospy.get_param("/use_sim_time", False)) if sim_time is None else sim_time
+        self.loop: asyncio.AbstractEventLoop
+        self._clock_sub: Any = None
+        if simulated:
+            loop = SimTimeLoop()
+            self.loop = loop
+            self._clock_sub = follow_clock(loop)
+            if not loop.ticking.wait(clock_timeout):
+                # starting at time 0 and jumping to the first stamp later would make every
+                # periodic timer race through the ticks in between: refuse instead
+                rospy.signal_shutdown("no /clock")
+                raise RosUnavailable(
+                    f"use_sim_time is set but nothing published /clock within "
+                    f"{clock_timeout:.0f} s (start `cyborg ros clock` or a simulator)"
+                )
+        else:
+            self.loop = asyncio.new_event_loop()
+        self.node = RosNode(self, rospy.get_name(), seed)
+        self._stopping = False
+
+    @property
+    def simulated(self) -> bool:
+        return isinstance(self.loop, SimTimeLoop)
+
+    def run(self, coro: Coroutine[Any, Any, T]) -> T:
+        return self.loop.run_until_complete(coro)
+
+    def run_for(self, seconds: float) -> None:
+        self.loop.run_until_complete(asyncio.sleep(seconds))
+
+    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
+        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
+
+    def run_forever(self) -> None:
+        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+                self.loop.add_signal_handler(sig, self.stop)
+        try:
+            self.loop.run_forever()
+        finally:
+            self.shutdown()
+
+    def stop(self) -> None:
+        self.loop.call_soon_threadsafe(self.loop.stop)
+
+    def shutdown(self) -> None:
+        """Close the node, let cancellations run, stop rospy and close the loop."""
+        if self._stopping:
+            return
+        self._stopping = True
+        import rospy
+
+        self.node.shutdown()
+        if not self.loop.is_running():
+            for _ in range(2):  # tasks started while others were cancelled get a second round
+                pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
+                for task in pending:
+                    task.cancel()
+                if pending:
+                    self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+        if self._clock_sub is not None:
+            self._clock_sub.unregister()
+        rospy.signal_shutdown("cyborg node shut down")
+        if not self.loop.is_running():
+            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
+            self.loop.close()
+        # _PROCESS stays set: rospy refuses a second init_node in this process
+
+
+def _wait_master(uri: str, timeout: float) -> bool:
+    import time
+
+    import rosgraph
+
+    deadline = time.monotonic() + timeout
+    while True:
+        if rosgraph.is_master_online(uri):
+            return True
+        if time.monotonic() >= deadline:
+            return False
+        time.sleep(0.05)

@@ -1,0 +1,180 @@
+"""The thesis's scenarios over ROS: every module its own process, on simulated time.
+
+`RosScenarioHandle` implements `cyborg.scenarios.handle.ScenarioHandle` on a
+`RosLauncher` (`/clock` from `cyborg_clock`, `use_sim_time` for every node):
+this process is the node `cyborg_scenario`, which records with the same
+`Recorder` the embedded launcher uses and talks like a user (`/text_from_speech`,
+`register_event`, ...). The clock is held at the scenario's start time until
+every node has registered with the master, then runs at `speed` simulated
+seconds per second, so slow process start-up costs no simulated time.
+
+Limits: `set_time` jumps `/clock` for every node (periodic timers catch up on
+the ticks they skipped); a run is not repeatable tick for tick, since the
+processes are scheduled by the operating system.
+"""
+
+from __future__ import annotations
+
+import datetime as dt
+import tempfile
+import time
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.errors import CyborgError
+from cyborg.launch.catalog import MODULES
+from cyborg.launch.recorder import Recorder
+from cyborg.middleware.ros.clock_publisher import SET_SPEED_TOPIC, SET_TIME_TOPIC
+from cyborg.middleware.ros.launcher import RosLauncher
+from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+from cyborg.msgs.cyborg_controller import EmotionalFeedback
+from cyborg.msgs.std_msgs import Float64, String
+from cyborg.scenarios.handle import ScenarioHandle
+
+DEFAULT_SPEED = 10.0
+STARTUP_TIMEOUT = 90.0
+"""Wall seconds every node gets to register with the master."""
+
+
+class RosScenarioHandle(ScenarioHandle):
+    def __init__(self, launcher: RosLauncher, speed: float = DEFAULT_SPEED) -> None:
+        self.launcher = launcher
+        self.speed = speed
+        try:
+            self.process = RosProcess("cyborg_scenario", master_uri=launcher.uri, sim_time=True)
+        except RosUnavailable as exc:
+            raise CyborgError(str(exc)) from exc
+        node = self.process.node
+        self.recorder = Recorder(node)
+        self.recorder.start_clock()
+        self.transitions = self.recorder.transitions
+        self.utterances = self.recorder.utterances
+        self.emotions = self.recorder.emotions
+        self.poses = self.recorder.poses
+        self._text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+        self._event = node.publisher(topics.REGISTER_EVENT, String)
+        self._set_emotion = node.publisher(topics.SET_EMOTIONAL_STATE, String)
+        self._set_values = node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback)
+        self._clock_time = node.publisher(SET_TIME_TOPIC, Float64)
+        self._clock_speed = node.publisher(SET_SPEED_TOPIC, Float64)
+
+    def start(self, modules: list[str], timeout: float = STARTUP_TIMEOUT) -> None:
+        """Wait (wall time) until every module's node and our publishers are connected,
+        then let the clock run."""
+        import rosgraph
+
+        master = rosgraph.Master("/cyborg_scenario", master_uri=self.launcher.uri)
+        wanted = {f"/{MODULES[name].node_name}" for name in modules}
+        deadline = time.monotonic() + timeout
+        ours = (self._text, self._event, self._set_emotion, self._clock_speed)
+        while True:
+            publishers, subscribers, _ = master.getSystemState()
+            nodes = {n for _, names in publishers + subscribers for n in names}
+            listeners = {topic: len(names) for topic, names in subscribers}
+            # every subscriber the master knows of is connected to our publishers
+            connected = all(
+                pub.subscriber_count() >= max(1, listeners.get(pub.topic, 0)) for pub in ours
+            )
+            if wanted <= nodes and connected:
+                break
+            dead = [c.name for c in self.launcher.dead()]
+            if dead:
+                raise CyborgError(f"module(s) {', '.join(dead)} exited during start-up")
+            if time.monotonic() > deadline:
+                missing = ", ".join(sorted(wanted - nodes)) or "connections"
+                raise CyborgError(f"the system did not come up within {timeout:.0f} s: {missing}")
+            time.sleep(0.1)
+        time.sleep(1.0)  # subscriptions between the nodes settle (wall time: the clock is held)
+        self._clock_speed.publish(Float64(self.speed))
+
+    # -- ScenarioHandle ----------------------------------------------------------
+    def say(self, text: str) -> None:
+        self._text.publish(String(text))
+
+    def send_event(self, name: str) -> None:
+        self._event.publish(String(name))
+
+    def set_time(self, when: dt.datetime) -> None:
+        self._clock_time.publish(Float64(when.timestamp()))
+
+    def set_emotion(self, name: str) -> None:
+        self._set_emotion.publish(String(name))
+
+    def run_for(self, seconds: float) -> None:
+        self.process.run_for(seconds)
+
+    def run_until(self, predicate: Callable[[], bool], timeout: float) -> bool:
+        return self.process.run_until(predicate, timeout, poll=0.05)
+
+    @property
+    def state(self) -> str:
+        return self.recorder.state
+
+    @property
+    def emotion(self) -> str:
+        return self.recorder.emotion
+
+    def now(self) -> float:
+        return self.process.node.now()
+
+    def close(self) -> None:
+        self.process.shutdown()
+
+
+def run_scenario_ros(
+    name: str, seed: int = 0, speed: float = DEFAULT_SPEED, master_uri: str | None = None
+) -> Any:
+    """Run scenario `name` with every module in its own process; a ScenarioResult."""
+    from cyborg.launch.embedded import ordered_modules
+    from cyborg.scenarios.runner import ScenarioResult, judge, prepare_home, scenario
+
+    spec = scenario(name)
+    if not speed > 0:
+        raise CyborgError(f"speed must be positive, got {speed}")
+    started = time.perf_counter()
+    modules = [s.name for s in ordered_modules()]
+    with tempfile.TemporaryDirectory(prefix="cyborg-ros-scenario-") as tmp:
+        home = Path(tmp)
+        prepare_home(home, spec)
+        start = (spec.start or dt.datetime.now()).timestamp()
+        launcher = RosLauncher(
+            master_uri=master_uri,
+            sim_time=True,
+            speed=0.0,  # held until every node is up
+            start_time=start,
+            node_args=["--seed", str(seed)],
+            home=home,
+        )
+        trace: list[dict[str, Any]] = []
+        try:
+            launcher.start()
+            handle = RosScenarioHandle(launcher, speed)
+            try:
+                handle.recorder.listen(
+                    lambda r: trace.append(r) if r["kind"] not in ("pose", "decision") else None
+                )
+                handle.start(modules)
+                begin = handle.now()
+                handle.run_for(0.1)
+                spec.script(handle)
+                handle.run_for(1.0)
+                passed, found, checks = judge(spec, handle)
+                sim = handle.now() - begin
+            finally:
+                handle.close()
+        finally:
+            launcher.stop()
+    return ScenarioResult(
+        spec.name,
+        spec.title,
+        passed,
+        spec.expected,
+        found,
+        checks,
+        round(sim, 1),
+        round(time.perf_counter() - started, 2),
+        seed,
+        trace,
+    )

@@ -1,0 +1,131 @@
+"""Topics over rospy: publishers, and subscriptions delivered on the node's asyncio loop.
+
+rospy calls subscribers on its own threads; each subscription hands messages
+to the loop through a bounded queue (oldest dropped, counted) and one
+`call_soon_threadsafe` per batch, so module callbacks run on the loop exactly
+as on the embedded middleware. The sender is the connection header's
+`callerid`. Subscribers ask for `tcp_nodelay` (no delayed-ACK tails).
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import deque
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from cyborg.middleware.ros.convert import from_ros, ros_class, to_ros
+from cyborg.msgs.base import Message, MessageError
+from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
+
+if TYPE_CHECKING:
+    from cyborg.middleware.ros.node import RosNode
+
+M = TypeVar("M", bound=Message)
+
+
+def sender_of(ros_msg: Any) -> str:
+    """The publishing node of a received genpy message (rospy sets the header)."""
+    header = getattr(ros_msg, "_connection_header", None) or {}
+    return str(header.get("callerid", ""))
+
+
+class RosPublisher(Publisher[M]):
+    def __init__(self, node: RosNode, topic: str, msg_type: type[M], latch: bool) -> None:
+        import rospy
+
+        self.topic = topic
+        self.msg_type = msg_type
+        self._node = node
+        self._pub = rospy.Publisher(topic, ros_class(msg_type._type), latch=latch, queue_size=100)
+        self._closed = False
+
+    def publish(self, msg: M) -> None:
+        if self._closed or self._node.closed:
+            raise RuntimeError(f"publisher on {self.topic} is closed")
+        if not isinstance(msg, self.msg_type):
+            raise MessageError(
+                f"{self.topic} carries {self.msg_type._type}, not {type(msg).__name__}"
+            )
+        self._pub.publish(to_ros(msg))
+
+    def subscriber_count(self) -> int:
+        return int(self._pub.get_num_connections())
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._pub.unregister()
+
+
+class RosSubscription(Subscription):
+    def __init__(
+        self,
+        node: RosNode,
+        topic: str,
+        msg_type: type[Message],
+        callback: MessageCallback[Any],
+        queue_size: int,
+    ) -> None:
+        import rospy
+
+        self.topic = topic
+        self._node = node
+        self._msg_type = msg_type
+        self._callback = callback
+        self._queue_size = max(1, queue_size)
+        self._queue: deque[tuple[Message, MessageInfo]] = deque()
+        self._lock = threading.Lock()
+        self._scheduled = False
+        self._dropped = 0
+        self._closed = False
+        self._sub = rospy.Subscriber(
+            topic,
+            ros_class(msg_type._type),
+            self._on_ros,
+            queue_size=self._queue_size,
+            tcp_nodelay=True,
+        )
+
+    @property
+    def dropped(self) -> int:
+        return self._dropped
+
+    def _on_ros(self, ros_msg: Any) -> None:  # a rospy thread
+        if self._closed:
+            return
+        try:
+            msg = from_ros(ros_msg, self._msg_type)
+        except (MessageError, TypeError, ValueError) as exc:
+            self._node.log.warning("%s: dropped a malformed message: %s", self.topic, exc)
+            return
+        info = MessageInfo(sender_of(ros_msg), self.topic, self._node.clock.now())
+        with self._lock:
+            if len(self._queue) >= self._queue_size:
+                self._queue.popleft()
+                self._dropped += 1
+                if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
+                    self._node.log.warning(
+                        "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
+                    )
+            self._queue.append((msg, info))
+            if self._scheduled:
+                return
+            self._scheduled = True
+        self._node.call_threadsafe(self._drain)
+
+    def _drain(self) -> None:  # the loop
+        with self._lock:
+            batch = list(self._queue)
+            self._queue.clear()
+            self._scheduled = False
+        for msg, info in batch:
+            if self._closed:
+                return
+            self._node.run_callback(self._callback, msg, info)
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._sub.unregister()
+            with self._lock:
+                self._queue.clear()

@@ -1,0 +1,3 @@
+# ruff: noqa
+# fmt: off
+from ._EmotionalStateService import *

@@ -1,0 +1,106 @@
+"""Peer nodes for the ROS tests, each run as its own process: `peers.py KIND [ARGS]`.
+
+- `echo [--sim-time]`: our adapter; republishes `/peer/in` on `/peer/out` as "<sender>|<data>",
+  serves `/peer/srv` and the action `/peer/act` (succeeds after the goal's
+  `event` seconds, a float; honours cancel), and `/peer/now` answers node.now().
+- `stock_server`: stock actionlib SimpleActionServer on `/stock/act` (same behaviour).
+- `stock_client URI_OF_ACTION`: stock SimpleActionClient; sends one goal to the
+  action, prints `RESULT <state> <status> <message>` and exits.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import sys
+import threading
+
+
+def echo(*flags: str) -> None:
+    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.msgs.cyborg_controller import (
+        EmotionalStateService,
+        EmotionalStateServiceResponse,
+        StateMachineAction,
+        StateMachineResult,
+    )
+    from cyborg.msgs.std_msgs import String
+
+    process = RosProcess("cyborg_peer", sim_time=True if "--sim-time" in flags else None)
+    node = process.node
+    out = node.publisher("/peer/out", String)
+    node.subscribe("/peer/in", String, lambda m, i: out.publish(String(f"{i.sender}|{m.data}")))
+
+    def answer(request: EmotionalStateService.Request) -> EmotionalStateServiceResponse:
+        if request.nothing == "fail":
+            raise ValueError("asked to fail")
+        return EmotionalStateServiceResponse(f"echo:{request.nothing}", 0.25, -0.5, 0.0)
+
+    node.serve("/peer/srv", EmotionalStateService, answer)
+    node.serve(
+        "/peer/now",
+        EmotionalStateService,
+        lambda r: EmotionalStateServiceResponse(repr(node.now()), 0.0, 0.0, 0.0),
+    )
+
+    async def execute(goal: object) -> StateMachineResult:
+        seconds = float(goal.goal.event or 0)  # type: ignore[attr-defined]
+        await asyncio.sleep(seconds)
+        return StateMachineResult("succeeded", f"after {seconds}")
+
+    node.action_server("/peer/act", StateMachineAction, execute)
+    ticks = node.publisher("/peer/tick", String)
+    node.every(1.0, lambda: ticks.publish(String(repr(node.now()))))
+    print("READY", flush=True)
+    process.run_forever()
+
+
+def stock_server() -> None:
+    import actionlib
+    import rospy
+
+    from cyborg_controller.msg import StateMachineAction, StateMachineResult
+
+    rospy.init_node("stock_peer")
+    server: actionlib.SimpleActionServer
+
+    def execute(goal: object) -> None:
+        seconds = float(goal.event or 0)  # type: ignore[attr-defined]
+        preempted = threading.Event()
+        server.register_preempt_callback(preempted.set)
+        if preempted.wait(seconds) or server.is_preempt_requested():
+            server.set_preempted(StateMachineResult("preempted", ""))
+        else:
+            server.set_succeeded(StateMachineResult("succeeded", f"after {seconds}"))
+
+    server = actionlib.SimpleActionServer("/stock/act", StateMachineAction, execute, False)
+    server.start()
+    print("READY", flush=True)
+    rospy.spin()
+
+
+def stock_client(action: str) -> None:
+    import actionlib
+    import rospy
+
+    from cyborg_controller.msg import StateMachineAction, StateMachineGoal
+
+    rospy.init_node("stock_client_peer")
+    client = actionlib.SimpleActionClient(action, StateMachineAction)
+    if not client.wait_for_server(rospy.Duration(10)):
+        print("RESULT no-server", flush=True)
+        return
+    client.send_goal(StateMachineGoal("idle", "0.05", "test", "EXECUTE"))
+    finished = client.wait_for_result(rospy.Duration(10))
+    result = client.get_result()
+    print(
+        "RESULT",
+        client.get_state() if finished else "timeout",
+        getattr(result, "status", ""),
+        getattr(result, "message", ""),
+        flush=True,
+    )
+
+
+if __name__ == "__main__":
+    kind, *rest = sys.argv[1:]
+    {"echo": echo, "stock_server": stock_server, "stock_client": stock_client}[kind](*rest)

@@ -1,0 +1,242 @@
+"""The node API on a real rosmaster: topics, parameters, services and actions,
+within this process and across processes, and interoperation with stock actionlib."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import re
+import signal
+import time
+from typing import Any
+
+import pytest
+
+from cyborg.middleware.ros.actions import STATUS_TIMEOUT
+from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.msgs.cyborg_controller import (
+    EmotionalStateService,
+    StateMachineAction,
+    StateMachineGoal,
+    StateMachineResult,
+)
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo, ServiceError, ServiceUnavailable
+
+pytestmark = pytest.mark.ros
+
+
+def wait_ready(peer: Any, timeout: float = 15.0) -> None:
+    deadline = time.monotonic() + timeout
+    while "READY" not in peer.output():
+        assert peer.proc.poll() is None, peer.output()
+        assert time.monotonic() < deadline, f"peer not ready: {peer.output()}"
+        time.sleep(0.05)
+
+
+def test_publisher_identity_and_latching(ros: Any) -> None:
+    node = ros.node
+    pub = node.publisher("/latched_topic", String, latch=True)
+    pub.publish(String("first"))
+    pub.publish(String("last"))
+    got: list[tuple[String, MessageInfo]] = []
+    sub = node.subscribe("/latched_topic", String, lambda m, i: got.append((m, i)))
+    try:
+        assert ros.run_until(lambda: bool(got), 5.0)
+        ros.run_for(0.1)
+        assert [m.data for m, _ in got] == ["last"]
+        assert got[0][1].sender == "/cyborg_test"
+        assert got[0][1].topic == "/latched_topic"
+    finally:
+        sub.close()
+        pub.close()
+
+
+def test_a_slow_subscriber_drops_the_oldest(ros: Any) -> None:
+    node = ros.node
+    got: list[str] = []
+    sub = node.subscribe("/burst", String, lambda m, i: got.append(m.data), queue_size=5)
+    pub = node.publisher("/burst", String)
+    try:
+        assert ros.run_until(lambda: pub.subscriber_count() > 0, 5.0)
+        for i in range(200):
+            pub.publish(String(str(i)))
+        time.sleep(0.5)  # the loop is not running: messages pile up on rospy's side
+        assert ros.run_until(lambda: "199" in got, 5.0)
+        assert len(got) < 200
+        assert sub.dropped > 0  # dropped on our side, counted
+        assert got == sorted(got, key=int)  # the newest kept, in order
+    finally:
+        sub.close()
+        pub.close()
+
+
+def test_parameters_live_on_the_parameter_server(ros: Any) -> None:
+    import rospy
+
+    node = ros.node
+    node.set_param("/state_resources", {"speaker": ["cyborg_music"]})
+    assert rospy.get_param("/state_resources") == {"speaker": ["cyborg_music"]}
+    assert node.get_param("/state_resources") == {"speaker": ["cyborg_music"]}
+    node.delete_param("/state_resources")
+    node.delete_param("/state_resources")  # deleting twice is fine
+    assert node.get_param("/state_resources", None) is None
+    with pytest.raises(KeyError):
+        node.get_param("/state_resources")
+    node.set_param("~private", 3)
+    assert rospy.get_param("/cyborg_test/private") == 3
+
+
+def test_topics_and_services_across_processes(ros: Any, peers: Any) -> None:
+    node = ros.node
+    wait_ready(peers.start("echo"))
+    got: list[tuple[String, MessageInfo]] = []
+    node.subscribe("/peer/out", String, lambda m, i: got.append((m, i)))
+    pub = node.publisher("/peer/in", String)
+    assert ros.run_until(lambda: pub.subscriber_count() > 0, 10.0)
+
+    async def ping() -> None:
+        while not got:
+            pub.publish(String("ping"))
+            await asyncio.sleep(0.1)
+
+    ros.run(asyncio.wait_for(ping(), 10.0))
+    assert got[0][0].data == "/cyborg_test|ping"
+    assert got[0][1].sender == "/cyborg_peer"
+
+    request = EmotionalStateService.Request
+    answer = ros.run(node.call("/peer/srv", EmotionalStateService, request("x")))
+    assert answer.emotional_state == "echo:x"
+    assert answer.current_arousal == -0.5
+    with pytest.raises(ServiceError, match="failed"):
+        ros.run(node.call("/peer/srv", EmotionalStateService, request("fail")))
+    started = time.monotonic()
+    with pytest.raises(ServiceUnavailable):
+        ros.run(node.call("/no/such", EmotionalStateService, request(), 0.3))
+    assert time.monotonic() - started < 3.0
+
+
+def test_actions_succeed_preempt_and_are_lost_with_their_server(ros: Any, peers: Any) -> None:
+    node = ros.node
+    peer = peers.start("echo")
+    wait_ready(peer)
+    client = node.action_client("/peer/act", StateMachineAction)
+    assert ros.run(client.wait_for_server(10.0))
+
+    done = client.send_goal(StateMachineGoal("a", "0.05", "b"))
+    assert ros.run(done.wait_done(5.0))
+    assert done.status is GoalStatus.SUCCEEDED
+    assert done.result == StateMachineResult("succeeded", "after 0.05")
+    assert done.was_active
+
+    long = client.send_goal(StateMachineGoal("a", "30", "b"))
+    assert ros.run(long.wait_active(5.0))
+    long.cancel()
+    assert ros.run(long.wait_done(5.0))
+    assert long.status is GoalStatus.PREEMPTED
+
+    running = client.send_goal(StateMachineGoal("a", "30", "b"))
+    assert ros.run(running.wait_active(5.0))
+    peer.stop()  # SIGTERM: the server aborts its goal on the way out
+    assert ros.run(running.wait_done(10.0))
+    assert (running.status, running.status_text) == (GoalStatus.ABORTED, "server shutting down")
+
+    peer = peers.start("echo")
+    wait_ready(peer)
+    assert ros.run(client.wait_for_server(10.0))
+    orphan = client.send_goal(StateMachineGoal("a", "30", "b"))
+    assert ros.run(orphan.wait_active(5.0))
+    os.killpg(peer.proc.pid, signal.SIGKILL)  # a crash: no goodbye
+    started = time.monotonic()
+    assert ros.run(orphan.wait_done(10.0))
+    assert orphan.status is GoalStatus.LOST
+    assert time.monotonic() - started < STATUS_TIMEOUT + 1.0
+    assert not client.server_available
+    client.close()
+
+
+def test_a_goal_to_a_missing_server_is_lost_at_once(ros: Any) -> None:
+    client = ros.node.action_client("/nobody/here", StateMachineAction)
+    assert not ros.run(client.wait_for_server(0.2))
+    goal = client.send_goal(StateMachineGoal())
+    assert ros.run(goal.wait_done(1.0))
+    assert goal.status is GoalStatus.LOST
+    client.close()
+
+
+def test_our_client_drives_a_stock_simple_action_server(ros: Any, peers: Any) -> None:
+    wait_ready(peers.start("stock_server"))
+    client = ros.node.action_client("/stock/act", StateMachineAction)
+    assert ros.run(client.wait_for_server(10.0))
+    done = client.send_goal(StateMachineGoal("a", "0.05", "b"))
+    assert ros.run(done.wait_done(5.0))
+    assert (done.status, done.result) == (
+        GoalStatus.SUCCEEDED,
+        StateMachineResult("succeeded", "after 0.05"),
+    )
+    first = client.send_goal(StateMachineGoal("a", "30", "b"))
+    assert ros.run(first.wait_active(5.0))
+    first.cancel()
+    assert ros.run(first.wait_done(5.0))
+    assert first.status is GoalStatus.PREEMPTED
+    client.close()
+
+
+def test_a_stock_simple_action_client_drives_our_server(ros: Any, peers: Any) -> None:
+    seen: list[str] = []
+
+    async def execute(goal: Any) -> StateMachineResult:
+        seen.append(goal.sender)
+        await asyncio.sleep(float(goal.goal.event))
+        return StateMachineResult("succeeded", goal.goal.current_state)
+
+    server = ros.node.action_server("/ours/act", StateMachineAction, execute)
+    try:
+        peer = peers.start("stock_client", "/ours/act")
+
+        def finished() -> bool:
+            return "RESULT" in peer.output()
+
+        assert ros.run_until(finished, 20.0), peer.output()
+        line = re.search(r"RESULT .*", peer.output())
+        assert line is not None
+        assert line.group(0).split() == [
+            "RESULT",
+            str(int(GoalStatus.SUCCEEDED)),
+            "succeeded",
+            "test",
+        ]
+        assert seen == ["/stock_client_peer"]
+    finally:
+        server.close()
+
+
+def test_simulated_time_follows_clock(ros: Any, peers: Any) -> None:
+    import rospy
+    from rosgraph_msgs.msg import Clock
+
+    clock = rospy.Publisher("/clock", Clock, queue_size=10, latch=True)
+    clock.publish(Clock(clock=rospy.Time.from_sec(1000.0)))
+    ticks: list[float] = []
+    sub = ros.node.subscribe("/peer/tick", String, lambda m, i: ticks.append(float(m.data)))
+    try:
+        wait_ready(peers.start("echo", "--sim-time"))
+        request = EmotionalStateService.Request
+        now = ros.run(ros.node.call("/peer/now", EmotionalStateService, request()))
+        assert float(now.emotional_state) == 1000.0
+        started = time.monotonic()
+        stamp = 1000.0
+        while stamp < 1005.5:  # 5.5 simulated seconds in about half a wall second
+            stamp += 0.25
+            clock.publish(Clock(clock=rospy.Time.from_sec(stamp)))
+            ros.run_for(0.02)
+        assert ros.run_until(lambda: len(ticks) >= 5, 5.0), ticks
+        assert time.monotonic() - started < 3.0
+        assert all(1001.0 <= t <= 1005.5 for t in ticks), ticks
+        count = len(ticks)
+        ros.run_for(1.5)  # the clock stands still: so does the peer's timer
+        assert len(ticks) == count
+    finally:
+        sub.close()
+        clock.unregister()
+        rospy.set_param("/use_sim_time", False)

@@ -1,0 +1,197 @@
+"""Modules as separate ROS processes: `cyborg ros up`, `rostopic echo`, the plain-rospy example."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+import yaml
+
+from cyborg.msgs.cyborg_controller import SystemState
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo
+from tests.ros.conftest import REPO, free_port, ros_env, stop_group
+
+pytestmark = pytest.mark.ros
+STATE_CHANGE = "/cyborg_controller/state_change"
+GREETER = REPO / "examples" / "plain_rospy_module"
+
+
+def cyborg(*args: str) -> list[str]:
+    return [sys.executable, "-m", "cyborg.cli.main", *args]
+
+
+def behaviour_with_greeter(folder: Path) -> Path:
+    """The default behaviour plus the greeter's entry, as a user would write it."""
+    from cyborg.controller.behaviour.loader import default_behaviour_path
+
+    for path in default_behaviour_path().parent.glob("*.yaml"):
+        shutil.copy(path, folder / path.name)
+    root = folder / default_behaviour_path().name
+    doc = yaml.safe_load(root.read_text())
+    doc["include"].append(str(GREETER / "greeter.yaml"))
+    doc["states"]["idle"]["transitions"]["greeter_greet"] = "greeter"
+    root.write_text(yaml.safe_dump(doc))
+    return root
+
+
+def test_the_plain_rospy_module_plugs_in_with_a_behaviour_entry(
+    ros: Any, peers: Any, tmp_path: Path
+) -> None:
+    behaviour = behaviour_with_greeter(tmp_path)
+    peers.command(cyborg("ros", "node", "idle"))
+    peers.command([sys.executable, str(GREETER / "greeter.py"), "_duration:=0.3"])
+    peers.command(cyborg("ros", "node", "controller", "--behaviour", str(behaviour)))
+    node = ros.node
+    states: list[SystemState] = []
+    spoken: list[tuple[str, MessageInfo]] = []
+    subs = [
+        node.subscribe(
+            "/cyborg_controller/state_change", SystemState, lambda m, i: states.append(m)
+        ),
+        node.subscribe(
+            "/cyborg_text_to_speech/text_to_speech", String, lambda m, i: spoken.append((m.data, i))
+        ),
+    ]
+    say = node.publisher("/text_from_speech", String)
+    try:
+        assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 30.0)
+        assert ros.run_until(lambda: say.subscriber_count() > 0, 10.0)
+        ros.run_for(0.5)  # the greeter's own subscription to the controller
+        say.publish(String("Good morning, robot"))
+        assert ros.run_until(lambda: any(s.to_system_state == "greeter" for s in states), 10.0)
+        entered = next(s for s in states if s.to_system_state == "greeter")
+        assert (entered.event, entered.from_system_state) == ("greeter_greet", "idle")
+        assert ros.run_until(
+            lambda: any(
+                s.from_system_state == "greeter" and s.event == "succeeded" for s in states
+            ),
+            10.0,
+        ), states
+        assert states[-1].to_system_state == "idle"
+        assert spoken and spoken[0][1].sender == "/cyborg_greeter"
+        assert spoken[0][0] == "Hello, nice to meet you."
+    finally:
+        for sub in subs:
+            sub.close()
+        say.close()
+
+
+def test_ros_up_starts_a_master_and_separate_nodes_and_stops_them_all(
+    ros_tmp: Path, tmp_path: Path
+) -> None:
+    import rosgraph
+
+    uri = f"http://localhost:{free_port()}"
+    env = ros_env(uri, ros_tmp)
+    env["CYBORG_HOME"] = str(tmp_path / "home")
+    up = subprocess.Popen(
+        cyborg("ros", "up", "--master", uri, "--modules", "emotion,idle,controller"),
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+    try:
+        master = rosgraph.Master("/cyborg_test_probe", master_uri=uri)
+        wanted = {"/cyborg_controller", "/cyborg_idle", "/cyborg_emotion"}
+        deadline = time.monotonic() + 40.0
+        nodes: set[str] = set()
+        while not wanted <= nodes:
+            assert up.poll() is None, up.stdout.read() if up.stdout else ""
+            assert time.monotonic() < deadline, f"nodes seen: {nodes}"
+            time.sleep(0.2)
+            try:
+                publishers = master.getSystemState()[0]
+            except Exception:  # the master is still starting
+                continue
+            nodes = {n for _, names in publishers for n in names}
+        pids = {_pid_of(master, n) for n in wanted}
+        echo = subprocess.run(
+            [sys.executable, "/usr/bin/rostopic", "echo", "-n", "1",
+             "/cyborg_controller/state_change"],
+            env=env, capture_output=True, text=True, timeout=30, check=False,
+        )  # fmt: skip
+        assert 'to_system_state: "idle"' in echo.stdout, echo.stderr
+        os.kill(up.pid, 15)
+        assert up.wait(timeout=20) == 0
+        for pid in pids:
+            assert not _alive(pid), f"process {pid} outlived `ros up`"
+        assert not rosgraph.is_master_online(uri)
+    finally:
+        stop_group(up)  # type: ignore[arg-type]
+
+
+def _pid_of(master: Any, node: str) -> int:
+    import xmlrpc.client
+
+    code, _, pid = xmlrpc.client.ServerProxy(master.lookupNode(node)).getPid("/probe")
+    assert code == 1
+    return int(pid)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    # a zombie waiting for its reaper is gone for our purposes
+    stat = Path(f"/proc/{pid}/stat")
+    return stat.exists() and stat.read_text().split()[2] != "Z"
+
+
+def test_the_launch_file_starts_every_catalog_module(tmp_path: Path) -> None:
+    from cyborg.launch.catalog import MODULES
+    from cyborg.middleware.ros.overlay import build_overlay
+
+    overlay = build_overlay(tmp_path / "overlay", REPO)
+    env = dict(os.environ, ROS_PACKAGE_PATH=str(overlay), ROS_HOME=str(tmp_path))
+    listed = subprocess.run(
+        ["roslaunch", "--nodes", "cyborg_controller", "cyborg.launch"],
+        env=env, capture_output=True, text=True, timeout=30, check=False,
+    )  # fmt: skip
+    assert listed.returncode == 0, listed.stderr
+    names = {line.strip() for line in listed.stdout.splitlines() if line.strip()}
+    assert names == {f"/{spec.node_name}" for spec in MODULES.values()}
+    assert os.access(overlay / "cyborg_controller" / "cyborg_node", os.X_OK)
+
+
+def _scenario_over_ros(
+    name: str, ros_tmp: Path, tmp_path: Path, speed: float = 10.0
+) -> dict[str, Any]:
+    import json
+
+    uri = f"http://localhost:{free_port()}"
+    env = ros_env(uri, ros_tmp)
+    env["CYBORG_HOME"] = str(tmp_path / "home")
+    run = subprocess.run(
+        cyborg("ros", "scenario", name, "--master", uri, "--json", "--speed", str(speed)),
+        env=env, capture_output=True, text=True, timeout=400, check=False,
+    )  # fmt: skip
+    assert run.stdout.strip(), run.stderr[-2000:]
+    result: dict[str, Any] = json.loads(run.stdout)
+    assert result["passed"], (result["found"], result["checks"], run.stderr[-2000:])
+    assert run.returncode == 0
+    return result
+
+
+def test_scenario_d_passes_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
+    result = _scenario_over_ros("D", ros_tmp, tmp_path)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert {"cyborg_motivator", "cyborg_conversation"} <= senders  # events from other processes
+
+
+@pytest.mark.slow
+@pytest.mark.timeout(450)
+@pytest.mark.parametrize(("name", "speed"), [("A", 5.0), ("B", 10.0), ("C", 10.0)])
+def test_the_longer_scenarios_pass_over_ros(
+    name: str, speed: float, ros_tmp: Path, tmp_path: Path
+) -> None:
+    # A at half speed: at 10x its script ran out of simulated time once (see docs/ros.md)
+    _scenario_over_ros(name, ros_tmp, tmp_path, speed)
