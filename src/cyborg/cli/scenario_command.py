@@ -26,6 +26,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument("name", metavar="A|B|C|D", help="which scenario")
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument(
+        "--ros", action="store_true", help="over ROS 1: every module its own process"
+    )
     parser.set_defaults(func=run_scenario_command)
 
 
@@ -35,7 +38,12 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     spec = scenario(args.name)  # a CyborgError for an unknown name
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
-    result = run_scenario(spec.name, seed=args.seed)
+    if args.ros:
+        from cyborg.middleware.ros.scenarios import run_scenario_ros
+
+        result = run_scenario_ros(spec.name, seed=args.seed)
+    else:
+        result = run_scenario(spec.name, seed=args.seed)
     if args.json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
