@@ -28,10 +28,15 @@ from cyborg.node.api import MessageInfo
 
 
 class FakeController:
-    """Publishes the state (latched) and records what the motivator sends."""
+    """Publishes the state (latched) and records what the motivator sends.
 
-    def __init__(self, system: EmbeddedSystem) -> None:
+    With `takes_events` it acknowledges every event with a state change that stays
+    in the current state, as a controller taking the event would announce it."""
+
+    def __init__(self, system: EmbeddedSystem, takes_events: bool = True) -> None:
         self.node = system.node("fake_controller")
+        self.takes_events = takes_events
+        self.state = ""
         self.state_pub = self.node.publisher(STATE_CHANGE_TOPIC, SystemState, latch=True)
         self.events: list[str] = []
         self.feedback: list[EmotionalFeedback] = []
@@ -41,10 +46,13 @@ class FakeController:
         self.node.subscribe(DECISION_TOPIC, String, self._on_decision)
 
     def enter(self, state: str, event: str = "") -> None:
+        self.state = state
         self.state_pub.publish(SystemState(event, "", state))
 
     def _on_event(self, msg: String, info: MessageInfo) -> None:
         self.events.append(msg.data)
+        if self.takes_events:
+            self.state_pub.publish(SystemState(msg.data, self.state, self.state))
 
     def _on_feedback(self, msg: EmotionalFeedback, info: MessageInfo) -> None:
         self.feedback.append(msg)
@@ -65,8 +73,8 @@ def store(tmp_path: Path) -> Iterator[MotivatorStore]:
         yield s
 
 
-def start(system: EmbeddedSystem, store: MotivatorStore, **kw: object):
-    controller = FakeController(system)
+def start(system: EmbeddedSystem, store: MotivatorStore, takes_events: bool = True, **kw: object):
+    controller = FakeController(system, takes_events)
     emotion = EmotionSystem(system.node("cyborg_emotion"))
     motivator = Motivator(system.node("cyborg_motivator"), store, **kw)  # type: ignore[arg-type]
     return controller, emotion, motivator
@@ -234,3 +242,13 @@ def test_nan_emotional_state_is_ignored(system: EmbeddedSystem, store: Motivator
     rogue.publish(EmotionalState("a", "b", float("nan"), 0.0, 0.0))
     system.run_for(0.1)
     assert motivator.pad == (0.0, 0.0, 0.0)
+
+
+def test_an_event_the_controller_drops_earns_no_reward(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, takes_events=False)
+    controller.enter("idle")
+    system.run_for(20.0)
+    assert controller.events  # it keeps choosing
+    assert controller.feedback == []

@@ -30,6 +30,10 @@ FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 DECISION_TOPIC = "/cyborg_motivator/decision"
 
 
+
+REWARD_WAIT = 10.0
+"""Seconds the controller may take to act on a chosen event before its reward lapses."""
+
 def behaviour_problem(event: StoredEvent, behaviour: Behaviour) -> str | None:
     """Why the behaviour cannot act on `event` (unknown state, not a transition), or None."""
     where = f"{event.state}/{event.event}"
@@ -66,6 +70,7 @@ class Motivator:
         self.emotion = "neutral"
         self.decisions: deque[dict[str, Any]] = deque(maxlen=keep)
         self.problems: list[str] = []
+        self._pending_reward: tuple[str, EmotionalFeedback, float] | None = None
         self._unsaved = False
         self._data_version = -1
         self.table = EventTable([])
@@ -129,7 +134,14 @@ class Motivator:
             name = self.table.names[decision.chosen]
             reward = self.table.rewards[decision.chosen]
             self._event_pub.publish(String(name))
-            self._feedback_pub.publish(EmotionalFeedback(*(float(v) for v in reward)))
+            # the reward follows once the controller has taken the event: an event it
+            # drops earns nothing, and the new mood cannot overtake the state change
+            # (over ROS it otherwise reached navigation before its planning goal)
+            self._pending_reward = (
+                name,
+                EmotionalFeedback(*(float(v) for v in reward)),
+                self.node.now() + REWARD_WAIT,
+            )
             self.node.log.info(
                 "motivator in %s chose %s: %s", self.state, name, explanation["reason"]
             )
@@ -170,6 +182,16 @@ class Motivator:
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self.state = msg.to_system_state or None
+        pending = self._pending_reward
+        if pending is None:
+            return
+        name, feedback, deadline = pending
+        if msg.event == name and self.node.now() <= deadline:
+            self._pending_reward = None
+            self._feedback_pub.publish(feedback)
+        elif self.node.now() > deadline:
+            self._pending_reward = None
+            self.node.log.info("%s was not taken by the controller: no reward", name)
 
     def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
         values = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
