@@ -159,10 +159,12 @@ class ControllerNode:
 
     # -- the loop --------------------------------------------------------------
     def _cancel_leftover_goals(self) -> None:
-        """A restarted controller first stops whatever its predecessor left running."""
-        for action in sorted(set(self.behaviour.action_servers().values())):
+        """Connect to every module now (no set-up cost on a state's first entry), and stop
+        whatever a predecessor of this controller left running."""
+        clients = [self._client(a) for a in sorted(set(self.behaviour.action_servers().values()))]
+        for client in clients:
             try:
-                self._client(action).cancel_all()
+                client.cancel_all()
             except NotImplementedError:
                 return
 
