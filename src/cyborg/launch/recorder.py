@@ -29,11 +29,28 @@ POSE_TOPIC = "/rosarnl_node/amcl_pose"
 Listener = Callable[[dict[str, Any]], None]
 
 
+def _append_bounded(records: list[Any], record: Any, limit: int) -> None:
+    """Append, dropping the oldest tenth once `limit` is reached: a demo may run for days.
+
+    (Listeners and the --log file see every record; only the in-memory copy is bounded.)"""
+    records.append(record)
+    if len(records) > limit:
+        del records[: max(1, limit // 10)]
+
+
 class Recorder:
     def __init__(
-        self, node: Node, *, pose_distance: float = 0.25, pose_angle: float = math.radians(15)
+        self,
+        node: Node,
+        *,
+        pose_distance: float = 0.25,
+        pose_angle: float = math.radians(15),
+        limit: int = 100_000,
+        decision_limit: int = 2_000,
     ) -> None:
         self.node = node
+        self.limit = limit
+        self.decision_limit = decision_limit
         self.pose_distance = pose_distance
         self.pose_angle = pose_angle
         self.transitions: list[TransitionRecord] = []
@@ -87,7 +104,7 @@ class Recorder:
         record = TransitionRecord(
             msg.stamp, self._time(), msg.event, source, target, base_name(msg.sender)
         )
-        self.transitions.append(record)
+        _append_bounded(self.transitions, record, self.limit)
         self.state = target
         self._emit(
             "state",
@@ -104,7 +121,11 @@ class Recorder:
         label = msg.to_emotional_state
         if label != self.emotion or not self.emotions:
             previous, self.emotion = self.emotion, label
-            self.emotions.append(EmotionRecord(self.node.now(), self._time(), label, previous, pad))
+            _append_bounded(
+                self.emotions,
+                EmotionRecord(self.node.now(), self._time(), label, previous, pad),
+                self.limit,
+            )
             self._emit(
                 "emotion",
                 emotion=label,
@@ -113,15 +134,19 @@ class Recorder:
             )
 
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
-        self.utterances.append(UtteranceRecord(self.node.now(), self._time(), msg.data, self.state))
+        _append_bounded(
+            self.utterances,
+            UtteranceRecord(self.node.now(), self._time(), msg.data, self.state),
+            self.limit,
+        )
         self._emit("say", text=msg.data, state=self.state)
 
     def _on_cut(self, msg: String, info: MessageInfo) -> None:
-        self.cut.append(msg.data)
+        _append_bounded(self.cut, msg.data, self.limit)
         self._emit("cut", text=msg.data, state=self.state)
 
     def _on_heard(self, msg: String, info: MessageInfo) -> None:
-        self.heard.append(msg.data)
+        _append_bounded(self.heard, msg.data, self.limit)
         self._emit("heard", text=msg.data, state=self.state)
 
     def _on_decision(self, msg: String, info: MessageInfo) -> None:
@@ -131,7 +156,7 @@ class Recorder:
             return
         if not isinstance(decision, dict):
             return
-        self.decisions.append(decision)
+        _append_bounded(self.decisions, decision, self.decision_limit)
         self._emit(
             "decision",
             state=decision.get("state"),
@@ -154,5 +179,5 @@ class Recorder:
             moved = math.hypot(x - last.x, y - last.y)
             if now - last.stamp < 1.0 or (moved < self.pose_distance and turned < self.pose_angle):
                 return
-        self.poses.append(PoseRecord(now, self._time(), x, y, yaw))
+        _append_bounded(self.poses, PoseRecord(now, self._time(), x, y, yaw), self.limit)
         self._emit("pose", x=round(x, 3), y=round(y, 3), yaw=round(math.degrees(yaw), 1))

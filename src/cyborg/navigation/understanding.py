@@ -208,6 +208,11 @@ def normalise(text: str) -> list[str]:
 _MAX_NAME_WORDS = 8
 """Longer place names are not matched."""
 
+MAX_WORDS = 200
+"""Words of one utterance looked at: a spoken sentence is far shorter, and matching is
+linear in the words with a large constant, so garbage input (a 1 MB line) is cut
+here instead of stalling every module for seconds."""
+
 
 def _allowed_typos(name: str) -> int:
     letters = sum(ch.isalpha() for ch in name)
@@ -333,7 +338,7 @@ def understand(
 ) -> Understanding:
     """What `text` asks for. `places` are the known places (names or objects with
     `name` and `aliases`); an answer is read only when `expecting_answer`."""
-    words = normalise(text)
+    words = normalise(text)[:MAX_WORDS]
     answer = _answer(words) if expecting_answer else None
     matches = _find_places(words, _candidates(places))
     found: tuple[int, _Rule, _Match | None] | None = None

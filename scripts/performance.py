@@ -1,0 +1,183 @@
+#!/usr/bin/env python3
+"""Run every benchmark (`cyborg bench --json`) and write `docs/performance.md`.
+
+Usage: `.venv/bin/python scripts/performance.py [--quick] [--output FILE] [AREA ...]`.
+The table lists each figure with its unit, the target the issues give for it
+(if any) and whether this run met it, then the machine it ran on. Ratios
+against a baseline measured in the same run (ROS against stock actionlib) are
+derived rows.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import fnmatch
+import json
+import os
+import platform
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+# (name pattern, comparison, bound, where the target comes from)
+TARGETS: list[tuple[str, str, float, str]] = [
+    ("controller.event_to_active_p99_ms", "<", 1.0, "issue 3, issue 9"),
+    ("controller.load_1000_states_s", "<", 1.0, "issue 3"),
+    ("controller.flood_invariant_violations", "==", 0.0, "issue 9"),
+    ("motivator.decision_10k_events_ms", "<", 5.0, "issue 5"),
+    ("planner.route_50x100m_ms", "<", 200.0, "issue 6"),
+    ("map.load_100k_points_ms", "<", 1000.0, "issue 6"),
+    ("ros.event_to_active_p99_ms", "<", 10.0, "issue 8"),
+    ("ros.event_to_active_p99_vs_stock", "<=", 3.0, "issue 9"),
+    ("*.state_change_to_page_p50_ms", "<", 100.0, "dashboard issue"),
+    ("*.state_change_to_page_max_ms", "<", 100.0, "dashboard issue"),
+]
+RATIOS = [
+    # derived name, figure, baseline measured in the same run
+    (
+        "ros.event_to_active_p50_vs_stock",
+        "ros.event_to_active_p50_ms",
+        "ros.stock_actionlib_event_to_active_p50_ms",
+    ),
+    (
+        "ros.event_to_active_p99_vs_stock",
+        "ros.event_to_active_p99_ms",
+        "ros.stock_actionlib_event_to_active_p99_ms",
+    ),
+]
+
+
+@dataclass
+class Row:
+    name: str
+    value: float
+    unit: str
+    note: str = ""
+
+    def target(self) -> tuple[str, str]:
+        """(target text, 'yes'/'no'), or empty strings when no issue sets one."""
+        for pattern, op, bound, source in TARGETS:
+            if fnmatch.fnmatchcase(self.name, pattern):
+                met = {
+                    "<": self.value < bound,
+                    "<=": self.value <= bound,
+                    "==": self.value == bound,
+                }[op]
+                unit = "x" if self.name.endswith("_vs_stock") else self.unit
+                return f"{op} {bound:g} {unit} ({source})", "yes" if met else "**no**"
+        return "", ""
+
+
+def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], str]:
+    command = [sys.executable, "-m", "cyborg.cli.main", "bench", "--json", *areas]
+    if quick:
+        command.append("--quick")
+    done = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, check=False)
+    rows = []
+    for line in done.stdout.splitlines():
+        line = line.strip()
+        if not line.startswith("{"):
+            continue
+        item = json.loads(line)
+        rows.append(Row(item["name"], float(item["value"]), item["unit"], item.get("note", "")))
+    failures = "\n".join(
+        line for line in done.stderr.splitlines() if "benchmark" in line and "failed" in line
+    )
+    return rows, failures
+
+
+def add_ratios(rows: list[Row]) -> None:
+    values = {r.name: r.value for r in rows}
+    for name, figure, baseline in RATIOS:
+        if figure in values and values.get(baseline):
+            rows.append(
+                Row(
+                    name,
+                    values[figure] / values[baseline],
+                    "ratio",
+                    f"{figure} / {baseline}, same run",
+                )
+            )
+
+
+def machine() -> list[tuple[str, str]]:
+    model = "unknown"
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    memory = "unknown"
+    try:
+        for line in Path("/proc/meminfo").read_text().splitlines():
+            if line.startswith("MemTotal"):
+                memory = f"{int(line.split()[1]) / 2**20:.1f} GiB"
+    except OSError:
+        pass
+    return [
+        ("CPU", model),
+        ("cores", str(os.cpu_count())),
+        ("memory", memory),
+        ("OS", f"{platform.system()} {platform.release()}"),
+        ("Python", platform.python_version()),
+        ("load average at start (1, 5, 15 min)", load_average()),
+        ("date (UTC)", dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M")),
+    ]
+
+
+def load_average() -> str:
+    return ", ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
+def render(rows: list[Row], quick: bool, failures: str, host: list[tuple[str, str]]) -> str:
+    form = "short form (`--quick`, as CI runs it)" if quick else "full form"
+    out = [
+        "# Performance",
+        "",
+        f"Every figure of `cyborg bench --json`, {form}, written by `scripts/performance.py`.",
+        "Regenerate: `.venv/bin/python scripts/performance.py` (full) or `--quick`.",
+        "Benchmarks measure and never assert; the *met* column compares with the targets",
+        "the issues set. Figures in wall time depend on the machine and its load (below):",
+        "with other jobs on the 2 cores, p99 latencies measure the scheduler more than the",
+        "code, so compare runs at similar load averages.",
+        "",
+        "| figure | value | unit | target | met | note |",
+        "|---|---:|---|---|---|---|",
+    ]
+    for row in rows:
+        target, met = row.target()
+        note = row.note.replace("|", "/")
+        out.append(f"| `{row.name}` | {row.value:.4g} | {row.unit} | {target} | {met} | {note} |")
+    if failures:
+        out += ["", "Benchmarks that failed in this run:", "", "```", failures, "```"]
+    out += ["", "## Machine", "", "| | |", "|---|---|"]
+    out += [f"| {key} | {value} |" for key, value in host]
+    return "\n".join(out) + "\n"
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("areas", nargs="*", help="benchmark areas (default: all)")
+    parser.add_argument("--quick", action="store_true", help="the short form (CI)")
+    parser.add_argument("--output", type=Path, default=ROOT / "docs" / "performance.md")
+    args = parser.parse_args(argv)
+    host = machine()
+    rows, failures = run_benchmarks(args.quick, args.areas)
+    host.append(("load average at end (1, 5, 15 min)", load_average()))
+    if not rows:
+        print(f"performance: no figures came back\n{failures}", file=sys.stderr)
+        return 1
+    add_ratios(rows)
+    args.output.write_text(render(rows, args.quick, failures, host), encoding="utf-8")
+    print(f"wrote {len(rows)} figures to {args.output}")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

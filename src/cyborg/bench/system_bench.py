@@ -1,0 +1,116 @@
+"""Whole-system benchmarks: simulated seconds per wall second and peak memory.
+
+The proof-of-concept system (every module of the catalog, launched by
+`EmbeddedLauncher` on simulated time, flat out) runs in a child process with a
+user who says something every minute, so the peak resident memory measured is
+the system's alone, not that of the benchmark runner and its other figures.
+Run it alone: `python -m cyborg.bench.system_bench --seconds 3600`. (The demo's
+`demo.simulated_per_wall_second` is the same system without a user, for a minute.)
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+from cyborg.bench.registry import Figure, benchmark
+
+LINES = (
+    "hello",
+    "where is the cafeteria?",
+    "yes",
+    "go to entrance 2",
+    "tell me a joke",
+    "no",
+)
+
+
+def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
+    """Run the whole system for `seconds` of simulated time; its figures as a dict."""
+    from cyborg.launch.config import SystemConfig
+    from cyborg.launch.embedded import EmbeddedLauncher
+
+    logging.disable(logging.WARNING)
+    with (
+        tempfile.TemporaryDirectory(prefix="cyborg-bench-") as home,
+        EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
+    ):
+        run_start = time.perf_counter()
+        elapsed, line = 0.0, 0
+        while elapsed < seconds:
+            step = min(60.0, seconds - elapsed)
+            launcher.run_for(step)
+            elapsed += step
+            launcher.say(LINES[line % len(LINES)])
+            line += 1
+        wall = time.perf_counter() - run_start
+        transitions = len(launcher.recorder.transitions)
+    return {
+        "simulated_s": seconds,
+        "wall_s": wall,
+        "transitions": float(transitions),
+        "peak_rss_mb": peak_rss_mb(),
+    }
+
+
+def peak_rss_mb() -> float:
+    """This process's peak resident memory. VmHWM, not ru_maxrss: a child's ru_maxrss
+    counts the parent's memory it was forked from, VmHWM starts again at exec."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
+
+
+def run_in_child(seconds: float) -> dict[str, float]:
+    out = subprocess.run(
+        [sys.executable, "-m", "cyborg.bench.system_bench", "--seconds", str(seconds)],
+        check=True,
+        capture_output=True,
+        text=True,
+        timeout=3600,
+    )
+    figures: dict[str, float] = json.loads(out.stdout.strip().splitlines()[-1])
+    return figures
+
+
+@benchmark("system")
+def whole_system(quick: bool) -> list[Figure]:
+    seconds = 300.0 if quick else 3600.0
+    run = run_in_child(seconds)
+    note = (
+        f"every module, {seconds:g} simulated s, a line of user speech a minute, "
+        f"{run['transitions']:.0f} transitions"
+    )
+    return [
+        Figure(
+            "system.sim_seconds_per_wall_second",
+            run["simulated_s"] / run["wall_s"],
+            "s/s",
+            note + "",
+        ),
+        Figure("system.peak_rss_mb", run["peak_rss_mb"], "MB", "peak resident memory, " + note),
+    ]
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--seconds", type=float, default=3600.0, help="simulated seconds")
+    parser.add_argument("--seed", type=int, default=0)
+    args = parser.parse_args(argv)
+    print(json.dumps(run_system(args.seconds, args.seed)))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
