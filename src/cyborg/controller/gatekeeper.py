@@ -12,11 +12,11 @@ from collections import Counter
 from typing import Any
 
 from cyborg.controller import topics
-from cyborg.controller.ratelimit import RateLimitedLog
 from cyborg.msgs.base import Message
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
+from cyborg.node.ratelimit import RateLimitedLog
 
 
 class Gatekeeper:

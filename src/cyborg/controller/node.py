@@ -23,12 +23,12 @@ from dataclasses import dataclass, field
 from cyborg.controller import topics
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
 from cyborg.controller.engine import StatechartEngine, Step
-from cyborg.controller.ratelimit import RateLimitedLog
 from cyborg.controller.runner import LeafRunner, Outcome, state_machine_client
 from cyborg.msgs.cyborg_controller import StateMachineGoal, SystemState, Transition
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import ActionClient, MessageInfo, Node
 from cyborg.node.names import base_name
+from cyborg.node.ratelimit import RateLimitedLog
 
 EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")
 

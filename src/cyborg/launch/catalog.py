@@ -16,6 +16,12 @@ from cyborg.node.api import Node
 
 StartFn = Callable[[Node, SystemConfig], Any]
 
+RUNNING_DB_TIMEOUT = 0.1
+"""Seconds a running module's database query waits for another program's lock. Short, so
+that a person holding the file open cannot stall the robot (an embedded system shares one
+loop); the module logs, keeps what it has in memory, and tries again on its next turn.
+Command-line edits wait longer (2 s) for the robot's brief reads."""
+
 
 @dataclass(frozen=True, slots=True)
 class ModuleSpec:
@@ -56,7 +62,10 @@ def start_motivator(node: Node, config: SystemConfig) -> Any:
     from cyborg.motivator.store import MotivatorStore
 
     options = config.module_options("motivator")
-    store = MotivatorStore(options.pop("db", config.home / "motivator.db"))
+    store = MotivatorStore(
+        options.pop("db", config.home / "motivator.db"),
+        timeout=options.pop("db_timeout", RUNNING_DB_TIMEOUT),
+    )
     return Motivator(node, store, behaviour=_load_behaviour(config), **options)
 
 
@@ -71,6 +80,7 @@ def start_navigation(node: Node, config: SystemConfig) -> Any:
     from cyborg.navigation.node import start
 
     options = config.module_options("navigation")
+    options.setdefault("db_timeout", RUNNING_DB_TIMEOUT)
     return start(node, options.pop("db", config.home / "navigation.db"), **options)
 
 

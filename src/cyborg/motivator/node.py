@@ -12,6 +12,7 @@ JSON of `cyborg.motivator.decision`), to the log, to memory and to the database.
 from __future__ import annotations
 
 import json
+import logging
 import math
 from collections import deque
 from typing import Any
@@ -22,6 +23,7 @@ from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEv
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, EmotionalState, SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node, Subscription, Timer
+from cyborg.node.ratelimit import RateLimitedLog
 
 REGISTER_EVENT_TOPIC = "/cyborg_controller/register_event"
 STATE_CHANGE_TOPIC = "/cyborg_controller/state_change"
@@ -30,9 +32,9 @@ FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 DECISION_TOPIC = "/cyborg_motivator/decision"
 
 
-
 REWARD_WAIT = 10.0
 """Seconds the controller may take to act on a chosen event before its reward lapses."""
+
 
 def behaviour_problem(event: StoredEvent, behaviour: Behaviour) -> str | None:
     """Why the behaviour cannot act on `event` (unknown state, not a transition), or None."""
@@ -71,6 +73,7 @@ class Motivator:
         self.decisions: deque[dict[str, Any]] = deque(maxlen=keep)
         self.problems: list[str] = []
         self._pending_reward: tuple[str, EmotionalFeedback, float] | None = None
+        self._rl = RateLimitedLog(node.log, first=3, every=100)
         self._unsaved = False
         self._data_version = -1
         self.table = EventTable([])
@@ -114,7 +117,7 @@ class Motivator:
                 self.node.log.info("motivational events changed on disk: reloading")
                 self.reload()
         except MotivatorStoreError as exc:
-            self.node.log.warning("cannot check the motivator database: %s", exc)
+            self._rl.log(logging.WARNING, "check", "cannot check the motivator database: %s", exc)
 
     # -- deciding ----------------------------------------------------------------
     def decide(self) -> dict[str, Any]:
@@ -158,7 +161,7 @@ class Motivator:
         try:
             self.store.add_decision(explanation)
         except MotivatorStoreError as exc:
-            self.node.log.warning("decision not recorded: %s", exc)
+            self._rl.log(logging.WARNING, "record", "decision not recorded: %s", exc)
         return explanation
 
     def _save(self, before: Any) -> None:
@@ -177,7 +180,9 @@ class Motivator:
             self._data_version = self.store.data_version()
         except MotivatorStoreError as exc:
             self._unsaved = True
-            self.node.log.warning("saturations kept in memory only for now: %s", exc)
+            self._rl.log(
+                logging.WARNING, "save", "saturations kept in memory only for now: %s", exc
+            )
 
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:

@@ -227,6 +227,10 @@ class NavigationModule:
             server.close()
 
 
-def start(node: Node, db_path: Any = None, **options: Any) -> NavigationModule:
-    """The navigation module on `node` with the database at `db_path` (default: CYBORG_HOME)."""
-    return NavigationModule(node, NavigationDatabase(db_path), **options)
+def start(
+    node: Node, db_path: Any = None, *, db_timeout: float = 2.0, **options: Any
+) -> NavigationModule:
+    """The navigation module on `node` with the database at `db_path` (default: CYBORG_HOME).
+
+    `db_timeout` bounds how long one query waits for a lock held by another program."""
+    return NavigationModule(node, NavigationDatabase(db_path, timeout=db_timeout), **options)
