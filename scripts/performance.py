@@ -25,16 +25,16 @@ ROOT = Path(__file__).resolve().parent.parent
 
 # (name pattern, comparison, bound, where the target comes from)
 TARGETS: list[tuple[str, str, float, str]] = [
-    ("controller.event_to_active_p99_ms", "<", 1.0, "issue 3, issue 9"),
-    ("controller.load_1000_states_s", "<", 1.0, "issue 3"),
+    ("controller.event_to_active_p99_ms", "<", 1.0, "issues 2 and 9"),
+    ("controller.load_1000_states_s", "<", 1.0, "issue 2"),
     ("controller.flood_invariant_violations", "==", 0.0, "issue 9"),
-    ("motivator.decision_10k_events_ms", "<", 5.0, "issue 5"),
-    ("planner.route_50x100m_ms", "<", 200.0, "issue 6"),
-    ("map.load_100k_points_ms", "<", 1000.0, "issue 6"),
-    ("ros.event_to_active_p99_ms", "<", 10.0, "issue 8"),
+    ("motivator.decision_10k_events_ms", "<", 5.0, "issue 3"),
+    ("planner.route_50x100m_ms", "<", 200.0, "issue 4"),
+    ("map.load_100k_points_ms", "<", 1000.0, "issue 4"),
+    ("ros.event_to_active_p99_ms", "<", 10.0, "issue 7"),
     ("ros.event_to_active_p99_vs_stock", "<=", 3.0, "issue 9"),
-    ("*.state_change_to_page_p50_ms", "<", 100.0, "dashboard issue"),
-    ("*.state_change_to_page_max_ms", "<", 100.0, "dashboard issue"),
+    ("*.state_change_to_page_p50_ms", "<", 100.0, "issue 8"),
+    ("*.state_change_to_page_max_ms", "<", 100.0, "issue 8"),
 ]
 RATIOS = [
     # derived name, figure, baseline measured in the same run
