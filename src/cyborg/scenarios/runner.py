@@ -60,6 +60,34 @@ def judge(spec: Scenario, handle: ScenarioHandle) -> tuple[bool, int, list[Check
     return ok and all(c.passed for c in checks), found, checks
 
 
+def keep_for_trace(trace: list[dict[str, Any]]) -> Any:
+    """A recorder listener keeping what a trace shows (not poses or decisions)."""
+    return lambda r: trace.append(r) if r["kind"] not in ("pose", "decision") else None
+
+
+def play(
+    spec: Scenario, handle: ScenarioHandle, seed: int, started: float, trace: list[dict[str, Any]]
+) -> ScenarioResult:
+    """Run the scenario's script on a started system and judge what was observed."""
+    begin = handle.now()
+    handle.run_for(0.1)
+    spec.script(handle)
+    handle.run_for(1.0)
+    passed, found, checks = judge(spec, handle)
+    return ScenarioResult(
+        spec.name,
+        spec.title,
+        passed,
+        spec.expected,
+        found,
+        checks,
+        round(handle.now() - begin, 1),
+        round(time.perf_counter() - started, 2),
+        seed,
+        trace,
+    )
+
+
 def run_scenario(name: str, seed: int = 0) -> ScenarioResult:
     spec = scenario(name)
     started = time.perf_counter()
@@ -68,25 +96,5 @@ def run_scenario(name: str, seed: int = 0) -> ScenarioResult:
         prepare_home(home, spec)
         trace: list[dict[str, Any]] = []
         with EmbeddedLauncher(SystemConfig(home=home, seed=seed), start=spec.start) as launcher:
-            launcher.recorder.listen(
-                lambda r: trace.append(r) if r["kind"] not in ("pose", "decision") else None
-            )
-            handle = EmbeddedHandle(launcher)
-            begin = handle.now()
-            launcher.run_for(0.1)
-            spec.script(handle)
-            handle.run_for(1.0)
-            passed, found, checks = judge(spec, handle)
-            sim = handle.now() - begin
-    return ScenarioResult(
-        spec.name,
-        spec.title,
-        passed,
-        spec.expected,
-        found,
-        checks,
-        round(sim, 1),
-        round(time.perf_counter() - started, 2),
-        seed,
-        trace,
-    )
+            launcher.recorder.listen(keep_for_trace(trace))
+            return play(spec, EmbeddedHandle(launcher), seed, started, trace)

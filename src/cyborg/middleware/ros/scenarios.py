@@ -128,7 +128,7 @@ def run_scenario_ros(
 ) -> Any:
     """Run scenario `name` with every module in its own process; a ScenarioResult."""
     from cyborg.launch.embedded import ordered_modules
-    from cyborg.scenarios.runner import ScenarioResult, judge, prepare_home, scenario
+    from cyborg.scenarios.runner import keep_for_trace, play, prepare_home, scenario
 
     spec = scenario(name)
     if not speed > 0:
@@ -152,29 +152,10 @@ def run_scenario_ros(
             launcher.start()
             handle = RosScenarioHandle(launcher, speed)
             try:
-                handle.recorder.listen(
-                    lambda r: trace.append(r) if r["kind"] not in ("pose", "decision") else None
-                )
+                handle.recorder.listen(keep_for_trace(trace))
                 handle.start(modules)
-                begin = handle.now()
-                handle.run_for(0.1)
-                spec.script(handle)
-                handle.run_for(1.0)
-                passed, found, checks = judge(spec, handle)
-                sim = handle.now() - begin
+                return play(spec, handle, seed, started, trace)
             finally:
                 handle.close()
         finally:
             launcher.stop()
-    return ScenarioResult(
-        spec.name,
-        spec.title,
-        passed,
-        spec.expected,
-        found,
-        checks,
-        round(sim, 1),
-        round(time.perf_counter() - started, 2),
-        seed,
-        trace,
-    )
