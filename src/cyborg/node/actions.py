@@ -411,3 +411,35 @@ class ClientGoal(Generic[G, R, F]):
 
     def __repr__(self) -> str:
         return f"ClientGoal({self.goal_id}, {self.status.name})"
+
+
+def open_goal(
+    client_name: str,
+    action_type: type[ActionSpec],
+    goal: Message,
+    node_name: str,
+    now: Callable[[], float],
+    cancel: Callable[[ClientGoal[Any, Any, Any]], None],
+    goals: dict[str, ClientGoal[Any, Any, Any]],
+    on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None,
+    on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None,
+) -> ClientGoal[Any, Any, Any]:
+    """A new client-side goal, entered in `goals` (whose finished goals are pruned).
+
+    Shared by the adapters' `send_goal`; they then put the goal on their wire."""
+    from cyborg.msgs.base import MessageError
+
+    if not isinstance(goal, action_type.Goal):
+        raise MessageError(f"{client_name} takes {action_type.Goal._type} goals")
+    handle: ClientGoal[Any, Any, Any] = ClientGoal(
+        new_goal_id(node_name, now()),
+        goal,
+        cancel,
+        now,
+        on_feedback=on_feedback,
+        on_status=on_status,
+    )
+    for goal_id in [k for k, v in goals.items() if v.done]:
+        del goals[goal_id]
+    goals[handle.goal_id] = handle
+    return handle

@@ -29,7 +29,7 @@ from cyborg.node.actions import (
     ClientGoal,
     ExecuteCallback,
     ServerGoal,
-    new_goal_id,
+    open_goal,
 )
 from cyborg.node.api import (
     _MISSING,
@@ -260,23 +260,23 @@ class _EmbeddedActionClient(ActionClient):
         on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
         on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
     ) -> ClientGoal[Any, Any, Any]:
-        if not isinstance(goal, self.action_type.Goal):
-            raise MessageError(f"{self.name} takes {self.action_type.Goal._type} goals")
         node = self._node
-        handle: ClientGoal[Any, Any, Any] = ClientGoal(
-            new_goal_id(node.name, node.clock.now()),
+        handle = open_goal(
+            self.name,
+            self.action_type,
             goal,
-            self._send_cancel,
+            node.name,
             node.clock.now,
-            on_feedback=on_feedback,
-            on_status=on_status,
+            self._send_cancel,
+            self.goals,
+            on_feedback,
+            on_status,
         )
         server = self._server
         if server is None or self._closed:
+            del self.goals[handle.goal_id]
             node.loop.call_soon(handle.lost, f"no action server {self.name}")
             return handle
-        self.goals = {k: v for k, v in self.goals.items() if not v.done}
-        self.goals[handle.goal_id] = handle
         node.loop.call_soon(server.core.receive_goal, handle.goal_id, goal, node.name, handle)
         return handle
 

@@ -27,6 +27,7 @@ from cyborg.node.actions import (
     ExecuteCallback,
     ServerGoal,
     new_goal_id,
+    open_goal,
 )
 from cyborg.node.api import ActionClient, ActionServer
 
@@ -322,22 +323,22 @@ class RosActionClient(ActionClient):
         from actionlib_msgs.msg import GoalID
         from std_msgs.msg import Header
 
-        if not isinstance(goal, self.action_type.Goal):
-            raise MessageError(f"{self.name} takes {self.action_type.Goal._type} goals")
         node = self._node
-        handle: ClientGoal[Any, Any, Any] = ClientGoal(
-            new_goal_id(node.name, node.now()),
+        handle = open_goal(
+            self.name,
+            self.action_type,
             goal,
-            self._send_cancel,
+            node.name,
             node.clock.now,
-            on_feedback=on_feedback,
-            on_status=on_status,
+            self._send_cancel,
+            self.goals,
+            on_feedback,
+            on_status,
         )
         if self._closed or not self.server_available:
+            del self.goals[handle.goal_id]
             node.loop.call_soon(handle.lost, f"no action server {self.name}")
             return handle
-        self.goals = {k: v for k, v in self.goals.items() if not v.done}
-        self.goals[handle.goal_id] = handle
         self._sent = {k: v for k, v in self._sent.items() if k in self.goals}
         self._sent[handle.goal_id] = time.monotonic()
         stamp = rospy.get_rostime()
