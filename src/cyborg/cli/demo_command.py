@@ -276,12 +276,22 @@ def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: Liv
     except ImportError:
         view.print("cyborg demo: the dashboard is not available in this installation")
         return
+    logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
-        serve_embedded(launcher, host, port)
+        server = serve_embedded(launcher, host, port)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
         return
-    view.print(f"dashboard: http://{host}:{port}/")
+
+    async def announce() -> None:
+        try:
+            await server.wait_started()
+        except Exception as exc:  # e.g. the port is taken: the demo goes on without it
+            view.print(f"cyborg demo: the dashboard could not start: {exc}")
+            return
+        view.print(f"dashboard: {server.url}")  # with its token when not on loopback
+
+    launcher.system.loop.create_task(announce())
 
 
 def run_demo(args: argparse.Namespace) -> int:
