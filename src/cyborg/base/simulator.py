@@ -121,8 +121,9 @@ class BaseSimulator:
             raise ValueError(f"start pose must be finite, got {(x, y, yaw)!r}")
         self.pose: Pose2D = (x, y, wrap_angle(yaw))
         if footprint_collides(self.grid, self.pose):
-            node.log.warning("start pose (%.2f, %.2f) overlaps an obstacle: the robot is stuck",
-                             x, y)
+            node.log.warning(
+                "start pose (%.2f, %.2f) overlaps an obstacle: the robot is stuck", x, y
+            )
         self.v = 0.0
         self.w = 0.0
         self.mode = "idle"

@@ -36,8 +36,10 @@ def run(args: argparse.Namespace) -> int:
         )
     areas = args.areas or sorted(registry)
     if not args.json:
-        print(f"# {platform.node()}: {platform.processor() or platform.machine()}, "
-              f"Python {platform.python_version()}{' (quick)' if args.quick else ''}")
+        print(
+            f"# {platform.node()}: {platform.processor() or platform.machine()}, "
+            f"Python {platform.python_version()}{' (quick)' if args.quick else ''}"
+        )
     failed = 0
     for area in areas:
         for name, fn in registry[area]:
@@ -49,11 +51,17 @@ def run(args: argparse.Namespace) -> int:
                 continue
             for figure in figures:
                 if args.json:
-                    print(json.dumps(
-                        {"name": figure.name, "value": round(figure.value, 6), "unit": figure.unit}
-                    ), flush=True)
+                    print(
+                        json.dumps(
+                            {
+                                "name": figure.name,
+                                "value": round(figure.value, 6),
+                                "unit": figure.unit,
+                            }
+                        ),
+                        flush=True,
+                    )
                 else:
                     note = f"  ({figure.note})" if figure.note else ""
-                    print(f"{figure.name:48s} {figure.value:12.3f} {figure.unit}{note}",
-                          flush=True)
+                    print(f"{figure.name:48s} {figure.value:12.3f} {figure.unit}{note}", flush=True)
     return 1 if failed else 0
