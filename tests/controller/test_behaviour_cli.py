@@ -15,7 +15,7 @@ DATA = Path(__file__).parent.parent / "data"
 def test_check_default_behaviour_exits_0_with_a_summary(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check"]) == 0
     out = capsys.readouterr().out.strip()
-    assert out == "default.yaml: valid: 12 states (11 leaves), 40 transitions, 1 include"
+    assert out == "default.yaml: valid: 12 states (11 leaves), 42 transitions, 1 include"
 
 
 def test_check_valid_file(capsys: pytest.CaptureFixture[str]) -> None:

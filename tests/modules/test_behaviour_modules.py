@@ -180,3 +180,21 @@ def test_the_conversation_lasts_while_the_user_talks_then_ends_after_silence(
 def test_silence_must_be_positive(system: EmbeddedSystem) -> None:
     with pytest.raises(ValueError):
         ConversationModule(system.node("cyborg_conversation"), silence=0)
+
+
+def test_speech_while_wandering_starts_a_conversation(system: EmbeddedSystem) -> None:
+    probe = Probe(system)
+    events: list[str] = []
+    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    states = _States(system)
+    ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2)
+    states.enter("navigation_moving")
+    system.node("cyborg_navigation").set_param("/cyborg_navigation/wandering", True)
+    system.run_for(0.1)
+    probe.text.publish(String("hello"))
+    system.run_for(0.5)
+    assert events == ["conversation_detected"]
+    system.node("cyborg_navigation").set_param("/cyborg_navigation/wandering", False)
+    probe.text.publish(String("hello again"))  # on the way somewhere: not interrupted
+    system.run_for(1)
+    assert events == ["conversation_detected"]

@@ -165,10 +165,12 @@ class DemoSession:
             action = apply_line(line, launcher, self.emotions)
             state = launcher.recorder.state
             spoken = line.strip() and not line.strip().startswith(("/", "#"))
-            if spoken and state and state not in LISTENING:
+            wandering = launcher.system.params.get("/cyborg_navigation/wandering", False)
+            if spoken and state and state not in LISTENING and not wandering:
                 await asyncio.sleep(0.01)  # after the "you said" line
                 self.view.print(
-                    f"  (busy in {state}: the robot listens in idle, music and conversation)"
+                    f"  (busy in {state}: the robot listens in idle, music, conversation "
+                    "and while it wanders)"
                 )
             if self.view.tty and (action.wait or action.until_state):
                 what = f"until {action.until_state}" if action.until_state else ""

@@ -1,7 +1,9 @@
 """The conversation module (`cyborg_conversation`, action `/cyborg_conversation/conversation`).
 
 It is also the detector of conversations: it listens to `/text_from_speech`
-and, in `idle` or `music`, emits `conversation_detected`. It waits `cue_delay`
+and, in `idle`, in `music` or while the robot wanders (`navigation_moving`
+with the parameter `/cyborg_navigation/wandering` true), emits
+`conversation_detected`. It waits `cue_delay`
 seconds first and stays quiet if the state changed meanwhile, because another
 module acted on the same words (a command "go to entrance 2" in idle is the
 navigation module's `navigation_command`, not a conversation).
@@ -37,6 +39,8 @@ from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
 
 DETECT_IN = frozenset({"idle", "music"})
+WANDERING_PARAM = "/cyborg_navigation/wandering"
+"""Set by the navigation module while the robot wanders (it may then be interrupted)."""
 GREETING = re.compile(r"\b(hello|hi|hey|hiya|good (morning|afternoon|evening)|greetings)\b", re.I)
 
 
@@ -79,20 +83,33 @@ class ConversationModule:
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.state = msg.to_system_state
 
+    def _detecting(self, state: str) -> bool:
+        """Speech starts a conversation in idle, in music and while the robot wanders."""
+        if state in DETECT_IN:
+            return True
+        if state != "navigation_moving":
+            return False
+        try:
+            return bool(self.node.get_param(WANDERING_PARAM, False))
+        except Exception as exc:  # a parameter server that is gone must not kill the module
+            self.node.log.warning("cannot read %s: %s", WANDERING_PARAM, exc)
+            return False
+
     def _on_text(self, msg: String, info: MessageInfo) -> None:
         text = msg.data.strip()
         if not text:
             return
         self.last_heard = self.node.now()
         self.last_text = text
-        if self.state in DETECT_IN or self.state == "conversation":
+        detecting = self._detecting(self.state)
+        if detecting or self.state == "conversation":
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
-        if self.state in DETECT_IN:
+        if detecting:
             state = self.state
             self.node.call_later(self.cue_delay, lambda: self._cue(state))
 
     def _cue(self, state: str) -> None:
-        if self.state != state or self.state not in DETECT_IN:
+        if self.state != state or not self._detecting(self.state):
             return  # someone else took these words
         self.detected += 1
         self._events.publish(String("conversation_detected"))

@@ -25,6 +25,9 @@ from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node, ServiceError
 
 WANDERING_COMPLETED = "navigation_wandering_completed"
+WANDERING_PARAM = "/cyborg_navigation/wandering"
+"""True while the robot wanders: it is only passing time, so a user may interrupt it
+(the conversation module reads this before it reports `conversation_detected`)."""
 BASE = "/rosarnl_node"
 
 
@@ -107,6 +110,7 @@ class MovingServer:
         except ServiceError as exc:
             return self._abort(goal, f"the base cannot wander: {exc}")
         stopped = False
+        self.node.set_param(WANDERING_PARAM, True)
         try:
             last_feedback = self.node.now()
             while self.ctx.emotion in WANDER_EMOTIONS:
@@ -120,6 +124,7 @@ class MovingServer:
             await self.node.sleep(self.handover_timeout)
             return self._abort(goal, f"the controller did not take {WANDERING_COMPLETED}")
         finally:
+            self.node.set_param(WANDERING_PARAM, False)
             if not stopped:
                 self.node.spawn(self._stop(), name="navigation:stop-wander")
 

@@ -165,11 +165,13 @@ class NavigationModule:
         if self.ctx.awaiting_answer:
             self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
             return
-        if self.ctx.state not in LISTEN_STATES:
+        wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
+        if self.ctx.state not in LISTEN_STATES and not wandering:
             return
         heard = understand(msg.data, places)
         self.log.debug("heard %r: %s", msg.data, heard)
-        self._act(heard, self.ctx.state)
+        # while wandering the robot listens as in idle: it is only passing time
+        self._act(heard, "idle" if wandering else self.ctx.state)
 
     def _act(self, heard: Understanding, state: str) -> None:
         intent = heard.intent

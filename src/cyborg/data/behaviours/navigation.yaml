@@ -30,6 +30,11 @@ states:
           succeeded: navigation_talking       # arrived
           aborted: navigation_talking         # stuck: says so
           navigation_wandering_completed: idle
+          # a user may interrupt wandering (the robot is only passing time): the
+          # conversation module and navigation send these only while wandering,
+          # never on the way somewhere
+          conversation_detected: conversation
+          navigation_command: navigation_planning
 
       navigation_talking:
         description: Names the place, gives an opinion or offers to show the way.
