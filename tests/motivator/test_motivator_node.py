@@ -252,3 +252,21 @@ def test_an_event_the_controller_drops_earns_no_reward(
     system.run_for(20.0)
     assert controller.events  # it keeps choosing
     assert controller.feedback == []
+
+
+def test_a_talking_user_holds_the_motivator_back(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=10.0)
+    user = system.node("user").publisher("/text_from_speech", String)
+    controller.enter("conversation")
+    system.run_for(0.5)
+    user.publish(String("hello there"))
+    system.run_for(9.0)
+    assert controller.events == []
+    held = controller.decisions[-1]
+    assert held["chosen"] is None and held["held_back"] in QUESTIONS
+    assert held["reason"].startswith("held back: a user spoke")
+    assert any(c["verdict"].startswith("would win") for c in held["candidates"])
+    system.run_for(2.0)  # ten seconds of quiet: it acts again
+    assert len(controller.events) == 1

@@ -30,6 +30,10 @@ STATE_CHANGE_TOPIC = "/cyborg_controller/state_change"
 EMOTIONAL_STATE_TOPIC = "/cyborg_controller/emotional_state"
 FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 DECISION_TOPIC = "/cyborg_motivator/decision"
+TEXT_FROM_SPEECH_TOPIC = "/text_from_speech"
+USER_QUIET = 10.0
+"""Seconds of quiet after a user spoke before the motivator acts: a user who talks wants
+the robot's attention, and the motivator is for when nobody does (digest section 2)."""
 
 
 REWARD_WAIT = 10.0
@@ -62,8 +66,11 @@ class Motivator:
         *,
         keep: int = 50,
         listed: int = LISTED,
+        user_quiet: float = USER_QUIET,
     ) -> None:
         self.node = node
+        self.user_quiet = user_quiet
+        self._last_heard = -math.inf
         self.store = store
         self.behaviour = behaviour
         self.listed = listed
@@ -85,6 +92,7 @@ class Motivator:
         self._subs: list[Subscription] = [
             node.subscribe(STATE_CHANGE_TOPIC, SystemState, self._on_state_change),
             node.subscribe(EMOTIONAL_STATE_TOPIC, EmotionalState, self._on_emotional_state),
+            node.subscribe(TEXT_FROM_SPEECH_TOPIC, String, self._on_speech),
         ]
         self._timer: Timer = node.every(period, self.decide)
 
@@ -133,6 +141,22 @@ class Motivator:
             listed=self.listed,
         )
         explanation = decision.explanation
+        quiet_for = self.node.now() - self._last_heard
+        if decision.chosen is not None and quiet_for < self.user_quiet:
+            winner = self.table.names[decision.chosen]
+            explanation.update(
+                chosen=None,
+                reward=None,
+                held_back=winner,
+                reason=f"held back: a user spoke {quiet_for:.0f} s ago and the motivator waits "
+                f"for {self.user_quiet:g} s of quiet; {winner} would have been chosen",
+            )
+            for candidate in explanation["candidates"]:
+                if candidate["verdict"] == "chosen":
+                    candidate["verdict"] = "would win, held back while the user talks"
+            self.decisions.append(explanation)
+            self._decision_pub.publish(String(json.dumps(explanation)))
+            return explanation  # no choice made: saturations stay as they are
         if decision.chosen is not None:
             name = self.table.names[decision.chosen]
             reward = self.table.rewards[decision.chosen]
@@ -197,6 +221,10 @@ class Motivator:
         elif self.node.now() > deadline:
             self._pending_reward = None
             self.node.log.info("%s was not taken by the controller: no reward", name)
+
+    def _on_speech(self, msg: String, info: MessageInfo) -> None:
+        if msg.data.strip():
+            self._last_heard = self.node.now()
 
     def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
         values = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
