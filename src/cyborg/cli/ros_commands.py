@@ -146,32 +146,16 @@ def _env(args: argparse.Namespace) -> int:
 
 
 def _scenario(args: argparse.Namespace) -> int:
-    import json
     import logging
-    import sys
 
-    from cyborg.cli.demo_view import format_record
+    from cyborg.cli.scenario_command import report
     from cyborg.middleware.ros.scenarios import run_scenario_ros
 
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
         logging.getLogger("rospy").setLevel(logging.ERROR)
     result = run_scenario_ros(args.name, seed=args.seed, speed=args.speed, master_uri=args.master)
-    if args.json:
-        json.dump(result.to_json(), sys.stdout)
-        sys.stdout.write("\n")
-        return 0 if result.passed else 1
-    print(f"scenario {result.name} over ROS: {result.title}")
-    for record in result.trace:
-        line = format_record(record)
-        if line is not None:
-            print("  " + line)
-    print(f"expected transitions found in order: {result.found} of {len(result.expected)}")
-    for check in result.checks:
-        print(f"  [{'ok' if check.passed else 'FAILED'}] {check.name}")
-    verdict = "PASSED" if result.passed else "FAILED"
-    print(f"{verdict} in {result.wall_seconds:.1f} s ({result.sim_seconds:.0f} s simulated)")
-    return 0 if result.passed else 1
+    return report(result, args.json, " over ROS")
 
 
 def _clock(args: argparse.Namespace) -> int:

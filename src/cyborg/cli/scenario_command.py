@@ -44,11 +44,16 @@ def run_scenario_command(args: argparse.Namespace) -> int:
         result = run_scenario_ros(spec.name, seed=args.seed)
     else:
         result = run_scenario(spec.name, seed=args.seed)
-    if args.json:
+    return report(result, args.json, " over ROS" if args.ros else "")
+
+
+def report(result: Any, as_json: bool, where: str = "") -> int:
+    """Print a ScenarioResult (trace, verdict) or its JSON; the exit status."""
+    if as_json:
         json.dump(result.to_json(), sys.stdout)
         sys.stdout.write("\n")
         return 0 if result.passed else 1
-    print(f"scenario {result.name}: {result.title}")
+    print(f"scenario {result.name}{where}: {result.title}")
     for record in result.trace:
         line = format_record(record)
         if line is not None:
