@@ -18,6 +18,15 @@ from cyborg.tools.dashboard import serve_embedded
 from cyborg.tools.dashboard.server import choose_token, is_loopback
 
 
+def next_reply(ws: Any) -> dict[str, Any]:
+    """The next reply, skipping the live deltas the server streams in between."""
+    while True:
+        message: dict[str, Any] = json.loads(ws.recv(timeout=5))
+        if message["type"] == "reply":
+            return message
+        assert message["type"] == "delta", message
+
+
 def test_snapshot_then_commands_over_the_websocket(live_system: Any) -> None:
     system = live_system(speed=1.0, modules=["emotion", "base"])
     with websockets.sync.client.connect(system.ws_url) as ws:
@@ -28,19 +37,14 @@ def test_snapshot_then_commands_over_the_websocket(live_system: Any) -> None:
         assert {g["name"] for g in data["map"]["goals"]} >= {"information desk", "el5"}
         assert "elated" in data["emotion_names"]
         ws.send("not json")
-        reply = json.loads(ws.recv(timeout=5))
-        assert reply == {"type": "reply", "ok": False, "error": "a message must be JSON"}
+        assert next_reply(ws) == {"type": "reply", "ok": False, "error": "a message must be JSON"}
         ws.send(json.dumps({"cmd": "emotion", "name": "bored", "id": 7}))
-        while True:
-            message = json.loads(ws.recv(timeout=5))
-            if message["type"] == "reply":
-                assert message == {
-                    "type": "reply",
-                    "id": 7,
-                    "ok": True,
-                    "done": "set emotion bored",
-                }
-                break
+        assert next_reply(ws) == {
+            "type": "reply",
+            "id": 7,
+            "ok": True,
+            "done": "set emotion bored",
+        }
     assert [m.data for m in system.published("/cyborg_controller/set_emotional_state")] == ["bored"]
 
 
