@@ -4,8 +4,9 @@
   serves `/peer/srv` and the action `/peer/act` (succeeds after the goal's
   `event` seconds, a float; honours cancel), and `/peer/now` answers node.now().
 - `stock_server`: stock actionlib SimpleActionServer on `/stock/act` (same behaviour).
-- `stock_client URI_OF_ACTION`: stock SimpleActionClient; sends one goal to the
-  action, prints `RESULT <state> <status> <message>` and exits.
+- `stock_client URI_OF_ACTION [SECONDS]`: stock SimpleActionClient; sends one goal to
+  the action (its `event` is SECONDS, 0.05 unless given), prints `SENT`, then
+  `RESULT <state> <status> <message>` and exits.
 """
 
 from __future__ import annotations
@@ -78,7 +79,7 @@ def stock_server() -> None:
     rospy.spin()
 
 
-def stock_client(action: str) -> None:
+def stock_client(action: str, seconds: str = "0.05") -> None:
     import actionlib
     import rospy
 
@@ -89,8 +90,9 @@ def stock_client(action: str) -> None:
     if not client.wait_for_server(rospy.Duration(10)):
         print("RESULT no-server", flush=True)
         return
-    client.send_goal(StateMachineGoal("idle", "0.05", "test", "EXECUTE"))
-    finished = client.wait_for_result(rospy.Duration(10))
+    client.send_goal(StateMachineGoal("idle", seconds, "test", "EXECUTE"))
+    print("SENT", flush=True)
+    finished = client.wait_for_result(rospy.Duration(max(10.0, 2 * float(seconds))))
     result = client.get_result()
     print(
         "RESULT",

@@ -211,6 +211,31 @@ def test_a_stock_simple_action_client_drives_our_server(ros: Any, peers: Any) ->
         server.close()
 
 
+def test_cancel_all_before_the_server_is_connected_still_lands(ros: Any, peers: Any) -> None:
+    """A restarted controller cancels what its predecessor left running at once, when
+    its cancel publisher has no subscriber yet: the cancel must wait for the server,
+    not be dropped by ROS."""
+    wait_ready(peers.start("echo"))
+    predecessor = peers.start("stock_client", "/peer/act", "30")
+    assert ros.run_until(lambda: "SENT" in predecessor.output(), 20.0), predecessor.output()
+    time.sleep(0.3)  # the leftover goal is running on the server
+    client = ros.node.action_client("/peer/act", StateMachineAction)
+    try:
+        assert not client.server_available  # not connected yet: ROS would drop a publish
+        client.cancel_all()
+        assert ros.run_until(lambda: "RESULT" in predecessor.output(), 15.0), (
+            "the cancel-all was lost: " + predecessor.output()
+        )
+        line = re.search(r"RESULT .*", predecessor.output())
+        assert line is not None and line.group(0).split()[1] == str(int(GoalStatus.PREEMPTED))
+        assert ros.run(client.wait_for_server(10.0))
+        after = client.send_goal(StateMachineGoal("a", "0.05", "b"))
+        assert ros.run(after.wait_done(5.0))
+        assert after.status is GoalStatus.SUCCEEDED  # goals sent after the cancel-all stay
+    finally:
+        client.close()
+
+
 def test_simulated_time_follows_clock(ros: Any, peers: Any) -> None:
     import rospy
     from rosgraph_msgs.msg import Clock

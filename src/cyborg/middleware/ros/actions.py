@@ -299,6 +299,8 @@ class RosActionClient(ActionClient):
         self._stop_watchdog = node.ticker.every(min(0.1, status_timeout / 4), self._check_alive)
         self._sent: dict[str, float] = {}
         """When each open goal was sent (wall, monotonic)."""
+        self._pending_cancel_all: Any = None
+        """The stamp of a cancel-all not yet delivered (no server connected then)."""
 
     # -- availability ---------------------------------------------------------------
     @property
@@ -339,6 +341,7 @@ class RosActionClient(ActionClient):
             del self.goals[handle.goal_id]
             node.loop.call_soon(handle.lost, f"no action server {self.name}")
             return handle
+        self._flush_cancel_all()  # its stamp is older than this goal's: it stays
         self._sent = {k: v for k, v in self._sent.items() if k in self.goals}
         self._sent[handle.goal_id] = time.monotonic()
         stamp = rospy.get_rostime()
@@ -360,12 +363,25 @@ class RosActionClient(ActionClient):
 
     def cancel_all(self) -> None:
         """actionlib's 'cancel everything sent before now' (an empty id with a stamp):
-        goals sent after this call are not affected. Lost if no server is connected yet."""
+        goals sent after this call are not affected.
+
+        A restarted controller calls this before the module's cancel subscriber has
+        connected, when ROS would drop the message; so it is kept, with its stamp, and
+        sent as soon as the server is connected (before any new goal of ours)."""
         import rospy
-        from actionlib_msgs.msg import GoalID
 
         if not self._closed:
-            self._cancel_pub.publish(GoalID(stamp=rospy.Time.now(), id=""))
+            self._pending_cancel_all = rospy.Time.now()
+            self._flush_cancel_all()
+
+    def _flush_cancel_all(self) -> None:
+        from actionlib_msgs.msg import GoalID
+
+        stamp = self._pending_cancel_all
+        if stamp is None or self._closed or not self._cancel_pub.get_num_connections():
+            return
+        self._pending_cancel_all = None
+        self._cancel_pub.publish(GoalID(stamp=stamp, id=""))
 
     # -- from rospy threads -------------------------------------------------------------
     def _on_status(self, msg: Any) -> None:
@@ -381,6 +397,7 @@ class RosActionClient(ActionClient):
     def _receive_status(self, msg: Any) -> None:
         now = time.monotonic()
         self._last_status = now
+        self._flush_cancel_all()
         for status in msg.status_list:
             handle = self.goals.get(status.goal_id.id)
             if handle is None:
@@ -417,6 +434,7 @@ class RosActionClient(ActionClient):
             self._node.log.warning("%s: malformed feedback: %s", self.name, exc)
 
     def _check_alive(self) -> None:
+        self._flush_cancel_all()
         now = time.monotonic()
         open_goals = [h for h in self.goals.values() if not h.done]
         if not open_goals:
