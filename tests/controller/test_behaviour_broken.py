@@ -125,6 +125,31 @@ EXPECTED: dict[str, tuple[str, int, tuple[str, ...]]] = {
         ("state 'idle' must be a mapping", "`idle: {action: cyborg_idle/idle}`"),
     ),
     "unsupported_version.yaml": ("unsupported_version.yaml", 1, ("unsupported version 2",)),
+    "extend_unknown_state.yaml": (
+        "fragments/extends_idel.yaml",
+        3,
+        ("'extend' names state 'idel'", "no file defines", "did you mean 'idle'?"),
+    ),
+    "extend_conflict.yaml": (
+        "fragments/extends_music_play.yaml",
+        5,
+        ("state 'idle' already has a transition on 'music_play'", "extend_conflict.yaml:7"),
+    ),
+    "extend_own_state.yaml": (
+        "extend_own_state.yaml",
+        4,
+        ("state 'idle' is defined in this file (line 7)", "write these transitions"),
+    ),
+    "extend_unknown_key.yaml": (
+        "fragments/extends_with_typo.yaml",
+        4,
+        ("unknown key 'transitons'", "extension of state 'idle'", "did you mean 'transitions'?"),
+    ),
+    "extend_unknown_target.yaml": (
+        "fragments/extends_to_musci.yaml",
+        5,
+        ("unknown target 'musci'", "state 'idle'", "did you mean 'music'?"),
+    ),
 }
 
 

@@ -395,3 +395,128 @@ def test_odd_includes_are_problems(include: str, words: str, tmp_path: Path) -> 
 def test_a_folder_as_root_file(tmp_path: Path) -> None:
     with pytest.raises(BehaviourError, match="not a file"):
         load_behaviour(tmp_path)
+
+
+def write(folder: Path, name: str, text: str) -> Path:
+    path = folder / name
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+ROOT_WITH_TWO_PLUGINS = """\
+    initial: idle
+    include: [music.yaml, dance.yaml]
+    states:
+      idle:
+        action: cyborg_idle/idle
+        resources: {speaker: cyborg_idle}
+        transitions: {aborted: idle}
+    """
+
+
+def test_fragments_plug_themselves_in_with_extend(tmp_path: Path) -> None:
+    root = write(tmp_path, "root.yaml", ROOT_WITH_TWO_PLUGINS)
+    write(
+        tmp_path,
+        "music.yaml",
+        """\
+        extend:
+          idle:
+            transitions: {music_play: music}
+            resources: {speaker: /cyborg_music}
+        states:
+          music: {action: cyborg_music/music, transitions: {succeeded: idle, aborted: idle}}
+        """,
+    )
+    write(
+        tmp_path,
+        "dance.yaml",
+        """\
+        extend:
+          idle:
+            transitions: {dance: dancing}
+            resources: {speaker: [cyborg_dance, cyborg_music]}
+        states:
+          dancing: {action: cyborg_dance/dance, transitions: {succeeded: idle, aborted: idle}}
+        """,
+    )
+    b = load_behaviour(root)
+    idle = b.states["idle"]
+    assert idle.transitions == {"aborted": "idle", "music_play": "music", "dance": "dancing"}
+    assert idle.resources == {"speaker": ("cyborg_idle", "cyborg_music", "cyborg_dance")}
+    assert idle.source.file == root  # the state stays where it was defined
+
+
+def test_an_extension_counts_for_reachability(tmp_path: Path) -> None:
+    """Without the extension `music` is unreachable; with it the behaviour is valid."""
+    root = write(tmp_path, "root.yaml", ROOT_WITH_TWO_PLUGINS.replace(", dance.yaml", ""))
+    plugin = """\
+        {extend}
+        states:
+          music: {{action: cyborg_music/music, transitions: {{succeeded: idle, aborted: idle}}}}
+        """
+    write(tmp_path, "music.yaml", plugin.format(extend="extend: {idle: {transitions: {m: music}}}"))
+    assert load_behaviour(root).transitions_of("idle")["m"] == "music"
+    write(tmp_path, "music.yaml", plugin.format(extend=""))
+    with pytest.raises(BehaviourError, match="'music' is unreachable"):
+        load_behaviour(root)
+
+
+@pytest.mark.parametrize(
+    ("extension", "line", "words"),
+    [
+        ("idle: {transitions: {Music: music}}", 2, "invalid event name 'Music'"),
+        ("idle: {transitions: {music_play: 3}}", 2, "must be a state name, not the number 3"),
+        ("idle: {resources: {speaker: 'no such'}}", 2, "invalid node name 'no such'"),
+        ("idle: {}", 2, "must be a mapping with 'transitions' or 'resources'"),
+        ("idle: [music]", 2, "not a list"),
+        ("top: {resources: {speaker: cyborg_music}}", 2, "resources belong to leaf states"),
+    ],
+)
+def test_extension_mistakes(tmp_path: Path, extension: str, line: int, words: str) -> None:
+    root = write(
+        tmp_path,
+        "root.yaml",
+        """\
+        initial: top
+        include: [plugin.yaml]
+        states:
+          top:
+            initial: idle
+            transitions: {aborted: top}
+            states:
+              idle: {action: cyborg_idle/idle, transitions: {music_play: music}}
+              music: {action: cyborg_music/music, transitions: {succeeded: idle}}
+        """,
+    )
+    plugin = write(tmp_path, "plugin.yaml", f"extend:\n  {extension}\n")
+    with pytest.raises(BehaviourError) as caught:
+        load_behaviour(root)
+    found = [p for p in caught.value.problems if words in str(p)]
+    assert found, [str(p) for p in caught.value.problems]
+    assert (found[0].file, found[0].line) == (plugin, line)
+
+
+def test_a_resource_shared_through_an_extension_is_reported_there(tmp_path: Path) -> None:
+    root = write(
+        tmp_path,
+        "root.yaml",
+        """\
+        initial: idle
+        include: [plugin.yaml]
+        states:
+          idle: {action: cyborg_idle/idle, transitions: {both: both, aborted: idle}}
+          both:
+            parallel: true
+            transitions: {aborted: idle}
+            states:
+              music: {action: cyborg_music/music, resources: {speaker: cyborg_music}}
+              dance: {action: cyborg_dance/dance}
+        """,
+    )
+    plugin = write(tmp_path, "plugin.yaml", "extend:\n  dance:\n    resources: {speaker: d}\n")
+    with pytest.raises(BehaviourError) as caught:
+        load_behaviour(root)
+    (problem,) = caught.value.problems
+    assert "share resource 'speaker'" in problem.message
+    assert (problem.file, problem.line) == (plugin, 3)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import re
 from collections import deque
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
+from pathlib import Path
 
 from cyborg.controller.behaviour.document import GRAPH_NAME_PATTERN, NAME_PATTERN
 from cyborg.controller.behaviour.problems import Problem, did_you_mean
@@ -36,7 +37,7 @@ def check_all(raw: RawBehaviour) -> list[Problem]:
     return problems
 
 
-def _suggest_name(name: str) -> str:
+def suggest_name(name: str) -> str:
     fixed = re.sub(r"[^a-z0-9_]+", "_", name.strip().lower()).strip("_")
     if fixed and not fixed[0].isalpha():
         fixed = f"s_{fixed}"
@@ -51,7 +52,7 @@ def check_names(raw: RawBehaviour, problems: list[Problem]) -> None:
                     state.file,
                     state.line(),
                     f"invalid state name '{state.name}'",
-                    _suggest_name(state.name),
+                    suggest_name(state.name),
                 )
             )
         doc = state.doc
@@ -64,7 +65,7 @@ def check_names(raw: RawBehaviour, problems: list[Problem]) -> None:
                         state.file,
                         state.line("transitions", event),
                         f"invalid event name '{event}' in state '{state.name}'",
-                        _suggest_name(event),
+                        suggest_name(event),
                     )
                 )
         if doc.action is not None and not _GRAPH_NAME.match(doc.action):
@@ -77,28 +78,38 @@ def check_names(raw: RawBehaviour, problems: list[Problem]) -> None:
                     "segments of letters, digits and '_' separated by '/'",
                 )
             )
-        for resource, nodes in doc.resources.items():
-            if not _NAME.match(resource):
+        check_resource_names(state.file, state.line, doc.resources, state.name, problems)
+
+
+def check_resource_names(
+    file: Path,
+    line_of: Callable[..., int],
+    resources: dict[str, list[str]],
+    state: str,
+    problems: list[Problem],
+) -> None:
+    """Resource and node names of a `resources:` mapping (`line_of(*path)` below it)."""
+    for resource, nodes in resources.items():
+        if not _NAME.match(resource):
+            problems.append(
+                Problem(
+                    file,
+                    line_of("resources", resource),
+                    f"invalid resource name '{resource}' in state '{state}'",
+                    suggest_name(resource),
+                )
+            )
+        for index, node in enumerate(nodes):
+            if not _GRAPH_NAME.match(node):
+                line_path = ("resources", resource) + ((index,) if len(nodes) > 1 else ())
                 problems.append(
                     Problem(
-                        state.file,
-                        state.line("resources", resource),
-                        f"invalid resource name '{resource}' in state '{state.name}'",
-                        _suggest_name(resource),
+                        file,
+                        line_of(*line_path),
+                        f"invalid node name '{node}' for resource '{resource}' in state '{state}'",
+                        "a node name is a ROS graph name such as 'cyborg_music'",
                     )
                 )
-            for index, node in enumerate(nodes):
-                if not _GRAPH_NAME.match(node):
-                    line_path = ("resources", resource) + ((index,) if len(nodes) > 1 else ())
-                    problems.append(
-                        Problem(
-                            state.file,
-                            state.line(*line_path),
-                            f"invalid node name '{node}' for resource '{resource}' "
-                            f"in state '{state.name}'",
-                            "a node name is a ROS graph name such as 'cyborg_music'",
-                        )
-                    )
 
 
 def check_structure(raw: RawBehaviour, problems: list[Problem]) -> bool:
@@ -236,8 +247,7 @@ def check_targets(raw: RawBehaviour, problems: list[Problem]) -> bool:
                 ok = False
                 problems.append(
                     Problem(
-                        state.file,
-                        state.line("transitions", event),
+                        *state.transition_at(event),
                         f"unknown target '{target}' in state '{state.name}' (event '{event}')",
                         did_you_mean(target, raw.states),
                     )
@@ -283,15 +293,14 @@ def check_parallel_resources(raw: RawBehaviour, problems: list[Problem]) -> None
             for leaf in _subtree(raw, region):
                 if leaf.doc is None:
                     continue
-                for resource in leaf.doc.resources:
+                for resource in leaf.resources:
                     first = owner.get(resource)
                     if first is None:
                         owner[resource] = (region, leaf)
                     elif first[0] != region:
                         problems.append(
                             Problem(
-                                leaf.file,
-                                leaf.line("resources", resource),
+                                *leaf.resource_at(resource),
                                 f"parallel regions '{first[0]}' and '{region}' of state "
                                 f"'{state.name}' share resource '{resource}' (states "
                                 f"'{first[1].name}' and '{leaf.name}')",

@@ -57,6 +57,22 @@ StatesMapping = Annotated[
     ),
 ]
 
+_EXTENSION_REF = {"x-cyborg-extension": True}
+"""Marker `schema` replaces by a reference to the Extension definition."""
+
+ExtensionsMapping = Annotated[
+    dict[str, Any],
+    WithJsonSchema(
+        {
+            "type": "object",
+            "propertyNames": {"pattern": NAME_PATTERN},
+            "additionalProperties": _EXTENSION_REF,
+            "description": "State defined in another file -> what this file adds to it.",
+        }
+    ),
+]
+"""Validated entry by entry by the loader, like `states`, for precise messages."""
+
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
@@ -112,6 +128,24 @@ class StateDoc(_Strict):
     states: StatesMapping | None = Field(None, description="Children: makes this state compound.")
 
 
+class ExtensionDoc(_Strict):
+    """What a file adds to a state defined in another file (`extend:`)."""
+
+    model_config = ConfigDict(extra="forbid", strict=True, title="Extension")
+
+    transitions: dict[str, str] = Field(
+        default_factory=dict,
+        description="Event -> target state, added to the state's own (an event it has is a "
+        "conflict).",
+        json_schema_extra={"propertyNames": {"pattern": NAME_PATTERN}},
+    )
+    resources: dict[str, NodeNames] = Field(
+        default_factory=dict,
+        description="Resource -> node or nodes, added to those the state allows (leaf states).",
+        json_schema_extra={"propertyNames": {"pattern": NAME_PATTERN}},
+    )
+
+
 EXTENSION_PREFIX = "x-"
 """Top-level keys starting with this are ignored: a place for YAML anchors (`x-common: &c`)."""
 _EXTENSIONS: JsonDict = {"patternProperties": {f"^{EXTENSION_PREFIX}": {}}}
@@ -129,6 +163,12 @@ class FragmentDoc(_Strict):
         default_factory=list, description="More files, relative to this one."
     )
     states: StatesMapping = Field(default_factory=dict)
+    extend: ExtensionsMapping = Field(
+        default_factory=dict,
+        description="State defined in another file -> transitions and resources added to it: "
+        "how a module's fragment plugs itself in.",
+        json_schema_extra={"propertyNames": {"pattern": NAME_PATTERN}},
+    )
 
 
 class RootDoc(FragmentDoc):
@@ -145,4 +185,5 @@ class RootDoc(FragmentDoc):
 ROOT_KEYS = tuple(RootDoc.model_fields)
 FRAGMENT_KEYS = tuple(FragmentDoc.model_fields)
 STATE_KEYS = tuple(StateDoc.model_fields)
+EXTENSION_KEYS = tuple(ExtensionDoc.model_fields)
 LIMIT_KEYS = tuple(LimitsDoc.model_fields)

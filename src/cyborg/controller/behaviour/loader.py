@@ -16,18 +16,21 @@ from pydantic import ValidationError
 
 from cyborg.controller.behaviour.checks import check_all
 from cyborg.controller.behaviour.document import (
+    EXTENSION_KEYS,
     EXTENSION_PREFIX,
     FRAGMENT_KEYS,
     ROOT_KEYS,
     STATE_KEYS,
+    ExtensionDoc,
     FragmentDoc,
     LimitsDoc,
     RootDoc,
     StateDoc,
 )
+from cyborg.controller.behaviour.extensions import apply_extensions
 from cyborg.controller.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
 from cyborg.controller.behaviour.problems import BehaviourError, Problem
-from cyborg.controller.behaviour.raw import RawBehaviour, RawState
+from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
 from cyborg.controller.behaviour.shape_messages import shape_problems, yaml_kind
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_, read_yaml
 
@@ -59,6 +62,7 @@ def read_raw(path: Path, text: str | None = None) -> tuple[RawBehaviour, list[Pr
     """Everything read from the files and the problems found so far (for tools and tests)."""
     reader = _Reader(path)
     reader.read(path, text, stack=(), include_at=None)
+    apply_extensions(reader.raw, reader.problems)
     return reader.raw, reader.problems
 
 
@@ -203,12 +207,39 @@ class _Reader:
         states = data.get("states")
         if isinstance(states, dict):
             self._read_states(file, document.lines, states, ("states",), None)
+        extend = data.get("extend")
+        if isinstance(extend, dict):
+            self._read_extensions(file, document.lines, extend)
         includes = data.get("include")
         if isinstance(includes, list):
             for index, include in enumerate(includes):
                 if isinstance(include, str):
                     line = document.lines.line_of(("include", index))
                     self.read(file.parent / include, None, stack, (file, line, include))
+
+    def _read_extensions(self, file: Path, lines: LineTable, extend: dict[Any, Any]) -> None:
+        for name, value in extend.items():
+            if not isinstance(name, str):
+                continue  # reported by the shape check (the key is not a string)
+            path = ("extend", name)
+            where = f"the extension of state '{name}'"
+            if not isinstance(value, dict) or not value:
+                self.raw.shape_ok = False
+                self._problem(
+                    file,
+                    lines.line_of(path),
+                    f"{where} must be a mapping with 'transitions' or 'resources', not "
+                    f"{yaml_kind(value)}",
+                    f"write `{name}: {{transitions: {{event: target}}}}`",
+                )
+                continue
+            try:
+                doc = ExtensionDoc.model_validate(value)
+            except ValidationError as exc:
+                self.raw.shape_ok = False
+                self.problems.extend(shape_problems(exc, file, lines, path, where, EXTENSION_KEYS))
+                continue
+            self.raw.extensions.append(RawExtension(name, file, lines, doc))
 
     def _read_states(
         self,
@@ -292,10 +323,10 @@ def build_model(raw: RawBehaviour) -> Behaviour:
             name=state.name,
             kind=state.kind,
             action=doc.action.lstrip("/") if doc.action else None,
-            transitions=dict(doc.transitions),
+            transitions=dict(state.transitions),
             resources={
                 resource: tuple(node.strip("/") for node in nodes)
-                for resource, nodes in doc.resources.items()
+                for resource, nodes in state.resources.items()
             },
             description=doc.description.strip(),
             limits=_apply_limits(parent_limits, doc.limits),

@@ -6,7 +6,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller.behaviour.document import LimitsDoc, StateDoc
+from cyborg.controller.behaviour.document import ExtensionDoc, LimitsDoc, StateDoc
 from cyborg.controller.behaviour.model import StateKind
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_
 
@@ -22,6 +22,10 @@ class RawState:
     doc: StateDoc | None
     """None when the state's own keys have the wrong shape (already reported)."""
     children: list[str] = field(default_factory=list)
+    added_transitions: dict[str, tuple[str, Path, int]] = field(default_factory=dict)
+    """Event -> (target, file, line) added by other files' `extend:`."""
+    added_resources: dict[str, tuple[list[str], Path, int]] = field(default_factory=dict)
+    """Resource -> (nodes, file, line) added by other files' `extend:`."""
 
     @property
     def kind(self) -> StateKind:
@@ -36,7 +40,49 @@ class RawState:
 
     @property
     def transitions(self) -> dict[str, str]:
-        return self.doc.transitions if self.doc is not None else {}
+        """Its own transitions and those other files added."""
+        own = self.doc.transitions if self.doc is not None else {}
+        if not self.added_transitions:
+            return own
+        return {**own, **{e: target for e, (target, _, _) in self.added_transitions.items()}}
+
+    def transition_at(self, event: str) -> tuple[Path, int]:
+        """The file and line where the transition on `event` is written."""
+        added = self.added_transitions.get(event)
+        if added is not None:
+            return added[1], added[2]
+        return self.file, self.line("transitions", event)
+
+    @property
+    def resources(self) -> dict[str, list[str]]:
+        """Its own resources and the nodes other files added."""
+        merged = {r: list(nodes) for r, nodes in (self.doc.resources if self.doc else {}).items()}
+        for resource, (nodes, _, _) in self.added_resources.items():
+            known = merged.setdefault(resource, [])
+            known.extend(node for node in nodes if node not in known)
+        return merged
+
+    def resource_at(self, resource: str) -> tuple[Path, int]:
+        """The file and line where `resource` is given to this state (its own entry first)."""
+        if self.doc is not None and resource in self.doc.resources:
+            return self.file, self.line("resources", resource)
+        added = self.added_resources.get(resource)
+        if added is not None:
+            return added[1], added[2]
+        return self.file, self.line()
+
+
+@dataclass(slots=True)
+class RawExtension:
+    """One `extend:` entry: what a file adds to a state defined in another."""
+
+    state: str
+    file: Path
+    lines: LineTable
+    doc: ExtensionDoc
+
+    def line(self, *sub: Any) -> int:
+        return self.lines.line_of(("extend", self.state, *sub))
 
 
 @dataclass(slots=True)
@@ -48,6 +94,7 @@ class RawBehaviour:
     initial_line: int
     defaults: LimitsDoc | None
     states: dict[str, RawState] = field(default_factory=dict)
+    extensions: list[RawExtension] = field(default_factory=list)
     files: list[Path] = field(default_factory=list)
     shape_ok: bool = True
     """False when some YAML or type problem was found: the state graph may be incomplete."""

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cyborg.controller.behaviour.document import FragmentDoc, RootDoc, StateDoc
+from cyborg.controller.behaviour.document import ExtensionDoc, FragmentDoc, RootDoc, StateDoc
 
 
 def json_schema(fragment: bool = False) -> dict[str, Any]:
@@ -18,6 +18,9 @@ def json_schema(fragment: bool = False) -> dict[str, Any]:
     definitions: dict[str, Any] = dict(root.pop("$defs", {}))
     definitions.update(state.pop("$defs", {}))
     definitions["State"] = state
+    extension = ExtensionDoc.model_json_schema()
+    definitions.update(extension.pop("$defs", {}))
+    definitions["Extension"] = extension
     schema: dict[str, Any] = {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         **root,
@@ -27,10 +30,12 @@ def json_schema(fragment: bool = False) -> dict[str, Any]:
 
 
 def _replace_markers(node: Any) -> Any:
-    """Swap the `x-cyborg-state` marker of `document` for a reference to the State schema."""
+    """Swap the markers of `document` for references to the State and Extension schemas."""
     if isinstance(node, dict):
         if node.get("x-cyborg-state") is True:
             return {"$ref": "#/$defs/State"}
+        if node.get("x-cyborg-extension") is True:
+            return {"$ref": "#/$defs/Extension"}
         return {key: _replace_markers(value) for key, value in node.items()}
     if isinstance(node, list):
         return [_replace_markers(item) for item in node]

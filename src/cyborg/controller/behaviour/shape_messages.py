@@ -28,6 +28,7 @@ _EXPECTED = {
     "parallel": "true or false",
     "initial": "a state name",
     "include": "a list of file names",
+    "extend": "a mapping of state name: what to add to it (transitions, resources)",
     "version": "1",
 }
 _NUMBER_BOUND = {

@@ -1,5 +1,7 @@
 # The default behaviour of the cyborg: the state graph of the thesis (digest
-# section 8), with the navigation states in their own file.
+# section 8), with the navigation states in their own file. That file plugs
+# itself in: its `extend:` adds the transitions from idle and conversation into
+# navigation, so removing the include removes navigation cleanly.
 #
 # Format reference: docs/behaviour-files.md. Check it with `cyborg check`,
 # draw it with `cyborg graph -o behaviour.svg`.
@@ -25,9 +27,6 @@ states:
       music_play: music
       conversation_detected: conversation
       conversation_interest: conversation
-      navigation_emotional: navigation_planning
-      navigation_scheduler: navigation_planning
-      navigation_command: navigation_planning
       aborted: idle
 
   music:
@@ -44,8 +43,7 @@ states:
   conversation:
     description: Talks with a user; succeeds after a silence.
     action: cyborg_conversation/conversation
-    # Navigation answers place questions ("where is ...?") inside a conversation.
-    resources: {speaker: [cyborg_conversation, cyborg_navigation]}
+    resources: {speaker: cyborg_conversation}
     limits: {max_duration: 600}
     transitions:
       joke_tell: joke
@@ -53,9 +51,6 @@ states:
       selfie_take: selfie
       simon_says_play: simon_says
       follower_follow: follower
-      navigation_information: navigation_talking
-      navigation_feedback: navigation_talking
-      navigation_command: navigation_talking   # talking confirms ("At once.") or refuses
       succeeded: idle
       aborted: idle
 

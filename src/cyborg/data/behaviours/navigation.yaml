@@ -6,6 +6,22 @@
 # (navigation_moving talks about being stuck instead).
 version: 1
 
+# How navigation plugs into the rest of the behaviour: transitions added to
+# states defined in default.yaml.
+extend:
+  idle:
+    transitions:
+      navigation_emotional: navigation_planning
+      navigation_scheduler: navigation_planning
+      navigation_command: navigation_planning
+  conversation:
+    # Navigation answers place questions ("where is ...?") inside a conversation.
+    resources: {speaker: cyborg_navigation}
+    transitions:
+      navigation_information: navigation_talking
+      navigation_feedback: navigation_talking
+      navigation_command: navigation_talking   # talking confirms ("At once.") or refuses
+
 states:
   navigation:
     description: Going somewhere and talking about places.
