@@ -5,7 +5,9 @@ from __future__ import annotations
 import asyncio
 from typing import Any
 
-from cyborg.controller.node import ControllerNode
+import pytest
+
+from cyborg.controller.node import SPIN_LIMIT, ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import SystemState, Transition
 from cyborg.msgs.std_msgs import String
@@ -374,3 +376,24 @@ def test_flood_of_events_keeps_order_and_invariants(system: EmbeddedSystem) -> N
     assert events == ["music_play", "talk", "bye"] * 2000
     assert rig.controller.stats.dropped_invalid == 2000
     assert sum(m.running for m in rig.modules.values()) == 1
+
+
+@pytest.mark.timeout(30)
+def test_a_cycle_of_instant_modules_does_not_stop_the_clock(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    """Two modules that succeed at once, each into the other: without a guard no
+    simulated time would ever pass and `run_for` would never return."""
+    cycle = {
+        "ping": {"action": "ping/ping", "transitions": {"succeeded": "pong", "aborted": "ping"}},
+        "pong": {"action": "pong/pong", "transitions": {"succeeded": "ping", "aborted": "ping"}},
+    }
+    instant = Script("succeed", after=0.0)
+    rig = Rig(system, cycle, ping=instant, pong=instant)
+    start = system.loop.time()
+    with caplog.at_level("WARNING"):
+        rig.run(0.003)
+    assert system.loop.time() - start == pytest.approx(0.003)
+    assert rig.controller.stats.transitions > 2 * SPIN_LIMIT
+    assert any("without time passing" in r.getMessage() for r in caplog.records)
+    assert rig.state in {("ping",), ("pong",)}

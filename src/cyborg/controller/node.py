@@ -31,6 +31,10 @@ from cyborg.node.names import base_name
 from cyborg.node.ratelimit import RateLimitedLog
 
 EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")
+SPIN_LIMIT = 1000
+"""Transitions at one instant of the clock before the controller lets time pass."""
+SPIN_PAUSE = 0.001
+"""How long it then waits (seconds of the node's clock)."""
 
 
 @dataclass(slots=True)
@@ -81,6 +85,9 @@ class ControllerNode:
         self._task: asyncio.Task[None] | None = None
         self._current: tuple[str, ...] = ()
         self._transitioning = False
+        self._instant = float("nan")
+        self._at_instant = 0
+        """Transitions made since the clock last moved (a cycle of instant modules)."""
         self.ready = asyncio.Event()
 
     # -- public ----------------------------------------------------------------
@@ -185,6 +192,24 @@ class ControllerNode:
                 raise
             except Exception:
                 self.node.log.exception("failed to process event %r", pending.event)
+            if self._at_instant >= SPIN_LIMIT:
+                await self._let_time_pass()
+
+    async def _let_time_pass(self) -> None:
+        """Modules that finish at once, in a cycle, would keep the controller busy forever:
+        simulated time would stand still and a real CPU would spin. So after SPIN_LIMIT
+        transitions without the clock moving, it pauses briefly (and says so)."""
+        self._rl.log(
+            logging.WARNING,
+            "spin",
+            "%d transitions without time passing (last: %s): modules that finish at once "
+            "in a cycle? pausing %.0f ms",
+            self._at_instant,
+            join_states(self._current),
+            SPIN_PAUSE * 1000,
+        )
+        self._at_instant = 0
+        await self.node.sleep(SPIN_PAUSE)
 
     async def _process(self, pending: _Pending) -> None:
         outcome = pending.outcome
@@ -256,6 +281,10 @@ class ControllerNode:
         self.history.append(transition)
         if pending is not None:
             self.stats.transitions += 1
+        if transition.stamp == self._instant:
+            self._at_instant += 1
+        else:
+            self._instant, self._at_instant = transition.stamp, 0
         self._transition_pub.publish(transition)
         node.log.info(
             "%s --%s--> %s (from %s)", from_name or "(start)", event, to_name, transition.sender
