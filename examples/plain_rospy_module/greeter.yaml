@@ -1,12 +1,13 @@
-# The greeter's entry for the behaviour file: include this fragment from your
-# root behaviour file and give a state a transition into it, e.g. under idle:
-#
-#   include: [navigation.yaml, /path/to/examples/plain_rospy_module/greeter.yaml]
-#   states:
-#     idle:
-#       transitions:
-#         greeter_greet: greeter
-#         ...
+# The greeter's state and how it plugs in: give this fragment to the controller
+# with `--add greeter.yaml` (or include it from your root behaviour file). Its
+# `extend:` adds the transition into the greeter to idle, so no other file is
+# edited.
+version: 1
+
+extend:
+  idle:
+    transitions: {greeter_greet: greeter}
+
 states:
   greeter:
     description: Greets whoever said hello (a plain rospy module).

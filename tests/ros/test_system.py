@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import os
-import shutil
 import subprocess
 import sys
 import time
@@ -11,7 +10,6 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-import yaml
 
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
@@ -27,27 +25,11 @@ def cyborg(*args: str) -> list[str]:
     return [sys.executable, "-m", "cyborg.cli.main", *args]
 
 
-def behaviour_with_greeter(folder: Path) -> Path:
-    """The default behaviour plus the greeter's entry, as a user would write it."""
-    from cyborg.controller.behaviour.loader import default_behaviour_path
-
-    for path in default_behaviour_path().parent.glob("*.yaml"):
-        shutil.copy(path, folder / path.name)
-    root = folder / default_behaviour_path().name
-    doc = yaml.safe_load(root.read_text())
-    doc["include"].append(str(GREETER / "greeter.yaml"))
-    doc["states"]["idle"]["transitions"]["greeter_greet"] = "greeter"
-    root.write_text(yaml.safe_dump(doc))
-    return root
-
-
-def test_the_plain_rospy_module_plugs_in_with_a_behaviour_entry(
-    ros: Any, peers: Any, tmp_path: Path
-) -> None:
-    behaviour = behaviour_with_greeter(tmp_path)
+def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any) -> None:
+    """The default behaviour, unedited, plus the greeter's fragment (`--add`)."""
     peers.command(cyborg("ros", "node", "idle"))
     peers.command([sys.executable, str(GREETER / "greeter.py"), "_duration:=0.3"])
-    peers.command(cyborg("ros", "node", "controller", "--behaviour", str(behaviour)))
+    peers.command(cyborg("ros", "node", "controller", "--add", str(GREETER / "greeter.yaml")))
     node = ros.node
     states: list[SystemState] = []
     spoken: list[tuple[str, MessageInfo]] = []
@@ -77,6 +59,44 @@ def test_the_plain_rospy_module_plugs_in_with_a_behaviour_entry(
         assert states[-1].to_system_state == "idle"
         assert spoken and spoken[0][1].sender == "/cyborg_greeter"
         assert spoken[0][0] == "Hello, nice to meet you."
+    finally:
+        for sub in subs:
+            sub.close()
+        say.close()
+
+
+def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> None:
+    """The embedded demo's `--plugin` module, unchanged, as a ROS node next to the
+    controller (with its fragment) and text-to-speech."""
+    waver = REPO / "examples" / "node_api_module"
+    peers.command(cyborg("ros", "node", "idle"))
+    peers.command(cyborg("ros", "node", "text_to_speech"))
+    peers.command(cyborg("ros", "node", f"cyborg_waver={waver / 'waver.py'}:start"))
+    peers.command(cyborg("ros", "node", "controller", "--add", str(waver / "waver.yaml")))
+    node = ros.node
+    states: list[SystemState] = []
+    spoken: list[tuple[str, MessageInfo]] = []
+    subs = [
+        node.subscribe(STATE_CHANGE, SystemState, lambda m, i: states.append(m)),
+        node.subscribe(
+            "/cyborg_text_to_speech/text_to_speech", String, lambda m, i: spoken.append((m.data, i))
+        ),
+    ]
+    say = node.publisher("/text_from_speech", String)
+    try:
+        assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 30.0)
+        assert ros.run_until(lambda: say.subscriber_count() > 0, 10.0)
+        ros.run_for(0.5)
+        say.publish(String("Can you wave?"))
+        assert ros.run_until(lambda: any(s.to_system_state == "waving" for s in states), 10.0)
+        entered = next(s for s in states if s.to_system_state == "waving")
+        assert (entered.event, entered.from_system_state) == ("waver_wave", "idle")
+        assert ros.run_until(lambda: any(s.from_system_state == "waving" for s in states), 20.0), (
+            states
+        )
+        left = next(s for s in states if s.from_system_state == "waving")
+        assert (left.event, left.to_system_state) == ("succeeded", "conversation")
+        assert ("*waves* Hello there!", "/cyborg_waver") in [(t, i.sender) for t, i in spoken]
     finally:
         for sub in subs:
             sub.close()

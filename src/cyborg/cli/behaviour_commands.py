@@ -30,6 +30,14 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="behaviour files or folders of them (default: the default behaviour)",
     )
     check.add_argument("--json", action="store_true", help="one JSON document on stdout")
+    check.add_argument(
+        "--add",
+        metavar="FRAGMENT",
+        action="append",
+        default=[],
+        type=Path,
+        help="a fragment read as if the behaviour included it (repeatable)",
+    )
     check.set_defaults(func=run_check)
 
     graph = subparsers.add_parser(
@@ -41,6 +49,14 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     graph.add_argument("file", nargs="?", type=Path, metavar="FILE", help="default: the default")
     graph.add_argument(
         "-o", "--output", required=True, type=Path, metavar="OUT", help=".svg, .png, .pdf or .dot"
+    )
+    graph.add_argument(
+        "--add",
+        metavar="FRAGMENT",
+        action="append",
+        default=[],
+        type=Path,
+        help="a fragment read as if the behaviour included it (repeatable)",
     )
     graph.set_defaults(func=run_graph)
 
@@ -90,7 +106,7 @@ def run_check(args: argparse.Namespace) -> int:
     failed = False
     for file in _expand(args.files):
         try:
-            behaviour = load_behaviour(file)
+            behaviour = load_behaviour(file, args.add)
         except BehaviourError as exc:
             failed = True
             results.append({"file": str(file), "valid": False, "problems": exc.problems})
@@ -117,7 +133,7 @@ def run_check(args: argparse.Namespace) -> int:
 def run_graph(args: argparse.Namespace) -> int:
     from cyborg.controller.graph import behaviour_to_dot, render  # graphviz only when drawing
 
-    behaviour = load_behaviour(args.file or default_behaviour_path())
+    behaviour = load_behaviour(args.file or default_behaviour_path(), args.add)
     out = render(behaviour_to_dot(behaviour), args.output)
     print(f"wrote {out}")
     return 0

@@ -1,6 +1,7 @@
 """`cyborg demo`: the whole robot on simulated time, live in the terminal.
 
     cyborg demo [--speed N] [--script FILE] [--log FILE] [--seed N] [--dashboard]
+                [--behaviour FILE] [--add FRAGMENT ...] [--plugin NODE=TARGET ...]
 
 Interactive in a terminal (a typed line is speech, `/help` lists commands);
 with `--script FILE` (or input from a pipe or a file) the lines are read in
@@ -25,10 +26,12 @@ from typing import Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
+from cyborg.cli.plugin_options import add_plugin_options, plugin_config
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
 
 EOF_MARK = None
@@ -55,6 +58,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--script", metavar="FILE", help="read the input lines from FILE")
     parser.add_argument("--log", metavar="FILE", help="write every record as JSON lines to FILE")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    add_plugin_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
     parser.add_argument("--host", default="127.0.0.1", help="dashboard address")
     parser.add_argument("--port", type=int, default=8765, help="dashboard port")
@@ -313,8 +317,8 @@ def run_demo(args: argparse.Namespace) -> int:
     verbose = getattr(args, "verbose", 0)
     with _quiet_logging(view, verbose):
         try:
-            config = SystemConfig(home=home_dir(), seed=args.seed)
-            launcher = EmbeddedLauncher(config, speed=speed)
+            config = plugin_config(args, SystemConfig(home=home_dir(), seed=args.seed))
+            launcher = EmbeddedLauncher(config, speed=speed, plugins=parse_plugins(args.plugin))
             session = DemoSession(launcher, view, out)
             view.status = session.status
             recorder = launcher.recorder

@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import time
+from pathlib import Path
 from typing import Any
 
 from cyborg.errors import CyborgError
@@ -20,6 +21,13 @@ from cyborg.errors import CyborgError
 
 def _node_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
+    parser.add_argument(
+        "--add",
+        metavar="FRAGMENT",
+        action="append",
+        default=[],
+        help="a behaviour fragment read as if the behaviour included it (repeatable)",
+    )
     parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
     parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
 
@@ -42,11 +50,21 @@ def register(subparsers: Any) -> None:
     up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
     up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
     up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
+    up.add_argument(
+        "--plugin",
+        metavar="NODE=TARGET",
+        action="append",
+        default=[],
+        help="also start your module as node NODE: TARGET is package.module:function or "
+        "file.py:function, called with the node (repeatable)",
+    )
     _node_options(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS node")
-    node.add_argument("module", help="module name, e.g. controller, idle, base")
+    node.add_argument(
+        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
+    )
     _master_options(node)
     _node_options(node)
     node.set_defaults(func=_node)
@@ -80,6 +98,8 @@ def _node_args(args: argparse.Namespace) -> list[str]:
         out += ["--behaviour", args.behaviour]
     if args.map:
         out += ["--map", args.map]
+    for fragment in args.add:
+        out += ["--add", str(Path(fragment).resolve())]
     return out
 
 
@@ -102,6 +122,7 @@ def _up(args: argparse.Namespace) -> int:
         start_time=start,
         modules=modules,
         node_args=_node_args(args),
+        plugins=args.plugin,
     )
     try:
         launcher.start()
@@ -117,7 +138,7 @@ def _node(args: argparse.Namespace) -> int:
 
     return run_module(
         args.module,
-        make_config(args.behaviour, args.map, args.seed),
+        make_config(args.behaviour, args.map, args.seed, args.add),
         master_uri=args.master,
         sim_time=True if args.sim_time else None,
     )

@@ -33,17 +33,11 @@ class ModuleSpec:
     description: str = ""
 
 
-def _load_behaviour(config: SystemConfig) -> Any:
-    from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-
-    return load_behaviour(config.behaviour_path or default_behaviour_path())
-
-
 def start_controller(node: Node, config: SystemConfig) -> Any:
     from cyborg.controller.node import ControllerNode
 
     controller = ControllerNode(
-        node, _load_behaviour(config), **config.module_options("controller")
+        node, config.load_behaviour(), **config.module_options("controller")
     )
     controller.start()
     return controller
@@ -66,7 +60,7 @@ def start_motivator(node: Node, config: SystemConfig) -> Any:
         options.pop("db", config.home / "motivator.db"),
         timeout=options.pop("db_timeout", RUNNING_DB_TIMEOUT),
     )
-    return Motivator(node, store, behaviour=_load_behaviour(config), **options)
+    return Motivator(node, store, behaviour=config.load_behaviour(), **options)
 
 
 def start_base(node: Node, config: SystemConfig) -> Any:

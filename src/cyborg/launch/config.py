@@ -4,9 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from cyborg.home import home_dir
+
+if TYPE_CHECKING:
+    from cyborg.controller.behaviour.model import Behaviour
 
 
 def default_map_path() -> Path:
@@ -20,10 +23,18 @@ class SystemConfig:
     home: Path = field(default_factory=home_dir)
     behaviour_path: Path | None = None
     """None: the default behaviour (cyborg.controller.behaviour.loader.default_behaviour_path)."""
+    fragments: tuple[Path, ...] = ()
+    """Behaviour fragments read as if the behaviour included them (`--add FILE`)."""
     map_path: Path = field(default_factory=default_map_path)
     seed: int = 0
     options: dict[str, dict[str, Any]] = field(default_factory=dict)
     """Per-module keyword options, by module name (e.g. {'motivator': {'period': 2.0}})."""
+
+    def load_behaviour(self) -> Behaviour:
+        """The behaviour of this system, with its added fragments (validated)."""
+        from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+
+        return load_behaviour(self.behaviour_path or default_behaviour_path(), self.fragments)
 
     def module_options(self, module: str) -> dict[str, Any]:
         return dict(self.options.get(module, {}))

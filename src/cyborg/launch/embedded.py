@@ -50,6 +50,13 @@ def ordered_modules(names: Iterable[str] | None = None) -> list[ModuleSpec]:
     return sorted((MODULES[n] for n in wanted), key=lambda s: rank.get(s.name, len(rank)))
 
 
+def with_plugins(specs: list[ModuleSpec], plugins: Iterable[ModuleSpec]) -> list[ModuleSpec]:
+    """A user's modules start after the outputs and before the motivator and controller,
+    so that the controller's first goal to them finds their server."""
+    last = [s for s in specs if s.name in ("motivator", "controller")]
+    return [s for s in specs if s not in last] + list(plugins) + last
+
+
 class EmbeddedLauncher:
     def __init__(
         self,
@@ -59,6 +66,7 @@ class EmbeddedLauncher:
         simulated: bool = True,
         start: dt.datetime | None = None,
         modules: Iterable[str] | None = None,
+        plugins: Iterable[ModuleSpec] = (),
         reset_saturations: bool = True,
     ) -> None:
         self.config = config or SystemConfig()
@@ -69,7 +77,7 @@ class EmbeddedLauncher:
         self.recorder.start_clock()
         self.modules: dict[str, Any] = {}
         self._prepare_motivator(reset_saturations)
-        for spec in ordered_modules(modules):
+        for spec in with_plugins(ordered_modules(modules), plugins):
             try:
                 self.modules[spec.name] = spec.start(self.system.node(spec.node_name), self.config)
             except CyborgError:

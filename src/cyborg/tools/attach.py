@@ -8,6 +8,7 @@ the files the system would use (the default behaviour and map).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -41,13 +42,15 @@ def _modules(target: Any) -> list[Any]:
     return found
 
 
-def load_behaviour_or_error(path: str | Path | None) -> tuple[Any, str]:
+def load_behaviour_or_error(
+    path: str | Path | None, fragments: Sequence[str | Path] = ()
+) -> tuple[Any, str]:
     """(behaviour, "") or (None, the loader's message listing every problem)."""
     from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
     from cyborg.errors import CyborgError
 
     try:
-        return load_behaviour(path or default_behaviour_path()), ""
+        return load_behaviour(path or default_behaviour_path(), fragments), ""
     except CyborgError as exc:
         return None, str(exc)
     except OSError as exc:
@@ -78,7 +81,8 @@ def make_bridge(
     error = ""
     if behaviour is None:
         behaviour, error = load_behaviour_or_error(
-            behaviour_path or getattr(config, "behaviour_path", None)
+            behaviour_path or getattr(config, "behaviour_path", None),
+            () if behaviour_path else getattr(config, "fragments", ()),
         )
     base = next((m for m in modules if hasattr(m, "route") and hasattr(m, "map")), None)
     arnl_map = getattr(base, "map", None)

@@ -8,6 +8,7 @@ no problem was found; otherwise `BehaviourError` lists them all.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from importlib import resources as package_resources
 from pathlib import Path
 from typing import Any
@@ -34,6 +35,8 @@ from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
 from cyborg.controller.behaviour.shape_messages import shape_problems, yaml_kind
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_, read_yaml
 
+ADDED = "<added>"
+"""How a fragment given with `fragments` (not by an include) is marked while it is read."""
 MAX_FILE_BYTES = 20_000_000
 """Larger files are refused (a 1,000-state behaviour is about 0.3 MB)."""
 
@@ -48,26 +51,33 @@ def default_behaviour_path() -> Path:
     return Path(str(package_resources.files("cyborg") / "data" / "behaviours" / "default.yaml"))
 
 
-def load_behaviour(path: str | Path) -> Behaviour:
-    """Read, validate and resolve a behaviour file; raises BehaviourError listing every problem."""
-    return _load(Path(path), None)
+def load_behaviour(path: str | Path, fragments: Sequence[str | Path] = ()) -> Behaviour:
+    """Read, validate and resolve a behaviour file; raises BehaviourError listing every problem.
+
+    `fragments` are read after the file as if it included them (`cyborg demo --add
+    greeter.yaml`): a module's fragment plugs into a behaviour without editing it."""
+    return _load(Path(path), None, [Path(f) for f in fragments])
 
 
 def load_behaviour_text(text: str, filename: str | Path = "<behaviour>") -> Behaviour:
     """Like load_behaviour, for text; includes are found relative to `filename`'s folder."""
-    return _load(Path(filename), text)
+    return _load(Path(filename), text, [])
 
 
-def read_raw(path: Path, text: str | None = None) -> tuple[RawBehaviour, list[Problem]]:
+def read_raw(
+    path: Path, text: str | None = None, fragments: Sequence[Path] = ()
+) -> tuple[RawBehaviour, list[Problem]]:
     """Everything read from the files and the problems found so far (for tools and tests)."""
     reader = _Reader(path)
     reader.read(path, text, stack=(), include_at=None)
+    for fragment in fragments:
+        reader.read(fragment, None, stack=(), include_at=(fragment, 0, ADDED))
     apply_extensions(reader.raw, reader.problems)
     return reader.raw, reader.problems
 
 
-def _load(path: Path, text: str | None) -> Behaviour:
-    raw, problems = read_raw(path, text)
+def _load(path: Path, text: str | None, fragments: list[Path]) -> Behaviour:
+    raw, problems = read_raw(path, text, fragments)
     problems.extend(check_all(raw))
     if problems:
         order = {file: index for index, file in enumerate(raw.files)}
@@ -131,6 +141,9 @@ class _Reader:
                             "not a file: give a behaviour file (or a folder to `cyborg check`)"
                         )
                     self._problem(file, 0, message)
+                elif include_at[2] == ADDED:
+                    what = "is not a file" if file.exists() else "not found"
+                    self._problem(file, 0, f"added fragment {what}")
                 elif file.exists():
                     self._problem(*where, f"include '{include_at[2]}' is not a file ({file})")
                 else:

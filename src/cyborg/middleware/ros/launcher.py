@@ -27,7 +27,8 @@ from urllib.parse import urlparse
 
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
-from cyborg.launch.embedded import ordered_modules
+from cyborg.launch.embedded import ordered_modules, with_plugins
+from cyborg.launch.plugins import parse_plugins
 from cyborg.middleware.ros.node import master_online, ros_installed
 from cyborg.middleware.ros.overlay import build_overlay, package_path
 
@@ -69,7 +70,9 @@ class RosLauncher:
     start_time: float | None = None
     modules: Sequence[str] | None = None
     node_args: Sequence[str] = ()
-    """Extra arguments for every `cyborg ros node` (--behaviour, --map, --seed)."""
+    """Extra arguments for every `cyborg ros node` (--behaviour, --add, --map, --seed)."""
+    plugins: Sequence[str] = ()
+    """A user's modules, `NODE=TARGET` (see cyborg.launch.plugins), each its own node."""
     home: Path | None = None
     """CYBORG_HOME of the nodes (default: this process's home folder)."""
     python: str = sys.executable
@@ -81,6 +84,8 @@ class RosLauncher:
             raise CyborgError(f"clock speed must not be negative, got {self.speed}")
         if not ros_installed():
             raise CyborgError("ROS 1 is not installed here; see docs/ros.md for apt-get install")
+        # a mistake in a plugin is found here, before anything starts
+        self._plugin_specs = dict(zip(parse_plugins(self.plugins), self.plugins, strict=True))
         self.uri = self.master_uri or os.environ.get("ROS_MASTER_URI") or DEFAULT_MASTER
         self.env = dict(os.environ)
         self.env["ROS_MASTER_URI"] = self.uri
@@ -136,10 +141,11 @@ class RosLauncher:
             )  # fmt: skip
             self._wait_clock(master)
         self._reset_motivator()
-        for spec in ordered_modules(self.modules):
+        plugins = self._plugin_specs
+        for spec in with_plugins(ordered_modules(self.modules), plugins):
             self._spawn(
                 spec.name,
-                [self.python, "-m", "cyborg.cli.main", "ros", "node", spec.name,
+                [self.python, "-m", "cyborg.cli.main", "ros", "node", plugins.get(spec, spec.name),
                  "--master", self.uri, *self.node_args],
             )  # fmt: skip
 

@@ -8,18 +8,22 @@ one the embedded launcher calls: module code does not know where it runs.
 from __future__ import annotations
 
 import logging
+from collections.abc import Sequence
 from pathlib import Path
 
 from cyborg.errors import CyborgError
 from cyborg.launch.catalog import MODULES
 from cyborg.launch.config import SystemConfig
+from cyborg.launch.plugins import parse_plugin
 from cyborg.middleware.ros.node import RosProcess, RosUnavailable
 
 log = logging.getLogger("cyborg.ros")
 
 
-def make_config(behaviour: str | None, map_path: str | None, seed: int) -> SystemConfig:
-    config = SystemConfig(seed=seed)
+def make_config(
+    behaviour: str | None, map_path: str | None, seed: int, fragments: Sequence[str] = ()
+) -> SystemConfig:
+    config = SystemConfig(seed=seed, fragments=tuple(Path(f) for f in fragments))
     if behaviour:
         config.behaviour_path = Path(behaviour)
     if map_path:
@@ -37,8 +41,13 @@ def run_module(
 ) -> int:
     """Start module `name` on this process's ROS node and run until SIGTERM/SIGINT."""
     spec = MODULES.get(name)
+    if spec is None and "=" in name:
+        spec = parse_plugin(name)  # a user's module: NODE=TARGET
     if spec is None:
-        raise CyborgError(f"unknown module {name!r} (known: {', '.join(sorted(MODULES))})")
+        raise CyborgError(
+            f"unknown module {name!r} (known: {', '.join(sorted(MODULES))}; "
+            "or your own as NODE=TARGET)"
+        )
     try:
         process = RosProcess(
             node_name or spec.node_name, master_uri=master_uri, sim_time=sim_time, seed=config.seed
