@@ -25,28 +25,49 @@ def cyborg(*args: str) -> list[str]:
     return [sys.executable, "-m", "cyborg.cli.main", *args]
 
 
+class Listener:
+    """This test process's ears on a running system: state changes and speech requests;
+    `say(text)` speaks to the robot once the controller is in idle and hears it."""
+
+    def __init__(self, ros: Any) -> None:
+        self.ros = ros
+        self.states: list[SystemState] = []
+        self.spoken: list[tuple[str, MessageInfo]] = []
+        node = ros.node
+        self._subs = [
+            node.subscribe(STATE_CHANGE, SystemState, lambda m, i: self.states.append(m)),
+            node.subscribe(
+                "/cyborg_text_to_speech/text_to_speech",
+                String,
+                lambda m, i: self.spoken.append((m.data, i)),
+            ),
+        ]
+        self._say = node.publisher("/text_from_speech", String)
+
+    def say(self, text: str) -> None:
+        ros = self.ros
+        assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in self.states), 30.0)
+        assert ros.run_until(lambda: self._say.subscriber_count() > 0, 10.0)
+        ros.run_for(0.5)  # the module's own subscription to the controller
+        self._say.publish(String(text))
+
+    def __enter__(self) -> Listener:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        for sub in self._subs:
+            sub.close()
+        self._say.close()
+
+
 def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any) -> None:
     """The default behaviour, unedited, plus the greeter's fragment (`--add`)."""
     peers.command(cyborg("ros", "node", "idle"))
     peers.command([sys.executable, str(GREETER / "greeter.py"), "_duration:=0.3"])
     peers.command(cyborg("ros", "node", "controller", "--add", str(GREETER / "greeter.yaml")))
-    node = ros.node
-    states: list[SystemState] = []
-    spoken: list[tuple[str, MessageInfo]] = []
-    subs = [
-        node.subscribe(
-            "/cyborg_controller/state_change", SystemState, lambda m, i: states.append(m)
-        ),
-        node.subscribe(
-            "/cyborg_text_to_speech/text_to_speech", String, lambda m, i: spoken.append((m.data, i))
-        ),
-    ]
-    say = node.publisher("/text_from_speech", String)
-    try:
-        assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 30.0)
-        assert ros.run_until(lambda: say.subscriber_count() > 0, 10.0)
-        ros.run_for(0.5)  # the greeter's own subscription to the controller
-        say.publish(String("Good morning, robot"))
+    with Listener(ros) as heard:
+        states, spoken = heard.states, heard.spoken
+        heard.say("Good morning, robot")
         assert ros.run_until(lambda: any(s.to_system_state == "greeter" for s in states), 10.0)
         entered = next(s for s in states if s.to_system_state == "greeter")
         assert (entered.event, entered.from_system_state) == ("greeter_greet", "idle")
@@ -59,10 +80,6 @@ def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any)
         assert states[-1].to_system_state == "idle"
         assert spoken and spoken[0][1].sender == "/cyborg_greeter"
         assert spoken[0][0] == "Hello, nice to meet you."
-    finally:
-        for sub in subs:
-            sub.close()
-        say.close()
 
 
 def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> None:
@@ -73,21 +90,9 @@ def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> Non
     peers.command(cyborg("ros", "node", "text_to_speech"))
     peers.command(cyborg("ros", "node", f"cyborg_waver={waver / 'waver.py'}:start"))
     peers.command(cyborg("ros", "node", "controller", "--add", str(waver / "waver.yaml")))
-    node = ros.node
-    states: list[SystemState] = []
-    spoken: list[tuple[str, MessageInfo]] = []
-    subs = [
-        node.subscribe(STATE_CHANGE, SystemState, lambda m, i: states.append(m)),
-        node.subscribe(
-            "/cyborg_text_to_speech/text_to_speech", String, lambda m, i: spoken.append((m.data, i))
-        ),
-    ]
-    say = node.publisher("/text_from_speech", String)
-    try:
-        assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 30.0)
-        assert ros.run_until(lambda: say.subscriber_count() > 0, 10.0)
-        ros.run_for(0.5)
-        say.publish(String("Can you wave?"))
+    with Listener(ros) as heard:
+        states, spoken = heard.states, heard.spoken
+        heard.say("Can you wave?")
         assert ros.run_until(lambda: any(s.to_system_state == "waving" for s in states), 10.0)
         entered = next(s for s in states if s.to_system_state == "waving")
         assert (entered.event, entered.from_system_state) == ("waver_wave", "idle")
@@ -97,10 +102,6 @@ def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> Non
         left = next(s for s in states if s.from_system_state == "waving")
         assert (left.event, left.to_system_state) == ("succeeded", "conversation")
         assert ("*waves* Hello there!", "/cyborg_waver") in [(t, i.sender) for t, i in spoken]
-    finally:
-        for sub in subs:
-            sub.close()
-        say.close()
 
 
 def test_ros_up_starts_a_master_and_separate_nodes_and_stops_them_all(

@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from cyborg.cli.plugin_options import add_fragment_option
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.behaviour.model import Behaviour
 from cyborg.controller.behaviour.problems import BehaviourError
@@ -30,14 +31,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
         help="behaviour files or folders of them (default: the default behaviour)",
     )
     check.add_argument("--json", action="store_true", help="one JSON document on stdout")
-    check.add_argument(
-        "--add",
-        metavar="FRAGMENT",
-        action="append",
-        default=[],
-        type=Path,
-        help="a fragment read as if the behaviour included it (repeatable)",
-    )
+    add_fragment_option(check)
     check.set_defaults(func=run_check)
 
     graph = subparsers.add_parser(
@@ -50,14 +44,7 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     graph.add_argument(
         "-o", "--output", required=True, type=Path, metavar="OUT", help=".svg, .png, .pdf or .dot"
     )
-    graph.add_argument(
-        "--add",
-        metavar="FRAGMENT",
-        action="append",
-        default=[],
-        type=Path,
-        help="a fragment read as if the behaviour included it (repeatable)",
-    )
+    add_fragment_option(graph)
     graph.set_defaults(func=run_graph)
 
     schema = subparsers.add_parser(

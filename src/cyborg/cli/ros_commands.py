@@ -13,21 +13,15 @@ from __future__ import annotations
 import argparse
 import datetime as dt
 import time
-from pathlib import Path
 from typing import Any
 
+from cyborg.cli.plugin_options import add_fragment_option
 from cyborg.errors import CyborgError
 
 
 def _node_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
-    parser.add_argument(
-        "--add",
-        metavar="FRAGMENT",
-        action="append",
-        default=[],
-        help="a behaviour fragment read as if the behaviour included it (repeatable)",
-    )
+    add_fragment_option(parser)
     parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
     parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
 
@@ -99,7 +93,7 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     if args.map:
         out += ["--map", args.map]
     for fragment in args.add:
-        out += ["--add", str(Path(fragment).resolve())]
+        out += ["--add", str(fragment.resolve())]
     return out
 
 

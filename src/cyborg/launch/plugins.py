@@ -35,9 +35,7 @@ def parse_plugin(text: str) -> ModuleSpec:
     node_name, sep, target = text.partition("=")
     node_name, target = node_name.strip(), target.strip()
     if not sep or not node_name or not target:
-        raise CyborgError(
-            f"--plugin {text!r}: write NODE=TARGET, e.g. cyborg_waver=waver.py:start"
-        )
+        raise CyborgError(f"--plugin {text!r}: write NODE=TARGET, e.g. cyborg_waver=waver.py:start")
     if not NODE_NAME.match(node_name):
         raise CyborgError(
             f"--plugin {text!r}: node name {node_name!r} must be letters, digits and '_', "

@@ -21,7 +21,7 @@ log = logging.getLogger("cyborg.ros")
 
 
 def make_config(
-    behaviour: str | None, map_path: str | None, seed: int, fragments: Sequence[str] = ()
+    behaviour: str | None, map_path: str | None, seed: int, fragments: Sequence[str | Path] = ()
 ) -> SystemConfig:
     config = SystemConfig(seed=seed, fragments=tuple(Path(f) for f in fragments))
     if behaviour:
