@@ -520,3 +520,25 @@ def test_a_resource_shared_through_an_extension_is_reported_there(tmp_path: Path
     (problem,) = caught.value.problems
     assert "share resource 'speaker'" in problem.message
     assert (problem.file, problem.line) == (plugin, 3)
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("initial: a\nstates:\n  a: &x [*x]\n", "refers to the value it is in"),
+        ("initial: a\nstates:\n  a: " + "[" * 200 + "]" * 200 + "\n", "nested too deeply"),
+        (
+            "x-a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n"
+            + "".join(
+                f"x-{chr(98 + i)}: &{chr(98 + i)} [{', '.join(['*' + chr(97 + i)] * 10)}]\n"
+                for i in range(6)
+            )
+            + "initial: a\nstates: {a: {}}\n",
+            "expands to more than 1,000,000 values",
+        ),
+    ],
+)
+def test_recursive_deep_or_exploding_yaml_is_one_problem(text: str, words: str) -> None:
+    """No RecursionError, no memory blow-up: one problem, with the line."""
+    found = problems(text)
+    assert len(found) == 1 and words in found[0].message, [str(p) for p in found]

@@ -99,6 +99,20 @@ def test_unknown_format_is_a_user_error(tmp_path: Path) -> None:
         render("digraph {}", tmp_path / "b.jpg")
 
 
+@pytest.mark.parametrize(
+    ("name", "words"),
+    [
+        ("folder.dot", "it is a folder"),
+        ("noext", "no format suffix"),
+        ("missing_dir/b.dot", "cannot write"),
+    ],
+)
+def test_bad_output_paths_are_user_errors(tmp_path: Path, name: str, words: str) -> None:
+    (tmp_path / "folder.dot").mkdir()
+    with pytest.raises(CyborgError, match=words):
+        render("digraph {}", tmp_path / name)
+
+
 def test_missing_dot_program_says_to_install_graphviz(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:

@@ -157,9 +157,15 @@ class _DotBuilder:
 def render(dot: str, out_path: str | Path) -> Path:
     """Write `dot` to `out_path`: as text for .dot/.gv, else rendered by graphviz's `dot`."""
     out = Path(out_path)
+    if out.is_dir():
+        raise CyborgError(f"cannot draw to '{out}': it is a folder; give a file such as b.svg")
     suffix = out.suffix.lower().lstrip(".")
+    if not suffix:
+        raise CyborgError(
+            f"cannot draw '{out}': no format suffix; use a name ending .svg, .png, .pdf or .dot"
+        )
     if suffix in ("dot", "gv"):
-        out.write_text(dot, encoding="utf-8")
+        _write(out, dot.encode("utf-8"))
         return out
     if suffix not in RENDERED_FORMATS:
         raise CyborgError(
@@ -175,8 +181,12 @@ def render(dot: str, out_path: str | Path) -> Path:
     except graphviz.CalledProcessError as exc:
         detail = (exc.stderr or b"").decode(errors="replace").strip()
         raise CyborgError(f"graphviz failed to draw '{out}': {detail}") from exc
+    _write(out, data)
+    return out
+
+
+def _write(out: Path, data: bytes) -> None:
     try:
         out.write_bytes(data)
     except OSError as exc:
-        raise CyborgError(f"cannot write '{out}': {exc.strerror}") from exc
-    return out
+        raise CyborgError(f"cannot write '{out}': {exc.strerror or exc}") from exc

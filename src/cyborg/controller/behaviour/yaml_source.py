@@ -21,6 +21,11 @@ Path_ = tuple[Any, ...]
 """A location inside a document: keys and list indices from the root."""
 
 _Loader: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+MAX_DEPTH = 64
+"""Deeper nesting is refused: a behaviour is a few levels deep (states in states)."""
+MAX_VALUES = 1_000_000
+"""Values after expanding aliases (a 1,000-state behaviour has about 32,000): more is
+a YAML 'billion laughs', refused before it eats the memory."""
 _STR_TAG = "tag:yaml.org,2002:str"
 _MERGE_TAG = "tag:yaml.org,2002:merge"
 
@@ -66,11 +71,27 @@ def read_yaml(text: str, file: Path) -> YamlDocument:
     except yaml.YAMLError as exc:  # e.g. a reader error on bad characters
         problems.append(Problem(file, 1, f"YAML error: {exc}"))
         return YamlDocument(None, table, problems)
+    except RecursionError:
+        problems.append(Problem(file, 1, "the YAML is nested too deeply to read", _TOO_DEEP_HINT))
+        return YamlDocument(None, table, problems)
     if node is None:
         return YamlDocument(None, table, problems)
     table.lines[()] = node.start_mark.line + 1
     builder = _Builder(file, table, problems)
-    return YamlDocument(builder.build(node, ()), table, problems)
+    try:
+        data = builder.build(node, ())
+    except _Refused as refused:
+        problems.append(Problem(file, refused.line, refused.message, refused.hint))
+        return YamlDocument(None, table, problems)
+    return YamlDocument(data, table, problems)
+
+
+class _Refused(Exception):
+    """A document too deep, too large or recursive: one problem, no data."""
+
+    def __init__(self, line: int, message: str, hint: str) -> None:
+        super().__init__(message)
+        self.line, self.message, self.hint = line, message, hint
 
 
 def _syntax_hint(what: str) -> str:
@@ -83,30 +104,60 @@ def _syntax_hint(what: str) -> str:
     return ""
 
 
+_TOO_DEEP_HINT = f"a behaviour is a few levels deep; at most {MAX_DEPTH} levels are read"
+
+
 class _Builder:
     def __init__(self, file: Path, table: LineTable, problems: list[Problem]) -> None:
         self.file = file
         self.lines = table.lines
         self.problems = problems
         self.constructor = yaml.constructor.SafeConstructor()
+        self._values = 0
+        self._open: set[int] = set()
+        """The collection nodes being built: one met again is an alias of itself."""
 
     def build(self, node: yaml.Node, path: Path_) -> Any:
+        self._values += 1
+        line = node.start_mark.line + 1
+        if self._values > MAX_VALUES:
+            raise _Refused(
+                line,
+                f"the document expands to more than {MAX_VALUES:,} values",
+                "YAML aliases (*name) repeat what they refer to: use fewer of them",
+            )
         if isinstance(node, yaml.ScalarNode):
-            if node.tag == _STR_TAG:
-                return node.value
-            try:
-                return self.constructor.construct_object(node, deep=True)
-            except (yaml.YAMLError, ValueError) as exc:  # e.g. `!!python/name:`, `!!int x`
-                problem = getattr(exc, "problem", None) or str(exc)
-                self.problems.append(
-                    Problem(
-                        self.file,
-                        node.start_mark.line + 1,
-                        f"cannot read the value '{node.value}': {problem}",
-                        "behaviour files use plain YAML values: remove the '!!' tag",
-                    )
+            return self._scalar(node)
+        if len(path) >= MAX_DEPTH:
+            raise _Refused(line, "the YAML is nested too deeply", _TOO_DEEP_HINT)
+        if id(node) in self._open:
+            raise _Refused(
+                line, "an alias (*name) refers to the value it is in", "remove the alias"
+            )
+        self._open.add(id(node))
+        try:
+            return self._collection(node, path)
+        finally:
+            self._open.discard(id(node))
+
+    def _scalar(self, node: yaml.ScalarNode) -> Any:
+        if node.tag == _STR_TAG:
+            return node.value
+        try:
+            return self.constructor.construct_object(node, deep=True)
+        except (yaml.YAMLError, ValueError) as exc:  # e.g. `!!python/name:`, `!!int x`
+            problem = getattr(exc, "problem", None) or str(exc)
+            self.problems.append(
+                Problem(
+                    self.file,
+                    node.start_mark.line + 1,
+                    f"cannot read the value '{node.value}': {problem}",
+                    "behaviour files use plain YAML values: remove the '!!' tag",
                 )
-                return None
+            )
+            return None
+
+    def _collection(self, node: yaml.Node, path: Path_) -> Any:
         if isinstance(node, yaml.SequenceNode):
             items = []
             for index, item in enumerate(node.value):
