@@ -69,12 +69,59 @@ def test_mistakes_in_a_script_are_one_line_each_and_the_demo_goes_on(
     )
     assert main(["demo", "--script", str(script)]) == 0
     out = capsys.readouterr().out
-    assert "usage: /pad P A D" in out
-    assert "bad arguments for /pad" in out
+    assert out.count("usage: /pad P A D") == 2  # out of range, then not numbers
     assert "usage: /emotion NAME" in out
     assert "usage: /event NAME" in out
     assert "unknown command /nope" in out
     assert "Traceback" not in out
+
+
+def test_script_commands_say_exactly_what_is_wrong(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "bom.txt"
+    script.write_text(
+        "\ufeff/wait 1\n/wait nan\n/until idle abc\n/until nowhere 5\n/event succeeded\n"
+        "/event no_such_event\n/emotion angry\n",
+        encoding="utf-8",
+    )
+    assert main(["demo", "--script", str(script)]) == 0
+    out = capsys.readouterr().out
+    assert "you said" not in out  # the BOM did not turn the first command into speech
+    assert "usage: /wait SECONDS" in out
+    assert "usage: /until STATE [SECONDS]" in out
+    assert "no state nowhere in the behaviour" in out
+    assert "succeeded is raised by the controller" in out
+    assert "sent event no_such_event (no state has it" in out
+    assert "emotion set to angry" in out
+
+
+def test_the_log_never_overwrites_the_script(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "same.txt"
+    script.write_text("hello\n")
+    assert main(["demo", "--script", str(script), "--log", str(script)]) == 1
+    assert "is the script" in capsys.readouterr().err
+    assert script.read_text() == "hello\n"
+
+
+def test_a_reader_that_goes_away_is_no_error(tmp_path: Path) -> None:
+    """`cyborg demo --script talk.txt | head -1`: no BrokenPipeError, no traceback."""
+    script = tmp_path / "talk.txt"
+    script.write_text(CONVERSATION)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cyborg.cli.main", "demo", "--script", str(script)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**os.environ, "CYBORG_HOME": str(tmp_path / "home")},
+    )
+    assert proc.stdout is not None and proc.stderr is not None
+    assert proc.stdout.readline()
+    proc.stdout.close()  # like `head -1` exiting
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=120) == 0
+    assert "Traceback" not in err and "BrokenPipe" not in err, err
 
 
 @pytest.mark.parametrize(

@@ -87,7 +87,7 @@ def _stdin_kind() -> str:
 
 def _read_script(path: str) -> list[str]:
     try:
-        return Path(path).read_text(encoding="utf-8").splitlines()
+        return Path(path).read_text(encoding="utf-8-sig").splitlines()  # a BOM is not speech
     except FileNotFoundError as exc:
         raise CyborgError(f"script {path} does not exist") from exc
     except (OSError, UnicodeDecodeError) as exc:
@@ -267,13 +267,22 @@ class DemoSession:
         loop.add_reader(fd, readable)
 
 
-def _open_log(path: str | None) -> TextIO | None:
+def _open_log(path: str | None, script: str | None) -> TextIO | None:
     if path is None:
         return None
+    if script is not None and _same_file(path, script):
+        raise CyborgError(f"--log {path} is the script: writing the log would overwrite it")
     try:
         return open(path, "w", encoding="utf-8")
     except OSError as exc:
         raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+
+
+def _same_file(a: str, b: str) -> bool:
+    try:
+        return Path(a).resolve() == Path(b).resolve() or Path(a).samefile(b)
+    except OSError:
+        return False
 
 
 def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: LiveView) -> None:
@@ -310,7 +319,7 @@ def run_demo(args: argparse.Namespace) -> int:
     speed = args.speed if args.speed is not None else (None if script is not None else 1.0)
     out = sys.stdout
     tty_out = interactive and out.isatty()
-    log = _open_log(args.log)
+    log = _open_log(args.log, args.script)
     view = LiveView(out, interactive_tty=tty_out)
     launcher: EmbeddedLauncher | None = None
     saved_tty: Any = None
@@ -360,7 +369,10 @@ def run_demo(args: argparse.Namespace) -> int:
             )
             if args.log:
                 summary += f"; log in {args.log}"
-            out.write(summary + "\n")
+            if view.tty:
+                out.write(summary + "\n")
+            else:
+                view.print(summary)  # a closed pipe is no error
         except KeyboardInterrupt:
             view.close()
             raise

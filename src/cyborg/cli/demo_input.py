@@ -11,7 +11,9 @@ import datetime as dt
 import math
 import re
 from dataclasses import dataclass
+from typing import Any
 
+from cyborg.controller.behaviour.model import OUTCOME_EVENTS
 from cyborg.launch.embedded import EmbeddedLauncher
 
 EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")
@@ -63,7 +65,22 @@ def apply_line(line: str, launcher: EmbeddedLauncher, emotions: tuple[str, ...])
     try:
         return _command(name, args, launcher, emotions)
     except (ValueError, IndexError):
-        return Action(f"bad arguments for /{name} (type /help)")
+        usage = USAGE.get(name)
+        return Action(f"usage: {usage}" if usage else f"bad arguments for /{name} (type /help)")
+
+
+USAGE = {
+    "pad": "/pad P A D, each a number from -1 to 1",
+    "time": "/time HH:MM",
+    "speed": "/speed N (simulated seconds per real second)",
+    "wait": "/wait SECONDS (0 to 86400)",
+    "until": "/until STATE [SECONDS] (SECONDS above 0, at most 86400)",
+}
+"""Commands whose arguments are numbers or times: the usage line answers a bad one."""
+
+
+def _behaviour(launcher: EmbeddedLauncher) -> Any:
+    return getattr(launcher.modules.get("controller"), "behaviour", None)
 
 
 def _command(
@@ -76,13 +93,18 @@ def _command(
     if name == "event":
         if len(args) != 1 or not EVENT_NAME.match(args[0]):
             return Action("usage: /event NAME (lower case letters, digits and _)")
+        if args[0] in OUTCOME_EVENTS:
+            return Action(f"{args[0]} is raised by the controller when a module ends: not sent")
         launcher.send_event(args[0])
+        behaviour = _behaviour(launcher)
+        if behaviour is not None and args[0] not in behaviour.events():
+            return Action(f"sent event {args[0]} (no state has it: the controller drops it)")
         return Action(f"sent event {args[0]}")
     if name == "emotion":
         if len(args) != 1 or args[0].lower() not in emotions:
             return Action(f"usage: /emotion NAME, one of: {' '.join(emotions)}")
         launcher.set_emotion(args[0].lower())
-        return Action()
+        return Action(f"emotion set to {args[0].lower()}")
     if name == "pad":
         values = [_number(a) for a in args]
         if len(values) != 3 or any(abs(v) > 1 for v in values):
@@ -112,11 +134,15 @@ def _command(
     if name == "wait":
         seconds = _number(args[0])
         if len(args) != 1 or not 0 <= seconds <= 86400:
-            return Action("usage: /wait SECONDS (0 to 86400)")
+            return Action(f"usage: {USAGE['wait']}")
         return Action(wait=seconds)
     if name == "until":
         timeout = _number(args[1]) if len(args) > 1 else 600.0
-        if not args or not 0 < timeout <= 86400:
-            return Action("usage: /until STATE [SECONDS]")
+        if not args or len(args) > 2 or not 0 < timeout <= 86400:
+            return Action(f"usage: {USAGE['until']}")
+        behaviour = _behaviour(launcher)
+        if behaviour is not None and args[0] not in behaviour.states:
+            known = " ".join(s.name for s in behaviour.leaves())
+            return Action(f"no state {args[0]} in the behaviour (states: {known})")
         return Action(until_state=args[0], wait=timeout)
     return Action(f"unknown command /{name} (type /help)")

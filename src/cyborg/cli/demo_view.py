@@ -10,7 +10,9 @@ bottom and is redrawn in place, with what the user is typing after it.
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
 import shutil
 import sys
 import time
@@ -78,6 +80,8 @@ class LiveView:
         self._pending_emotion: dict[str, Any] | None = None
         self._status_drawn = False
         self._last_draw = 0.0
+        self.gone = False
+        """The reader of the output went away (a closed pipe)."""
 
     # -- records ---------------------------------------------------------------
     def on_record(self, record: dict[str, Any]) -> None:
@@ -102,13 +106,27 @@ class LiveView:
     # -- output ----------------------------------------------------------------
     def print(self, line: str) -> None:
         if self.tty:
-            self.out.write("\r\x1b[K" + line + "\n")
+            self._write("\r\x1b[K" + line + "\n")
             self._status_drawn = False
             self.draw_status()
         else:
-            self.out.write(line + "\n")
+            self._write(line + "\n")
         self.lines += 1
-        self.out.flush()
+
+    def _write(self, text: str) -> None:
+        """Write and flush; a reader that went away (`cyborg demo | head`) ends the output,
+        not the demo, and leaves no traceback."""
+        if self.gone:
+            return
+        try:
+            self.out.write(text)
+            self.out.flush()
+        except BrokenPipeError:
+            self.gone = True
+            with contextlib.suppress(OSError, ValueError, AttributeError):
+                devnull = os.open(os.devnull, os.O_WRONLY)
+                os.dup2(devnull, self.out.fileno())  # Python's final flush must not fail
+                os.close(devnull)
 
     def draw_status(self) -> None:
         if not self.tty or self.status is None:
@@ -122,14 +140,12 @@ class LiveView:
         room = max(20, width - 1)
         typed = self.typed[-max(10, room // 2) :]  # the end of a long line
         status = text[: max(0, room - len(typed) - 3)]
-        self.out.write("\r\x1b[K\x1b[7m" + status + "\x1b[0m > " + typed)
-        self.out.flush()
+        self._write("\r\x1b[K\x1b[7m" + status + "\x1b[0m > " + typed)
         self._status_drawn = True
 
     def close(self) -> None:
         if self.tty:
-            self.out.write("\r\x1b[K")
-            self.out.flush()
+            self._write("\r\x1b[K")
 
 
 def describe_position(pose: tuple[float, float, float] | None, places: list[Any]) -> str:
