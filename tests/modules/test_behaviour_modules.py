@@ -177,6 +177,43 @@ def test_the_conversation_lasts_while_the_user_talks_then_ends_after_silence(
     assert system.clock.now() - started == pytest.approx(24 + 10, abs=0.2)
 
 
+def test_questions_to_nobody_end_the_conversation_after_give_up(system: EmbeddedSystem) -> None:
+    """Each question returns to the conversation (`succeeded`), which restarts the silence;
+    without an answer for `give_up` seconds across them, the conversation ends."""
+    probe = Probe(system)
+    ConversationModule(system.node("cyborg_conversation"), silence=10.0, give_up=25.0)
+    probe.text.publish(String("hello"))
+    started = system.clock.now()
+    goal = _goal(system, "/cyborg_conversation/conversation", "conversation_detected")
+    for _ in range(10):  # 70 s at most
+        # a question every 5 s, before the 10 s silence
+        if system.run_until(lambda: goal.done, 5, poll=0.001):
+            break
+        goal.cancel()
+        system.run_until(lambda: goal.done, 5)
+        system.run_for(2)  # the question is asked
+        goal = _goal(system, "/cyborg_conversation/conversation", "succeeded")
+    assert goal.status is GoalStatus.SUCCEEDED
+    assert "no answer for 25 s" in goal.status_text or "no answer for 25 s" in str(goal.result)
+    assert system.clock.now() - started == pytest.approx(25, abs=0.5)
+
+
+def test_an_answer_keeps_the_questioned_conversation_going(system: EmbeddedSystem) -> None:
+    probe = Probe(system)
+    module = ConversationModule(system.node("cyborg_conversation"), silence=10.0, give_up=25.0)
+    goal = _goal(system, "/cyborg_conversation/conversation", "conversation_detected")
+    system.run_for(5)
+    goal.cancel()
+    system.run_for(20)  # a long question
+    probe.text.publish(String("yes, I know a joke"))  # the user answers
+    goal = _goal(system, "/cyborg_conversation/conversation", "succeeded")
+    system.run_for(9)
+    assert not goal.done  # 29 s since the start, but only 9 s since the answer
+    system.run_until(lambda: goal.done, 10)
+    assert goal.status is GoalStatus.SUCCEEDED
+    assert module.last_text == "yes, I know a joke"
+
+
 def test_silence_must_be_positive(system: EmbeddedSystem) -> None:
     with pytest.raises(ValueError):
         ConversationModule(system.node("cyborg_conversation"), silence=0)

@@ -10,7 +10,11 @@ navigation module's `navigation_command`, not a conversation).
 
 Active, it greets a user who greeted it, stays while the user keeps talking
 and succeeds after `silence` seconds without speech (counted from the last
-line heard or from entering the state, whichever is later).
+line heard or from entering the state, whichever is later). The motivator's
+questions (joke, weather, ...) return to the conversation, which restarts that
+count; so a conversation in which nobody has answered for `give_up` seconds,
+across its questions, also succeeds: a robot must not question an empty room
+forever.
 
 Emotional feedback: each line heard excites the robot (`heard_feedback`,
 arousal up); while nobody speaks it calms down (`quiet_feedback` every
@@ -50,6 +54,7 @@ class ConversationModule:
         node: Node,
         *,
         silence: float = 30.0,
+        give_up: float = 120.0,
         cue_delay: float = 0.2,
         greeting: str = "Hello, human! Nice to meet you.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
@@ -59,8 +64,13 @@ class ConversationModule:
     ) -> None:
         if not (math.isfinite(silence) and silence > 0):
             raise ValueError(f"conversation silence must be positive, got {silence!r}")
+        if not (math.isfinite(give_up) and give_up > 0):
+            raise ValueError(f"conversation give_up must be positive, got {give_up!r}")
         self.node = node
         self.silence = silence
+        self.give_up = give_up
+        self.episode_start = -math.inf
+        """When the conversation began (re-entries after a question continue it)."""
         self.cue_delay = cue_delay
         self.greeting = greeting
         self.state = ""
@@ -117,6 +127,8 @@ class ConversationModule:
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         entered = self.node.now()
         event = str(getattr(goal.goal, "event", ""))
+        if event != "succeeded" or not math.isfinite(self.episode_start):
+            self.episode_start = entered  # back from a question: the same conversation
         if event == "conversation_detected" and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
@@ -133,8 +145,13 @@ class ConversationModule:
 
     async def _wait_for_silence(self, entered: float) -> StateMachineResult:
         while True:
-            quiet_since = max(entered, self.last_heard)
-            left = quiet_since + self.silence - self.node.now()
+            now = self.node.now()
+            left = max(entered, self.last_heard) + self.silence - now
+            unanswered = max(self.episode_start, self.last_heard) + self.give_up - now
             if left <= 0:
                 return StateMachineResult("succeeded", f"{self.silence:g} s of silence")
-            await self.node.sleep(left)
+            if unanswered <= 0:
+                return StateMachineResult(
+                    "succeeded", f"no answer for {self.give_up:g} s: the user has gone"
+                )
+            await self.node.sleep(min(left, unanswered))
