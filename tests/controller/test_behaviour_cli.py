@@ -19,8 +19,23 @@ def test_check_default_behaviour_exits_0_with_a_summary(capsys: pytest.CaptureFi
 
 
 def test_check_valid_file(capsys: pytest.CaptureFixture[str]) -> None:
-    assert main(["check", str(DATA / "valid" / "hierarchy.yaml")]) == 0
-    assert capsys.readouterr().out.startswith("hierarchy.yaml: valid: 9 states (6 leaves)")
+    path = DATA / "valid" / "hierarchy.yaml"
+    assert main(["check", str(path)]) == 0
+    # named as given, like the problems of an invalid file
+    assert capsys.readouterr().out.startswith(f"{path}: valid: 9 states (6 leaves)")
+
+
+def test_check_a_folder_checks_its_fragments_with_the_files_that_include_them(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from cyborg.controller.behaviour.loader import default_behaviour_path
+
+    folder = default_behaviour_path().parent  # default.yaml includes navigation.yaml
+    assert main(["check", str(folder)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out == [
+        f"{folder / 'default.yaml'}: valid: 12 states (11 leaves), 42 transitions, 1 include"
+    ]
 
 
 def test_check_broken_file_exits_1_with_every_problem_on_stderr(

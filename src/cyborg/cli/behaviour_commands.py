@@ -9,7 +9,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour, read_raw
 from cyborg.controller.behaviour.model import Behaviour
 from cyborg.controller.behaviour.problems import BehaviourError
 from cyborg.controller.behaviour.schema import json_schema
@@ -59,13 +59,14 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     schema.set_defaults(func=run_schema)
 
 
-def summary(behaviour: Behaviour) -> str:
+def summary(behaviour: Behaviour, name: str | None = None) -> str:
     """e.g. 'default.yaml: valid: 12 states (11 leaves), 45 transitions, 1 include'."""
     states = behaviour.states.values()
     leaves = sum(1 for s in states if s.kind == "leaf")
     transitions = sum(len(s.transitions) for s in states)
     includes = len(behaviour.files) - 1
-    name = behaviour.source.name if behaviour.source else "behaviour"
+    if name is None:
+        name = behaviour.source.name if behaviour.source else "behaviour"
     leaves_text = f" ({leaves} leaves)" if leaves != len(behaviour.states) else ""
     return (
         f"{name}: valid: {len(behaviour.states)} states{leaves_text}, {transitions} transitions, "
@@ -82,16 +83,27 @@ def _expand(paths: list[Path]) -> list[Path]:
             found = sorted(p for p in path.iterdir() if p.suffix in (".yaml", ".yml"))
             if not found:
                 raise CyborgError(f"no .yaml files in folder '{path}'")
-            files.extend(found)
+            files.extend(_roots(found))
         else:
             files.append(path)
     return files
+
+
+def _roots(files: list[Path]) -> list[Path]:
+    """The files of a folder that no other file of it includes: its fragments are checked
+    with the files that include them, not as behaviours of their own."""
+    included: set[Path] = set()
+    for file in files:
+        raw, _ = read_raw(file)
+        included.update(p.resolve() for p in raw.files[1:])
+    return [f for f in files if f.resolve() not in included]
 
 
 def run_check(args: argparse.Namespace) -> int:
     results: list[dict[str, Any]] = []
     failed = False
     for file in _expand(args.files):
+        name = None if not args.files else str(file)  # as the user gave it
         try:
             behaviour = load_behaviour(file, args.add)
         except BehaviourError as exc:
@@ -103,9 +115,9 @@ def run_check(args: argparse.Namespace) -> int:
                 count = len(exc.problems)
                 print(f"{file}: invalid: {count} problem{'s' * (count != 1)}", file=sys.stderr)
             continue
-        results.append({"file": str(file), "valid": True, "summary": summary(behaviour)})
+        results.append({"file": str(file), "valid": True, "summary": summary(behaviour, name)})
         if not args.json:
-            print(summary(behaviour))
+            print(summary(behaviour, name))
     if args.json:
         for result in results:
             if not result["valid"]:
