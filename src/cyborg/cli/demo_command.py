@@ -174,7 +174,7 @@ class DemoSession:
                 await asyncio.sleep(0.01)  # after the "you said" line
                 self.view.print(
                     f"  (busy in {state}: the robot listens in idle, music, conversation "
-                    "and while it wanders)"
+                    "and while it wanders; a place question is kept for the conversation)"
                 )
             if self.view.tty and (action.wait or action.until_state):
                 what = f"until {action.until_state}" if action.until_state else ""

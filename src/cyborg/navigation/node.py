@@ -4,7 +4,9 @@ Speech text: in `idle` or `conversation` a command gives `navigation_command`;
 in `conversation` a question about a place gives `navigation_information` or
 `navigation_feedback` (a question heard in `idle` is kept for a moment: the
 conversation module usually takes the same text as its cue, and the question
-is passed on once the state is `conversation`). While the talking state waits
+is passed on once the state is `conversation`; one heard while the robot is
+busy, asking its own question or playing music, is kept until the next state
+and passed on if that is `conversation`). While the talking state waits
 for a yes/no, text goes to it. A question about a place it does not know gets
 a polite answer in conversation and no event.
 """
@@ -81,6 +83,7 @@ class NavigationModule:
         handover_timeout: float = 10.0,
         answer_timeout: float = 30.0,
         idle_question_window: float = 3.0,
+        busy_question_window: float = 20.0,
         feedback_period: float = 5.0,
     ) -> None:
         self.node = node
@@ -90,7 +93,9 @@ class NavigationModule:
         self.out = _Outputs(node)
         self.scheduler = scheduler or Scheduler()
         self.idle_question_window = idle_question_window
-        self._idle_question: tuple[float, Understanding] | None = None
+        self.busy_question_window = busy_question_window
+        self._held_question: tuple[float, Understanding, float] | None = None
+        """A place question heard when the robot could not answer: when, what, how long kept."""
 
         self.planning = PlanningServer(
             self.ctx, self.out, self.places, node.random, node.sleep, handover_timeout
@@ -148,11 +153,11 @@ class NavigationModule:
         self.ctx.state = msg.to_system_state
         if msg.event == SCHEDULER_EVENT:
             self.scheduler.taken()
-        pending, self._idle_question = self._idle_question, None
+        pending, self._held_question = self._held_question, None
         if (
             pending is not None
             and msg.to_system_state == "conversation"
-            and self.node.now() - pending[0] <= self.idle_question_window
+            and self.node.now() - pending[0] <= pending[2]
         ):
             self._act(pending[1], "conversation")
 
@@ -166,9 +171,13 @@ class NavigationModule:
             self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
-        if self.ctx.state not in LISTEN_STATES and not wandering:
-            return
         heard = understand(msg.data, places)
+        if self.ctx.state not in LISTEN_STATES and not wandering:
+            if heard.intent in (INFORMATION, FEEDBACK) and not self.ctx.state.startswith(
+                "navigation"
+            ):  # busy (a question of its own, music): answered when the conversation resumes
+                self._held_question = (self.node.now(), heard, self.busy_question_window)
+            return
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
@@ -186,7 +195,7 @@ class NavigationModule:
         if state == "idle" and intent in (INFORMATION, FEEDBACK, COMMAND):
             # the conversation module takes this text as its cue: pass it on there
             if intent != COMMAND:
-                self._idle_question = (self.node.now(), heard)
+                self._held_question = (self.node.now(), heard, self.idle_question_window)
             return
         if state != "conversation":
             return
