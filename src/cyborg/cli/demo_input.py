@@ -80,7 +80,11 @@ USAGE = {
 
 
 def _behaviour(launcher: EmbeddedLauncher) -> Any:
-    return getattr(launcher.modules.get("controller"), "behaviour", None)
+    """The running controller's behaviour, or None (a system without a controller)."""
+    modules = getattr(launcher, "modules", None)
+    if not isinstance(modules, dict):
+        return None
+    return getattr(modules.get("controller"), "behaviour", None)
 
 
 def _command(
