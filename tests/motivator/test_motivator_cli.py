@@ -35,14 +35,15 @@ def test_list_creates_defaults(home: Path, capsys: pytest.CaptureFixture[str]) -
 
 
 def test_add_remove_reset(home: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    assert run(capsys, "add", "idle", "dance", "0.1", "-0.05", "0", "--step", "0.5")[0] == 0
+    event = "conversation_interest"  # a transition of idle in the built-in behaviour
+    assert run(capsys, "add", "idle", event, "0.1", "-0.05", "0", "--step", "0.5")[0] == 0
     events = json.loads(run(capsys, "list", "--json")[1])["events"]
-    dance = next(e for e in events if e["event"] == "dance")
-    assert dance["reward"] == [0.1, -0.05, 0.0] and dance["saturation_step"] == 0.5
-    code, _, err = run(capsys, "add", "idle", "dance", "0", "0", "0")
+    added = next(e for e in events if e["event"] == event)
+    assert added["reward"] == [0.1, -0.05, 0.0] and added["saturation_step"] == 0.5
+    code, _, err = run(capsys, "add", "idle", event, "0", "0", "0")
     assert code == 1 and "already exists" in err and "Traceback" not in err
-    assert run(capsys, "remove", "idle", "dance")[0] == 0
-    code, _, err = run(capsys, "remove", "idle", "dance")
+    assert run(capsys, "remove", "idle", event)[0] == 0
+    code, _, err = run(capsys, "remove", "idle", event)
     assert code == 1 and err.count("\n") == 1
     assert run(capsys, "remove", "idle", "music_play")[0] == 0
     assert run(capsys, "reset")[0] == 0

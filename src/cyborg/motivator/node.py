@@ -17,7 +17,8 @@ import math
 from collections import deque
 from typing import Any
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.decision import LISTED, EventTable, decide
 from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEvent
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, EmotionalState, SystemState
@@ -42,19 +43,17 @@ REWARD_WAIT = 10.0
 
 def behaviour_problem(event: StoredEvent, behaviour: Behaviour) -> str | None:
     """Why the behaviour cannot act on `event` (unknown state, not a transition), or None."""
-    where = f"{event.state}/{event.event}"
-    if event.state not in behaviour.states:
-        return f"{where}: state {event.state!r} is not in the behaviour"
-    if event.event not in behaviour.transitions_of(event.state):
-        return f"{where}: {event.event!r} is not a transition of {event.state!r}"
-    return None
+    return transition_problem(event.state, event.event, behaviour)
 
 
 class Motivator:
     """Chooses motivational events on `node` from the events in `store`.
 
     With a `behaviour`, events it cannot act on are reported at start (log and
-    `problems`) and left out of every decision.
+    `problems`) and left out of every decision. Outcome events (`succeeded`,
+    `aborted`, which an old or hand-edited database may hold) are always left
+    out, with one warning each: the controller drops them from a module, so
+    choosing one would only repeat itself forever.
     """
 
     def __init__(
@@ -83,6 +82,7 @@ class Motivator:
         self._rl = RateLimitedLog(node.log, first=3, every=100)
         self._unsaved = False
         self._data_version = -1
+        self._outcomes_warned: set[tuple[str, str]] = set()
         self.table = EventTable([])
         self.reload()
 
@@ -99,7 +99,7 @@ class Motivator:
     # -- events ------------------------------------------------------------------
     def reload(self) -> None:
         """Read the events again (done by itself when another program changed the file)."""
-        events = self.store.events()
+        events = self._without_outcomes(self.store.events())
         self._data_version = self.store.data_version()
         if self.behaviour is not None:
             usable: list[StoredEvent] = []
@@ -114,6 +114,23 @@ class Motivator:
             events = usable
         self.table = EventTable(events)
         self._unsaved = False
+
+    def _without_outcomes(self, events: list[StoredEvent]) -> list[StoredEvent]:
+        kept: list[StoredEvent] = []
+        for event in events:
+            if event.event not in OUTCOME_EVENTS:
+                kept.append(event)
+                continue
+            key = (event.state, event.event)
+            if key not in self._outcomes_warned:
+                self._outcomes_warned.add(key)
+                self.node.log.warning(
+                    "motivational event %s/%s left out: an outcome is raised only by the "
+                    "controller (remove it with `cyborg motivator remove %s %s`)",
+                    *key,
+                    *key,
+                )
+        return kept
 
     def check_behaviour(self) -> list[str]:
         """The problems found against the behaviour (empty without one)."""

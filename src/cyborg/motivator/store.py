@@ -2,8 +2,14 @@
 
 Created with the default events on first use at `home_dir()/motivator.db`
 unless a path is given. The schema version is SQLite's `user_version`; a file
-of a newer version, a file that is not a database, or a locked one gives a
-`MotivatorStoreError` saying what is wrong and what to do.
+of a newer version, a file that is not a database, the SQLite file of another
+program (it lacks our tables: it is refused, never adopted), or a locked
+one gives a `MotivatorStoreError` saying what is wrong and what to do.
+
+The file keeps SQLite's rollback journal, not WAL: a reader then sees a file
+damaged behind its back at its next read and never writes into it, where a WAL
+checkpoint would copy pages into the damaged file. A writer blocks readers
+only while it commits (or holds `BEGIN EXCLUSIVE`); `timeout` covers a commit.
 """
 
 from __future__ import annotations
@@ -18,6 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from cyborg.controller.behaviour.document import NAME_PATTERN
+from cyborg.controller.behaviour.model import OUTCOME_EVENTS
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.motivator.defaults import DEFAULT_EVENTS, EventSpec
@@ -28,7 +36,12 @@ DB_NAME = "motivator.db"
 KEEP_DECISIONS = 200
 """Decisions kept in the database for `cyborg motivator explain`."""
 
-_NAME = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+MAX_DECISIONS_ASKED = 2**62
+"""Larger `decisions(limit)` are clamped (SQLite integers are 64-bit)."""
+
+_NAME = re.compile(NAME_PATTERN)
+"""The behaviour's naming rule for states and events."""
+_TABLES = frozenset({"events", "decisions"})
 
 _SCHEMA = """
 CREATE TABLE events (
@@ -57,6 +70,15 @@ class MotivatorStoreError(CyborgError):
     """The motivator database cannot be used as asked."""
 
 
+class EventExistsError(MotivatorStoreError):
+    """`add_event` without `replace` of a (state, event) that is already there."""
+
+    def __init__(self, state: str, event: str, hint: str = "replace=True overwrites it") -> None:
+        super().__init__(f"event {event!r} already exists in state {state!r} ({hint})")
+        self.state = state
+        self.event = event
+
+
 @dataclass(frozen=True, slots=True)
 class StoredEvent:
     id: int
@@ -83,11 +105,32 @@ def default_path() -> Path:
 
 
 def _check_name(kind: str, value: str) -> str:
-    if not _NAME.match(value):
+    if not _NAME.fullmatch(value):
+        hint = ""
+        if _NAME.fullmatch(value.lower()):
+            hint = f": use lower case, {value.lower()!r}"
         raise MotivatorStoreError(
-            f"{kind} name {value!r} must start with a letter and hold only letters, digits and _"
+            f"{kind} name {value!r} must start with a lower-case letter and hold only "
+            f"lower-case letters, digits and _ (as in the behaviour){hint}"
         )
     return value
+
+
+def check_event(state: str, event: str) -> None:
+    """Refuse names breaking the behaviour's rule and outcome events (see `add_event`)."""
+    _check_name("state", state)
+    _check_name("event", event)
+    if event in OUTCOME_EVENTS:
+        raise MotivatorStoreError(
+            f"{event!r} is an outcome: only the controller raises it when a module's goal "
+            f"ends, so the motivator cannot choose it in {state!r}"
+        )
+
+
+def _check_step(event: str, step: float) -> float:
+    if not (math.isfinite(step) and 0.0 <= step <= 1.0):
+        raise MotivatorStoreError(f"{event}: saturation step {step} must be within [0, 1]")
+    return float(step)
 
 
 def _check_reward(values: Iterable[float]) -> tuple[float, float, float]:
@@ -105,8 +148,10 @@ class MotivatorStore:
 
     def __init__(self, path: str | Path | None = None, *, timeout: float = 2.0) -> None:
         self.path = Path(path) if path is not None else default_path()
+        self.timeout = timeout
         try:
-            self._conn = sqlite3.connect(self.path, timeout=timeout)
+            # autocommit: every write below is one explicit BEGIN IMMEDIATE transaction
+            self._conn = sqlite3.connect(self.path, timeout=timeout, isolation_level=None)
         except sqlite3.Error as exc:
             raise MotivatorStoreError(f"cannot open motivator database {self.path}: {exc}") from exc
         self._conn.row_factory = sqlite3.Row
@@ -127,18 +172,28 @@ class MotivatorStore:
         self._conn.close()
 
     @contextlib.contextmanager
-    def _guard(self, doing: str) -> Iterator[sqlite3.Connection]:
-        """Run one transaction; turn SQLite failures into errors a user can act on."""
+    def _guard(self, doing: str, *, write: bool = False) -> Iterator[sqlite3.Connection]:
+        """Turn SQLite failures into errors a user can act on; `write`: one transaction."""
         try:
-            with self._conn:
+            if not write:
                 yield self._conn
+                return
+            self._conn.execute("BEGIN IMMEDIATE")
+            try:
+                yield self._conn
+                self._conn.execute("COMMIT")
+            except BaseException:
+                if self._conn.in_transaction:
+                    self._conn.execute("ROLLBACK")
+                raise
         except sqlite3.IntegrityError as exc:
             raise MotivatorStoreError(f"{doing}: {exc}") from exc
         except sqlite3.OperationalError as exc:
             if "locked" in str(exc) or "busy" in str(exc):
                 raise MotivatorStoreError(
-                    f"{doing}: motivator database {self.path} is locked by another program; "
-                    "try again when it is done"
+                    f"the motivator database {self.path} is locked by another program that "
+                    f"is writing to it (waited {self.timeout:g} s while {doing}); nothing was "
+                    "changed, try again when it is done"
                 ) from exc
             raise MotivatorStoreError(f"{doing}: {self.path}: {exc}") from exc
         except sqlite3.DatabaseError as exc:
@@ -148,25 +203,38 @@ class MotivatorStore:
             ) from exc
 
     def _prepare(self) -> None:
-        with self._guard("opening the motivator database") as conn:
-            version = conn.execute("PRAGMA user_version").fetchone()[0]
-            tables = {
-                row[0] for row in conn.execute("SELECT name FROM sqlite_master WHERE type='table'")
-            }
-            if version > SCHEMA_VERSION:
-                raise MotivatorStoreError(
-                    f"{self.path} has schema {version}, newer than this cyborg's "
-                    f"({SCHEMA_VERSION}); update cyborg or use another file"
-                )
-            if version == 0:
-                if tables:
-                    raise MotivatorStoreError(
-                        f"{self.path} is an SQLite file but not a motivator database "
-                        f"(it has tables {', '.join(sorted(tables))})"
-                    )
-                conn.executescript(_SCHEMA)
-                conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
-                self._insert_defaults(conn)
+        """Check the file is ours (or empty: then create our tables and the defaults)."""
+        with self._guard("opening it") as conn:
+            if self._check_ours(conn):
+                return
+        with self._guard("creating it", write=True) as conn:
+            if self._check_ours(conn):  # another program created it meanwhile
+                return
+            for statement in _SCHEMA.split(";"):
+                if statement.strip():
+                    conn.execute(statement)
+            conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
+            self._insert_defaults(conn)
+
+    def _check_ours(self, conn: sqlite3.Connection) -> bool:
+        """True for a motivator database, False for an empty file; raises for anything else."""
+        version = int(conn.execute("PRAGMA user_version").fetchone()[0])
+        objects = conn.execute("SELECT type, name FROM sqlite_master").fetchall()
+        tables = {name for kind, name in objects if kind == "table"}
+        if not objects and version == 0:
+            return False
+        if not _TABLES.issubset(tables):
+            found = ", ".join(sorted(tables)) if tables else f"no tables, user_version {version}"
+            raise MotivatorStoreError(
+                f"{self.path} is not a motivator database: it is an SQLite file of another "
+                f"program ({found}) and was left untouched; give the motivator its own file"
+            )
+        if version > SCHEMA_VERSION:
+            raise MotivatorStoreError(
+                f"{self.path} has motivator schema {version}, newer than this cyborg's "
+                f"({SCHEMA_VERSION}); update cyborg or use another file"
+            )
+        return True
 
     @staticmethod
     def _insert_defaults(conn: sqlite3.Connection) -> None:
@@ -219,38 +287,51 @@ class MotivatorStore:
         reward_pleasure: float,
         reward_arousal: float,
         reward_dominance: float,
-        saturation_step: float = SATURATION_STEP,
-        description: str = "",
+        saturation_step: float | None = None,
+        description: str | None = None,
         *,
         replace: bool = False,
     ) -> StoredEvent:
-        """Add a motivational event (the thesis's `add_event`); `replace` overwrites one."""
-        _check_name("state", state)
-        _check_name("event", event)
+        """Add a motivational event (the thesis's `add_event`).
+
+        `replace` overwrites the reward of an existing one, and its step and
+        description only when given (None keeps them; a new event gets the
+        default step and an empty description). Outcomes (`succeeded`,
+        `aborted`) and names breaking the behaviour's naming rule are refused.
+        """
+        check_event(state, event)
         reward = _check_reward((reward_pleasure, reward_arousal, reward_dominance))
-        if not (math.isfinite(saturation_step) and 0.0 <= saturation_step <= 1.0):
-            raise MotivatorStoreError(f"saturation step {saturation_step} must be within [0, 1]")
-        with self._guard(f"adding {state}/{event}") as conn:
+        if saturation_step is not None:
+            _check_step(event, saturation_step)
+        with self._guard(f"adding {state}/{event}", write=True) as conn:
             exists = conn.execute(
-                "SELECT id FROM events WHERE state = ? AND event = ?", (state, event)
+                "SELECT * FROM events WHERE state = ? AND event = ?", (state, event)
             ).fetchone()
             if exists and not replace:
-                raise MotivatorStoreError(
-                    f"event {event!r} already exists in state {state!r} "
-                    "(--replace / replace=True overwrites it)"
-                )
+                raise EventExistsError(state, event)
             if exists:
                 conn.execute(
                     "UPDATE events SET reward_pleasure = ?, reward_arousal = ?, "
                     "reward_dominance = ?, saturation_step = ?, description = ? WHERE id = ?",
-                    (*reward, saturation_step, description, exists["id"]),
+                    (
+                        *reward,
+                        exists["saturation_step"] if saturation_step is None else saturation_step,
+                        exists["description"] if description is None else description,
+                        exists["id"],
+                    ),
                 )
             else:
                 conn.execute(
                     "INSERT INTO events (state, event, reward_pleasure, reward_arousal, "
                     "reward_dominance, saturation_step, description) "
                     "VALUES (?, ?, ?, ?, ?, ?, ?)",
-                    (state, event, *reward, saturation_step, description),
+                    (
+                        state,
+                        event,
+                        *reward,
+                        SATURATION_STEP if saturation_step is None else saturation_step,
+                        description or "",
+                    ),
                 )
         return next(e for e in self.events(state) if e.event == event)
 
@@ -258,19 +339,11 @@ class MotivatorStore:
         """Add many new events in one transaction (all or none); returns how many."""
         rows = []
         for e in events:
+            check_event(e.state, e.event)
             reward = _check_reward(e.reward)
-            if not 0.0 <= e.saturation_step <= 1.0:
-                raise MotivatorStoreError(f"{e.event}: saturation step must be within [0, 1]")
-            rows.append(
-                (
-                    _check_name("state", e.state),
-                    _check_name("event", e.event),
-                    *reward,
-                    e.saturation_step,
-                    e.description,
-                )
-            )
-        with self._guard("adding events") as conn:
+            step = _check_step(e.event, e.saturation_step)
+            rows.append((e.state, e.event, *reward, step, e.description))
+        with self._guard("adding events", write=True) as conn:
             conn.executemany(
                 "INSERT INTO events (state, event, reward_pleasure, reward_arousal, "
                 "reward_dominance, saturation_step, description) VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -279,7 +352,7 @@ class MotivatorStore:
         return len(rows)
 
     def remove_event(self, state: str, event: str) -> None:
-        with self._guard(f"removing {state}/{event}") as conn:
+        with self._guard(f"removing {state}/{event}", write=True) as conn:
             cursor = conn.execute(
                 "DELETE FROM events WHERE state = ? AND event = ?", (state, event)
             )
@@ -288,7 +361,7 @@ class MotivatorStore:
 
     def reset(self, *, saturations_only: bool = False) -> None:
         """Zero every saturation, or (default) go back to the default events."""
-        with self._guard("resetting the motivator") as conn:
+        with self._guard("resetting the motivator", write=True) as conn:
             if saturations_only:
                 conn.execute("UPDATE events SET saturation = 0")
                 return
@@ -298,7 +371,7 @@ class MotivatorStore:
 
     def save_saturations(self, values: Iterable[tuple[int, float]]) -> None:
         """Write (event id, saturation) pairs."""
-        with self._guard("saving saturations") as conn:
+        with self._guard("saving saturations", write=True) as conn:
             conn.executemany(
                 "UPDATE events SET saturation = ? WHERE id = ?",
                 [(min(1.0, max(0.0, s)), i) for i, s in values],
@@ -307,7 +380,7 @@ class MotivatorStore:
     # -- decisions -------------------------------------------------------------
     def add_decision(self, explanation: dict[str, Any], keep: int = KEEP_DECISIONS) -> None:
         """Record one decision (its explanation as JSON) and forget all but the last `keep`."""
-        with self._guard("recording a decision") as conn:
+        with self._guard("recording a decision", write=True) as conn:
             cursor = conn.execute(
                 "INSERT INTO decisions (stamp, state, chosen, explanation) VALUES (?, ?, ?, ?)",
                 (
@@ -320,10 +393,15 @@ class MotivatorStore:
             conn.execute("DELETE FROM decisions WHERE id <= ?", ((cursor.lastrowid or 0) - keep,))
 
     def decisions(self, limit: int = 10) -> list[dict[str, Any]]:
-        """The last `limit` decisions, oldest first."""
+        """The last `limit` (a positive integer; huge ones are clamped) decisions, oldest first."""
+        if isinstance(limit, bool) or not isinstance(limit, int) or limit < 1:
+            raise MotivatorStoreError(
+                f"the number of decisions must be a positive integer, not {limit!r}"
+            )
         with self._guard("reading decisions") as conn:
             rows = conn.execute(
-                "SELECT explanation FROM decisions ORDER BY id DESC LIMIT ?", (limit,)
+                "SELECT explanation FROM decisions ORDER BY id DESC LIMIT ?",
+                (min(limit, MAX_DECISIONS_ASKED),),
             ).fetchall()
         out: list[dict[str, Any]] = []
         for row in reversed(rows):
