@@ -3,19 +3,22 @@
 from __future__ import annotations
 
 import argparse
+import datetime as _dt
 import json
+import sys
 from collections.abc import Sequence
 from typing import Any
 
 from cyborg.errors import CyborgError
-from cyborg.navigation.database import NavigationDatabase
-from cyborg.navigation.map_places import read_goals
-from cyborg.navigation.models import EMOTIONS, PURPOSES, RECURRENCES
+from cyborg.navigation.database import NavigationDatabase, utc_offset
+from cyborg.navigation.map_places import read_map_goals
+from cyborg.navigation.models import EMOTIONS, PURPOSES, RECURRENCES, CalendarEvent
 from cyborg.navigation.understanding import understand
 
 
-def _db(args: argparse.Namespace) -> NavigationDatabase:
-    return NavigationDatabase(getattr(args, "db", None))
+def _db(args: argparse.Namespace, *, read_only: bool = False) -> NavigationDatabase:
+    """The database; `read_only` for commands that only read (see NavigationDatabase)."""
+    return NavigationDatabase(getattr(args, "db", None), read_only=read_only)
 
 
 def _print_json(data: Any) -> None:
@@ -40,7 +43,7 @@ def _table(rows: Sequence[Sequence[object]], header: Sequence[str]) -> None:
 
 # -- places --------------------------------------------------------------------
 def _places_list(args: argparse.Namespace) -> int:
-    with _db(args) as db:
+    with _db(args, read_only=True) as db:
         places = db.locations()
     if args.json:
         _print_json([p.to_dict() for p in places])
@@ -75,44 +78,57 @@ def _places_add(args: argparse.Namespace) -> int:
             args.alias or (),
             replace=args.replace,
         )
-    print(f"place {place.name!r} at ({place.x:.2f}, {place.y:.2f}) m")
+    print(
+        f"place {place.name!r} at ({place.x:.2f}, {place.y:.2f}) m, heading "
+        f"{place.heading:g}, crowded {'yes' if place.crowded else 'no'}, "
+        f"pleasantness {place.pleasantness:+.2f}"
+    )
     return 0
 
 
 def _places_remove(args: argparse.Namespace) -> int:
     with _db(args) as db:
-        place = db.remove_location(args.name, force=args.force)
-    print(f"removed place {place.name!r}")
+        removed = db.remove_location(args.name, force=args.force)
+    via = f" (alias {removed.alias!r})" if removed.alias is not None else ""
+    events = f" and its {removed.events} calendar event(s)" if removed.events else ""
+    print(f"removed place {removed.place.name!r}{via}{events}")
     return 0
 
 
 def _places_import(args: argparse.Namespace) -> int:
-    goals = read_goals(args.file)
+    goals, skipped = read_map_goals(args.file)
+    for reason in skipped:
+        print(f"cyborg: warning: {reason}", file=sys.stderr)
     if not goals:
         raise CyborgError(f"{args.file} has no goals to import")
-    added = moved = 0
     with _db(args) as db:
-        for goal in goals:
-            if db.location(goal.name) is not None:
-                db.move_location(goal.name, goal.x, goal.y, goal.heading)
-                moved += 1
-            else:
-                db.add_location(goal.name, goal.x, goal.y, goal.heading)
-                added += 1
+        report = db.import_goals(goals)
+    for reason in report.skipped:
+        print(f"cyborg: warning: {reason}: skipped", file=sys.stderr)
+    added, moved = len(report.added), len(report.moved)
     if args.json:
         _print_json({"added": added, "updated": moved, "goals": len(goals)})
     else:
-        print(f"{len(goals)} goals: {added} places added, {moved} updated")
+        left = len(skipped) + len(report.skipped)
+        print(
+            f"{len(goals) + len(skipped)} goals: {added} places added, {moved} updated"
+            + (f", {left} skipped" if left else "")
+        )
     return 0
 
 
 # -- schedule ------------------------------------------------------------------
 def _schedule_list(args: argparse.Namespace) -> int:
-    with _db(args) as db:
+    with _db(args, read_only=True) as db:
         events = db.calendar_events()
     if args.json:
         _print_json([e.to_dict() for e in events])
         return 0
+    _events_table(events)
+    return 0
+
+
+def _events_table(events: Sequence[CalendarEvent]) -> None:
     _table(
         [
             (
@@ -127,13 +143,16 @@ def _schedule_list(args: argparse.Namespace) -> int:
         ],
         ("id", "place", "start", "end", "repeats", ""),
     )
-    return 0
 
 
 def _schedule_add(args: argparse.Namespace) -> int:
     with _db(args) as db:
         event = db.add_event(args.place, args.start, args.end, args.repeat, args.ignore)
-    print(f"calendar event {event.id}: {event.location} {event.start} - {event.end}")
+    _events_table([event])
+    offsets = {o for o in (utc_offset(args.start), utc_offset(args.end)) if o is not None}
+    if offsets:
+        local = _dt.datetime.now().astimezone().isoformat()[-6:]
+        print(f"note: times with a UTC offset were converted to local time (UTC{local})")
     return 0
 
 
@@ -146,7 +165,7 @@ def _schedule_remove(args: argparse.Namespace) -> int:
 
 # -- sentences -----------------------------------------------------------------
 def _sentences_list(args: argparse.Namespace) -> int:
-    with _db(args) as db:
+    with _db(args, read_only=True) as db:
         sentences = db.sentences(args.purpose)
     if args.json:
         _print_json([s.to_dict() for s in sentences])
@@ -174,7 +193,7 @@ def _sentences_remove(args: argparse.Namespace) -> int:
 
 # -- understand ----------------------------------------------------------------
 def _understand(args: argparse.Namespace) -> int:
-    with _db(args) as db:
+    with _db(args, read_only=True) as db:
         places = db.locations()
     heard = understand(args.text, places, expecting_answer=args.answer)
     if args.json:
@@ -207,11 +226,15 @@ def register(subparsers: Any) -> None:
     p.add_argument("name")
     p.add_argument("x", type=float)
     p.add_argument("y", type=float)
-    p.add_argument("--heading", type=float, default=0.0, help="degrees (default 0)")
-    p.add_argument("--crowded", type=_bool, default=False, metavar="yes|no")
-    p.add_argument("--pleasantness", type=float, default=0.0, help="-1..1 (default 0)")
+    p.add_argument("--heading", type=float, help="degrees (default 0)")
+    p.add_argument("--crowded", type=_bool, metavar="yes|no", help="(default no)")
+    p.add_argument("--pleasantness", type=float, help="-1..1 (default 0)")
     p.add_argument("--alias", action="append", help="another name (repeatable)")
-    p.add_argument("--replace", action="store_true", help="update the place if it exists")
+    p.add_argument(
+        "--replace",
+        action="store_true",
+        help="update the place if it exists (only the values given change)",
+    )
     _common(p)
     p.set_defaults(func=_places_add)
     p = psub.add_parser("remove", help="remove a place")

@@ -11,24 +11,34 @@ from __future__ import annotations
 import contextlib
 import datetime as _dt
 import math
+import os
+import re
 import sqlite3
 from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.navigation.defaults import SENTENCES, default_places
+from cyborg.navigation.map_places import MapGoal
 from cyborg.navigation.models import (
     EMOTIONS,
+    MAX_COORDINATE_M,
     PURPOSES,
     RECURRENCES,
     CalendarEvent,
     Location,
     Sentence,
+    clean_name,
+    normalise_heading,
 )
+from cyborg.navigation.understanding import spoken_key
 
 DB_NAME = "navigation.db"
 _SQLITE_MAGIC = b"SQLite format 3\x00"
+_OUR_TABLES = frozenset({"locations", "calendar", "sentences", "location_aliases"})
+_MAX_ROW_ID = 2**63 - 1
 
 # Each entry brings the schema from version i to i + 1. Never edit a released one.
 MIGRATIONS: tuple[str, ...] = (
@@ -74,18 +84,48 @@ def default_path() -> Path:
     return home_dir() / DB_NAME
 
 
+_HOUR_24 = re.compile(r"(\d{4}-\d{2}-\d{2})[T ]24:00(?::00(?:[.,]0+)?)?(?=$|[Zz+-])")
+"""ISO 8601's end of day: 2026-12-14T24:00 is 2026-12-15T00:00."""
+
+
+def _parse_iso(text: str) -> tuple[_dt.datetime, bool]:
+    """The time as written (maybe aware) and whether it was a 24:00 (add one day)."""
+    raw = text.strip()
+    end_of_day = _HOUR_24.match(raw)
+    if end_of_day is not None:
+        raw = end_of_day.group(1) + "T00:00" + raw[end_of_day.end() :]
+    try:
+        return _dt.datetime.fromisoformat(raw), end_of_day is not None
+    except ValueError as exc:
+        if str(exc).startswith("Invalid isoformat"):
+            raise CyborgError(f"{text!r} is not an ISO 8601 time (e.g. 2026-12-14T15:00)") from exc
+        raise CyborgError(f"{text!r} is not a valid time: {exc}") from exc
+
+
 def parse_time(text: str | _dt.datetime) -> _dt.datetime:
     """An ISO 8601 time as a naive local datetime (aware times are converted)."""
     if isinstance(text, _dt.datetime):
-        when = text
+        when, end_of_day = text, False
     else:
-        try:
-            when = _dt.datetime.fromisoformat(text.strip())
-        except ValueError as exc:
-            raise CyborgError(f"{text!r} is not an ISO 8601 time (e.g. 2026-12-14T15:00)") from exc
-    if when.tzinfo is not None:
-        when = when.astimezone().replace(tzinfo=None)
+        when, end_of_day = _parse_iso(text)
+    try:
+        if end_of_day:
+            when += _dt.timedelta(days=1)
+        if when.tzinfo is not None:
+            when = when.astimezone().replace(tzinfo=None)
+    except (OverflowError, OSError, ValueError) as exc:
+        raise CyborgError(
+            f"{text!r} is out of range: in local time it must fall within the years 1 to 9999"
+        ) from exc
     return when
+
+
+def utc_offset(text: str) -> _dt.timedelta | None:
+    """The UTC offset written in an ISO time (None when naive or not a time)."""
+    try:
+        return _parse_iso(text)[0].utcoffset()
+    except CyborgError:
+        return None
 
 
 def _finite(name: str, value: float) -> float:
@@ -98,15 +138,61 @@ def _finite(name: str, value: float) -> float:
     return number
 
 
-class NavigationDatabase:
-    """Places, calendar and sentences; one connection, used from one thread."""
+def _coordinate(name: str, value: float) -> float:
+    number = _finite(name, value)
+    if abs(number) > MAX_COORDINATE_M:
+        raise CyborgError(
+            f"{name} = {number:.3g} m is beyond the {MAX_COORDINATE_M:g} m a map can span "
+            "(metres, not millimetres?)"
+        )
+    return number + 0.0
 
-    def __init__(self, path: Path | str | None = None, *, timeout: float = 2.0) -> None:
+
+def _row_id(value: int) -> int | None:
+    """`value` as an SQLite row id, None when no row can have it (so: no such row)."""
+    number = int(value)
+    return number if 0 < number <= _MAX_ROW_ID else None
+
+
+@dataclass(frozen=True, slots=True)
+class RemovedPlace:
+    place: Location
+    alias: str | None
+    """the alias it was named by, None when named by its name"""
+    events: int
+    """calendar events removed with it"""
+
+
+@dataclass(slots=True)
+class ImportReport:
+    added: list[str] = field(default_factory=list)
+    moved: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    """one message per goal that was not imported"""
+
+
+class NavigationDatabase:
+    """Places, calendar and sentences; one connection, used from one thread.
+
+    `read_only=True` is for commands that only read: a missing folder is an
+    error instead of being created, and a file this user may not write is
+    opened read-only (it must already be at the current schema).
+    """
+
+    def __init__(
+        self, path: Path | str | None = None, *, timeout: float = 2.0, read_only: bool = False
+    ) -> None:
         self.path = Path(path) if path is not None else default_path()
         self.timeout = timeout
         self.created = False
         self.defaults_from_map = False
-        self._check_header()
+        self.read_only = False
+        """True when the file was opened read-only (this user may not write it)."""
+        exists = self._check_header(create_folder=not read_only)
+        if read_only and exists and not self._writable():
+            self._conn = self._connect_read_only()
+            self.read_only = True
+            return
         try:
             self._conn = sqlite3.connect(
                 self.path, timeout=timeout, isolation_level=None, check_same_thread=False
@@ -116,9 +202,9 @@ class NavigationDatabase:
         try:
             with self._errors():
                 self._conn.execute("PRAGMA foreign_keys = ON")
-                row = self._conn.execute("PRAGMA quick_check").fetchone()
-                if row is None or row[0] != "ok":
-                    raise sqlite3.DatabaseError(f"integrity check failed: {row}")
+                self._check_content()
+                if not self._writable():
+                    raise self._not_writable()
                 self._conn.execute("PRAGMA journal_mode = WAL")
                 self._migrate()
         except BaseException:
@@ -126,18 +212,108 @@ class NavigationDatabase:
             raise
 
     # -- opening ---------------------------------------------------------------
-    def _check_header(self) -> None:
-        """Refuse a file that is not SQLite before sqlite3 may touch it."""
+    def _check_header(self, *, create_folder: bool) -> bool:
+        """Refuse a file that is not SQLite before sqlite3 may touch it; True if it exists."""
         try:
             with self.path.open("rb") as handle:
                 head = handle.read(len(_SQLITE_MAGIC))
         except FileNotFoundError:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            return
+            folder = self.path.parent
+            if not folder.is_dir():
+                if not create_folder:
+                    raise CyborgError(
+                        f"the folder {folder} does not exist (no navigation database "
+                        f"{self.path.name} there)"
+                    ) from None
+                try:
+                    folder.mkdir(parents=True, exist_ok=True)
+                except OSError as exc:
+                    raise CyborgError(f"cannot create the folder {folder}: {exc}") from exc
+            return False
         except OSError as exc:
             raise CyborgError(f"cannot read the navigation database {self.path}: {exc}") from exc
         if head and head != _SQLITE_MAGIC:
             raise self._corrupt("not an SQLite database")
+        return True
+
+    def _writable(self) -> bool:
+        """Whether this user may write the file and its folder (WAL keeps files beside it)."""
+        folder = self.path.parent if str(self.path.parent) else Path(".")
+        if not os.access(folder, os.W_OK):
+            return False
+        return not self.path.exists() or os.access(self.path, os.W_OK)
+
+    def _not_writable(self) -> CyborgError:
+        return CyborgError(
+            f"the navigation database {self.path} is read-only for this user; nothing was "
+            "changed: run as a user who may write it (and its folder), or copy it and use "
+            "--db COPY"
+        )
+
+    def _connect_read_only(self) -> sqlite3.Connection:
+        """Open without writing anything: no WAL switch, no migration."""
+        uri = self.path.resolve().as_uri()
+        wal_in_use = Path(f"{self.path}-wal").exists()
+        # Without a -wal file no writer has the database open, so it can be read as
+        # immutable (needed when this user cannot create the -shm file beside it).
+        tries = [f"{uri}?mode=ro"] + ([] if wal_in_use else [f"{uri}?mode=ro&immutable=1"])
+        problem: Exception | None = None
+        for target in tries:
+            try:
+                conn = sqlite3.connect(
+                    target,
+                    uri=True,
+                    timeout=self.timeout,
+                    isolation_level=None,
+                    check_same_thread=False,
+                )
+            except sqlite3.Error as exc:
+                problem = exc
+                continue
+            self._conn = conn
+            try:
+                self._check_content()
+                version = self._version()
+            except sqlite3.OperationalError as exc:  # e.g. cannot create the -shm file
+                conn.close()
+                problem = exc
+                continue
+            except sqlite3.DatabaseError as exc:
+                conn.close()
+                raise self._corrupt(exc) from exc
+            except BaseException:
+                conn.close()
+                raise
+            if version != SCHEMA_VERSION:
+                conn.close()
+                raise CyborgError(
+                    f"the navigation database {self.path} is read-only for this user and needs "
+                    f"upgrading (schema {version}, this cyborg uses {SCHEMA_VERSION}): run any "
+                    "cyborg places command on it once as a user who may write it"
+                )
+            return conn
+        raise CyborgError(
+            f"cannot read the navigation database {self.path}, which is read-only for this "
+            f"user ({problem}): run as a user who may write it, or copy it and use --db COPY"
+        )
+
+    def _check_content(self) -> None:
+        """Integrity, and refuse to adopt another program's database."""
+        row = self._conn.execute("PRAGMA quick_check").fetchone()
+        if row is None or row[0] != "ok":
+            raise sqlite3.DatabaseError(f"integrity check failed: {row}")
+        tables = {
+            r[0]
+            for r in self._conn.execute(
+                "SELECT name FROM sqlite_master WHERE type = 'table' AND name NOT LIKE 'sqlite_%'"
+            )
+        }
+        if tables and not tables & _OUR_TABLES:
+            shown = ", ".join(sorted(tables)[:5]) + (", ..." if len(tables) > 5 else "")
+            raise CyborgError(
+                f"{self.path} is a database of another program (tables: {shown}), not a "
+                "navigation database; it was left untouched: use another --db file"
+            )
 
     def _corrupt(self, why: object) -> CyborgError:
         return CyborgError(
@@ -162,6 +338,8 @@ class NavigationDatabase:
                 ) from exc
             if "malformed" in text or "not a database" in text:
                 raise self._corrupt(exc) from exc
+            if "readonly" in text:
+                raise self._not_writable() from exc
             raise CyborgError(f"navigation database {self.path}: {exc}") from exc
         except sqlite3.ProgrammingError as exc:  # e.g. used after close()
             raise CyborgError(f"navigation database {self.path}: {exc}") from exc
@@ -192,7 +370,7 @@ class NavigationDatabase:
                 self._conn.execute("COMMIT")
 
     def _migrate(self) -> None:
-        version = int(self._conn.execute("PRAGMA user_version").fetchone()[0])
+        version = self._version()
         if version > SCHEMA_VERSION:
             raise CyborgError(
                 f"the navigation database {self.path} has schema version {version}, newer than "
@@ -239,7 +417,10 @@ class NavigationDatabase:
 
     def schema_version(self) -> int:
         with self._errors():
-            return int(self._conn.execute("PRAGMA user_version").fetchone()[0])
+            return self._version()
+
+    def _version(self) -> int:
+        return int(self._conn.execute("PRAGMA user_version").fetchone()[0])
 
     def close(self) -> None:
         self._conn.close()
@@ -253,22 +434,34 @@ class NavigationDatabase:
     # -- locations -----------------------------------------------------------
     def locations(self) -> list[Location]:
         with self._read() as conn:
-            rows = conn.execute(
-                "SELECT id, name, x, y, heading, crowded, pleasantness FROM locations ORDER BY id"
-            ).fetchall()
-            aliases: dict[int, list[str]] = {}
-            for location_id, alias in conn.execute(
-                "SELECT location_id, alias FROM location_aliases ORDER BY rowid"
-            ):
-                aliases.setdefault(location_id, []).append(alias)
+            return self._locations(conn)
+
+    def _locations(
+        self, conn: sqlite3.Connection, where: str = "", *args: object
+    ) -> list[Location]:
+        rows = conn.execute(
+            "SELECT id, name, x, y, heading, crowded, pleasantness FROM locations "
+            f"{where} ORDER BY id",
+            args,
+        ).fetchall()
+        aliases: dict[int, list[str]] = {}
+        for location_id, alias in conn.execute(
+            "SELECT location_id, alias FROM location_aliases ORDER BY rowid"
+        ):
+            aliases.setdefault(location_id, []).append(alias)
         return [
             Location(r[0], r[1], r[2], r[3], r[4], bool(r[5]), r[6], tuple(aliases.get(r[0], ())))
             for r in rows
         ]
 
+    def _location_by_id(self, conn: sqlite3.Connection, location_id: int) -> Location:
+        (place,) = self._locations(conn, "WHERE id = ?", location_id)
+        return place
+
     def location(self, name: str) -> Location | None:
-        """The place called `name` or with the alias `name` (case-insensitive)."""
-        key = name.strip().casefold()
+        """The place called `name` or with the alias `name` (case-insensitive, spacing
+        cleaned as when stored)."""
+        key = clean_name(name).casefold()
         for place in self.locations():
             if place.name.casefold() == key or key in (a.casefold() for a in place.aliases):
                 return place
@@ -279,56 +472,130 @@ class NavigationDatabase:
         name: str,
         x: float,
         y: float,
-        heading: float = 0.0,
-        crowded: bool = False,
-        pleasantness: float = 0.0,
+        heading: float | None = None,
+        crowded: bool | None = None,
+        pleasantness: float | None = None,
         aliases: Sequence[str] = (),
         *,
         replace: bool = False,
     ) -> Location:
-        """Add a place; with `replace`, update an existing one of that name instead
-        (its calendar events stay; the aliases given are added)."""
+        """Add a place (heading, crowded, pleasantness default to 0, no, 0).
+
+        With `replace`, update the existing place of that name instead: only the
+        fields given (not None) change, its calendar events stay, the aliases
+        given are added. Names are cleaned (`clean_name`) and must not sound like
+        another place's name or alias to the speech parser (`spoken_key`)."""
         with self._write() as conn:
-            row = conn.execute(
-                "SELECT id FROM locations WHERE name = ?", (name.strip(),)
-            ).fetchone()
+            clean = self._check_name(name)
+            row = next(
+                (
+                    (loc_id, text)
+                    for loc_id, text, _, is_alias in self._names(conn)
+                    if not is_alias and text.casefold() == clean.casefold()
+                ),
+                None,
+            )
             if row is not None:
                 if not replace:
-                    raise CyborgError(f"a place called {name.strip()!r} already exists")
+                    raise CyborgError(
+                        f"a place called {row[1]!r} already exists (--replace updates it)"
+                    )
                 self._update_location(conn, row[0], x, y, heading, crowded, pleasantness, aliases)
+                location_id = row[0]
             else:
-                self._insert_location(conn, name, x, y, heading, crowded, pleasantness, aliases)
-        found = self.location(name)
-        assert found is not None
-        return found
+                location_id = self._insert_location(
+                    conn,
+                    clean,
+                    x,
+                    y,
+                    0.0 if heading is None else heading,
+                    bool(crowded),
+                    0.0 if pleasantness is None else pleasantness,
+                    aliases,
+                )
+            return self._location_by_id(conn, location_id)
 
-    def _check_location(
-        self, name: str, x: float, y: float, heading: float, pleasantness: float
-    ) -> tuple[str, float, float, float, float]:
-        clean = " ".join(name.split())
+    @staticmethod
+    def _check_name(name: str) -> str:
+        clean = clean_name(name)
         if not clean:
             raise CyborgError("a place needs a name")
+        if "\ufffd" in clean:
+            raise CyborgError(
+                f"{clean!r} contains U+FFFD, the mark of text that could not be decoded: "
+                "fix the name (a map in Latin-1?)"
+            )
+        if not spoken_key(clean):
+            raise CyborgError(f"{clean!r} has no letters or digits: speech could never name it")
+        return clean
+
+    @staticmethod
+    def _check_values(
+        x: float, y: float, heading: float, pleasantness: float
+    ) -> tuple[float, float, float, float]:
         pleasant = _finite("pleasantness", pleasantness)
         if not -1.0 <= pleasant <= 1.0:
             raise CyborgError(f"pleasantness must be within -1..1, got {pleasant:g}")
-        return clean, _finite("x", x), _finite("y", y), _finite("heading", heading), pleasant
+        return (
+            _coordinate("x", x),
+            _coordinate("y", y),
+            normalise_heading(_finite("heading", heading)),
+            pleasant,
+        )
+
+    @staticmethod
+    def _names(conn: sqlite3.Connection) -> list[tuple[int, str, str, bool]]:
+        """Every name and alias: (place id, the name, the place's name, is an alias)."""
+        return [
+            (r[0], r[1], r[2], bool(r[3]))
+            for r in conn.execute(
+                "SELECT id, name, name, 0 FROM locations UNION ALL "
+                "SELECT a.location_id, a.alias, l.name, 1 FROM location_aliases a "
+                "JOIN locations l ON l.id = a.location_id"
+            )
+        ]
+
+    def _clash(
+        self, conn: sqlite3.Connection, clean: str, owner: int | None, *, alias: bool
+    ) -> str | None:
+        """Why `clean` cannot name place `owner` (None: a new place), or None if it can."""
+        folded, spoken = clean.casefold(), spoken_key(clean)
+        names = [n for n in self._names(conn) if n[0] != owner]
+        for _, text, place, is_alias in names:
+            if text.casefold() == folded:
+                if alias:
+                    return f"the name {clean!r} already belongs to another place ({place!r})"
+                if is_alias:
+                    return f"{clean!r} is already an alias of {place!r}"
+                return f"a place called {text!r} already exists"
+        for _, text, place, is_alias in names:
+            if spoken_key(text) == spoken:
+                if alias:
+                    return (
+                        f"the name {clean!r} clashes with {text!r} of another place "
+                        f"({place!r}): speech cannot tell them apart"
+                    )
+                what = f"an alias of {place!r}" if is_alias else "another place"
+                return (
+                    f"{clean!r} clashes with {text!r} ({what}): speech cannot tell them "
+                    "apart, choose another name"
+                )
+        return None
 
     def _add_aliases(
         self, conn: sqlite3.Connection, location_id: int, aliases: Iterable[str]
     ) -> None:
         for alias in aliases:
-            clean = " ".join(alias.split())
+            clean = clean_name(alias)
             if not clean:
                 continue
-            owner = conn.execute(
-                "SELECT id FROM locations WHERE name = ? UNION "
-                "SELECT location_id FROM location_aliases WHERE alias = ?",
-                (clean, clean),
-            ).fetchone()
-            if owner is not None:
-                if owner[0] == location_id:
-                    continue
-                raise CyborgError(f"the name {clean!r} already belongs to another place")
+            clean = self._check_name(clean)
+            problem = self._clash(conn, clean, location_id, alias=True)
+            if problem is not None:
+                raise CyborgError(problem)
+            own = {t.casefold() for i, t, _, _ in self._names(conn) if i == location_id}
+            if clean.casefold() in own:
+                continue
             conn.execute(
                 "INSERT INTO location_aliases (location_id, alias) VALUES (?, ?)",
                 (location_id, clean),
@@ -344,10 +611,12 @@ class NavigationDatabase:
         crowded: bool,
         pleasantness: float,
         aliases: Iterable[str],
-    ) -> None:
-        clean, x, y, heading, pleasant = self._check_location(name, x, y, heading, pleasantness)
-        if conn.execute("SELECT 1 FROM location_aliases WHERE alias = ?", (clean,)).fetchone():
-            raise CyborgError(f"{clean!r} is already an alias of another place")
+    ) -> int:
+        clean = self._check_name(name)
+        x, y, heading, pleasant = self._check_values(x, y, heading, pleasantness)
+        problem = self._clash(conn, clean, None, alias=False)
+        if problem is not None:
+            raise CyborgError(problem)
         cursor = conn.execute(
             "INSERT INTO locations (name, x, y, heading, crowded, pleasantness) "
             "VALUES (?, ?, ?, ?, ?, ?)",
@@ -355,6 +624,7 @@ class NavigationDatabase:
         )
         assert cursor.lastrowid is not None
         self._add_aliases(conn, cursor.lastrowid, aliases)
+        return cursor.lastrowid
 
     def _update_location(
         self,
@@ -362,37 +632,66 @@ class NavigationDatabase:
         location_id: int,
         x: float,
         y: float,
-        heading: float,
-        crowded: bool,
-        pleasantness: float,
+        heading: float | None,
+        crowded: bool | None,
+        pleasantness: float | None,
         aliases: Iterable[str],
     ) -> None:
-        _, x, y, heading, pleasant = self._check_location("_", x, y, heading, pleasantness)
+        """Set x, y and whichever of the other fields are given; keep the rest."""
+        old = self._location_by_id(conn, location_id)
+        x, y, new_heading, pleasant = self._check_values(
+            x,
+            y,
+            old.heading if heading is None else heading,
+            old.pleasantness if pleasantness is None else pleasantness,
+        )
+        busy = old.crowded if crowded is None else bool(crowded)
         conn.execute(
             "UPDATE locations SET x = ?, y = ?, heading = ?, crowded = ?, pleasantness = ? "
             "WHERE id = ?",
-            (x, y, heading, int(bool(crowded)), pleasant, location_id),
+            (x, y, new_heading, int(busy), pleasant, location_id),
         )
         self._add_aliases(conn, location_id, aliases)
 
     def move_location(self, name: str, x: float, y: float, heading: float) -> Location:
-        """Set a place's coordinates, keeping everything else (used by import-map)."""
-        place = self.location(name)
-        if place is None:
-            raise CyborgError(f"no place called {name!r}")
+        """Set a place's coordinates, keeping everything else."""
         with self._write() as conn:
-            conn.execute(
-                "UPDATE locations SET x = ?, y = ?, heading = ? WHERE id = ?",
-                (_finite("x", x), _finite("y", y), _finite("heading", heading), place.id),
-            )
-        moved = self.location(place.name)
-        assert moved is not None
-        return moved
+            place = self._find(conn, name)[0]
+            self._update_location(conn, place.id, x, y, heading, None, None, ())
+            return self._location_by_id(conn, place.id)
 
-    def remove_location(self, name: str, *, force: bool = False) -> Location:
+    def import_goals(self, goals: Iterable[MapGoal]) -> ImportReport:
+        """Map goals as places, in one transaction: a goal naming a known place (by
+        name, alias, or how speech hears it) moves that place and keeps the rest;
+        other goals become new places; a goal that cannot be a place is skipped."""
+        report = ImportReport()
+        with self._write() as conn:
+            for goal in goals:
+                try:
+                    clean = self._check_name(goal.name)
+                    spoken = spoken_key(clean)
+                    names = self._names(conn)
+                    match = next(
+                        (n for n in names if n[1].casefold() == clean.casefold()), None
+                    ) or next((n for n in names if spoken_key(n[1]) == spoken), None)
+                    if match is not None:
+                        self._update_location(
+                            conn, match[0], goal.x, goal.y, goal.heading, None, None, ()
+                        )
+                        report.moved.append(match[2])
+                    else:
+                        self._insert_location(
+                            conn, clean, goal.x, goal.y, goal.heading, False, 0.0, ()
+                        )
+                        report.added.append(clean)
+                except CyborgError as exc:  # raised before this goal wrote anything
+                    report.skipped.append(f"goal {goal.name!r}: {exc}")
+        return report
+
+    def remove_location(self, name: str, *, force: bool = False) -> RemovedPlace:
         """Remove a place; its calendar events too with `force`, else refuse if it has any."""
         with self._write() as conn:
-            place = self._find(conn, name)
+            place, alias = self._find(conn, name)
             used = conn.execute(
                 "SELECT COUNT(*) FROM calendar WHERE location_id = ?", (place.id,)
             ).fetchone()[0]
@@ -402,21 +701,15 @@ class NavigationDatabase:
                 )
             conn.execute("DELETE FROM calendar WHERE location_id = ?", (place.id,))
             conn.execute("DELETE FROM locations WHERE id = ?", (place.id,))
-        return place
+        return RemovedPlace(place, alias, int(used))
 
-    def _find(self, conn: sqlite3.Connection, name: str) -> Location:
-        row = conn.execute(
-            "SELECT id FROM locations WHERE name = ? UNION "
-            "SELECT location_id FROM location_aliases WHERE alias = ?",
-            (name.strip(), name.strip()),
-        ).fetchone()
-        if row is None:
-            raise CyborgError(f"no place called {name!r}")
-        r = conn.execute(
-            "SELECT id, name, x, y, heading, crowded, pleasantness FROM locations WHERE id = ?",
-            (row[0],),
-        ).fetchone()
-        return Location(r[0], r[1], r[2], r[3], r[4], bool(r[5]), r[6])
+    def _find(self, conn: sqlite3.Connection, name: str) -> tuple[Location, str | None]:
+        """The place named `name` and the alias it was named by (None: its name)."""
+        key = clean_name(name).casefold()
+        found = next((n for n in self._names(conn) if n[1].casefold() == key), None)
+        if found is None:
+            raise CyborgError(f"no place called {clean_name(name)!r}")
+        return self._location_by_id(conn, found[0]), found[1] if found[3] else None
 
     # -- calendar ------------------------------------------------------------
     def calendar_events(self) -> list[CalendarEvent]:
@@ -456,7 +749,17 @@ class NavigationDatabase:
         if period is not None and finish - begin > _dt.timedelta(days=period):
             raise CyborgError(f"a {recurrence} event cannot last longer than {period} day(s)")
         with self._write() as conn:
-            place = self._find(conn, location)
+            place = self._find(conn, location)[0]
+            twin = conn.execute(
+                "SELECT id FROM calendar WHERE location_id = ? AND start = ? AND end = ? "
+                "AND recurrence IS ?",
+                (place.id, begin.isoformat(), finish.isoformat(), recurrence),
+            ).fetchone()
+            if twin is not None:
+                raise CyborgError(
+                    f"calendar event {twin[0]} is the same ({place.name}, {begin.isoformat()} "
+                    f"to {finish.isoformat()}, {recurrence or 'once'}); nothing was added"
+                )
             cursor = conn.execute(
                 "INSERT INTO calendar (location_id, start, end, recurrence, ignore) "
                 "VALUES (?, ?, ?, ?, ?)",
@@ -467,16 +770,24 @@ class NavigationDatabase:
         return CalendarEvent(event_id, place.name, begin, finish, recurrence, bool(ignore))
 
     def remove_event(self, event_id: int) -> None:
+        row = _row_id(event_id)
         with self._write() as conn:
-            if conn.execute("DELETE FROM calendar WHERE id = ?", (int(event_id),)).rowcount == 0:
+            if (
+                row is None
+                or conn.execute("DELETE FROM calendar WHERE id = ?", (row,)).rowcount == 0
+            ):
                 raise CyborgError(f"no calendar event with id {event_id}")
 
     def set_event_ignored(self, event_id: int, ignore: bool) -> None:
+        row = _row_id(event_id)
         with self._write() as conn:
-            cursor = conn.execute(
-                "UPDATE calendar SET ignore = ? WHERE id = ?", (int(bool(ignore)), int(event_id))
-            )
-            if cursor.rowcount == 0:
+            if (
+                row is None
+                or conn.execute(
+                    "UPDATE calendar SET ignore = ? WHERE id = ?", (int(bool(ignore)), row)
+                ).rowcount
+                == 0
+            ):
                 raise CyborgError(f"no calendar event with id {event_id}")
 
     # -- sentences -----------------------------------------------------------
@@ -501,6 +812,15 @@ class NavigationDatabase:
         if emotion is not None and emotion not in EMOTIONS:
             raise CyborgError(f"unknown emotion {emotion!r}; use one of {', '.join(EMOTIONS)}")
         with self._write() as conn:
+            twin = conn.execute(
+                "SELECT id FROM sentences WHERE text = ? AND purpose = ? AND emotion IS ?",
+                (clean, purpose, emotion),
+            ).fetchone()
+            if twin is not None:
+                raise CyborgError(
+                    f"sentence {twin[0]} already says that ({purpose}, {emotion or 'any'} "
+                    "emotion); nothing was added"
+                )
             cursor = conn.execute(
                 "INSERT INTO sentences (text, purpose, emotion) VALUES (?, ?, ?)",
                 (clean, purpose, emotion),
@@ -510,9 +830,10 @@ class NavigationDatabase:
         return Sentence(sentence_id, clean, purpose, emotion)
 
     def remove_sentence(self, sentence_id: int) -> None:
+        row = _row_id(sentence_id)
         with self._write() as conn:
             if (
-                conn.execute("DELETE FROM sentences WHERE id = ?", (int(sentence_id),)).rowcount
-                == 0
+                row is None
+                or conn.execute("DELETE FROM sentences WHERE id = ?", (row,)).rowcount == 0
             ):
                 raise CyborgError(f"no sentence with id {sentence_id}")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import datetime as _dt
+import math
+import unicodedata
 from dataclasses import dataclass, field
 
 EMOTIONS: tuple[str, ...] = (
@@ -31,6 +33,28 @@ PURPOSES: dict[str, str] = {
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name."""
 
 RECURRENCES: tuple[str, ...] = ("daily", "weekdays", "weekly")
+
+MAX_COORDINATE_M = 1e6
+"""Largest |x| or |y| of a place (1000 km): anything farther is a typo or a unit
+mistake, and would overflow the base's arithmetic."""
+
+
+def clean_name(name: str) -> str:
+    """A name as stored and as looked up: Unicode NFC, control characters
+    (tabs, newlines, ...) and runs of spaces turned into one space, trimmed."""
+    text = unicodedata.normalize("NFC", str(name))
+    text = "".join(" " if unicodedata.category(ch) == "Cc" else ch for ch in text)
+    return " ".join(text.split())
+
+
+def normalise_heading(degrees: float) -> float:
+    """The same direction within (-180, 180] degrees (270 -> -90, -180 -> 180)."""
+    turned = math.fmod(degrees, 360.0)
+    if turned > 180.0:
+        turned -= 360.0
+    elif turned <= -180.0:
+        turned += 360.0
+    return turned + 0.0  # no -0.0
 
 
 @dataclass(frozen=True, slots=True)

@@ -205,6 +205,12 @@ def normalise(text: str) -> list[str]:
     return words
 
 
+def spoken_key(name: str) -> str:
+    """How the parser hears a place name: two names with the same key ('Café' and
+    'cafe', 'el-6' and 'el6') cannot be told apart in speech."""
+    return " ".join(normalise(name))
+
+
 _MAX_NAME_WORDS = 8
 """Longer place names are not matched."""
 
