@@ -10,9 +10,7 @@ from __future__ import annotations
 
 import contextlib
 import datetime as _dt
-import math
 import os
-import re
 import sqlite3
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -24,7 +22,6 @@ from cyborg.navigation.defaults import SENTENCES, default_places
 from cyborg.navigation.map_places import MapGoal
 from cyborg.navigation.models import (
     EMOTIONS,
-    MAX_COORDINATE_M,
     PURPOSES,
     RECURRENCES,
     CalendarEvent,
@@ -33,125 +30,28 @@ from cyborg.navigation.models import (
     clean_name,
     normalise_heading,
 )
+from cyborg.navigation.schema import MIGRATIONS, SCHEMA_VERSION
+from cyborg.navigation.times import parse_time, utc_offset
 from cyborg.navigation.understanding import spoken_key
+from cyborg.navigation.values import coordinate, finite, row_id
+
+__all__ = [
+    "MIGRATIONS",
+    "SCHEMA_VERSION",
+    "ImportReport",
+    "NavigationDatabase",
+    "RemovedPlace",
+    "parse_time",
+    "utc_offset",
+]
 
 DB_NAME = "navigation.db"
 _SQLITE_MAGIC = b"SQLite format 3\x00"
 _OUR_TABLES = frozenset({"locations", "calendar", "sentences", "location_aliases"})
-_MAX_ROW_ID = 2**63 - 1
-
-# Each entry brings the schema from version i to i + 1. Never edit a released one.
-MIGRATIONS: tuple[str, ...] = (
-    # 1: the thesis's tables
-    """
-    CREATE TABLE locations (
-        id INTEGER PRIMARY KEY,
-        name TEXT NOT NULL UNIQUE COLLATE NOCASE,
-        x REAL NOT NULL,
-        y REAL NOT NULL,
-        heading REAL NOT NULL DEFAULT 0,
-        crowded INTEGER NOT NULL DEFAULT 0,
-        pleasantness REAL NOT NULL DEFAULT 0
-    );
-    CREATE TABLE calendar (
-        id INTEGER PRIMARY KEY,
-        location_id INTEGER NOT NULL REFERENCES locations(id) ON DELETE RESTRICT,
-        start TEXT NOT NULL,
-        end TEXT NOT NULL,
-        ignore INTEGER NOT NULL DEFAULT 0
-    );
-    CREATE TABLE sentences (
-        id INTEGER PRIMARY KEY,
-        text TEXT NOT NULL,
-        purpose TEXT NOT NULL,
-        emotion TEXT
-    );
-    """,
-    # 2: aliases and recurring calendar events
-    """
-    CREATE TABLE location_aliases (
-        location_id INTEGER NOT NULL REFERENCES locations(id) ON DELETE CASCADE,
-        alias TEXT NOT NULL UNIQUE COLLATE NOCASE
-    );
-    CREATE INDEX location_aliases_by_location ON location_aliases(location_id);
-    ALTER TABLE calendar ADD COLUMN recurrence TEXT;
-    """,
-)
-SCHEMA_VERSION = len(MIGRATIONS)
 
 
 def default_path() -> Path:
     return home_dir() / DB_NAME
-
-
-_HOUR_24 = re.compile(r"(\d{4}-\d{2}-\d{2})[T ]24:00(?::00(?:[.,]0+)?)?(?=$|[Zz+-])")
-"""ISO 8601's end of day: 2026-12-14T24:00 is 2026-12-15T00:00."""
-
-
-def _parse_iso(text: str) -> tuple[_dt.datetime, bool]:
-    """The time as written (maybe aware) and whether it was a 24:00 (add one day)."""
-    raw = text.strip()
-    end_of_day = _HOUR_24.match(raw)
-    if end_of_day is not None:
-        raw = end_of_day.group(1) + "T00:00" + raw[end_of_day.end() :]
-    try:
-        return _dt.datetime.fromisoformat(raw), end_of_day is not None
-    except ValueError as exc:
-        if str(exc).startswith("Invalid isoformat"):
-            raise CyborgError(f"{text!r} is not an ISO 8601 time (e.g. 2026-12-14T15:00)") from exc
-        raise CyborgError(f"{text!r} is not a valid time: {exc}") from exc
-
-
-def parse_time(text: str | _dt.datetime) -> _dt.datetime:
-    """An ISO 8601 time as a naive local datetime (aware times are converted)."""
-    if isinstance(text, _dt.datetime):
-        when, end_of_day = text, False
-    else:
-        when, end_of_day = _parse_iso(text)
-    try:
-        if end_of_day:
-            when += _dt.timedelta(days=1)
-        if when.tzinfo is not None:
-            when = when.astimezone().replace(tzinfo=None)
-    except (OverflowError, OSError, ValueError) as exc:
-        raise CyborgError(
-            f"{text!r} is out of range: in local time it must fall within the years 1 to 9999"
-        ) from exc
-    return when
-
-
-def utc_offset(text: str) -> _dt.timedelta | None:
-    """The UTC offset written in an ISO time (None when naive or not a time)."""
-    try:
-        return _parse_iso(text)[0].utcoffset()
-    except CyborgError:
-        return None
-
-
-def _finite(name: str, value: float) -> float:
-    try:
-        number = float(value)
-    except (TypeError, ValueError) as exc:
-        raise CyborgError(f"{name} must be a number, got {value!r}") from exc
-    if not math.isfinite(number):
-        raise CyborgError(f"{name} must be a finite number, got {value!r}")
-    return number
-
-
-def _coordinate(name: str, value: float) -> float:
-    number = _finite(name, value)
-    if abs(number) > MAX_COORDINATE_M:
-        raise CyborgError(
-            f"{name} = {number:.3g} m is beyond the {MAX_COORDINATE_M:g} m a map can span "
-            "(metres, not millimetres?)"
-        )
-    return number + 0.0
-
-
-def _row_id(value: int) -> int | None:
-    """`value` as an SQLite row id, None when no row can have it (so: no such row)."""
-    number = int(value)
-    return number if 0 < number <= _MAX_ROW_ID else None
 
 
 @dataclass(frozen=True, slots=True)
@@ -533,13 +433,13 @@ class NavigationDatabase:
     def _check_values(
         x: float, y: float, heading: float, pleasantness: float
     ) -> tuple[float, float, float, float]:
-        pleasant = _finite("pleasantness", pleasantness)
+        pleasant = finite("pleasantness", pleasantness)
         if not -1.0 <= pleasant <= 1.0:
             raise CyborgError(f"pleasantness must be within -1..1, got {pleasant:g}")
         return (
-            _coordinate("x", x),
-            _coordinate("y", y),
-            normalise_heading(_finite("heading", heading)),
+            coordinate("x", x),
+            coordinate("y", y),
+            normalise_heading(finite("heading", heading)),
             pleasant,
         )
 
@@ -770,7 +670,7 @@ class NavigationDatabase:
         return CalendarEvent(event_id, place.name, begin, finish, recurrence, bool(ignore))
 
     def remove_event(self, event_id: int) -> None:
-        row = _row_id(event_id)
+        row = row_id(event_id)
         with self._write() as conn:
             if (
                 row is None
@@ -779,7 +679,7 @@ class NavigationDatabase:
                 raise CyborgError(f"no calendar event with id {event_id}")
 
     def set_event_ignored(self, event_id: int, ignore: bool) -> None:
-        row = _row_id(event_id)
+        row = row_id(event_id)
         with self._write() as conn:
             if (
                 row is None
@@ -830,7 +730,7 @@ class NavigationDatabase:
         return Sentence(sentence_id, clean, purpose, emotion)
 
     def remove_sentence(self, sentence_id: int) -> None:
-        row = _row_id(sentence_id)
+        row = row_id(sentence_id)
         with self._write() as conn:
             if (
                 row is None
