@@ -270,3 +270,25 @@ def test_a_talking_user_holds_the_motivator_back(
     assert any(c["verdict"].startswith("would win") for c in held["candidates"])
     system.run_for(2.0)  # ten seconds of quiet: it acts again
     assert len(controller.events) == 1
+
+
+def test_after_its_question_it_gives_the_user_time_to_answer(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, answer_wait=6.0)
+    controller.takes_events = False  # this test plays the controller by hand
+    controller.enter("conversation")
+    system.run_until(lambda: bool(controller.events), 30)
+    question = controller.events[-1]
+    entered = {"joke_tell": "joke", "weather_tell": "weather"}.get(question, "selfie")
+    controller.state_pub.publish(SystemState(question, "conversation", entered))
+    system.run_for(3.0)  # the robot asks
+    controller.state_pub.publish(SystemState("succeeded", entered, "conversation"))
+    asked = len(controller.events)
+    system.run_for(5.5)
+    assert len(controller.events) == asked  # still waiting for an answer
+    held = controller.decisions[-1]
+    assert held["reason"].startswith(f"held back: {entered} ended")
+    assert "to answer" in held["reason"]
+    system.run_for(1.5)
+    assert len(controller.events) == asked + 1  # six seconds on: the next question

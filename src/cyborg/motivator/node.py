@@ -37,6 +37,10 @@ USER_QUIET = 10.0
 the robot's attention, and the motivator is for when nobody does (digest section 2)."""
 
 
+ANSWER_WAIT = 6.0
+"""Seconds the motivator waits after an activity it started ended (a question asked),
+so the user has time to answer before the next one."""
+
 REWARD_WAIT = 10.0
 """Seconds the controller may take to act on a chosen event before its reward lapses."""
 
@@ -66,10 +70,16 @@ class Motivator:
         keep: int = 50,
         listed: int = LISTED,
         user_quiet: float = USER_QUIET,
+        answer_wait: float = ANSWER_WAIT,
     ) -> None:
         self.node = node
         self.user_quiet = user_quiet
+        self.answer_wait = answer_wait
         self._last_heard = -math.inf
+        self._started: str | None = None
+        """The state the controller entered for the motivator's last event."""
+        self._ended: tuple[str, float] | None = None
+        """That activity, and when it ended (`succeeded`)."""
         self.store = store
         self.behaviour = behaviour
         self.listed = listed
@@ -158,19 +168,18 @@ class Motivator:
             listed=self.listed,
         )
         explanation = decision.explanation
-        quiet_for = self.node.now() - self._last_heard
-        if decision.chosen is not None and quiet_for < self.user_quiet:
+        why_wait = self._why_wait()
+        if decision.chosen is not None and why_wait is not None:
             winner = self.table.names[decision.chosen]
             explanation.update(
                 chosen=None,
                 reward=None,
                 held_back=winner,
-                reason=f"held back: a user spoke {quiet_for:.0f} s ago and the motivator waits "
-                f"for {self.user_quiet:g} s of quiet; {winner} would have been chosen",
+                reason=f"held back: {why_wait[0]}; {winner} would have been chosen",
             )
             for candidate in explanation["candidates"]:
                 if candidate["verdict"] == "chosen":
-                    candidate["verdict"] = "would win, held back while the user talks"
+                    candidate["verdict"] = f"would win, held back {why_wait[1]}"
             self.decisions.append(explanation)
             self._decision_pub.publish(String(json.dumps(explanation)))
             return explanation  # no choice made: saturations stay as they are
@@ -205,6 +214,25 @@ class Motivator:
             self._rl.log(logging.WARNING, "record", "decision not recorded: %s", exc)
         return explanation
 
+    def _why_wait(self) -> tuple[str, str] | None:
+        """(reason, verdict) when the motivator should not act now, else None."""
+        now = self.node.now()
+        quiet_for = now - self._last_heard
+        if quiet_for < self.user_quiet:
+            return (
+                f"a user spoke {quiet_for:.0f} s ago and the motivator waits for "
+                f"{self.user_quiet:g} s of quiet",
+                "while the user talks",
+            )
+        if self._ended is not None and now - self._ended[1] < self.answer_wait:
+            activity, at = self._ended
+            return (
+                f"{activity} ended {now - at:.0f} s ago and the motivator gives the user "
+                f"{self.answer_wait:g} s to answer",
+                "while the user may answer",
+            )
+        return None
+
     def _save(self, before: Any) -> None:
         if self._unsaved:
             pairs = [
@@ -228,12 +256,17 @@ class Motivator:
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self.state = msg.to_system_state or None
+        if self._started is not None and msg.from_system_state == self._started:
+            if msg.event == "succeeded":
+                self._ended = (self._started, self.node.now())
+            self._started = None
         pending = self._pending_reward
         if pending is None:
             return
         name, feedback, deadline = pending
         if msg.event == name and self.node.now() <= deadline:
             self._pending_reward = None
+            self._started = msg.to_system_state
             self._feedback_pub.publish(feedback)
         elif self.node.now() > deadline:
             self._pending_reward = None
