@@ -187,10 +187,10 @@ def test_questions_to_nobody_end_the_conversation_after_give_up(system: Embedded
     goal = _goal(system, "/cyborg_conversation/conversation", "conversation_detected")
     for _ in range(10):  # 70 s at most
         # a question every 5 s, before the 10 s silence
-        if system.run_until(lambda: goal.done, 5, poll=0.001):
+        if system.run_until(lambda g=goal: g.done, 5, poll=0.001):
             break
         goal.cancel()
-        system.run_until(lambda: goal.done, 5)
+        system.run_until(lambda g=goal: g.done, 5)
         system.run_for(2)  # the question is asked
         goal = _goal(system, "/cyborg_conversation/conversation", "succeeded")
     assert goal.status is GoalStatus.SUCCEEDED
