@@ -114,7 +114,6 @@ def test_route_with_file_and_mm_coordinates(
         (["map", "route", "information desk", "mars"], "no goal named 'mars'"),
         (["map", "route", "information desk", "0,3000"], "no route"),
         (["map", "info", "/nonexistent/x.map"], "cannot read map"),
-        (["map", "route", "a", "b", "c", "d"], "usage"),
     ],
 )
 def test_user_mistakes_are_one_line_errors(

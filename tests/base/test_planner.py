@@ -173,8 +173,8 @@ def test_routes_never_enter_forbidden_areas(theta, cx, cy, w, h, start, goal) ->
     area = Cairn("ForbiddenArea", 0, 0, theta, "", "ICON", "zone", extra)
     grid = grid_from_map(_room([area]), 0.1, 0.5)
     corners = [(x / 1000, y / 1000) for x, y in area.area_corners()]
-    assume(_distance_to_polygon(*start, corners) > 0.7)
-    assume(_distance_to_polygon(*goal, corners) > 0.7)
+    assume(_distance_to_polygon(start[0], start[1], corners) > 0.7)
+    assume(_distance_to_polygon(goal[0], goal[1], corners) > 0.7)
     try:
         route = plan_route(grid, start, goal)
     except PlanningError as exc:

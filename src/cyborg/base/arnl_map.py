@@ -5,8 +5,14 @@ A map is an intro line (`2D-Map`, `2D-Map-Ex`, `2D-Map-Ex2`), header lines
 forbidden lines and areas, custom types) and data sections: `LINES`
 (`x1 y1 x2 y2`), `DATA` (`x y`) and, in the extended formats, sensor sections
 such as `SONAR_DATA` or `SONAR_LINES`. Coordinates are millimetres, angles degrees.
-Header counts are informative only: the data is counted. Points are parsed with
-numpy so a 100,000-point map loads in a few tens of milliseconds.
+Header counts are informative only: the data is counted (a disagreement is kept
+as a warning in `ArnlMap.warnings`). Points are parsed with numpy so a
+100,000-point map loads in a few tens of milliseconds.
+
+Files are UTF-8 (a byte-order mark is allowed); a file that is not valid UTF-8
+is read as Windows-1252 (Mapper3 runs on Windows), failing that as Latin-1.
+Coordinates beyond `MAX_COORDINATE_MM` (10 km) from the origin are skipped with
+a warning: no building is that large, and such values would make any grid absurd.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from __future__ import annotations
 import math
 import re
 import shlex
+import stat
 import warnings
 from collections.abc import Iterable
 from dataclasses import dataclass, field, replace
@@ -32,6 +39,12 @@ FORBIDDEN_AREA = "ForbiddenArea"
 _DERIVED_KEYS = frozenset({"MinPos", "MaxPos", "NumPoints", "LineMinPos", "LineMaxPos", "NumLines"})
 _SECTION_RE = re.compile(r"^(?:([A-Za-z][A-Za-z0-9]*)_)?(DATA|LINES)$")
 _KEY_RE = re.compile(r"^([A-Za-z][A-Za-z0-9_.\-]*):(.*)$")
+
+MAX_COORDINATE_MM = 1e7
+"""Coordinates (mm) beyond this distance from the origin on either axis (10 km) are
+skipped with a warning; not-a-number and infinite values are refused."""
+MAX_MAP_BYTES = 200_000_000
+"""The largest map file read (a 1,000,000-point map is about 13 MB)."""
 
 FloatArray = npt.NDArray[np.float64]
 
@@ -88,6 +101,8 @@ class ArnlMap:
     """Extra point sections of the extended formats, e.g. {'SONAR': array}."""
     sensor_lines: dict[str, FloatArray] = field(default_factory=dict)
     filename: str = "<map>"
+    warnings: list[str] = field(default_factory=list)
+    """Problems the reader survived (`file:line: ...`), for `cyborg map info` to show."""
 
     def header_value(self, key: str) -> str | None:
         for k, v in self.header:
@@ -141,11 +156,49 @@ class ArnlMap:
 def read_map(path: str | Path) -> ArnlMap:
     """Read an ARNL map file; MapError (a CyborgError) on any problem."""
     path = Path(path)
+    name = str(path)
     try:
-        text = path.read_text(encoding="utf-8", errors="replace")
+        info = path.stat()
+        if stat.S_ISDIR(info.st_mode):
+            raise MapError("is a folder, not a map file", name)
+        if not stat.S_ISREG(info.st_mode):
+            raise MapError("not a regular file (a device, pipe or socket?)", name)
+        if info.st_size > MAX_MAP_BYTES:
+            raise MapError(_too_big(info.st_size), name)
+        with path.open("rb") as handle:
+            data = handle.read(MAX_MAP_BYTES + 1)  # the file may grow after stat
     except OSError as exc:
-        raise MapError(f"cannot read map: {exc.strerror or exc}", str(path)) from exc
-    return parse_map(text, str(path))
+        raise MapError(f"cannot read map: {exc.strerror or exc}", name) from exc
+    if len(data) > MAX_MAP_BYTES:
+        raise MapError(_too_big(len(data)), name)
+    text, note = decode_map_bytes(data)
+    result = parse_map(text, name)
+    if note:
+        result.warnings.insert(0, f"{name}: {note}")
+    return result
+
+
+def _too_big(size: int) -> str:
+    return (
+        f"file is {size / 1e6:,.0f} MB, more than the {MAX_MAP_BYTES / 1e6:,.0f} MB a map may have"
+    )
+
+
+def decode_map_bytes(data: bytes) -> tuple[str, str | None]:
+    """The text of a map file and a note when it was not UTF-8. UTF-8 is decoded
+    strictly (a byte-order mark is dropped); otherwise the whole file is read as
+    Windows-1252, or as Latin-1 (which accepts any byte) if that fails too."""
+    try:
+        return data.decode("utf-8-sig"), None
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        where = f"byte 0x{data[exc.start]:02x} on line {line}"
+    for codec, label in (("cp1252", "Windows-1252"), ("latin-1", "Latin-1")):
+        try:
+            return data.decode(codec), f"not valid UTF-8 ({where}): read as {label}"
+        except UnicodeDecodeError:
+            continue
+    raise AssertionError("latin-1 decodes any bytes")  # pragma: no cover
 
 
 def _number(token: str, what: str, filename: str, lineno: int) -> float:
@@ -202,6 +255,8 @@ def _is_number(token: str) -> bool:
 
 def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
     """Parse map text. Blank lines are ignored; everything else must make sense."""
+    if text.startswith("\ufeff"):  # a byte-order mark, as some Windows editors write
+        text = text[1:]
     lines = text.splitlines()
     index = 0
     while index < len(lines) and not lines[index].strip():
@@ -232,11 +287,19 @@ def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
             )
         key, value = match.group(1), match.group(2).strip()
         if key == "Cairn":
-            result.cairns.append(parse_cairn(value, filename, index + 1))
+            cairn = parse_cairn(value, filename, index + 1)
+            if _within_bounds(cairn.x, cairn.y, *(cairn.extra or ())):
+                result.cairns.append(cairn)
+            else:
+                result.warnings.append(
+                    f"{filename}:{index + 1}: Cairn {cairn.type} {cairn.label!r} lies beyond"
+                    f" {_BOUND_TEXT}: skipped"
+                )
         else:
             result.header.append((key, value))
         index += 1
     # data sections
+    rows_read = {"DATA": 0, "LINES": 0}  # rows of the main sections, skipped ones included
     while index < len(lines):
         raw = lines[index].strip()
         if not raw:
@@ -251,8 +314,11 @@ def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
         while end < len(lines) and not _is_section(lines[end]):
             end += 1
         width = 2 if kind == "DATA" else 4
-        data = _parse_rows(lines, start, end, width, raw, filename)
+        data, skipped = _parse_rows(lines, start, end, width, raw, filename)
+        if skipped:
+            result.warnings.append(_skipped_warning(raw, skipped, filename))
         if sensor is None:
+            rows_read[kind] += len(data) + len(skipped)
             if kind == "DATA":
                 result.points = np.concatenate([result.points, data])
             else:
@@ -262,7 +328,41 @@ def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
             previous = target.get(sensor)
             target[sensor] = data if previous is None else np.concatenate([previous, data])
         index = end
+    for key, kind, what in (("NumPoints", "DATA", "points"), ("NumLines", "LINES", "lines")):
+        stated = _header_count(result.header_value(key))
+        if stated is not None and stated != rows_read[kind]:
+            result.warnings.append(
+                f"{filename}: header says {key} {stated} but the {kind} section has"
+                f" {rows_read[kind]} {what} (a truncated or hand-edited file?)"
+            )
     return result
+
+
+_BOUND_TEXT = f"the coordinate bound of +-{MAX_COORDINATE_MM:.0f} mm (10 km)"
+
+
+def _within_bounds(*values: float) -> bool:
+    return all(abs(v) <= MAX_COORDINATE_MM for v in values)
+
+
+def _skipped_warning(section: str, skipped: list[int], filename: str) -> str:
+    shown = ", ".join(map(str, skipped[:5])) + (
+        f" and {len(skipped) - 5} more" if len(skipped) > 5 else ""
+    )
+    rows = "row" if len(skipped) == 1 else "rows"
+    return (
+        f"{filename}:{skipped[0]}: {section}: {len(skipped)} {rows} beyond {_BOUND_TEXT}"
+        f" skipped (line {shown})"
+    )
+
+
+def _header_count(value: str | None) -> int | None:
+    if not value:
+        return None
+    try:
+        return int(value.split()[0])
+    except ValueError:
+        return None
 
 
 def _is_section(line: str) -> bool:
@@ -272,31 +372,46 @@ def _is_section(line: str) -> bool:
 
 def _parse_rows(
     lines: list[str], start: int, end: int, width: int, section: str, filename: str
-) -> FloatArray:
+) -> tuple[FloatArray, list[int]]:
+    """The rows of a data section and the (1-based) line numbers of the rows skipped
+    for lying beyond MAX_COORDINATE_MM."""
     if start >= end:
-        return np.zeros((0, width))
+        return np.zeros((0, width)), []
     try:  # numpy's C parser; on any problem the slow path below finds the line
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")  # "input contained no data" on blank sections
             arr = np.loadtxt(lines[start:end], dtype=np.float64, comments=None, ndmin=2)
         if arr.size == 0:
-            return np.zeros((0, width))
-        if arr.shape[1] == width and np.isfinite(arr).all():
-            return arr
+            return np.zeros((0, width)), []
+        # min/max are NaN when any value is, so this also sends NaN to the slow path
+        if (
+            arr.shape[1] == width
+            and arr.min() >= -MAX_COORDINATE_MM
+            and arr.max() <= MAX_COORDINATE_MM
+        ):
+            return arr, []
     except ValueError:
         pass
-    rows_kept = [(i, lines[i].split()) for i in range(start, end) if lines[i].strip()]
-    # slow path: find the first bad line
-    for i, r in rows_kept:
-        if len(r) != width:
+    # slow path: name the first bad line, drop rows out of bounds
+    kept: list[list[float]] = []
+    skipped: list[int] = []
+    for i in range(start, end):
+        tokens = lines[i].split()
+        if not tokens:
+            continue
+        if len(tokens) != width:
             raise MapError(
-                f"{section}: expected {width} numbers, got {len(r)} in {' '.join(r)[:60]!r}",
+                f"{section}: expected {width} numbers, got {len(tokens)}"
+                f" in {' '.join(tokens)[:60]!r}",
                 filename,
                 i + 1,
             )
-        for token in r:
-            _number(token, section, filename, i + 1)
-    raise MapError(f"{section}: unreadable data", filename, start + 1)  # pragma: no cover
+        row = [_number(token, section, filename, i + 1) for token in tokens]
+        if _within_bounds(*row):
+            kept.append(row)
+        else:
+            skipped.append(i + 1)
+    return np.array(kept, dtype=np.float64).reshape(-1, width), skipped
 
 
 # ---------------------------------------------------------------------------

@@ -18,6 +18,7 @@ from scipy import ndimage
 from skimage.draw import polygon as fill_polygon
 
 from cyborg.base.arnl_map import ArnlMap
+from cyborg.errors import CyborgError
 
 BoolGrid = npt.NDArray[np.bool_]
 FloatGrid = npt.NDArray[np.float64]
@@ -30,6 +31,18 @@ PIONEER_LX_RADIUS = math.hypot(PIONEER_LX_LENGTH / 2, PIONEER_LX_WIDTH / 2)
 """Circumscribed radius of the Pioneer LX footprint (0.43 m)."""
 DEFAULT_INFLATION = 0.5
 """Planning clearance: the circumscribed radius plus a margin for the cell size."""
+MAX_GRID_CELLS = 20_000_000
+"""The largest grid built: building and planning take about 100 bytes a cell (a
+25-million-cell grid peaked at 2.6 GB), so 20 million cells stay near 2 GB. That is
+a 450 x 450 m building at the default 0.1 m."""
+
+
+class GridError(CyborgError, ValueError):
+    """No grid for these arguments: a bad resolution or inflation, an absurd map extent."""
+
+
+class GridTooLargeError(GridError):
+    """The grid a map and resolution need is over the cell limit."""
 
 
 @dataclass
@@ -149,17 +162,27 @@ def grid_from_map(
     resolution: float = DEFAULT_RESOLUTION,
     inflation: float = DEFAULT_INFLATION,
     margin: float = 1.0,
+    max_cells: int = MAX_GRID_CELLS,
 ) -> OccupancyGrid:
-    """Rasterise `amap` (mm) into a grid (m) covering its bounds plus `margin` metres."""
-    if not resolution > 0:
-        raise ValueError("resolution must be positive")
-    min_x, min_y, max_x, max_y = (v / 1000.0 for v in amap.bounds())
-    origin = (
-        math.floor((min_x - margin) / resolution) * resolution,
-        math.floor((min_y - margin) / resolution) * resolution,
-    )
-    cols = max(1, math.ceil((max_x + margin - origin[0]) / resolution))
-    rows = max(1, math.ceil((max_y + margin - origin[1]) / resolution))
+    """Rasterise `amap` (mm) into a grid (m) covering its bounds plus `margin` metres.
+    GridTooLargeError (a CyborgError) when that takes more than `max_cells` cells."""
+    if not (math.isfinite(resolution) and resolution > 0):
+        raise GridError(f"grid resolution must be a finite number > 0 m, got {resolution!r}")
+    if not (math.isfinite(inflation) and inflation >= 0):
+        raise GridError(f"inflation must be a finite number >= 0 m, got {inflation!r}")
+    bounds = tuple(v / 1000.0 for v in amap.bounds())
+    if not all(math.isfinite(v) for v in bounds):
+        raise GridError(f"{amap.filename}: map extent is not finite: {bounds}")
+    min_x, min_y, max_x, max_y = bounds
+    origin, rows, cols = _grid_layout(bounds, resolution, margin)
+    if rows * cols > max_cells:
+        smallest = smallest_resolution(bounds, margin, max_cells)
+        raise GridTooLargeError(
+            f"{amap.filename}: a {max_x - min_x:.4g} x {max_y - min_y:.4g} m map at"
+            f" {resolution:g} m per cell needs {rows:,} x {cols:,} = {rows * cols:,} cells,"
+            f" more than the limit of {max_cells:,}; the smallest resolution that fits"
+            f" is {smallest:g} m"
+        )
     obstacles = np.zeros((rows, cols), dtype=bool)
     forbidden = np.zeros((rows, cols), dtype=bool)
     _mark_points(obstacles, amap.points / 1000.0, resolution, origin)
@@ -179,3 +202,37 @@ def grid_from_map(
         outline = np.hstack([corners, np.roll(corners, -1, axis=0)])
         _mark_segments(forbidden, outline, resolution, origin)
     return OccupancyGrid(resolution, origin, obstacles, forbidden, inflation)
+
+
+def _grid_layout(
+    bounds: tuple[float, ...], resolution: float, margin: float
+) -> tuple[tuple[float, float], int, int]:
+    """Origin (m), rows and columns of the grid covering `bounds` plus `margin`."""
+    min_x, min_y, max_x, max_y = bounds
+    origin = (
+        math.floor((min_x - margin) / resolution) * resolution,
+        math.floor((min_y - margin) / resolution) * resolution,
+    )
+    cols = max(1, math.ceil((max_x + margin - origin[0]) / resolution))
+    rows = max(1, math.ceil((max_y + margin - origin[1]) / resolution))
+    return origin, rows, cols
+
+
+def smallest_resolution(bounds: tuple[float, ...], margin: float, max_cells: int) -> float:
+    """About the smallest cell size (m, three significant digits, rounded up) whose
+    grid over `bounds` plus `margin` has at most `max_cells` cells."""
+    min_x, min_y, max_x, max_y = bounds
+    width, height = max_x - min_x + 2 * margin, max_y - min_y + 2 * margin
+    guess = max(math.sqrt(width * height / max_cells), width / max_cells, height / max_cells)
+    while True:
+        nice = _round_up(guess)
+        _, rows, cols = _grid_layout(bounds, nice, margin)
+        if rows * cols <= max_cells:
+            return nice
+        guess = nice * 1.001
+
+
+def _round_up(value: float, digits: int = 3) -> float:
+    """`value` rounded up to `digits` significant digits."""
+    scale = 10.0 ** (math.floor(math.log10(value)) - digits + 1)
+    return math.ceil(value / scale - 1e-9) * scale

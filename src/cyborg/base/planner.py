@@ -226,6 +226,8 @@ def plan_route(
     robot that stopped close to a wall) is moved to the nearest free cell within
     `start_tolerance`; a goal must be in free space."""
     began = time.perf_counter()
+    if not all(math.isfinite(v) for v in (*start, *goal)):
+        raise PlanningError(f"start {start} and goal {goal} must be finite")
     goal_cell = grid.cell_of(*goal)
     if not grid.inside(*goal_cell):
         raise PlanningError("goal is outside the map")

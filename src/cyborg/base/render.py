@@ -8,14 +8,42 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
+from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Polygon
 
 from cyborg.base.arnl_map import ArnlMap
 from cyborg.base.planner import Route
+from cyborg.errors import CyborgError, NotAvailableError
+
+
+def image_formats() -> list[str]:
+    """The file suffixes (without the dot) matplotlib can write: png, svg, pdf, jpg, ..."""
+    return sorted(FigureCanvasBase.get_supported_filetypes())
+
+
+def check_output(output: str | Path) -> Path:
+    """The image path, or CyborgError when it is a folder, is in a missing folder, or
+    its suffix names no format matplotlib writes (matplotlib would otherwise add
+    `.png` to a name without a suffix and write somewhere else than asked)."""
+    path = Path(output)
+    if path.is_dir():
+        raise CyborgError(f"{output}: is a folder; give an image file such as {path / 'map.png'}")
+    if not path.parent.is_dir():
+        raise CyborgError(f"{output}: folder {str(path.parent)!r} does not exist")
+    suffix = path.suffix[1:].lower()
+    formats = image_formats()
+    listed = ", ".join(f".{f}" for f in formats)
+    if not suffix:
+        raise CyborgError(f"{output}: no suffix to choose the image format ({listed})")
+    if suffix not in formats:
+        raise CyborgError(f"{output}: cannot write .{suffix} images; the formats are {listed}")
+    return path
 
 
 def render_map(arnl_map: ArnlMap, output: str | Path, route: Route | None = None) -> None:
+    """Draw the map to `output`; the suffix chooses the format (see `check_output`)."""
+    output = check_output(output)
     min_x, min_y, max_x, max_y = (v / 1000 for v in arnl_map.bounds())
     width = max(1.0, max_x - min_x)
     height = max(1.0, max_y - min_y)
@@ -78,6 +106,10 @@ def render_map(arnl_map: ArnlMap, output: str | Path, route: Route | None = None
         ax.set_title(Path(arnl_map.filename).name)
         ax.grid(True, linewidth=0.3, alpha=0.5)
         fig.tight_layout()
-        fig.savefig(str(output), dpi=110)
+        suffix = output.suffix[1:].lower()
+        try:
+            fig.savefig(str(output), dpi=110, format=suffix)
+        except RuntimeError as exc:  # .pgf needs a TeX installation
+            raise NotAvailableError(f"{output}: cannot write .{suffix}: {exc}") from exc
     finally:
         plt.close(fig)

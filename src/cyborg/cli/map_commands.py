@@ -3,6 +3,8 @@
 FILE is optional everywhere: without it the shipped Glassgarden map is used.
 Positions on the command line are goal names or `x,y` in millimetres (the map's
 units); `route --json` prints `length_m`, `plan_ms` and `waypoints` (in mm).
+Problems the map reader survived are shown by `info` and printed to stderr as
+`cyborg: warning: ...` by `route` and `render`.
 """
 
 from __future__ import annotations
@@ -10,13 +12,20 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import sys
 from collections import Counter
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from cyborg.base.arnl_map import ArnlMap, MapError, read_map
 from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
+from cyborg.base.occupancy import (
+    DEFAULT_INFLATION,
+    DEFAULT_RESOLUTION,
+    MAX_GRID_CELLS,
+    grid_from_map,
+)
 from cyborg.base.planner import PlanningError, Route, plan_route
 from cyborg.errors import CyborgError
 
@@ -30,33 +39,94 @@ def register(subparsers: Any) -> None:
     info.add_argument("--json", action="store_true", help="print one JSON object")
     info.set_defaults(func=cmd_info)
 
-    render = sub.add_parser("render", help="draw the map (and a route) to a PNG")
+    render = sub.add_parser(
+        "render", help="draw the map (and a route) to an image: PNG, SVG, PDF, JPEG, ..."
+    )
     _add_file(render)
-    render.add_argument("-o", "--output", required=True, metavar="PNG", help="image to write")
+    render.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        metavar="IMAGE",
+        help="image file to write; its suffix chooses the format (.png, .svg, .pdf, .jpg, ...)",
+    )
     render.add_argument("--route", nargs=2, metavar=("FROM", "TO"), help="also draw this route")
     render.set_defaults(func=cmd_render)
 
-    route = sub.add_parser("route", help="plan the shortest collision-free route")
+    route = sub.add_parser(
+        "route",
+        help="plan the shortest collision-free route",
+        usage="%(prog)s [-h] [--json] [--resolution M] [--inflation M] [FILE] FROM TO",
+    )
     route.add_argument(
         "positions",
         nargs="+",
+        action=_RoutePositions,
         metavar="[FILE] FROM TO",
         help="optional map file, then two goal names or x,y in mm",
     )
     route.add_argument("--json", action="store_true", help="print one JSON object")
     route.add_argument(
         "--resolution",
-        type=float,
+        type=_metres(positive=True),
         default=DEFAULT_RESOLUTION,
-        help="grid cell size in metres (default %(default)s)",
+        metavar="M",
+        help=f"grid cell size in metres (default %(default)s; a grid may have at most"
+        f" {MAX_GRID_CELLS:,} cells)",
     )
     route.add_argument(
         "--inflation",
-        type=float,
+        type=_metres(positive=False),
         default=DEFAULT_INFLATION,
+        metavar="M",
         help="clearance kept from obstacles in metres (default %(default)s)",
     )
     route.set_defaults(func=cmd_route)
+
+
+ROUTE_USAGE = "cyborg map route [FILE] FROM TO"
+
+
+class _RoutePositions(argparse.Action):
+    """`[FILE] FROM TO`: a wrong count is a usage error (exit 2) like any other, and
+    `FILE FROM` with TO forgotten says so instead of looking for a goal named FILE."""
+
+    def __call__(
+        self,
+        parser: argparse.ArgumentParser,
+        namespace: argparse.Namespace,
+        values: Any,
+        option_string: str | None = None,
+    ) -> None:
+        positions = list(values)
+        if len(positions) == 2 and positions[0].lower().endswith(".map"):
+            parser.error(
+                f"{positions[0]!r} is a map file: give both FROM and TO after it"
+                f" (only {positions[1]!r} follows)"
+            )
+        if len(positions) not in (2, 3):
+            parser.error(
+                f"expected FROM and TO after an optional FILE, got {len(positions)}"
+                f" argument{'s' if len(positions) > 1 else ''}: {' '.join(positions)}"
+            )
+        setattr(namespace, self.dest, positions)
+
+
+def _metres(positive: bool) -> Callable[[str], float]:
+    """An argparse type: a finite number of metres, > 0 or (positive=False) >= 0."""
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not a number") from None
+        if not math.isfinite(value) or value < 0 or (positive and value == 0):
+            raise argparse.ArgumentTypeError(
+                f"{text!r} must be a finite number {'> 0' if positive else '>= 0'}"
+            )
+        return value
+
+    return parse
 
 
 def _add_file(parser: argparse.ArgumentParser) -> None:
@@ -106,7 +176,13 @@ def map_info(arnl_map: ArnlMap) -> dict[str, Any]:
         ),
         "sensor_points": {k: len(v) for k, v in arnl_map.sensor_points.items()},
         "bounds": {"min_x": min_x, "min_y": min_y, "max_x": max_x, "max_y": max_y},
+        "warnings": list(arnl_map.warnings),
     }
+
+
+def _print_warnings(arnl_map: ArnlMap) -> None:
+    for warning in arnl_map.warnings:
+        print(f"cyborg: warning: {warning}", file=sys.stderr)
 
 
 def cmd_info(args: argparse.Namespace) -> int:
@@ -116,6 +192,8 @@ def cmd_info(args: argparse.Namespace) -> int:
         return 0
     b = info["bounds"]
     print(f"{info['file']} ({info['format']})")
+    for warning in info["warnings"]:
+        print(f"  warning: {warning}")
     print(f"  points: {info['points']}  lines: {info['lines']}")
     print(
         f"  bounds: x {b['min_x']:.0f}..{b['max_x']:.0f} mm,"
@@ -142,8 +220,6 @@ def _plan(
     resolution: float = DEFAULT_RESOLUTION,
     inflation: float = DEFAULT_INFLATION,
 ) -> Route:
-    if not (resolution > 0 and math.isfinite(resolution)) or not (inflation >= 0):
-        raise CyborgError("resolution must be positive and inflation not negative")
     a = resolve_position(arnl_map, start)
     b = resolve_position(arnl_map, goal)
     grid = grid_from_map(arnl_map, resolution, inflation)
@@ -159,9 +235,15 @@ def cmd_route(args: argparse.Namespace) -> int:
         file, start, goal = positions
     elif len(positions) == 2:
         file, (start, goal) = None, positions
-    else:
-        raise CyborgError("usage: cyborg map route [FILE] FROM TO")
+    else:  # argparse (`_RoutePositions`) allows only these two
+        raise CyborgError(f"usage: {ROUTE_USAGE}")
     arnl_map = _load(file)
+    if file is None and Path(start).is_file() and not _is_position(arnl_map, start):
+        raise CyborgError(
+            f"{start!r} is a file, not a goal of the shipped map: to plan on it give"
+            f" FROM and TO after it: {ROUTE_USAGE}"
+        )
+    _print_warnings(arnl_map)
     route = _plan(arnl_map, start, goal, args.resolution, args.inflation)
     waypoints = [[round(x * 1000), round(y * 1000)] for x, y in route.waypoints]
     if args.json:
@@ -188,13 +270,23 @@ def cmd_route(args: argparse.Namespace) -> int:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from cyborg.base.render import render_map  # matplotlib is imported only here
+    from cyborg.base.render import check_output, render_map  # matplotlib only here
 
+    output = check_output(args.output)  # before the work, not after it
     arnl_map = _load(args.file)
+    _print_warnings(arnl_map)
     route = _plan(arnl_map, *args.route) if args.route else None
     try:
-        render_map(arnl_map, args.output, route)
+        render_map(arnl_map, output, route)
     except OSError as exc:
         raise MapError(f"cannot write image: {exc.strerror or exc}", args.output) from exc
-    print(f"wrote {args.output}")
+    print(f"wrote {output}")
     return 0
+
+
+def _is_position(arnl_map: ArnlMap, text: str) -> bool:
+    try:
+        resolve_position(arnl_map, text)
+    except CyborgError:
+        return False
+    return True
