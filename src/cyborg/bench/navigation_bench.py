@@ -61,8 +61,10 @@ def navigation_bench(quick: bool) -> list[Figure]:
             lambda: scheduler.check(when, 0.0, (0.0, 0.0), "navigation_moving", events, many),
             repeats,
         )
+        written = iter(range(10**9))  # each a new sentence: identical ones are refused
         write_median, _ = _per_call_us(
-            lambda: db.add_sentence("The LOCATION is fine.", "opinion"), max(20, repeats // 10)
+            lambda: db.add_sentence(f"The LOCATION is fine ({next(written)}).", "opinion"),
+            max(20, repeats // 10),
         )
         db.close()
     return [
