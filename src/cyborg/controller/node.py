@@ -202,8 +202,8 @@ class ControllerNode:
         self._rl.log(
             logging.WARNING,
             "spin",
-            "%d transitions without time passing (last: %s): modules that finish at once "
-            "in a cycle? pausing %.0f ms",
+            "%d transitions without time passing (last: %s): a flood of events, or modules "
+            "that finish at once in a cycle; pausing %.0f ms",
             self._at_instant,
             join_states(self._current),
             SPIN_PAUSE * 1000,
