@@ -18,6 +18,7 @@ import os
 import platform
 import subprocess
 import sys
+import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -127,8 +128,23 @@ def machine() -> list[tuple[str, str]]:
         ("OS", f"{platform.system()} {platform.release()}"),
         ("Python", platform.python_version()),
         ("load average at start (1, 5, 15 min)", load_average()),
+        ("CPU reference: a 10 M-step pure Python loop", f"{cpu_reference_s():.2f} s"),
         ("date (UTC)", dt.datetime.now(dt.UTC).strftime("%Y-%m-%d %H:%M")),
     ]
+
+
+def cpu_reference_s() -> float:
+    """The best of three runs of a fixed loop: how fast this CPU is right now. A shared VM's
+    speed changes by the hour (the same code measured 0.83 s and 1.33 s for one figure on
+    one day, with the machine idle both times): compare runs by this line, not the date."""
+    best = float("inf")
+    for _ in range(3):
+        start = time.perf_counter()
+        total = 0
+        for i in range(10_000_000):
+            total += i
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def load_average() -> str:

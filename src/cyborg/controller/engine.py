@@ -16,6 +16,7 @@ from typing import Any
 from statemachine.io import create_machine_class_from_definition
 
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour, StateSpec
+from cyborg.controller.gc_pause import paused_gc
 
 _STATE_PREFIX = "st_"
 _EVENT_PREFIX = "ev_"
@@ -63,12 +64,13 @@ class StatechartEngine:
             _STATE_PREFIX + spec.name: self._state_definition(spec, top=True)
             for spec in behaviour.top_level()
         }
-        self._machine_class = create_machine_class_from_definition(
-            "Behaviour",
-            states=definition,
-            validate_disconnected_states=False,  # the behaviour validator reports these
-            validate_trap_states=False,
-        )
+        with paused_gc():
+            self._machine_class = create_machine_class_from_definition(
+                "Behaviour",
+                states=definition,
+                validate_disconnected_states=False,  # the behaviour validator reports these
+                validate_trap_states=False,
+            )
         self._recorder = _Recorder()
         self._machine: Any = None
 
@@ -111,7 +113,8 @@ class StatechartEngine:
     def start(self) -> tuple[str, ...]:
         """Enter the initial configuration; returns the active leaves."""
         self._recorder = _Recorder()
-        self._machine = self._machine_class(listeners=[self._recorder])
+        with paused_gc():
+            self._machine = self._machine_class(listeners=[self._recorder])
         self._recorder.entered.clear()
         return self.active_leaves()
 

@@ -34,6 +34,7 @@ from cyborg.controller.behaviour.problems import BehaviourError, Problem
 from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
 from cyborg.controller.behaviour.shape_messages import shape_problems, yaml_kind
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_, read_yaml
+from cyborg.controller.gc_pause import paused_gc
 
 ADDED = "<added>"
 """How a fragment given with `fragments` (not by an include) is marked while it is read."""
@@ -77,6 +78,11 @@ def read_raw(
 
 
 def _load(path: Path, text: str | None, fragments: list[Path]) -> Behaviour:
+    with paused_gc():
+        return _load_unpaused(path, text, fragments)
+
+
+def _load_unpaused(path: Path, text: str | None, fragments: list[Path]) -> Behaviour:
     raw, problems = read_raw(path, text, fragments)
     problems.extend(check_all(raw))
     if problems:
