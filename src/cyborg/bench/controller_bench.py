@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+import gc
 import statistics
 import time
 from typing import Any
@@ -94,10 +95,12 @@ def load_big_behaviour(quick: bool) -> list[Figure]:
     text = generate_behaviour_text(states=1000, transitions_per_state=10)
     samples = []
     for _ in range(2 if quick else 5):
+        gc.collect()  # each load starts from the same heap, as in a fresh controller
         start = time.perf_counter()
         engine = StatechartEngine(load_behaviour_text(text, "generated.yaml"))
         engine.start()
         samples.append(time.perf_counter() - start)
+        del engine
     return [
         Figure(
             "controller.load_1000_states_s",

@@ -58,19 +58,22 @@ class StatechartEngine:
     """Holds the active configuration of a behaviour and fires events on it."""
 
     def __init__(self, behaviour: Behaviour) -> None:
+        with paused_gc():
+            self._build(behaviour)
+
+    def _build(self, behaviour: Behaviour) -> None:
         self.behaviour = behaviour
         self._leaves_under: dict[str, frozenset[str]] = {}
         definition: dict[str, Any] = {
             _STATE_PREFIX + spec.name: self._state_definition(spec, top=True)
             for spec in behaviour.top_level()
         }
-        with paused_gc():
-            self._machine_class = create_machine_class_from_definition(
-                "Behaviour",
-                states=definition,
-                validate_disconnected_states=False,  # the behaviour validator reports these
-                validate_trap_states=False,
-            )
+        self._machine_class = create_machine_class_from_definition(
+            "Behaviour",
+            states=definition,
+            validate_disconnected_states=False,  # the behaviour validator reports these
+            validate_trap_states=False,
+        )
         self._recorder = _Recorder()
         self._machine: Any = None
 
