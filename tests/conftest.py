@@ -1,8 +1,10 @@
-"""Shared fixtures: an embedded system on simulated time, shut down after each test."""
+"""Shared fixtures: an embedded system on simulated time (shut down after each test) and a
+fresh CYBORG_HOME."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator
+from pathlib import Path
 
 import pytest
 
@@ -14,6 +16,13 @@ def system() -> Iterator[EmbeddedSystem]:
     sim = EmbeddedSystem(seed=1)
     yield sim
     sim.shutdown()
+
+
+@pytest.fixture
+def home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """A fresh CYBORG_HOME: the project's databases and files for this test only."""
+    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
+    return tmp_path
 
 
 def pytest_addoption(parser: pytest.Parser) -> None:

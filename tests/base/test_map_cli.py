@@ -12,7 +12,7 @@ from cyborg.base.arnl_map import format_map, read_map
 from cyborg.base.default_map import DEFAULT_MAP_PATH, build_glassgarden
 from cyborg.base.occupancy import grid_from_map
 from cyborg.base.planner import plan_route
-from cyborg.cli.main import main
+from tests.cli import run_cli
 
 GOALS = [
     "information desk",
@@ -26,10 +26,7 @@ GOALS = [
 ]
 
 
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def test_shipped_map_is_what_the_generator_makes() -> None:

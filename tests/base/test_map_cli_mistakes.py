@@ -10,19 +10,12 @@ from pathlib import Path
 import pytest
 
 from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.cli.main import main
+from tests.cli import run_cli
 
 Capsys = pytest.CaptureFixture[str]
 
 
-def run(capsys: Capsys, *argv: str) -> tuple[int, str, str]:
-    try:
-        code = main(list(argv))
-    except SystemExit as exc:  # argparse's own errors
-        code = int(exc.code or 0)
-    out, err = capsys.readouterr()
-    assert "Traceback" not in err
-    return code, out, err
+run = run_cli
 
 
 def one_line_error(capsys: Capsys, *argv: str) -> str:

@@ -7,22 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.cli.main import main
 from cyborg.motivator.decision import EventTable, decide
 from cyborg.motivator.explain import render_decision, render_decisions
 from cyborg.motivator.store import MotivatorStore
-
-
-@pytest.fixture
-def home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
-    return tmp_path
+from tests.cli import run_cli
 
 
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(["motivator", *argv])
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    return run_cli(capsys, "motivator", *argv)
 
 
 def test_list_creates_defaults(home: Path, capsys: pytest.CaptureFixture[str]) -> None:

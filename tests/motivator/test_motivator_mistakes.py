@@ -13,7 +13,6 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cyborg.cli.main import main
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.motivator import defaults
@@ -22,20 +21,13 @@ from cyborg.motivator.store import MotivatorStore, MotivatorStoreError
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.navigation.database import NavigationDatabase
+from tests.cli import run_cli
 
 REPO = Path(__file__).resolve().parents[2]
 
 
-@pytest.fixture
-def home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
-    return tmp_path
-
-
 def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(["motivator", *argv])
-    out = capsys.readouterr()
-    return code, out.out, out.err
+    return run_cli(capsys, "motivator", *argv)
 
 
 def one_line_error(code: int, err: str) -> bool:

@@ -7,19 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.cli.main import main
+from tests.cli import run_cli
+
+pytestmark = pytest.mark.usefixtures("home")
 
 
-@pytest.fixture(autouse=True)
-def home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
-    return tmp_path
-
-
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 def test_places(capsys: pytest.CaptureFixture[str], home: Path) -> None:

@@ -18,25 +18,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.cli.main import main
 from cyborg.errors import CyborgError
 from cyborg.navigation import database as database_module
 from cyborg.navigation import map_places
 from cyborg.navigation.database import SCHEMA_VERSION, NavigationDatabase, parse_time
 from cyborg.navigation.map_places import MapGoal
 from cyborg.navigation.models import normalise_heading
+from tests.cli import run_cli
 
-
-@pytest.fixture
-def home(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
-    return tmp_path
-
-
-def run(capsys: pytest.CaptureFixture[str], *argv: str) -> tuple[int, str, str]:
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+run = run_cli
 
 
 # 1 -- names are cleaned the same way when stored and looked up -----------------

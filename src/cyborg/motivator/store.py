@@ -30,6 +30,7 @@ from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.motivator.defaults import DEFAULT_EVENTS, EventSpec
 from cyborg.motivator.formulas import SATURATION_STEP
+from cyborg.sqlite_transaction import immediate_transaction
 
 SCHEMA_VERSION = 1
 DB_NAME = "motivator.db"
@@ -178,14 +179,8 @@ class MotivatorStore:
             if not write:
                 yield self._conn
                 return
-            self._conn.execute("BEGIN IMMEDIATE")
-            try:
-                yield self._conn
-                self._conn.execute("COMMIT")
-            except BaseException:
-                if self._conn.in_transaction:
-                    self._conn.execute("ROLLBACK")
-                raise
+            with immediate_transaction(self._conn) as conn:
+                yield conn
         except sqlite3.IntegrityError as exc:
             raise MotivatorStoreError(f"{doing}: {exc}") from exc
         except sqlite3.OperationalError as exc:

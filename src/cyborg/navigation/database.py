@@ -34,6 +34,7 @@ from cyborg.navigation.schema import MIGRATIONS, SCHEMA_VERSION
 from cyborg.navigation.times import parse_time, utc_offset
 from cyborg.navigation.understanding import spoken_key
 from cyborg.navigation.values import coordinate, finite, row_id
+from cyborg.sqlite_transaction import immediate_transaction
 
 __all__ = [
     "MIGRATIONS",
@@ -249,15 +250,8 @@ class NavigationDatabase:
     @contextlib.contextmanager
     def _write(self) -> Iterator[sqlite3.Connection]:
         """One write transaction: committed as a whole or not at all."""
-        with self._errors():
-            self._conn.execute("BEGIN IMMEDIATE")
-            try:
-                yield self._conn
-                self._conn.execute("COMMIT")
-            except BaseException:
-                if self._conn.in_transaction:
-                    self._conn.execute("ROLLBACK")
-                raise
+        with self._errors(), immediate_transaction(self._conn) as conn:
+            yield conn
 
     @contextlib.contextmanager
     def _read(self) -> Iterator[sqlite3.Connection]:
