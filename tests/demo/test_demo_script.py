@@ -130,6 +130,7 @@ def test_a_reader_that_goes_away_is_no_error(tmp_path: Path) -> None:
         (["demo", "--script", "/nonexistent/script.txt"], "does not exist"),
         (["demo", "--script", "-", "--speed", "0"], "--speed must be above 0"),
         (["demo", "--log", "/nonexistent/dir/log.jsonl", "--script", "/dev/null"], "cannot write"),
+        (["demo", "--script", "/dev/null", "--port", "9999"], "add --dashboard"),
     ],
 )
 def test_user_mistakes_are_one_line_errors(

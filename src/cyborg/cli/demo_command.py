@@ -60,8 +60,8 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_plugin_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
-    parser.add_argument("--host", default="127.0.0.1", help="dashboard address")
-    parser.add_argument("--port", type=int, default=8765, help="dashboard port")
+    parser.add_argument("--host", help="dashboard address (default 127.0.0.1; with --dashboard)")
+    parser.add_argument("--port", type=int, help="dashboard port (default 8765; with --dashboard)")
     parser.set_defaults(func=run_demo)
 
 
@@ -311,6 +311,8 @@ def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: Liv
 
 def run_demo(args: argparse.Namespace) -> int:
     _check_speed(args.speed)
+    if not args.dashboard and (args.host is not None or args.port is not None):
+        raise CyborgError("--host and --port are for the dashboard: add --dashboard")
     kind = _stdin_kind()
     script = _read_script(args.script) if args.script else None
     if script is None and kind == "file":
@@ -346,7 +348,12 @@ def run_demo(args: argparse.Namespace) -> int:
             if interactive:
                 view.print("cyborg demo: the robot is starting. Type /help for commands.")
             if args.dashboard:
-                _start_dashboard(launcher, args.host, args.port, view)
+                _start_dashboard(
+                    launcher,
+                    args.host or "127.0.0.1",
+                    8765 if args.port is None else args.port,
+                    view,
+                )
             if script is not None:
                 session.feed(script)
             elif kind == "tty":
