@@ -32,3 +32,16 @@ def test_unknown_modules_are_refused() -> None:
         ordered_modules(["idle", "teleporter"])
     names = [spec.name for spec in ordered_modules()]
     assert names[-1] == "controller" and names.index("text_to_speech") < names.index("joke")
+
+
+def test_the_base_logs_what_its_map_reader_skipped(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
+    far = tmp_path / "far.map"
+    far.write_text('2D-Map\nCairn: Goal 1e30 0 0 "" ICON "moon"\nDATA\n0 0\n5000 5000\n')
+    config = SystemConfig(home=tmp_path, map_path=far)
+    with caplog.at_level("WARNING"), EmbeddedLauncher(config, modules=["base"]):
+        pass
+    assert any(f"map {far}: {far}:2:" in r.getMessage() for r in caplog.records), [
+        r.getMessage() for r in caplog.records
+    ]

@@ -392,3 +392,19 @@ def test_another_user_can_list_a_database_they_cannot_write(shared_folder: Path)
     assert changed.returncode == 1 and "read-only" in changed.stderr
     assert "Traceback" not in changed.stderr
     assert path.read_bytes() == before
+
+
+def test_import_map_shows_what_the_map_reader_skipped(
+    home: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A goal 1e30 mm away is dropped by the reader; import-map says so, by line."""
+    far = tmp_path / "far.map"
+    far.write_text(
+        '2D-Map\nCairn: Goal 1e30 0 0 "" ICON "moon"\n'
+        'Cairn: Goal 1000 2000 0 "" ICON "desk"\nDATA\n0 0\n'
+    )
+    code, out, err = run(capsys, "places", "import-map", str(far))
+    assert code == 0, err
+    assert f"{far}:2:" in err and "'moon'" in err
+    code, out, err = run(capsys, "places", "list")
+    assert "desk" in out and "moon" not in out

@@ -49,13 +49,14 @@ def read_map_goals(path: Path | str) -> tuple[list[MapGoal], list[str]]:
             "the ARNL map reader (cyborg.base.arnl_map) is not installed"
         ) from exc
     try:
-        goals = list(arnl_map.read_map(path).goals())
+        read = arnl_map.read_map(path)
+        goals = list(read.goals())
     except CyborgError:
         raise
     except (OSError, ValueError, UnicodeDecodeError) as exc:
         raise CyborgError(f"cannot read map {path}: {exc}") from exc
     out: list[MapGoal] = []
-    skipped: list[str] = []
+    skipped: list[str] = list(getattr(read, "warnings", []))  # the reader's: far points, ...
     for goal in goals:
         parsed = _goal(goal)
         if isinstance(parsed, MapGoal):
