@@ -227,7 +227,10 @@ def test_cancel_all_before_the_server_is_connected_still_lands(ros: Any, peers: 
             "the cancel-all was lost: " + predecessor.output()
         )
         line = re.search(r"RESULT .*", predecessor.output())
-        assert line is not None and line.group(0).split()[1] == str(int(GoalStatus.PREEMPTED))
+        # PREEMPTED when the goal was running; RECALLED if, on a slow machine, the goal
+        # reached the server after the cancel-all: either way the cancel was not lost
+        cancelled = {str(int(GoalStatus.PREEMPTED)), str(int(GoalStatus.RECALLED))}
+        assert line is not None and line.group(0).split()[1] in cancelled
         assert ros.run(client.wait_for_server(10.0))
         after = client.send_goal(StateMachineGoal("a", "0.05", "b"))
         assert ros.run(after.wait_done(5.0))
