@@ -11,6 +11,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from cyborg.errors import CyborgError
 from cyborg.launch.config import SystemConfig
 from cyborg.node.api import Node
 
@@ -31,6 +32,15 @@ class ModuleSpec:
     """The node's name on the middleware ('cyborg_controller', 'rosarnl_node', ...)."""
     start: StartFn
     description: str = ""
+
+    def start_on(self, node: Node, config: SystemConfig) -> Any:
+        """Start the module; its own failure becomes a one-line CyborgError naming it."""
+        try:
+            return self.start(node, config)
+        except CyborgError:
+            raise
+        except Exception as exc:
+            raise CyborgError(f"module {self.name} failed to start: {exc}") from exc
 
 
 def start_controller(node: Node, config: SystemConfig) -> Any:

@@ -79,13 +79,12 @@ class EmbeddedLauncher:
         self._prepare_motivator(reset_saturations)
         for spec in with_plugins(ordered_modules(modules), plugins):
             try:
-                self.modules[spec.name] = spec.start(self.system.node(spec.node_name), self.config)
+                self.modules[spec.name] = spec.start_on(
+                    self.system.node(spec.node_name), self.config
+                )
             except CyborgError:
                 self.shutdown()
                 raise
-            except Exception as exc:
-                self.shutdown()
-                raise CyborgError(f"module {spec.name} failed to start: {exc}") from exc
         user = self.system.node("cyborg_user")
         self._text = user.publisher(topics.TEXT_FROM_SPEECH, String)
         self._event = user.publisher(topics.REGISTER_EVENT, String)

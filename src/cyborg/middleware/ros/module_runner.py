@@ -55,13 +55,10 @@ def run_module(
     except RosUnavailable as exc:
         raise CyborgError(str(exc)) from exc
     try:
-        module = spec.start(process.node, config)
+        module = spec.start_on(process.node, config)
     except CyborgError:
         process.shutdown()
         raise
-    except Exception as exc:
-        process.shutdown()
-        raise CyborgError(f"module {name} failed to start: {exc}") from exc
     log.info("module %s running as %s", name, process.node.name)
     process.run_forever()
     del module
