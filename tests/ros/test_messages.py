@@ -35,13 +35,13 @@ def test_md5sums_equal_the_robots() -> None:
 
 
 def test_committed_files_are_up_to_date() -> None:
-    from cyborg.middleware.ros.genmsgs import check
+    from cyborg.ros1build.genmsgs import check
 
     assert check(REPO) == []
 
 
 def test_rosmsg_finds_the_types_through_the_overlay(tmp_path: Path) -> None:
-    from cyborg.middleware.ros.overlay import build_overlay
+    from cyborg.ros1build.overlay import build_overlay
 
     overlay = build_overlay(tmp_path / "overlay", REPO)
     env = {"ROS_PACKAGE_PATH": str(overlay), "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
@@ -108,7 +108,7 @@ def test_a_nan_survives_conversion() -> None:
 def test_check_reports_stale_and_missing_files(tmp_path: Path) -> None:
     import shutil
 
-    from cyborg.middleware.ros.genmsgs import check, generate
+    from cyborg.ros1build.genmsgs import check, generate
 
     shutil.copytree(REPO / "ros", tmp_path / "ros")
     shutil.copytree(REPO / "src" / "cyborg_controller", tmp_path / "src" / "cyborg_controller")

@@ -1,7 +1,7 @@
 """ROS benchmark: event -> next goal ACTIVE over real ROS on loopback, ours against stock.
 
 Each system runs as separate processes on a private `rosmaster` (see
-`cyborg.middleware.ros.bench_nodes`): ours is the real controller node on the
+`cyborg.bench.ros_nodes`): ours is the real controller node on the
 ROS adapter with two adapter action servers; stock is a minimal
 SimpleActionClient controller with two SimpleActionServers; "minimal" runs that
 minimal controller's steps on our adapter (isolating the actionlib
@@ -26,7 +26,7 @@ from pathlib import Path
 from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros")
-NODES = "cyborg.middleware.ros.bench_nodes"
+NODES = "cyborg.bench.ros_nodes"
 
 
 def _free_port() -> int:
@@ -56,7 +56,7 @@ class _Processes:
         return proc
 
     def stop(self) -> None:
-        from cyborg.middleware.ros.launcher import stop_group
+        from cyborg.launch.processes import stop_group
 
         for proc in reversed(self.procs):
             stop_group(proc, grace=3.0)
@@ -75,7 +75,7 @@ def _run_variant(variant: str, count: int, uri: str, home: Path) -> tuple[list[f
             procs.start([python, "-m", NODES, "our_servers"])
             procs.start([python, "-m", NODES, "minimal_controller"])
         else:
-            from cyborg.middleware.ros.bench_nodes import BEHAVIOUR
+            from cyborg.bench.ros_nodes import BEHAVIOUR
 
             behaviour = home / "bench.yaml"
             behaviour.write_text(BEHAVIOUR)

@@ -98,7 +98,8 @@ def _node_args(args: argparse.Namespace) -> list[str]:
 
 
 def _up(args: argparse.Namespace) -> int:
-    from cyborg.middleware.ros.launcher import RosLauncher
+    from cyborg.launch.processes import ProcessLauncher
+    from cyborg.launch.ros1 import Ros1Middleware
 
     if not args.speed > 0:
         raise CyborgError(f"--speed must be positive, got {args.speed}")
@@ -109,8 +110,8 @@ def _up(args: argparse.Namespace) -> int:
         except ValueError as exc:
             raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
     modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
-    launcher = RosLauncher(
-        master_uri=args.master,
+    launcher = ProcessLauncher(
+        Ros1Middleware(args.master),
         sim_time=args.sim_time,
         speed=args.speed,
         start_time=start,
@@ -120,7 +121,7 @@ def _up(args: argparse.Namespace) -> int:
     )
     try:
         launcher.start()
-        print(f"cyborg: {len(launcher.children)} nodes on {launcher.uri}; Ctrl-C stops them")
+        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
         launcher.wait()
     finally:
         launcher.stop()
@@ -128,18 +129,18 @@ def _up(args: argparse.Namespace) -> int:
 
 
 def _node(args: argparse.Namespace) -> int:
-    from cyborg.middleware.ros.module_runner import make_config, run_module
+    from cyborg.launch.module_runner import make_config, run_module
+    from cyborg.launch.ros1 import process_opener
 
     return run_module(
         args.module,
         make_config(args.behaviour, args.map, args.seed, args.add),
-        master_uri=args.master,
-        sim_time=True if args.sim_time else None,
+        process_opener(args.master, True if args.sim_time else None),
     )
 
 
 def _genmsgs(args: argparse.Namespace) -> int:
-    from cyborg.middleware.ros.genmsgs import GenerationError, check, generate
+    from cyborg.ros1build.genmsgs import GenerationError, check, generate
 
     try:
         paths = check() if args.check else generate()
@@ -153,8 +154,8 @@ def _genmsgs(args: argparse.Namespace) -> int:
 
 
 def _env(args: argparse.Namespace) -> int:
-    from cyborg.middleware.ros.launcher import overlay_dir
-    from cyborg.middleware.ros.overlay import build_overlay, package_path
+    from cyborg.launch.ros1 import overlay_dir
+    from cyborg.ros1build.overlay import build_overlay, package_path
 
     print(f"export ROS_PACKAGE_PATH={package_path(build_overlay(overlay_dir()))}")
     return 0
@@ -164,7 +165,7 @@ def _scenario(args: argparse.Namespace) -> int:
     import logging
 
     from cyborg.cli.scenario_command import report
-    from cyborg.middleware.ros.scenarios import run_scenario_ros
+    from cyborg.scenarios.processes import run_scenario_ros
 
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
@@ -174,7 +175,7 @@ def _scenario(args: argparse.Namespace) -> int:
 
 
 def _clock(args: argparse.Namespace) -> int:
-    from cyborg.middleware.ros.clock_publisher import run_clock
+    from cyborg.launch.ros1_clock import run_clock
 
     if not args.speed >= 0:
         raise CyborgError(f"--speed must not be negative, got {args.speed}")

@@ -39,7 +39,7 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
     if args.ros:
-        from cyborg.middleware.ros.scenarios import run_scenario_ros
+        from cyborg.scenarios.processes import run_scenario_ros
 
         result = run_scenario_ros(spec.name, seed=args.seed)
     else:

@@ -1,53 +1,10 @@
-"""Time for a ROS process: wall time, or `/clock` when `use_sim_time` is set.
-
-Every node API timer and sleep runs on the asyncio loop's `time()`. Under
-simulated time the loop is a `SimTimeLoop` whose `time()` is the latest
-`/clock` value, so timers, `node.sleep` and timeouts follow the simulation. Each
-`/clock` message wakes the loop (from rospy's thread) so due timers fire.
-
-Limits (documented in docs/ros.md): a process waits (bounded) for the first
-`/clock` message at start; without one, time is 0 and nothing timed fires; if
-`/clock` stops, time stops; a jump backwards (a restarted simulation) holds
-timers until the clock catches up; a jump forwards makes periodic timers
-catch up on the ticks they missed.
-"""
+"""Simulated time on ROS 1: `/clock` drives the process's `SimTimeLoop`."""
 
 from __future__ import annotations
 
-import asyncio
-import threading
 from typing import Any
 
-from cyborg.node.clock import Clock, SimClock, WallClock
-
-
-class SimTimeLoop(asyncio.SelectorEventLoop):
-    """An event loop whose time is the ROS simulated clock (seconds since the epoch)."""
-
-    def __init__(self) -> None:
-        super().__init__()
-        self._sim_now = 0.0
-        self._lock = threading.Lock()
-        self.ticking = threading.Event()
-        """Set by the first `/clock` message."""
-
-    def time(self) -> float:
-        return self._sim_now
-
-    def advance(self, stamp: float) -> None:
-        """Set the clock (any thread); wakes the loop so due timers run."""
-        with self._lock:
-            self._sim_now = stamp
-        self.ticking.set()
-        if not self.is_closed():
-            try:
-                self.call_soon_threadsafe(_noop)
-            except RuntimeError:  # closed meanwhile
-                pass
-
-
-def _noop() -> None:
-    pass
+from cyborg.middleware.sim_loop import SimTimeLoop
 
 
 def follow_clock(loop: SimTimeLoop) -> Any:
@@ -59,10 +16,3 @@ def follow_clock(loop: SimTimeLoop) -> Any:
         loop.advance(msg.clock.to_sec())
 
     return rospy.Subscriber("/clock", ClockMsg, on_clock, queue_size=1, tcp_nodelay=True)
-
-
-def make_clock(loop: asyncio.AbstractEventLoop) -> Clock:
-    """The node clock of a loop: the loop's time itself when simulated, else wall time."""
-    if isinstance(loop, SimTimeLoop):
-        return SimClock(loop, loop.time())
-    return WallClock(loop)

@@ -20,10 +20,11 @@ from collections.abc import Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
-from cyborg.middleware.ros.clock import SimTimeLoop, follow_clock, make_clock
+from cyborg.middleware.ros.clock import follow_clock
 from cyborg.middleware.ros.services import RosServiceServer, call_service
 from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
-from cyborg.middleware.ros.wall_ticker import WallTicker
+from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
+from cyborg.middleware.wall_ticker import WallTicker
 from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
 from cyborg.node.actions import ExecuteCallback
 from cyborg.node.api import (

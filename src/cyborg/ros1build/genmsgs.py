@@ -46,7 +46,7 @@ class Layout:
 
 def default_root() -> Path:
     """The source tree this module lives in, else the current folder."""
-    here = Path(__file__).resolve().parents[4]
+    here = Path(__file__).resolve().parents[3]
     if (here / "ros" / PACKAGE / "package.xml").is_file():
         return here
     return Path.cwd()

@@ -1,4 +1,4 @@
-"""The simulated clock of a ROS system: publishes `/clock` for `use_sim_time` nodes.
+"""The simulated clock of a ROS 1 system: publishes `/clock` for `use_sim_time` nodes.
 
 `cyborg ros up --sim-time` runs it as the node `cyborg_clock`. Simulated time
 starts at `start` and runs `speed` times as fast as wall time, published at
@@ -11,40 +11,10 @@ clock: a scenario starts it once every node is up).
 from __future__ import annotations
 
 import signal
-import threading
 import time
 from typing import Any
 
-SET_TIME_TOPIC = "/cyborg_clock/set_time"
-SET_SPEED_TOPIC = "/cyborg_clock/set_speed"
-
-
-class SimulatedClock:
-    """Simulated seconds = start + speed * elapsed wall time; speed 0 holds the clock."""
-
-    def __init__(self, start: float, speed: float = 1.0) -> None:
-        if not speed >= 0:
-            raise ValueError(f"clock speed must not be negative, got {speed!r}")
-        self.speed = speed
-        self._lock = threading.Lock()
-        self._base_sim = start
-        self._base_wall = time.monotonic()
-
-    def now(self) -> float:
-        with self._lock:
-            return self._base_sim + (time.monotonic() - self._base_wall) * self.speed
-
-    def jump(self, to: float) -> None:
-        with self._lock:
-            self._base_sim = to
-            self._base_wall = time.monotonic()
-
-    def set_speed(self, speed: float) -> None:
-        if not speed >= 0:
-            return
-        now = self.now()
-        with self._lock:
-            self._base_sim, self._base_wall, self.speed = now, time.monotonic(), speed
+from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC, SimulatedClock
 
 
 def run_clock(start: float, speed: float = 1.0, rate: float = 100.0) -> None:

@@ -1,12 +1,16 @@
-"""`cyborg ros up`: the whole system as separate ROS nodes, one process each.
+"""Every module its own process, on any middleware (`cyborg ros up`, `cyborg ros2 up`).
 
-Starts a master when none answers at the URI (`rosmaster --core`), optionally
-the simulated clock, then every catalog module as `cyborg ros node NAME`, in
-the embedded launcher's order (outputs first, the controller last). Children
-get their own process group and die with the launcher (Linux
+`ProcessLauncher` is written once; what differs between middlewares (a master
+to start, the environment of the children, how `use_sim_time` is set, the
+command that runs one module, how to see that `/clock` runs) is a
+`ProcessMiddleware` passed in (`cyborg.launch.ros1.Ros1Middleware`, ...).
+
+Optionally the simulated clock starts first, then every catalog module as its
+own process, in the embedded launcher's order (outputs first, the controller
+last). Children get their own process group and die with the launcher (Linux
 `PR_SET_PDEATHSIG`), so even a SIGKILL of the launcher leaves no orphans; on
 SIGTERM/SIGINT the launcher stops them in reverse order (SIGTERM to each group,
-SIGKILL after a grace period) and then the master it started.
+SIGKILL after a grace period) and then whatever the middleware started.
 """
 
 from __future__ import annotations
@@ -19,27 +23,38 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Coroutine, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
-from urllib.parse import urlparse
+from typing import Any, Protocol, TypeVar
 
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.launch.embedded import ordered_modules, with_plugins
 from cyborg.launch.plugins import parse_plugins
-from cyborg.middleware.ros.node import master_online, ros_installed
-from cyborg.middleware.ros.overlay import build_overlay, package_path
+from cyborg.node.api import Node, Publisher
 
-log = logging.getLogger("cyborg.ros.launcher")
-DEFAULT_MASTER = "http://localhost:11311"
+log = logging.getLogger("cyborg.launcher")
 GRACE = 5.0
+T = TypeVar("T")
 
 
 def _die_with_parent() -> None:  # pragma: no cover - runs in the child before exec
     with contextlib.suppress(Exception):
         ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+
+
+def spawn(argv: list[str], env: dict[str, str], *, quiet: bool = False) -> subprocess.Popen[bytes]:
+    """A child in its own process group that dies with this process."""
+    out = subprocess.DEVNULL if quiet else None
+    return subprocess.Popen(
+        argv,
+        env=env,
+        start_new_session=True,
+        preexec_fn=_die_with_parent,
+        stdout=out,
+        stderr=out,
+    )
 
 
 def stop_group(proc: subprocess.Popen[bytes], grace: float = GRACE) -> None:
@@ -56,6 +71,70 @@ def stop_group(proc: subprocess.Popen[bytes], grace: float = GRACE) -> None:
         proc.wait(timeout=grace)
 
 
+class NodeProcess(Protocol):
+    """One process's node on a middleware (RosProcess, Ros2Process)."""
+
+    @property
+    def node(self) -> Node: ...
+
+    def run(self, coro: Coroutine[Any, Any, T]) -> T: ...
+
+    def run_for(self, seconds: float) -> None: ...
+
+    def run_until(
+        self, predicate: Callable[[], bool], timeout: float, poll: float = ...
+    ) -> bool: ...
+
+    def run_forever(self) -> None: ...
+
+    def shutdown(self) -> None: ...
+
+
+class ProcessMiddleware(Protocol):
+    """What the process launcher and the process scenarios need from a middleware."""
+
+    label: str
+    """For messages: 'ROS 1', 'ROS 2'."""
+    python: str
+    """The interpreter the children run with."""
+
+    @property
+    def address(self) -> str:
+        """Where the system runs, for the user (a master URI, a domain id)."""
+
+    def check(self) -> None:
+        """Raise CyborgError (one line) when the middleware is not usable here."""
+
+    def prepare(self, env: dict[str, str]) -> None:
+        """Complete the children's environment (master URI, package paths...)."""
+
+    def start_infrastructure(self, env: dict[str, str]) -> None:
+        """Start what the nodes need before them (ROS 1: a master); CyborgError if it fails."""
+
+    def stop_infrastructure(self) -> None: ...
+
+    def set_sim_time(self, on: bool, env: dict[str, str]) -> None:
+        """Tell every node to come (whether to follow `/clock`)."""
+
+    def module_argv(self, module: str, node_args: Sequence[str]) -> list[str]:
+        """The command that runs one module (catalog name or NODE=TARGET) as a node."""
+
+    def clock_argv(self, speed: float, start: float) -> list[str]:
+        """The command that runs the simulated clock publisher."""
+
+    def clock_running(self) -> bool:
+        """True once the clock publisher publishes `/clock`."""
+
+    def open_process(self, node_name: str, *, sim_time: bool | None, seed: int) -> NodeProcess:
+        """This process as a node (CyborgError when that is impossible)."""
+
+    def graph(self, process: NodeProcess) -> tuple[set[str], dict[str, int]]:
+        """(fully qualified node names, subscriber count per topic) the middleware sees."""
+
+    def publisher_ready(self, publisher: Publisher[Any], subscribers: int) -> bool:
+        """True once `publisher` reaches every one of the `subscribers` known."""
+
+
 @dataclass
 class Child:
     name: str
@@ -63,103 +142,61 @@ class Child:
 
 
 @dataclass
-class RosLauncher:
-    master_uri: str | None = None
+class ProcessLauncher:
+    middleware: ProcessMiddleware
     sim_time: bool = False
     speed: float = 1.0
     start_time: float | None = None
     modules: Sequence[str] | None = None
     node_args: Sequence[str] = ()
-    """Extra arguments for every `cyborg ros node` (--behaviour, --add, --map, --seed)."""
+    """Extra arguments for every module's node (--behaviour, --add, --map, --seed)."""
     plugins: Sequence[str] = ()
     """A user's modules, `NODE=TARGET` (see cyborg.launch.plugins), each its own node."""
     home: Path | None = None
     """CYBORG_HOME of the nodes (default: this process's home folder)."""
-    python: str = sys.executable
     children: list[Child] = field(default_factory=list)
-    master: subprocess.Popen[bytes] | None = None
 
     def __post_init__(self) -> None:
         if not self.speed >= 0:
             raise CyborgError(f"clock speed must not be negative, got {self.speed}")
-        if not ros_installed():
-            raise CyborgError("ROS 1 is not installed here; see docs/ros.md for apt-get install")
+        self.middleware.check()
         # a mistake in a plugin is found here, before anything starts
         self._plugin_specs = dict(zip(parse_plugins(self.plugins), self.plugins, strict=True))
-        self.uri = self.master_uri or os.environ.get("ROS_MASTER_URI") or DEFAULT_MASTER
         self.env = dict(os.environ)
-        self.env["ROS_MASTER_URI"] = self.uri
         if self.home is not None:
             self.env["CYBORG_HOME"] = str(self.home)
-        self.env["ROS_PACKAGE_PATH"] = package_path(build_overlay(overlay_dir()))
+        self.middleware.prepare(self.env)
+
+    @property
+    def address(self) -> str:
+        return self.middleware.address
 
     def _spawn(self, name: str, argv: list[str]) -> Child:
-        proc = subprocess.Popen(
-            argv, env=self.env, start_new_session=True, preexec_fn=_die_with_parent
-        )
-        child = Child(name, proc)
+        child = Child(name, spawn(argv, self.env))
         self.children.append(child)
         return child
 
-    def start_master(self, timeout: float = 10.0) -> None:
-        if master_online(self.uri):
-            log.info("using the master at %s", self.uri)
-            return
-        parsed = urlparse(self.uri)
-        if parsed.hostname not in ("localhost", "127.0.0.1", os.uname().nodename):
-            raise CyborgError(
-                f"no ROS master answers at {self.uri} (not this machine: start it there)"
-            )
-        self.master = subprocess.Popen(
-            ["rosmaster", "--core", "-p", str(parsed.port or 11311)],
-            env=self.env,
-            start_new_session=True,
-            preexec_fn=_die_with_parent,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-        deadline = time.monotonic() + timeout
-        while not master_online(self.uri):
-            if self.master.poll() is not None or time.monotonic() > deadline:
-                self.stop()
-                raise CyborgError(f"rosmaster did not start at {self.uri}")
-            time.sleep(0.05)
-        log.info("started a master at %s", self.uri)
-
     def start(self) -> None:
-        self.start_master()
-        import rosgraph
-
-        master = rosgraph.Master("/cyborg_launcher", master_uri=self.uri)
-        master.setParam("/use_sim_time", bool(self.sim_time))
+        self.middleware.start_infrastructure(self.env)
+        self.middleware.set_sim_time(bool(self.sim_time), self.env)
         if self.sim_time:
             start = time.time() if self.start_time is None else self.start_time
-            self._spawn(
-                "clock",
-                [self.python, "-m", "cyborg.cli.main", "ros", "clock",
-                 "--speed", str(self.speed), "--start", str(start)],
-            )  # fmt: skip
-            self._wait_clock(master)
+            self._spawn("clock", self.middleware.clock_argv(self.speed, start))
+            self._wait_clock()
         self._reset_motivator()
         plugins = self._plugin_specs
         for spec in with_plugins(ordered_modules(self.modules), plugins):
-            self._spawn(
-                spec.name,
-                [self.python, "-m", "cyborg.cli.main", "ros", "node", plugins.get(spec, spec.name),
-                 "--master", self.uri, *self.node_args],
-            )  # fmt: skip
+            argv = self.middleware.module_argv(plugins.get(spec, spec.name), self.node_args)
+            self._spawn(spec.name, argv)
 
-    def _wait_clock(self, master: Any, timeout: float = 30.0) -> None:
+    def _wait_clock(self, timeout: float = 30.0) -> None:
         """Modules start only once /clock runs: a node whose first tick came late would
         begin at time 0 and its timers would then race to catch up."""
         deadline = time.monotonic() + timeout
-        while True:
-            publishers = dict(master.getSystemState()[0])
-            if "/cyborg_clock" in publishers.get("/clock", []):
-                return
+        while not self.middleware.clock_running():
             if self.dead() or time.monotonic() > deadline:
                 self.stop()
-                raise CyborgError("the simulated clock (cyborg ros clock) did not start")
+                raise CyborgError("the simulated clock did not start")
             time.sleep(0.05)
 
     def _reset_motivator(self) -> None:
@@ -206,17 +243,10 @@ class RosLauncher:
         for child in reversed(self.children):
             stop_group(child.proc)
         self.children.clear()
-        if self.master is not None:
-            stop_group(self.master)
-            self.master = None
+        self.middleware.stop_infrastructure()
 
-    def __enter__(self) -> RosLauncher:
+    def __enter__(self) -> ProcessLauncher:
         return self
 
     def __exit__(self, *exc: object) -> None:
         self.stop()
-
-
-def overlay_dir() -> Path:
-    """Where `ros up` and `ros env` keep the ROS package overlay."""
-    return home_dir() / "ros_overlay"

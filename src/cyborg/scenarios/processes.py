@@ -1,12 +1,14 @@
-"""The thesis's scenarios over ROS: every module its own process, on simulated time.
+"""The thesis's scenarios with every module its own process, on any middleware.
 
-`RosScenarioHandle` implements `cyborg.scenarios.handle.ScenarioHandle` on a
-`RosLauncher` (`/clock` from `cyborg_clock`, `use_sim_time` for every node):
-this process is the node `cyborg_scenario`, which records with the same
-`Recorder` the embedded launcher uses and talks like a user (`/text_from_speech`,
-`register_event`, ...). The clock is held at the scenario's start time until
-every node has registered with the master, then runs at `speed` simulated
-seconds per second, so slow process start-up costs no simulated time.
+`ProcessScenarioHandle` implements `cyborg.scenarios.handle.ScenarioHandle` on
+a `ProcessLauncher` (the simulated clock process, `use_sim_time` for every
+node): this process is the node `cyborg_scenario`, which records with the same
+`Recorder` the embedded launcher uses and talks like a user
+(`/text_from_speech`, `register_event`, ...). The clock is held at the
+scenario's start time until every node is up and connected, then runs at
+`speed` simulated seconds per second, so slow process start-up costs no
+simulated time. The middleware (`cyborg.launch.ros1.Ros1Middleware`, ...) is a
+parameter; nothing here knows which one runs.
 
 Limits: `set_time` jumps `/clock` for every node (periodic timers catch up on
 the ticks they skipped); a run is not repeatable tick for tick, since the
@@ -25,27 +27,24 @@ from typing import Any
 from cyborg.controller import topics
 from cyborg.errors import CyborgError
 from cyborg.launch.catalog import MODULES
+from cyborg.launch.processes import ProcessLauncher, ProcessMiddleware
 from cyborg.launch.recorder import Recorder
-from cyborg.middleware.ros.clock_publisher import SET_SPEED_TOPIC, SET_TIME_TOPIC
-from cyborg.middleware.ros.launcher import RosLauncher
-from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import Float64, String
 from cyborg.scenarios.handle import ScenarioHandle
 
 DEFAULT_SPEED = 10.0
 STARTUP_TIMEOUT = 90.0
-"""Wall seconds every node gets to register with the master."""
+"""Wall seconds every node gets to come up."""
 
 
-class RosScenarioHandle(ScenarioHandle):
-    def __init__(self, launcher: RosLauncher, speed: float = DEFAULT_SPEED) -> None:
+class ProcessScenarioHandle(ScenarioHandle):
+    def __init__(self, launcher: ProcessLauncher, speed: float = DEFAULT_SPEED) -> None:
         self.launcher = launcher
+        self.middleware = launcher.middleware
         self.speed = speed
-        try:
-            self.process = RosProcess("cyborg_scenario", master_uri=launcher.uri, sim_time=True)
-        except RosUnavailable as exc:
-            raise CyborgError(str(exc)) from exc
+        self.process = self.middleware.open_process("cyborg_scenario", sim_time=True, seed=0)
         node = self.process.node
         self.recorder = Recorder(node)
         self.recorder.start_clock()
@@ -63,19 +62,14 @@ class RosScenarioHandle(ScenarioHandle):
     def start(self, modules: list[str], timeout: float = STARTUP_TIMEOUT) -> None:
         """Wait (wall time) until every module's node and our publishers are connected,
         then let the clock run."""
-        import rosgraph
-
-        master = rosgraph.Master("/cyborg_scenario", master_uri=self.launcher.uri)
         wanted = {f"/{MODULES[name].node_name}" for name in modules}
         deadline = time.monotonic() + timeout
         ours = (self._text, self._event, self._set_emotion, self._clock_speed)
         while True:
-            publishers, subscribers, _ = master.getSystemState()
-            nodes = {n for _, names in publishers + subscribers for n in names}
-            listeners = {topic: len(names) for topic, names in subscribers}
-            # every subscriber the master knows of is connected to our publishers
+            nodes, listeners = self.middleware.graph(self.process)
+            # every subscriber the middleware knows of is connected to our publishers
             connected = all(
-                pub.subscriber_count() >= max(1, listeners.get(pub.topic, 0)) for pub in ours
+                self.middleware.publisher_ready(pub, listeners.get(pub.topic, 0)) for pub in ours
             )
             if wanted <= nodes and connected:
                 break
@@ -123,8 +117,8 @@ class RosScenarioHandle(ScenarioHandle):
         self.process.shutdown()
 
 
-def run_scenario_ros(
-    name: str, seed: int = 0, speed: float = DEFAULT_SPEED, master_uri: str | None = None
+def run_scenario_processes(
+    name: str, middleware: ProcessMiddleware, seed: int = 0, speed: float = DEFAULT_SPEED
 ) -> Any:
     """Run scenario `name` with every module in its own process; a ScenarioResult."""
     from cyborg.launch.embedded import ordered_modules
@@ -135,12 +129,12 @@ def run_scenario_ros(
         raise CyborgError(f"speed must be positive, got {speed}")
     started = time.perf_counter()
     modules = [s.name for s in ordered_modules()]
-    with tempfile.TemporaryDirectory(prefix="cyborg-ros-scenario-") as tmp:
+    with tempfile.TemporaryDirectory(prefix="cyborg-process-scenario-") as tmp:
         home = Path(tmp)
         prepare_home(home, spec)
         start = (spec.start or dt.datetime.now()).timestamp()
-        launcher = RosLauncher(
-            master_uri=master_uri,
+        launcher = ProcessLauncher(
+            middleware,
             sim_time=True,
             speed=0.0,  # held until every node is up
             start_time=start,
@@ -150,7 +144,7 @@ def run_scenario_ros(
         trace: list[dict[str, Any]] = []
         try:
             launcher.start()
-            handle = RosScenarioHandle(launcher, speed)
+            handle = ProcessScenarioHandle(launcher, speed)
             try:
                 handle.recorder.listen(keep_for_trace(trace))
                 handle.start(modules)
@@ -159,3 +153,12 @@ def run_scenario_ros(
                 handle.close()
         finally:
             launcher.stop()
+
+
+def run_scenario_ros(
+    name: str, seed: int = 0, speed: float = DEFAULT_SPEED, master_uri: str | None = None
+) -> Any:
+    """Scenario `name` over ROS 1 (`cyborg scenario X --ros`, `cyborg ros scenario X`)."""
+    from cyborg.launch.ros1 import Ros1Middleware
+
+    return run_scenario_processes(name, Ros1Middleware(master_uri), seed, speed)

@@ -12,7 +12,8 @@ import logging
 import sys
 
 from cyborg.errors import CyborgError
-from cyborg.middleware.ros.module_runner import make_config, run_module
+from cyborg.launch.module_runner import make_config, run_module
+from cyborg.launch.ros1 import process_opener
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -25,7 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(args_in)
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     try:
-        return run_module(args.module, make_config(args.behaviour, args.map, args.seed))
+        config = make_config(args.behaviour, args.map, args.seed)
+        return run_module(args.module, config, process_opener())
     except CyborgError as exc:
         print(f"cyborg_node: error: {exc}", file=sys.stderr)
         return 1
