@@ -1,0 +1,76 @@
+"""The wheel a user installs carries every file the package reads at run time.
+
+The list of files is derived from the source tree (every file under the
+packages in src/ that is not Python source), so a new static file, data file
+or template is covered without editing this test."""
+
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+SRC = ROOT / "src"
+SKIP_SUFFIXES = {".py", ".pyc", ".pyo"}
+
+
+def _runtime_files() -> list[str]:
+    """Non-Python files of every package under src/, as paths inside the wheel."""
+    files = []
+    for path in SRC.rglob("*"):
+        if not path.is_file() or path.suffix in SKIP_SUFFIXES:
+            continue
+        rel = path.relative_to(SRC)
+        if "__pycache__" in rel.parts or rel.parts[0].endswith(".egg-info"):
+            continue
+        files.append(rel.as_posix())
+    return sorted(files)
+
+
+def _has_setuptools() -> bool:
+    try:
+        import setuptools
+    except ImportError:
+        return False
+    major = int(setuptools.__version__.split(".")[0])
+    return major >= 64
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    # Build from a clean copy: a stale build/ folder in the work tree would hide a missing file.
+    tree = tmp_path_factory.mktemp("tree")
+    shutil.copytree(SRC, tree / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy(ROOT / name, tree / name)
+    out = tmp_path_factory.mktemp("wheel")
+    cmd = [sys.executable, "-m", "pip", "wheel", "--no-deps", "-q", "-w", str(out), str(tree)]
+    if _has_setuptools():
+        cmd.insert(4, "--no-build-isolation")  # no network needed
+    result = subprocess.run(cmd, capture_output=True, text=True, timeout=300)
+    assert result.returncode == 0, result.stderr
+    (built,) = out.glob("cyborg-*.whl")
+    return built
+
+
+def test_source_tree_has_runtime_files() -> None:
+    files = _runtime_files()
+    assert "cyborg/tools/dashboard/static/index.html" in files
+    assert "cyborg/data/emotions.yaml" in files
+
+
+def test_wheel_ships_every_runtime_file(wheel: Path) -> None:
+    with zipfile.ZipFile(wheel) as archive:
+        shipped = set(archive.namelist())
+    missing = [name for name in _runtime_files() if name not in shipped]
+    assert not missing, f"missing from the wheel: {missing}"
+
+
+def test_wheel_ships_no_bytecode(wheel: Path) -> None:
+    with zipfile.ZipFile(wheel) as archive:
+        assert not [n for n in archive.namelist() if "__pycache__" in n or n.endswith(".pyc")]
