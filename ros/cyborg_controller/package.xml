@@ -12,8 +12,10 @@
   <maintainer email="cyborg@example.org">cyborg</maintainer>
   <license>MIT</license>
   <buildtool_depend>catkin</buildtool_depend>
+  <build_depend>message_generation</build_depend>
   <depend>std_msgs</depend>
   <depend>actionlib_msgs</depend>
+  <exec_depend>message_runtime</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>actionlib</exec_depend>
 </package>
