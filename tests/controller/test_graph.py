@@ -14,7 +14,7 @@ from cyborg.controller.graph import LAST_TRANSITION_COLOR, behaviour_to_dot, ren
 from cyborg.errors import CyborgError, NotAvailableError
 
 HIERARCHY = Path(__file__).parent.parent / "data" / "valid" / "hierarchy.yaml"
-needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="graphviz not installed")
+needs_dot = pytest.mark.skipif(shutil.which("dot") is None, reason="needs graphviz (dot)")
 
 
 def edges(dot: str) -> list[str]:

@@ -60,7 +60,6 @@ def test_places(capsys: pytest.CaptureFixture[str], home: Path) -> None:
 
 
 def test_import_map(capsys: pytest.CaptureFixture[str], tmp_path: Path) -> None:
-    pytest.importorskip("cyborg.base.arnl_map")
     path = tmp_path / "small.map"
     path.write_text(
         "2D-Map\nMinPos: 0 0\nMaxPos: 10000 10000\n"

@@ -11,9 +11,11 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.base import arnl_map
 from cyborg.errors import CyborgError
 from cyborg.navigation.database import MIGRATIONS, SCHEMA_VERSION, NavigationDatabase
 from cyborg.navigation.defaults import PLACES
+from cyborg.navigation.map_places import DEFAULT_MAP
 
 DEFAULT_NAMES = {p.name for p in PLACES}
 
@@ -29,11 +31,7 @@ def test_created_with_defaults(db: NavigationDatabase) -> None:
 
 
 def test_default_places_follow_the_default_map(db: NavigationDatabase) -> None:
-    arnl_map = pytest.importorskip("cyborg.base.arnl_map")
-    from cyborg.navigation.map_places import DEFAULT_MAP
-
-    if not DEFAULT_MAP.exists():
-        pytest.skip("no default map")
+    assert DEFAULT_MAP.exists(), "the default map ships with the package"
     goals = {(g.internal_name or g.label): g for g in arnl_map.read_map(DEFAULT_MAP).goals()}
     assert db.defaults_from_map
     for place in db.locations():

@@ -17,10 +17,6 @@ from typing import Any
 
 import pytest
 
-pytest.importorskip("cyborg.base.simulator")
-pytest.importorskip("cyborg.controller.node")
-pytest.importorskip("cyborg.emotion.node")
-
 from cyborg.base.default_map import load_default_map
 from cyborg.base.simulator import BaseSimulator
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour

@@ -18,6 +18,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cyborg.base import arnl_map
 from cyborg.errors import CyborgError
 from cyborg.navigation import database as database_module
 from cyborg.navigation import map_places
@@ -188,7 +189,6 @@ def test_a_read_only_command_does_not_create_a_missing_folder(
 def test_a_goal_label_that_was_not_utf8_is_skipped_with_its_name(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    arnl_map = pytest.importorskip("cyborg.base.arnl_map")
     goals = [
         {"type": "Goal", "label": "Kantina \ufffdst", "x": 1000.0, "y": 2000.0},
         {"type": "Goal", "label": "kitchen", "x": 3000.0, "y": 4000.0},
@@ -291,7 +291,6 @@ def test_import_skips_a_goal_with_huge_coordinates(db: NavigationDatabase) -> No
 def test_the_map_reader_side_skips_huge_goals(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    arnl_map = pytest.importorskip("cyborg.base.arnl_map")
     goals = [{"type": "Goal", "label": "moon", "x": 1e30, "y": 0.0}]
     monkeypatch.setattr(
         arnl_map, "read_map", lambda path: SimpleNamespace(goals=lambda: list(goals))

@@ -16,9 +16,11 @@ from cyborg.launch.catalog import MODULES
 from cyborg.msgs.std_msgs import String
 from tests.tools.conftest import ARTIFACTS, CHROMIUM, wait_for
 
-playwright_api = pytest.importorskip("playwright.sync_api")
+playwright_api = pytest.importorskip(
+    "playwright.sync_api", reason="needs Chromium driven by playwright (pip install playwright)"
+)
 if not os.path.exists(CHROMIUM):
-    pytest.skip("needs Debian's chromium (apt-get install chromium)", allow_module_level=True)
+    pytest.skip("needs Chromium: apt-get install chromium", allow_module_level=True)
 
 # everything but the motivator, whose own choices would race the test's events
 NO_MOTIVATOR = [name for name in MODULES if name != "motivator"]

@@ -29,7 +29,7 @@ try:
 except ImportError:
     pytest.skip("needs ROS 1 (rospy, rosmaster); see docs/ros.md", allow_module_level=True)
 if shutil.which("rosmaster") is None:
-    pytest.skip("needs rosmaster on PATH", allow_module_level=True)
+    pytest.skip("needs ROS 1: rosmaster on PATH", allow_module_level=True)
 
 
 def free_port() -> int:

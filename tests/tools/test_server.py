@@ -14,6 +14,7 @@ import websockets.sync.client
 from cyborg.cli.main import main
 from cyborg.errors import CyborgError
 from cyborg.middleware.embedded import EmbeddedSystem
+from cyborg.middleware.ros import node as ros_node
 from cyborg.tools.dashboard import serve_embedded
 from cyborg.tools.dashboard.server import choose_token, is_loopback
 
@@ -119,7 +120,6 @@ def test_cli_mistakes_are_one_line(
 def test_dashboard_on_ros_without_ros_is_a_clear_error(
     capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    ros_node = pytest.importorskip("cyborg.middleware.ros.node")
     if ros_node.ros_installed():
         pytest.skip("ROS is installed here: the not-installed error cannot be exercised")
     monkeypatch.setenv("ROS_MASTER_URI", "http://127.0.0.1:9")
