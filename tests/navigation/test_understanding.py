@@ -180,3 +180,24 @@ def test_never_fails_and_events_name_known_places(text: str) -> None:
     names = {p.name for p in KNOWN}
     assert (heard.event is None) == (heard.place is None)
     assert heard.place is None or heard.place in names
+
+
+@pytest.mark.parametrize(
+    ("name", "heard", "typos"),
+    [
+        ("hall", "hell", None),  # 4 letters: no typo
+        ("lobby", "lobbx", 1),  # 5 letters: one
+        ("lobby", "lobxx", None),
+        ("kitchen", "kitchxn", 1),  # 7 letters: still one
+        ("kitchen", "kitxhxn", None),
+        ("workshop", "worksxop", 1),  # 8 letters: two
+        ("workshop", "workxxop", 2),
+        ("workshop", "wxrkxxop", None),
+    ],
+)
+def test_the_typo_budget_grows_with_the_letters(name: str, heard: str, typos: int | None) -> None:
+    understood = understand(f"go to the {heard}", [name])
+    if typos is None:
+        assert understood.place is None
+    else:
+        assert (understood.place, understood.typos) == (name, typos)
