@@ -20,7 +20,7 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
     import rosgraph
 
     from cyborg.launch.catalog import MODULES
-    from cyborg.middleware.ros.overlay import build_overlay
+    from cyborg.ros1build.overlay import build_overlay
 
     uri = f"http://localhost:{free_port()}"
     env = ros_env(uri, ros_tmp)
