@@ -13,6 +13,7 @@ import sys
 from typing import Any
 
 from cyborg.cli.demo_view import format_record
+from cyborg.errors import CyborgError
 from cyborg.scenarios.definitions import SCENARIOS
 
 
@@ -29,6 +30,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--ros", action="store_true", help="over ROS 1: every module its own process"
     )
+    parser.add_argument(
+        "--ros2", action="store_true", help="over ROS 2: every module its own process"
+    )
     parser.set_defaults(func=run_scenario_command)
 
 
@@ -38,13 +42,22 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     spec = scenario(args.name)  # a CyborgError for an unknown name
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
+    if args.ros and args.ros2:
+        raise CyborgError("--ros and --ros2 exclude each other: choose one middleware")
     if args.ros:
         from cyborg.scenarios.processes import run_scenario_ros
 
         result = run_scenario_ros(spec.name, seed=args.seed)
+    elif args.ros2:
+        from cyborg.cli.ros2_system_commands import in_ros2_env
+        from cyborg.scenarios.processes import run_scenario_ros2
+
+        in_ros2_env()
+        result = run_scenario_ros2(spec.name, seed=args.seed)
     else:
         result = run_scenario(spec.name, seed=args.seed)
-    return report(result, args.json, " over ROS" if args.ros else "")
+    where = " over ROS" if args.ros else " over ROS 2" if args.ros2 else ""
+    return report(result, args.json, where)
 
 
 def report(result: Any, as_json: bool, where: str = "") -> int:

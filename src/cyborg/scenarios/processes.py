@@ -162,3 +162,10 @@ def run_scenario_ros(
     from cyborg.launch.ros1 import Ros1Middleware
 
     return run_scenario_processes(name, Ros1Middleware(master_uri), seed, speed)
+
+
+def run_scenario_ros2(name: str, seed: int = 0, speed: float = DEFAULT_SPEED) -> Any:
+    """Scenario `name` over ROS 2 (`cyborg scenario X --ros2`); run in the ROS 2 env."""
+    from cyborg.launch.ros2 import Ros2Middleware
+
+    return run_scenario_processes(name, Ros2Middleware(), seed, speed)

@@ -1,0 +1,320 @@
+"""`cyborg ros2 up|node|clock|list|echo`: the system on ROS 2 (see docs/ros2.md).
+
+- `ros2 up`: every module as its own ROS 2 node, one process each, started from
+  this venv with the ROS 2 env's interpreter (`cyborg ros2 setup` makes it).
+- `ros2 node MODULE`: one module of the catalog (or NODE=TARGET) as a ROS 2 node.
+- `ros2 clock`: the simulated `/clock` that `up --sim-time` runs.
+- `ros2 list`: nodes, topics, services and actions with their types (there is
+  no ros2cli on PyPI).
+- `ros2 echo TOPIC`: print the messages on a topic.
+
+Commands that must be a ROS 2 node themselves (node, clock, list, echo) re-run
+themselves with the ROS 2 env's interpreter when this one has no rclpy.
+`register_into(sub)` adds them to the `ros2` group of `cyborg.cli.ros2_commands`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import os
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+from cyborg.cli.plugin_options import add_fragment_option
+from cyborg.errors import CyborgError
+
+
+def _node_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
+    add_fragment_option(parser)
+    parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+
+
+def _domain_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--domain-id", type=int, metavar="N", help="ROS_DOMAIN_ID (default: the environment's)"
+    )
+
+
+def register_into(sub: Any) -> None:
+    up = sub.add_parser("up", help="start every module as its own ROS 2 node; Ctrl-C stops all")
+    _domain_option(up)
+    up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
+    up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
+    up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
+    up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
+    up.add_argument(
+        "--plugin",
+        metavar="NODE=TARGET",
+        action="append",
+        default=[],
+        help="also start your module as node NODE: TARGET is package.module:function or "
+        "file.py:function, called with the node (repeatable)",
+    )
+    _node_options(up)
+    up.set_defaults(func=_up)
+
+    node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
+    node.add_argument(
+        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
+    )
+    _domain_option(node)
+    node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
+    _node_options(node)
+    node.set_defaults(func=_node)
+
+    clock = sub.add_parser("clock", help="publish a simulated /clock")
+    clock.add_argument("--speed", type=float, default=1.0, help="0: held until set_speed")
+    clock.add_argument("--start", type=float, help="start, seconds since the epoch (default now)")
+    clock.add_argument("--ready-file", type=Path, help=argparse.SUPPRESS)
+    clock.set_defaults(func=_clock)
+
+    listing = sub.add_parser("list", help="nodes, topics, services and actions with types")
+    _domain_option(listing)
+    listing.add_argument(
+        "--wait", type=float, default=2.0, help="seconds of discovery before listing (default 2)"
+    )
+    listing.set_defaults(func=_list)
+
+    echo = sub.add_parser("echo", help="print the messages published on a topic")
+    echo.add_argument("topic")
+    _domain_option(echo)
+    echo.add_argument("--count", type=int, default=0, help="stop after N messages (0: never)")
+    echo.add_argument(
+        "--timeout", type=float, default=0.0, help="give up after S seconds (0: never)"
+    )
+    echo.set_defaults(func=_echo)
+
+
+def in_ros2_env() -> None:
+    """Re-run this command with the ROS 2 env's interpreter unless rclpy is here."""
+    from cyborg.launch.ros2 import rclpy_here, ros2_python
+
+    if rclpy_here():
+        return
+    python = ros2_python()
+    if python == sys.executable or not Path(python).is_file():
+        raise CyborgError("ROS 2 (rclpy) is not installed: run `cyborg ros2 setup` first")
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os.execv(python, [python, "-m", "cyborg.cli.main", *sys.argv[1:]])
+
+
+def _apply_domain(args: argparse.Namespace) -> None:
+    if getattr(args, "domain_id", None) is not None:
+        if not 0 <= args.domain_id <= 232:
+            raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
+        os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
+
+
+def _node_args(args: argparse.Namespace) -> list[str]:
+    out = ["--seed", str(args.seed)]
+    if args.behaviour:
+        out += ["--behaviour", str(Path(args.behaviour).resolve())]
+    if args.map:
+        out += ["--map", str(Path(args.map).resolve())]
+    for fragment in args.add:
+        out += ["--add", str(fragment.resolve())]
+    return out
+
+
+def _up(args: argparse.Namespace) -> int:
+    from cyborg.launch.processes import ProcessLauncher
+    from cyborg.launch.ros2 import Ros2Middleware
+
+    _apply_domain(args)
+    if not args.speed > 0:
+        raise CyborgError(f"--speed must be positive, got {args.speed}")
+    start = None
+    if args.start:
+        try:
+            start = dt.datetime.fromisoformat(args.start).timestamp()
+        except ValueError as exc:
+            raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
+    modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
+    launcher = ProcessLauncher(
+        Ros2Middleware(args.domain_id),
+        sim_time=args.sim_time,
+        speed=args.speed,
+        start_time=start,
+        modules=modules,
+        node_args=_node_args(args),
+        plugins=args.plugin,
+    )
+    try:
+        launcher.start()
+        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
+        sys.stdout.flush()
+        launcher.wait()
+    finally:
+        launcher.stop()
+    return 0
+
+
+def _node(args: argparse.Namespace) -> int:
+    from cyborg.launch.module_runner import make_config, module_spec, run_module
+
+    module_spec(args.module)  # an unknown module is a one-line error before any re-run
+    _apply_domain(args)
+    in_ros2_env()
+    from cyborg.launch.ros2 import process_opener
+
+    return run_module(
+        args.module,
+        make_config(args.behaviour, args.map, args.seed, args.add),
+        process_opener(True if args.sim_time else None),
+    )
+
+
+def _clock(args: argparse.Namespace) -> int:
+    if not args.speed >= 0:
+        raise CyborgError(f"--speed must not be negative, got {args.speed}")
+    in_ros2_env()
+    from cyborg.launch.ros2 import run_clock
+
+    run_clock(time.time() if args.start is None else args.start, args.speed, ready=args.ready_file)
+    return 0
+
+
+def _graph_node(name: str) -> Any:
+    import rclpy
+
+    rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
+    return rclpy.create_node(name, start_parameter_services=False)
+
+
+def _list(args: argparse.Namespace) -> int:
+    _apply_domain(args)
+    in_ros2_env()
+    import rclpy
+    from rclpy.action import get_action_names_and_types
+
+    node = _graph_node("cyborg_list")
+    try:
+        time.sleep(max(0.0, args.wait))  # discovery
+        ours = node.get_fully_qualified_name()
+        nodes = sorted(
+            f"{ns.rstrip('/')}/{name}" for name, ns in node.get_node_names_and_namespaces()
+        )
+        print("nodes:")
+        for name in nodes:
+            if name != ours:
+                print(f"  {name}")
+        actions = get_action_names_and_types(node)
+        hidden = tuple(f"{name}/_action/" for name, _ in actions)
+        print("topics:")
+        for topic, types in sorted(node.get_topic_names_and_types()):
+            if not topic.startswith(hidden) and topic not in ("/rosout", "/parameter_events"):
+                print(f"  {topic} [{', '.join(types)}]")
+        print("services:")
+        for service, types in sorted(node.get_service_names_and_types()):
+            if not service.startswith(hidden) and not _parameter_service(service):
+                print(f"  {service} [{', '.join(types)}]")
+        print("actions:")
+        for action, types in sorted(actions):
+            print(f"  {action} [{', '.join(types)}]")
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def _parameter_service(name: str) -> bool:
+    return name.rsplit("/", 1)[-1] in {
+        "describe_parameters", "get_parameter_types", "get_parameters", "list_parameters",
+        "set_parameters", "set_parameters_atomically", "get_type_description",
+    }  # fmt: skip
+
+
+def _message_class(type_name: str) -> Any:
+    import importlib
+
+    package, kind, name = type_name.split("/")
+    return getattr(importlib.import_module(f"{package}.{kind}"), name)
+
+
+def _echo(args: argparse.Namespace) -> int:
+    _apply_domain(args)
+    in_ros2_env()
+    import threading
+
+    import rclpy
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+    topic = args.topic if args.topic.startswith("/") else "/" + args.topic
+    node = _graph_node("cyborg_echo")
+    deadline = time.monotonic() + args.timeout if args.timeout > 0 else None
+    try:
+        types: list[str] = []
+        while not types:  # the topic's type, from its publishers
+            types = dict(node.get_topic_names_and_types()).get(topic, [])
+            if not types:
+                if deadline is not None and time.monotonic() > deadline:
+                    raise CyborgError(f"no publisher on {topic} within {args.timeout:g} s")
+                time.sleep(0.1)
+        cls = _message_class(types[0])
+        latched = any(
+            info.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
+            for info in node.get_publishers_info_by_topic(topic)
+        )
+        qos = QoSProfile(
+            depth=100,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE,
+        )
+        done = threading.Event()
+        seen = 0
+
+        def on_message(msg: Any) -> None:
+            nonlocal seen
+            if done.is_set():
+                return
+            print(_format(msg), flush=True)
+            print("---", flush=True)
+            seen += 1
+            if args.count and seen >= args.count:
+                done.set()
+
+        node.create_subscription(cls, topic, on_message, qos)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        threading.Thread(target=executor.spin, daemon=True).start()
+        print(f"# {topic} [{types[0]}]", file=sys.stderr, flush=True)
+        while not done.wait(0.1):
+            if deadline is not None and time.monotonic() > deadline:
+                break
+        executor.shutdown(timeout_sec=1.0)
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return 0
+
+
+def _format(msg: Any) -> str:
+    try:
+        from rosidl_runtime_py import message_to_yaml
+
+        return str(message_to_yaml(msg)).rstrip()
+    except ImportError:
+        return _plain(msg, "")
+
+
+def _plain(msg: Any, indent: str) -> str:
+    fields = getattr(msg, "get_fields_and_field_types", None)
+    if fields is None:
+        return f"{indent}{msg!r}"
+    lines = []
+    for name in fields():
+        value = getattr(msg, name)
+        if hasattr(value, "get_fields_and_field_types"):
+            lines.append(f"{indent}{name}:")
+            lines.append(_plain(value, indent + "  "))
+        else:
+            shown = list(value) if hasattr(value, "tolist") or isinstance(value, list) else value
+            lines.append(f"{indent}{name}: {shown!r}")
+    return "\n".join(lines)

@@ -1,0 +1,427 @@
+"""Actions on `rclpy.action`, with `cyborg.node.actions` semantics.
+
+The server is rclpy's `ActionServer` driven by `ActionServerCore` (one active
+goal, a newer goal preempts it, a cancel of a pending goal recalls it): rclpy
+accepts every well-formed goal and hands it to the core on the loop; the core's
+decisions are mapped onto ROS 2's goal states:
+
+| core                 | ROS 2 goal state                                  |
+|----------------------|---------------------------------------------------|
+| PENDING              | ACCEPTED                                          |
+| ACTIVE               | EXECUTING (`goal_handle.execute()`)               |
+| PREEMPTING/RECALLING | CANCELING                                         |
+| SUCCEEDED / ABORTED  | SUCCEEDED / ABORTED                               |
+| PREEMPTED / RECALLED | CANCELED (the client tells them apart: was it ever EXECUTING?) |
+| REJECTED             | the goal request is rejected                      |
+
+ROS 2 has no PREEMPTED: a goal preempted by a newer one (not by a cancel
+request) is moved to CANCELING by the server itself, with the goal handle's
+`_update_state(CANCEL_GOAL)` (rclpy has no public call for a server-initiated
+cancel), then CANCELED. The execute callback blocks its executor thread until
+the core's outcome is known (rclpy busy-polls a coroutine callback).
+
+The client is rclpy's `ActionClient`, with its status updates forwarded to the
+`ClientGoal` (so ACTIVE is seen as soon as the server executes), results and
+feedback bridged to the loop, and a goal LOST when the server has been gone for
+`status_timeout` wall seconds. `cancel_all` sends ROS 2's "cancel every goal
+accepted before this stamp" request (an empty goal id with a stamp).
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import threading
+import time
+import uuid
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
+
+from cyborg.middleware.ros2.convert import action_class, from_ros2, to_ros2
+from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.msgs.base import ActionSpec, Message, MessageError
+from cyborg.node.actions import ActionServerCore, ClientGoal, ExecuteCallback, ServerGoal, open_goal
+from cyborg.node.api import ActionClient, ActionServer
+
+if TYPE_CHECKING:
+    from cyborg.middleware.ros2.node import Ros2Node
+
+STATUS_TIMEOUT = 2.0
+"""A client's open goal is LOST after its server has been unreachable this long (wall time)."""
+
+# action_msgs/GoalStatus values
+_UNKNOWN, _ACCEPTED, _EXECUTING, _CANCELING, _SUCCEEDED, _CANCELED, _ABORTED = range(7)
+
+
+class _Goal:
+    """A goal as both sides of the server see it."""
+
+    def __init__(self, handle: Any) -> None:
+        self.handle = handle
+        self.executed = False
+        self.outcome: concurrent.futures.Future[tuple[GoalStatus, Any]] = (
+            concurrent.futures.Future()
+        )
+
+
+class Ros2ActionServer(ActionServer):
+    def __init__(
+        self,
+        node: Ros2Node,
+        name: str,
+        action_type: type[ActionSpec],
+        execute: ExecuteCallback,
+        cancel_by_task: bool,
+    ) -> None:
+        from rclpy.action import ActionServer as RclActionServer
+
+        self.name = name
+        self.action_type = action_type
+        self._node = node
+        self._cls = action_class(action_type)
+        self._closed = False
+        self._goals: dict[str, _Goal] = {}
+        self._lock = threading.Lock()
+        self.core = ActionServerCore(
+            name,
+            action_type,
+            execute,
+            self,
+            lambda coro, task_name: node.spawn(coro, task_name),
+            node.log,
+            cancel_by_task=cancel_by_task,
+        )
+        self._server = RclActionServer(
+            node.rcl,
+            self._cls,
+            name,
+            execute_callback=self._execute,
+            goal_callback=self._on_goal_request,
+            handle_accepted_callback=self._on_accepted,
+            cancel_callback=self._on_cancel_request,
+            callback_group=node.process.reentrant,
+        )
+
+    @property
+    def active_goal(self) -> ServerGoal[Any, Any, Any] | None:
+        return self.core.active
+
+    # -- executor threads ---------------------------------------------------------
+    def _on_goal_request(self, ros_goal: Any) -> Any:
+        from rclpy.action import GoalResponse
+
+        if self._closed:
+            return GoalResponse.REJECT
+        try:
+            from_ros2(ros_goal, self.action_type.Goal)
+        except (MessageError, TypeError, ValueError) as exc:
+            self._node.log.warning("%s: rejected a malformed goal: %s", self.name, exc)
+            return GoalResponse.REJECT
+        return GoalResponse.ACCEPT
+
+    def _on_accepted(self, handle: Any) -> None:
+        goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
+        goal = from_ros2(handle.request, self.action_type.Goal)
+        entry = _Goal(handle)
+        with self._lock:
+            self._goals[goal_id] = entry
+        self._node.call_threadsafe(self.core.receive_goal, goal_id, goal, "", entry)
+
+    def _on_cancel_request(self, handle: Any) -> Any:
+        from rclpy.action import CancelResponse
+
+        goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
+        self._node.call_threadsafe(self.core.receive_cancel, goal_id)
+        return CancelResponse.ACCEPT
+
+    def _execute(self, handle: Any) -> Any:
+        """rclpy's execute callback: wait for the core's outcome, then end the goal so."""
+        goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
+        with self._lock:
+            entry = self._goals.get(goal_id)
+        if entry is None:
+            handle.abort()
+            return self._cls.Result()
+        while True:
+            try:
+                status, result = entry.outcome.result(timeout=1.0)
+                break
+            except concurrent.futures.TimeoutError:
+                if self._closed and not self._node.loop.is_running():
+                    status, result = GoalStatus.ABORTED, self._cls.Result()
+                    break
+        with self._lock:
+            self._goals.pop(goal_id, None)
+        try:
+            if status is GoalStatus.SUCCEEDED:
+                handle.succeed()
+            elif status in (GoalStatus.PREEMPTED, GoalStatus.RECALLED):
+                self._to_canceling(handle)
+                handle.canceled()
+            else:
+                handle.abort()
+        except Exception as exc:  # the goal was ended meanwhile (shutdown)
+            self._node.log.debug("%s: final state not set: %r", self.name, exc)
+        return result
+
+    @staticmethod
+    def _to_canceling(handle: Any) -> None:
+        from rclpy.action.server import GoalEvent
+
+        if handle.status in (_ACCEPTED, _EXECUTING):
+            handle._update_state(GoalEvent.CANCEL_GOAL)
+
+    # -- ServerTransport (the loop) ----------------------------------------------------
+    def send_status(self, goal: ServerGoal[Any, Any, Any]) -> None:
+        entry: _Goal = goal.reply_to
+        try:
+            if goal.status is GoalStatus.ACTIVE and not entry.executed:
+                entry.executed = True
+                entry.handle.execute()
+            elif goal.status is GoalStatus.PREEMPTING and entry.handle.status == _EXECUTING:
+                self._to_canceling(entry.handle)
+        except Exception as exc:
+            self._node.log.debug("%s: status not set: %r", self.name, exc)
+
+    def send_feedback(self, goal: ServerGoal[Any, Any, Any], feedback: Message) -> None:
+        entry: _Goal = goal.reply_to
+        try:
+            entry.handle.publish_feedback(to_ros2(feedback))
+        except (MessageError, TypeError) as exc:
+            self._node.log.warning("%s: feedback not sent: %s", self.name, exc)
+
+    def send_result(self, goal: ServerGoal[Any, Any, Any], result: Message) -> None:
+        entry: _Goal = goal.reply_to
+        try:
+            payload = to_ros2(result)
+        except MessageError as exc:
+            self._node.log.warning("%s: result not converted: %s", self.name, exc)
+            payload = self._cls.Result()
+        if not entry.outcome.done():
+            entry.outcome.set_result((goal.status, payload))
+        if not entry.executed:  # recalled (or refused) before it ran: rclpy still needs
+            entry.executed = True  # the execute callback to give the client its result
+            try:
+                self._to_canceling(entry.handle)
+                entry.handle.execute()
+            except Exception as exc:
+                self._node.log.debug("%s: recall not sent: %r", self.name, exc)
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        self.core.close()
+        # the core aborts the active goal when its task ends; the rclpy server stays
+        # until the process ends so that the client hears the outcome
+
+
+class _Client:
+    """rclpy's ActionClient with its status updates forwarded (one subclass, made lazily)."""
+
+    cls: Any = None
+
+    @classmethod
+    def make(
+        cls, node: Any, action: Any, name: str, on_status: Callable[[Any], None], **kw: Any
+    ) -> Any:
+        if cls.cls is None:
+            from rclpy.action import ActionClient as RclActionClient
+
+            class ForwardingClient(RclActionClient):
+                forward: Callable[[Any], None]
+
+                async def execute(self, taken_data: Any) -> None:
+                    status = taken_data.get("status") if isinstance(taken_data, dict) else None
+                    if status is not None:
+                        self.forward(status)
+                    await super().execute(taken_data)
+
+                def cancel_before(self, stamp: Any) -> None:
+                    """ROS 2's cancel of every goal accepted at or before `stamp`."""
+                    from action_msgs.srv import CancelGoal
+
+                    request = CancelGoal.Request()
+                    request.goal_info.stamp = stamp
+                    from rclpy.task import Future
+
+                    future: Any = Future()
+                    with self._lock:  # as rclpy's own cancel, so the answer is expected
+                        sequence = self._client_handle.send_cancel_request(request)
+                        self._pending_cancel_requests[sequence] = future
+                        future.add_done_callback(self._remove_pending_cancel_request)
+                        self.add_future(future)
+
+            cls.cls = ForwardingClient
+        client = cls.cls(node, action, name, **kw)
+        client.forward = on_status
+        return client
+
+
+class Ros2ActionClient(ActionClient):
+    def __init__(
+        self,
+        node: Ros2Node,
+        name: str,
+        action_type: type[ActionSpec],
+        status_timeout: float = STATUS_TIMEOUT,
+    ) -> None:
+        self.name = name
+        self.action_type = action_type
+        self.status_timeout = status_timeout
+        self._node = node
+        self._closed = False
+        self.goals: dict[str, ClientGoal[Any, Any, Any]] = {}
+        self._by_uuid: dict[bytes, ClientGoal[Any, Any, Any]] = {}
+        self._rcl_handles: dict[str, Any] = {}
+        self._cancel_when_accepted: set[str] = set()
+        self._unreachable_since: float | None = None
+        self._client = _Client.make(
+            node.rcl,
+            action_class(action_type),
+            name,
+            lambda msg: node.call_threadsafe(self._receive_status, msg),
+            callback_group=node.process.reentrant,
+        )
+        self._stop_watchdog = node.ticker.every(min(0.1, status_timeout / 4), self._check_alive)
+
+    @property
+    def server_available(self) -> bool:
+        return not self._closed and bool(self._client.server_is_ready())
+
+    async def wait_for_server(self, timeout: float) -> bool:
+        return await self._node.wait_until(lambda: self.server_available, timeout)
+
+    def send_goal(
+        self,
+        goal: Message,
+        on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
+        on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
+    ) -> ClientGoal[Any, Any, Any]:
+        from unique_identifier_msgs.msg import UUID
+
+        node = self._node
+        handle = open_goal(
+            self.name,
+            self.action_type,
+            goal,
+            node.name,
+            node.clock.now,
+            self._send_cancel,
+            self.goals,
+            on_feedback,
+            on_status,
+        )
+        if self._closed or not self.server_available:
+            del self.goals[handle.goal_id]
+            node.loop.call_soon(handle.lost, f"no action server {self.name}")
+            return handle
+        key = uuid.uuid4().bytes
+        self._by_uuid = {k: v for k, v in self._by_uuid.items() if not v.done}
+        self._by_uuid[key] = handle
+        future = self._client.send_goal_async(
+            to_ros2(goal),
+            feedback_callback=lambda msg: node.call_threadsafe(self._receive_feedback, key, msg),
+            goal_uuid=UUID(uuid=list(key)),
+        )
+        future.add_done_callback(
+            lambda done: node.call_threadsafe(self._receive_goal_response, handle, done)
+        )
+        return handle
+
+    def _send_cancel(self, handle: ClientGoal[Any, Any, Any]) -> None:
+        rcl_handle = self._rcl_handles.get(handle.goal_id)
+        if rcl_handle is None:
+            self._cancel_when_accepted.add(handle.goal_id)  # the answer to the goal is not in
+        elif not self._closed:
+            rcl_handle.cancel_goal_async()
+
+    def cancel_all(self) -> None:
+        if not self._closed:
+            self._client.cancel_before(self._node.rcl.get_clock().now().to_msg())
+
+    # -- the loop ---------------------------------------------------------------------
+    def _receive_goal_response(self, handle: ClientGoal[Any, Any, Any], done: Any) -> None:
+        try:
+            rcl_handle = done.result()
+        except Exception as exc:
+            handle.update_result(GoalStatus.ABORTED, None, f"goal not sent: {exc}")
+            return
+        if rcl_handle is None or not rcl_handle.accepted:
+            handle.update_result(GoalStatus.REJECTED, None, "goal rejected")
+            return
+        self._rcl_handles[handle.goal_id] = rcl_handle
+        rcl_handle.get_result_async().add_done_callback(
+            lambda res: self._node.call_threadsafe(self._receive_result, handle, res)
+        )
+        if handle.goal_id in self._cancel_when_accepted:
+            self._cancel_when_accepted.discard(handle.goal_id)
+            rcl_handle.cancel_goal_async()
+
+    def _receive_status(self, msg: Any) -> None:
+        for status in msg.status_list:
+            handle = self._by_uuid.get(bytes(status.goal_info.goal_id.uuid))
+            if handle is None:
+                continue
+            code = status.status
+            if code == _ACCEPTED:
+                handle.update_status(GoalStatus.PENDING)
+            elif code == _EXECUTING:
+                handle.update_status(GoalStatus.ACTIVE)
+            elif code == _CANCELING:
+                handle.update_status(
+                    GoalStatus.PREEMPTING if handle.was_active else GoalStatus.RECALLING
+                )
+
+    def _receive_result(self, handle: ClientGoal[Any, Any, Any], done: Any) -> None:
+        self._rcl_handles.pop(handle.goal_id, None)
+        self.goals.pop(handle.goal_id, None)
+        try:
+            response = done.result()
+            result = from_ros2(response.result, self.action_type.Result)
+        except Exception as exc:
+            handle.update_result(GoalStatus.ABORTED, None, f"malformed result: {exc}")
+            return
+        code = response.status
+        if code == _SUCCEEDED:
+            status = GoalStatus.SUCCEEDED
+        elif code == _CANCELED:
+            status = GoalStatus.PREEMPTED if handle.was_active else GoalStatus.RECALLED
+        elif code == _ABORTED:
+            status = GoalStatus.ABORTED
+        else:
+            status = GoalStatus.LOST
+        handle.update_result(status, result)
+
+    def _receive_feedback(self, key: bytes, msg: Any) -> None:
+        handle = self._by_uuid.get(key)
+        if handle is None:
+            return
+        try:
+            handle.update_feedback(from_ros2(msg.feedback, self.action_type.Feedback))
+        except (MessageError, TypeError, ValueError) as exc:
+            self._node.log.warning("%s: malformed feedback: %s", self.name, exc)
+
+    def _check_alive(self) -> None:
+        open_goals = [h for h in self.goals.values() if not h.done]
+        now = time.monotonic()
+        if self.server_available:
+            self._unreachable_since = None
+            return
+        if self._unreachable_since is None:
+            self._unreachable_since = now
+        if not open_goals or now - self._unreachable_since <= self.status_timeout:
+            return
+        for handle in open_goals:
+            self.goals.pop(handle.goal_id, None)
+            self._rcl_handles.pop(handle.goal_id, None)
+            handle.lost(f"action server {self.name}: server gone")
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        self._stop_watchdog()
+        try:
+            self._client.destroy()
+        except Exception as exc:
+            self._node.log.debug("%s: client not destroyed: %r", self.name, exc)

@@ -1,0 +1,442 @@
+"""The node API on ROS 2: one process, one rclpy node, one asyncio loop.
+
+`Ros2Process` creates the rclpy context and node once per process and spins a
+`MultiThreadedExecutor` on background threads. Everything rclpy delivers
+(messages, service requests, action traffic, `/clock`) is handed to the loop
+with `call_soon_threadsafe`, so module code runs exactly as on the embedded
+middleware and on ROS 1. Subscriptions share one mutually exclusive callback
+group (messages stay in order); services and actions are reentrant (a handler
+waiting for the loop holds one executor thread, not the executor).
+
+rclpy awaits a coroutine callback by re-running it on every executor
+iteration (a busy loop), so no callback here is a coroutine: a callback that
+must wait for the loop blocks its own thread on a `concurrent.futures.Future`.
+
+Parameters: ROS 2 has no global parameter server. `set_param` sets the value
+in this process, publishes it on the transient-local topic
+`/cyborg/parameters` (JSON, every node follows it and a node that joins late
+gets the values at once) and declares it as a parameter of this rclpy node
+(so `/state_resources` is the controller's parameter `state_resources`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import concurrent.futures
+import contextlib
+import copy
+import json
+import logging
+import random
+import signal
+import threading
+import zlib
+from collections.abc import Callable, Coroutine
+from typing import Any, TypeVar
+
+from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
+from cyborg.middleware.ros2.convert import service_class
+from cyborg.middleware.ros2.qos import CLOCK_TOPIC, PARAMETER_TOPIC, topic_qos
+from cyborg.middleware.ros2.services import Ros2ServiceServer, call_service
+from cyborg.middleware.ros2.topics import Ros2Publisher, Ros2Subscription, SenderNames
+from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
+from cyborg.middleware.wall_ticker import WallTicker
+from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
+from cyborg.node.actions import ExecuteCallback
+from cyborg.node.api import (
+    _MISSING,
+    ActionClient,
+    ActionServer,
+    MessageCallback,
+    Node,
+    Publisher,
+    ServiceServer,
+    Subscription,
+)
+from cyborg.node.names import is_valid_name, resolve
+
+M = TypeVar("M", bound=Message)
+T = TypeVar("T")
+
+EXECUTOR_THREADS = 8
+
+
+class Ros2Unavailable(RuntimeError):
+    """rclpy is not importable here (not the ROS 2 venv), or the node cannot start."""
+
+
+def ros2_installed() -> bool:
+    try:
+        import rclpy.action  # noqa: F401
+        import std_msgs.msg  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def split_name(name: str) -> tuple[str, str]:
+    """'/ns/a/name' -> ('/ns/a', 'name'); 'name' -> ('/', 'name')."""
+    namespace, _, base = name.strip("/").rpartition("/")
+    return "/" + namespace, base
+
+
+class Ros2Node(Node):
+    """The one node of a ROS 2 process."""
+
+    def __init__(self, process: Ros2Process, seed: int) -> None:
+        super().__init__()
+        self.process = process
+        self.rcl = process.rcl
+        self.name = self.rcl.get_fully_qualified_name()
+        self.namespace = self.rcl.get_namespace()
+        self.clock = make_clock(process.loop)
+        self.log = logging.getLogger(f"cyborg.node.{self.name.strip('/').replace('/', '.')}")
+        self.random = random.Random((seed << 32) ^ zlib.crc32(self.name.encode()))
+        self.senders = SenderNames(self.rcl)
+        self._closables: list[Any] = []
+        self._clients: dict[str, Any] = {}
+        self.ticker = WallTicker(self.call_threadsafe)
+        """Wall-time periodic callbacks (liveness checks), on this node's loop."""
+        self._params: dict[str, Any] = {}
+        self._params_lock = threading.Lock()
+        self._param_pub = self.rcl.create_publisher(
+            _string_class(), PARAMETER_TOPIC, topic_qos(PARAMETER_TOPIC, publisher=True)
+        )
+        self._param_sub = self.rcl.create_subscription(
+            _string_class(),
+            PARAMETER_TOPIC,
+            self._on_param,
+            topic_qos(PARAMETER_TOPIC, publisher=False),
+            callback_group=process.in_order,
+        )
+
+    @property
+    def loop(self) -> asyncio.AbstractEventLoop:
+        return self.process.loop
+
+    # -- threads ------------------------------------------------------------
+    def call_threadsafe(self, callback: Callable[..., Any], *args: Any) -> None:
+        """Run `callback(*args)` on the loop, from any thread; dropped once the loop closed."""
+        try:
+            self.loop.call_soon_threadsafe(self._guarded_call, callback, args)
+        except RuntimeError:
+            pass  # the loop is closed: the process is ending
+
+    def _guarded_call(self, callback: Callable[..., Any], args: tuple[Any, ...]) -> None:
+        if self._closed:
+            return
+        try:
+            callback(*args)
+        except Exception:
+            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
+
+    def wait_on_loop(self, coro: Coroutine[Any, Any, T], timeout: float) -> T:
+        """From an executor thread: run `coro` on the loop and block for its result."""
+        future = asyncio.run_coroutine_threadsafe(coro, self.loop)
+        try:
+            return future.result(timeout)
+        except concurrent.futures.TimeoutError:
+            future.cancel()
+            raise
+
+    async def bridge(self, rcl_future: Any) -> Any:
+        """Await an rclpy future on the loop."""
+        future: asyncio.Future[Any] = self.loop.create_future()
+
+        def settle(done: Any) -> None:
+            if future.done():
+                return
+            if done.cancelled():
+                future.cancel()
+                return
+            exc = done.exception()
+            if exc is not None:
+                future.set_exception(exc)
+            else:
+                future.set_result(done.result())
+
+        def on_done(done: Any) -> None:  # an executor thread
+            with contextlib.suppress(RuntimeError):
+                self.loop.call_soon_threadsafe(settle, done)
+
+        rcl_future.add_done_callback(on_done)
+        return await future
+
+    # -- names ----------------------------------------------------------------
+    def resolve(self, name: str) -> str:
+        resolved = resolve(name, self.name, self.namespace)
+        if not is_valid_name(resolved):
+            raise ValueError(f"invalid graph name {name!r}")
+        return resolved
+
+    def _keep(self, thing: T) -> T:
+        self._closables.append(thing)
+        return thing
+
+    # -- node API ---------------------------------------------------------------
+    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
+        return self._keep(Ros2Publisher(self, self.resolve(topic), msg_type, latch))
+
+    def subscribe(
+        self,
+        topic: str,
+        msg_type: type[M],
+        callback: MessageCallback[M],
+        *,
+        queue_size: int = 100,
+    ) -> Subscription:
+        return self._keep(
+            Ros2Subscription(self, self.resolve(topic), msg_type, callback, queue_size)
+        )
+
+    def serve(
+        self, name: str, srv_type: type[ServiceSpec], handler: Callable[[Any], Any]
+    ) -> ServiceServer:
+        return self._keep(Ros2ServiceServer(self, self.resolve(name), srv_type, handler))
+
+    def service_client(self, name: str, srv_type: type[ServiceSpec]) -> Any:
+        """One rclpy client per service name, kept for the node's life."""
+        client = self._clients.get(name)
+        if client is None:
+            client = self.rcl.create_client(
+                service_class(srv_type), name, callback_group=self.process.reentrant
+            )
+            self._clients[name] = client
+        return client
+
+    async def call(
+        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
+    ) -> Any:
+        return await call_service(self, self.resolve(name), srv_type, request, timeout)
+
+    def action_server(
+        self,
+        name: str,
+        action_type: type[ActionSpec],
+        execute: ExecuteCallback,
+        *,
+        cancel_by_task: bool = True,
+    ) -> ActionServer:
+        server = Ros2ActionServer(self, self.resolve(name), action_type, execute, cancel_by_task)
+        return self._keep(server)
+
+    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
+        return self._keep(Ros2ActionClient(self, self.resolve(name), action_type))
+
+    # -- parameters ---------------------------------------------------------------
+    def get_param(self, name: str, default: Any = _MISSING) -> Any:
+        resolved = self.resolve(name)
+        with self._params_lock:
+            if resolved in self._params:
+                return copy.deepcopy(self._params[resolved])
+        if default is _MISSING:
+            raise KeyError(resolved)
+        return default
+
+    def set_param(self, name: str, value: Any) -> None:
+        resolved = self.resolve(name)
+        text = json.dumps({"name": resolved, "value": value, "origin": self.name})
+        with self._params_lock:
+            self._params[resolved] = copy.deepcopy(value)
+        self._param_pub.publish(_string_class()(data=text))
+        self._declare(resolved, json.dumps(value))
+
+    def delete_param(self, name: str) -> None:
+        resolved = self.resolve(name)
+        with self._params_lock:
+            self._params.pop(resolved, None)
+        text = json.dumps({"name": resolved, "deleted": True, "origin": self.name})
+        self._param_pub.publish(_string_class()(data=text))
+
+    def _declare(self, resolved: str, text: str) -> None:
+        """The value as a parameter of this rclpy node (`/state_resources` -> `state_resources`)."""
+        from rclpy.parameter import Parameter
+
+        local = resolved.strip("/").replace("/", ".")
+        try:
+            if self.rcl.has_parameter(local):
+                self.rcl.set_parameters([Parameter(local, Parameter.Type.STRING, text)])
+            else:
+                self.rcl.declare_parameter(local, text)
+        except Exception as exc:  # a name ROS 2 does not allow: the topic still carries it
+            self.log.debug("parameter %s not declared: %r", local, exc)
+
+    def _on_param(self, msg: Any) -> None:  # an executor thread
+        try:
+            data = json.loads(msg.data)
+            name = str(data["name"])
+        except (ValueError, KeyError, TypeError):
+            self.log.warning("ignored a malformed parameter message")
+            return
+        if data.get("origin") == self.name:
+            return  # our own, applied when we set it
+        with self._params_lock:
+            if data.get("deleted"):
+                self._params.pop(name, None)
+            else:
+                self._params[name] = data.get("value")
+
+    def _close_transport(self) -> None:
+        self.ticker.stop()
+        for thing in reversed(self._closables):
+            try:
+                thing.close()
+            except Exception as exc:  # rclpy may already be shutting down
+                self.log.debug("close of %r failed: %r", thing, exc)
+        self._closables.clear()
+
+
+def _string_class() -> Any:
+    from std_msgs.msg import String
+
+    return String
+
+
+class Ros2Process:
+    """rclpy's node for this process, its executor threads and the asyncio loop.
+
+    `sim_time=True` follows `/clock` (and sets the node's `use_sim_time`); False or
+    None is wall time (ROS 2 has no global `use_sim_time`: the launcher passes it).
+    """
+
+    def __init__(
+        self,
+        node_name: str,
+        *,
+        sim_time: bool | None = None,
+        seed: int = 0,
+        clock_timeout: float = 30.0,
+        domain_id: int | None = None,
+    ) -> None:
+        if not ros2_installed():
+            raise Ros2Unavailable(
+                "ROS 2 (rclpy) is not installed in this Python: run `cyborg ros2 setup` and use "
+                "its interpreter (see docs/ros2.md)"
+            )
+        import rclpy
+        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.parameter import Parameter
+
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
+        namespace, base = split_name(node_name)
+        simulated = bool(sim_time)
+        try:
+            self.rcl = rclpy.create_node(
+                base,
+                namespace=namespace,
+                context=self.context,
+                parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, simulated)],
+                start_parameter_services=True,
+            )
+        except Exception as exc:
+            self.context.try_shutdown()
+            raise Ros2Unavailable(f"cannot create the ROS 2 node {node_name!r}: {exc}") from exc
+        self.node_name = self.rcl.get_fully_qualified_name()
+        self.in_order = MutuallyExclusiveCallbackGroup()
+        self.reentrant = ReentrantCallbackGroup()
+        self.loop: asyncio.AbstractEventLoop
+        if simulated:
+            loop = SimTimeLoop()
+            self.loop = loop
+            self._follow_clock(loop)
+        else:
+            self.loop = asyncio.new_event_loop()
+        self.executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS, context=self.context)
+        self.executor.add_node(self.rcl)
+        self._spinner = threading.Thread(target=self._spin, name="rclpy executor", daemon=True)
+        self._spinner.start()
+        if simulated and not loop.ticking.wait(clock_timeout):
+            self._stop_rclpy()
+            # starting at time 0 and jumping to the first stamp later would make every
+            # periodic timer race through the ticks in between: refuse instead
+            raise Ros2Unavailable(
+                f"use_sim_time is set but nothing published /clock within "
+                f"{clock_timeout:.0f} s (start `cyborg ros2 clock` or a simulator)"
+            )
+        self.node = Ros2Node(self, seed)
+        self._stopping = False
+
+    def _follow_clock(self, loop: SimTimeLoop) -> None:
+        from rosgraph_msgs.msg import Clock as ClockMsg
+
+        def on_clock(msg: Any) -> None:
+            loop.advance(float(msg.clock.sec) + float(msg.clock.nanosec) * 1e-9)
+
+        self._clock_sub = self.rcl.create_subscription(
+            ClockMsg,
+            CLOCK_TOPIC,
+            on_clock,
+            topic_qos(CLOCK_TOPIC, publisher=False),
+            callback_group=self.in_order,
+        )
+
+    def _spin(self) -> None:
+        from rclpy.executors import ExternalShutdownException
+
+        with contextlib.suppress(ExternalShutdownException, Exception):
+            self.executor.spin()
+
+    @property
+    def simulated(self) -> bool:
+        return isinstance(self.loop, SimTimeLoop)
+
+    def run(self, coro: Coroutine[Any, Any, T]) -> T:
+        return self.loop.run_until_complete(coro)
+
+    def run_for(self, seconds: float) -> None:
+        self.loop.run_until_complete(asyncio.sleep(seconds))
+
+    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
+        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
+
+    def run_forever(self) -> None:
+        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+                self.loop.add_signal_handler(sig, self.stop)
+        try:
+            self.loop.run_forever()
+        finally:
+            self.shutdown()
+
+    def stop(self) -> None:
+        self.loop.call_soon_threadsafe(self.loop.stop)
+
+    def _stop_rclpy(self) -> None:
+        with contextlib.suppress(Exception):
+            self.executor.shutdown(timeout_sec=2.0)
+        with contextlib.suppress(Exception):
+            self.rcl.destroy_node()
+        with contextlib.suppress(Exception):
+            self.context.try_shutdown()
+        self._spinner.join(timeout=2.0)
+
+    def shutdown(self) -> None:
+        """Close the node, let cancellations run, stop rclpy and close the loop."""
+        if self._stopping:
+            return
+        self._stopping = True
+        self.node.shutdown()
+        if not self.loop.is_running():
+            for _ in range(2):  # tasks started while others were cancelled get a second round
+                pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
+                for task in pending:
+                    task.cancel()
+                if pending:
+                    self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+            # let final results and statuses leave before the node goes
+            self.loop.run_until_complete(asyncio.sleep(0.05))
+        self._stop_rclpy()
+        if not self.loop.is_running():
+            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
+            self.loop.close()
+
+
+def _no_signals() -> Any:
+    """rclpy must not install its own SIGINT handler: the loop handles signals."""
+    from rclpy.signals import SignalHandlerOptions
+
+    return SignalHandlerOptions.NO

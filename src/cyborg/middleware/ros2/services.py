@@ -1,0 +1,86 @@
+"""Services over rclpy, with handlers run on the node's asyncio loop.
+
+A request arrives on the executor's thread; the handler runs on the loop and
+the rclpy callback (reentrant) blocks its executor thread until the answer
+comes, so the other executor threads keep serving meanwhile. A call is sent
+from the loop and its rclpy future is bridged back to the loop, bounded by the
+caller's timeout.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import inspect
+from typing import TYPE_CHECKING, Any
+
+from cyborg.middleware.ros2.convert import from_ros2, service_class, to_ros2
+from cyborg.msgs.base import Message, MessageError, ServiceSpec
+from cyborg.node.api import ServiceError, ServiceServer, ServiceUnavailable
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from cyborg.middleware.ros2.node import Ros2Node
+
+HANDLER_TIMEOUT = 30.0
+"""Longest a service handler may take before the request is answered as failed."""
+
+
+class Ros2ServiceServer(ServiceServer):
+    def __init__(
+        self,
+        node: Ros2Node,
+        name: str,
+        srv_type: type[ServiceSpec],
+        handler: Callable[[Any], Any],
+    ) -> None:
+        self.name = name
+        self.srv_type = srv_type
+        self._node = node
+        self._handler = handler
+        self._service = node.rcl.create_service(
+            service_class(srv_type), name, self._on_request, callback_group=node.process.reentrant
+        )
+
+    async def _answer(self, request: Message) -> Message:
+        out = self._handler(request)
+        if inspect.isawaitable(out):
+            out = await out
+        if not isinstance(out, self.srv_type.Response):
+            raise ServiceError(f"handler returned {type(out).__name__}")
+        return out
+
+    def _on_request(self, ros_request: Any, ros_response: Any) -> Any:  # an executor thread
+        try:
+            request = from_ros2(ros_request, self.srv_type.Request)
+            response = self._node.wait_on_loop(self._answer(request), HANDLER_TIMEOUT)
+            return to_ros2(response)
+        except Exception as exc:
+            # ROS 2 services have no error reply: the caller gets the empty response
+            self._node.log.error("service %s failed: %r", self.name, exc)
+            return ros_response
+
+    def close(self) -> None:
+        self._node.rcl.destroy_service(self._service)
+
+
+async def call_service(
+    node: Ros2Node, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float
+) -> Any:
+    """Call `name` and convert the answer; ServiceUnavailable / ServiceError on failure."""
+    if not isinstance(request, srv_type.Request):
+        raise MessageError(f"{name} takes {srv_type.Request._type} requests")
+    client = node.service_client(name, srv_type)
+    if not await node.wait_until(client.service_is_ready, timeout, poll=0.01):
+        raise ServiceUnavailable(f"service {name} is not available")
+    future = client.call_async(to_ros2(request))
+    try:
+        answer = await asyncio.wait_for(node.bridge(future), timeout + 1.0)
+    except TimeoutError as exc:
+        raise ServiceError(f"service {name} timed out") from exc
+    except Exception as exc:
+        raise ServiceError(f"service {name} failed: {exc}") from exc
+    try:
+        return from_ros2(answer, srv_type.Response)
+    except MessageError as exc:
+        raise ServiceError(f"service {name} returned a malformed answer: {exc}") from exc

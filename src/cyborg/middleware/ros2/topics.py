@@ -1,0 +1,156 @@
+"""Topics over rclpy: publishers, and subscriptions delivered on the node's asyncio loop.
+
+rclpy calls a subscription callback that takes two parameters with a
+`MessageInfo` dict whose `publisher_gid` identifies the writer; the graph
+(`get_publishers_info_by_topic`) maps endpoint gids to node names, which is the
+sender the gatekeepers check. Messages are handed to the loop through a bounded
+queue (oldest dropped, counted) and one `call_soon_threadsafe` per batch, as on
+ROS 1.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections import deque
+from typing import TYPE_CHECKING, Any, TypeVar
+
+from cyborg.middleware.ros2.convert import from_ros2, ros2_class, to_ros2
+from cyborg.middleware.ros2.qos import topic_qos
+from cyborg.msgs.base import Message, MessageError
+from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
+
+if TYPE_CHECKING:
+    from cyborg.middleware.ros2.node import Ros2Node
+
+M = TypeVar("M", bound=Message)
+
+
+class SenderNames:
+    """Publisher gid -> fully qualified node name, from the graph, cached per topic."""
+
+    def __init__(self, rcl_node: Any) -> None:
+        self._node = rcl_node
+        self._names: dict[bytes, str] = {}
+        self._lock = threading.Lock()
+
+    def name_of(self, topic: str, gid: bytes) -> str:
+        with self._lock:
+            name = self._names.get(gid)
+        if name is not None:
+            return name
+        found: dict[bytes, str] = {}
+        for info in self._node.get_publishers_info_by_topic(topic):
+            namespace = info.node_namespace.rstrip("/")
+            found[bytes(info.endpoint_gid)] = f"{namespace}/{info.node_name}"
+        with self._lock:
+            self._names.update(found)
+            return self._names.get(gid, "")
+
+
+def gid_of(info: Any) -> bytes:
+    gid = info.get("publisher_gid") if isinstance(info, dict) else None
+    if not gid:
+        return b""
+    data = gid.get("data", b"") if isinstance(gid, dict) else gid
+    return bytes(data)
+
+
+class Ros2Publisher(Publisher[M]):
+    def __init__(self, node: Ros2Node, topic: str, msg_type: type[M], latch: bool) -> None:
+        self.topic = topic
+        self.msg_type = msg_type
+        self._node = node
+        qos = topic_qos(topic, latch=latch, publisher=True)
+        self._pub = node.rcl.create_publisher(ros2_class(msg_type._type), topic, qos)
+        self._closed = False
+
+    def publish(self, msg: M) -> None:
+        if self._closed or self._node.closed:
+            raise RuntimeError(f"publisher on {self.topic} is closed")
+        if not isinstance(msg, self.msg_type):
+            raise MessageError(
+                f"{self.topic} carries {self.msg_type._type}, not {type(msg).__name__}"
+            )
+        self._pub.publish(to_ros2(msg))
+
+    def subscriber_count(self) -> int:
+        return int(self._pub.get_subscription_count())
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._node.rcl.destroy_publisher(self._pub)
+
+
+class Ros2Subscription(Subscription):
+    def __init__(
+        self,
+        node: Ros2Node,
+        topic: str,
+        msg_type: type[Message],
+        callback: MessageCallback[Any],
+        queue_size: int,
+    ) -> None:
+        self.topic = topic
+        self._node = node
+        self._msg_type = msg_type
+        self._callback = callback
+        self._queue_size = max(1, queue_size)
+        self._queue: deque[tuple[Message, MessageInfo]] = deque()
+        self._lock = threading.Lock()
+        self._scheduled = False
+        self._dropped = 0
+        self._closed = False
+        qos = topic_qos(topic, depth=self._queue_size, publisher=False)
+        self._sub = node.rcl.create_subscription(
+            ros2_class(msg_type._type),
+            topic,
+            self._on_ros,
+            qos,
+            callback_group=node.process.in_order,
+        )
+
+    @property
+    def dropped(self) -> int:
+        return self._dropped
+
+    def _on_ros(self, ros_msg: Any, ros_info: Any) -> None:  # the executor's thread
+        if self._closed:
+            return
+        try:
+            msg = from_ros2(ros_msg, self._msg_type)
+        except (MessageError, TypeError, ValueError) as exc:
+            self._node.log.warning("%s: dropped a malformed message: %s", self.topic, exc)
+            return
+        sender = self._node.senders.name_of(self.topic, gid_of(ros_info))
+        info = MessageInfo(sender, self.topic, self._node.clock.now())
+        with self._lock:
+            if len(self._queue) >= self._queue_size:
+                self._queue.popleft()
+                self._dropped += 1
+                if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
+                    self._node.log.warning(
+                        "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
+                    )
+            self._queue.append((msg, info))
+            if self._scheduled:
+                return
+            self._scheduled = True
+        self._node.call_threadsafe(self._drain)
+
+    def _drain(self) -> None:  # the loop
+        with self._lock:
+            batch = list(self._queue)
+            self._queue.clear()
+            self._scheduled = False
+        for msg, info in batch:
+            if self._closed:
+                return
+            self._node.run_callback(self._callback, msg, info)
+
+    def close(self) -> None:
+        if not self._closed:
+            self._closed = True
+            self._node.rcl.destroy_subscription(self._sub)
+            with self._lock:
+                self._queue.clear()

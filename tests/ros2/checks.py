@@ -1,0 +1,177 @@
+"""Checks of the ROS 2 adapter run as a ROS 2 node (`checks.py CHECK`) against `peers.py echo`.
+
+Each prints one line per observation ("KEY value") for the test to judge, and exits 0.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from typing import Any
+
+
+def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
+    from cyborg.middleware.ros2.node import Ros2Process
+
+    return Ros2Process(name, sim_time=sim_time)
+
+
+def _wait_peer(process: Any, timeout: float = 30.0) -> None:
+    names = lambda: {n for n, _ in process.node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    if not process.run_until(lambda: "cyborg_peer" in names(), timeout, poll=0.05):
+        raise SystemExit("the peer did not come up")
+
+
+def say(key: str, value: object) -> None:
+    print(key, value, flush=True)
+
+
+def topics() -> None:
+    from cyborg.msgs.std_msgs import String
+
+    process = _process()
+    node = process.node
+    got: list[tuple[str, str]] = []
+    node.subscribe("/peer/out", String, lambda m, i: got.append((m.data, i.sender)))
+    pub = node.publisher("/peer/in", String)
+    _wait_peer(process)
+    process.run_until(lambda: pub.subscriber_count() > 0, 20, poll=0.05)
+    deadline = time.monotonic() + 20
+    while not got and time.monotonic() < deadline:
+        pub.publish(String("hi"))
+        process.run_until(lambda: bool(got), 0.5, poll=0.01)
+    data, sender = got[0] if got else ("", "")
+    say("ECHO", data)
+    say("SENDER", sender)
+    process.shutdown()
+
+
+def services() -> None:
+    from cyborg.msgs.cyborg_controller import EmotionalStateService, EmotionalStateServiceRequest
+    from cyborg.node.api import ServiceUnavailable
+
+    process = _process()
+    node = process.node
+    _wait_peer(process)
+    answer = process.run(node.call("/peer/srv", EmotionalStateService,
+                                   EmotionalStateServiceRequest("x"), timeout=20))  # fmt: skip
+    say("ANSWER", f"{answer.emotional_state} {answer.current_pleasure} {answer.current_arousal}")
+    failed = process.run(node.call("/peer/srv", EmotionalStateService,
+                                   EmotionalStateServiceRequest("fail"), timeout=10))  # fmt: skip
+    say("FAILED", repr(failed.emotional_state))
+    try:
+        process.run(node.call("/nobody/srv", EmotionalStateService,
+                              EmotionalStateServiceRequest("x"), timeout=1.0))  # fmt: skip
+        say("MISSING", "answered")
+    except ServiceUnavailable as exc:
+        say("MISSING", f"unavailable: {exc}")
+    process.shutdown()
+
+
+def actions() -> None:
+    from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineGoal
+
+    process = _process()
+    node = process.node
+    _wait_peer(process)
+    client = node.action_client("/peer/act", StateMachineAction)
+    say("SERVER", process.run(client.wait_for_server(20)))
+
+    def goal(seconds: float) -> StateMachineGoal:
+        return StateMachineGoal("", str(seconds), "s", "EXECUTE")
+
+    feedback: list[Any] = []
+    done = client.send_goal(goal(1.5), on_feedback=lambda g, f: feedback.append(f))
+    process.run(done.wait_done(20))
+    result = done.result
+    message = getattr(result, "message", "")
+    say("SUCCEEDED", f"{done.status.name} {message} feedback={len(feedback)}")
+
+    first = client.send_goal(goal(60))
+    say("FIRST_ACTIVE", process.run(first.wait_active(10)))
+    second = client.send_goal(goal(60))
+    say("SECOND_ACTIVE", process.run(second.wait_active(10)))
+    process.run(first.wait_done(10))
+    say("FIRST", first.status.name)
+    second.cancel()
+    process.run(second.wait_done(10))
+    say("CANCELED", second.status.name)
+
+    third = client.send_goal(goal(60))
+    process.run(third.wait_active(10))
+    client.cancel_all()
+    process.run(third.wait_done(10))
+    say("CANCEL_ALL", third.status.name)
+    process.shutdown()
+
+
+def sim_time() -> None:
+    from cyborg.msgs.cyborg_controller import EmotionalStateService, EmotionalStateServiceRequest
+
+    process = _process(sim_time=True)
+    node = process.node
+    _wait_peer(process)
+    say("OURS", f"{node.now():.1f}")
+    answer = process.run(node.call("/peer/now", EmotionalStateService,
+                                   EmotionalStateServiceRequest(""), timeout=20))  # fmt: skip
+    say("PEER", f"{float(answer.emotional_state):.1f}")
+    before = node.now()
+    wall = time.monotonic()
+    process.run_for(2.0)
+    say("RATE", f"{(node.now() - before) / (time.monotonic() - wall):.1f}")
+    process.shutdown()
+
+
+def parameters() -> None:
+    from rclpy.parameter_client import AsyncParameterClient
+
+    process = _process()
+    node = process.node
+    _wait_peer(process)
+    process.run_until(lambda: node.get_param("/state_resources", None) is not None, 20, poll=0.05)
+    say("SEEN", node.get_param("/state_resources", None))
+    client = AsyncParameterClient(node.rcl, "/cyborg_peer")
+    process.run_until(lambda: client.services_are_ready(), 20, poll=0.05)
+    values = process.run(node.bridge(client.get_parameters(["state_resources"])))
+    say("DECLARED", values.values[0].string_value)
+    node.set_param("/mine", [1, 2])
+    say("MINE", node.get_param("/mine"))
+    process.shutdown()
+
+
+def gatekeeper() -> None:
+    """As the controller: `allowed_talker` holds the speaker, `other_talker` does not."""
+    from cyborg.controller import topics
+    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = _process("cyborg_controller")
+    node = process.node
+    heard: list[str] = []
+    node.subscribe(SPEAK_TOPIC, String, lambda m, i: heard.append(m.data))
+    state = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
+    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    wanted = {"cyborg_gatekeeper_speaker", "allowed_talker", "other_talker"}
+    if not process.run_until(lambda: wanted <= names(), 60, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - names()}")
+    process.run_until(lambda: node.rcl.count_publishers(SPEAK_TOPIC) > 0, 30, poll=0.05)
+    node.set_param(topics.STATE_RESOURCES, {"speaker": ["allowed_talker"]})
+    state.publish(SystemState("go", "idle", "talking"))
+    process.run_until(lambda: "from allowed" in heard, 30, poll=0.05)
+    process.run_for(3.0)  # both talkers publish twice a second meanwhile
+    say("HEARD", sorted(set(heard)))
+    say("COUNT", len(heard))
+    say("INPUT_PUBLISHERS", node.rcl.count_publishers(SAY_TOPIC))
+    process.shutdown()
+
+
+if __name__ == "__main__":
+    {
+        "topics": topics,
+        "services": services,
+        "actions": actions,
+        "sim_time": sim_time,
+        "parameters": parameters,
+        "gatekeeper": gatekeeper,
+    }[sys.argv[1]]()

@@ -1,0 +1,78 @@
+"""The node API on ROS 2 between processes, in a private network namespace.
+
+A peer (`peers.py echo`, our adapter) runs beside a check (`checks.py`, our adapter too),
+both with the ROS 2 env's interpreter; the test judges what the check observed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+from tests.ros2.netns import Namespace, namespace, python_argv
+
+
+@pytest.fixture
+def netns(tmp_path: Path) -> Iterator[Namespace]:
+    yield from namespace(tmp_path)
+
+
+pytestmark = pytest.mark.timeout(180)
+
+
+def _observed(ns: Namespace, check: str, *peer_flags: str) -> dict[str, str]:
+    ns.start(python_argv("peers.py", "echo", *peer_flags), "peer.log")
+    run = ns.run(python_argv("checks.py", check), timeout=150)
+    assert run.returncode == 0, run.stderr[-3000:] + ns.output("peer.log")[-2000:]
+    seen: dict[str, str] = {}
+    for line in run.stdout.splitlines():
+        key, _, value = line.partition(" ")
+        seen[key] = value
+    return seen
+
+
+def test_a_subscriber_learns_which_node_published(netns: Namespace) -> None:
+    seen = _observed(netns, "topics")
+    assert seen["ECHO"] == "/cyborg_check|hi"  # the peer saw us as the sender
+    assert seen["SENDER"] == "/cyborg_peer"  # and we see the peer
+
+
+def test_services_answer_and_a_missing_one_is_unavailable(netns: Namespace) -> None:
+    seen = _observed(netns, "services")
+    assert seen["ANSWER"] == "echo:x 0.25 -0.5"
+    assert seen["FAILED"] == "''"  # ROS 2 has no error reply: the empty response
+    assert seen["MISSING"].startswith("unavailable")
+
+
+def test_actions_succeed_are_preempted_and_canceled(netns: Namespace) -> None:
+    seen = _observed(netns, "actions")
+    assert seen["SERVER"] == "True"
+    status, message, feedback = seen["SUCCEEDED"].split(" ", 2)
+    assert (status, message) == ("SUCCEEDED", "after")  # "after 1.5": split at the first space
+    assert int(feedback.rsplit("=", 1)[1]) >= 1
+    assert seen["FIRST_ACTIVE"] == "True"
+    assert seen["SECOND_ACTIVE"] == "True"
+    assert seen["FIRST"] == "PREEMPTED"  # a newer goal preempts the active one
+    assert seen["CANCELED"] == "PREEMPTED"  # cancel of an active goal
+    assert seen["CANCEL_ALL"] == "PREEMPTED"
+
+
+def test_nodes_follow_the_simulated_clock(netns: Namespace) -> None:
+    from tests.ros2.netns import cyborg_argv
+
+    netns.start(cyborg_argv("ros2", "clock", "--start", "1000000000", "--speed", "5"), "clock.log")
+    seen = _observed(netns, "sim_time", "--sim-time")
+    assert 1_000_000_000 <= float(seen["OURS"]) < 1_000_000_600
+    assert abs(float(seen["PEER"]) - float(seen["OURS"])) < 60
+    assert 3.0 < float(seen["RATE"]) < 7.0  # five simulated seconds per wall second
+
+
+def test_parameters_reach_late_joiners_and_are_the_setters_ros2_parameters(
+    netns: Namespace,
+) -> None:
+    seen = _observed(netns, "parameters")
+    assert seen["SEEN"] == "{'speech': ['cyborg_peer']}"
+    assert seen["DECLARED"] == '{"speech": ["cyborg_peer"]}'
+    assert seen["MINE"] == "[1, 2]"
