@@ -1,0 +1,3 @@
+float32 delta_pleasure
+float32 delta_arousal
+float32 delta_dominance

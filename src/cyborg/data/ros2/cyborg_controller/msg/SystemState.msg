@@ -1,0 +1,3 @@
+string event
+string from_system_state
+string to_system_state
