@@ -29,6 +29,10 @@ def register(subparsers: Any) -> None:
     )
     setup.set_defaults(func=_setup)
 
+    from cyborg.cli.ros2_system_commands import register_into
+
+    register_into(sub)  # up, node, clock, list, echo
+
 
 def _setup(args: argparse.Namespace) -> int:
     from cyborg import ros2env

@@ -34,12 +34,9 @@ def ros2_python() -> str:
     explicit = os.environ.get("CYBORG_ROS2_PYTHON")
     if explicit:
         return explicit
-    try:
-        from cyborg import ros2env  # type: ignore[attr-defined]
+    from cyborg import ros2env
 
-        return str(ros2env.python())
-    except (ImportError, AttributeError):
-        return sys.executable
+    return str(ros2env.python())
 
 
 def rclpy_here() -> bool:

@@ -236,7 +236,7 @@ class _Client:
                         self.forward(status)
                     await super().execute(taken_data)
 
-                def cancel_before(self, stamp: Any) -> None:
+                def cancel_before(self, stamp: Any) -> Any:
                     """ROS 2's cancel of every goal accepted at or before `stamp`."""
                     from action_msgs.srv import CancelGoal
 
@@ -250,6 +250,7 @@ class _Client:
                         self._pending_cancel_requests[sequence] = future
                         future.add_done_callback(self._remove_pending_cancel_request)
                         self.add_future(future)
+                    return future
 
             cls.cls = ForwardingClient
         client = cls.cls(node, action, name, **kw)
@@ -275,6 +276,11 @@ class Ros2ActionClient(ActionClient):
         self._rcl_handles: dict[str, Any] = {}
         self._cancel_when_accepted: set[str] = set()
         self._unreachable_since: float | None = None
+        self._cancel_stamp: Any = None
+        """A cancel-all not sent yet (no server then)."""
+        self._cancel_sent_at: float | None = None
+        """When the cancel-all in flight was sent (wall); goals wait for its answer."""
+        self._deferred: list[tuple[ClientGoal[Any, Any, Any], Any]] = []
         self._client = _Client.make(
             node.rcl,
             action_class(action_type),
@@ -297,8 +303,6 @@ class Ros2ActionClient(ActionClient):
         on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
         on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
     ) -> ClientGoal[Any, Any, Any]:
-        from unique_identifier_msgs.msg import UUID
-
         node = self._node
         handle = open_goal(
             self.name,
@@ -315,18 +319,28 @@ class Ros2ActionClient(ActionClient):
             del self.goals[handle.goal_id]
             node.loop.call_soon(handle.lost, f"no action server {self.name}")
             return handle
+        self._flush_cancel_all()
+        if self._cancel_sent_at is not None:  # a cancel-all goes first: it must not hit this
+            self._deferred.append((handle, to_ros2(goal)))
+        else:
+            self._send(handle, to_ros2(goal))
+        return handle
+
+    def _send(self, handle: ClientGoal[Any, Any, Any], ros_goal: Any) -> None:
+        from unique_identifier_msgs.msg import UUID
+
+        node = self._node
         key = uuid.uuid4().bytes
         self._by_uuid = {k: v for k, v in self._by_uuid.items() if not v.done}
         self._by_uuid[key] = handle
         future = self._client.send_goal_async(
-            to_ros2(goal),
+            ros_goal,
             feedback_callback=lambda msg: node.call_threadsafe(self._receive_feedback, key, msg),
             goal_uuid=UUID(uuid=list(key)),
         )
         future.add_done_callback(
             lambda done: node.call_threadsafe(self._receive_goal_response, handle, done)
         )
-        return handle
 
     def _send_cancel(self, handle: ClientGoal[Any, Any, Any]) -> None:
         rcl_handle = self._rcl_handles.get(handle.goal_id)
@@ -336,8 +350,27 @@ class Ros2ActionClient(ActionClient):
             rcl_handle.cancel_goal_async()
 
     def cancel_all(self) -> None:
+        """ROS 2's cancel of every goal accepted before now. A restarted controller calls
+        this before the server is discovered: it is kept and sent once the server is there,
+        and goals sent meanwhile wait for its answer (else it could cancel them too)."""
         if not self._closed:
-            self._client.cancel_before(self._node.rcl.get_clock().now().to_msg())
+            self._cancel_stamp = self._node.rcl.get_clock().now().to_msg()
+            self._flush_cancel_all()
+
+    def _flush_cancel_all(self) -> None:
+        if self._cancel_stamp is None or self._closed or not self.server_available:
+            return
+        stamp, self._cancel_stamp = self._cancel_stamp, None
+        self._cancel_sent_at = time.monotonic()
+        future = self._client.cancel_before(stamp)
+        future.add_done_callback(lambda _f: self._node.call_threadsafe(self._cancel_all_done))
+
+    def _cancel_all_done(self) -> None:
+        self._cancel_sent_at = None
+        deferred, self._deferred = self._deferred, []
+        for handle, ros_goal in deferred:
+            if not handle.done and not self._closed:
+                self._send(handle, ros_goal)
 
     # -- the loop ---------------------------------------------------------------------
     def _receive_goal_response(self, handle: ClientGoal[Any, Any, Any], done: Any) -> None:
@@ -402,8 +435,12 @@ class Ros2ActionClient(ActionClient):
             self._node.log.warning("%s: malformed feedback: %s", self.name, exc)
 
     def _check_alive(self) -> None:
-        open_goals = [h for h in self.goals.values() if not h.done]
         now = time.monotonic()
+        self._flush_cancel_all()
+        if self._cancel_sent_at is not None and now - self._cancel_sent_at > self.status_timeout:
+            self._node.log.warning("%s: no answer to a cancel-all: goals sent anyway", self.name)
+            self._cancel_all_done()
+        open_goals = [h for h in self.goals.values() if not h.done]
         if self.server_available:
             self._unreachable_since = None
             return

@@ -30,6 +30,7 @@ import logging
 import random
 import signal
 import threading
+import time
 import zlib
 from collections.abc import Callable, Coroutine
 from typing import Any, TypeVar
@@ -419,6 +420,10 @@ class Ros2Process:
         if self._stopping:
             return
         self._stopping = True
+        for sig in (signal.SIGTERM, signal.SIGINT):  # a second signal must not stop the
+            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):  # clean-up
+                self.loop.remove_signal_handler(sig)
+                signal.signal(sig, signal.SIG_IGN)
         self.node.shutdown()
         if not self.loop.is_running():
             for _ in range(2):  # tasks started while others were cancelled get a second round
@@ -426,13 +431,22 @@ class Ros2Process:
                 for task in pending:
                     task.cancel()
                 if pending:
-                    self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
-            # let final results and statuses leave before the node goes
-            self.loop.run_until_complete(asyncio.sleep(0.05))
+                    # wall-bounded: under a stopped /clock the loop's own timeouts never end
+                    with contextlib.suppress(RuntimeError):
+                        self.loop.run_until_complete(_settle(pending))
+        time.sleep(0.05)  # final results and statuses leave (executor threads) before the node
         self._stop_rclpy()
         if not self.loop.is_running():
             self.loop.run_until_complete(self.loop.shutdown_asyncgens())
             self.loop.close()
+
+
+async def _settle(tasks: list[asyncio.Task[Any]]) -> None:
+    """Let cancelled tasks run their clean-up: a few loop rounds, not loop time."""
+    for _ in range(20):
+        if all(t.done() for t in tasks):
+            return
+        await asyncio.sleep(0)
 
 
 def _no_signals() -> Any:
