@@ -103,7 +103,7 @@ def test_transition_preempts_the_running_module_and_starts_the_next(
     assert rig.state_changes[-1] == SystemState("music_play", "idle", "music")
     goal = rig.modules["music"].goals[0]
     assert (goal.previous_state, goal.event, goal.current_state) == ("idle", "music_play", "music")
-    assert system.params["/state_resources"] == {"speaker": ["cyborg_music"]}
+    assert system.params["/state_resources"] == {"speaker": "cyborg_music"}
     assert rig.transitions[-1].sender == "/user"
 
 
@@ -284,7 +284,7 @@ def test_compound_state_enters_its_initial_child_and_inherits_transitions(
     rig.send("go")
     rig.run(0.1)
     assert rig.state == ("planning",)
-    assert system.params["/state_resources"] == {"base": ["cyborg_navigation"]}
+    assert system.params["/state_resources"] == {"base": "cyborg_navigation"}
     rig.send("start")
     rig.run(2.5)
     assert rig.state == ("talking",)
@@ -303,7 +303,7 @@ def test_parallel_regions_run_side_by_side_and_outcomes_stay_in_their_region(
     rig.run(0.1)
     assert rig.state == ("smile", "hum")
     assert rig.modules["smile"].running == 1 and rig.modules["hum"].running == 1
-    assert system.params["/state_resources"] == {"face": ["f"], "speaker": ["v"]}
+    assert system.params["/state_resources"] == {"face": "f", "speaker": "v"}
     rig.send("sing", "frown")
     rig.run(0.5)
     assert rig.state == ("sad", "song")

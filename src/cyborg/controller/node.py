@@ -55,6 +55,14 @@ class ControllerStats:
     dropped_by_reason: dict[str, int] = field(default_factory=dict)
 
 
+def state_resources(resources: dict[str, list[str]]) -> dict[str, str | list[str]]:
+    """What `/state_resources` holds: the node's name where one node holds a resource (what
+    the robot's original controller wrote, `{"trollface": "cyborg_conversation"}`, which a
+    gatekeeper written for the robot compares as a string), the list where several do (a
+    parallel state, or a state sharing its resource with a region)."""
+    return {r: nodes[0] if len(nodes) == 1 else list(nodes) for r, nodes in resources.items()}
+
+
 def join_states(names: tuple[str, ...]) -> str:
     """How SystemState names a configuration: the leaf, or leaves joined by '+'."""
     return "+".join(names)
@@ -113,6 +121,7 @@ class ControllerNode:
         return self._transitioning
 
     def current_resources(self) -> dict[str, list[str]]:
+        """Resource -> the nodes allowed to use it now (always lists; see `state_resources`)."""
         return self._resources(self.active_leaves())
 
     def post(self, event: str, sender: str = "") -> None:
@@ -264,7 +273,7 @@ class ControllerNode:
         node = self.node
         now_leaves = self._current = self.engine.active_leaves()
         event = pending.event if pending else ""
-        node.set_param(topics.STATE_RESOURCES, self._resources(now_leaves))
+        node.set_param(topics.STATE_RESOURCES, state_resources(self._resources(now_leaves)))
         from_name = join_states(step.exited_leaves)
         to_name = join_states(step.entered_leaves)
         self._state_pub.publish(SystemState(event, from_name, to_name))
