@@ -77,9 +77,7 @@ def test_one_holder_is_a_string_several_a_list_and_the_gatekeeper_takes_both(
         assert speech_passes("one holder")
 
         enter("to_shared", "shared")
-        assert rospy.get_param("/state_resources") == {
-            "speaker": ["cyborg_test", "cyborg_someone"]
-        }
+        assert rospy.get_param("/state_resources") == {"speaker": ["cyborg_test", "cyborg_someone"]}
         ros.run_for(0.3)
         assert speech_passes("two holders")
 
