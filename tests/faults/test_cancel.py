@@ -10,7 +10,10 @@ the system goes on as usual.
 from __future__ import annotations
 
 import asyncio
+import logging
 from typing import Any
+
+import pytest
 
 from cyborg.modules.speech import SAY_TOPIC
 from cyborg.msgs.cyborg_controller import StateMachineAction
@@ -40,7 +43,10 @@ class StubbornMusic:
                 self.cancels += 1  # and carry on regardless
 
 
-def test_a_module_that_ignores_cancel_is_abandoned_and_silenced(world: World) -> None:
+def test_a_module_that_ignores_cancel_is_abandoned_and_silenced(
+    world: World, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level(logging.WARNING)
     music = StubbornMusic(world)
     world.launcher.send_event("music_play")
     assert world.wait_state("music", 2)
@@ -52,6 +58,10 @@ def test_a_module_that_ignores_cancel_is_abandoned_and_silenced(world: World) ->
     assert left_after.transition.preempt_duration >= 2.0  # waited its preempt_timeout
     assert music.cancels >= 1
     assert world.controller.stats.abandoned_modules == 1
+    # the warning names the fix: the state's preempt_timeout, and how to set it
+    warning = next(r.getMessage() for r in caplog.records if "abandoned" in r.getMessage())
+    assert "state music" in warning and "preempt_timeout of 2 s" in warning
+    assert "limits: {preempt_timeout: SECONDS}" in warning
     assert "cyborg_music" not in world.system.params["/state_resources"]["speaker"]
     heard_before = len(world.recorder.utterances)
     world.run(5.0)

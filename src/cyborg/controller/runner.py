@@ -125,8 +125,9 @@ class LeafRunner:
         waited = self.node.now() - start
         if not confirmed:
             self.node.log.warning(
-                "module of state %s did not confirm the cancel within %g s: abandoned, "
-                "its resources revoked",
+                "module of state %s did not confirm the cancel within its preempt_timeout of "
+                "%g s: abandoned, its resources revoked; if the module checks for preemption "
+                "less often, give the state a longer one (limits: {preempt_timeout: SECONDS})",
                 self.spec.name,
                 self.spec.limits.preempt_timeout,
             )

@@ -7,7 +7,8 @@ Topics and services (absolute names, the robot's own):
 - service `/cyborg_controller/get_emotional_state` (EmotionalStateService)
 - in  `/cyborg_controller/set_emotional_state` (String: an emotion name; PAD := its prototype)
 - in  `/cyborg_controller/set_emotional_values` (EmotionalFeedback read as absolute PAD)
-- in  `/cyborg_controller/emotional_controller` (String "on"/"off")
+- in  `/cyborg_controller/emotional_controller` (String "on"/"off"), and the same on
+  `/cyborg_controller/emotional_controler` (sic), the original controller's spelling
 - out `/cyborg_controller/emotional_controller_status` (Bool, latched)
 
 While switched off, feedback is ignored (and logged); an operator may still set
@@ -39,6 +40,8 @@ GET_STATE_SERVICE = "/cyborg_controller/get_emotional_state"
 SET_STATE_TOPIC = "/cyborg_controller/set_emotional_state"
 SET_VALUES_TOPIC = "/cyborg_controller/set_emotional_values"
 SWITCH_TOPIC = "/cyborg_controller/emotional_controller"
+SWITCH_TOPIC_ORIGINAL = "/cyborg_controller/emotional_controler"
+"""The original controller's spelling of SWITCH_TOPIC (sic), kept as an alias."""
 STATUS_TOPIC = "/cyborg_controller/emotional_controller_status"
 
 
@@ -75,6 +78,7 @@ class EmotionSystem:
             node.subscribe(SET_STATE_TOPIC, String, self._on_set_state),
             node.subscribe(SET_VALUES_TOPIC, EmotionalFeedback, self._on_set_values),
             node.subscribe(SWITCH_TOPIC, String, self._on_switch),
+            node.subscribe(SWITCH_TOPIC_ORIGINAL, String, self._on_switch),
         ]
         self._service = node.serve(GET_STATE_SERVICE, EmotionalStateService, self._on_get_state)
         self._timer: Timer | None = None
