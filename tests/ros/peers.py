@@ -7,6 +7,9 @@
 - `stock_client URI_OF_ACTION [SECONDS]`: stock SimpleActionClient; sends one goal to
   the action (its `event` is SECONDS, 0.05 unless given), prints `SENT`, then
   `RESULT <state> <status> <message>` and exits.
+- `forgetful`: a raw action server on `/forgetful/act` that keeps publishing status at
+  10 Hz but lists each goal only for the goal's `event` seconds (0: never), ACTIVE,
+  and then forgets it: no result, no further status for it.
 """
 
 from __future__ import annotations
@@ -103,6 +106,52 @@ def stock_client(action: str, seconds: str = "0.05") -> None:
     )
 
 
+def forgetful() -> None:
+    import time
+
+    import rospy
+    from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
+
+    from cyborg_controller.msg import (
+        StateMachineActionFeedback,
+        StateMachineActionGoal,
+        StateMachineActionResult,
+    )
+
+    rospy.init_node("forgetful_peer")
+    goals: dict[str, tuple[object, float, float]] = {}  # id -> (GoalID, received, listed for)
+    lock = threading.Lock()
+
+    def on_goal(msg: StateMachineActionGoal) -> None:
+        with lock:
+            goals[msg.goal_id.id] = (msg.goal_id, time.monotonic(), float(msg.goal.event or 0))
+
+    status = rospy.Publisher("/forgetful/act/status", GoalStatusArray, queue_size=10)
+    result = rospy.Publisher("/forgetful/act/result", StateMachineActionResult, queue_size=10)
+    feedback = rospy.Publisher("/forgetful/act/feedback", StateMachineActionFeedback, queue_size=1)
+    rospy.Subscriber("/forgetful/act/goal", StateMachineActionGoal, on_goal)
+    rospy.Subscriber("/forgetful/act/cancel", GoalID, lambda msg: None)
+    print("READY", flush=True)
+    rate = rospy.Rate(10)
+    while not rospy.is_shutdown():
+        now = time.monotonic()
+        with lock:
+            listed = [
+                GoalStatus(goal_id=goal_id, status=GoalStatus.ACTIVE, text="working")
+                for goal_id, received, listed_for in goals.values()
+                if now - received < listed_for
+            ]
+        status.publish(GoalStatusArray(status_list=listed))
+        rate.sleep()
+    del result, feedback
+
+
 if __name__ == "__main__":
     kind, *rest = sys.argv[1:]
-    {"echo": echo, "stock_server": stock_server, "stock_client": stock_client}[kind](*rest)
+    kinds = {
+        "echo": echo,
+        "stock_server": stock_server,
+        "stock_client": stock_client,
+        "forgetful": forgetful,
+    }
+    kinds[kind](*rest)

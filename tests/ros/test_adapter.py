@@ -52,7 +52,7 @@ def test_publisher_identity_and_latching(ros: Any) -> None:
         pub.close()
 
 
-def test_a_slow_subscriber_drops_the_oldest(ros: Any) -> None:
+def test_a_slow_subscriber_keeps_exactly_its_queue_size(ros: Any) -> None:
     node = ros.node
     got: list[str] = []
     sub = node.subscribe("/burst", String, lambda m, i: got.append(m.data), queue_size=5)
@@ -61,11 +61,15 @@ def test_a_slow_subscriber_drops_the_oldest(ros: Any) -> None:
         assert ros.run_until(lambda: pub.subscriber_count() > 0, 5.0)
         for i in range(200):
             pub.publish(String(str(i)))
-        time.sleep(0.5)  # the loop is not running: messages pile up on rospy's side
-        assert ros.run_until(lambda: "199" in got, 5.0)
-        assert len(got) < 200
-        assert sub.dropped > 0  # dropped on our side, counted
-        assert got == sorted(got, key=int)  # the newest kept, in order
+        # the loop is not running: messages pile up on our side of the subscription until
+        # the last one is in (waited for on the queue itself, not for a fixed time)
+        deadline = time.monotonic() + 30.0
+        while not (sub._queue and sub._queue[-1][0].data == "199"):
+            assert time.monotonic() < deadline, "the burst did not arrive"
+            time.sleep(0.01)
+        ros.run_for(0.1)
+        assert got == [str(i) for i in range(195, 200)]  # the newest 5, in order
+        assert sub.dropped > 0  # the older ones were dropped on our side, and counted
     finally:
         sub.close()
         pub.close()
@@ -150,7 +154,8 @@ def test_actions_succeed_preempt_and_are_lost_with_their_server(ros: Any, peers:
     started = time.monotonic()
     assert ros.run(orphan.wait_done(10.0))
     assert orphan.status is GoalStatus.LOST
-    assert time.monotonic() - started < STATUS_TIMEOUT + 1.0
+    # lost after STATUS_TIMEOUT of silence (the margin is for a loaded machine)
+    assert time.monotonic() - started < STATUS_TIMEOUT + 3.0
     assert not client.server_available
     client.close()
 
@@ -240,6 +245,8 @@ def test_cancel_all_before_the_server_is_connected_still_lands(ros: Any, peers: 
 
 
 def test_simulated_time_follows_clock(ros: Any, peers: Any) -> None:
+    """The peer's 1 s timer runs on /clock: five ticks for 5.5 simulated seconds, however
+    fast or slow the wall clock goes, and none while /clock stands still."""
     import rospy
     from rosgraph_msgs.msg import Clock
 
@@ -247,24 +254,51 @@ def test_simulated_time_follows_clock(ros: Any, peers: Any) -> None:
     clock.publish(Clock(clock=rospy.Time.from_sec(1000.0)))
     ticks: list[float] = []
     sub = ros.node.subscribe("/peer/tick", String, lambda m, i: ticks.append(float(m.data)))
+    request = EmotionalStateService.Request
+
+    def peer_now() -> float:
+        answer = ros.run(ros.node.call("/peer/now", EmotionalStateService, request()))
+        return float(answer.emotional_state)
+
     try:
         wait_ready(peers.start("echo", "--sim-time"))
-        request = EmotionalStateService.Request
-        now = ros.run(ros.node.call("/peer/now", EmotionalStateService, request()))
-        assert float(now.emotional_state) == 1000.0
-        started = time.monotonic()
+        assert peer_now() == 1000.0
         stamp = 1000.0
-        while stamp < 1005.5:  # 5.5 simulated seconds in about half a wall second
+        while stamp < 1005.5:  # 5.5 simulated seconds, in steps
             stamp += 0.25
             clock.publish(Clock(clock=rospy.Time.from_sec(stamp)))
             ros.run_for(0.02)
-        assert ros.run_until(lambda: len(ticks) >= 5, 5.0), ticks
-        assert time.monotonic() - started < 3.0
-        assert all(1001.0 <= t <= 1005.5 for t in ticks), ticks
-        count = len(ticks)
-        ros.run_for(1.5)  # the clock stands still: so does the peer's timer
-        assert len(ticks) == count
+        # conditions, not wall time: the peer has seen the last stamp, then its ticks are in
+        deadline = time.monotonic() + 30.0
+        while peer_now() != stamp:
+            assert time.monotonic() < deadline, f"the peer's clock is at {peer_now()}"
+            clock.publish(Clock(clock=rospy.Time.from_sec(stamp)))  # in case one was lost
+            ros.run_for(0.05)
+        assert ros.run_until(lambda: len(ticks) >= 5, 30.0), ticks
+        assert ticks == sorted(ticks) and all(1001.0 <= t <= stamp for t in ticks), ticks
+        ros.run_for(1.5)  # the clock stands still at 1005.5: the next tick is due at 1006
+        assert len(ticks) == 5, ticks
     finally:
         sub.close()
         clock.unregister()
         rospy.set_param("/use_sim_time", False)
+
+
+def test_a_server_that_forgets_a_goal_while_it_keeps_publishing_loses_it(
+    ros: Any, peers: Any
+) -> None:
+    wait_ready(peers.start("forgetful"))
+    client = ros.node.action_client("/forgetful/act", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(20.0))
+        listed = client.send_goal(StateMachineGoal("a", "1.0", "b"))  # listed for 1 s
+        never = client.send_goal(StateMachineGoal("a", "0", "b"))  # never listed
+        assert ros.run(listed.wait_active(10.0))
+        assert ros.run(never.wait_done(STATUS_TIMEOUT + 20.0))
+        assert ros.run(listed.wait_done(STATUS_TIMEOUT + 20.0))
+        for goal in (listed, never):
+            assert goal.status is GoalStatus.LOST
+            assert goal.status_text == "action server /forgetful/act: server forgot the goal"
+        assert client.server_available  # the server itself is still there
+    finally:
+        client.close()

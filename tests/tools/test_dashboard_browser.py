@@ -149,8 +149,7 @@ def test_robot_moves_on_the_map(live_system: Any, page: Any) -> None:
         return (x - x0) ** 2 + (y - y0) ** 2 > 2.0**2
 
     wait_for(moved, timeout=20)
-    trail = page.get_attribute("#trail", "points").split()
-    assert len(trail) >= 5
+    wait_for(lambda: len((page.get_attribute("#trail", "points") or "").split()) >= 5)
     shot(page, "map")
 
 
