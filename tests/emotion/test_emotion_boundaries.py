@@ -16,6 +16,8 @@ from cyborg.emotion.model import (
     check_absolute,
     check_delta,
     classify,
+    decay,
+    update,
 )
 
 # distances that are exact in binary floating point: 0.5 = |(0.3, 0.4, 0) - 0| is not,
@@ -61,3 +63,37 @@ def test_absolute_values_at_the_edge_of_the_cube_are_accepted(value: float) -> N
 def test_absolute_values_just_outside_the_cube_are_refused(value: float) -> None:
     with pytest.raises(EmotionInputError, match="outside"):
         check_absolute([0.0, 0.0, value])
+
+
+AXES = ("pleasure", "arousal", "dominance")
+
+
+@pytest.mark.parametrize("axis", range(3))
+def test_a_refused_feedback_names_its_axis_and_why(axis: int) -> None:
+    values = [0.0, 0.0, 0.0]
+    values[axis] = 2.5
+    with pytest.raises(EmotionInputError) as refused:
+        check_delta(values)
+    assert str(refused.value).startswith(f"delta_{AXES[axis]} = 2.5 is absurd")
+    assert "exceeds the whole PAD range" in str(refused.value)
+
+
+@pytest.mark.parametrize("axis", range(3))
+def test_a_refused_absolute_value_names_its_axis(axis: int) -> None:
+    values = [0.0, 0.0, 0.0]
+    values[axis] = math.nan
+    with pytest.raises(EmotionInputError, match=f"^{AXES[axis]} is nan: not a finite number$"):
+        check_absolute(values)
+
+
+def test_the_wrong_number_of_values_is_refused_with_the_count() -> None:
+    with pytest.raises(EmotionInputError, match=r"feedback needs 3 values \(P, A, D\), got 2"):
+        check_delta([0.0, 0.0])
+    with pytest.raises(EmotionInputError, match="PAD needs 3 values, got 4"):
+        check_absolute([0.0, 0.0, 0.0, 0.0])
+
+
+@pytest.mark.parametrize("value", [1.0, 0.5, -0.2, -1.0])
+def test_the_scalar_decay_is_the_update_without_feedback(value: float) -> None:
+    assert decay(value) == update(PAD(value, 0.0, 0.0), PAD()).pleasure
+    assert decay(value, rate=0.5) == value - 0.5 * value * abs(value)

@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# Mutation testing with mutmut 3 over the modules where a silent break costs most.
+#
+# Each module gets its own copy of the project under .mutation/<name>/ and is run
+# against the test folder that should catch its mutants only; within that, mutmut
+# runs each mutant against just the tests that reach the mutated function.
+#
+#   scripts/mutation.sh                 every module of the table below
+#   scripts/mutation.sh emotion-model   some of them (names from the table)
+#   JOBS=2 scripts/mutation.sh ...      mutants run in parallel (default 1: a shared machine)
+#
+# Per module: .mutation/<name>.survivors (mutmut's list of surviving mutants, with
+# `mutmut show` of each) and a line "name killed/total score" on stdout and in
+# .mutation/scores.txt. A second run only tries mutants that changed.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+root=$PWD
+jobs=${JOBS:-1}
+
+# name  module  tests
+TARGETS=(
+  "controller-node      src/cyborg/controller/node.py           tests/controller"
+  "controller-runner    src/cyborg/controller/runner.py         tests/controller"
+  "gatekeeper           src/cyborg/controller/gatekeeper.py     tests/controller/test_gatekeeper.py"
+  "emotion-model        src/cyborg/emotion/model.py             tests/emotion"
+  "motivator-formulas   src/cyborg/motivator/formulas.py        tests/motivator"
+  "motivator-node       src/cyborg/motivator/node.py            tests/motivator"
+  "understanding        src/cyborg/navigation/understanding.py  tests/navigation/test_understanding.py"
+  "planner              src/cyborg/base/planner.py              tests/base"
+  "map-reader           src/cyborg/base/arnl_map.py             tests/base"
+  "dashboard-auth       src/cyborg/tools/dashboard/server.py    tests/tools/test_server.py"
+  "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
+  "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_adapter.py"
+)
+
+if [ ! -x .venv/bin/mutmut ]; then
+  bash scripts/test.sh --co -q >/dev/null
+  .venv/bin/python -m pip install -q --disable-pip-version-check 'mutmut>=3.3,<4'
+fi
+
+wanted=("$@")
+mkdir -p .mutation
+for line in "${TARGETS[@]}"; do
+  read -r name module tests <<<"$line"
+  if [ ${#wanted[@]} -gt 0 ] && [[ ! " ${wanted[*]} " =~ " $name " ]]; then
+    continue
+  fi
+  work=.mutation/$name
+  mkdir -p "$work"
+  # a fresh copy of the project; mutmut's own state (mutants/) is kept between runs
+  find "$work" -mindepth 1 -maxdepth 1 ! -name mutants -exec rm -rf {} +
+  tar -c --exclude=__pycache__ src tests ros examples pyproject.toml README.md | tar -x -C "$work"
+  cat >>"$work/pyproject.toml" <<TOML
+
+[tool.mutmut]
+source_paths = ["src"]
+only_mutate = ["$module"]
+pytest_add_cli_args_test_selection = ["$tests"]
+pytest_add_cli_args = ["-p", "no:cacheprovider", "-x", "-q"]
+also_copy = ["ros/", "examples/", "README.md"]
+TOML
+  started=$(date +%s)
+  (cd "$work" && nice -n 10 "$root/.venv/bin/mutmut" run --max-children "$jobs" >run.log 2>&1) ||
+    { echo "$name: mutmut failed, see $work/run.log" >&2; tail -20 "$work/run.log" >&2; continue; }
+  took=$(($(date +%s) - started))
+  (cd "$work" && "$root/.venv/bin/mutmut" export-cicd-stats >/dev/null &&
+    "$root/.venv/bin/mutmut" results >results.txt 2>&1 || true)
+  survivors=.mutation/$name.survivors
+  : >"$survivors"
+  grep -E ': (survived|no tests|timeout|suspicious)' "$work/results.txt" | while read -r mutant status; do
+    mutant=${mutant%:}
+    printf '=== %s %s\n' "$mutant" "$status" >>"$survivors"
+    (cd "$work" && "$root/.venv/bin/mutmut" show "$mutant" >>"$root/$survivors" 2>&1 || true)
+  done
+  "$root/.venv/bin/python" - "$work/mutants/mutmut-cicd-stats.json" "$name" "$took" <<'PY' | tee -a .mutation/scores.txt
+import json, sys
+path, name, took = sys.argv[1:]
+s = json.load(open(path))
+killed = s["killed"] + s.get("timeout", 0) + s.get("caught_by_type_check", 0)
+total = s["total"] - s.get("skipped", 0)
+score = 100.0 * killed / total if total else 0.0
+print(f"{name}: {killed}/{total} killed ({score:.1f} %), survived {s['survived']}, "
+      f"no tests {s.get('no_tests', 0)}, suspicious {s.get('suspicious', 0)}; {took} s")
+PY
+done
