@@ -22,6 +22,7 @@ MAX_SPEED = 1000.0
 HELP = """\
 Type a sentence to say it to the robot (speech input), or a command:
   /event NAME        send an event to the controller (e.g. /event music_play)
+  /stop              stop the robot now (as if a user said "stop")
   /emotion NAME      set the emotion (neutral angry bored curious dignified elated
                      inhibited puzzled loved unconcerned)
   /pad P A D         set pleasure, arousal, dominance (each -1..1)
@@ -104,6 +105,11 @@ def _command(
         if behaviour is not None and args[0] not in behaviour.events():
             return Action(f"sent event {args[0]} (no state has it: the controller drops it)")
         return Action(f"sent event {args[0]}")
+    if name == "stop":
+        if args:
+            return Action("usage: /stop (no arguments)")
+        launcher.send_event("stop")
+        return Action("sent event stop")
     if name == "emotion":
         if len(args) != 1 or args[0].lower() not in emotions:
             return Action(f"usage: /emotion NAME, one of: {' '.join(emotions)}")

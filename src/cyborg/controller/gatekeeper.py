@@ -3,6 +3,11 @@
 A gatekeeper forwards a message from its input topic to its output topic only
 when the publishing node is listed for its resource in `/state_resources`,
 which it re-reads on every state change. It counts what it blocks.
+
+A message from a node not listed makes it re-read `/state_resources` once before
+it blocks: the controller writes the parameter before it sends the new state's
+goal, but the state change may reach the gatekeeper after the module's first
+words do (separate connections over ROS), and those words must not be lost.
 """
 
 from __future__ import annotations
@@ -53,6 +58,8 @@ class Gatekeeper:
 
     def _on_message(self, msg: Message, info: MessageInfo) -> None:
         sender = base_name(info.sender)
+        if sender not in self.allowed:
+            self._reload()  # the state change may be on its way: the parameter is not
         if sender in self.allowed:
             self.forwarded += 1
             self._out.publish(msg)

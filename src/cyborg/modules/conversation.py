@@ -16,6 +16,11 @@ count; so a conversation in which nobody has answered for `give_up` seconds,
 across its questions, also succeeds: a robot must not question an empty room
 forever.
 
+Stop: "stop", "wait", "be quiet" (see `cyborg.modules.stop`) heard in any state
+is sent at once as the event `stop`; the behaviour file leads it back to the
+conversation from every state, where the module says that it stopped
+(`stopped_line`) and waits for the user.
+
 Emotional feedback: each line heard excites the robot (`heard_feedback`,
 arousal up); while nobody speaks it calms down (`quiet_feedback` every
 `quiet_period` seconds once the user has been quiet for `quiet_after`). With
@@ -32,6 +37,7 @@ from typing import Any
 
 from cyborg.controller import topics
 from cyborg.modules.speech import Speaker
+from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     StateMachineAction,
@@ -57,6 +63,7 @@ class ConversationModule:
         give_up: float = 120.0,
         cue_delay: float = 0.2,
         greeting: str = "Hello, human! Nice to meet you.",
+        stopped_line: str = "Okay, I have stopped. I am listening.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
         quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
         quiet_after: float = 3.0,
@@ -73,6 +80,8 @@ class ConversationModule:
         """When the conversation began (re-entries after a question continue it)."""
         self.cue_delay = cue_delay
         self.greeting = greeting
+        self.stopped_line = stopped_line
+        self.stops = 0
         self.state = ""
         self.last_heard = -math.inf
         self.last_text = ""
@@ -111,6 +120,10 @@ class ConversationModule:
             return
         self.last_heard = self.node.now()
         self.last_text = text
+        if is_stop(text):
+            self.stops += 1
+            self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
+            return
         detecting = self._detecting(self.state)
         if detecting or self.state == "conversation":
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
@@ -129,7 +142,9 @@ class ConversationModule:
         event = str(getattr(goal.goal, "event", ""))
         if event != "succeeded" or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
-        if event == "conversation_detected" and GREETING.search(self.last_text):
+        if event == STOP_EVENT:
+            self.speaker.say(self.stopped_line)
+        elif event == "conversation_detected" and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
         try:

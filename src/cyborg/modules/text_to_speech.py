@@ -16,7 +16,9 @@ Cutting: when a transition happens on an event other than `succeeded` /
 owner was preempted) and the new state's `speaker` resource no longer does,
 the current utterance stops at once and its queued ones are dropped; each is
 announced on `.../cut`. A module that ends by itself (`succeeded`) is not cut:
-its last words are finished.
+its last words are finished. A transition on `stop` (the user said "stop" or
+"be quiet") cuts everything, whoever owns it: the robot falls silent before it
+says that it stopped.
 """
 
 from __future__ import annotations
@@ -36,6 +38,7 @@ from cyborg.modules.speech import (
     SPOKEN_TOPIC,
     WORDS_PER_MINUTE,
 )
+from cyborg.modules.stop import STOP_EVENT
 from cyborg.modules.voices import Voice, choose_voice
 from cyborg.msgs.cyborg_controller import Transition
 from cyborg.msgs.std_msgs import String
@@ -119,7 +122,11 @@ class TextToSpeech:
         if msg.event in OUTCOMES or not msg.event:
             return
 
+        silence = msg.event == STOP_EVENT
+
         def preempted(utterance: Utterance) -> bool:
+            if silence:  # all that was asked before the stop (not what is said about it)
+                return not msg.stamp or utterance.queued_at <= msg.stamp
             # its owner spoke in the state just left and may not speak in the new one
             return bool(utterance.owners & before) and not (utterance.owners & allowed)
 

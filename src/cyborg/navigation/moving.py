@@ -5,10 +5,15 @@ services `wander` and `stop`. Leaving the state in any way (arrival, failure,
 preemption) leaves the base idle: the goal is cancelled, wandering stopped.
 While moving, the pleasantness of the place (the target, or when wandering the
 nearest known place) is fed back as pleasure.
+
+`halt()` stops the base at once, whatever the controller is doing: the node calls
+it when it hears "stop" (the words or the `stop` event), before the controller's
+transition preempts this state.
 """
 
 from __future__ import annotations
 
+import asyncio
 import math
 from collections.abc import Callable, Sequence
 from typing import Any
@@ -61,14 +66,42 @@ class MovingServer:
         self.pleasure_gain = pleasure_gain
         self.nearby = nearby
         self.poll = poll
+        self._handle: Any = None
+        """The move_base goal of the current trip, while it runs."""
+        self._halted: asyncio.Event | None = None
+        """Set by `halt()` while this state runs."""
+        self.halts = 0
+
+    def halt(self) -> None:
+        """Stop the base now: cancel the trip's goal and call the base's stop service."""
+        self.halts += 1
+        if self._halted is not None:
+            self._halted.set()
+        handle = self._handle
+        if handle is not None and not handle.done:
+            handle.cancel()
+        self.node.spawn(self._stop(), name="navigation:halt")
+
+    async def _halted_result(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        """After a halt: the controller's `stop` transition preempts this state soon;
+        if it does not come, the state ends (stopped, not stuck)."""
+        await self.node.sleep(self.handover_timeout)
+        return self._abort(goal, "stopped by the user")
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
-        if self.ctx.wander:
-            return await self._wander(goal)
-        place = self.ctx.target
-        if place is None:
-            return self._abort(goal, "no place was planned")
-        return await self._drive(goal, place)
+        self._halted = asyncio.Event()
+        try:
+            if self.ctx.wander:
+                return await self._wander(goal)
+            place = self.ctx.target
+            if place is None:
+                return self._abort(goal, "no place was planned")
+            return await self._drive(goal, place)
+        finally:
+            self._halted = None
+
+    def _was_halted(self) -> bool:
+        return self._halted is not None and self._halted.is_set()
 
     def _abort(self, goal: ServerGoal[Any, Any, Any], why: str) -> StateMachineResult | None:
         self.node.log.warning("moving: %s", why)
@@ -91,15 +124,19 @@ class MovingServer:
             )
         )
         handle = self.client.send_goal(target)
+        self._handle = handle
         timer = self.node.every(self.feedback_period, lambda: self._pleasure(place.pleasantness))
         try:
             await handle.wait_done()
         finally:
             timer.cancel()
+            self._handle = None
             if not handle.done:
                 handle.cancel()  # preempted: the base must not drive on
         if handle.status is GoalStatus.SUCCEEDED:
             return StateMachineResult("succeeded", f"arrived at {place.name}")
+        if self._was_halted():
+            return await self._halted_result(goal)
         why = handle.status_text or handle.status.name.lower()
         return self._abort(goal, f"could not reach {place.name}: {why}")
 
@@ -114,6 +151,9 @@ class MovingServer:
         try:
             last_feedback = self.node.now()
             while self.ctx.emotion in WANDER_EMOTIONS:
+                if self._was_halted():
+                    stopped = True  # halt() stopped the base
+                    return await self._halted_result(goal)
                 await self.node.sleep(self.poll)
                 if self.node.now() - last_feedback >= self.feedback_period:
                     last_feedback = self.node.now()

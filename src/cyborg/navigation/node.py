@@ -17,6 +17,7 @@ import logging
 from typing import Any
 
 from cyborg.errors import CyborgError
+from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -125,6 +126,7 @@ class NavigationModule:
             node.action_server(f"{base}/talking", StateMachineAction, self.talking.execute),
         ]
         node.subscribe(TEXT_TOPIC, String, self._on_text)
+        node.subscribe(EVENTS_TOPIC, String, self._on_event)
         node.subscribe("/cyborg_controller/emotional_state", EmotionalState, self._on_emotion)
         node.subscribe("/cyborg_controller/state_change", SystemState, self._on_state)
         node.subscribe("/rosarnl_node/amcl_pose", PoseWithCovarianceStamped, self._on_pose)
@@ -161,7 +163,15 @@ class NavigationModule:
         ):
             self._act(pending[1], "conversation")
 
+    def _on_event(self, msg: String, info: MessageInfo) -> None:
+        if msg.data == STOP_EVENT:
+            self.moving.halt()
+
     def _on_text(self, msg: String, info: MessageInfo) -> None:
+        if is_stop(msg.data):
+            self.log.info("heard a stop: the base stops")
+            self.moving.halt()
+            return
         try:
             places = self.places()
         except CyborgError as exc:

@@ -1,4 +1,5 @@
-"""The four scenarios of the thesis (digest section 9, thesis 10.2) as scripts.
+"""The four scenarios of the thesis (digest section 9, thesis 10.2) as scripts,
+and the listening scenarios (issue 14: a robot that is stopped, answers, acts).
 
 Each has a start time, optional calendar entries, a script driving a
 `ScenarioHandle`, the transition sequence it must contain (in order, other
@@ -159,6 +160,53 @@ def _scheduled_twice(handle: ScenarioHandle) -> bool:
     return sum(1 for t in handle.transitions if t.event == "navigation_scheduler") >= 2
 
 
+# -- listening ----------------------------------------------------------------
+STOP_WITHIN = 0.5
+"""Simulated seconds from "stop" to leaving navigation_moving."""
+SETTLE = 2.0
+"""Seconds the base may take to brake to a standstill after a stop."""
+
+
+def script_stop(handle: ScenarioHandle) -> None:
+    """A trip to the cafeteria; "stop" in the middle of it."""
+    if not say_in(handle, "go to the cafeteria", ("idle",), "navigation_command"):
+        return
+    if not handle.wait_state("navigation_moving", 30):
+        return
+    handle.run_for(3.0)
+    if handle.state != "navigation_moving":
+        return
+    handle.mark("stop")
+    handle.say("stop")
+    handle.run_until(lambda: handle.state != "navigation_moving", 5)
+    handle.run_for(4 * SETTLE)
+    handle.mark("end")
+
+
+def _stop_leaves_moving_in_time(handle: ScenarioHandle) -> bool:
+    said = handle.marked("stop")
+    if said is None:
+        return False
+    # the trip that was under way when the user said "stop" (stamps come from the
+    # controller's clock, which may run a few ms apart from the script's over ROS)
+    records = handle.transitions
+    entered = [i for i, t in enumerate(records) if t.to_state == "navigation_moving"]
+    entered = [i for i in entered if records[i].stamp <= said]
+    if not entered:
+        return False
+    left = [t for t in records[entered[-1] + 1 :] if t.from_state == "navigation_moving"]
+    return bool(left) and left[0].event == "stop" and left[0].stamp - said <= STOP_WITHIN
+
+
+def _pose_stops_changing(handle: ScenarioHandle) -> bool:
+    said, end = handle.marked("stop"), handle.marked("end")
+    if said is None or end is None:
+        return False
+    moving_before = any(said - 3.5 <= p.stamp < said for p in handle.poses)
+    after = [p for p in handle.poses if p.stamp > said + SETTLE]
+    return moving_before and not after
+
+
 SCENARIOS: dict[str, Scenario] = {
     "A": Scenario(
         "A",
@@ -240,6 +288,24 @@ SCENARIOS: dict[str, Scenario] = {
         [
             *COMMON,
             Check("it does not ask the same question twice in a row", _questions_take_turns),
+        ],
+    ),
+    "STOP": Scenario(
+        "STOP",
+        "a stop in the middle of a trip: the base stops, the robot says so and listens",
+        script_stop,
+        [
+            ("idle", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "stop", "conversation"),
+        ],
+        [
+            Check(
+                f"it leaves navigation_moving within {STOP_WITHIN:g} s of 'stop'",
+                _stop_leaves_moving_in_time,
+            ),
+            Check("the pose stops changing", _pose_stops_changing),
+            Check("it says that it stopped", said("i have stopped")),
         ],
     ),
 }

@@ -106,6 +106,18 @@ class ScenarioHandle(ABC):
     def now(self) -> float:
         """The system clock in seconds."""
 
+    def mark(self, name: str) -> float:
+        """Remember the clock now under `name` (a script marks when it acted; checks read
+        it back with `marked`)."""
+        marks: dict[str, float] = self.__dict__.setdefault("_marks", {})
+        marks[name] = self.now()
+        return marks[name]
+
+    def marked(self, name: str) -> float | None:
+        """When `mark(name)` was last called, or None."""
+        marks: dict[str, float] = self.__dict__.get("_marks", {})
+        return marks.get(name)
+
     def wait_state(self, state: str, timeout: float) -> bool:
         """Run until the current state is `state`."""
         return self.run_until(lambda: self.state == state, timeout)

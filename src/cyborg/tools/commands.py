@@ -86,6 +86,8 @@ def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
         if name in ("succeeded", "aborted"):
             raise CommandError(f"'{name}' is an outcome: only the controller raises it")
         return SendEvent(name)
+    if kind == "stop":  # the stop button / key: the event every state has
+        return SendEvent("stop")
     if kind == "speech":
         text = _text(data, "text")
         if len(text) > MAX_SPEECH_CHARS:
@@ -103,4 +105,6 @@ def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
         if not isinstance(on, bool):
             raise CommandError("'on' must be true or false")
         return SwitchEmotions(on)
-    raise CommandError(f"unknown command {kind!r:.40}; use event, speech, emotion, pad or emotions")
+    raise CommandError(
+        f"unknown command {kind!r:.40}; use event, stop, speech, emotion, pad or emotions"
+    )

@@ -11,9 +11,16 @@
 # `-> idle`, so that the motivator can keep a conversation going with one
 # question after another (scenario D). The conversation itself ends
 # `succeeded -> idle` once the user has been silent for a while.
+#
+# `stop` ("stop", "wait", "be quiet", or the stop command of the console and the
+# dashboard) is valid in every state: the robot stops what it does and waits
+# for the user in the conversation. Each state merges `*always`; a fragment
+# that adds a state should merge its own copy (see navigation.yaml).
 version: 1
 initial: idle
 include: [navigation.yaml]
+
+x-always: &always {stop: conversation}
 
 defaults:
   server_timeout: 5.0     # the thesis waited 5 s for an action server
@@ -24,6 +31,7 @@ states:
     description: Nothing to do; the robot slowly gets bored (its mood sinks).
     action: cyborg_idle/idle
     transitions:
+      <<: *always
       music_play: music
       conversation_detected: conversation
       conversation_interest: conversation
@@ -35,6 +43,7 @@ states:
     resources: {speaker: cyborg_music}
     limits: {max_duration: 300}
     transitions:
+      <<: *always
       conversation_detected: conversation
       conversation_interest: conversation
       succeeded: idle
@@ -46,6 +55,7 @@ states:
     resources: {speaker: cyborg_conversation}
     limits: {max_duration: 600}
     transitions:
+      <<: *always   # a stop in the conversation: it says so and listens again
       joke_tell: joke
       weather_tell: weather
       selfie_take: selfie
@@ -61,32 +71,32 @@ states:
     action: cyborg_joke/joke
     resources: {speaker: cyborg_joke}
     limits: {max_duration: 60}
-    transitions: {succeeded: conversation, aborted: idle}
+    transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   weather:
     description: Asks "What do you think of the weather?".
     action: cyborg_weather/weather
     resources: {speaker: cyborg_weather}
     limits: {max_duration: 60}
-    transitions: {succeeded: conversation, aborted: idle}
+    transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   selfie:
     description: Asks "Do you want to take a selfie?".
     action: cyborg_selfie/selfie
     resources: {speaker: cyborg_selfie}
     limits: {max_duration: 60}
-    transitions: {succeeded: conversation, aborted: idle}
+    transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   simon_says:
     description: Asks "Do you want to play Simon says?".
     action: cyborg_simon_says/simon_says
     resources: {speaker: cyborg_simon_says}
     limits: {max_duration: 60}
-    transitions: {succeeded: conversation, aborted: idle}
+    transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   follower:
     description: Asks "Can I follow you?".
     action: cyborg_follower/follower
     resources: {speaker: cyborg_follower}
     limits: {max_duration: 60}
-    transitions: {succeeded: conversation, aborted: idle}
+    transitions: {<<: *always, succeeded: conversation, aborted: idle}

@@ -6,6 +6,8 @@
 # (navigation_moving talks about being stuck instead).
 version: 1
 
+x-always: &always {stop: conversation}   # as in default.yaml: valid in every state
+
 # How navigation plugs into the rest of the behaviour: transitions added to
 # states defined in default.yaml.
 extend:
@@ -26,7 +28,7 @@ states:
   navigation:
     description: Going somewhere and talking about places.
     initial: navigation_planning
-    transitions: {aborted: idle}
+    transitions: {<<: *always, aborted: idle}   # a stop: the base stops, the robot listens
     states:
       navigation_planning:
         description: Chooses a destination (or wandering) from the event and the mood.

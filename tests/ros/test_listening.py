@@ -1,0 +1,39 @@
+"""Issue 14's listening scenarios with every module its own ROS 1 process, on simulated time."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from tests.ros.conftest import free_port, ros_env
+
+pytestmark = pytest.mark.ros
+
+
+def _scenario(name: str, ros_tmp: Path, tmp_path: Path, speed: float) -> dict[str, Any]:
+    uri = f"http://localhost:{free_port()}"
+    env = ros_env(uri, ros_tmp)
+    env["CYBORG_HOME"] = str(tmp_path / "home")
+    argv = [sys.executable, "-m", "cyborg.cli.main", "ros", "scenario", name]
+    run = subprocess.run(
+        [*argv, "--master", uri, "--json", "--speed", str(speed)],
+        env=env, capture_output=True, text=True, timeout=400, check=False,
+    )  # fmt: skip
+    assert run.stdout.strip(), run.stderr[-2000:]
+    result: dict[str, Any] = json.loads(run.stdout)
+    assert result["passed"], (result["found"], result["checks"], run.stderr[-2000:])
+    assert run.returncode == 0
+    return result
+
+
+@pytest.mark.timeout(450)
+def test_a_stop_mid_trip_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
+    # at 2x: 0.5 s of simulated time is 250 ms of wall time for three processes' hops
+    result = _scenario("STOP", ros_tmp, tmp_path, 2.0)
+    stops = [r for r in result["trace"] if r["kind"] == "state" and r["event"] == "stop"]
+    assert stops and stops[0]["sender"] == "cyborg_conversation"  # from another process
