@@ -36,6 +36,8 @@ TARGETS: list[tuple[str, str, float, str]] = [
     ("ros.event_to_active_p99_vs_stock", "<=", 3.0, "issue 9"),
     ("*.state_change_to_page_p50_ms", "<", 100.0, "issue 8"),
     ("*.state_change_to_page_max_ms", "<", 100.0, "issue 8"),
+    ("understanding.intent_accuracy_test", ">=", 95.0, "issue 14"),
+    ("understanding.out_of_scope_false_positive_rate", "<=", 5.0, "issue 14"),
 ]
 RATIOS = [
     # derived name, figure, baseline measured in the same run
@@ -66,6 +68,7 @@ class Row:
                 met = {
                     "<": self.value < bound,
                     "<=": self.value <= bound,
+                    ">=": self.value >= bound,
                     "==": self.value == bound,
                 }[op]
                 unit = "x" if self.name.endswith("_vs_stock") else self.unit

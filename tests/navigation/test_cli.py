@@ -118,5 +118,5 @@ def test_understand(capsys: pytest.CaptureFixture[str]) -> None:
     assert code == 0
     data = json.loads(out)
     assert (data["event"], data["place"]) == ("navigation_information", "cafeteria")
-    assert run(capsys, "understand", "go to EL6")[1].strip() == "navigation_command el6"
+    assert run(capsys, "understand", "go to EL6")[1].splitlines()[0] == "navigation_command el6"
     assert run(capsys, "understand", "where is the library")[1].startswith("none")

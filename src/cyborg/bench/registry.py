@@ -18,6 +18,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.emotion_bench",
     "cyborg.bench.behaviour_bench",
     "cyborg.bench.navigation_bench",
+    "cyborg.bench.understanding_bench",
     "cyborg.bench.demo_bench",
     "cyborg.bench.dashboard_bench",
     "cyborg.bench.ros_bench",

@@ -13,7 +13,6 @@ from cyborg.errors import CyborgError
 from cyborg.navigation.database import NavigationDatabase, utc_offset
 from cyborg.navigation.map_places import read_map_goals
 from cyborg.navigation.models import EMOTIONS, PURPOSES, RECURRENCES, CalendarEvent
-from cyborg.navigation.understanding import understand
 
 
 def _db(args: argparse.Namespace, *, read_only: bool = False) -> NavigationDatabase:
@@ -193,19 +192,27 @@ def _sentences_remove(args: argparse.Namespace) -> int:
 
 # -- understand ----------------------------------------------------------------
 def _understand(args: argparse.Namespace) -> int:
+    from cyborg.modules.understanding import default_understander
+
     with _db(args, read_only=True) as db:
         places = db.locations()
-    heard = understand(args.text, places, expecting_answer=args.answer)
+    heard = default_understander().parse(args.text, places)
     if args.json:
-        _print_json(heard.to_dict())
+        _print_json({**heard.to_dict(), "show_way": heard.show_way})
         return 0
-    if heard.event is not None:
-        print(f"{heard.event} {heard.place}")
-    elif heard.intent is not None:
-        print(f"none ({heard.intent} about an unknown place: {heard.place_text or '?'})")
+    unknown_place = heard.slots.get("place_text")
+    if heard.intent is None:
+        guess = f" (unsure: perhaps {heard.candidate})" if heard.candidate else ""
+        print(f"none{guess}")
+    elif unknown_place is not None:
+        print(f"none ({heard.intent} about an unknown place: {unknown_place})")
+    elif heard.place is not None:
+        print(f"{heard.intent} {heard.place}")
     else:
-        print("none")
-    if heard.answer is not None:
+        print(heard.intent if heard.event else f"{heard.intent} (answered, no event)")
+    runner = f", runner-up {heard.runner_up} {heard.runner_up_confidence:.2f}"
+    print(f"confidence {heard.confidence:.2f}{runner if heard.runner_up else ''}")
+    if heard.answer is not None and (args.answer or heard.intent in ("yes", "no")):
         print(f"answer: {heard.answer}")
     return 0
 
@@ -282,7 +289,9 @@ def register(subparsers: Any) -> None:
     _common(p)
     p.set_defaults(func=_sentences_remove)
 
-    p = subparsers.add_parser("understand", help="what the navigation module hears in a text")
+    p = subparsers.add_parser(
+        "understand", help="what the robot understands in a text: intent, slots, confidence"
+    )
     p.add_argument("text")
     p.add_argument("--answer", action="store_true", help="read it as an answer (yes/no)")
     _common(p, True)

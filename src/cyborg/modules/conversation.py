@@ -36,6 +36,7 @@ import re
 from typing import Any
 
 from cyborg.controller import topics
+from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.msgs.cyborg_controller import (
@@ -47,6 +48,63 @@ from cyborg.msgs.cyborg_controller import (
 from cyborg.msgs.std_msgs import String
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
+
+INTENTS = (
+    Intent(
+        "greeting",
+        None,
+        ("hello", "hi there", "good morning", "hey robot", "nice to meet you"),
+        cues=(
+            "hello",
+            "hi",
+            "hey",
+            "hiya",
+            "greetings",
+            "morning",
+            "afternoon",
+            "evening",
+            "howdy",
+        ),
+    ),
+    Intent(
+        "goodbye",
+        None,
+        (
+            "bye",
+            "goodbye",
+            "see you later",
+            "I have to go now",
+            "that is all thank you",
+            "leave me alone",
+        ),
+        cues=("bye", "goodbye", "farewell", "later", "leave", "see you"),
+    ),
+    Intent(
+        "abilities",
+        None,
+        (
+            "what can you do",
+            "help",
+            "what are you able to do",
+            "how can you help me",
+            "what do you do",
+        ),
+        cues=("help", "abilities", "able", "capable", "can you do$", "you can do$"),
+    ),
+    Intent(
+        "thanks",
+        None,
+        ("thank you", "thanks", "thanks a lot", "that was great"),
+        cues=("thank", "thanks", "cheers"),
+    ),
+    Intent(
+        "name",
+        None,
+        ("what is your name", "who are you", "tell me about yourself"),
+        cues=("name", "yourself"),
+    ),
+)
+"""What the conversation module answers by itself."""
 
 DETECT_IN = frozenset({"idle", "music"})
 WANDERING_PARAM = "/cyborg_navigation/wandering"

@@ -20,12 +20,28 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cyborg.modules.intents import Intent
 from cyborg.modules.voices import has_sound_device
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, StateMachineAction, StateMachineResult
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
 
 FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
+INTENTS = (
+    Intent(
+        "music_play",
+        "music_play",
+        (
+            "play some music",
+            "play a song",
+            "sing me a song",
+            "I want to hear music",
+            "put on some music",
+        ),
+        "play some music",
+        cues=("music", "song", "songs", "sing", "tune", "melody", "dance"),
+    ),
+)
 PLAYERS: tuple[tuple[str, ...], ...] = (
     ("paplay",),
     ("aplay", "-q"),

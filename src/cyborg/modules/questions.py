@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from typing import Any
 
+from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
 from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineResult
 from cyborg.node.actions import ServerGoal
@@ -21,6 +22,63 @@ QUESTIONS: dict[str, str] = {
     "follower": "Can I follow you?",
 }
 """Module name -> its line (node `cyborg_<name>`, action `/cyborg_<name>/<name>`)."""
+
+INTENTS = (
+    Intent(
+        "joke_tell",
+        "joke_tell",
+        (
+            "tell me a joke",
+            "do you know any jokes",
+            "make me laugh",
+            "say something funny",
+            "I want to hear a joke",
+            "another joke",
+        ),
+        "tell you a joke",
+        cues=("joke", "jokes", "funny", "laugh"),
+    ),
+    Intent(
+        "weather_tell",
+        "weather_tell",
+        (
+            "what is the weather like",
+            "how is the weather",
+            "is it going to rain",
+            "talk about the weather",
+            "what is the forecast",
+        ),
+        "chat about the weather",
+        cues=("weather", "forecast", "rain", "raining", "sunny", "temperature"),
+    ),
+    Intent(
+        "selfie_take",
+        "selfie_take",
+        (
+            "take a selfie",
+            "let us take a picture together",
+            "can we take a photo",
+            "take a picture of us",
+        ),
+        "take a selfie with you",
+        cues=("selfie", "photo", "picture", "photograph"),
+    ),
+    Intent(
+        "simon_says_play",
+        "simon_says_play",
+        ("let us play simon says", "play simon says", "I want to play a game", "play a game"),
+        "play Simon says",
+        cues=("simon", "game"),
+    ),
+    Intent(
+        "follower_follow",
+        "follower_follow",
+        ("follow me", "come with me", "walk with me", "can you follow me"),
+        "follow you",
+        cues=("follow", "following"),
+    ),
+)
+"""What the question modules understand: a request starts the state directly."""
 
 
 class QuestionModule:

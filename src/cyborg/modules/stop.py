@@ -13,9 +13,18 @@ itself on these words, so a stop cannot be lost to a busy controller.
 
 from __future__ import annotations
 
+from cyborg.modules.intents import Intent
 from cyborg.navigation.understanding import normalise
 
 STOP_EVENT = "stop"
+INTENTS = (
+    Intent(
+        "stop",
+        STOP_EVENT,
+        ("stop", "wait", "halt", "be quiet", "hold on"),
+        "stop whatever I am doing when you say stop",
+    ),
+)
 
 
 def _words(text: str) -> frozenset[str]:

@@ -17,9 +17,36 @@ from typing import Literal, Protocol
 
 from rapidfuzz.distance import OSA
 
+from cyborg.modules.intents import Intent
+
 COMMAND = "navigation_command"
 INFORMATION = "navigation_information"
 FEEDBACK = "navigation_feedback"
+
+INTENTS = (
+    Intent(
+        COMMAND,
+        COMMAND,
+        ("go to the cafeteria", "take me to el6", "lead the way to the entrance"),
+        "take you to a place",
+        ("place",),
+    ),
+    Intent(
+        INFORMATION,
+        INFORMATION,
+        ("where is the cafeteria", "how do I get to el6", "I am looking for the entrance"),
+        "tell you where a place is",
+        ("place",),
+    ),
+    Intent(
+        FEEDBACK,
+        FEEDBACK,
+        ("what do you think of el6", "do you like the cafeteria"),
+        "tell you what I think of a place",
+        ("place",),
+    ),
+)
+"""Navigation's intents: read by the keyword rules below, not by example phrases."""
 
 Answer = Literal["yes", "no"]
 
@@ -94,7 +121,29 @@ def _words(text: str) -> frozenset[str]:
 _NUMBERS = {
     word: str(n)
     for n, word in enumerate(
-        ("zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine", "ten")
+        (
+            "zero",
+            "one",
+            "two",
+            "three",
+            "four",
+            "five",
+            "six",
+            "seven",
+            "eight",
+            "nine",
+            "ten",
+            "eleven",
+            "twelve",
+            "thirteen",
+            "fourteen",
+            "fifteen",
+            "sixteen",
+            "seventeen",
+            "eighteen",
+            "nineteen",
+            "twenty",
+        )
     )
 }
 
@@ -147,6 +196,11 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(INFORMATION, ("how", "*", "we", "get"), 3, True),
     _Rule(INFORMATION, ("how", "to", "get"), 3, True),
     _Rule(INFORMATION, ("directions",), 3, True),
+    _Rule(INFORMATION, ("looking", "for"), 3, True),
+    _Rule(INFORMATION, ("which", "way"), 4, True),
+    _Rule(INFORMATION, ("way", "to"), 3, True),
+    _Rule(COMMAND, ("lead", "the", "way"), 3, True, True),
+    _Rule(COMMAND, ("show", "the", "way"), 3, True, True),
     _Rule(INFORMATION, ("find",), 3, True),
     # opinions
     _Rule(FEEDBACK, ("think", "of"), 3, True),
@@ -321,7 +375,8 @@ def _rule_hits(words: list[str], rule: _Rule) -> list[int]:
 
 
 def _negated(words: list[str], start: int) -> bool:
-    return any(w in _NEGATIONS for w in words[max(0, start - 2) : start])
+    """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'."""
+    return any(w in _NEGATIONS for w in words[max(0, start - 4) : start])
 
 
 def _answer(words: list[str]) -> Answer | None:
