@@ -16,6 +16,11 @@ count; so a conversation in which nobody has answered for `give_up` seconds,
 across its questions, also succeeds: a robot must not question an empty room
 forever.
 
+Stop: "stop", "wait", "be quiet" (see `cyborg.modules.stop`) heard in any state
+is sent at once as the event `stop`; the behaviour file leads it back to the
+conversation from every state, where the module says that it stopped
+(`stopped_line`) and waits for the user.
+
 Emotional feedback: each line heard excites the robot (`heard_feedback`,
 arousal up); while nobody speaks it calms down (`quiet_feedback` every
 `quiet_period` seconds once the user has been quiet for `quiet_after`). With
@@ -31,7 +36,9 @@ import re
 from typing import Any
 
 from cyborg.controller import topics
+from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
+from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     StateMachineAction,
@@ -41,6 +48,63 @@ from cyborg.msgs.cyborg_controller import (
 from cyborg.msgs.std_msgs import String
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
+
+INTENTS = (
+    Intent(
+        "greeting",
+        None,
+        ("hello", "hi there", "good morning", "hey robot", "nice to meet you"),
+        cues=(
+            "hello",
+            "hi",
+            "hey",
+            "hiya",
+            "greetings",
+            "morning",
+            "afternoon",
+            "evening",
+            "howdy",
+        ),
+    ),
+    Intent(
+        "goodbye",
+        None,
+        (
+            "bye",
+            "goodbye",
+            "see you later",
+            "I have to go now",
+            "that is all thank you",
+            "leave me alone",
+        ),
+        cues=("bye", "goodbye", "farewell", "later", "leave", "see you"),
+    ),
+    Intent(
+        "abilities",
+        None,
+        (
+            "what can you do",
+            "help",
+            "what are you able to do",
+            "how can you help me",
+            "what do you do",
+        ),
+        cues=("help", "abilities", "able", "capable", "can you do$", "you can do$"),
+    ),
+    Intent(
+        "thanks",
+        None,
+        ("thank you", "thanks", "thanks a lot", "that was great"),
+        cues=("thank", "thanks", "cheers"),
+    ),
+    Intent(
+        "name",
+        None,
+        ("what is your name", "who are you", "tell me about yourself"),
+        cues=("name", "yourself"),
+    ),
+)
+"""What the conversation module answers by itself."""
 
 DETECT_IN = frozenset({"idle", "music"})
 WANDERING_PARAM = "/cyborg_navigation/wandering"
@@ -57,6 +121,7 @@ class ConversationModule:
         give_up: float = 120.0,
         cue_delay: float = 0.2,
         greeting: str = "Hello, human! Nice to meet you.",
+        stopped_line: str = "Okay, I have stopped. I am listening.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
         quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
         quiet_after: float = 3.0,
@@ -73,6 +138,8 @@ class ConversationModule:
         """When the conversation began (re-entries after a question continue it)."""
         self.cue_delay = cue_delay
         self.greeting = greeting
+        self.stopped_line = stopped_line
+        self.stops = 0
         self.state = ""
         self.last_heard = -math.inf
         self.last_text = ""
@@ -111,6 +178,10 @@ class ConversationModule:
             return
         self.last_heard = self.node.now()
         self.last_text = text
+        if is_stop(text):
+            self.stops += 1
+            self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
+            return
         detecting = self._detecting(self.state)
         if detecting or self.state == "conversation":
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
@@ -129,7 +200,9 @@ class ConversationModule:
         event = str(getattr(goal.goal, "event", ""))
         if event != "succeeded" or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
-        if event == "conversation_detected" and GREETING.search(self.last_text):
+        if event == STOP_EVENT:
+            self.speaker.say(self.stopped_line)
+        elif event == "conversation_detected" and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
         try:
