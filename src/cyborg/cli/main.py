@@ -16,6 +16,7 @@ from collections.abc import Sequence
 
 from cyborg import __version__
 from cyborg.errors import CyborgError
+from cyborg.terminal import safe, undecodable
 
 # One line per command module; each defines `register(subparsers) -> None`.
 COMMAND_MODULES: tuple[str, ...] = (
@@ -57,6 +58,16 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    for arg in argv:
+        shown = undecodable(arg)
+        if shown is not None:
+            print(
+                f"cyborg: error: the argument '{shown}' is not UTF-8 text: type it again "
+                "in UTF-8 (is the terminal set to another encoding?)",
+                file=sys.stderr,
+            )
+            return 1
     parser = build_parser()
     args = parser.parse_args(argv)
     logging.basicConfig(
@@ -71,7 +82,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         result = args.func(args)
     except CyborgError as exc:
-        print(f"cyborg: error: {exc}", file=sys.stderr)
+        print(f"cyborg: error: {safe(exc)}", file=sys.stderr)
         return exc.exit_code
     except KeyboardInterrupt:
         return 130

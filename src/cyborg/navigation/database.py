@@ -179,9 +179,9 @@ class NavigationDatabase:
                 conn.close()
                 problem = exc
                 continue
-            except sqlite3.DatabaseError as exc:
+            except (sqlite3.DatabaseError, UnicodeDecodeError) as exc:
                 conn.close()
-                raise self._corrupt(exc) from exc
+                raise self._corrupt(_reason(exc)) from exc
             except BaseException:
                 conn.close()
                 raise
@@ -237,8 +237,8 @@ class NavigationDatabase:
                     f"the navigation database {self.path} is locked by another program "
                     f"(waited {self.timeout:g} s); nothing was changed, try again"
                 ) from exc
-            if "malformed" in text or "not a database" in text:
-                raise self._corrupt(exc) from exc
+            if "malformed" in text or "not a database" in text or "decode" in text:
+                raise self._corrupt(_reason(exc)) from exc
             if "readonly" in text:
                 raise self._not_writable() from exc
             raise CyborgError(f"navigation database {self.path}: {exc}") from exc
@@ -246,6 +246,8 @@ class NavigationDatabase:
             raise CyborgError(f"navigation database {self.path}: {exc}") from exc
         except sqlite3.DatabaseError as exc:
             raise self._corrupt(exc) from exc
+        except UnicodeDecodeError as exc:  # sqlite3 decodes a damaged error text outside its errors
+            raise self._corrupt(_reason(exc)) from exc
 
     @contextlib.contextmanager
     def _write(self) -> Iterator[sqlite3.Connection]:
@@ -731,3 +733,10 @@ class NavigationDatabase:
                 or conn.execute("DELETE FROM sentences WHERE id = ?", (row,)).rowcount == 0
             ):
                 raise CyborgError(f"no sentence with id {sentence_id}")
+
+
+def _reason(exc: BaseException) -> str:
+    """What went wrong, without the damaged bytes (they would reach the terminal)."""
+    if isinstance(exc, UnicodeDecodeError) or "decode" in str(exc).lower():
+        return "text that is not UTF-8"
+    return str(exc)
