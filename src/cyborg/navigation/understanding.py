@@ -237,10 +237,15 @@ _YES = _words(
 _NO = _words("no nope nah not never cancel negative")
 
 
+MAX_TEXT_CHARS = 2000
+"""Characters of one utterance normalised: a spoken sentence is far shorter, and garbage
+input (a 1 MB line) must not stall every module that listens to speech."""
+
+
 def normalise(text: str) -> list[str]:
     """Lower-case words without punctuation or accents, contractions expanded and
-    letters split from digits ('EL6' -> 'el 6')."""
-    text = unicodedata.normalize("NFKD", text)
+    letters split from digits ('EL6' -> 'el 6'); only the first MAX_TEXT_CHARS are read."""
+    text = unicodedata.normalize("NFKD", text[:MAX_TEXT_CHARS])
     text = "".join(ch for ch in text if not unicodedata.combining(ch))
     text = text.lower().replace("\u2019", "'").replace("`", "'")
     words: list[str] = []
