@@ -34,7 +34,8 @@ def test_check_a_folder_checks_its_fragments_with_the_files_that_include_them(
     assert main(["check", str(folder)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out == [
-        f"{folder / 'default.yaml'}: valid: 12 states (11 leaves), 42 transitions, 1 include"
+        f"{folder / 'default.yaml'}: valid: 12 states (11 leaves), 42 transitions, 1 include",
+        f"{folder / 'thesis.yaml'}: valid: 11 states, 40 transitions, 0 includes",
     ]
 
 

@@ -542,3 +542,32 @@ def test_recursive_deep_or_exploding_yaml_is_one_problem(text: str, words: str) 
     """No RecursionError, no memory blow-up: one problem, with the line."""
     found = problems(text)
     assert len(found) == 1 and words in found[0].message, [str(p) for p in found]
+
+
+def test_the_original_controllers_succeded_is_the_success_outcome() -> None:
+    behaviour = load(
+        """
+        version: 1
+        initial: a
+        states:
+          a: {action: x/a, transitions: {succeded: b, aborted: a}}
+          b: {action: x/b, transitions: {aborted: a}}
+        """
+    )
+    assert behaviour.states["a"].transitions == {"succeeded": "b", "aborted": "a"}  # type: ignore[attr-defined]
+
+
+def test_two_spellings_of_an_outcome_to_different_states_are_one_problem() -> None:
+    found = problems(
+        """
+        version: 1
+        initial: a
+        states:
+          a: {action: x/a, transitions: {succeded: b, succeeded: a, aborted: a}}
+          b: {action: x/b, transitions: {aborted: a}}
+        """
+    )
+    assert [p.message for p in found] == [
+        "transitions of state 'a': `succeded` and `succeeded` are both the outcome "
+        "`succeeded` but lead to 'b' and 'a': keep one of them"
+    ]

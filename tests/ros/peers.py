@@ -7,6 +7,10 @@
 - `stock_client URI_OF_ACTION [SECONDS]`: stock SimpleActionClient; sends one goal to
   the action (its `event` is SECONDS, 0.05 unless given), prints `SENT`, then
   `RESULT <state> <status> <message>` and exits.
+- `thesis_module NODE ACTION LINE`: a module written for the robot's original controller,
+  plain rospy as the thesis's modules are: node NODE serves ACTION with a stock
+  SimpleActionServer, says LINE through the speaker gatekeeper, checks for preemption
+  every 0.1 s and succeeds after 1 s.
 """
 
 from __future__ import annotations
@@ -103,6 +107,37 @@ def stock_client(action: str, seconds: str = "0.05") -> None:
     )
 
 
+def thesis_module(node: str, action: str, line: str) -> None:
+    import actionlib
+    import rospy
+    from std_msgs.msg import String
+
+    from cyborg_controller.msg import StateMachineAction, StateMachineResult
+
+    rospy.init_node(node)
+    say = rospy.Publisher("/cyborg_text_to_speech/text_to_speech", String, queue_size=10)
+    server: actionlib.SimpleActionServer
+
+    def execute(goal: object) -> None:
+        say.publish(String(line))
+        for _ in range(10):
+            if server.is_preempt_requested():
+                server.set_preempted()
+                return
+            rospy.sleep(0.1)
+        server.set_succeeded(StateMachineResult("succeeded", line))
+
+    server = actionlib.SimpleActionServer(action, StateMachineAction, execute, False)
+    server.start()
+    print("READY", flush=True)
+    rospy.spin()
+
+
 if __name__ == "__main__":
     kind, *rest = sys.argv[1:]
-    {"echo": echo, "stock_server": stock_server, "stock_client": stock_client}[kind](*rest)
+    {
+        "echo": echo,
+        "stock_server": stock_server,
+        "stock_client": stock_client,
+        "thesis_module": thesis_module,
+    }[kind](*rest)

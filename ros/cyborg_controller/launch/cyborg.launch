@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
 <!-- The cyborg system, every module its own node (what `cyborg ros up` starts).
      Needs the overlay on ROS_PACKAGE_PATH: eval "$(cyborg ros env)"; then
-       roslaunch cyborg_controller cyborg.launch [sim_time:=true] [behaviour:=/path/file.yaml]
+       roslaunch cyborg_controller cyborg.launch [sim_time:=true] [behaviour:=/path/file.yaml] [profile:=thesis]
      Leave a module out by commenting its line; a robot module written with plain
      rospy is added as one more <node> (see docs/ros.md). -->
 <launch>
@@ -9,8 +9,9 @@
   <arg name="speed" default="1.0" doc="simulated seconds per second (sim_time only)"/>
   <arg name="behaviour" default="" doc="behaviour file (empty: the built-in default)"/>
   <arg name="seed" default="0"/>
-  <arg name="node_args" value="--seed $(arg seed)" unless="$(eval behaviour != '')"/>
-  <arg name="node_args" value="--seed $(arg seed) --behaviour $(arg behaviour)" if="$(eval behaviour != '')"/>
+  <arg name="profile" default="default" doc="default, or thesis (the original controller's names)"/>
+  <arg name="node_args" value="--seed $(arg seed) --profile $(arg profile)" unless="$(eval behaviour != '')"/>
+  <arg name="node_args" value="--seed $(arg seed) --profile $(arg profile) --behaviour $(arg behaviour)" if="$(eval behaviour != '')"/>
   <param name="use_sim_time" value="$(arg sim_time)"/>
   <node if="$(arg sim_time)" pkg="cyborg_controller" type="cyborg_clock" name="cyborg_clock"
         args="--speed $(arg speed)"/>

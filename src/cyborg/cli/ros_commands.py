@@ -24,6 +24,13 @@ def _node_options(parser: argparse.ArgumentParser) -> None:
     add_fragment_option(parser)
     parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
     parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+    parser.add_argument(
+        "--profile",
+        default="default",
+        metavar="NAME",
+        help="the names the modules answer to: default, or thesis (the robot's original "
+        "controller's action servers, spellings and resources; see docs/ros.md)",
+    )
 
 
 def _master_options(parser: argparse.ArgumentParser) -> None:
@@ -87,7 +94,10 @@ def register(subparsers: Any) -> None:
 
 
 def _node_args(args: argparse.Namespace) -> list[str]:
-    out = ["--seed", str(args.seed)]
+    from cyborg.launch.profiles import get_profile
+
+    get_profile(args.profile)  # one line naming the known ones, before anything starts
+    out = ["--seed", str(args.seed), "--profile", args.profile]
     if args.behaviour:
         out += ["--behaviour", args.behaviour]
     if args.map:
@@ -132,7 +142,7 @@ def _node(args: argparse.Namespace) -> int:
 
     return run_module(
         args.module,
-        make_config(args.behaviour, args.map, args.seed, args.add),
+        make_config(args.behaviour, args.map, args.seed, args.add, profile=args.profile),
         master_uri=args.master,
         sim_time=True if args.sim_time else None,
     )

@@ -19,6 +19,21 @@ from cyborg.node.names import base_name
 from cyborg.node.ratelimit import RateLimitedLog
 
 
+def allowed_nodes(resources: Any, names: tuple[str, ...]) -> frozenset[str]:
+    """The nodes `/state_resources` allows to use a resource known by any of `names`; each
+    entry is one node's name or a list of them (see cyborg.controller.node.state_resources)."""
+    allowed: set[str] = set()
+    if not isinstance(resources, dict):
+        return frozenset()
+    for name in names:
+        nodes = resources.get(name, [])
+        if isinstance(nodes, str):
+            nodes = [nodes]
+        if isinstance(nodes, list | tuple):
+            allowed.update(base_name(str(n)) for n in nodes)
+    return frozenset(allowed)
+
+
 class Gatekeeper:
     def __init__(
         self,
@@ -28,9 +43,13 @@ class Gatekeeper:
         output_topic: str,
         msg_type: type[Message],
         resources_param: str = topics.STATE_RESOURCES,
+        aliases: tuple[str, ...] = (),
     ) -> None:
         self.node = node
         self.resource = resource
+        self.names = (resource, *aliases)
+        """The resource and other names of it in `/state_resources` (e.g. the original
+        controller's `trollface` for the speaker)."""
         self._param = resources_param
         self.allowed: frozenset[str] = frozenset()
         self.forwarded = 0
@@ -43,10 +62,7 @@ class Gatekeeper:
 
     def _reload(self) -> None:
         resources: Any = self.node.get_param(self._param, {})
-        nodes = resources.get(self.resource, []) if isinstance(resources, dict) else []
-        if isinstance(nodes, str):
-            nodes = [nodes]
-        self.allowed = frozenset(base_name(str(n)) for n in nodes)
+        self.allowed = allowed_nodes(resources, self.names)
 
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self._reload()

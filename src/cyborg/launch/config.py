@@ -29,12 +29,22 @@ class SystemConfig:
     seed: int = 0
     options: dict[str, dict[str, Any]] = field(default_factory=dict)
     """Per-module keyword options, by module name (e.g. {'motivator': {'period': 2.0}})."""
+    profile: str = "default"
+    """The names the modules answer to (cyborg.launch.profiles): its behaviour file when
+    behaviour_path is None, and its module options under those of `options`."""
 
     def load_behaviour(self) -> Behaviour:
         """The behaviour of this system, with its added fragments (validated)."""
-        from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+        from cyborg.controller.behaviour.loader import load_behaviour
+        from cyborg.launch.profiles import get_profile
 
-        return load_behaviour(self.behaviour_path or default_behaviour_path(), self.fragments)
+        path = self.behaviour_path or get_profile(self.profile).behaviour_path()
+        return load_behaviour(path, self.fragments)
 
     def module_options(self, module: str) -> dict[str, Any]:
-        return dict(self.options.get(module, {}))
+        from cyborg.launch.profiles import get_profile
+
+        return {
+            **get_profile(self.profile).options.get(module, {}),
+            **self.options.get(module, {}),
+        }

@@ -61,6 +61,7 @@ class ConversationModule:
         quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
         quiet_after: float = 3.0,
         quiet_period: float = 2.0,
+        detected_event: str = "conversation_detected",
     ) -> None:
         if not (math.isfinite(silence) and silence > 0):
             raise ValueError(f"conversation silence must be positive, got {silence!r}")
@@ -72,6 +73,9 @@ class ConversationModule:
         self.episode_start = -math.inf
         """When the conversation began (re-entries after a question continue it)."""
         self.cue_delay = cue_delay
+        self.detected_event = detected_event
+        """What it sends when speech starts a conversation (the thesis profile: the
+        original's `conversation_interest`)."""
         self.greeting = greeting
         self.state = ""
         self.last_heard = -math.inf
@@ -122,14 +126,14 @@ class ConversationModule:
         if self.state != state or not self._detecting(self.state):
             return  # someone else took these words
         self.detected += 1
-        self._events.publish(String("conversation_detected"))
+        self._events.publish(String(self.detected_event))
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         entered = self.node.now()
         event = str(getattr(goal.goal, "event", ""))
-        if event != "succeeded" or not math.isfinite(self.episode_start):
+        if event not in ("succeeded", "succeded") or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
-        if event == "conversation_detected" and GREETING.search(self.last_text):
+        if event == self.detected_event and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
         try:

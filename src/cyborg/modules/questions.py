@@ -24,7 +24,9 @@ QUESTIONS: dict[str, str] = {
 
 
 class QuestionModule:
-    def __init__(self, node: Node, name: str, line: str | None = None) -> None:
+    def __init__(
+        self, node: Node, name: str, line: str | None = None, action: str | None = None
+    ) -> None:
         if line is None and name not in QUESTIONS:
             raise ValueError(f"unknown question module {name!r} (known: {', '.join(QUESTIONS)})")
         self.node = node
@@ -32,9 +34,9 @@ class QuestionModule:
         self.line = line if line is not None else QUESTIONS[name]
         self.asked = 0
         self.speaker = Speaker(node)
-        self._server = node.action_server(
-            f"/cyborg_{name}/{name}", StateMachineAction, self.execute
-        )
+        self.action = action or f"/cyborg_{name}/{name}"
+        """Its action server (the thesis profile: the original's `/cyborg_conversation/{name}`)."""
+        self._server = node.action_server(self.action, StateMachineAction, self.execute)
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         self.asked += 1

@@ -1,16 +1,17 @@
 """The gatekeeper in front of text to speech (`cyborg_gatekeeper_speaker`).
 
 It forwards `/cyborg_text_to_speech/text_to_speech` to `/cyborg_text_to_speech/speak`
-only from the nodes the current state lists for the `speaker` resource.
+only from the nodes the current state lists for the `speaker` resource (or for `trollface`,
+the original controller's name of it).
 """
 
 from __future__ import annotations
 
 from cyborg.controller.gatekeeper import Gatekeeper
-from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC, SPEAKER, SPEAKER_ALIASES
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import Node
 
 
 def speaker_gatekeeper(node: Node) -> Gatekeeper:
-    return Gatekeeper(node, "speaker", SAY_TOPIC, SPEAK_TOPIC, String)
+    return Gatekeeper(node, SPEAKER, SAY_TOPIC, SPEAK_TOPIC, String, aliases=SPEAKER_ALIASES)

@@ -28,10 +28,13 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.controller import topics
+from cyborg.controller.gatekeeper import allowed_nodes
 from cyborg.modules.speech import (
     CUT_TOPIC,
     SAY_TOPIC,
     SPEAK_TOPIC,
+    SPEAKER,
+    SPEAKER_ALIASES,
     SPEAKING_TOPIC,
     SPOKEN_TOPIC,
     WORDS_PER_MINUTE,
@@ -42,8 +45,8 @@ from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 
-RESOURCE = "speaker"
-OUTCOMES = frozenset({"succeeded", "aborted"})
+RESOURCE = SPEAKER
+OUTCOMES = frozenset({"succeeded", "succeded", "aborted"})
 
 
 @dataclass(slots=True)
@@ -87,10 +90,7 @@ class TextToSpeech:
     # -- inputs ----------------------------------------------------------------
     def _allowed(self) -> frozenset[str]:
         resources: Any = self.node.get_param(topics.STATE_RESOURCES, {})
-        nodes = resources.get(RESOURCE, []) if isinstance(resources, dict) else []
-        if isinstance(nodes, str):
-            nodes = [nodes]
-        return frozenset(base_name(str(n)) for n in nodes)
+        return allowed_nodes(resources, (RESOURCE, *SPEAKER_ALIASES))
 
     def _on_request(self, msg: String, info: MessageInfo) -> None:
         self._requests.append((msg.data, base_name(info.sender)))

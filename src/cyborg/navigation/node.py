@@ -31,6 +31,7 @@ from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.planning import PlanningServer
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
+from cyborg.navigation.scheduler import EVENTS as SCHEDULER_EVENTS
 from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
@@ -85,6 +86,8 @@ class NavigationModule:
         idle_question_window: float = 3.0,
         busy_question_window: float = 20.0,
         feedback_period: float = 5.0,
+        planning_action: str = "planning",
+        scheduler_event: str = SCHEDULER_EVENT,
     ) -> None:
         self.node = node
         self.db = db
@@ -93,6 +96,9 @@ class NavigationModule:
         self.out = _Outputs(node)
         self.scheduler = scheduler or Scheduler()
         self.idle_question_window = idle_question_window
+        self.scheduler_event = scheduler_event
+        """The event it sends when a calendar event is due (the thesis profile: the original's
+        `navigation_schedualer`)."""
         self.busy_question_window = busy_question_window
         self._held_question: tuple[float, Understanding, float] | None = None
         """A place question heard when the robot could not answer: when, what, how long kept."""
@@ -120,7 +126,9 @@ class NavigationModule:
         )
         base = node.name.rstrip("/")
         self._servers = [
-            node.action_server(f"{base}/planning", StateMachineAction, self.planning.execute),
+            node.action_server(
+                f"{base}/{planning_action}", StateMachineAction, self.planning.execute
+            ),
             node.action_server(f"{base}/moving", StateMachineAction, self.moving.execute),
             node.action_server(f"{base}/talking", StateMachineAction, self.talking.execute),
         ]
@@ -151,7 +159,7 @@ class NavigationModule:
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.ctx.state = msg.to_system_state
-        if msg.event == SCHEDULER_EVENT:
+        if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
         pending, self._held_question = self._held_question, None
         if (
@@ -230,7 +238,7 @@ class NavigationModule:
                 "scheduled at %s (%s): %s", due.place.name, due.occurrence.start, due.reason
             )
             self.ctx.scheduled = due.place
-            self.out.emit(SCHEDULER_EVENT)
+            self.out.emit(self.scheduler_event)
 
     def close(self) -> None:
         self.timer.cancel()

@@ -24,6 +24,8 @@ from cyborg.node.actions import ServerGoal
 
 COMMAND = "navigation_command"
 SCHEDULER = "navigation_scheduler"
+SCHEDULERS = (SCHEDULER, "navigation_schedualer")
+"""The scheduler's event as cyborg and as the original controller spell it."""
 EMOTIONAL = "navigation_emotional"
 START_MOVING = "navigation_start_moving"
 START_WANDERING = "navigation_start_wandering"
@@ -66,7 +68,7 @@ def plan(
         if commanded is None:
             raise PlanningError("a command without a place")
         return Plan(False, commanded, D_MINUS_MINUS, "command: the commanded place")
-    if event == SCHEDULER:
+    if event in SCHEDULERS:
         if emotion == "angry":
             return _pick(False, places, here, rng, D_PLUS_PLUS, "scheduler, angry: a quiet place")
         if scheduled is None:

@@ -20,6 +20,8 @@ from dataclasses import dataclass, field
 from cyborg.navigation.models import CalendarEvent, Location
 
 EVENT = "navigation_scheduler"
+EVENTS = frozenset({EVENT, "navigation_schedualer"})
+"""EVENT and the original controller's spelling of it (the thesis profile sends that)."""
 
 
 @dataclass(frozen=True, slots=True)

@@ -75,7 +75,7 @@ class TalkingServer:
         event = str(getattr(goal.goal, "event", ""))
         previous = str(getattr(goal.goal, "previous_state", ""))
         ctx = self.ctx
-        if event == "succeeded":
+        if event in ("succeeded", "succeded"):  # the original controller's spelling too
             guiding, ctx.guiding = ctx.guiding, False
             said = self.say("show_way" if guiding else "opinion", ctx.target)
             return StateMachineResult("succeeded", said)

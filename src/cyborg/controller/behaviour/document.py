@@ -11,10 +11,10 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, field_validator
 from pydantic.config import JsonDict
 
-from cyborg.controller.behaviour.model import Limits
+from cyborg.controller.behaviour.model import OUTCOME_SPELLINGS, Limits
 
 NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
 """State and event names (and resource names)."""
@@ -99,6 +99,21 @@ class LimitsDoc(_Strict):
     )
 
 
+def _outcome_spellings(transitions: dict[str, str]) -> dict[str, str]:
+    """The original controller's `succeded` is the outcome `succeeded` (thesis profile)."""
+    out: dict[str, str] = {}
+    written: dict[str, str] = {}
+    for event, target in transitions.items():
+        outcome = OUTCOME_SPELLINGS.get(event, event)
+        if outcome in out and out[outcome] != target:
+            raise ValueError(
+                f"`{written[outcome]}` and `{event}` are both the outcome `{outcome}` but lead "
+                f"to {out[outcome]!r} and {target!r}: keep one of them"
+            )
+        out[outcome], written[outcome] = target, event
+    return out
+
+
 class StateDoc(_Strict):
     """One state: a leaf (optionally with an action), a compound or a parallel state."""
 
@@ -127,6 +142,8 @@ class StateDoc(_Strict):
     parallel: bool = Field(False, description="Children are regions that are all active.")
     states: StatesMapping | None = Field(None, description="Children: makes this state compound.")
 
+    _spellings = field_validator("transitions")(_outcome_spellings)
+
 
 class ExtensionDoc(_Strict):
     """What a file adds to a state defined in another file (`extend:`)."""
@@ -144,6 +161,8 @@ class ExtensionDoc(_Strict):
         description="Resource -> node or nodes, added to those the state allows (leaf states).",
         json_schema_extra={"propertyNames": {"pattern": NAME_PATTERN}},
     )
+
+    _spellings = field_validator("transitions")(_outcome_spellings)
 
 
 EXTENSION_PREFIX = "x-"

@@ -18,6 +18,10 @@ StateKind = Literal["leaf", "compound", "parallel"]
 OUTCOME_EVENTS = ("succeeded", "aborted")
 """Events only the controller raises, from a module's goal outcome."""
 
+OUTCOME_SPELLINGS = {"succeded": "succeeded"}
+"""Other spellings of an outcome a behaviour file may use: the robot's original controller
+named its success event `succeded` (the thesis profile's behaviour keeps its names)."""
+
 
 @dataclass(frozen=True, slots=True)
 class SourceRef:

@@ -75,7 +75,9 @@ def shape_problems(
     for error in exc.errors():
         loc = tuple(error["loc"])
         line = lines.line_of(prefix + _key_path(loc))
-        message, hint = _describe(error["type"], loc, error["input"], where, allowed, misplaced)
+        message, hint = _describe(
+            error["type"], loc, error["input"], where, allowed, misplaced, error.get("ctx", {})
+        )
         if (line, message) not in seen:
             seen.add((line, message))
             problems.append(Problem(file, line, message, hint))
@@ -93,8 +95,12 @@ def _describe(
     where: str,
     allowed: Sequence[str],
     misplaced: dict[str, str] | None,
+    ctx: dict[str, Any] | None = None,
 ) -> tuple[str, str]:
     key = loc[0] if loc else ""
+    if kind == "value_error" and key == "transitions" and len(loc) == 1:
+        # a two-spelled outcome (`succeded` next to `succeeded`): the validator says which
+        return f"transitions of {where}: {(ctx or {}).get('error', value)}", ""
     if kind == "extra_forbidden":
         sub = f" in {where}"
         if len(loc) > 1:

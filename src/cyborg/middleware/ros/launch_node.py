@@ -2,7 +2,7 @@
 
 `roslaunch` appends ROS arguments (`__name:=...`, `__log:=...`, remappings);
 rospy reads them from `sys.argv` itself, the rest are ours:
-`cyborg_node MODULE [--behaviour FILE] [--map FILE] [--seed N]`.
+`cyborg_node MODULE [--behaviour FILE] [--map FILE] [--seed N] [--profile NAME]`.
 """
 
 from __future__ import annotations
@@ -22,10 +22,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--behaviour")
     parser.add_argument("--map")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--profile", default="default")
     args = parser.parse_args(args_in)
     logging.basicConfig(level=logging.INFO, format="%(levelname)s %(name)s: %(message)s")
     try:
-        return run_module(args.module, make_config(args.behaviour, args.map, args.seed))
+        config = make_config(args.behaviour, args.map, args.seed, profile=args.profile)
+        return run_module(args.module, config)
     except CyborgError as exc:
         print(f"cyborg_node: error: {exc}", file=sys.stderr)
         return 1

@@ -21,9 +21,16 @@ log = logging.getLogger("cyborg.ros")
 
 
 def make_config(
-    behaviour: str | None, map_path: str | None, seed: int, fragments: Sequence[str | Path] = ()
+    behaviour: str | None,
+    map_path: str | None,
+    seed: int,
+    fragments: Sequence[str | Path] = (),
+    profile: str = "default",
 ) -> SystemConfig:
-    config = SystemConfig(seed=seed, fragments=tuple(Path(f) for f in fragments))
+    from cyborg.launch.profiles import get_profile
+
+    get_profile(profile)  # an unknown name is a one-line error before anything starts
+    config = SystemConfig(seed=seed, fragments=tuple(Path(f) for f in fragments), profile=profile)
     if behaviour:
         config.behaviour_path = Path(behaviour)
     if map_path:
