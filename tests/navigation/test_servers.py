@@ -140,9 +140,10 @@ def test_wandering_preempted_stops_the_base(h: Harness) -> None:
 
 
 # -- talking -------------------------------------------------------------------
-def test_arriving_to_show_the_way_names_the_place(h: Harness) -> None:
+@pytest.mark.parametrize("outcome", ["succeeded", "succeded"])  # the original controller's too
+def test_arriving_to_show_the_way_names_the_place(h: Harness, outcome: str) -> None:
     h.ctx.target, h.ctx.guiding = h.place("cafeteria"), True
-    handle = h.goal("talking", "succeeded", "navigation_moving")
+    handle = h.goal("talking", outcome, "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
     assert h.rec.speech == ["Human, this is cafeteria."]
     assert not h.ctx.guiding
@@ -312,3 +313,24 @@ def test_a_broken_database_is_survived(h: Harness) -> None:
     h.say("go to entrance 2")
     h.module.check_schedule()
     assert h.rec.events == []
+
+
+def test_with_the_thesis_profile_it_serves_planing_and_sends_navigation_schedualer(
+    tmp_path: Path,
+) -> None:
+    from cyborg.launch.profiles import get_profile
+
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    options = get_profile("thesis").options["navigation"]
+    harness = Harness(tmp_path, start=start, check_period=1.0, **options)
+    try:
+        servers = harness.system.action_servers
+        assert (
+            "/cyborg_navigation/planing" in servers and "/cyborg_navigation/planning" not in servers
+        )
+        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
+        harness.state("idle")
+        assert harness.wait_event("navigation_schedualer")
+        assert "navigation_scheduler" not in harness.rec.events
+    finally:
+        harness.close()
