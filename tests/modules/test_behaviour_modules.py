@@ -235,3 +235,20 @@ def test_speech_while_wandering_starts_a_conversation(system: EmbeddedSystem) ->
     probe.text.publish(String("hello again"))  # on the way somewhere: not interrupted
     system.run_for(1)
     assert events == ["conversation_detected"]
+
+
+def test_with_the_thesis_profile_speech_starts_a_conversation_with_conversation_interest(
+    system: EmbeddedSystem,
+) -> None:
+    from cyborg.launch.profiles import get_profile
+
+    probe = Probe(system)
+    events: list[str] = []
+    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    options = get_profile("thesis").options["conversation"]
+    ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2, **options)
+    _States(system).enter("idle")
+    system.run_for(0.1)
+    probe.text.publish(String("hello there"))
+    system.run_for(0.5)
+    assert events == ["conversation_interest"]  # the original's idle knows only this one
