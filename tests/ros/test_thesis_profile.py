@@ -4,7 +4,9 @@ for the original controller (plain rospy, stock SimpleActionServer)."""
 
 from __future__ import annotations
 
+import os
 import sys
+from pathlib import Path
 from typing import Any
 
 import pytest
@@ -106,3 +108,17 @@ def test_the_thesis_profile_runs_the_original_graph_with_the_original_names(
             sub.close()
         events.close()
         hear.close()
+
+
+def test_an_unknown_profile_is_one_line_naming_the_known_ones(tmp_path: Path) -> None:
+    import subprocess
+
+    run = subprocess.run(
+        cyborg("ros", "up", "--profile", "thesys", "--master", "http://localhost:1"),
+        capture_output=True, text=True, timeout=60, check=False,
+        env={**os.environ, "CYBORG_HOME": str(tmp_path)},
+    )  # fmt: skip
+    assert run.returncode != 0
+    assert run.stderr.strip() == (
+        "cyborg: error: unknown profile 'thesys' (known: default, thesis)"
+    ), run.stderr
