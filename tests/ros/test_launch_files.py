@@ -69,3 +69,19 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
         if launch is not None:
             stop_group(launch)  # type: ignore[arg-type]
         stop_group(core)
+
+
+
+def test_controller_launch_passes_the_thesis_profile_to_the_nodes(tmp_path: Path) -> None:
+    from cyborg.middleware.ros.overlay import build_overlay
+
+    overlay = build_overlay(tmp_path / "overlay", REPO)
+    env = dict(ros_env("http://localhost:1", tmp_path), ROS_PACKAGE_PATH=str(overlay))
+    for node in ("cyborg_controller", "cyborg_navigation", "cyborg_joke"):
+        args = subprocess.run(
+            ["roslaunch", "--args", f"/{node}", "cyborg_controller", "controller.launch",
+             "profile:=thesis"],
+            env=env, capture_output=True, text=True, timeout=60, check=False,
+        )  # fmt: skip
+        assert args.returncode == 0, args.stderr
+        assert "--profile thesis" in args.stdout, (node, args.stdout)
