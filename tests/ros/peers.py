@@ -10,6 +10,10 @@
 - `forgetful`: a raw action server on `/forgetful/act` that keeps publishing status at
   10 Hz but lists each goal only for the goal's `event` seconds (0: never), ACTIVE,
   and then forgets it: no result, no further status for it.
+- `thesis_module NODE ACTION LINE`: a module written for the robot's original controller,
+  plain rospy as the thesis's modules are: node NODE serves ACTION with a stock
+  SimpleActionServer, says LINE through the speaker gatekeeper, checks for preemption
+  every 0.1 s and succeeds after 1 s.
 """
 
 from __future__ import annotations
@@ -146,6 +150,32 @@ def forgetful() -> None:
     del result, feedback
 
 
+def thesis_module(node: str, action: str, line: str) -> None:
+    import actionlib
+    import rospy
+    from std_msgs.msg import String
+
+    from cyborg_controller.msg import StateMachineAction, StateMachineResult
+
+    rospy.init_node(node)
+    say = rospy.Publisher("/cyborg_text_to_speech/text_to_speech", String, queue_size=10)
+    server: actionlib.SimpleActionServer
+
+    def execute(goal: object) -> None:
+        say.publish(String(line))
+        for _ in range(10):
+            if server.is_preempt_requested():
+                server.set_preempted()
+                return
+            rospy.sleep(0.1)
+        server.set_succeeded(StateMachineResult("succeeded", line))
+
+    server = actionlib.SimpleActionServer(action, StateMachineAction, execute, False)
+    server.start()
+    print("READY", flush=True)
+    rospy.spin()
+
+
 if __name__ == "__main__":
     kind, *rest = sys.argv[1:]
     kinds = {
@@ -153,5 +183,6 @@ if __name__ == "__main__":
         "stock_server": stock_server,
         "stock_client": stock_client,
         "forgetful": forgetful,
+        "thesis_module": thesis_module,
     }
     kinds[kind](*rest)
