@@ -26,6 +26,7 @@ from cyborg.ros2env.build import (
     ensure,
     interfaces_dir,
     python,
+    remove_package,
     status,
     venv_dir,
 )
@@ -37,6 +38,7 @@ __all__ = [
     "ensure",
     "interfaces_dir",
     "python",
+    "remove_package",
     "status",
     "venv_dir",
 ]

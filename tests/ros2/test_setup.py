@@ -1,0 +1,116 @@
+"""`cyborg ros2 setup`: the cache (a package is rebuilt only when its definition changes),
+`--check`, and one line per missing piece."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+from cyborg import ros2env
+from tests.ros2.conftest import Ros2Env
+
+PROBE = "cyborg_probe_msgs"
+PACKAGE_XML = """<?xml version="1.0"?>
+<package format="3">
+  <name>cyborg_probe_msgs</name><version>0.0.0</version><description>test</description>
+  <maintainer email="t@example.org">t</maintainer><license>MIT</license>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+</package>
+"""
+
+
+def _probe_fields(ros2_env: Ros2Env) -> str:
+    done = ros2_env.run(
+        "from cyborg_probe_msgs.msg import Probe; from rclpy.serialization import "
+        "serialize_message as s, deserialize_message as d; m = Probe(value=7); "
+        "assert d(s(m), Probe) == m; print(sorted(Probe.get_fields_and_field_types()))"
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout.strip()
+
+
+def test_a_package_is_built_once_and_rebuilt_when_its_definition_changes(
+    ros2_env: Ros2Env, tmp_path: Path
+) -> None:
+    interfaces = tmp_path / "interfaces"
+    (interfaces / PROBE / "msg").mkdir(parents=True)
+    (interfaces / PROBE / "package.xml").write_text(PACKAGE_XML)
+    definition = interfaces / PROBE / "msg" / "Probe.msg"
+    definition.write_text("int32 value\n")
+    extension = ros2_env.venv / "lib"  # placeholder, set after the first build
+    try:
+        first = ros2env.ensure(interfaces=interfaces)
+        assert first.built == [PROBE]
+        assert _probe_fields(ros2_env) == "['value']"
+        extension = next(ros2_env.venv.glob(f"lib/python3.*/site-packages/{PROBE}/*.so"))
+        built_at = extension.stat().st_mtime_ns
+
+        again = ros2env.ensure(interfaces=interfaces)
+        assert (again.built, again.current) == ([], [PROBE])
+        assert extension.stat().st_mtime_ns == built_at  # not rebuilt
+        assert ros2env.status(interfaces=interfaces)[0]
+
+        definition.write_text("int32 value\nstring name\n")
+        ready, detail = ros2env.status(interfaces=interfaces)
+        assert not ready and PROBE in detail
+        changed = ros2env.ensure(interfaces=interfaces)
+        assert changed.built == [PROBE]
+        assert _probe_fields(ros2_env) == "['name', 'value']"
+        # the shipped packages were left alone
+        assert ros2env.status()[0]
+    finally:
+        if (ros2_env.venv / "share" / PROBE).exists():
+            ros2env.remove_package(PROBE)
+
+
+def _cyborg(*args: str, env: dict[str, str]) -> subprocess.CompletedProcess[str]:
+    return subprocess.run(
+        [sys.executable, "-m", "cyborg.cli.main", *args],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
+    )
+
+
+def test_check_says_what_is_missing_and_exits_1(tmp_path: Path) -> None:
+    env = {**os.environ, "CYBORG_ROS2_ENV": str(tmp_path / "none")}
+    done = _cyborg("ros2", "setup", "--check", env=env)
+    assert done.returncode == 1
+    assert done.stdout.strip() == f"no ROS 2 env at {tmp_path / 'none'} (run: cyborg ros2 setup)"
+
+
+def test_no_compiler_is_one_line_each_and_nothing_is_made(tmp_path: Path) -> None:
+    empty = tmp_path / "bin"
+    empty.mkdir()
+    env = {**os.environ, "CYBORG_ROS2_ENV": str(tmp_path / "env"), "PATH": str(empty)}
+    done = _cyborg("ros2", "setup", env=env)
+    assert done.returncode == 1
+    assert done.stderr.splitlines() == [
+        "cyborg: error: no C/C++ compiler: gcc not found (apt-get install gcc)",
+        "cyborg: error: no C/C++ compiler: g++ not found (apt-get install g++)",
+    ]
+    assert not (tmp_path / "env").exists()
+
+
+def test_no_wheels_in_reach_is_one_line(tmp_path: Path) -> None:
+    # pip sees no index and an empty wheel folder: as with no registry in reach
+    (tmp_path / "wheels").mkdir()
+    env = {
+        **os.environ,
+        "CYBORG_ROS2_ENV": str(tmp_path / "env"),
+        "PIP_NO_INDEX": "1",
+        "PIP_FIND_LINKS": str(tmp_path / "wheels"),
+    }
+    done = _cyborg("ros2", "setup", env=env)
+    assert done.returncode == 1, done.stderr
+    errors = [line for line in done.stderr.splitlines() if line.startswith("cyborg: error:")]
+    assert len(errors) == 1, done.stderr
+    assert errors[0].startswith(
+        "cyborg: error: cannot install the ROS 2 wheels from the package index: "
+    )
+    assert "ros-kilted-rclpy" in errors[0]
+    assert "Traceback" not in done.stderr
