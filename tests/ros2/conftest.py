@@ -30,6 +30,14 @@ def missing(reason: str) -> None:
     pytest.skip(reason)
 
 
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    # the first test that asks for the env may have to build it: minutes on a cold, busy
+    # machine (CI builds it before the tests, so there it is a check)
+    for item in items:
+        if "ros2_env" in getattr(item, "fixturenames", ()):
+            item.add_marker(pytest.mark.timeout(900))
+
+
 @dataclass(frozen=True)
 class Ros2Env:
     venv: Path

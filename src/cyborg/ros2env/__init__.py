@@ -21,7 +21,6 @@ from __future__ import annotations
 
 from cyborg.ros2env.build import (
     INTERFACE_PACKAGES,
-    Ros2SetupError,
     SetupReport,
     ensure,
     interfaces_dir,
@@ -30,6 +29,7 @@ from cyborg.ros2env.build import (
     status,
     venv_dir,
 )
+from cyborg.ros2env.common import Ros2SetupError
 
 __all__ = [
     "INTERFACE_PACKAGES",
