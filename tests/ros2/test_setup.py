@@ -114,3 +114,28 @@ def test_no_wheels_in_reach_is_one_line(tmp_path: Path) -> None:
     )
     assert "ros-kilted-rclpy" in errors[0]
     assert "Traceback" not in done.stderr
+
+
+def test_a_second_setup_waits_for_the_first(ros2_env: Ros2Env) -> None:
+    import fcntl
+
+    lock_path = ros2_env.venv.with_name(ros2_env.venv.name + ".lock")
+    env = {**os.environ, "CYBORG_ROS2_ENV": str(ros2_env.venv)}
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # as a setup in progress holds it
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "cyborg.cli.main", "ros2", "setup"],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        try:
+            assert proc.stderr is not None
+            assert proc.stderr.readline().startswith("waiting for another setup of ")
+            assert proc.poll() is None
+        finally:
+            fcntl.flock(lock, fcntl.LOCK_UN)
+        out, _ = proc.communicate(timeout=120)
+    assert proc.returncode == 0
+    assert "built nothing (all current)" in out
