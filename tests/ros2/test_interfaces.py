@@ -5,6 +5,7 @@ packages win over the ROS 1 ones, cyborg importable)."""
 from __future__ import annotations
 
 import json
+import os
 import re
 import subprocess
 from pathlib import Path
@@ -178,3 +179,11 @@ def test_navigate_to_pose_has_nav2s_type_hash(ros2_env: Ros2Env, tmp_path: Path)
     assert {h["type_name"]: h["hash_string"] for h in built["type_hashes"]}[
         "nav2_msgs/action/NavigateToPose"
     ] == NAV2_HASHES["nav2_msgs/action/NavigateToPose"]
+
+
+def test_process_env_keeps_a_ros1_pythonpath_out(ros2_env: Ros2Env) -> None:
+    # Debian's ROS 1 std_msgs lives in dist-packages: on PYTHONPATH it would shadow ROS 2's
+    ros1 = {**os.environ, "PYTHONPATH": "/usr/lib/python3/dist-packages"}
+    code = "import std_msgs.msg as m; print(hasattr(m.Header, 'get_fields_and_field_types'))"
+    done = ros2_env.run(code, env=ros2env.process_env(ros1))
+    assert (done.returncode, done.stdout.strip()) == (0, "True"), done.stderr

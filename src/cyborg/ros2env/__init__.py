@@ -11,7 +11,8 @@ the ROS 2 packages win every name clash. A process of the system on ROS 2 is sta
 
 - `venv_dir()`: `$CYBORG_ROS2_ENV`, else `$XDG_CACHE_HOME/cyborg/ros2`, else
   `~/.cache/cyborg/ros2`.
-- `python()`: the ROS 2 env's interpreter.
+- `python()`: the ROS 2 env's interpreter; `process_env()` the environment to start it
+  with (no PYTHONPATH: a ROS 1 tree there would shadow the ROS 2 packages).
 - `status()`: `(ready, detail)` without changing anything.
 - `ensure()`: make the env and build the interfaces if needed (cached); raises
   `Ros2SetupError` listing what is missing, one line each.
@@ -24,6 +25,7 @@ from cyborg.ros2env.build import (
     SetupReport,
     ensure,
     interfaces_dir,
+    process_env,
     python,
     remove_package,
     status,
@@ -37,6 +39,7 @@ __all__ = [
     "SetupReport",
     "ensure",
     "interfaces_dir",
+    "process_env",
     "python",
     "remove_package",
     "status",

@@ -23,7 +23,7 @@ import site
 import sys
 import sysconfig
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -87,6 +87,16 @@ def venv_dir() -> Path:
 def python(env: Path | None = None) -> Path:
     """The ROS 2 env's interpreter (start a process of the system on ROS 2 with it)."""
     return (env or venv_dir()) / "bin" / "python"
+
+
+def process_env(base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """The environment for a process started with `python()`: `base` (default: this
+    process's) without PYTHONPATH and PYTHONHOME, which would put another Python tree (a
+    ROS 1 install's, typically) ahead of the ROS 2 packages."""
+    env = dict(os.environ if base is None else base)
+    for name in ("PYTHONPATH", "PYTHONHOME"):
+        env.pop(name, None)
+    return env
 
 
 def interfaces_dir() -> Path:
