@@ -51,8 +51,10 @@ class Ros2Env:
         timeout: float = 120,
         env: dict[str, str] | None = None,
     ) -> subprocess.CompletedProcess[str]:
-        """Run Python `code` with the ROS 2 env's interpreter (in a private netns if asked)."""
+        """Run Python `code` with the ROS 2 env's interpreter (in a private netns if asked);
+        `env` defaults to `ros2env.process_env()`."""
         cmd = [str(self.python), "-c", code, *args]
+        env = ros2env.process_env() if env is None else env
         if netns:
             return run_in_netns(cmd, timeout=timeout, env=env)
         return subprocess.run(
@@ -100,7 +102,9 @@ def run_in_netns(
     env: dict[str, str] | None = None,
     cwd: Path | None = None,
 ) -> subprocess.CompletedProcess[str]:
-    """Run `cmd` (and all it starts) in a private network namespace; output captured."""
+    """Run `cmd` (and all it starts) in a private network namespace; output captured;
+    `env` defaults to `ros2env.process_env()`."""
+    env = ros2env.process_env() if env is None else env
     probe = subprocess.run(
         [*netns_argv(), "true"], capture_output=True, text=True, timeout=30, check=False
     )
