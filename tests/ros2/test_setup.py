@@ -139,3 +139,43 @@ def test_a_second_setup_waits_for_the_first(ros2_env: Ros2Env) -> None:
         out, _ = proc.communicate(timeout=120)
     assert proc.returncode == 0
     assert "built nothing (all current)" in out
+
+
+def test_the_wheel_ships_the_interface_definitions(tmp_path: Path) -> None:
+    import shutil
+    import zipfile
+
+    repo = Path(__file__).resolve().parents[2]
+    source = tmp_path / "src-copy"  # a copy: the build leaves build/ and egg-info behind
+    source.mkdir()
+    for name in ("pyproject.toml", "README.md"):
+        shutil.copy2(repo / name, source / name)
+    shutil.copytree(repo / "src", source / "src", ignore=shutil.ignore_patterns("*.egg-info"))
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "-q",
+            "--no-deps",
+            "--no-build-isolation",
+            "-w",
+            str(tmp_path / "dist"),
+            str(source),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    (wheel,) = (tmp_path / "dist").glob("cyborg-*.whl")
+    shipped = {n for n in zipfile.ZipFile(wheel).namelist() if n.startswith("cyborg/data/ros2/")}
+    expected = {
+        "cyborg/data/ros2/" + p.relative_to(ros2env.interfaces_dir()).as_posix()
+        for p in ros2env.interfaces_dir().rglob("*")
+        if p.is_file() and "__pycache__" not in p.parts
+    }
+    assert "cyborg/data/ros2/nav2_msgs/action/NavigateToPose.action" in expected
+    assert shipped == expected
