@@ -166,6 +166,56 @@ def gatekeeper() -> None:
     process.shutdown()
 
 
+def greeter() -> None:
+    """Beside `cyborg ros2 up` (controller, idle, speaker gatekeeper) and the plain rclpy
+    greeter: greet, see it entered and speaking through the gatekeeper, then stop it with
+    the valid event `greeter_stop`."""
+    from cyborg.controller import topics
+    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = _process("cyborg_user")
+    node = process.node
+    states: list[SystemState] = []
+    spoken: list[tuple[str, str]] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    said: list[tuple[str, str]] = []
+    speak = node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append((m.data, i.sender)))
+    hear = node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
+    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    event = node.publisher(topics.REGISTER_EVENT, String)
+    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    wanted = {"cyborg_greeter", "cyborg_controller", "cyborg_idle", "cyborg_gatekeeper_speaker"}
+    if not process.run_until(lambda: wanted <= names(), 90, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - names()}")
+
+    # our readers matched the gatekeeper's and the greeter's writers (discovery is done)
+    def matched() -> bool:
+        readers = (speak._sub, hear._sub)  # type: ignore[attr-defined]
+        return all(r.get_publisher_count() > 0 for r in readers)
+
+    process.run_until(matched, 30, poll=0.05)
+    process.run_for(1.0)
+    in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
+    deadline = time.monotonic() + 60
+    while not in_greeter() and time.monotonic() < deadline:
+        text.publish(String("Good morning, robot"))
+        process.run_until(in_greeter, 2.0, poll=0.05)
+    entered = next((s for s in states if s.to_system_state == "greeter"), None)
+    say("ENTERED", f"{entered.event} {entered.from_system_state}" if entered else "no")
+    process.run_until(lambda: bool(spoken), 20, poll=0.05)
+    say("SAID", said[0] if said else "nothing")
+    say("SPOKEN", spoken[0] if spoken else "nothing")
+    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
+    event.publish(String("greeter_stop"))
+    left = lambda: any(s.from_system_state == "greeter" for s in states)  # noqa: E731
+    process.run_until(left, 20, poll=0.05)
+    leaving = next((s for s in states if s.from_system_state == "greeter"), None)
+    say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    process.shutdown()
+
+
 if __name__ == "__main__":
     {
         "topics": topics,
@@ -174,4 +224,5 @@ if __name__ == "__main__":
         "sim_time": sim_time,
         "parameters": parameters,
         "gatekeeper": gatekeeper,
+        "greeter": greeter,
     }[sys.argv[1]]()

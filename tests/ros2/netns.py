@@ -134,6 +134,21 @@ class Namespace:
             raise AssertionError(f"{argv} timed out after {timeout} s:\n{err[-3000:]}") from None
         return subprocess.CompletedProcess(list(argv), proc.returncode, out, err)
 
+    def members(self) -> list[str]:
+        """Command lines of the processes in the namespace, but its holder."""
+        ours = os.readlink(f"/proc/{self.holder.pid}/ns/net")
+        found = []
+        for entry in Path("/proc").iterdir():
+            if not entry.name.isdigit() or int(entry.name) == self.holder.pid:
+                continue
+            try:
+                if os.readlink(entry / "ns" / "net") != ours:
+                    continue
+                found.append((entry / "cmdline").read_bytes().replace(b"\0", b" ").decode())
+            except OSError:
+                continue  # gone meanwhile, or not ours to read
+        return found
+
     def close(self) -> None:
         for proc in reversed(self.procs):
             stop(proc)

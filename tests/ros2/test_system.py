@@ -36,6 +36,36 @@ def test_the_gatekeeper_drops_speech_from_a_node_without_the_resource(netns: Nam
     assert int(seen["COUNT"]) >= 3
 
 
+@pytest.mark.timeout(240)
+def test_the_plain_rclpy_module_is_entered_preempted_and_sees_the_cancel(
+    netns: Namespace,
+) -> None:
+    from tests.ros2.netns import REPO, require_ros2
+
+    greeter = REPO / "examples" / "plain_rclpy_module"
+    netns.start(
+        cyborg_argv("ros2", "up", "--modules", "idle,gatekeeper_speaker,controller",
+                    "--add", str(greeter / "greeter.yaml")),
+        "up.log",
+    )  # fmt: skip
+    netns.start(
+        [require_ros2(), str(greeter / "greeter.py"), "--ros-args", "-p", "duration:=60.0"],
+        "greeter.log",
+    )
+    run = netns.run(python_argv("checks.py", "greeter"), timeout=200)
+    assert run.returncode == 0, run.stderr[-3000:] + netns.output("up.log")[-2000:]
+    seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
+    assert seen["ENTERED"] == "greeter_greet idle"  # it joined: its event entered its state
+    assert seen["SAID"] == "('Hello, nice to meet you.', '/cyborg_greeter')"
+    # the speaker gatekeeper let it through: the state gives the greeter the speaker
+    assert seen["SPOKEN"] == "('Hello, nice to meet you.', '/cyborg_gatekeeper_speaker')"
+    assert seen["LEFT"] == "greeter_stop idle"  # preempted by a valid event
+    deadline = time.monotonic() + 20
+    while "CANCELED" not in netns.output("greeter.log") and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert "CANCELED" in netns.output("greeter.log")  # and it saw the cancel
+
+
 def _scenario(ns: Namespace, name: str, speed: float) -> dict[str, Any]:
     run = ns.run(
         cyborg_argv("scenario", name, "--ros2", "--json", "--speed", str(speed)), timeout=560
@@ -49,15 +79,10 @@ def _scenario(ns: Namespace, name: str, speed: float) -> dict[str, Any]:
 
 def _no_cyborg_process_left(ns: Namespace) -> None:
     """Nothing of the run is left in the namespace (only its holder)."""
-    listed = ns.run(["sh", "-c", "ps -e -o pid=,args= | grep 'cyborg' | grep -v grep || true"],
-                    timeout=30)  # fmt: skip
-    own = {str(p.pid) for p in ns.procs} | {str(ns.holder.pid)}
-    left = [
-        line for line in listed.stdout.splitlines()
-        if line.split()[0] not in own and "ps -e" not in line and "checks.py" not in line
-        and ("cli.main" in line or "peers.py" in line)
-    ]  # fmt: skip
-    assert not left, left
+    deadline = time.monotonic() + 10
+    while ns.members() and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not ns.members()
 
 
 @pytest.mark.timeout(600)
@@ -81,16 +106,15 @@ def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Name
     deadline = time.monotonic() + 120
     nodes: set[str] = set()
     while time.monotonic() < deadline and not expected <= nodes:
-        listed = netns.run(cyborg_argv("ros2", "list", "--wait", "1"), timeout=60)
+        listed = netns.run(cyborg_argv("ros2", "list", "--wait", "3"), timeout=60)
         assert listed.returncode == 0, listed.stderr[-2000:]
         section = listed.stdout.split("topics:")[0]
         nodes = {line.strip() for line in section.splitlines()[1:] if line.strip()}
     assert expected <= nodes, (expected - nodes, netns.output("up.log")[-3000:])
     assert "/cyborg_controller/state_change [cyborg_controller/msg/SystemState]" in listed.stdout
-    assert (
-        "/cyborg_idle/idle [cyborg_controller/action/StateMachine]"
-        in listed.stdout.split("actions:")[1]
-    )
+    actions = listed.stdout.split("actions:")[1]
+    assert "/cyborg_idle/idle [cyborg_controller/action/StateMachine]" in actions
+    assert "/rosarnl_node/move_base [nav2_msgs/action/NavigateToPose]" in actions  # Nav2's
     echo = netns.run(
         cyborg_argv("ros2", "echo", "/cyborg_controller/state_change", "--count", "1",
                     "--timeout", "30"),

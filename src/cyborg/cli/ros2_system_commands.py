@@ -283,12 +283,16 @@ def _echo(args: argparse.Namespace) -> int:
         node.create_subscription(cls, topic, on_message, qos)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        threading.Thread(target=executor.spin, daemon=True).start()
+        spinner = threading.Thread(target=executor.spin, daemon=True)
+        spinner.start()
         print(f"# {topic} [{types[0]}]", file=sys.stderr, flush=True)
-        while not done.wait(0.1):
-            if deadline is not None and time.monotonic() > deadline:
-                break
-        executor.shutdown(timeout_sec=1.0)
+        try:
+            while not done.wait(0.1):
+                if deadline is not None and time.monotonic() > deadline:
+                    break
+        finally:
+            executor.shutdown(timeout_sec=1.0)
+            spinner.join(timeout=2.0)  # a thread still in rclpy at exit aborts the process
     finally:
         node.destroy_node()
         rclpy.try_shutdown()

@@ -33,6 +33,11 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--ros2", action="store_true", help="over ROS 2: every module its own process"
     )
+    parser.add_argument(
+        "--speed",
+        type=float,
+        help="with --ros/--ros2: simulated seconds per wall second (default 10)",
+    )
     parser.set_defaults(func=run_scenario_command)
 
 
@@ -44,16 +49,19 @@ def run_scenario_command(args: argparse.Namespace) -> int:
         logging.getLogger("cyborg").setLevel(logging.ERROR)
     if args.ros and args.ros2:
         raise CyborgError("--ros and --ros2 exclude each other: choose one middleware")
+    if args.speed is not None and not (args.ros or args.ros2):
+        raise CyborgError("--speed is for --ros/--ros2 (the embedded run paces itself)")
+    speed = 10.0 if args.speed is None else args.speed
     if args.ros:
         from cyborg.scenarios.processes import run_scenario_ros
 
-        result = run_scenario_ros(spec.name, seed=args.seed)
+        result = run_scenario_ros(spec.name, seed=args.seed, speed=speed)
     elif args.ros2:
         from cyborg.cli.ros2_system_commands import in_ros2_env
         from cyborg.scenarios.processes import run_scenario_ros2
 
         in_ros2_env()
-        result = run_scenario_ros2(spec.name, seed=args.seed)
+        result = run_scenario_ros2(spec.name, seed=args.seed, speed=speed)
     else:
         result = run_scenario(spec.name, seed=args.seed)
     where = " over ROS" if args.ros else " over ROS 2" if args.ros2 else ""

@@ -184,5 +184,6 @@ def run_clock(
             time.sleep(period)
     finally:
         executor.shutdown(timeout_sec=1.0)
+        spinner.join(timeout=2.0)  # a thread still in rclpy at exit aborts the process
         node.destroy_node()
         rclpy.try_shutdown()

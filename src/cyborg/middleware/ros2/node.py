@@ -60,6 +60,8 @@ M = TypeVar("M", bound=Message)
 T = TypeVar("T")
 
 EXECUTOR_THREADS = 8
+PARAMETER_ACK_TIMEOUT = 0.5
+"""Longest `set_param` waits for every node to have the value (seconds, wall)."""
 
 
 class Ros2Unavailable(RuntimeError):
@@ -239,15 +241,25 @@ class Ros2Node(Node):
         text = json.dumps({"name": resolved, "value": value, "origin": self.name})
         with self._params_lock:
             self._params[resolved] = copy.deepcopy(value)
-        self._param_pub.publish(_string_class()(data=text))
+        self._publish_param(text)
         self._declare(resolved, json.dumps(value))
+
+    def _publish_param(self, text: str) -> None:
+        """Publish and wait (bounded) until every node's reader has the value: what this node
+        publishes next on another topic (the controller: state_change after the state
+        resources) must not overtake it, as the gatekeepers re-read on state_change."""
+        from rclpy.duration import Duration
+
+        self._param_pub.publish(_string_class()(data=text))
+        if not self._param_pub.wait_for_all_acked(Duration(seconds=PARAMETER_ACK_TIMEOUT)):
+            self.log.debug("a parameter update is not acknowledged by every node yet")
 
     def delete_param(self, name: str) -> None:
         resolved = self.resolve(name)
         with self._params_lock:
             self._params.pop(resolved, None)
         text = json.dumps({"name": resolved, "deleted": True, "origin": self.name})
-        self._param_pub.publish(_string_class()(data=text))
+        self._publish_param(text)
 
     def _declare(self, resolved: str, text: str) -> None:
         """The value as a parameter of this rclpy node (`/state_resources` -> `state_resources`)."""
