@@ -60,8 +60,8 @@ M = TypeVar("M", bound=Message)
 T = TypeVar("T")
 
 EXECUTOR_THREADS = 8
-PARAMETER_ACK_TIMEOUT = 0.5
-"""Longest `set_param` waits for every node to have the value (seconds, wall)."""
+PARAMETER_FETCH_TIMEOUT = 0.5
+"""Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
 
 
 class Ros2Unavailable(RuntimeError):
@@ -101,6 +101,9 @@ class Ros2Node(Node):
         self.ticker = WallTicker(self.call_threadsafe)
         """Wall-time periodic callbacks (liveness checks), on this node's loop."""
         self._params: dict[str, Any] = {}
+        self._origins: dict[str, str] = {}
+        """Which node set each parameter last (it has it as its own ROS 2 parameter)."""
+        self._param_clients: dict[str, Any] = {}
         self._params_lock = threading.Lock()
         self._param_pub = self.rcl.create_publisher(
             _string_class(), PARAMETER_TOPIC, topic_qos(PARAMETER_TOPIC, publisher=True)
@@ -230,6 +233,13 @@ class Ros2Node(Node):
     def get_param(self, name: str, default: Any = _MISSING) -> Any:
         resolved = self.resolve(name)
         with self._params_lock:
+            origin = self._origins.get(resolved)
+        if origin is not None and origin != self.name:
+            fresh = self._fetch(origin, resolved)
+            if fresh is not _MISSING:
+                with self._params_lock:
+                    self._params[resolved] = fresh
+        with self._params_lock:
             if resolved in self._params:
                 return copy.deepcopy(self._params[resolved])
         if default is _MISSING:
@@ -241,31 +251,62 @@ class Ros2Node(Node):
         text = json.dumps({"name": resolved, "value": value, "origin": self.name})
         with self._params_lock:
             self._params[resolved] = copy.deepcopy(value)
+            self._origins[resolved] = self.name
+        self._declare(resolved, json.dumps(value))  # first: a reader told by the topic may ask
         self._publish_param(text)
-        self._declare(resolved, json.dumps(value))
 
     def _publish_param(self, text: str) -> None:
-        """Publish and wait (bounded) until every node's reader has the value: what this node
-        publishes next on another topic (the controller: state_change after the state
-        resources) must not overtake it, as the gatekeepers re-read on state_change."""
-        from rclpy.duration import Duration
-
         self._param_pub.publish(_string_class()(data=text))
-        if not self._param_pub.wait_for_all_acked(Duration(seconds=PARAMETER_ACK_TIMEOUT)):
-            self.log.debug("a parameter update is not acknowledged by every node yet")
 
     def delete_param(self, name: str) -> None:
         resolved = self.resolve(name)
         with self._params_lock:
             self._params.pop(resolved, None)
+            self._origins.pop(resolved, None)
+        with contextlib.suppress(Exception):
+            self.rcl.undeclare_parameter(_local_name(resolved))
         text = json.dumps({"name": resolved, "deleted": True, "origin": self.name})
         self._publish_param(text)
+
+    def _fetch(self, origin: str, resolved: str) -> Any:
+        """The value as its setter has it now (its ROS 2 parameter), or _MISSING.
+
+        The topic alone would let a message the setter published after the value (the
+        controller's state_change after the state resources) overtake it: the gatekeepers
+        re-read on state_change, so they ask the setter, as ROS 1 nodes ask the parameter
+        server. Blocks the loop for one service round trip (the executor threads answer)."""
+        from rcl_interfaces.msg import ParameterType
+        from rcl_interfaces.srv import GetParameters
+
+        client = self._param_clients.get(origin)
+        if client is None:
+            client = self.rcl.create_client(
+                GetParameters, f"{origin}/get_parameters", callback_group=self.process.reentrant
+            )
+            self._param_clients[origin] = client
+        if not client.service_is_ready():
+            return _MISSING
+        done = threading.Event()
+        future = client.call_async(GetParameters.Request(names=[_local_name(resolved)]))
+        future.add_done_callback(lambda _f: done.set())
+        if not done.wait(PARAMETER_FETCH_TIMEOUT):
+            return _MISSING
+        try:
+            values = future.result().values
+        except Exception:
+            return _MISSING
+        if not values or values[0].type != ParameterType.PARAMETER_STRING:
+            return _MISSING
+        try:
+            return json.loads(values[0].string_value)
+        except ValueError:
+            return _MISSING
 
     def _declare(self, resolved: str, text: str) -> None:
         """The value as a parameter of this rclpy node (`/state_resources` -> `state_resources`)."""
         from rclpy.parameter import Parameter
 
-        local = resolved.strip("/").replace("/", ".")
+        local = _local_name(resolved)
         try:
             if self.rcl.has_parameter(local):
                 self.rcl.set_parameters([Parameter(local, Parameter.Type.STRING, text)])
@@ -286,8 +327,10 @@ class Ros2Node(Node):
         with self._params_lock:
             if data.get("deleted"):
                 self._params.pop(name, None)
+                self._origins.pop(name, None)
             else:
                 self._params[name] = data.get("value")
+                self._origins[name] = str(data.get("origin", ""))
 
     def _close_transport(self) -> None:
         self.ticker.stop()
@@ -297,6 +340,11 @@ class Ros2Node(Node):
             except Exception as exc:  # rclpy may already be shutting down
                 self.log.debug("close of %r failed: %r", thing, exc)
         self._closables.clear()
+
+
+def _local_name(resolved: str) -> str:
+    """A graph name as a ROS 2 parameter name: `/state_resources` -> `state_resources`."""
+    return resolved.strip("/").replace("/", ".")
 
 
 def _string_class() -> Any:

@@ -1,0 +1,161 @@
+"""ROS 2 benchmark: event -> next goal EXECUTING, ours against a stock rclpy.action controller.
+
+Both systems run as separate processes with the ROS 2 env's interpreter inside a private
+network namespace made for the run (`unshare -n`, loopback up: DDS traffic never leaves
+the machine; needs root). Ours is the real controller node on the ROS 2 adapter with two
+adapter action servers; stock is a minimal `rclpy.action.ActionClient` controller with two
+`rclpy.action.ActionServer`s (see `cyborg.bench.ros2_nodes`). The same plain rclpy driver
+times both in the same run. Without ROS 2 (or root) it yields no figures and logs why.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import os
+import shutil
+import signal
+import statistics
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+
+from cyborg.bench.registry import Figure, benchmark
+
+log = logging.getLogger("cyborg.bench.ros2")
+NODES = "cyborg.bench.ros2_nodes"
+
+
+def _percentile(values: list[float], q: float) -> float:
+    if len(values) == 1:
+        return values[0]
+    return statistics.quantiles(values, n=100, method="inclusive")[int(q) - 1]
+
+
+class _Namespace:
+    """A private network namespace held by a sleeping process; processes join with nsenter."""
+
+    def __init__(self, home: Path, env: dict[str, str]) -> None:
+        ready = home / "netns.ready"
+        self.env = env
+        self.procs: list[subprocess.Popen[bytes]] = []
+        self.holder = subprocess.Popen(
+            ["unshare", "-n", "sh", "-c", 'ip link set lo up && touch "$0" && exec sleep 3600',
+             str(ready)],
+            start_new_session=True,
+        )  # fmt: skip
+        deadline = time.monotonic() + 10.0
+        while not ready.exists():
+            if self.holder.poll() is not None or time.monotonic() > deadline:
+                self.close()
+                raise RuntimeError("no private network namespace (unshare -n failed)")
+            time.sleep(0.02)
+
+    def start(
+        self, argv: list[str], stdout: int | None = subprocess.DEVNULL
+    ) -> subprocess.Popen[bytes]:
+        proc = subprocess.Popen(
+            ["nsenter", f"--net=/proc/{self.holder.pid}/ns/net", "--", *argv],
+            env=self.env, stdout=stdout, stderr=subprocess.DEVNULL, start_new_session=True,
+        )  # fmt: skip
+        self.procs.append(proc)
+        return proc
+
+    def stop_all(self) -> None:
+        from cyborg.launch.processes import stop_group
+
+        for proc in reversed(self.procs):
+            stop_group(proc, grace=3.0)
+        self.procs.clear()
+
+    def close(self) -> None:
+        self.stop_all()
+        if self.holder.poll() is None:
+            os.killpg(self.holder.pid, signal.SIGKILL)
+            self.holder.wait(timeout=5)
+
+
+def _usable() -> str | None:
+    """The ROS 2 interpreter, or None (with the reason logged)."""
+    from cyborg.launch.ros2 import ros2_python
+
+    if os.geteuid() != 0 or shutil.which("unshare") is None or shutil.which("nsenter") is None:
+        log.warning("ROS 2 benchmark: needs root and unshare/nsenter (private netns): no figures")
+        return None
+    python = ros2_python()
+    probe = subprocess.run(
+        [python, "-c", "import rclpy.action, cyborg_controller.action"],
+        capture_output=True, timeout=120, check=False,
+    )  # fmt: skip
+    if probe.returncode != 0:
+        log.warning("ROS 2 is not set up (`cyborg ros2 setup`): no ros2 figures")
+        return None
+    return python
+
+
+def _run_variant(
+    space: _Namespace, python: str, variant: str, count: int, home: Path
+) -> tuple[list[float], int]:
+    try:
+        if variant == "stock":
+            space.start([python, "-m", NODES, "stock_servers"])
+            space.start([python, "-m", NODES, "stock_controller"])
+        else:
+            from cyborg.bench.ros_nodes import BEHAVIOUR
+
+            behaviour = home / "bench.yaml"
+            behaviour.write_text(BEHAVIOUR)
+            space.start([python, "-m", NODES, "our_servers"])
+            space.start([python, "-m", "cyborg.cli.main", "ros2", "node", "controller",
+                         "--behaviour", str(behaviour)])  # fmt: skip
+        driver = space.start([python, "-m", NODES, "driver", str(count)], stdout=subprocess.PIPE)
+        out, _ = driver.communicate(timeout=90 + count * 2 * 2.0)
+        report = json.loads(out.decode().strip().splitlines()[-1])
+        if "error" in report:
+            raise RuntimeError(report["error"])
+        return list(report["latencies_ms"]), int(report["missed"])
+    finally:
+        space.stop_all()
+
+
+@benchmark("ros2")
+def event_to_active(quick: bool) -> list[Figure]:
+    python = _usable()
+    if python is None:
+        return []
+    count = 40 if quick else 400
+    with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
+        home = Path(tmp)
+        env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
+        env.pop("PYTHONPATH", None)  # src/'s ROS 1 cyborg_controller must not shadow ROS 2's
+        env.pop("ROS_DOMAIN_ID", None)
+        space = _Namespace(home, env)
+        try:
+            runs = {v: _run_variant(space, python, v, count, home) for v in ("ours", "stock")}
+        finally:
+            space.close()
+    note = f"{count} switches, separate processes, private netns (loopback)"
+    figures: list[Figure] = []
+    p99: dict[str, float] = {}
+    for prefix, (values, missed) in (
+        ("ros2.event_to_active", runs["ours"]),
+        ("ros2.stock_rclpy_event_to_active", runs["stock"]),
+    ):
+        if values:
+            p99[prefix] = _percentile(values, 99)
+            figures += [
+                Figure(f"{prefix}_p50_ms", round(statistics.median(values), 3), "ms", note),
+                Figure(f"{prefix}_p99_ms", round(p99[prefix], 3), "ms", note),
+                Figure(f"{prefix}_max_ms", round(max(values), 3), "ms", note),
+            ]
+        figures.append(
+            Figure(f"{prefix}_missed", float(missed), "count", "no EXECUTING within 2 s")
+        )
+    ours, stock = p99.get("ros2.event_to_active"), p99.get("ros2.stock_rclpy_event_to_active")
+    if ours is not None and stock:
+        figures.append(
+            Figure("ros2.event_to_active_p99_vs_stock", round(ours / stock, 3), "ratio",
+                   "ours p99 / stock rclpy.action p99, same run; target <= 0.7")
+        )  # fmt: skip
+    return figures
