@@ -60,7 +60,7 @@ M = TypeVar("M", bound=Message)
 T = TypeVar("T")
 
 EXECUTOR_THREADS = 8
-PARAMETER_FETCH_TIMEOUT = 0.5
+PARAMETER_FETCH_TIMEOUT = 0.2
 """Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
 
 
