@@ -1,0 +1,84 @@
+"""The two-machines test on ROS 1, as ROS nodes: `remote_checks.py user|talker`.
+
+- `user` (host A): beside the controller and idle, and on host B the speaker gatekeeper,
+  the plain rospy greeter and `other_talker`: greet, see the remote greeter entered and its
+  speech let through, then preempt it with the valid event `greeter_stop`. One
+  "KEY value" line per observation; exits 0.
+- `talker` (host B): node `other_talker`, which never holds the speaker, says "from other"
+  on the gatekeeper's input twice a second.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+
+
+def say(key: str, value: object) -> None:
+    print(key, value, flush=True)
+
+
+def user() -> None:
+    import rosgraph
+
+    from cyborg.controller import topics
+    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.modules.speech import SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = RosProcess("cyborg_user", sim_time=False)
+    node = process.node
+    master = rosgraph.Master("/cyborg_user")
+    states: list[SystemState] = []
+    spoken: list[str] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    event = node.publisher(topics.REGISTER_EVENT, String)
+
+    def nodes() -> set[str]:
+        publishers = master.getSystemState()[0]
+        return {n for _, names in publishers for n in names}
+
+    wanted = {"/cyborg_greeter", "/cyborg_controller", "/cyborg_idle",
+              "/cyborg_gatekeeper_speaker", "/other_talker"}  # fmt: skip
+    if not process.run_until(lambda: wanted <= nodes(), 120, poll=0.2):
+        raise SystemExit(f"missing nodes: {wanted - nodes()}")
+    process.run_until(lambda: any(s.to_system_state == "idle" for s in states), 30, poll=0.05)
+    process.run_for(2.0)  # other_talker talks, twice a second, while nobody holds the speaker
+    say("BEFORE", sorted(set(spoken)))
+    in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
+    deadline = time.monotonic() + 60
+    while not in_greeter() and time.monotonic() < deadline:
+        text.publish(String("Good morning, robot"))
+        process.run_until(in_greeter, 2.0, poll=0.05)
+    entered = next((s for s in states if s.to_system_state == "greeter"), None)
+    say("ENTERED", f"{entered.event} {entered.from_system_state}" if entered else "no")
+    greeting = "Hello, nice to meet you."
+    process.run_until(lambda: greeting in spoken, 20, poll=0.05)
+    say("SPOKEN", greeting in spoken)
+    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
+    event.publish(String("greeter_stop"))
+    left = lambda: any(s.from_system_state == "greeter" for s in states)  # noqa: E731
+    process.run_until(left, 20, poll=0.05)
+    leaving = next((s for s in states if s.from_system_state == "greeter"), None)
+    say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    process.run_for(2.0)
+    say("ALL", sorted(set(spoken)))
+    process.shutdown()
+
+
+def talker() -> None:
+    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.modules.speech import SAY_TOPIC
+    from cyborg.msgs.std_msgs import String
+
+    process = RosProcess("other_talker", sim_time=False)
+    pub = process.node.publisher(SAY_TOPIC, String)
+    process.node.every(0.5, lambda: pub.publish(String("from other")))
+    process.run_forever()
+
+
+if __name__ == "__main__":
+    {"user": user, "talker": talker}[sys.argv[1]]()

@@ -1,0 +1,63 @@
+"""The user's side of the two-machines test, a ROS 2 node on host A (`remote_checks.py`).
+
+Beside the controller and idle on host A, and on host B the speaker gatekeeper, the plain
+rclpy greeter and `other_talker` (a node that never holds the speaker): greet, see the
+remote greeter entered and its speech let through, then preempt it with the valid event
+`greeter_stop`. Prints one "KEY value" line per observation and exits 0.
+"""
+
+from __future__ import annotations
+
+import time
+
+
+def say(key: str, value: object) -> None:
+    print(key, value, flush=True)
+
+
+def main() -> None:
+    from cyborg.controller import topics
+    from cyborg.middleware.ros2.node import Ros2Process
+    from cyborg.modules.speech import SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = Ros2Process("cyborg_user")
+    node = process.node
+    states: list[SystemState] = []
+    spoken: list[tuple[str, str]] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    speak = node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append((m.data, i.sender)))
+    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    event = node.publisher(topics.REGISTER_EVENT, String)
+    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    wanted = {"cyborg_greeter", "cyborg_controller", "cyborg_idle", "cyborg_gatekeeper_speaker",
+              "other_talker"}  # fmt: skip
+    if not process.run_until(lambda: wanted <= names(), 120, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - names()}")
+    process.run_until(lambda: speak._sub.get_publisher_count() > 0, 30, poll=0.05)  # type: ignore[attr-defined]
+    process.run_for(2.0)  # other_talker talks, twice a second, while nobody holds the speaker
+    say("BEFORE", sorted({data for data, _ in spoken}))
+    in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
+    deadline = time.monotonic() + 60
+    while not in_greeter() and time.monotonic() < deadline:
+        text.publish(String("Good morning, robot"))
+        process.run_until(in_greeter, 2.0, poll=0.05)
+    entered = next((s for s in states if s.to_system_state == "greeter"), None)
+    say("ENTERED", f"{entered.event} {entered.from_system_state}" if entered else "no")
+    greeting = "Hello, nice to meet you."
+    process.run_until(lambda: any(d == greeting for d, _ in spoken), 20, poll=0.05)
+    say("SPOKEN", next(((d, s) for d, s in spoken if d == greeting), "nothing"))
+    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
+    event.publish(String("greeter_stop"))
+    left = lambda: any(s.from_system_state == "greeter" for s in states)  # noqa: E731
+    process.run_until(left, 20, poll=0.05)
+    leaving = next((s for s in states if s.from_system_state == "greeter"), None)
+    say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    process.run_for(2.0)
+    say("ALL", sorted({data for data, _ in spoken}))
+    process.shutdown()
+
+
+if __name__ == "__main__":
+    main()
