@@ -127,6 +127,12 @@ class LiveSystem:
 
     @property
     def ws_url(self) -> str:
+        """The websocket with its secret in the handshake (as `cyborg console` connects)."""
+        return f"{self.server.ws_url}?token={self.server.secret}"
+
+    @property
+    def bare_ws_url(self) -> str:
+        """The websocket without any credential."""
         return str(self.server.ws_url)
 
     def stop(self) -> None:

@@ -49,7 +49,7 @@ def test_every_field_updates_and_every_control_publishes(live_system: Any) -> No
         return sent[-1] if sent else None
 
     async def scenario() -> None:
-        app = ConsoleApp(system.ws_url)
+        app = ConsoleApp(system.bare_ws_url)  # it asks the dashboard for the secret
         async with app.run_test(size=(140, 45)) as pilot:
             await until(lambda: field(app, "current") == "idle")
             assert field(app, "emotions") == "on"
@@ -140,3 +140,48 @@ def test_model_keeps_the_thesis_fields() -> None:
 def test_pad_input_needs_three_values(text: str) -> None:
     with pytest.raises(ValueError, match="three numbers"):
         parse_pad(text)
+
+
+MALFORMED = [
+    "[]",
+    '{"type":"delta","items":[1]}',
+    '{"type":"delta","items":[["emotion",{"pad":[1]}]]}',
+    '["emotion",{"pad":[1]}]',
+    '{"type":"snapshot","data":[]}',
+    '{"type":"delta","items":[["log","text"],["state",7],["utterance",[1]]]}',
+    "not json",
+]
+
+
+def test_the_console_survives_malformed_server_messages() -> None:
+    model = ConsoleModel()
+    import json
+
+    for raw in MALFORMED:
+        try:
+            message = json.loads(raw)
+        except ValueError:
+            continue
+        model.apply(message)  # never raises
+    assert model.pad == (0.0, 0.0, 0.0)
+
+    async def scenario() -> None:
+        app = ConsoleApp("ws://127.0.0.1:9/ws")  # nothing listens: messages are fed directly
+        async with app.run_test(size=(140, 45)) as pilot:
+            for raw in MALFORMED:
+                app._take(raw)
+            await pilot.pause()
+            assert app.malformed >= 3
+            assert "malformed" in str(app.query_one("#reply").content)
+            app._take(
+                '{"type":"delta","items":[["state",{"current":"music"}],'
+                '["utterance",{"t":0,"kind":"heard",'
+                '"text":"hi\\u001b[2J\\u001b]0;x\\u0007 \\ud800"}]]}'
+            )
+            await pilot.pause()
+            assert field(app, "current") == "music"
+            text = log_text(app, "#utterances")
+            assert "heard: hi\\x1b[2J\\x1b]0;x\\x07 \\ud800" in text  # escaped, line kept
+            assert "\x1b" not in text
+
+    asyncio.run(scenario())

@@ -21,6 +21,8 @@ from typing import Any
 import pytest
 import websockets.sync.client
 
+from cyborg.tools.console.app import fetch_secret
+
 REPO = Path(__file__).resolve().parents[2]
 
 try:
@@ -95,7 +97,9 @@ def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
 
 
 def test_dashboard_follows_and_commands_the_controller_on_ros(ros_system: Any) -> None:
-    with websockets.sync.client.connect(ros_system["ws"]) as ws:
+    secret = fetch_secret(ros_system["ws"])  # as `cyborg console` does
+    headers = {"Authorization": f"Bearer {secret}"}
+    with websockets.sync.client.connect(ros_system["ws"], additional_headers=headers) as ws:
         snapshot = json.loads(ws.recv(timeout=10))
         assert snapshot["type"] == "snapshot"
         assert snapshot["data"]["graph"]["svg"]  # the behaviour came from the default file

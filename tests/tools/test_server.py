@@ -56,9 +56,15 @@ def test_token_guards_page_api_and_websocket(live_system: Any) -> None:
             urllib.request.urlopen(base + path, timeout=5)
         assert err.value.code == 401
     assert urllib.request.urlopen(base + "/api/snapshot?token=tok-123", timeout=5).status == 200
-    with pytest.raises(websockets.exceptions.InvalidStatus):
-        websockets.sync.client.connect(system.ws_url).recv(timeout=5)
-    with websockets.sync.client.connect(system.ws_url + "?token=tok-123") as ws:
+    with pytest.raises(websockets.exceptions.InvalidStatus) as refused:
+        websockets.sync.client.connect(system.bare_ws_url + "?token=wrong").recv(timeout=5)
+    assert refused.value.response.status_code == 403
+    with websockets.sync.client.connect(system.bare_ws_url) as ws:  # no credential: must auth
+        ws.send(json.dumps({"cmd": "event", "name": "music"}))
+        with pytest.raises(websockets.exceptions.ConnectionClosed) as closed:
+            ws.recv(timeout=5)
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 4401
+    with websockets.sync.client.connect(system.bare_ws_url + "?token=tok-123") as ws:
         assert json.loads(ws.recv(timeout=5))["type"] == "snapshot"
 
 

@@ -177,7 +177,8 @@ def _ws_fallback(rig: _Rig, samples: int) -> tuple[list[float], list[float]]:
     import websockets.sync.client
 
     assert rig.server is not None
-    with websockets.sync.client.connect(rig.server.ws_url) as ws:
+    url = f"{rig.server.ws_url}?token={rig.server.secret}"
+    with websockets.sync.client.connect(url) as ws:
         ws.recv()  # the snapshot
 
         def wait() -> None:

@@ -10,13 +10,17 @@ import asyncio
 import contextlib
 import json
 import time
+import urllib.error
+import urllib.request
 from typing import Any
+from urllib.parse import urlsplit, urlunsplit
 
 import websockets
 from textual.app import App, ComposeResult
 from textual.containers import Horizontal, Vertical
 from textual.widgets import Button, Footer, Input, Label, RichLog, Static
 
+from cyborg.terminal import safe
 from cyborg.tools.console.model import ConsoleModel, parse_pad
 
 FIELDS = (
@@ -29,11 +33,33 @@ FIELDS = (
 )
 
 
+def fetch_secret(ws_url: str, timeout: float = 5.0) -> str:
+    """The secret a dashboard without a token wants on its websocket: `GET /api/session`
+    on the same host and port (only a client that can reach it directly gets it)."""
+    parts = urlsplit(ws_url)
+    scheme = "https" if parts.scheme == "wss" else "http"
+    url = urlunsplit((scheme, parts.netloc, "/api/session", "", ""))
+    try:
+        with urllib.request.urlopen(url, timeout=timeout) as response:
+            secret = json.loads(response.read(4096)).get("secret")
+    except urllib.error.HTTPError as exc:
+        raise ConnectionError(f"the dashboard refused the console ({exc.code}): --token?") from exc
+    except AttributeError as exc:
+        raise ValueError("the dashboard's session answer is not an object") from exc
+    if not isinstance(secret, str):
+        raise ValueError("the dashboard sent no session secret")
+    return secret
+
+
 def _clock(t: Any) -> str:
     try:
         return time.strftime("%H:%M:%S", time.localtime(float(t)))
     except (TypeError, ValueError, OverflowError):
         return "--:--:--"
+
+
+def _line(entry: dict[str, Any]) -> str:
+    return safe(f"{_clock(entry.get('t'))} {entry.get('kind', '')}: {entry.get('text', '')}")
 
 
 class ConsoleApp(App[None]):
@@ -55,10 +81,12 @@ class ConsoleApp(App[None]):
 
     def __init__(self, url: str, token: str | None = None) -> None:
         super().__init__()
-        self.url = url if token is None else f"{url}?token={token}"
+        self.url = url
+        self.token = token
         self.model = ConsoleModel()
         self._ws: Any = None
         self._next_id = 0
+        self.malformed = 0
         self.connected = asyncio.Event()
 
     def compose(self) -> ComposeResult:
@@ -94,13 +122,18 @@ class ConsoleApp(App[None]):
         backoff = 0.25
         while True:
             try:
-                async with websockets.connect(self.url, max_size=2**26) as ws:
+                secret = self.token or await asyncio.to_thread(fetch_secret, self.url)
+                async with websockets.connect(
+                    self.url,
+                    max_size=2**26,
+                    additional_headers={"Authorization": f"Bearer {secret}"},
+                ) as ws:
                     self._ws = ws
                     backoff = 0.25
                     self._status("connected to " + self.url.split("?")[0])
                     self.connected.set()
                     async for raw in ws:
-                        self._receive(json.loads(raw))
+                        self._take(raw)
             except asyncio.CancelledError:
                 raise
             except (OSError, websockets.WebSocketException, ValueError) as exc:
@@ -112,12 +145,25 @@ class ConsoleApp(App[None]):
             backoff = min(backoff * 2, 5.0)
 
     def _status(self, text: str) -> None:
-        self.query_one("#status", Static).update(text)
+        self.query_one("#status", Static).update(safe(text))
+
+    def _take(self, raw: str | bytes) -> None:
+        """One server message; a malformed one is counted and skipped, never fatal."""
+        try:
+            message = json.loads(raw)
+            if not isinstance(message, dict):
+                raise ValueError("not an object")
+            self._receive(message)
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError):
+            self.malformed += 1
+            self.query_one("#reply", Static).update(
+                f"ignored {self.malformed} malformed message(s) from the server"
+            )
 
     def _receive(self, message: dict[str, Any]) -> None:
         if message.get("type") == "reply":
             text = message.get("done") if message.get("ok") else f"refused: {message.get('error')}"
-            self.query_one("#reply", Static).update(str(text))
+            self.query_one("#reply", Static).update(safe(text))
             return
         changes = self.model.apply(message)
         if changes.fields:
@@ -140,7 +186,7 @@ class ConsoleApp(App[None]):
             "emotions": {None: "?", True: "on", False: "off"}[m.emotions_enabled],
         }
         for key, value in values.items():
-            self.query_one(f"#f-{key}", Label).update(value)
+            self.query_one(f"#f-{key}", Label).update(safe(value))
 
     def _refill_logs(self) -> None:
         self.query_one("#event-log", RichLog).clear()
@@ -151,12 +197,10 @@ class ConsoleApp(App[None]):
             self._write_utterance(entry)
 
     def _write_log(self, entry: dict[str, Any]) -> None:
-        line = f"{_clock(entry.get('t'))} {entry.get('kind', '')}: {entry.get('text', '')}"
-        self.query_one("#event-log", RichLog).write(line)
+        self.query_one("#event-log", RichLog).write(_line(entry))
 
     def _write_utterance(self, entry: dict[str, Any]) -> None:
-        line = f"{_clock(entry.get('t'))} {entry.get('kind', '')}: {entry.get('text', '')}"
-        self.query_one("#utterances", RichLog).write(line)
+        self.query_one("#utterances", RichLog).write(_line(entry))
 
     # -- controls -------------------------------------------------------------
     async def send(self, command: dict[str, Any]) -> None:

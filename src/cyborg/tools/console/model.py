@@ -32,22 +32,30 @@ class ConsoleModel:
 
     def apply(self, message: dict[str, Any]) -> Changes:
         """Take one websocket message (snapshot or delta) and say what changed."""
+        if not isinstance(message, dict):
+            return Changes()
         kind = message.get("type")
         if kind == "snapshot":
-            data = message.get("data") or {}
+            data = _dict(message.get("data"))
             self.log.clear()
             self.utterances.clear()
-            self.log.extend(data.get("log") or [])
-            self.utterances.extend(data.get("utterances") or [])
-            self.emotion_names = list(data.get("emotion_names") or [])
-            self._state(data.get("state") or {})
-            self._emotion(data.get("emotion") or {})
-            self.emotions_enabled = data.get("emotions_enabled")
+            self.log.extend(_entries(data.get("log")))
+            self.utterances.extend(_entries(data.get("utterances")))
+            self.emotion_names = [str(n) for n in _list(data.get("emotion_names"))]
+            self._state(data.get("state"))
+            self._emotion(data.get("emotion"))
+            enabled = data.get("emotions_enabled")
+            self.emotions_enabled = enabled if isinstance(enabled, bool) else None
             return Changes(fields=True, reset=True)
         changes = Changes()
         if kind != "delta":
             return changes
-        for name, data in message.get("items") or []:
+        for item in _list(message.get("items")):
+            if not isinstance(item, list) or len(item) != 2:
+                continue  # a malformed item: skipped, the rest still applies
+            name, data = item
+            if name in ("log", "utterance") and not isinstance(data, dict):
+                continue
             if name == "state":
                 self._state(data)
                 changes.fields = True
@@ -55,7 +63,7 @@ class ConsoleModel:
                 self._emotion(data)
                 changes.fields = True
             elif name == "emotions_enabled":
-                self.emotions_enabled = data
+                self.emotions_enabled = data if isinstance(data, bool) else None
                 changes.fields = True
             elif name == "log":
                 self.log.append(data)
@@ -65,16 +73,35 @@ class ConsoleModel:
                 changes.utterances.append(data)
         return changes
 
-    def _state(self, data: dict[str, Any]) -> None:
-        self.previous = data.get("previous", "")
-        self.event = data.get("event", "")
-        self.current = data.get("current", "")
-        self.valid_events = list(data.get("valid") or [])
+    def _state(self, value: Any) -> None:
+        data = _dict(value)
+        self.previous = _text(data.get("previous"))
+        self.event = _text(data.get("event"))
+        self.current = _text(data.get("current"))
+        self.valid_events = [str(e) for e in _list(data.get("valid"))]
 
-    def _emotion(self, data: dict[str, Any]) -> None:
-        self.emotion = data.get("current", "")
-        pad = data.get("pad") or [0.0, 0.0, 0.0]
-        self.pad = (float(pad[0] or 0.0), float(pad[1] or 0.0), float(pad[2] or 0.0))
+    def _emotion(self, value: Any) -> None:
+        data = _dict(value)
+        self.emotion = _text(data.get("current"))
+        pad = _list(data.get("pad"))
+        if len(pad) == 3 and all(isinstance(v, int | float) or v is None for v in pad):
+            self.pad = (float(pad[0] or 0.0), float(pad[1] or 0.0), float(pad[2] or 0.0))
+
+
+def _dict(value: Any) -> dict[str, Any]:
+    return value if isinstance(value, dict) else {}
+
+
+def _list(value: Any) -> list[Any]:
+    return value if isinstance(value, list) else []
+
+
+def _entries(value: Any) -> list[dict[str, Any]]:
+    return [entry for entry in _list(value) if isinstance(entry, dict)]
+
+
+def _text(value: Any) -> str:
+    return "" if value is None else str(value)
 
 
 def parse_pad(text: str) -> dict[str, Any]:

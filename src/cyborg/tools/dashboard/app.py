@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import json
 import secrets
 import time
 from pathlib import Path
@@ -16,55 +15,80 @@ from typing import Any
 
 from starlette.applications import Starlette
 from starlette.requests import Request
-from starlette.responses import FileResponse, JSONResponse, PlainTextResponse, Response
+from starlette.responses import HTMLResponse, JSONResponse, PlainTextResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from cyborg.tools.bridge import Bridge
 from cyborg.tools.commands import CommandError
+from cyborg.tools.dashboard.guard import (
+    TOKEN_COOKIE,
+    Addresses,
+    Guard,
+    JsonRefused,
+    RefusalLog,
+    handshake_token,
+    loads_limited,
+    token_ok,
+)
 from cyborg.tools.dashboard.hub import Hub, to_json
 from cyborg.tools.graph_view import GraphUnavailable
 
 STATIC = Path(__file__).resolve().parent / "static"
-TOKEN_COOKIE = "cyborg_dashboard_token"
+MAX_BODY = 64 * 1024
+"""A command is a few hundred bytes: a bigger body is refused with 413, unread."""
+MAX_WEBSOCKETS = 32
+AUTH_TIMEOUT = 10.0
+"""Loop seconds a websocket that carried no secret in its handshake has to send it."""
+SECRET_META = '<meta name="cyborg-secret" content="">'
 
 
-def _token_ok(expected: str | None, given: str | None) -> bool:
-    if expected is None:
-        return True
-    return given is not None and secrets.compare_digest(given.encode(), expected.encode())
+class BodyTooLarge(Exception):
+    pass
 
 
-def _given_token(conn: Request | WebSocket) -> str | None:
-    token = conn.query_params.get("token")
-    if token is None:
-        auth = conn.headers.get("authorization", "")
-        if auth.lower().startswith("bearer "):
-            token = auth[7:].strip()
-    return token or conn.cookies.get(TOKEN_COOKIE)
+async def _read_body(request: Request, limit: int = MAX_BODY) -> bytes:
+    length = request.headers.get("content-length")
+    if length is not None and (not length.isdigit() or int(length) > limit):
+        raise BodyTooLarge
+    body = bytearray()
+    async for chunk in request.stream():
+        body += chunk
+        if len(body) > limit:
+            raise BodyTooLarge
+    return bytes(body)
 
 
-def create_app(bridge: Bridge, token: str | None = None) -> Starlette:
-    """The dashboard for `bridge`; with a `token`, every request must carry it."""
+def create_app(
+    bridge: Bridge,
+    token: str | None = None,
+    *,
+    host: str = "127.0.0.1",
+    allow_origins: tuple[str, ...] = (),
+    secret: str | None = None,
+) -> Starlette:
+    """The dashboard for `bridge`; with a `token`, every request must carry it.
+
+    `secret` is what a websocket must present: the token when there is one, else a
+    per-run secret written into the page (so only the page served here can use it).
+    The app is wrapped in `Guard` (Host, Origin, token); the returned app's `state`
+    holds the hub, the secret and the refusal counts."""
     hub = Hub(bridge)
-
-    def denied() -> Response:
-        return PlainTextResponse(
-            "this dashboard needs its token: open the URL it printed (…?token=…)", 401
-        )
+    refusals = RefusalLog()
+    secret = token if token is not None else (secret or secrets.token_urlsafe(18))
+    page = (STATIC / "index.html").read_text(encoding="utf-8")
+    if SECRET_META not in page:
+        raise RuntimeError("index.html lost its cyborg-secret meta tag")
+    page = page.replace(SECRET_META, f'<meta name="cyborg-secret" content="{secret}">')
 
     async def index(request: Request) -> Response:
-        if not _token_ok(token, _given_token(request)):
-            return denied()
-        response = FileResponse(STATIC / "index.html", headers={"Cache-Control": "no-store"})
+        response = HTMLResponse(page, headers={"Cache-Control": "no-store"})
         if token is not None:
             response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
         return response
 
     async def graph_svg(request: Request) -> Response:
-        if not _token_ok(token, _given_token(request)):
-            return denied()
         try:
             svg = await asyncio.get_running_loop().run_in_executor(None, bridge.download_svg)
         except GraphUnavailable as exc:
@@ -76,30 +100,61 @@ def create_app(bridge: Bridge, token: str | None = None) -> Starlette:
         )
 
     async def snapshot(request: Request) -> Response:
-        if not _token_ok(token, _given_token(request)):
-            return denied()
         return Response(to_json(bridge.snapshot()), media_type="application/json")
 
+    async def session(request: Request) -> Response:
+        """The websocket secret, for tools that are not the page (`cyborg console`)."""
+        return JSONResponse({"secret": secret}, headers={"Cache-Control": "no-store"})
+
     async def command(request: Request) -> Response:
-        if not _token_ok(token, _given_token(request)):
-            return denied()
+        kind = request.headers.get("content-type", "").split(";")[0].strip().lower()
+        if kind != "application/json":
+            refusals.refuse("a command that is not application/json", kind or "no content type")
+            return JSONResponse(
+                {"ok": False, "error": "commands must be sent as application/json"}, 415
+            )
         try:
-            data = await request.json()
+            body = await _read_body(request)
+        except BodyTooLarge:
+            refusals.refuse("a command body over the limit", f"{MAX_BODY} bytes")
+            return JSONResponse(
+                {"ok": False, "error": f"a command must be at most {MAX_BODY} bytes"},
+                413,
+                headers={"Connection": "close"},
+            )
+        try:
+            data = loads_limited(body.decode("utf-8"))
             return JSONResponse({"ok": True, "done": bridge.command(data)})
         except (CommandError, ValueError) as exc:
+            refusals.refuse("an operator command", str(exc))
             return JSONResponse({"ok": False, "error": str(exc)}, 400)
 
     async def ws(websocket: WebSocket) -> None:
-        if not _token_ok(token, _given_token(websocket)):
-            await websocket.close(code=4401, reason="token required")
+        given = handshake_token(websocket.scope)
+        if given is not None and not token_ok(secret, given):
+            refusals.refuse("a websocket with a wrong secret")
+            await websocket.close(code=1008)  # before accept: a 403
+            return
+        if len(hub.sessions) >= MAX_WEBSOCKETS:
+            refusals.refuse("a websocket over the limit", f"{MAX_WEBSOCKETS} open")
+            await websocket.close(code=1013)
             return
         await websocket.accept()
+        if given is None and not await _first_message_auth(websocket, secret, refusals):
+            return
         session = hub.open(websocket.send_text)
         sender = asyncio.ensure_future(session.run())
         try:
             while True:
-                text = await websocket.receive_text()
-                reply = _handle(bridge, text)
+                message = await websocket.receive()
+                if message["type"] == "websocket.disconnect":
+                    break
+                text = message.get("text")
+                if text is None:
+                    refusals.refuse("a binary websocket message")
+                    await websocket.close(code=1003, reason="messages must be JSON text")
+                    break
+                reply = _handle(bridge, text, refusals)
                 if reply is not None:
                     await websocket.send_text(to_json(reply))
         except (WebSocketDisconnect, RuntimeError):
@@ -115,6 +170,7 @@ def create_app(bridge: Bridge, token: str | None = None) -> Starlette:
             Route("/", index),
             Route("/graph.svg", graph_svg),
             Route("/api/snapshot", snapshot),
+            Route("/api/session", session),
             Route("/api/command", command, methods=["POST"]),
             WebSocketRoute("/ws", ws),
             Mount("/static", StaticFiles(directory=STATIC), name="static"),
@@ -122,15 +178,40 @@ def create_app(bridge: Bridge, token: str | None = None) -> Starlette:
     )
     app.state.hub = hub
     app.state.ack_times = []
+    app.state.secret = secret
+    app.state.refusals = refusals
+    app.add_middleware(
+        Guard, addresses=Addresses(host, allow_origins), token=token, refusals=refusals
+    )
     return app
 
 
-def _handle(bridge: Bridge, text: str) -> dict[str, Any] | None:
+async def _first_message_auth(websocket: WebSocket, secret: str, refusals: RefusalLog) -> bool:
+    """A websocket that carried no secret in its handshake must send `{"cmd": "auth", "token"}`."""
+    try:
+        message = await asyncio.wait_for(websocket.receive(), AUTH_TIMEOUT)
+    except TimeoutError:
+        message = {}
+    text = message.get("text") if message.get("type") == "websocket.receive" else None
+    try:
+        data = loads_limited(text) if text is not None else None
+    except ValueError:
+        data = None
+    given = data.get("token") if isinstance(data, dict) and data.get("cmd") == "auth" else None
+    if isinstance(given, str) and token_ok(secret, given):
+        return True
+    refusals.refuse("a websocket without the secret")
+    with contextlib.suppress(Exception):
+        await websocket.close(code=4401, reason="token required")
+    return False
+
+
+def _handle(bridge: Bridge, text: str, refusals: RefusalLog | None = None) -> dict[str, Any] | None:
     """A client message: a command (answered with a reply) or an `ack` (for the benchmark)."""
     try:
-        data = json.loads(text)
-    except ValueError:
-        return {"type": "reply", "ok": False, "error": "a message must be JSON"}
+        data = loads_limited(text)
+    except JsonRefused as exc:
+        return {"type": "reply", "ok": False, "error": str(exc)}
     request_id = data.get("id") if isinstance(data, dict) else None
     if isinstance(data, dict) and data.get("cmd") == "ack":
         listener = getattr(bridge, "ack_listener", None)
@@ -140,5 +221,8 @@ def _handle(bridge: Bridge, text: str) -> dict[str, Any] | None:
     try:
         return {"type": "reply", "id": request_id, "ok": True, "done": bridge.command(data)}
     except CommandError as exc:
-        bridge.node.log.warning("operator command refused: %s", exc)
+        if refusals is not None:
+            refusals.refuse("an operator command", str(exc))
+        else:
+            bridge.node.log.warning("operator command refused: %s", exc)
         return {"type": "reply", "id": request_id, "ok": False, "error": str(exc)}

@@ -20,7 +20,8 @@ import uvicorn
 
 from cyborg.errors import CyborgError
 from cyborg.tools.bridge import Bridge
-from cyborg.tools.dashboard.app import create_app
+from cyborg.tools.dashboard.app import MAX_BODY, create_app
+from cyborg.tools.dashboard.limits import ConnectionLimits
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
@@ -61,6 +62,7 @@ class DashboardServer:
         host: str = DEFAULT_HOST,
         port: int = DEFAULT_PORT,
         token: str | None = None,
+        allow_origins: tuple[str, ...] = (),
     ) -> None:
         if not 0 <= port <= 65535:
             raise CyborgError(f"port must be in 0..65535, got {port}")
@@ -68,7 +70,13 @@ class DashboardServer:
         self.loop = loop
         self.host = host
         self.token = choose_token(host, token)
-        self.app = create_app(bridge, self.token)
+        try:
+            self.app = create_app(bridge, self.token, host=host, allow_origins=allow_origins)
+        except ValueError as exc:  # a malformed --allow-origin
+            raise CyborgError(str(exc)) from exc
+        self.secret: str = self.app.state.secret
+        """What a websocket must present: the token, or the per-run secret of the page."""
+        self.limits = ConnectionLimits(self.app.state.refusals)
         virtual = runs_on_simulated_time(loop)
         self.config = uvicorn.Config(
             self.app,
@@ -77,7 +85,11 @@ class DashboardServer:
             lifespan="off",
             log_level="warning",
             access_log=False,
+            http=self.limits.protocol_class(),
             ws="websockets-sansio",
+            ws_max_size=MAX_BODY,
+            ws_max_queue=8,
+            h11_max_incomplete_event_size=16 * 1024,
             ws_ping_interval=None if virtual else 20.0,
             ws_ping_timeout=None if virtual else 20.0,
             timeout_keep_alive=3600 if virtual else 5,
@@ -95,12 +107,15 @@ class DashboardServer:
 
     async def _serve(self) -> None:
         # Server._serve is serve() without its signal capture (see the module docstring)
+        self.limits.start(asyncio.get_running_loop())
         try:
             await self.server._serve()
         except SystemExit as exc:  # uvicorn exits when it cannot bind
             raise CyborgError(
                 f"the dashboard cannot listen on {self.host}:{self.port} (in use, or not allowed)"
             ) from exc
+        finally:
+            self.limits.stop()
 
     @property
     def started(self) -> bool:
@@ -129,6 +144,11 @@ class DashboardServer:
         return f"http://{host}:{self.port}{suffix}"
 
     @property
+    def public_url(self) -> str:
+        """`url` without the token: what may go into a log."""
+        return self.url.split("?")[0]
+
+    @property
     def ws_url(self) -> str:
         host = f"[{self.host}]" if ":" in self.host else self.host
         return f"ws://{host}:{self.port}/ws"
@@ -153,6 +173,7 @@ def serve_embedded(
     *,
     token: str | None = None,
     behaviour_path: Any = None,
+    allow_origins: tuple[str, ...] = (),
 ) -> DashboardServer:
     """Attach a bridge node to the embedded system in `launcher` (or `launcher` itself, an
     `EmbeddedSystem`) and schedule the dashboard on its loop. Returns at once; the caller
@@ -163,7 +184,7 @@ def serve_embedded(
     if system is None:
         raise CyborgError("serve_embedded needs an EmbeddedSystem (or a launcher holding one)")
     bridge = make_bridge(system.node(BRIDGE_NODE), launcher, behaviour_path=behaviour_path)
-    server = DashboardServer(bridge, system.loop, host, port, token)
+    server = DashboardServer(bridge, system.loop, host, port, token, allow_origins)
     server.start()
-    log.info("dashboard on %s", server.url)
+    log.info("dashboard on %s", server.public_url)  # never the token
     return server

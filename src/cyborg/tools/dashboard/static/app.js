@@ -4,6 +4,8 @@
 const SVGNS = "http://www.w3.org/2000/svg";
 const params = new URLSearchParams(location.search);
 const TOKEN = params.get("token");
+// the websocket's secret, written into the page by the server: another site's page cannot read it
+const SECRET = (document.querySelector('meta[name="cyborg-secret"]') || {}).content || "";
 const ACK = params.get("ack") === "1"; // the latency benchmark asks the page to confirm
 const MAX_LOG = 300, MAX_PAD = 2000, PLOT_SAMPLES = 600, MAX_DECISIONS = 20;
 
@@ -36,7 +38,6 @@ function wsUrl() {
   const proto = location.protocol === "https:" ? "wss:" : "ws:";
   const base = new URL("ws", location.href.split("?")[0].replace(/[^/]*$/, ""));
   let url = proto + "//" + base.host + base.pathname;
-  if (TOKEN) url += "?token=" + encodeURIComponent(TOKEN);
   return url;
 }
 
@@ -49,7 +50,11 @@ function setStatus(kind, text) {
 function connect() {
   setStatus("connecting", "connecting…");
   ws = new WebSocket(wsUrl());
-  ws.onopen = () => { backoff = 250; setStatus("open", "live"); };
+  ws.onopen = () => {
+    ws.send(JSON.stringify({ cmd: "auth", token: SECRET }));  // first message: the secret
+    backoff = 250;
+    setStatus("open", "live");
+  };
   ws.onmessage = (ev) => onMessage(JSON.parse(ev.data));
   ws.onclose = (ev) => {
     if (ev.code === 4401) { setStatus("lost", "token required"); return; }
