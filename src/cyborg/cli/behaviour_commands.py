@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from cyborg.cli.output_files import guarded_output
 from cyborg.cli.plugin_options import add_fragment_option
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour, read_raw
 from cyborg.controller.behaviour.model import Behaviour
@@ -44,6 +45,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     graph.add_argument(
         "-o", "--output", required=True, type=Path, metavar="OUT", help=".svg, .png, .pdf or .dot"
     )
+    graph.add_argument(
+        "--force", action="store_true", help="replace OUT even if it is not an earlier output"
+    )
     add_fragment_option(graph)
     graph.set_defaults(func=run_graph)
 
@@ -55,6 +59,9 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     schema.add_argument("-o", "--output", type=Path, metavar="FILE", help="default: stdout")
     schema.add_argument(
         "--fragment", action="store_true", help="the schema of an included file (no 'initial')"
+    )
+    schema.add_argument(
+        "--force", action="store_true", help="replace OUT even if it is not an earlier output"
     )
     schema.set_defaults(func=run_schema)
 
@@ -132,7 +139,9 @@ def run_check(args: argparse.Namespace) -> int:
 def run_graph(args: argparse.Namespace) -> int:
     from cyborg.controller.graph import behaviour_to_dot, render  # graphviz only when drawing
 
-    behaviour = load_behaviour(args.file or default_behaviour_path(), args.add)
+    source = args.file or default_behaviour_path()
+    guarded_output(args.output, args.output.suffix[1:].lower(), args, [source, *args.add])
+    behaviour = load_behaviour(source, args.add)
     out = render(behaviour_to_dot(behaviour), args.output)
     print(f"wrote {out}")
     return 0
@@ -143,6 +152,7 @@ def run_schema(args: argparse.Namespace) -> int:
     if args.output is None:
         sys.stdout.write(text)
         return 0
+    guarded_output(args.output, "schema", args)
     try:
         args.output.write_text(text, encoding="utf-8")
     except OSError as exc:

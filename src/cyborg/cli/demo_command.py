@@ -26,6 +26,7 @@ from typing import Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
+from cyborg.cli.output_files import HomeLock, in_use, open_log, shared_home_warning
 from cyborg.cli.plugin_options import add_plugin_options, plugin_config
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
@@ -57,6 +58,9 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--script", metavar="FILE", help="read the input lines from FILE")
     parser.add_argument("--log", metavar="FILE", help="write every record as JSON lines to FILE")
+    parser.add_argument(
+        "--force", action="store_true", help="let --log replace a file that is not an earlier log"
+    )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_plugin_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
@@ -267,15 +271,15 @@ class DemoSession:
         loop.add_reader(fd, readable)
 
 
-def _open_log(path: str | None, script: str | None) -> TextIO | None:
+def _open_log(args: argparse.Namespace) -> TextIO | None:
+    path, script = args.log, args.script
     if path is None:
         return None
     if script is not None and _same_file(path, script):
         raise CyborgError(f"--log {path} is the script: writing the log would overwrite it")
-    try:
-        return open(path, "w", encoding="utf-8")
-    except OSError as exc:
-        raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+    behaviour = Path(args.behaviour) if getattr(args, "behaviour", None) else None
+    protected = in_use(home_dir(), behaviour, [*getattr(args, "add", []), script])
+    return open_log(path, force=getattr(args, "force", False), protected=protected)
 
 
 def _same_file(a: str, b: str) -> bool:
@@ -321,14 +325,18 @@ def run_demo(args: argparse.Namespace) -> int:
     speed = args.speed if args.speed is not None else (None if script is not None else 1.0)
     out = sys.stdout
     tty_out = interactive and out.isatty()
-    log = _open_log(args.log, args.script)
+    log = _open_log(args)
     view = LiveView(out, interactive_tty=tty_out)
     launcher: EmbeddedLauncher | None = None
+    home_lock: HomeLock | None = None
     saved_tty: Any = None
     verbose = getattr(args, "verbose", 0)
     with _quiet_logging(view, verbose):
         try:
             config = plugin_config(args, SystemConfig(home=home_dir(), seed=args.seed))
+            home_lock = HomeLock(config.home)
+            if not home_lock.acquire():
+                view.print(shared_home_warning(config.home))
             launcher = EmbeddedLauncher(config, speed=speed, plugins=parse_plugins(args.plugin))
             session = DemoSession(launcher, view, out)
             view.status = session.status
@@ -393,6 +401,8 @@ def run_demo(args: argparse.Namespace) -> int:
                     launcher.shutdown()
             if log is not None:
                 log.close()
+            if home_lock is not None:
+                home_lock.release()
     return 0
 
 

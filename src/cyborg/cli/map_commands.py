@@ -27,6 +27,7 @@ from cyborg.base.occupancy import (
     grid_from_map,
 )
 from cyborg.base.planner import PlanningError, Route, plan_route
+from cyborg.cli.output_files import guarded_output
 from cyborg.errors import CyborgError
 
 
@@ -51,6 +52,9 @@ def register(subparsers: Any) -> None:
         help="image file to write; its suffix chooses the format (.png, .svg, .pdf, .jpg, ...)",
     )
     render.add_argument("--route", nargs=2, metavar=("FROM", "TO"), help="also draw this route")
+    render.add_argument(
+        "--force", action="store_true", help="replace IMAGE even if it is not an earlier image"
+    )
     render.set_defaults(func=cmd_render)
 
     route = sub.add_parser(
@@ -273,6 +277,8 @@ def cmd_render(args: argparse.Namespace) -> int:
     from cyborg.base.render import check_output, render_map  # matplotlib only here
 
     output = check_output(args.output)  # before the work, not after it
+    map_file = Path(args.file) if args.file else DEFAULT_MAP_PATH
+    guarded_output(output, output.suffix[1:].lower(), args, [map_file])
     arnl_map = _load(args.file)
     _print_warnings(arnl_map)
     route = _plan(arnl_map, *args.route) if args.route else None

@@ -1,0 +1,185 @@
+"""Files the tools write (`demo --log`, `graph -o`, `schema -o`, `map render -o`) never
+destroy a file they did not write.
+
+An existing file is overwritten only when it looks like an earlier output of the
+same kind (a JSON-lines record log, an image, a schema), or is empty; anything
+else needs `--force`. A file the system is using (the navigation and motivator
+databases in the home folder, the behaviour files, the script) is refused even
+with `--force`: writing there would silently replace what the user entered.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import fcntl
+import json
+from collections.abc import Iterable
+from pathlib import Path
+from typing import IO, Any, TextIO
+
+from cyborg.errors import CyborgError
+
+SQLITE_MAGIC = b"SQLite format 3\x00"
+LOCK_NAME = ".demo.lock"
+_IMAGE_MAGIC = {
+    "png": (b"\x89PNG",),
+    "pdf": (b"%PDF",),
+    "svg": (b"<?xml", b"<svg", b"<!DOCTYPE svg"),
+    "svgz": (b"\x1f\x8b",),
+    "dot": (b"digraph", b"graph", b"strict"),
+    "jpg": (b"\xff\xd8\xff",),
+    "jpeg": (b"\xff\xd8\xff",),
+    "ps": (b"%!PS",),
+    "eps": (b"%!PS",),
+    "tif": (b"II*\x00", b"MM\x00*"),
+    "tiff": (b"II*\x00", b"MM\x00*"),
+    "webp": (b"RIFF",),
+}
+
+
+def in_use(home: Path, behaviour: Path | None = None, extra: Iterable[Any] = ()) -> list[Path]:
+    """The files a system on `home` reads or keeps: never an output."""
+    from cyborg.controller.behaviour.loader import default_behaviour_path
+
+    files = [home / "navigation.db", home / "motivator.db", behaviour or default_behaviour_path()]
+    files += [Path(p) for p in extra if p is not None]
+    return files
+
+
+def _same(a: Path, b: Path) -> bool:
+    try:
+        return a.resolve() == b.resolve() or (b.exists() and a.samefile(b))
+    except OSError:
+        return False
+
+
+def _head(path: Path, size: int = 4096) -> bytes:
+    try:
+        with path.open("rb") as handle:
+            return handle.read(size)
+    except OSError:
+        return b""
+
+
+def looks_like(kind: str, path: Path) -> bool:
+    """Whether the file at `path` is an earlier output of `kind` ("log", "schema", or an
+    image format such as "png" / "svg" / "dot")."""
+    head = _head(path)
+    if not head.strip():
+        return True  # empty: nothing to lose
+    if head.startswith(SQLITE_MAGIC):
+        return False
+    if kind == "log":
+        first = head.split(b"\n", 1)[0]
+        try:
+            record = json.loads(first)
+        except ValueError:
+            return False
+        return isinstance(record, dict) and "kind" in record and "t" in record
+    if kind == "schema":
+        text = head.decode("utf-8", "replace").lstrip()
+        return text.startswith("{") and '"$schema"' in text
+    return head.lstrip().startswith(_IMAGE_MAGIC.get(kind, ()))
+
+
+def check_output(
+    path: str | Path, kind: str, *, force: bool = False, protected: Iterable[Path] = ()
+) -> Path:
+    """`path` if the tool may write it, else CyborgError saying why (see the docstring)."""
+    target = Path(path)
+    for used in protected:
+        if _same(target, used):
+            raise CyborgError(
+                f"{path} is {_what(used)} in use: writing there would destroy it; "
+                "choose another file"
+            )
+    if target.is_dir():
+        raise CyborgError(f"{path} is a folder; give a file name")
+    if target.exists() and not force and not looks_like(kind, target):
+        what = "an SQLite database" if _head(target).startswith(SQLITE_MAGIC) else "a file"
+        raise CyborgError(
+            f"{path} is {what} that is not an earlier {_kind_name(kind)}: not overwritten "
+            "(choose another file, or add --force to replace it)"
+        )
+    if target.exists() and force and _head(target).startswith(SQLITE_MAGIC):
+        raise CyborgError(f"{path} is an SQLite database: not overwritten, even with --force")
+    return target
+
+
+def guarded_output(path: Path, kind: str, args: Any, extra: Iterable[Any] = ()) -> Path:
+    """`check_output` for a CLI command's `-o`: its `--force`, and the home's databases and
+    `extra` (the command's input files) protected."""
+    from cyborg.home import home_dir
+
+    protected = in_use(home_dir(create=False), None, extra)
+    return check_output(path, kind, force=getattr(args, "force", False), protected=protected)
+
+
+def open_log(path: str | Path, *, force: bool = False, protected: Iterable[Path] = ()) -> TextIO:
+    """The `--log` file, checked as above and line-buffered: each record reaches the file
+    as it is written, so a killed demo keeps every record up to the kill."""
+    target = check_output(path, "log", force=force, protected=protected)
+    try:
+        return target.open("w", encoding="utf-8", buffering=1)
+    except OSError as exc:
+        raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+
+
+def _what(path: Path) -> str:
+    if path.suffix == ".db":
+        return f"the {path.stem} database"
+    if path.suffix in (".yaml", ".yml"):
+        return "a behaviour file"
+    return "a file"
+
+
+def _kind_name(kind: str) -> str:
+    return {"log": "--log record file", "schema": "schema"}.get(kind, f".{kind} image")
+
+
+class HomeLock:
+    """Says whether another demo already runs on this home folder (they would share, and
+    both write, the motivator database: two runs under one seed then diverge)."""
+
+    def __init__(self, home: Path) -> None:
+        self.path = home / LOCK_NAME
+        self._handle: IO[bytes] | None = None
+
+    def acquire(self) -> bool:
+        """True if this process is the only demo on the home; False if another holds it."""
+        try:
+            handle = self.path.open("ab")
+        except OSError:
+            return True  # cannot tell (read-only home): say nothing
+        try:
+            fcntl.flock(handle.fileno(), fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except OSError:
+            handle.close()
+            return False
+        self._handle = handle
+        return True
+
+    def release(self) -> None:
+        if self._handle is not None:
+            with contextlib.suppress(OSError):
+                fcntl.flock(self._handle.fileno(), fcntl.LOCK_UN)
+            self._handle.close()
+            self._handle = None
+
+
+def shared_home_warning(home: Path) -> str:
+    return (
+        f"cyborg demo: warning: another demo is running on {home}; both use its motivator "
+        "database, so neither run repeats under its seed (give this one --home DIR)"
+    )
+
+
+__all__ = [
+    "HomeLock",
+    "check_output",
+    "guarded_output",
+    "in_use",
+    "looks_like",
+    "open_log",
+    "shared_home_warning",
+]
