@@ -80,3 +80,20 @@ def test_commands_reach_the_launcher() -> None:
         action = apply_line(bad, fake, emotions)  # type: ignore[arg-type]
         assert action.message and not action.quit
     assert len(fake.calls) == 6
+
+
+def test_speech_cannot_steer_the_terminal_or_lose_its_line() -> None:
+    """A web page can send speech: escapes must not clear the screen, set the title or
+    paint fake lines, and a lone surrogate must not drop the line."""
+    raw = io.BytesIO()
+    out = io.TextIOWrapper(raw, encoding="utf-8", errors="strict", write_through=True)
+    view = LiveView(out, interactive_tty=True, status=lambda: "idle \x1b]0;t\x07")
+    view.typed = "x\x1b[2J"
+    view.on_record({"kind": "heard", "time": "", "text": "hi\x1b[2J\x1b]0;owned\x07\nFAKE"})
+    view.on_record({"kind": "say", "time": "", "text": "caf\udce9 \u202eabc"})
+    text = raw.getvalue().decode("utf-8")
+    assert 'you said: "hi\\x1b[2J\\x1b]0;owned\\x07\\x0aFAKE"' in text
+    assert 'robot says: "caf\\udce9 \\u202eabc"' in text
+    assert "idle \\x1b]0;t\\x07" in text and "x\\x1b[2J" in text
+    own = text.replace("\r\x1b[K", "").replace("\x1b[7m", "").replace("\x1b[0m", "")
+    assert "\x1b" not in own and "\x07" not in own

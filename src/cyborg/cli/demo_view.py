@@ -19,6 +19,8 @@ import time
 from collections.abc import Callable
 from typing import Any, TextIO
 
+from cyborg.terminal import safe
+
 SHORT_SENDERS = {
     "cyborg_motivator": "motivator",
     "cyborg_controller": "",
@@ -105,6 +107,7 @@ class LiveView:
 
     # -- output ----------------------------------------------------------------
     def print(self, line: str) -> None:
+        line = safe(line)  # speech from anyone (a web page too) must not steer the terminal
         if self.tty:
             self._write("\r\x1b[K" + line + "\n")
             self._status_drawn = False
@@ -132,13 +135,13 @@ class LiveView:
         if not self.tty or self.status is None:
             return
         self._last_draw = time.monotonic()
-        text = self.status()
+        text = safe(self.status())
         try:
             width = shutil.get_terminal_size((100, 24)).columns
         except (OSError, ValueError):
             width = 100
         room = max(20, width - 1)
-        typed = self.typed[-max(10, room // 2) :]  # the end of a long line
+        typed = safe(self.typed)[-max(10, room // 2) :]  # the end of a long line
         status = text[: max(0, room - len(typed) - 3)]
         self._write("\r\x1b[K\x1b[7m" + status + "\x1b[0m > " + typed)
         self._status_drawn = True
