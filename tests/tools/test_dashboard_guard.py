@@ -313,3 +313,22 @@ def test_json_depth_and_address_rules() -> None:
     for _ in range(5):
         log.refuse("x")
     assert log.total == 5
+
+
+def test_a_connection_that_sends_no_request_in_time_is_closed(live_system: Any) -> None:
+    import socket
+
+    system = live_system(speed=1.0, modules=["emotion"])
+    system.server.limits.request_timeout = 0.5
+    parts = urlsplit(system.url)
+    silent = socket.create_connection((parts.hostname, parts.port), timeout=10)
+    half = socket.create_connection((parts.hostname, parts.port), timeout=10)
+    half.sendall(b"GET / HTTP/1.1\r\nHost: 127")
+    try:
+        for sock in (silent, half):
+            assert sock.recv(100) == b""  # closed by the server, not held forever
+    finally:
+        silent.close()
+        half.close()
+    assert system.server.app.state.refusals.counts["a connection that sent no request in time"] >= 2
+    assert request(system, "GET", "/api/snapshot")[0] == 200

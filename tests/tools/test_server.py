@@ -106,6 +106,11 @@ def test_serve_embedded_needs_a_system() -> None:
         (["dashboard", "--behaviour", "/nonexistent.yaml"], "no behaviour file"),
         (["dashboard", "--port", "70000"], "--port must be in"),
         (["console", "--url", "http://127.0.0.1:1/"], "ws://"),
+        (
+            ["dashboard", "--port", "0", "--allow-origin", "http://a b"],
+            "--allow-origin 'http://a b'",
+        ),
+        (["demo", "--allow-origin", "robot.lan"], "--allow-origin is for the dashboard"),
     ],
 )
 def test_cli_mistakes_are_one_line(

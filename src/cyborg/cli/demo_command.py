@@ -66,6 +66,13 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
     parser.add_argument("--host", help="dashboard address (default 127.0.0.1; with --dashboard)")
     parser.add_argument("--port", type=int, help="dashboard port (default 8765; with --dashboard)")
+    parser.add_argument(
+        "--allow-origin",
+        metavar="NAME",
+        action="append",
+        default=[],
+        help="another name (host, host:port or origin) the dashboard may be reached by",
+    )
     parser.set_defaults(func=run_demo)
 
 
@@ -289,7 +296,9 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
-def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: LiveView) -> None:
+def _start_dashboard(
+    launcher: EmbeddedLauncher, host: str, port: int, view: LiveView, allow: tuple[str, ...] = ()
+) -> None:
     try:
         from cyborg.tools.dashboard import serve_embedded
     except ImportError:
@@ -297,7 +306,7 @@ def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: Liv
         return
     logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
-        server = serve_embedded(launcher, host, port)
+        server = serve_embedded(launcher, host, port, allow_origins=allow)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
         return
@@ -317,6 +326,8 @@ def run_demo(args: argparse.Namespace) -> int:
     _check_speed(args.speed)
     if not args.dashboard and (args.host is not None or args.port is not None):
         raise CyborgError("--host and --port are for the dashboard: add --dashboard")
+    if not args.dashboard and getattr(args, "allow_origin", None):
+        raise CyborgError("--allow-origin is for the dashboard: add --dashboard")
     kind = _stdin_kind()
     script = _read_script(args.script) if args.script else None
     if script is None and kind == "file":
@@ -361,6 +372,7 @@ def run_demo(args: argparse.Namespace) -> int:
                     args.host or "127.0.0.1",
                     8765 if args.port is None else args.port,
                     view,
+                    tuple(getattr(args, "allow_origin", ())),
                 )
             if script is not None:
                 session.feed(script)

@@ -36,6 +36,13 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     dash.add_argument("--token", help="access token (default: none on loopback, else a new one)")
     dash.add_argument("--behaviour", type=Path, help="behaviour file (default: the shipped one)")
     dash.add_argument(
+        "--allow-origin",
+        metavar="NAME",
+        action="append",
+        default=[],
+        help="another name the page may be reached by (host, host:port or origin; repeatable)",
+    )
+    dash.add_argument(
         "--speed",
         type=float,
         default=1.0,
@@ -79,7 +86,9 @@ def run_dashboard(args: argparse.Namespace) -> int:
     config = SystemConfig(behaviour_path=args.behaviour)
     launcher = EmbeddedLauncher(config, speed=args.speed)
     try:
-        server = serve_embedded(launcher, args.host, args.port, token=args.token)
+        server = serve_embedded(
+            launcher, args.host, args.port, token=args.token, allow_origins=tuple(args.allow_origin)
+        )
         launcher.system.run(_serve(server))
     except KeyboardInterrupt:
         return 0
@@ -100,7 +109,9 @@ def _dashboard_on_ros(args: argparse.Namespace) -> int:
         raise CyborgError(f"ROS_MASTER_URI is set, but: {exc}") from exc
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
-        server = DashboardServer(bridge, process.loop, args.host, args.port, args.token)
+        server = DashboardServer(
+            bridge, process.loop, args.host, args.port, args.token, tuple(args.allow_origin)
+        )
         server.start()
         process.run(_announce(server))
         process.run_forever()

@@ -1,0 +1,177 @@
+"""Against a running `cyborg demo --dashboard`: idle connections, a huge body and foreign
+pages do not get the robot (issue 17). Loopback only.
+
+The demo runs with a limit of 1,000 descriptors, so 1,000 connections held open
+would use them all up (the issue's finding) unless it sheds idle ones; the test
+raises its own limit to hold them.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import resource
+import select
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+from urllib.parse import urlsplit
+
+import pytest
+import websockets.sync.client
+from websockets.exceptions import ConnectionClosed, InvalidStatus
+
+DEMO_FILES = 1000
+FRAMINGS = ("Content-Length: 400000000\r\n", "Transfer-Encoding: chunked\r\n")
+
+
+def _limit_files() -> None:
+    _, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    resource.setrlimit(resource.RLIMIT_NOFILE, (min(DEMO_FILES, hard), hard))
+
+
+@pytest.fixture
+def demo(tmp_path: Path) -> Iterator[dict[str, Any]]:
+    stderr = (tmp_path / "stderr.txt").open("wb")
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cyborg.cli.main", "demo", "--dashboard", "--port", "0"],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        stderr=stderr,
+        env={**os.environ, "CYBORG_HOME": str(tmp_path / "home")},
+        preexec_fn=_limit_files,
+    )
+    try:
+        assert proc.stdout is not None
+        deadline = time.monotonic() + 60
+        url = ""
+        while not url:
+            line = proc.stdout.readline().decode()
+            assert line and time.monotonic() < deadline, "the demo printed no dashboard URL"
+            if line.startswith("dashboard: "):
+                url = line.split()[1]
+        parts = urlsplit(url)
+        yield {
+            "proc": proc,
+            "url": url,
+            "host": parts.hostname,
+            "port": parts.port,
+            "stderr": tmp_path / "stderr.txt",
+        }
+    finally:
+        if proc.stdin is not None:
+            proc.stdin.close()
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+        stderr.close()
+
+
+def rss_kib(pid: int) -> int:
+    for line in Path(f"/proc/{pid}/status").read_text().splitlines():
+        if line.startswith("VmRSS:"):
+            return int(line.split()[1])
+    raise AssertionError("no VmRSS")
+
+
+def test_a_thousand_idle_connections_do_not_shut_out_a_request(demo: dict[str, Any]) -> None:
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    if hard < 2200:
+        pytest.skip(f"the hard descriptor limit ({hard}) is too low for 1,000 connections")
+    resource.setrlimit(resource.RLIMIT_NOFILE, (max(soft, min(hard, 4096)), hard))
+    idle: list[socket.socket] = []
+    try:
+        for i in range(1000):
+            sock = socket.create_connection((demo["host"], demo["port"]), timeout=5)
+            if i % 10 == 0:  # some send half a request and stop
+                sock.sendall(b"GET / HTTP/1.1\r\nHost: 127.0.")
+            idle.append(sock)
+        # give the server time to take them in (it closes the oldest waiting ones)
+        deadline = time.monotonic() + 5
+        while time.monotonic() < deadline and not select.select(idle[:50], [], [], 0.2)[0]:
+            pass
+        started = time.monotonic()
+        with urllib.request.urlopen(demo["url"].rstrip("/") + "/api/snapshot", timeout=1) as r:
+            assert r.status == 200 and json.loads(r.read())["state"]
+        answered = time.monotonic() - started
+        assert answered < 1.0, answered
+    finally:
+        for sock in idle:
+            sock.close()
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
+    log = demo["stderr"].read_text(errors="replace").splitlines()
+    assert len(log) < 20, log[:5]  # refusals are rate-limited, no flood
+
+
+def test_a_400_mb_body_is_refused_with_413_and_not_read(demo: dict[str, Any]) -> None:
+    pid = demo["proc"].pid
+    with urllib.request.urlopen(demo["url"].rstrip("/") + "/api/snapshot", timeout=10):
+        pass
+    before = rss_kib(pid)
+    head = (
+        f"POST /api/command HTTP/1.1\r\nHost: {demo['host']}:{demo['port']}\r\n"
+        "Content-Type: application/json\r\n"
+    )
+    for framing in FRAMINGS:
+        sock = socket.create_connection((demo["host"], demo["port"]), timeout=30)
+        sock.sendall((head + framing + "\r\n").encode())
+        chunk = b"[" * (1 << 20)
+        if "chunked" in framing:
+            chunk = b"%x\r\n" % len(chunk) + chunk + b"\r\n"
+        sent = 0
+        try:
+            while sent < 400_000_000 and not select.select([sock], [], [], 0)[0]:
+                sock.sendall(chunk)
+                sent += len(chunk)
+        except (BrokenPipeError, ConnectionResetError):
+            pass
+        answer = sock.recv(4096)
+        sock.close()
+        assert answer.startswith(b"HTTP/1.1 413"), (framing, answer[:80], sent)
+        assert sent < 50_000_000, sent  # refused early, not after reading it all
+    grown = rss_kib(pid) - before
+    assert grown < 20 * 1024, f"RSS grew by {grown} KiB"
+
+
+def test_foreign_pages_cannot_command_the_running_demo(demo: dict[str, Any]) -> None:
+    base = demo["url"].rstrip("/")
+    body = json.dumps({"cmd": "speech", "text": "go to the cafeteria"}).encode()
+    probes = [
+        ({"Content-Type": "text/plain", "Origin": "http://evil.example"}, 403),
+        ({"Content-Type": "application/json", "Origin": "http://evil.example"}, 403),
+        (
+            {"Content-Type": "application/json", "Origin": f"http://127.0.0.1:{demo['port'] + 1}"},
+            403,
+        ),
+        ({"Content-Type": "text/plain"}, 415),
+    ]
+    for headers, status in probes:
+        request = urllib.request.Request(base + "/api/command", body, headers, method="POST")
+        with pytest.raises(urllib.error.HTTPError) as err:
+            urllib.request.urlopen(request, timeout=10)
+        assert err.value.code == status, headers
+    sock = socket.create_connection((demo["host"], demo["port"]), timeout=10)
+    sock.sendall(f"GET / HTTP/1.1\r\nHost: attacker.example:{demo['port']}\r\n\r\n".encode())
+    assert sock.recv(4096).startswith(b"HTTP/1.1 403")
+    sock.close()
+    ws_url = f"ws://{demo['host']}:{demo['port']}/ws"
+    with pytest.raises(InvalidStatus) as refused:
+        websockets.sync.client.connect(ws_url, origin="http://evil.example")  # type: ignore[arg-type]
+    assert refused.value.response.status_code == 403
+    with websockets.sync.client.connect(ws_url) as ws:  # no secret: closed before any data
+        ws.send(json.dumps({"cmd": "emotions", "on": False}))
+        with pytest.raises(ConnectionClosed) as closed:
+            ws.recv(timeout=10)
+        assert closed.value.rcvd is not None and closed.value.rcvd.code == 4401
+    with urllib.request.urlopen(base + "/api/snapshot", timeout=10) as r:
+        snapshot = json.loads(r.read())
+    assert snapshot["emotions_enabled"] is True
+    assert not any("cafeteria" in str(u.get("text")) for u in snapshot.get("utterances", []))
