@@ -94,9 +94,13 @@ def test_a_thousand_idle_connections_do_not_shut_out_a_request(demo: dict[str, A
             if i % 10 == 0:  # some send half a request and stop
                 sock.sendall(b"GET / HTTP/1.1\r\nHost: 127.0.")
             idle.append(sock)
-        # give the server time to take them in (it closes the oldest waiting ones)
-        deadline = time.monotonic() + 5
-        while time.monotonic() < deadline and not select.select(idle[:50], [], [], 0.2)[0]:
+        # let the server take them all in: it keeps at most its cap open and closes the
+        # oldest waiting ones (today's server closes none: the wait then just ends)
+        poller = select.poll()
+        for sock in idle:
+            poller.register(sock, select.POLLIN)
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline and len(poller.poll(200)) < 700:
             pass
         started = time.monotonic()
         with urllib.request.urlopen(demo["url"].rstrip("/") + "/api/snapshot", timeout=1) as r:

@@ -25,6 +25,7 @@ from cyborg.tools.dashboard.limits import ConnectionLimits
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
+ACCEPT_BURST = 64
 log = logging.getLogger(__name__)
 
 
@@ -86,6 +87,9 @@ class DashboardServer:
             log_level="warning",
             access_log=False,
             http=self.limits.protocol_class(),
+            # asyncio accepts up to `backlog` sockets in one go before any of them runs
+            # connection_made (where the cap evicts): a small burst keeps the cap real
+            backlog=ACCEPT_BURST,
             ws="websockets-sansio",
             ws_max_size=MAX_BODY,
             ws_max_queue=8,
