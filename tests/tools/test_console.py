@@ -185,3 +185,18 @@ def test_the_console_survives_malformed_server_messages() -> None:
             assert "\x1b" not in text
 
     asyncio.run(scenario())
+
+
+def test_the_console_attaches_with_the_token_and_not_without(live_system: Any) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR, token="tok-123")
+
+    async def scenario() -> None:
+        wrong = ConsoleApp(system.bare_ws_url, "wrong")
+        async with wrong.run_test():
+            await until(lambda: "403" in str(wrong.query_one("#status").content), 30)
+            assert field(wrong, "current") == "-"
+        right = ConsoleApp(system.bare_ws_url, "tok-123")
+        async with right.run_test():
+            await until(lambda: field(right, "current") == "idle", 30)
+
+    asyncio.run(scenario())
