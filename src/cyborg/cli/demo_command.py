@@ -26,6 +26,7 @@ from typing import Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
+from cyborg.cli.output_files import HomeLock, in_use, open_log, shared_home_warning
 from cyborg.cli.plugin_options import add_plugin_options, plugin_config
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
@@ -57,11 +58,21 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--script", metavar="FILE", help="read the input lines from FILE")
     parser.add_argument("--log", metavar="FILE", help="write every record as JSON lines to FILE")
+    parser.add_argument(
+        "--force", action="store_true", help="let --log replace a file that is not an earlier log"
+    )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_plugin_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
     parser.add_argument("--host", help="dashboard address (default 127.0.0.1; with --dashboard)")
     parser.add_argument("--port", type=int, help="dashboard port (default 8765; with --dashboard)")
+    parser.add_argument(
+        "--allow-origin",
+        metavar="NAME",
+        action="append",
+        default=[],
+        help="another name (host, host:port or origin) the dashboard may be reached by",
+    )
     parser.set_defaults(func=run_demo)
 
 
@@ -267,15 +278,15 @@ class DemoSession:
         loop.add_reader(fd, readable)
 
 
-def _open_log(path: str | None, script: str | None) -> TextIO | None:
+def _open_log(args: argparse.Namespace) -> TextIO | None:
+    path, script = args.log, args.script
     if path is None:
         return None
     if script is not None and _same_file(path, script):
         raise CyborgError(f"--log {path} is the script: writing the log would overwrite it")
-    try:
-        return open(path, "w", encoding="utf-8")
-    except OSError as exc:
-        raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+    behaviour = Path(args.behaviour) if getattr(args, "behaviour", None) else None
+    protected = in_use(home_dir(), behaviour, [*getattr(args, "add", []), script])
+    return open_log(path, force=getattr(args, "force", False), protected=protected)
 
 
 def _same_file(a: str, b: str) -> bool:
@@ -285,7 +296,9 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
-def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: LiveView) -> None:
+def _start_dashboard(
+    launcher: EmbeddedLauncher, host: str, port: int, view: LiveView, allow: tuple[str, ...] = ()
+) -> None:
     try:
         from cyborg.tools.dashboard import serve_embedded
     except ImportError:
@@ -293,7 +306,7 @@ def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: Liv
         return
     logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
-        server = serve_embedded(launcher, host, port)
+        server = serve_embedded(launcher, host, port, allow_origins=allow)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
         return
@@ -313,6 +326,8 @@ def run_demo(args: argparse.Namespace) -> int:
     _check_speed(args.speed)
     if not args.dashboard and (args.host is not None or args.port is not None):
         raise CyborgError("--host and --port are for the dashboard: add --dashboard")
+    if not args.dashboard and getattr(args, "allow_origin", None):
+        raise CyborgError("--allow-origin is for the dashboard: add --dashboard")
     kind = _stdin_kind()
     script = _read_script(args.script) if args.script else None
     if script is None and kind == "file":
@@ -321,14 +336,18 @@ def run_demo(args: argparse.Namespace) -> int:
     speed = args.speed if args.speed is not None else (None if script is not None else 1.0)
     out = sys.stdout
     tty_out = interactive and out.isatty()
-    log = _open_log(args.log, args.script)
+    log = _open_log(args)
     view = LiveView(out, interactive_tty=tty_out)
     launcher: EmbeddedLauncher | None = None
+    home_lock: HomeLock | None = None
     saved_tty: Any = None
     verbose = getattr(args, "verbose", 0)
     with _quiet_logging(view, verbose):
         try:
             config = plugin_config(args, SystemConfig(home=home_dir(), seed=args.seed))
+            home_lock = HomeLock(config.home)
+            if not home_lock.acquire():
+                view.print(shared_home_warning(config.home))
             launcher = EmbeddedLauncher(config, speed=speed, plugins=parse_plugins(args.plugin))
             session = DemoSession(launcher, view, out)
             view.status = session.status
@@ -353,6 +372,7 @@ def run_demo(args: argparse.Namespace) -> int:
                     args.host or "127.0.0.1",
                     8765 if args.port is None else args.port,
                     view,
+                    tuple(getattr(args, "allow_origin", ())),
                 )
             if script is not None:
                 session.feed(script)
@@ -393,6 +413,8 @@ def run_demo(args: argparse.Namespace) -> int:
                     launcher.shutdown()
             if log is not None:
                 log.close()
+            if home_lock is not None:
+                home_lock.release()
     return 0
 
 
