@@ -1,7 +1,8 @@
 """`cyborg dashboard` and `cyborg console`: the operator tools.
 
-`cyborg dashboard` serves the web dashboard. With `ROS_MASTER_URI` set it runs
-the bridge as the ROS node `cyborg_dashboard`; without, it starts the embedded
+`cyborg dashboard` serves the web dashboard. With `--ros2` it runs the bridge as
+the ROS 2 node `cyborg_dashboard` (see docs/ros2-machines.md); with `ROS_MASTER_URI`
+set, as the ROS node `cyborg_dashboard`; without, it starts the embedded
 demo system in-process, paced at `--speed` simulated seconds per wall second,
 and serves it. `cyborg console`
 attaches to a running dashboard's websocket (`cyborg demo --dashboard`,
@@ -48,6 +49,18 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=1.0,
         help="simulated seconds per wall second of the embedded demo (default 1)",
     )
+    dash.add_argument(
+        "--ros2",
+        action="store_true",
+        help="attach to a ROS 2 system: the bridge runs as the ROS 2 node cyborg_dashboard "
+        "(in the env `cyborg ros2 setup` makes)",
+    )
+    dash.add_argument(
+        "--domain-id",
+        type=int,
+        metavar="N",
+        help="with --ros2: ROS_DOMAIN_ID (default: the environment's)",
+    )
     dash.set_defaults(func=run_dashboard)
 
     console = subparsers.add_parser(
@@ -77,6 +90,10 @@ def run_dashboard(args: argparse.Namespace) -> int:
         raise CyborgError(f"--speed must be positive, got {args.speed}")
     if args.behaviour is not None and not args.behaviour.is_file():
         raise CyborgError(f"no behaviour file at '{args.behaviour}'")
+    if args.domain_id is not None and not args.ros2:
+        raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
+    if args.ros2:
+        return _dashboard_on_ros2(args)
     if os.environ.get("ROS_MASTER_URI"):
         return _dashboard_on_ros(args)
     from cyborg.launch.config import SystemConfig
@@ -107,6 +124,35 @@ def _dashboard_on_ros(args: argparse.Namespace) -> int:
         process = RosProcess(BRIDGE_NODE)
     except RosUnavailable as exc:
         raise CyborgError(f"ROS_MASTER_URI is set, but: {exc}") from exc
+    try:
+        bridge = make_bridge(process.node, behaviour_path=args.behaviour)
+        server = DashboardServer(
+            bridge, process.loop, args.host, args.port, args.token, tuple(args.allow_origin)
+        )
+        server.start()
+        process.run(_announce(server))
+        process.run_forever()
+    finally:
+        process.shutdown()
+    return 0
+
+
+def _dashboard_on_ros2(args: argparse.Namespace) -> int:
+    """The bridge as its own ROS 2 node `cyborg_dashboard`, serving on that node's loop;
+    re-run with the ROS 2 env's interpreter when this one has no rclpy."""
+    from cyborg.cli.ros2_system_commands import in_ros2_env
+
+    if args.domain_id is not None and not 0 <= args.domain_id <= 232:
+        raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
+    in_ros2_env()
+    from cyborg.middleware.ros2.node import Ros2Process, Ros2Unavailable
+    from cyborg.tools.attach import BRIDGE_NODE, make_bridge
+    from cyborg.tools.dashboard import DashboardServer
+
+    try:
+        process = Ros2Process(BRIDGE_NODE, domain_id=args.domain_id)
+    except Ros2Unavailable as exc:
+        raise CyborgError(f"--ros2: {exc}") from exc
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
