@@ -43,3 +43,20 @@ def test_the_dashboard_shows_and_commands_a_ros2_system(netns: Namespace) -> Non
         time.sleep(0.1)
     assert "music" in netns.output("echo.log"), netns.output("echo.log")  # on ROS 2
     assert echo.poll() is None
+
+
+@pytest.mark.parametrize(
+    ("args", "line"),
+    [
+        (["--domain-id", "3"], "cyborg: error: --domain-id is for ROS 2: give --ros2 too"),
+        (["--ros2", "--domain-id", "300"], "cyborg: error: --domain-id must be 0-232, got 300"),
+    ],
+)
+def test_a_wrong_domain_id_is_one_line(args: list[str], line: str) -> None:
+    import subprocess
+
+    run = subprocess.run(
+        cyborg_argv("dashboard", *args), capture_output=True, text=True, timeout=60, check=False
+    )
+    assert run.returncode == 1
+    assert run.stderr.strip() == line
