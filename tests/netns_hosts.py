@@ -3,8 +3,9 @@
 Each host is a network namespace held by a `sleep` started with `unshare -n`; the veth
 pair is made inside host A with its peer end moved into host B, so nothing of it ever
 exists in this machine's own namespace, and the addresses (10.213.0.1/30 on A,
-10.213.0.2/30 on B) are routable only between the two. Multicast (DDS discovery) needs
-a route: 224.0.0.0/4 goes out over the veth inside each host, again only there.
+10.213.0.2/30 on B) are routable only between the two. Nothing else is configured: no
+default route and no multicast route (Fast DDS sends its discovery multicast out of each
+interface by itself; see docs/ros2-machines.md), as on two plain machines on one LAN.
 
 `two_hosts(tmp_path)` is the body of a fixture: it yields a `Hosts` and, whatever the test
 did, stops every process it started in either host, then the holders; with them the
@@ -180,7 +181,6 @@ def two_hosts(tmp_path: Path, env: dict[str, str]) -> Iterator[Hosts]:
         for host, dev in ((a, "veth_a"), (b, "veth_b")):
             _ip(host.netns, "addr", "add", f"{host.address}/{SUBNET_PREFIX}", "dev", dev)
             _ip(host.netns, "link", "set", dev, "multicast", "on", "up")
-            _ip(host.netns, "route", "add", "224.0.0.0/4", "dev", dev)
         yield Hosts(a, b)
     finally:
         for host in reversed(made):

@@ -2,8 +2,8 @@
 
 Host A (10.213.0.1) runs the controller and idle (`cyborg ros2 up`) and the user's side;
 host B (10.213.0.2) runs the speaker gatekeeper (`cyborg ros2 node`), the plain rclpy
-greeter and a node that never holds the speaker. Same ROS_DOMAIN_ID, Fast DDS discovery
-by multicast over the veth (each host routes 224.0.0.0/4 to its veth end).
+greeter and a node that never holds the speaker. Same ROS_DOMAIN_ID (the default, 0), Fast
+DDS's default discovery: multicast over the veth, with no route or profile added.
 """
 
 from __future__ import annotations
