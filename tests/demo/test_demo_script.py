@@ -92,7 +92,10 @@ def test_script_commands_say_exactly_what_is_wrong(
     assert "usage: /until STATE [SECONDS]" in out
     assert "no state nowhere in the behaviour" in out
     assert "succeeded is raised by the controller" in out
-    assert "sent event no_such_event (no state has it" in out
+    dropped = [line for line in out.splitlines() if "dropped: no_such_event" in line]
+    assert len(dropped) == 1, out  # the controller's reason, in whatever state it was then
+    assert "is not valid in " in dropped[0]
+    assert dropped[0].endswith(": no state of the behaviour has it")
     assert "emotion set to angry" in out
 
 

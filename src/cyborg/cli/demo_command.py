@@ -39,6 +39,8 @@ LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
 """States in which speech gets an answer (the behaviour graph of the thesis)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
+CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
+"""The controller node's logger: its warnings reach the screen without -v."""
 
 
 def register(subparsers: Any) -> None:
@@ -95,14 +97,18 @@ def _read_script(path: str) -> list[str]:
 
 
 class _ViewLogHandler(logging.Handler):
-    """Module errors as one line in the view: no tracebacks on the user's screen."""
+    """Module errors, and the controller's warnings (a state whose server is missing, a module
+    abandoned, ...), as one line in the view: no tracebacks on the user's screen."""
 
     def __init__(self, view: LiveView) -> None:
-        super().__init__(logging.ERROR)
+        super().__init__(logging.WARNING)
         self.view = view
 
     def emit(self, record: logging.LogRecord) -> None:
-        self.view.print(f"  (error in {record.name}: {record.getMessage()})")
+        if record.levelno >= logging.ERROR:
+            self.view.print(f"  (error in {record.name}: {record.getMessage()})")
+        elif record.name == CONTROLLER_LOGGER:
+            self.view.print(f"  (controller: {record.getMessage()})")
 
 
 @contextlib.contextmanager
@@ -111,10 +117,12 @@ def _quiet_logging(view: LiveView, verbose: int) -> Iterator[None]:
     if verbose:
         yield
         return
-    old = (logger.level, logger.propagate)
+    controller = logging.getLogger(CONTROLLER_LOGGER)
+    old = (logger.level, logger.propagate, controller.level)
     handler = _ViewLogHandler(view)
     logger.addHandler(handler)
     logger.setLevel(logging.ERROR)
+    controller.setLevel(logging.WARNING)
     logger.propagate = False
     try:
         yield
@@ -122,6 +130,7 @@ def _quiet_logging(view: LiveView, verbose: int) -> Iterator[None]:
         logger.removeHandler(handler)
         logger.setLevel(old[0])
         logger.propagate = old[1]
+        controller.setLevel(old[2])
 
 
 def _in_state(recorder: Recorder, state: str) -> Callable[[], bool]:

@@ -99,10 +99,7 @@ def _command(
             return Action("usage: /event NAME (lower case letters, digits and _)")
         if args[0] in OUTCOME_EVENTS:
             return Action(f"{args[0]} is raised by the controller when a module ends: not sent")
-        launcher.send_event(args[0])
-        behaviour = _behaviour(launcher)
-        if behaviour is not None and args[0] not in behaviour.events():
-            return Action(f"sent event {args[0]} (no state has it: the controller drops it)")
+        launcher.send_event(args[0])  # a drop comes back from the controller, with its reason
         return Action(f"sent event {args[0]}")
     if name == "emotion":
         if len(args) != 1 or args[0].lower() not in emotions:

@@ -1,6 +1,7 @@
 """The demo's live view: one readable line per thing that happened, and a status line.
 
-Lines: state changes with their event and who sent it, what the robot says,
+Lines: state changes with their event and who sent it (an abort with its reason), events
+the user sent that the controller dropped (with the reason), what the robot says,
 what the user said, motivator choices, emotion label changes (debounced: a
 label must hold `settle` simulated seconds, so a mood sitting on the border of
 two emotions does not scroll the screen). Poses are not printed; the status
@@ -19,6 +20,8 @@ import time
 from collections.abc import Callable
 from typing import Any, TextIO
 
+USER_NODE = "cyborg_user"
+"""The node the demo's typed input comes from: its dropped events are shown with the reason."""
 SHORT_SENDERS = {
     "cyborg_motivator": "motivator",
     "cyborg_controller": "",
@@ -42,7 +45,10 @@ def format_record(record: dict[str, Any]) -> str | None:
         sender = SHORT_SENDERS.get(str(record.get("sender", "")), str(record.get("sender", "")))
         by = f"  (by {sender})" if sender and event != "start" else ""
         source = record.get("from_state") or "(start)"
-        return f"{at}  {source} --{event}--> {record.get('to_state')}{by}"
+        why = f"  ({record['note']})" if event == "aborted" and record.get("note") else ""
+        return f"{at}  {source} --{event}--> {record.get('to_state')}{by}{why}"
+    if kind == "dropped" and record.get("sender") == USER_NODE:
+        return f"{at}  dropped: {record.get('reason')}"
     if kind == "say":
         return f'{at}  robot says: "{record.get("text")}"'
     if kind == "heard":

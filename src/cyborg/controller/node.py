@@ -8,7 +8,10 @@ PREEMPTED before the next state is entered. Events are handled one at a time
 from a FIFO, so events that arrive during a transition keep their order and are
 judged against the state that is active when their turn comes. Every
 transition is also published on `/cyborg_controller/transition` with its reason
-and timings.
+and timings, and every dropped event on `/cyborg_controller/dropped_event` (a
+Transition with no target states and the reason in `note`), so whoever sent it
+can tell its user why nothing happened. At start, a state whose action server
+does not answer within its `server_timeout` is named in a warning.
 """
 
 from __future__ import annotations
@@ -79,6 +82,7 @@ class ControllerNode:
         self.history: deque[Transition] = deque(maxlen=1000)
         self._state_pub = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
         self._transition_pub = node.publisher(topics.TRANSITION, Transition, latch=True)
+        self._dropped_pub = node.publisher(topics.DROPPED_EVENT, Transition)
         self._sub = node.subscribe(
             topics.REGISTER_EVENT, String, self._on_event, queue_size=queue_limit
         )
@@ -136,6 +140,7 @@ class ControllerNode:
                 len(event),
                 info.sender,
             )
+            self._publish_drop(event[:60], info.sender, f"{event[:60]!r} is not an event name")
             return
         if event in OUTCOME_EVENTS:
             self.stats.dropped_malformed += 1
@@ -146,6 +151,7 @@ class ControllerNode:
                 event,
                 info.sender,
             )
+            self._publish_drop(event, info.sender, f"{event} is raised by the controller only")
             return
         self._enqueue(_Pending(event, info.sender, self.node.now()))
 
@@ -159,6 +165,9 @@ class ControllerNode:
         if len(self._queue) >= self._queue_limit and pending.outcome is None:
             self.stats.dropped_malformed += 1
             self._rl.log(logging.WARNING, "overflow", "event queue full: dropped %r", pending.event)
+            self._publish_drop(
+                pending.event, pending.sender, "the controller's event queue is full"
+            )
             return
         self._queue.append(pending)
         self.stats.max_queue = max(self.stats.max_queue, len(self._queue))
@@ -175,8 +184,46 @@ class ControllerNode:
             except NotImplementedError:
                 return
 
+    def _publish_drop(self, event: str, sender: str, reason: str) -> None:
+        self._dropped_pub.publish(
+            Transition(
+                event=event,
+                sender=sender,
+                from_states=self._current,
+                to_states=(),
+                stamp=self.node.now(),
+                note=reason,
+            )
+        )
+
+    async def _check_servers(self) -> None:
+        """Warn, once at start, about every state whose module's action server is not there:
+        entering such a state would abort after its server_timeout, and without this warning
+        nobody would know why until it happened."""
+        by_action: dict[str, list[str]] = {}
+        for state, action in sorted(self.behaviour.action_servers().items()):
+            by_action.setdefault(action, []).append(state)
+
+        async def check(action: str, states: list[str]) -> None:
+            client = self._client(action)
+            timeout = max(self.behaviour.states[s].limits.server_timeout for s in states)
+            if client.server_available or await client.wait_for_server(timeout):
+                return
+            for state in states:
+                self.node.log.warning(
+                    "state %s: its action server %s is not reachable (waited %g s); "
+                    "entering %s will abort (is its module running, or its --plugin given?)",
+                    state,
+                    client.name,
+                    timeout,
+                    state,
+                )
+
+        await asyncio.gather(*(check(a, s) for a, s in by_action.items()))
+
     async def _main(self) -> None:
         self._cancel_leftover_goals()
+        self.node.spawn(self._check_servers(), name="controller:check-servers")
         await asyncio.sleep(0)
         leaves = self.engine.start()
         self._enter(Step("", (), leaves, (), leaves), previous=(), pending=None, preempt=0.0)
@@ -233,7 +280,12 @@ class ControllerNode:
                 pending.sender,
                 join_states(before),
             )
-            if outcome is not None:
+            if outcome is None:
+                reason = f"{pending.event} is not valid in {join_states(before) or '(no state)'}"
+                if pending.event not in self.behaviour.events():
+                    reason += ": no state of the behaviour has it"
+                self._publish_drop(pending.event, pending.sender, reason)
+            else:
                 # an outcome with no transition: the module is done, nothing runs it now
                 self._runners.pop(outcome.leaf, None)
             return

@@ -3,6 +3,8 @@
 REGISTER_EVENT = "/cyborg_controller/register_event"
 STATE_CHANGE = "/cyborg_controller/state_change"
 TRANSITION = "/cyborg_controller/transition"
+DROPPED_EVENT = "/cyborg_controller/dropped_event"
+"""Every event the controller drops, as a Transition with to_states empty and the reason in note."""
 EMOTIONAL_FEEDBACK = "/cyborg_controller/emotional_feedback"
 EMOTIONAL_STATE = "/cyborg_controller/emotional_state"
 GET_EMOTIONAL_STATE = "/cyborg_controller/get_emotional_state"

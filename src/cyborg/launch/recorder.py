@@ -1,5 +1,5 @@
-"""Records what the running system does: state changes, emotion changes, utterances,
-speech heard, motivator decisions and base poses.
+"""Records what the running system does: state changes, events the controller dropped (with
+the reason), emotion changes, utterances, speech heard, motivator decisions and base poses.
 
 A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
 a list (the scenario checks read them) and handed to every listener as a plain
@@ -67,6 +67,7 @@ class Recorder:
         self._listeners: list[Listener] = []
         self._t0 = node.loop.time()
         node.subscribe(topics.TRANSITION, Transition, self._on_transition)
+        node.subscribe(topics.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000)
         node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion, queue_size=1000)
         node.subscribe(SPEAKING_TOPIC, String, self._on_speaking)
         node.subscribe(CUT_TOPIC, String, self._on_cut)
@@ -113,6 +114,15 @@ class Recorder:
             to_state=target,
             sender=record.sender,
             note=msg.note,
+        )
+
+    def _on_dropped(self, msg: Transition, info: MessageInfo) -> None:
+        self._emit(
+            "dropped",
+            event=msg.event,
+            sender=base_name(msg.sender),
+            state="+".join(msg.from_states),
+            reason=msg.note,
         )
 
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:

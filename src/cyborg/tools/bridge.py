@@ -114,6 +114,7 @@ class Bridge:
         self._subs = [
             node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change),
             node.subscribe(topics.TRANSITION, Transition, self._on_transition),
+            node.subscribe(topics.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000),
             node.subscribe(topics.REGISTER_EVENT, String, self._on_event),
             node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard),
             node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion),
@@ -250,6 +251,8 @@ class Bridge:
             f"{'+'.join(msg.from_states) or '(start)'} --{msg.event or 'start'}--> "
             f"{'+'.join(msg.to_states)}  ({msg.sender})"
         )
+        if msg.event == "aborted" and msg.note:
+            text += f": {msg.note}"
         self._emit(
             ("state", self.state),
             ("highlight", self._highlight()),
@@ -266,6 +269,10 @@ class Bridge:
             if leaf in self.behaviour.states:
                 valid.update(self.behaviour.transitions_of(leaf))
         return sorted(valid - OUTCOMES)
+
+    def _on_dropped(self, msg: Transition, info: MessageInfo) -> None:
+        """The controller dropped an event: the reason, in the log every viewer shows."""
+        self._emit(self._log("dropped", f"dropped: {msg.note[:200]}  (from {msg.sender})"))
 
     def _on_event(self, msg: String, info: MessageInfo) -> None:
         self._emit(self._log("event", f"{msg.data[:80]}  from {info.sender}"))
