@@ -28,6 +28,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.tools_commands",
     "cyborg.cli.scenario_command",
     "cyborg.cli.ros_commands",
+    "cyborg.cli.doctor_command",
 )
 
 
