@@ -18,11 +18,12 @@ import contextlib
 import json
 import logging
 import os
+import signal
 import stat
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Coroutine, Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
@@ -33,6 +34,9 @@ from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
+
+if TYPE_CHECKING:
+    from cyborg.tools.dashboard import DashboardServer
 
 EOF_MARK = None
 LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
@@ -294,18 +298,20 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
-def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: LiveView) -> None:
+def _start_dashboard(
+    launcher: EmbeddedLauncher, host: str, port: int, view: LiveView
+) -> DashboardServer | None:
     try:
         from cyborg.tools.dashboard import serve_embedded
     except ImportError:
         view.print("cyborg demo: the dashboard is not available in this installation")
-        return
+        return None
     logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
         server = serve_embedded(launcher, host, port)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
-        return
+        return None
 
     async def announce() -> None:
         try:
@@ -316,6 +322,47 @@ def _start_dashboard(launcher: EmbeddedLauncher, host: str, port: int, view: Liv
         view.print(f"dashboard: {server.url}")  # with its token when not on loopback
 
     launcher.system.loop.create_task(announce())
+    return server
+
+
+def run_interruptible(loop: asyncio.AbstractEventLoop, coro: Coroutine[Any, Any, None]) -> None:
+    """Run `coro` on `loop`; Ctrl+C cancels it and then raises KeyboardInterrupt here.
+
+    Python's own SIGINT handler raises KeyboardInterrupt in whatever code runs at that
+    instant, often a dashboard connection's task, which uvicorn then reports as an
+    'Exception in ASGI application' with a traceback; cancelling the demo's input task
+    instead leaves every task intact for an orderly shutdown."""
+    task = loop.create_task(coro)
+    interrupted = False
+
+    def interrupt() -> None:
+        nonlocal interrupted
+        interrupted = True
+        task.cancel()
+
+    try:
+        loop.add_signal_handler(signal.SIGINT, interrupt)
+    except (NotImplementedError, RuntimeError, ValueError):  # not the main thread, not Unix
+        loop.run_until_complete(task)
+        return
+    try:
+        loop.run_until_complete(task)
+    except asyncio.CancelledError:
+        if not interrupted:
+            raise
+    finally:
+        loop.remove_signal_handler(signal.SIGINT)
+    if interrupted:
+        raise KeyboardInterrupt
+
+
+def stop_dashboard(launcher: Any, server: DashboardServer | None) -> None:
+    """Close the dashboard's connections before the system stops: a websocket handler that
+    the shutdown cancels instead would end in uvicorn's 'Exception in ASGI application'."""
+    if server is None or not server.started:
+        return
+    with contextlib.suppress(Exception, KeyboardInterrupt):
+        launcher.system.run(server.aclose())
 
 
 def run_demo(args: argparse.Namespace) -> int:
@@ -333,6 +380,7 @@ def run_demo(args: argparse.Namespace) -> int:
     log = _open_log(args.log, args.script)
     view = LiveView(out, interactive_tty=tty_out)
     launcher: EmbeddedLauncher | None = None
+    dashboard: DashboardServer | None = None
     saved_tty: Any = None
     verbose = getattr(args, "verbose", 0)
     with _quiet_logging(view, verbose):
@@ -357,7 +405,7 @@ def run_demo(args: argparse.Namespace) -> int:
             if interactive:
                 view.print("cyborg demo: the robot is starting. Type /help for commands.")
             if args.dashboard:
-                _start_dashboard(
+                dashboard = _start_dashboard(
                     launcher,
                     args.host or "127.0.0.1",
                     8765 if args.port is None else args.port,
@@ -374,7 +422,7 @@ def run_demo(args: argparse.Namespace) -> int:
             else:
                 session.feed([])
             gap = SCRIPT_GAP if not interactive else 0.0
-            launcher.system.run(session.consume(gap))
+            run_interruptible(launcher.system.loop, session.consume(gap))
             launcher.run_for(0.5)
             view.tick(recorder.elapsed() + 3600, clock.datetime().strftime("%H:%M:%S"))
             view.close()
@@ -398,6 +446,7 @@ def run_demo(args: argparse.Namespace) -> int:
             if launcher is not None:
                 if not verbose:  # a module's complaint while stopping is no news to the user
                     logging.getLogger("cyborg").setLevel(logging.CRITICAL)
+                stop_dashboard(launcher, dashboard)
                 with contextlib.suppress(Exception):
                     launcher.shutdown()
             if log is not None:

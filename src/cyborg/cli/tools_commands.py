@@ -11,7 +11,10 @@ attaches to a running dashboard's websocket (`cyborg demo --dashboard`,
 from __future__ import annotations
 
 import argparse
+import asyncio
+import contextlib
 import os
+import signal
 from pathlib import Path
 
 from cyborg.errors import CyborgError
@@ -120,4 +123,13 @@ async def _announce(server: DashboardServer) -> None:
 async def _serve(server: DashboardServer) -> None:
     await _announce(server)
     assert server.task is not None
-    await server.task
+    # Ctrl+C stops uvicorn in order (it closes the websockets); Python's own handler would
+    # raise in a connection's task and uvicorn would print its traceback
+    loop = asyncio.get_running_loop()
+    with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+        loop.add_signal_handler(signal.SIGINT, server.stop)
+    try:
+        await server.task
+    finally:
+        with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+            loop.remove_signal_handler(signal.SIGINT)
