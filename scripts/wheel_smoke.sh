@@ -25,7 +25,7 @@ fail() { printf '\nwheel smoke FAILED: %s\n' "$*" >&2; exit 1; }
 step "build the wheel"
 # a clean copy, so that a stale build/ folder cannot add files the wheel would not have
 mkdir -p "$work/tree"
-cp -r "$root/src" "$root/pyproject.toml" "$root/README.md" "$work/tree/"
+cp -r "$root/src" "$root/ros" "$root/pyproject.toml" "$root/README.md" "$work/tree/"
 find "$work/tree" \( -name __pycache__ -o -name '*.egg-info' \) -prune -exec rm -rf {} +
 "$python" -m venv "$work/build-venv"
 "$work/build-venv/bin/python" -m pip install -q --disable-pip-version-check build \

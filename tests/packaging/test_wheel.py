@@ -6,6 +6,7 @@ or template is covered without editing this test."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 import sys
@@ -22,13 +23,13 @@ SKIP_SUFFIXES = {".py", ".pyc", ".pyo"}
 def _runtime_files() -> list[str]:
     """Non-Python files of every package under src/, as paths inside the wheel."""
     files = []
-    for path in SRC.rglob("*"):
-        if not path.is_file() or path.suffix in SKIP_SUFFIXES:
-            continue
-        rel = path.relative_to(SRC)
-        if "__pycache__" in rel.parts or rel.parts[0].endswith(".egg-info"):
-            continue
-        files.append(rel.as_posix())
+    # os.walk follows links: cyborg/data/ros is a link to the ROS package definitions in ros/
+    for folder, dirs, names in os.walk(SRC, followlinks=True):
+        dirs[:] = [d for d in dirs if d != "__pycache__" and not d.endswith(".egg-info")]
+        for name in names:
+            path = Path(folder, name)
+            if path.suffix not in SKIP_SUFFIXES:
+                files.append(path.relative_to(SRC).as_posix())
     return sorted(files)
 
 
@@ -45,7 +46,9 @@ def _has_setuptools() -> bool:
 def wheel(tmp_path_factory: pytest.TempPathFactory) -> Path:
     # Build from a clean copy: a stale build/ folder in the work tree would hide a missing file.
     tree = tmp_path_factory.mktemp("tree")
-    shutil.copytree(SRC, tree / "src", ignore=shutil.ignore_patterns("__pycache__", "*.egg-info"))
+    ignore = shutil.ignore_patterns("__pycache__", "*.egg-info")
+    shutil.copytree(SRC, tree / "src", ignore=ignore, symlinks=True)
+    shutil.copytree(ROOT / "ros", tree / "ros", ignore=ignore)
     for name in ("pyproject.toml", "README.md"):
         shutil.copy(ROOT / name, tree / name)
     out = tmp_path_factory.mktemp("wheel")
@@ -62,6 +65,7 @@ def test_source_tree_has_runtime_files() -> None:
     files = _runtime_files()
     assert "cyborg/tools/dashboard/static/index.html" in files
     assert "cyborg/data/emotions.yaml" in files
+    assert "cyborg/data/ros/cyborg_controller/package.xml" in files  # cyborg ros up reads it
 
 
 def test_wheel_ships_every_runtime_file(wheel: Path) -> None:

@@ -45,10 +45,14 @@ class Layout:
 
 
 def default_root() -> Path:
-    """The source tree this module lives in, else the current folder."""
+    """The source tree this module lives in, else the copy of `ros/` an installed package
+    carries (`cyborg/data/ros`, a link to `ros/` in the tree), else the current folder."""
     here = Path(__file__).resolve().parents[4]
     if (here / "ros" / PACKAGE / "package.xml").is_file():
         return here
+    installed = Path(__file__).resolve().parents[2] / "data"
+    if (installed / "ros" / PACKAGE / "package.xml").is_file():
+        return installed
     return Path.cwd()
 
 
