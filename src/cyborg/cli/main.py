@@ -30,6 +30,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.scenario_command",
     "cyborg.cli.ros_commands",
     "cyborg.cli.ros2_commands",
+    "cyborg.cli.doctor_command",
 )
 
 
