@@ -99,9 +99,11 @@ def in_ros2_env() -> None:
     python = ros2_python()
     if python == sys.executable or not Path(python).is_file():
         raise CyborgError("ROS 2 (rclpy) is not installed: run `cyborg ros2 setup` first")
+    from cyborg import ros2env
+
     sys.stdout.flush()
     sys.stderr.flush()
-    os.execv(python, [python, "-m", "cyborg.cli.main", *sys.argv[1:]])
+    os.execve(python, [python, "-m", "cyborg.cli.main", *sys.argv[1:]], ros2env.process_env())
 
 
 def _apply_domain(args: argparse.Namespace) -> None:

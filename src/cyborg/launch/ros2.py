@@ -64,18 +64,23 @@ class Ros2Middleware:
             raise CyborgError(
                 f"no ROS 2 environment at {self.python}: run `cyborg ros2 setup` first"
             )
+        from cyborg import ros2env
+
         probe = subprocess.run(
             [self.python, "-c", "import rclpy, rclpy.action, cyborg"],
             capture_output=True,
             text=True,
             timeout=60,
             check=False,
+            env=ros2env.process_env(),
         )
         if probe.returncode != 0:
             last = (probe.stderr.strip().splitlines() or ["?"])[-1]
             raise CyborgError(f"the ROS 2 environment is not usable ({last}): `cyborg ros2 setup`")
 
     def prepare(self, env: dict[str, str]) -> None:
+        for name in ("PYTHONPATH", "PYTHONHOME"):  # another tree (ROS 1's) would shadow ROS 2
+            env.pop(name, None)
         if self.domain_id is not None:
             env["ROS_DOMAIN_ID"] = str(self.domain_id)
         self._dir = Path(tempfile.mkdtemp(prefix="cyborg-ros2-launch-"))
