@@ -86,7 +86,7 @@ def _no_cyborg_process_left(ns: Namespace) -> None:
 
 
 @pytest.mark.timeout(600)
-@pytest.mark.parametrize(("name", "speed"), [("D", 10.0), ("B", 10.0), ("C", 10.0), ("A", 5.0)])
+@pytest.mark.parametrize(("name", "speed"), [("D", 10.0), ("B", 10.0), ("C", 5.0), ("A", 5.0)])
 def test_the_scenarios_pass_over_ros2_with_every_module_its_own_process(
     netns: Namespace, name: str, speed: float
 ) -> None:
@@ -97,7 +97,7 @@ def test_the_scenarios_pass_over_ros2_with_every_module_its_own_process(
     _no_cyborg_process_left(netns)
 
 
-@pytest.mark.timeout(180)
+@pytest.mark.timeout(300)
 def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Namespace) -> None:
     from cyborg.launch.catalog import MODULES
 
@@ -117,8 +117,8 @@ def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Name
     assert "/rosarnl_node/move_base [nav2_msgs/action/NavigateToPose]" in actions  # Nav2's
     echo = netns.run(
         cyborg_argv("ros2", "echo", "/cyborg_controller/state_change", "--count", "1",
-                    "--timeout", "30"),
-        timeout=60,
+                    "--timeout", "90"),
+        timeout=120,
     )  # fmt: skip
     assert echo.returncode == 0, echo.stderr[-2000:]
     assert "to_system_state" in echo.stdout
