@@ -245,13 +245,10 @@ def test_round_trip_property(
     assert _meaning(again) == _meaning(m)
 
 
-def test_load_of_100k_points_is_fast() -> None:
-    import time
-
+def test_load_of_100k_points() -> None:
+    """Its speed is measured by `cyborg bench` (bench_map_load), not asserted here."""
     rng = np.random.default_rng(1)
-    text = format_map(ArnlMap(points=np.round(rng.uniform(-5e4, 5e4, size=(100_000, 2)))))
-    began = time.perf_counter()
-    m = parse_map(text)
-    elapsed = time.perf_counter() - began
+    points = np.round(rng.uniform(-5e4, 5e4, size=(100_000, 2)))
+    m = parse_map(format_map(ArnlMap(points=points)))
     assert len(m.points) == 100_000
-    assert elapsed < 1.0, f"100k points took {elapsed:.2f} s"
+    assert np.array_equal(m.points, points)

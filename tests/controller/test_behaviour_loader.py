@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import textwrap
-import time
 from pathlib import Path
 
 import pytest
@@ -317,14 +316,12 @@ def test_missing_root_file() -> None:
         load_behaviour("/nonexistent/behaviour.yaml")
 
 
-def test_generated_behaviour_is_valid_and_loads_quickly() -> None:
+def test_generated_behaviour_is_valid_and_loads() -> None:
+    """Its load time is measured by `cyborg bench` (behaviour_load), not asserted here."""
     text = generate_behaviour_text(1000, 10)
-    start = time.perf_counter()
     b = load_behaviour_text(text, "generated.yaml")
-    elapsed = time.perf_counter() - start
     assert len(b.states) == 1000
     assert sum(len(s.transitions) for s in b.states.values()) == 10_000
-    assert elapsed < 5.0  # generous: the benchmark measures the real figure (~0.25 s)
 
 
 def test_anchors_and_merge_keys_share_transitions() -> None:

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import time
-
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -14,17 +12,15 @@ from cyborg.scenarios.runner import run_scenario
 
 
 @pytest.mark.parametrize("name", ["A", "B", "C", "D"])
-def test_scenario_passes_within_30_seconds(name: str) -> None:
-    started = time.perf_counter()
+def test_scenario_passes(name: str) -> None:
+    """Its wall time (the CI bar is 30 s) is measured by `cyborg bench` (scenario_bench)."""
     result = run_scenario(name, seed=0)
-    wall = time.perf_counter() - started
     failed = [c.name for c in result.checks if not c.passed]
     assert result.found == len(result.expected), (
         f"missing {result.expected[result.found]}" if result.found < len(result.expected) else ""
     )
     assert failed == []
     assert result.passed
-    assert wall < 30.0
 
 
 def test_a_scenario_is_deterministic_under_its_seed() -> None:
