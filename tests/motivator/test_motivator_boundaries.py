@@ -44,3 +44,26 @@ def test_a_saturation_update_stays_within_zero_and_one() -> None:
     assert after[0] == 1.0  # 0.9 + 0.33 is clipped to the top
     assert after[1] == 0.0  # 0.02 - 0.05 is clipped to the bottom
     assert after[2] == 0.3 - formulas.SATURATION_DECREASE
+
+
+def test_a_pad_outside_the_cube_is_read_as_its_edge() -> None:
+    assert formulas.drives((1.5, -1.5, 0.0)).tolist() == [1.0, 0.0, 0.5]
+    rewards, saturations = np.array([[-0.5, 0.5, 0.25]]), np.array([0.25])
+    outside = formulas.evaluate((1.5, -1.5, 0.0), rewards, saturations)
+    edge = formulas.evaluate((1.0, -1.0, 0.0), rewards, saturations)
+    assert outside.drives.tolist() == edge.drives.tolist() == [1.0, 0.0, 0.5]
+    assert outside.change.tolist() == edge.change.tolist() == [[-0.25, 0.25, 0.125]]
+    assert outside.reward.tolist() == edge.reward.tolist()
+    assert outside.cost.tolist() == edge.cost.tolist()
+
+
+def test_a_reward_past_the_bottom_is_clipped_too() -> None:
+    ev = formulas.evaluate((-0.75, 0.0, 0.0), np.array([[-0.5, 0.0, 0.0]]), np.array([0.0]))
+    assert ev.change.tolist() == [[-0.125, 0.0, 0.0]]  # -0.75 -> -1.0, not -1.25
+
+
+def test_each_event_has_its_own_cost() -> None:
+    rewards = np.array([[0.5, 0.0, 0.0], [0.125, 0.0, 0.0]])
+    ev = formulas.evaluate(NEUTRAL, rewards, np.array([0.25, 0.25]))
+    assert len(ev) == 2
+    assert ev.cost.tolist() == [0.5 * 0.25, 0.5 * 0.0625]
