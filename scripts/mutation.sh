@@ -2,7 +2,7 @@
 # Mutation testing with mutmut 3 over the modules where a silent break costs most.
 #
 # Each module gets its own copy of the project under .mutation/<name>/ and is run
-# against the test folder that should catch its mutants only; within that, mutmut
+# against the test files that should catch its mutants only; within those, mutmut
 # runs each mutant against just the tests that reach the mutated function.
 #
 #   scripts/mutation.sh                 every module of the table below
@@ -11,23 +11,24 @@
 #
 # Per module: .mutation/<name>.survivors (mutmut's list of surviving mutants, with
 # `mutmut show` of each) and a line "name killed/total score" on stdout and in
-# .mutation/scores.txt. A second run only tries mutants that changed.
+# .mutation/scores.txt. A second run keeps the results of mutants already tried (mutmut
+# does not retry them when only the tests changed): FRESH=1 starts the modules over.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
 jobs=${JOBS:-1}
 
-# name  module  tests
+# name  module  tests that should catch its mutants (cheapest first)
 TARGETS=(
-  "controller-node      src/cyborg/controller/node.py           tests/controller"
-  "controller-runner    src/cyborg/controller/runner.py         tests/controller"
-  "gatekeeper           src/cyborg/controller/gatekeeper.py     tests/controller/test_gatekeeper.py"
   "emotion-model        src/cyborg/emotion/model.py             tests/emotion"
-  "motivator-formulas   src/cyborg/motivator/formulas.py        tests/motivator"
-  "motivator-node       src/cyborg/motivator/node.py            tests/motivator"
+  "motivator-formulas   src/cyborg/motivator/formulas.py        tests/motivator/test_motivator_formulas.py tests/motivator/test_motivator_boundaries.py"
   "understanding        src/cyborg/navigation/understanding.py  tests/navigation/test_understanding.py"
-  "planner              src/cyborg/base/planner.py              tests/base"
-  "map-reader           src/cyborg/base/arnl_map.py             tests/base"
+  "gatekeeper           src/cyborg/controller/gatekeeper.py     tests/controller/test_gatekeeper.py"
+  "controller-runner    src/cyborg/controller/runner.py         tests/controller/test_controller.py tests/controller/test_controller_limits.py"
+  "controller-node      src/cyborg/controller/node.py           tests/controller/test_controller.py tests/controller/test_controller_limits.py"
+  "motivator-node       src/cyborg/motivator/node.py            tests/motivator/test_motivator_node.py tests/motivator/test_motivator_late_ack.py"
+  "planner              src/cyborg/base/planner.py              tests/base/test_planner.py"
+  "map-reader           src/cyborg/base/arnl_map.py             tests/base/test_arnl_map.py tests/base/test_map_reader_mistakes.py"
   "dashboard-auth       src/cyborg/tools/dashboard/server.py    tests/tools/test_server.py"
   "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
   "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_adapter.py"
@@ -42,10 +43,12 @@ wanted=("$@")
 mkdir -p .mutation
 for line in "${TARGETS[@]}"; do
   read -r name module tests <<<"$line"
+  selection=$(printf '"%s", ' $tests)
   if [ ${#wanted[@]} -gt 0 ] && [[ ! " ${wanted[*]} " =~ " $name " ]]; then
     continue
   fi
   work=.mutation/$name
+  if [ "${FRESH:-0}" = 1 ]; then rm -rf "$work"; fi
   mkdir -p "$work"
   # a fresh copy of the project; mutmut's own state (mutants/) is kept between runs
   find "$work" -mindepth 1 -maxdepth 1 ! -name mutants -exec rm -rf {} +
@@ -55,7 +58,7 @@ for line in "${TARGETS[@]}"; do
 [tool.mutmut]
 source_paths = ["src"]
 only_mutate = ["$module"]
-pytest_add_cli_args_test_selection = ["$tests"]
+pytest_add_cli_args_test_selection = [${selection%, }]
 pytest_add_cli_args = ["-p", "no:cacheprovider", "-x", "-q"]
 also_copy = ["ros/", "examples/", "README.md"]
 TOML
