@@ -201,3 +201,13 @@ def test_the_typo_budget_grows_with_the_letters(name: str, heard: str, typos: in
         assert understood.place is None
     else:
         assert (understood.place, understood.typos) == (name, typos)
+
+
+@pytest.mark.parametrize("places", [["kitchen", "kitchens"], ["kitchens", "kitchen"]])
+def test_the_exact_name_beats_a_near_one_whatever_the_order(places: list[str]) -> None:
+    understood = understand("go to the kitchen", places)
+    assert (understood.place, understood.typos) == ("kitchen", 0)
+
+
+def test_a_place_whose_name_has_no_words_does_not_hide_the_rest() -> None:
+    assert understand("go to the kitchen", ["???", "kitchen"]).place == "kitchen"
