@@ -209,5 +209,6 @@ def test_the_exact_name_beats_a_near_one_whatever_the_order(places: list[str]) -
     assert (understood.place, understood.typos) == ("kitchen", 0)
 
 
-def test_a_place_whose_name_has_no_words_does_not_hide_the_rest() -> None:
-    assert understand("go to the kitchen", ["???", "kitchen"]).place == "kitchen"
+def test_an_alias_without_words_does_not_hide_the_next_alias() -> None:
+    kitchen = Location(1, "kitchen", 0.0, 0.0, aliases=("???", "cookhouse"))
+    assert understand("go to the cookhouse", [kitchen]).place == "kitchen"
