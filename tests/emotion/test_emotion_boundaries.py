@@ -75,7 +75,7 @@ def test_a_refused_feedback_names_its_axis_and_why(axis: int) -> None:
     with pytest.raises(EmotionInputError) as refused:
         check_delta(values)
     assert str(refused.value).startswith(f"delta_{AXES[axis]} = 2.5 is absurd")
-    assert "exceeds the whole PAD range" in str(refused.value)
+    assert str(refused.value).endswith("a change beyond ±2 exceeds the whole PAD range")
 
 
 @pytest.mark.parametrize("axis", range(3))
