@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import logging
+
+import pytest
+
 from cyborg.controller.gatekeeper import Gatekeeper
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
@@ -72,3 +76,42 @@ def test_gatekeeper_survives_a_malformed_resource_list(system: EmbeddedSystem) -
     node.set_param("/state_resources", {"speaker": "cyborg_music"})
     gate._reload()
     assert gate.allowed == frozenset({"cyborg_music"})
+
+
+def test_blocked_messages_are_logged_by_sender_and_rate_limited(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    node = system.node("cyborg_gatekeeper_speaker")
+    node.set_param("/state_resources", {"speaker": ["cyborg_music"]})
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    idle = system.node("cyborg_idle").publisher("/speaker/in", String)
+    joke = system.node("cyborg_joke").publisher("/speaker/in", String)
+    music = system.node("cyborg_music").publisher("/speaker/in", String)
+    with caplog.at_level(logging.INFO):
+        for _ in range(600):
+            idle.publish(String("bored"))
+        joke.publish(String("a joke"))
+        music.publish(String("la"))
+        music.publish(String("la la"))
+        system.run_for(0.5)
+    blocked = [r.getMessage() for r in caplog.records if "blocked" in r.getMessage()]
+    idle_line = "speaker: blocked a message from cyborg_idle (allowed now: cyborg_music)"
+    assert blocked == [idle_line] * 3 + [
+        idle_line + " (500 so far)",
+        "speaker: blocked a message from cyborg_joke (allowed now: cyborg_music)",
+    ]
+    assert all(r.levelno == logging.INFO for r in caplog.records if "blocked" in r.getMessage())
+    assert gate.blocked == {"cyborg_idle": 600, "cyborg_joke": 1}
+    assert gate.forwarded == 2
+
+
+def test_a_blocked_message_says_when_nobody_is_allowed(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    node = system.node("cyborg_gatekeeper_speaker")
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    with caplog.at_level(logging.INFO):
+        system.node("cyborg_idle").publisher("/speaker/in", String).publish(String("x"))
+        system.run_for(0.1)
+    assert gate.allowed == frozenset()
+    assert "speaker: blocked a message from cyborg_idle (allowed now: nobody)" in caplog.messages
