@@ -115,3 +115,12 @@ def test_a_blocked_message_says_when_nobody_is_allowed(
         system.run_for(0.1)
     assert gate.allowed == frozenset()
     assert "speaker: blocked a message from cyborg_idle (allowed now: nobody)" in caplog.messages
+    node.set_param("/state_resources", {"speaker": ["cyborg_music", "cyborg_joke"]})
+    gate._reload()
+    with caplog.at_level(logging.INFO):
+        system.node("cyborg_selfie").publisher("/speaker/in", String).publish(String("x"))
+        system.run_for(0.1)
+    assert (
+        "speaker: blocked a message from cyborg_selfie (allowed now: cyborg_joke, cyborg_music)"
+        in caplog.messages
+    )
