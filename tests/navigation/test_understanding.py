@@ -201,3 +201,14 @@ def test_the_typo_budget_grows_with_the_letters(name: str, heard: str, typos: in
         assert understood.place is None
     else:
         assert (understood.place, understood.typos) == (name, typos)
+
+
+@pytest.mark.parametrize("places", [["kitchen", "kitchens"], ["kitchens", "kitchen"]])
+def test_the_exact_name_beats_a_near_one_whatever_the_order(places: list[str]) -> None:
+    understood = understand("go to the kitchen", places)
+    assert (understood.place, understood.typos) == ("kitchen", 0)
+
+
+def test_an_alias_without_words_does_not_hide_the_next_alias() -> None:
+    kitchen = Location(1, "kitchen", 0.0, 0.0, aliases=("???", "cookhouse"))
+    assert understand("go to the cookhouse", [kitchen]).place == "kitchen"
