@@ -85,7 +85,7 @@ def test_add_refuses_what_the_behaviour_cannot_do(
     home: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     before = listed(capsys)
-    code, _, err = run(capsys, "add", "idle", "joke_tell", "0.1", "0", "0")
+    code, _, err = run(capsys, "add", "idle", "navigation_feedback", "0.1", "0", "0")
     assert one_line_error(code, err) and "not a transition of 'idle'" in err and "--force" in err
     code, _, err = run(capsys, "add", "dancing", "music_play", "0.1", "0", "0")
     assert one_line_error(code, err) and "state 'dancing' is not in the behaviour" in err

@@ -113,7 +113,9 @@ def _question_starter(name: str) -> StartFn:
     def start_question(node: Node, config: SystemConfig) -> Any:
         from cyborg.modules.questions import QuestionModule
 
-        return QuestionModule(node, name, **config.module_options(name))
+        options = config.module_options(name)
+        options.setdefault("home", config.home)
+        return QuestionModule(node, name, **options)
 
     return start_question
 

@@ -16,6 +16,14 @@ count; so a conversation in which nobody has answered for `give_up` seconds,
 across its questions, also succeeds: a robot must not question an empty room
 forever.
 
+Understanding (`cyborg.modules.understanding`, one parser for the robot): a
+request heard in any state ("tell me a joke", "play some music") is sent at
+once as its event (`joke_tell`, `music_play`): the behaviour file decides where
+it is valid. In a conversation every sentence gets an answer: a greeting, a
+goodbye (the conversation then ends), "what can you do?" (the abilities the
+modules declare), thanks, "who are you?"; place questions are navigation's;
+anything else gets a short clarification that says what the robot can do.
+
 Stop: "stop", "wait", "be quiet" (see `cyborg.modules.stop`) heard in any state
 is sent at once as the event `stop`; the behaviour file leads it back to the
 conversation from every state, where the module says that it stopped
@@ -39,6 +47,7 @@ from cyborg.controller import topics
 from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
+from cyborg.modules.understanding import Heard, default_understander
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     StateMachineAction,
@@ -106,6 +115,9 @@ INTENTS = (
 )
 """What the conversation module answers by itself."""
 
+CLARIFY_WITH = ("navigation_information", "joke_tell", "music_play")
+"""The abilities a clarification names (the full list answers 'what can you do?')."""
+
 DETECT_IN = frozenset({"idle", "music"})
 WANDERING_PARAM = "/cyborg_navigation/wandering"
 """Set by the navigation module while the robot wanders (it may then be interrupted)."""
@@ -122,6 +134,7 @@ class ConversationModule:
         cue_delay: float = 0.2,
         greeting: str = "Hello, human! Nice to meet you.",
         stopped_line: str = "Okay, I have stopped. I am listening.",
+        goodbye_line: str = "Goodbye! It was nice talking to you.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
         quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
         quiet_after: float = 3.0,
@@ -139,7 +152,13 @@ class ConversationModule:
         self.cue_delay = cue_delay
         self.greeting = greeting
         self.stopped_line = stopped_line
+        self.goodbye_line = goodbye_line
         self.stops = 0
+        self.understander = default_understander()
+        self.answered: list[tuple[str | None, str]] = []
+        """(intent, reply) of each sentence answered in a conversation."""
+        self._said_goodbye = False
+        self.poll = 0.5
         self.state = ""
         self.last_heard = -math.inf
         self.last_text = ""
@@ -182,6 +201,12 @@ class ConversationModule:
             self.stops += 1
             self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
             return
+        heard = self.understander.parse(text)
+        if heard.event is not None and not heard.event.startswith("navigation"):
+            self._events.publish(String(heard.event))  # a request, in any state
+            return
+        if self.state == "conversation":
+            self._respond(heard)
         detecting = self._detecting(self.state)
         if detecting or self.state == "conversation":
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
@@ -195,15 +220,60 @@ class ConversationModule:
         self.detected += 1
         self._events.publish(String("conversation_detected"))
 
+    # -- answers -------------------------------------------------------------
+    def _abilities(self, few: tuple[str, ...] = ()) -> str:
+        """The abilities the intents declare (only those of the intents `few`, if given)."""
+        intents = [i for i in self.understander.intents if i.ability and i.name != "stop"]
+        chosen = [i for i in intents if i.name in few] or intents
+        abilities = [i.ability for i in chosen]
+        if len(abilities) < 2:
+            return "".join(abilities)
+        return ", ".join(abilities[:-1]) + " or " + abilities[-1]
+
+    def reply(self, heard: Heard) -> str | None:
+        """What the conversation says to `heard`; None when another module answers it."""
+        intent = heard.intent
+        if intent is not None and intent.startswith("navigation"):
+            return None  # navigation answers place questions, known places or not
+        if intent in ("yes", "no"):
+            return "Okay." if intent == "yes" else "Alright, no problem."
+        if intent == "greeting":
+            return "Hello! How can I help you?"
+        if intent == "goodbye":
+            return self.goodbye_line
+        if intent == "abilities":
+            return f"I can {self._abilities()}. Just ask!"
+        if intent == "thanks":
+            return "You are welcome!"
+        if intent == "name":
+            return "I am Cyborg, the guide robot here. I can show you the way around."
+        if heard.event is not None:
+            return None  # a request: its own state answers
+        few = self._abilities(CLARIFY_WITH)
+        return f"Sorry, I did not get that. I can {few}. Ask me what else I can do."
+
+    def _respond(self, heard: Heard) -> None:
+        text = self.reply(heard)
+        if text is None:
+            return
+        self.answered.append((heard.intent, text))
+        if heard.intent == "goodbye":
+            self._said_goodbye = True  # said by the waiting loop, which then ends
+            return
+        self.speaker.say(text)
+
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         entered = self.node.now()
         event = str(getattr(goal.goal, "event", ""))
         if event != "succeeded" or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
+        self._said_goodbye = False
         if event == STOP_EVENT:
             self.speaker.say(self.stopped_line)
         elif event == "conversation_detected" and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
+        elif event == "conversation_detected" and self.node.now() - self.last_heard < 5.0:
+            self._respond(self.understander.parse(self.last_text))  # what started it
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
         try:
             return await self._wait_for_silence(entered)
@@ -218,6 +288,9 @@ class ConversationModule:
 
     async def _wait_for_silence(self, entered: float) -> StateMachineResult:
         while True:
+            if self._said_goodbye:
+                await self.speaker.say_and_wait(self.goodbye_line, timeout=30.0)
+                return StateMachineResult("succeeded", "the user said goodbye")
             now = self.node.now()
             left = max(entered, self.last_heard) + self.silence - now
             unanswered = max(self.episode_start, self.last_heard) + self.give_up - now
@@ -227,4 +300,4 @@ class ConversationModule:
                 return StateMachineResult(
                     "succeeded", f"no answer for {self.give_up:g} s: the user has gone"
                 )
-            await self.node.sleep(min(left, unanswered))
+            await self.node.sleep(min(left, unanswered, self.poll))

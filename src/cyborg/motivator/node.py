@@ -41,6 +41,11 @@ ANSWER_WAIT = 6.0
 """Seconds the motivator waits after an activity it started ended (a question asked),
 so the user has time to answer before the next one."""
 
+LEAVE_ALONE = 120.0
+"""Seconds after a user said goodbye in which the motivator starts no conversation and
+asks no question."""
+CONVERSATION = "conversation"
+
 REWARD_WAIT = 10.0
 """Seconds the controller may take to act on a chosen event before its reward lapses."""
 
@@ -71,8 +76,11 @@ class Motivator:
         listed: int = LISTED,
         user_quiet: float = USER_QUIET,
         answer_wait: float = ANSWER_WAIT,
+        leave_alone: float = LEAVE_ALONE,
     ) -> None:
         self.node = node
+        self.leave_alone = leave_alone
+        self._goodbye_at = -math.inf
         self.user_quiet = user_quiet
         self.answer_wait = answer_wait
         self._last_heard = -math.inf
@@ -169,6 +177,8 @@ class Motivator:
         )
         explanation = decision.explanation
         why_wait = self._why_wait()
+        if decision.chosen is not None and why_wait is None:
+            why_wait = self._why_leave_alone(self.table.names[decision.chosen])
         if decision.chosen is not None and why_wait is not None:
             winner = self.table.names[decision.chosen]
             explanation.update(
@@ -233,6 +243,22 @@ class Motivator:
             )
         return None
 
+    def _why_leave_alone(self, event: str) -> tuple[str, str] | None:
+        """After a goodbye: no conversation started, no question asked, for a while."""
+        since = self.node.now() - self._goodbye_at
+        approaches = self.state == CONVERSATION or (
+            self.behaviour is not None
+            and self.state in self.behaviour.states
+            and self.behaviour.transitions_of(self.state).get(event) == CONVERSATION
+        )
+        if since < self.leave_alone and approaches:
+            return (
+                f"the user said goodbye {since:.0f} s ago and the motivator leaves them "
+                f"alone for {self.leave_alone:g} s",
+                "while the user is left alone",
+            )
+        return None
+
     def _save(self, before: Any) -> None:
         if self._unsaved:
             pairs = [
@@ -275,6 +301,10 @@ class Motivator:
     def _on_speech(self, msg: String, info: MessageInfo) -> None:
         if msg.data.strip():
             self._last_heard = self.node.now()
+            from cyborg.modules.understanding import default_understander
+
+            if default_understander().parse(msg.data).intent == "goodbye":
+                self._goodbye_at = self._last_heard
 
     def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
         values = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)

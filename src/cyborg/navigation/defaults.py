@@ -99,4 +99,10 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("Okay, maybe another time.", "declined", None),
     ("I am stuck, I cannot get to the LOCATION.", "stuck", None),
     ("I am sorry, I don't know that place.", "unknown_place", None),
+    ("Why did the robot go on holiday? It needed to recharge its batteries.", "joke", None),
+    ("What is a robot's favourite music? Heavy metal.", "joke", None),
+    ("Why was the robot so tired after the trip? It had a hard drive.", "joke", None),
+    ("How does a robot eat its dinner? In megabytes.", "joke", None),
+    ("Why did the robot cross the road? It was programmed to.", "joke", None),
+    ("What do you call a robot that takes the long way round? R2 detour.", "joke", None),
 )

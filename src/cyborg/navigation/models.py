@@ -29,6 +29,7 @@ PURPOSES: dict[str, str] = {
     "declined": "answer to a 'no' after the show-the-way question",
     "stuck": "the base could not reach the place",
     "unknown_place": "a question about a place the robot does not know",
+    "joke": "a joke the joke module tells (LOCATION is not replaced)",
 }
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name."""
 

@@ -207,6 +207,76 @@ def _pose_stops_changing(handle: ScenarioHandle) -> bool:
     return moving_before and not after
 
 
+LEFT_ALONE = 40.0
+"""Seconds after 'bye' in which no question may come."""
+
+
+def script_listen(handle: ScenarioHandle) -> None:
+    """A conversation in which everything said gets an answer, and 'bye' ends it."""
+    if not _greet(handle):
+        return
+    handle.run_for(4.0)
+    if not handle.wait_state("conversation", 60):
+        return
+    since = len(handle.utterances)
+    handle.say("I like turtles")
+    if not handle.wait_said("did not get that", 10, since=since):
+        return
+    if not say_in(handle, "tell me a joke", ("conversation",), "joke_tell", react=5.0):
+        return
+    if not handle.wait_state("conversation", 60):
+        return
+    handle.run_for(2.0)
+    since = len(handle.utterances)
+    handle.say("thank you, bye")
+    handle.mark("bye")
+    if not handle.wait_said("goodbye", 30, since=since):
+        return
+    handle.wait_state("idle", 30)
+    handle.run_for(LEFT_ALONE)
+    handle.mark("end")
+
+
+def _joke_is_told(handle: ScenarioHandle) -> bool:
+    told = [u for u in handle.utterances if u.state == "joke"]
+    return bool(told) and not any(u.text.rstrip().endswith("?") for u in told)
+
+
+def _no_question_after_bye(handle: ScenarioHandle) -> bool:
+    bye, end = handle.marked("bye"), handle.marked("end")
+    if bye is None or end is None:
+        return False
+    after = [t for t in handle.transitions if t.stamp > bye]
+    ended = any(t.from_state == "conversation" and t.to_state == "idle" for t in after)
+    asked = [t for t in after if t.event in QUESTIONS or t.to_state == "conversation"]
+    return ended and not asked
+
+
+def script_selfie(handle: ScenarioHandle) -> None:
+    """The robot offers a selfie (as the motivator would) and the user says yes."""
+    if not _greet(handle):
+        return
+    handle.run_for(3.0)
+    if not handle.wait_state("conversation", 60):
+        return
+    since = len(handle.utterances)
+    handle.send_event("selfie_take")
+    if not handle.wait_said("selfie with me", 10, since=since):
+        return
+    handle.run_for(2.5)  # the question is said
+    handle.say("yes, sure")
+    handle.wait_transition("succeeded", "conversation", 30)
+
+
+def _said_after(first: str, then: str) -> Callable[[ScenarioHandle], bool]:
+    def check(handle: ScenarioHandle) -> bool:
+        texts = [u.text.lower() for u in handle.utterances]
+        at = next((i for i, t in enumerate(texts) if first in t), None)
+        return at is not None and any(then in t for t in texts[at + 1 :])
+
+    return check
+
+
 SCENARIOS: dict[str, Scenario] = {
     "A": Scenario(
         "A",
@@ -306,6 +376,40 @@ SCENARIOS: dict[str, Scenario] = {
             ),
             Check("the pose stops changing", _pose_stops_changing),
             Check("it says that it stopped", said("i have stopped")),
+        ],
+    ),
+    "LISTEN": Scenario(
+        "LISTEN",
+        "a conversation that answers everything: an unknown sentence, a joke asked for, bye",
+        script_listen,
+        [
+            ("idle", "conversation_detected", "conversation"),
+            ("conversation", "joke_tell", "joke"),
+            ("joke", "succeeded", "conversation"),
+            ("conversation", "succeeded", "idle"),
+        ],
+        [
+            Check("an unknown sentence is answered", said("did not get that")),
+            Check("'tell me a joke' tells a joke, not a question", _joke_is_told),
+            Check("'bye' is answered politely", said("goodbye")),
+            Check(
+                f"after 'bye' the conversation ends and no question comes for {LEFT_ALONE:g} s",
+                _no_question_after_bye,
+            ),
+        ],
+    ),
+    "SELFIE": Scenario(
+        "SELFIE",
+        "the robot offers a selfie, the user says yes, the robot counts down",
+        script_selfie,
+        [
+            ("idle", "conversation_detected", "conversation"),
+            ("conversation", "selfie_take", "selfie"),
+            ("selfie", "succeeded", "conversation"),
+        ],
+        [
+            Check("it counts down after the yes", _said_after("selfie with me", "three")),
+            Check("it takes the picture", said("click")),
         ],
     ),
 }

@@ -21,6 +21,14 @@ initial: idle
 include: [navigation.yaml]
 
 x-always: &always {stop: conversation}
+# What a user may ask for by name ("tell me a joke", "let's play Simon says"): the
+# conversation module sends these events in every state; these states take them.
+x-requests: &requests
+  joke_tell: joke
+  weather_tell: weather
+  selfie_take: selfie
+  simon_says_play: simon_says
+  follower_follow: follower
 
 defaults:
   server_timeout: 5.0     # the thesis waited 5 s for an action server
@@ -31,7 +39,7 @@ states:
     description: Nothing to do; the robot slowly gets bored (its mood sinks).
     action: cyborg_idle/idle
     transitions:
-      <<: *always
+      <<: [*always, *requests]
       music_play: music
       conversation_detected: conversation
       conversation_interest: conversation
@@ -43,7 +51,7 @@ states:
     resources: {speaker: cyborg_music}
     limits: {max_duration: 300}
     transitions:
-      <<: *always
+      <<: [*always, *requests]
       conversation_detected: conversation
       conversation_interest: conversation
       succeeded: idle
@@ -55,12 +63,8 @@ states:
     resources: {speaker: cyborg_conversation}
     limits: {max_duration: 600}
     transitions:
-      <<: *always   # a stop in the conversation: it says so and listens again
-      joke_tell: joke
-      weather_tell: weather
-      selfie_take: selfie
-      simon_says_play: simon_says
-      follower_follow: follower
+      <<: [*always, *requests]   # a stop in the conversation: it says so, listens again
+      music_play: music
       succeeded: idle
       aborted: idle
 

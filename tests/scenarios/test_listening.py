@@ -1,0 +1,93 @@
+"""The robot answers what people say and acts on their answers (issue 14), embedded."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from cyborg.launch.config import SystemConfig
+from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.scenarios.embedded_handle import EmbeddedHandle
+from cyborg.scenarios.runner import run_scenario
+
+
+@pytest.mark.parametrize("name", ["LISTEN", "SELFIE"])
+def test_listening_scenarios_pass(name: str) -> None:
+    result = run_scenario(name, seed=0)
+    assert [c.name for c in result.checks if not c.passed] == []
+    assert result.passed
+
+
+def _talking(tmp_path: Path) -> tuple[EmbeddedLauncher, EmbeddedHandle]:
+    launcher = EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0))
+    handle = EmbeddedHandle(launcher)
+    assert handle.run_until(lambda: handle.state == "idle", timeout=10)
+    handle.say("hello")
+    assert handle.run_until(lambda: handle.state == "conversation", timeout=5)
+    handle.run_for(3.0)
+    return launcher, handle
+
+
+@pytest.mark.parametrize(
+    ("text", "state"),
+    [("play some music", "music"), ("let's play Simon says", "simon_says"),
+     ("follow me", "follower")],
+)  # fmt: skip
+def test_a_request_in_the_conversation_starts_its_state(
+    text: str, state: str, tmp_path: Path
+) -> None:
+    launcher, handle = _talking(tmp_path)
+    with launcher:
+        handle.say(text)
+        assert handle.run_until(lambda: handle.state == state, timeout=2)
+
+
+def test_tell_me_a_joke_in_idle_tells_one_at_once(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.run_until(lambda: handle.state == "idle", timeout=10)
+        handle.say("tell me a joke")
+        assert handle.run_until(lambda: handle.state == "joke", timeout=2)
+        assert handle.wait_state("conversation", 30)
+        told = [u.text for u in handle.utterances if u.state == "joke"]
+        assert told and not told[0].endswith("?")  # a joke, not a question
+
+
+def test_what_can_you_do_lists_the_declared_abilities(tmp_path: Path) -> None:
+    launcher, handle = _talking(tmp_path)
+    with launcher:
+        since = len(handle.utterances)
+        handle.say("what can you do?")
+        assert handle.wait_said("i can", 20, since=since)
+        line = next(u.text for u in handle.utterances[since:] if "I can" in u.text)
+        for ability in ("tell you a joke", "play some music", "take a selfie"):
+            assert ability in line
+
+
+def test_the_joke_module_does_not_repeat_a_joke_within_a_day(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        joke = launcher.modules["joke"]
+        told = [joke.choose_joke() for _ in range(6)]
+        assert len(set(told)) == 6  # the six default jokes, none twice
+        assert all("?" in j for j in told)  # from the sentences database: question, answer
+
+
+def test_no_to_the_question_is_taken_kindly(tmp_path: Path) -> None:
+    launcher, handle = _talking(tmp_path)
+    with launcher:
+        since = len(handle.utterances)
+        launcher.send_event("joke_tell")
+        assert handle.wait_said("hear a joke", 10, since=since)
+        handle.say("no thanks")
+        assert handle.wait_said("maybe later", 15, since=since)
+        assert launcher.modules["joke"].answers == ["no"]
+        assert handle.wait_state("conversation", 10)
+
+
+def test_follower_says_why_it_cannot_follow(tmp_path: Path) -> None:
+    launcher, handle = _talking(tmp_path)
+    with launcher:
+        since = len(handle.utterances)
+        handle.say("follow me please")
+        assert handle.wait_said("no camera", 15, since=since)
