@@ -37,3 +37,11 @@ def test_a_stop_mid_trip_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
     result = _scenario("STOP", ros_tmp, tmp_path, 2.0)
     stops = [r for r in result["trace"] if r["kind"] == "state" and r["event"] == "stop"]
     assert stops and stops[0]["sender"] == "cyborg_conversation"  # from another process
+
+
+@pytest.mark.timeout(450)
+@pytest.mark.parametrize("name", ["LISTEN", "SELFIE"])
+def test_the_conversation_scenarios_over_ros(name: str, ros_tmp: Path, tmp_path: Path) -> None:
+    result = _scenario(name, ros_tmp, tmp_path, 4.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert "cyborg_conversation" in senders

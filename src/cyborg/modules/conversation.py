@@ -150,6 +150,7 @@ class ConversationModule:
         self.episode_start = -math.inf
         """When the conversation began (re-entries after a question continue it)."""
         self.cue_delay = cue_delay
+        self.navigation_cue_delay = max(cue_delay, 1.0)
         self.greeting = greeting
         self.stopped_line = stopped_line
         self.goodbye_line = goodbye_line
@@ -212,7 +213,11 @@ class ConversationModule:
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
         if detecting:
             state = self.state
-            self.node.call_later(self.cue_delay, lambda: self._cue(state))
+            # a command to go somewhere is navigation's to take first; it reads its
+            # database before it acts, so it gets longer (over ROS 0.2 s was too short)
+            command = heard.candidate == "navigation_command"
+            delay = self.navigation_cue_delay if command else self.cue_delay
+            self.node.call_later(delay, lambda: self._cue(state))
 
     def _cue(self, state: str) -> None:
         if self.state != state or not self._detecting(self.state):
@@ -269,7 +274,7 @@ class ConversationModule:
             self.episode_start = entered  # back from a question: the same conversation
         self._said_goodbye = False
         if event == STOP_EVENT:
-            self.speaker.say(self.stopped_line)
+            self.node.spawn(self._say_stopped(), name="conversation-stopped")
         elif event == "conversation_detected" and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
         elif event == "conversation_detected" and self.node.now() - self.last_heard < 5.0:
@@ -279,6 +284,13 @@ class ConversationModule:
             return await self._wait_for_silence(entered)
         finally:
             calm.cancel()
+
+    async def _say_stopped(self) -> None:
+        """Say that it stopped; once more if the words were cut or lost (over ROS the
+        line may reach text to speech before the stop that cuts what came before it)."""
+        for _ in range(2):
+            if await self.speaker.say_and_wait(self.stopped_line, timeout=8.0):
+                return
 
     async def _calm_down(self) -> None:
         while True:
