@@ -288,10 +288,19 @@ def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> No
 
 
 def test_nothing_is_heard_in_other_states(h: Harness) -> None:
-    h.state("music", "music_play")
+    h.state("joke", "joke_tell")
     h.say("go to entrance 2")
     h.say("where is the cafeteria")
     assert h.rec.events == [] and h.rec.speech == []
+
+
+def test_a_command_during_music_is_sent_at_once(h: Harness) -> None:
+    # issue 14: a command said while music plays is carried out (the behaviour has it)
+    h.state("music", "music_play")
+    h.say("where is the cafeteria")
+    assert h.rec.events == []  # a question waits for the conversation
+    h.say("go to entrance 2")
+    assert h.wait_event("navigation_command")
 
 
 def test_the_scheduler_sends_the_robot(tmp_path: Path) -> None:

@@ -91,3 +91,41 @@ def test_follower_says_why_it_cannot_follow(tmp_path: Path) -> None:
         since = len(handle.utterances)
         handle.say("follow me please")
         assert handle.wait_said("no camera", 15, since=since)
+
+
+@pytest.mark.parametrize("name", ["WANDER_END", "MUSIC_CMD"])
+def test_nothing_said_is_lost_scenarios_pass(name: str) -> None:
+    result = run_scenario(name, seed=0)
+    assert [c.name for c in result.checks if not c.passed] == []
+    assert result.passed
+
+
+def test_a_greeting_as_the_very_first_input_starts_a_conversation(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        launcher.say("hello")  # before the controller's first state change
+        assert handle.run_until(lambda: handle.state == "conversation", timeout=3)
+        assert handle.wait_said("nice to meet you", 5)
+
+
+def test_a_greeting_heard_just_before_wandering_ends_is_not_lost(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.run_until(
+            lambda: launcher.system.params.get("/cyborg_navigation/wandering", False), 60
+        )
+        handle.say("hello")
+        launcher.send_event("navigation_wandering_completed")  # ends within the cue delay
+        assert handle.run_until(lambda: handle.state == "idle", timeout=0.15)
+        assert handle.run_until(lambda: handle.state == "conversation", timeout=3)
+
+
+def test_a_command_during_the_robots_own_question_is_carried_out_after_it(
+    tmp_path: Path,
+) -> None:
+    launcher, handle = _talking(tmp_path)
+    with launcher:
+        launcher.send_event("weather_tell")
+        assert handle.run_until(lambda: handle.state == "weather", timeout=5)
+        handle.say("take me to the cafeteria")
+        assert handle.run_until(lambda: handle.state == "navigation_moving", timeout=40)

@@ -118,6 +118,9 @@ INTENTS = (
 CLARIFY_WITH = ("navigation_information", "joke_tell", "music_play")
 """The abilities a clarification names (the full list answers 'what can you do?')."""
 
+EARLY_WINDOW = 5.0
+"""Seconds a sentence heard before the controller's first state is kept for it."""
+
 DETECT_IN = frozenset({"idle", "music"})
 WANDERING_PARAM = "/cyborg_navigation/wandering"
 """Set by the navigation module while the robot wanders (it may then be interrupted)."""
@@ -159,6 +162,7 @@ class ConversationModule:
         self.answered: list[tuple[str | None, str]] = []
         """(intent, reply) of each sentence answered in a conversation."""
         self._said_goodbye = False
+        self._early: tuple[float, str] | None = None
         self.poll = 0.5
         self.state = ""
         self.last_heard = -math.inf
@@ -178,7 +182,11 @@ class ConversationModule:
         )
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        first = not self.state
         self.state = msg.to_system_state
+        early, self._early = self._early, None
+        if first and early is not None and self.node.now() - early[0] <= EARLY_WINDOW:
+            self._hear(early[1])  # said before the controller's first state: not lost
 
     def _detecting(self, state: str) -> bool:
         """Speech starts a conversation in idle, in music and while the robot wanders."""
@@ -196,6 +204,13 @@ class ConversationModule:
         text = msg.data.strip()
         if not text:
             return
+        if not self.state:
+            self._early = (self.node.now(), text)  # the controller has not started yet
+            self.last_heard, self.last_text = self.node.now(), text
+            return
+        self._hear(text)
+
+    def _hear(self, text: str) -> None:
         self.last_heard = self.node.now()
         self.last_text = text
         if is_stop(text):
@@ -220,8 +235,10 @@ class ConversationModule:
             self.node.call_later(delay, lambda: self._cue(state))
 
     def _cue(self, state: str) -> None:
-        if self.state != state or not self._detecting(self.state):
-            return  # someone else took these words
+        # someone else took these words into a state of their own ('go to el5'); a
+        # state that changed by itself (wandering ended, music ended) leaves them ours
+        if not self._detecting(self.state):
+            return
         self.detected += 1
         self._events.publish(String("conversation_detected"))
 

@@ -49,7 +49,8 @@ EVENTS_TOPIC = "/cyborg_controller/register_event"
 FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
 TEXT_TOPIC = "/text_from_speech"
-LISTEN_STATES = frozenset({"idle", "conversation"})
+LISTEN_STATES = frozenset({"idle", "conversation", "music"})
+"""States in which a place command is sent at once (music: a user's command ends it)."""
 
 
 class _Outputs:
@@ -183,9 +184,9 @@ class NavigationModule:
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
         if self.ctx.state not in LISTEN_STATES and not wandering:
-            if heard.intent in (INFORMATION, FEEDBACK) and not self.ctx.state.startswith(
+            if heard.intent in (INFORMATION, FEEDBACK, COMMAND) and not self.ctx.state.startswith(
                 "navigation"
-            ):  # busy (a question of its own, music): answered when the conversation resumes
+            ):  # busy (a question of its own): answered when the conversation resumes
                 self._held_question = (self.node.now(), heard, self.busy_question_window)
             return
         self.log.debug("heard %r: %s", msg.data, heard)
@@ -202,7 +203,7 @@ class NavigationModule:
             self.ctx.show_way = heard.show_way
             self.out.emit(COMMAND)
             return
-        if state == "idle" and intent in (INFORMATION, FEEDBACK, COMMAND):
+        if state in ("idle", "music") and intent in (INFORMATION, FEEDBACK, COMMAND):
             # the conversation module takes this text as its cue: pass it on there
             if intent != COMMAND:
                 self._held_question = (self.node.now(), heard, self.idle_question_window)

@@ -277,6 +277,35 @@ def _said_after(first: str, then: str) -> Callable[[ScenarioHandle], bool]:
     return check
 
 
+def script_wander_end(handle: ScenarioHandle) -> None:
+    """'Hello' said at the very moment the robot's wandering ends."""
+    if not wait_for(handle, "navigation_start_wandering", "navigation_moving", 120):
+        return
+    if not wait_for(handle, "navigation_wandering_completed", None, 600):
+        return
+    handle.mark("hello")
+    handle.say("Hello")
+    handle.wait_said("nice to meet you", 10)
+
+
+def _greeted_after_wandering(handle: ScenarioHandle) -> bool:
+    said_at = handle.marked("hello")
+    return said_at is not None and any(
+        u.stamp >= said_at - 0.1 and "nice to meet you" in u.text.lower() for u in handle.utterances
+    )
+
+
+def script_music_command(handle: ScenarioHandle) -> None:
+    """A command said while the robot plays music is carried out."""
+    if not wait_for(handle, "music_play", "music", 900):
+        return
+    handle.run_for(2.0)
+    if handle.state != "music":
+        return
+    handle.say("take me to the cafeteria")
+    handle.wait_transition("succeeded", "idle", 300)
+
+
 SCENARIOS: dict[str, Scenario] = {
     "A": Scenario(
         "A",
@@ -411,5 +440,26 @@ SCENARIOS: dict[str, Scenario] = {
             Check("it counts down after the yes", _said_after("selfie with me", "three")),
             Check("it takes the picture", said("click")),
         ],
+    ),
+    "WANDER_END": Scenario(
+        "WANDER_END",
+        "a greeting said at the moment wandering ends starts a conversation",
+        script_wander_end,
+        [
+            ("navigation_moving", "navigation_wandering_completed", "idle"),
+            ("idle", "conversation_detected", "conversation"),
+        ],
+        [Check("the robot greets back", _greeted_after_wandering)],
+    ),
+    "MUSIC_CMD": Scenario(
+        "MUSIC_CMD",
+        "a command said during music is carried out",
+        script_music_command,
+        [
+            ("music", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "succeeded", "navigation_talking"),
+        ],
+        [Check("it shows the place", said("cafeteria"))],
     ),
 }

@@ -16,6 +16,9 @@ extend:
       navigation_emotional: navigation_planning
       navigation_scheduler: navigation_planning
       navigation_command: navigation_planning
+  music:
+    transitions:
+      navigation_command: navigation_planning   # "go to the cafeteria" during music
   conversation:
     # Navigation answers place questions ("where is ...?") inside a conversation.
     resources: {speaker: cyborg_navigation}
