@@ -40,8 +40,8 @@ def test_a_stop_mid_trip_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
 
 
 @pytest.mark.timeout(450)
-@pytest.mark.parametrize("name", ["LISTEN", "SELFIE"])
+@pytest.mark.parametrize("name", ["LISTEN", "SELFIE", "WANDER_END", "MUSIC_CMD"])
 def test_the_conversation_scenarios_over_ros(name: str, ros_tmp: Path, tmp_path: Path) -> None:
     result = _scenario(name, ros_tmp, tmp_path, 4.0)
     senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
-    assert "cyborg_conversation" in senders
+    assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes
