@@ -19,11 +19,13 @@ from cyborg.scenarios.definitions import SCENARIOS
 def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "scenario",
-        help="run one of the thesis's scenarios (A-D) and check it",
+        help="run a scenario (the thesis's A-D, or a listening one such as STOP) and check it",
         description="Run a scenario of the thesis (digest section 9) on simulated time. "
         + " ".join(f"{s.name}: {s.title}." for s in SCENARIOS.values()),
     )
-    parser.add_argument("name", metavar="A|B|C|D", help="which scenario")
+    parser.add_argument(
+        "name", metavar="NAME", help=f"which scenario: {', '.join(SCENARIOS)} (any case)"
+    )
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument(
