@@ -16,6 +16,14 @@ count; so a conversation in which nobody has answered for `give_up` seconds,
 across its questions, also succeeds: a robot must not question an empty room
 forever.
 
+Understanding (`cyborg.modules.understanding`, one parser for the robot): a
+request heard in any state ("tell me a joke", "play some music") is sent at
+once as its event (`joke_tell`, `music_play`): the behaviour file decides where
+it is valid. In a conversation every sentence gets an answer: a greeting, a
+goodbye (the conversation then ends), "what can you do?" (the abilities the
+modules declare), thanks, "who are you?"; place questions are navigation's;
+anything else gets a short clarification that says what the robot can do.
+
 Stop: "stop", "wait", "be quiet" (see `cyborg.modules.stop`) heard in any state
 is sent at once as the event `stop`; the behaviour file leads it back to the
 conversation from every state, where the module says that it stopped
@@ -39,6 +47,7 @@ from cyborg.controller import topics
 from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
+from cyborg.modules.understanding import Heard, default_understander
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     StateMachineAction,
@@ -106,6 +115,12 @@ INTENTS = (
 )
 """What the conversation module answers by itself."""
 
+CLARIFY_WITH = ("navigation_information", "joke_tell", "music_play")
+"""The abilities a clarification names (the full list answers 'what can you do?')."""
+
+EARLY_WINDOW = 5.0
+"""Seconds a sentence heard before the controller's first state is kept for it."""
+
 DETECT_IN = frozenset({"idle", "music"})
 WANDERING_PARAM = "/cyborg_navigation/wandering"
 """Set by the navigation module while the robot wanders (it may then be interrupted)."""
@@ -122,6 +137,7 @@ class ConversationModule:
         cue_delay: float = 0.2,
         greeting: str = "Hello, human! Nice to meet you.",
         stopped_line: str = "Okay, I have stopped. I am listening.",
+        goodbye_line: str = "Goodbye! It was nice talking to you.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
         quiet_feedback: tuple[float, float, float] = (0.0, -0.08, 0.0),
         quiet_after: float = 3.0,
@@ -141,9 +157,17 @@ class ConversationModule:
         self.detected_event = detected_event
         """What it sends when speech starts a conversation (the thesis profile: the
         original's `conversation_interest`)."""
+        self.navigation_cue_delay = max(cue_delay, 1.0)
         self.greeting = greeting
         self.stopped_line = stopped_line
+        self.goodbye_line = goodbye_line
         self.stops = 0
+        self.understander = default_understander()
+        self.answered: list[tuple[str | None, str]] = []
+        """(intent, reply) of each sentence answered in a conversation."""
+        self._said_goodbye = False
+        self._early: tuple[float, str] | None = None
+        self.poll = 0.5
         self.state = ""
         self.last_heard = -math.inf
         self.last_text = ""
@@ -162,7 +186,11 @@ class ConversationModule:
         )
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        first = not self.state
         self.state = msg.to_system_state
+        early, self._early = self._early, None
+        if first and early is not None and self.node.now() - early[0] <= EARLY_WINDOW:
+            self._hear(early[1])  # said before the controller's first state: not lost
 
     def _detecting(self, state: str) -> bool:
         """Speech starts a conversation in idle, in music and while the robot wanders."""
@@ -180,39 +208,110 @@ class ConversationModule:
         text = msg.data.strip()
         if not text:
             return
+        if not self.state:
+            self._early = (self.node.now(), text)  # the controller has not started yet
+            self.last_heard, self.last_text = self.node.now(), text
+            return
+        self._hear(text)
+
+    def _hear(self, text: str) -> None:
         self.last_heard = self.node.now()
         self.last_text = text
         if is_stop(text):
             self.stops += 1
             self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
             return
+        heard = self.understander.parse(text)
+        if heard.event is not None and not heard.event.startswith("navigation"):
+            self._events.publish(String(heard.event))  # a request, in any state
+            return
+        if self.state == "conversation":
+            self._respond(heard)
         detecting = self._detecting(self.state)
         if detecting or self.state == "conversation":
             self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
         if detecting:
             state = self.state
-            self.node.call_later(self.cue_delay, lambda: self._cue(state))
+            # a command to go somewhere is navigation's to take first; it reads its
+            # database before it acts, so it gets longer (over ROS 0.2 s was too short)
+            command = heard.candidate == "navigation_command"
+            delay = self.navigation_cue_delay if command else self.cue_delay
+            self.node.call_later(delay, lambda: self._cue(state))
 
     def _cue(self, state: str) -> None:
-        if self.state != state or not self._detecting(self.state):
-            return  # someone else took these words
+        # someone else took these words into a state of their own ('go to el5'); a
+        # state that changed by itself (wandering ended, music ended) leaves them ours
+        if not self._detecting(self.state):
+            return
         self.detected += 1
         self._events.publish(String(self.detected_event))
+
+    # -- answers -------------------------------------------------------------
+    def _abilities(self, few: tuple[str, ...] = ()) -> str:
+        """The abilities the intents declare (only those of the intents `few`, if given)."""
+        intents = [i for i in self.understander.intents if i.ability and i.name != "stop"]
+        chosen = [i for i in intents if i.name in few] or intents
+        abilities = [i.ability for i in chosen]
+        if len(abilities) < 2:
+            return "".join(abilities)
+        return ", ".join(abilities[:-1]) + " or " + abilities[-1]
+
+    def reply(self, heard: Heard) -> str | None:
+        """What the conversation says to `heard`; None when another module answers it."""
+        intent = heard.intent
+        if intent is not None and intent.startswith("navigation"):
+            return None  # navigation answers place questions, known places or not
+        if intent in ("yes", "no"):
+            return "Okay." if intent == "yes" else "Alright, no problem."
+        if intent == "greeting":
+            return "Hello! How can I help you?"
+        if intent == "goodbye":
+            return self.goodbye_line
+        if intent == "abilities":
+            return f"I can {self._abilities()}. Just ask!"
+        if intent == "thanks":
+            return "You are welcome!"
+        if intent == "name":
+            return "I am Cyborg, the guide robot here. I can show you the way around."
+        if heard.event is not None:
+            return None  # a request: its own state answers
+        few = self._abilities(CLARIFY_WITH)
+        return f"Sorry, I did not get that. I can {few}. Ask me what else I can do."
+
+    def _respond(self, heard: Heard) -> None:
+        text = self.reply(heard)
+        if text is None:
+            return
+        self.answered.append((heard.intent, text))
+        if heard.intent == "goodbye":
+            self._said_goodbye = True  # said by the waiting loop, which then ends
+            return
+        self.speaker.say(text)
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         entered = self.node.now()
         event = str(getattr(goal.goal, "event", ""))
         if event not in ("succeeded", "succeded") or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
+        self._said_goodbye = False
         if event == STOP_EVENT:
-            self.speaker.say(self.stopped_line)
+            self.node.spawn(self._say_stopped(), name="conversation-stopped")
         elif event == self.detected_event and GREETING.search(self.last_text):
             self.speaker.say(self.greeting)
+        elif event == self.detected_event and self.node.now() - self.last_heard < 5.0:
+            self._respond(self.understander.parse(self.last_text))  # what started it
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
         try:
             return await self._wait_for_silence(entered)
         finally:
             calm.cancel()
+
+    async def _say_stopped(self) -> None:
+        """Say that it stopped; once more if the words were cut or lost (over ROS the
+        line may reach text to speech before the stop that cuts what came before it)."""
+        for _ in range(2):
+            if await self.speaker.say_and_wait(self.stopped_line, timeout=8.0):
+                return
 
     async def _calm_down(self) -> None:
         while True:
@@ -222,6 +321,9 @@ class ConversationModule:
 
     async def _wait_for_silence(self, entered: float) -> StateMachineResult:
         while True:
+            if self._said_goodbye:
+                await self.speaker.say_and_wait(self.goodbye_line, timeout=30.0)
+                return StateMachineResult("succeeded", "the user said goodbye")
             now = self.node.now()
             left = max(entered, self.last_heard) + self.silence - now
             unanswered = max(self.episode_start, self.last_heard) + self.give_up - now
@@ -231,4 +333,4 @@ class ConversationModule:
                 return StateMachineResult(
                     "succeeded", f"no answer for {self.give_up:g} s: the user has gone"
                 )
-            await self.node.sleep(min(left, unanswered))
+            await self.node.sleep(min(left, unanswered, self.poll))
