@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from cyborg.modules.questions import QUESTIONS
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
@@ -96,7 +97,7 @@ def test_the_thesis_profile_runs_the_original_graph_with_the_original_names(
         # cyborg's joke module on the original's /cyborg_conversation/joke
         back = walk("joke_tell", "joke", "conversation")
         assert (back.from_system_state, back.event) == ("joke", "succeeded")
-        assert ros.run_until(lambda: "Do you know any funny jokes?" in spoken, 10.0), requests
+        assert ros.run_until(lambda: QUESTIONS["joke"] in spoken, 10.0), requests
 
         # a module written for the original, at the original's name, speaking as trollface
         back = walk("weather_tell", "weather", "conversation")
