@@ -15,6 +15,7 @@ from typing import Any
 import websockets
 from textual.app import App, ComposeResult
 from textual.containers import Horizontal, Vertical
+from textual.css.query import NoMatches
 from textual.widgets import Button, Footer, Input, Label, RichLog, Static
 
 from cyborg.tools.console.model import ConsoleModel, parse_pad
@@ -112,7 +113,9 @@ class ConsoleApp(App[None]):
             backoff = min(backoff * 2, 5.0)
 
     def _status(self, text: str) -> None:
-        self.query_one("#status", Static).update(text)
+        # the link's worker may report while the app is closing and its widgets are gone
+        with contextlib.suppress(NoMatches):
+            self.query_one("#status", Static).update(text)
 
     def _receive(self, message: dict[str, Any]) -> None:
         if message.get("type") == "reply":
