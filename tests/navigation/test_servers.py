@@ -144,7 +144,7 @@ def test_arriving_to_show_the_way_names_the_place(h: Harness) -> None:
     h.ctx.target, h.ctx.guiding = h.place("cafeteria"), True
     handle = h.goal("talking", "succeeded", "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["Human, this is cafeteria."]
+    assert h.rec.speech == ["Here we are, this is cafeteria."]
     assert not h.ctx.guiding
 
 
@@ -284,7 +284,7 @@ def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> No
     h.say("where is the library")
     h.say("go to the moon")
     assert h.rec.events == []
-    assert h.rec.speech == ["I am sorry, I don't know that place."] * 2
+    assert h.rec.speech == ["Sorry, I do not know that place yet."] * 2
 
 
 def test_nothing_is_heard_in_other_states(h: Harness) -> None:
