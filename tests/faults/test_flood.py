@@ -25,7 +25,13 @@ def test_a_10_khz_event_flood_is_bounded_and_survived(world: World) -> None:
     flooder = world.system.node("cyborg_flooder")
     pub = flooder.publisher(topics.REGISTER_EVENT, String)
     sent = 0
-    names = ["no_such_event", "joke_tell", "BAD NAME", "navigation_wandering_completed"]
+    # (joke_tell is valid in idle since issue 14: a request starts its state directly)
+    names = [
+        "no_such_event",
+        "navigation_feedback_completed",
+        "BAD NAME",
+        "navigation_wandering_completed",
+    ]
 
     def burst() -> None:
         nonlocal sent
