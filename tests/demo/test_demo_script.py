@@ -51,12 +51,12 @@ def test_a_scripted_conversation_shows_in_the_log_and_the_view(
     assert heard == ["hello", "Where is the cafeteria?", "yes"]
     assert any("show you" in s for s in said)
     assert "At once." in said
-    assert said[-1] == "Human, this is cafeteria."
+    assert said[-1] == "Here we are, this is cafeteria."
     for event in ("conversation_detected", "navigation_information", "navigation_command"):
         assert event in events
     assert records[-1]["kind"] in ("say", "state", "pose", "decision", "emotion")
     assert "Traceback" not in out
-    assert 'robot says: "Human, this is cafeteria."' in out
+    assert 'robot says: "Here we are, this is cafeteria."' in out
     assert "demo ended after" in out.splitlines()[-1]
 
 
@@ -92,7 +92,10 @@ def test_script_commands_say_exactly_what_is_wrong(
     assert "usage: /until STATE [SECONDS]" in out
     assert "no state nowhere in the behaviour" in out
     assert "succeeded is raised by the controller" in out
-    assert "sent event no_such_event (no state has it" in out
+    dropped = [line for line in out.splitlines() if "dropped: no_such_event" in line]
+    assert len(dropped) == 1, out  # the controller's reason, in whatever state it was then
+    assert "is not valid in " in dropped[0]
+    assert dropped[0].endswith(": no state of the behaviour has it")
     assert "emotion set to angry" in out
 
 

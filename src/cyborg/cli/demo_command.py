@@ -18,11 +18,12 @@ import contextlib
 import json
 import logging
 import os
+import signal
 import stat
 import sys
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Coroutine, Iterator
 from pathlib import Path
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
@@ -35,11 +36,16 @@ from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
 
+if TYPE_CHECKING:
+    from cyborg.tools.dashboard import DashboardServer
+
 EOF_MARK = None
 LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
 """States in which speech gets an answer (the behaviour graph of the thesis)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
+CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
+"""The controller node's logger: its warnings reach the screen without -v."""
 
 
 def register(subparsers: Any) -> None:
@@ -106,14 +112,18 @@ def _read_script(path: str) -> list[str]:
 
 
 class _ViewLogHandler(logging.Handler):
-    """Module errors as one line in the view: no tracebacks on the user's screen."""
+    """Module errors, and the controller's warnings (a state whose server is missing, a module
+    abandoned, ...), as one line in the view: no tracebacks on the user's screen."""
 
     def __init__(self, view: LiveView) -> None:
-        super().__init__(logging.ERROR)
+        super().__init__(logging.WARNING)
         self.view = view
 
     def emit(self, record: logging.LogRecord) -> None:
-        self.view.print(f"  (error in {record.name}: {record.getMessage()})")
+        if record.levelno >= logging.ERROR:
+            self.view.print(f"  (error in {record.name}: {record.getMessage()})")
+        elif record.name == CONTROLLER_LOGGER:
+            self.view.print(f"  (controller: {record.getMessage()})")
 
 
 @contextlib.contextmanager
@@ -122,10 +132,12 @@ def _quiet_logging(view: LiveView, verbose: int) -> Iterator[None]:
     if verbose:
         yield
         return
-    old = (logger.level, logger.propagate)
+    controller = logging.getLogger(CONTROLLER_LOGGER)
+    old = (logger.level, logger.propagate, controller.level)
     handler = _ViewLogHandler(view)
     logger.addHandler(handler)
     logger.setLevel(logging.ERROR)
+    controller.setLevel(logging.WARNING)
     logger.propagate = False
     try:
         yield
@@ -133,6 +145,7 @@ def _quiet_logging(view: LiveView, verbose: int) -> Iterator[None]:
         logger.removeHandler(handler)
         logger.setLevel(old[0])
         logger.propagate = old[1]
+        controller.setLevel(old[2])
 
 
 def _in_state(recorder: Recorder, state: str) -> Callable[[], bool]:
@@ -298,18 +311,18 @@ def _same_file(a: str, b: str) -> bool:
 
 def _start_dashboard(
     launcher: EmbeddedLauncher, host: str, port: int, view: LiveView, allow: tuple[str, ...] = ()
-) -> None:
+) -> DashboardServer | None:
     try:
         from cyborg.tools.dashboard import serve_embedded
     except ImportError:
         view.print("cyborg demo: the dashboard is not available in this installation")
-        return
+        return None
     logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
         server = serve_embedded(launcher, host, port, allow_origins=allow)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
-        return
+        return None
 
     async def announce() -> None:
         try:
@@ -320,6 +333,47 @@ def _start_dashboard(
         view.print(f"dashboard: {server.url}")  # with its token when not on loopback
 
     launcher.system.loop.create_task(announce())
+    return server
+
+
+def run_interruptible(loop: asyncio.AbstractEventLoop, coro: Coroutine[Any, Any, None]) -> None:
+    """Run `coro` on `loop`; Ctrl+C cancels it and then raises KeyboardInterrupt here.
+
+    Python's own SIGINT handler raises KeyboardInterrupt in whatever code runs at that
+    instant, often a dashboard connection's task, which uvicorn then reports as an
+    'Exception in ASGI application' with a traceback; cancelling the demo's input task
+    instead leaves every task intact for an orderly shutdown."""
+    task = loop.create_task(coro)
+    interrupted = False
+
+    def interrupt() -> None:
+        nonlocal interrupted
+        interrupted = True
+        task.cancel()
+
+    try:
+        loop.add_signal_handler(signal.SIGINT, interrupt)
+    except (NotImplementedError, RuntimeError, ValueError):  # not the main thread, not Unix
+        loop.run_until_complete(task)
+        return
+    try:
+        loop.run_until_complete(task)
+    except asyncio.CancelledError:
+        if not interrupted:
+            raise
+    finally:
+        loop.remove_signal_handler(signal.SIGINT)
+    if interrupted:
+        raise KeyboardInterrupt
+
+
+def stop_dashboard(launcher: Any, server: DashboardServer | None) -> None:
+    """Close the dashboard's connections before the system stops: a websocket handler that
+    the shutdown cancels instead would end in uvicorn's 'Exception in ASGI application'."""
+    if server is None or not server.started:
+        return
+    with contextlib.suppress(Exception, KeyboardInterrupt):
+        launcher.system.run(server.aclose())
 
 
 def run_demo(args: argparse.Namespace) -> int:
@@ -340,6 +394,7 @@ def run_demo(args: argparse.Namespace) -> int:
     view = LiveView(out, interactive_tty=tty_out)
     launcher: EmbeddedLauncher | None = None
     home_lock: HomeLock | None = None
+    dashboard: DashboardServer | None = None
     saved_tty: Any = None
     verbose = getattr(args, "verbose", 0)
     with _quiet_logging(view, verbose):
@@ -367,7 +422,7 @@ def run_demo(args: argparse.Namespace) -> int:
             if interactive:
                 view.print("cyborg demo: the robot is starting. Type /help for commands.")
             if args.dashboard:
-                _start_dashboard(
+                dashboard = _start_dashboard(
                     launcher,
                     args.host or "127.0.0.1",
                     8765 if args.port is None else args.port,
@@ -385,7 +440,7 @@ def run_demo(args: argparse.Namespace) -> int:
             else:
                 session.feed([])
             gap = SCRIPT_GAP if not interactive else 0.0
-            launcher.system.run(session.consume(gap))
+            run_interruptible(launcher.system.loop, session.consume(gap))
             launcher.run_for(0.5)
             view.tick(recorder.elapsed() + 3600, clock.datetime().strftime("%H:%M:%S"))
             view.close()
@@ -409,6 +464,7 @@ def run_demo(args: argparse.Namespace) -> int:
             if launcher is not None:
                 if not verbose:  # a module's complaint while stopping is no news to the user
                     logging.getLogger("cyborg").setLevel(logging.CRITICAL)
+                stop_dashboard(launcher, dashboard)
                 with contextlib.suppress(Exception):
                     launcher.shutdown()
             if log is not None:

@@ -18,6 +18,7 @@ from urllib.parse import urlsplit, urlunsplit
 import websockets
 from textual.app import App, ComposeResult
 from textual.containers import Horizontal, Vertical
+from textual.css.query import NoMatches
 from textual.widgets import Button, Footer, Input, Label, RichLog, Static
 
 from cyborg.terminal import safe
@@ -145,7 +146,9 @@ class ConsoleApp(App[None]):
             backoff = min(backoff * 2, 5.0)
 
     def _status(self, text: str) -> None:
-        self.query_one("#status", Static).update(safe(text))
+        # the link's worker may report while the app is closing and its widgets are gone
+        with contextlib.suppress(NoMatches):
+            self.query_one("#status", Static).update(safe(text))
 
     def _take(self, raw: str | bytes) -> None:
         """One server message; a malformed one is counted and skipped, never fatal."""
