@@ -252,3 +252,33 @@ def test_with_the_thesis_profile_speech_starts_a_conversation_with_conversation_
     probe.text.publish(String("hello there"))
     system.run_for(0.5)
     assert events == ["conversation_interest"]  # the original's idle knows only this one
+
+
+@pytest.mark.parametrize(
+    ("line", "sign"),
+    [("you are wonderful", 1), ("you are stupid", -1), ("the door is open", 0)],
+)
+def test_praise_raises_pleasure_insults_lower_it_neutral_words_leave_it(
+    system: EmbeddedSystem, line: str, sign: int
+) -> None:
+    from cyborg.emotion.node import EmotionSystem
+
+    probe = Probe(system)
+    emotion = EmotionSystem(system.node("cyborg_emotion"))
+    states = _States(system)
+    module = ConversationModule(
+        system.node("cyborg_conversation"), cue_delay=0.2, heard_feedback=(0.0, 0.3, 0.0)
+    )
+    states.enter("conversation")
+    system.run_for(0.1)
+    start = emotion.pad
+    probe.text.publish(String(line))
+    system.run_until(lambda: emotion.pad.arousal > start.arousal, 5)  # the feedback arrived
+    moved = emotion.pad.pleasure - start.pleasure
+    if sign == 0:
+        assert moved == 0.0
+        assert "neutral" in module.last_sentiment
+    else:
+        assert moved * sign > 0.05
+        assert ("praise" if sign > 0 else "an insult") in module.last_sentiment
+    assert repr(line) in module.last_sentiment

@@ -45,6 +45,7 @@ from typing import Any
 
 from cyborg.controller import topics
 from cyborg.modules.intents import Intent
+from cyborg.modules.sentiment import sentiment
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.modules.understanding import Heard, default_understander
@@ -171,6 +172,8 @@ class ConversationModule:
         self.state = ""
         self.last_heard = -math.inf
         self.last_text = ""
+        self.last_sentiment = ""
+        """Why the last heard line moved the pleasure as it did (also logged)."""
         self.detected = 0
         self.heard_feedback = heard_feedback
         self.quiet_feedback = quiet_feedback
@@ -229,7 +232,11 @@ class ConversationModule:
             self._respond(heard)
         detecting = self._detecting(self.state)
         if detecting or self.state == "conversation":
-            self._feedback.publish(EmotionalFeedback(*self.heard_feedback))
+            felt = sentiment(text)
+            p, a, d = self.heard_feedback
+            self.last_sentiment = felt.reason(text)
+            self.node.log.info("emotional feedback: %s", self.last_sentiment)
+            self._feedback.publish(EmotionalFeedback(p + felt.pleasure, a, d))
         if detecting:
             state = self.state
             # a command to go somewhere is navigation's to take first; it reads its
