@@ -86,7 +86,7 @@ def test_never_chooses_reward_not_positive_or_not_above_cost(pad, events) -> Non
         return
     assert ev.reward[chosen] > 0.0
     assert ev.reward[chosen] > ev.cost[chosen]
-    assert ev.reward[chosen] == ev.reward[ev.eligible].max()
+    assert ev.score[chosen] == ev.score[ev.eligible].max()  # R weighed by the mood fit
 
 
 @settings(max_examples=40, deadline=None)

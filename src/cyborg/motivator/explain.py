@@ -23,14 +23,18 @@ def render_decision(decision: dict[str, Any], *, candidates: int = 5) -> str:
         else ("  chose nothing")
     )
     lines = [head, outcome, f"  why: {decision.get('reason', '')}"]
+    if decision.get("tie_break"):
+        lines.append(f"  tie: {decision['tie_break']}")
     shown = decision.get("candidates", [])[:candidates]
     if shown:
         lines.append(
-            f"  {'event':<24} {'R':>8} {'cost':>8} {'sat':>5}  {'r_P, r_A, r_D':<27} verdict"
+            f"  {'event':<24} {'R':>8} {'cost':>8} {'fit':>5} {'sat':>5}  {'r_P, r_A, r_D':<27} "
+            "verdict"
         )
         for c in shown:
             lines.append(
-                f"  {c['event']:<24} {c['R']:>8.4f} {c['cost']:>8.4f} {c['saturation']:>5.2f}  "
+                f"  {c['event']:<24} {c['R']:>8.4f} {c['cost']:>8.4f} {c.get('fit', 0.0):>+5.2f} "
+                f"{c['saturation']:>5.2f}  "
                 f"{_triple(c['r'], 4):<27} {c['verdict']}"
             )
     total = decision.get("candidates_total", 0)

@@ -174,6 +174,7 @@ class Motivator:
             stamp=self.node.now(),
             time=self.node.datetime().isoformat(timespec="seconds"),
             listed=self.listed,
+            rng=self.node.random,
         )
         explanation = decision.explanation
         why_wait = self._why_wait()
@@ -215,7 +216,7 @@ class Motivator:
         if explanation["candidates_total"]:
             # saturations move only in decisions that had something to choose from:
             # a long activity in a state without motivational events leaves them be
-            self._save(self.table.apply(decision.chosen))
+            self._save(self.table.apply(decision.chosen, self.node.now()))
         self.decisions.append(explanation)
         self._decision_pub.publish(String(json.dumps(explanation)))
         try:
