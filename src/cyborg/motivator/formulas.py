@@ -22,7 +22,7 @@ run repeats under its seed); without a generator, to the earlier event. After
 a decision the winner's saturation rises by its step and every other event's
 saturation falls by 0.05, clipped to [0, 1].
 
-Everything takes arrays so a decision over 10,000 events stays well under a
+Everything takes arrays so a decision over 10,000 events stays around a
 millisecond; the scalar helpers are the same formulas for readers and tests.
 """
 
