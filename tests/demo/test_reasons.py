@@ -52,14 +52,18 @@ def test_a_dropped_event_comes_back_with_its_reason(tmp_path: Path) -> None:
         watcher.subscribe(topics.DROPPED_EVENT, Transition, lambda m, _i: drops.append(m))
         launcher.run_for(0.5)
         state = launcher.recorder.state
-        launcher.send_event("simon_says_play")  # valid in conversation only
+        launcher.send_event("navigation_start_moving")  # valid in navigation_planning only
         launcher.run_for(0.5)
     assert [(d.event, d.sender, d.note) for d in drops] == [
-        ("simon_says_play", "/cyborg_user", f"simon_says_play is not valid in {state}")
+        (
+            "navigation_start_moving",
+            "/cyborg_user",
+            f"navigation_start_moving is not valid in {state}",
+        )
     ]
     dropped = [r for r in records if r["kind"] == "dropped"]
     assert [(r["sender"], r["reason"]) for r in dropped] == [
-        ("cyborg_user", f"simon_says_play is not valid in {state}")
+        ("cyborg_user", f"navigation_start_moving is not valid in {state}")
     ]
 
 

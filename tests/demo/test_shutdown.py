@@ -17,7 +17,7 @@ from pathlib import Path
 import pytest
 import websockets
 
-from cyborg.tools.console.app import ConsoleApp
+from cyborg.tools.console.app import ConsoleApp, fetch_secret
 
 
 def start(tmp_path: Path, *argv: str) -> tuple[subprocess.Popen[str], str]:
@@ -48,7 +48,9 @@ async def attach_and_quit(url: str, quit: object) -> str:
     """Attach a websocket client and the console, then call `quit()`; the console's status
     line once the system is gone (it must survive the server going away)."""
     ws_url = url.replace("http", "ws", 1) + "/ws"
-    async with websockets.connect(ws_url) as client:
+    secret = await asyncio.to_thread(fetch_secret, ws_url)  # as the console gets it
+    headers = {"Authorization": f"Bearer {secret}"}
+    async with websockets.connect(ws_url, additional_headers=headers) as client:
         assert json.loads(await asyncio.wait_for(client.recv(), 60))["type"] == "snapshot"
         app = ConsoleApp(ws_url)
         async with app.run_test(size=(140, 45)) as pilot:
