@@ -83,8 +83,8 @@ def test_route_json(capsys: pytest.CaptureFixture[str]) -> None:
     code, out, _ = run(capsys, "map", "route", "information desk", "el6", "--json")
     assert code == 0
     r = json.loads(out)
-    assert set(r) >= {"length_m", "plan_ms", "waypoints"}
-    assert r["waypoints"][0] == [10000, 9500] and r["waypoints"][-1] == [33250, 2500]
+    assert set(r) >= {"length_m", "plan_ms", "waypoints_m", "inflation_m", "footprint_m"}
+    assert r["waypoints_m"][0] == [10.0, 9.5] and r["waypoints_m"][-1] == [33.25, 2.5]
     straight = math.dist((10.0, 9.5), (33.25, 2.5))
     assert straight <= r["length_m"] < straight * 1.3
     assert r["plan_ms"] > 0
@@ -102,7 +102,45 @@ def test_route_with_file_and_mm_coordinates(
     assert code == 0
     r = json.loads(out)
     assert r["length_m"] > 12.0  # around the wall's end at y = 8 m
-    assert any(y > 8000 for _, y in r["waypoints"])
+    assert any(y > 8.0 for _, y in r["waypoints_m"])
+
+
+def test_route_text_says_its_units(capsys: pytest.CaptureFixture[str]) -> None:
+    code, out, _ = run(capsys, "map", "route", "information desk", "el6")
+    assert code == 0
+    assert "waypoints (x, y in m): (10.00, 9.50)" in out and "(33.25, 2.50)" in out
+
+
+def test_route_footprint_and_inflation_options(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    """A 0.6 m door: closed to the Pioneer LX at 0.1 m cells, open to a smaller robot."""
+    path = tmp_path / "door.map"
+    path.write_text(
+        "2D-Map\nLINES\n0 0 12000 0\n12000 0 12000 6000\n12000 6000 0 6000\n0 6000 0 0\n"
+        "6000 0 6000 2800\n6000 3400 6000 6000\nDATA\n"
+    )
+    code, _, err = run(capsys, "map", "route", str(path), "2000,3000", "10000,3000")
+    assert code == 1 and "no collision-free path" in err
+    code, out, _ = run(
+        capsys,
+        "map",
+        "route",
+        str(path),
+        "2000,3000",
+        "10000,3000",
+        "--footprint",
+        "0.4x0.3",
+        "--inflation",
+        "0.4",
+        "--json",
+    )
+    assert code == 0
+    r = json.loads(out)
+    assert r["footprint_m"] == [0.4, 0.3] and r["inflation_m"] == 0.4
+    assert r["length_m"] == pytest.approx(8.0, abs=0.3)
+    code, _, err = run(capsys, "map", "route", "cafeteria", "el6", "--footprint", "wide")
+    assert code == 2 and "footprint must be LENGTHxWIDTH" in err
 
 
 @pytest.mark.parametrize(

@@ -69,6 +69,30 @@ def grids(draw: st.DrawFn) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]
     return blocked, start, goal
 
 
+def exact_cheapest(costs: np.ndarray, start: tuple[int, int], goal: tuple[int, int]) -> float:
+    """Plain Dijkstra where a step costs the mean of its two cells times its length."""
+    rows, cols = costs.shape
+    dist = {start: 0.0}
+    heap = [(0.0, start)]
+    while heap:
+        d, (r, c) = heapq.heappop(heap)
+        if (r, c) == goal:
+            return d
+        if d > dist[(r, c)]:
+            continue
+        for dr, dc in itertools.product((-1, 0, 1), repeat=2):
+            nr, nc = r + dr, c + dc
+            if (dr, dc) == (0, 0) or not (0 <= nr < rows and 0 <= nc < cols):
+                continue
+            if not math.isfinite(costs[nr, nc]):
+                continue
+            step = (SQRT2 if dr and dc else 1.0) * (costs[r, c] + costs[nr, nc]) / 2
+            if d + step < dist.get((nr, nc), math.inf):
+                dist[(nr, nc)] = d + step
+                heapq.heappush(heap, (d + step, (nr, nc)))
+    return math.inf
+
+
 def path_cost(cells: list[tuple[int, int]]) -> float:
     total = 0.0
     for (r1, c1), (r2, c2) in itertools.pairwise(cells):
@@ -94,6 +118,26 @@ def test_path_is_collision_free_and_optimal(
     assert not any(blocked[c] for c in cells)
     assert math.isclose(path_cost(cells), length, rel_tol=1e-9, abs_tol=1e-9)
     assert math.isclose(length, best, rel_tol=1e-9, abs_tol=1e-9)
+
+
+@settings(max_examples=80, deadline=None)
+@given(grids(), st.integers(0, 2**32 - 1))
+def test_path_is_optimal_for_its_cost(
+    case: tuple[np.ndarray, tuple[int, int], tuple[int, int]], seed: int
+) -> None:
+    """With cell costs >= 1 (as inflation gives) the pruned search is still exact."""
+    blocked, start, goal = case
+    costs = np.where(
+        blocked, np.inf, 1.0 + 20.0 * np.random.default_rng(seed).random(blocked.shape)
+    )
+    best = exact_cheapest(costs, start, goal)
+    if math.isinf(best):
+        with pytest.raises(PlanningError, match="no collision-free path"):
+            grid_shortest_path(costs, start, goal)
+        return
+    cells, cost = grid_shortest_path(costs, start, goal)
+    assert cells[0] == start and cells[-1] == goal
+    assert math.isclose(cost, best, rel_tol=1e-9, abs_tol=1e-9)
 
 
 @settings(max_examples=40, deadline=None)
@@ -231,17 +275,17 @@ def test_smoothed_route_stays_in_free_space() -> None:
     assert route.length_m < route.grid_length_m
 
 
-def test_start_slightly_inside_the_inflation_is_accepted() -> None:
+def test_start_slightly_inside_the_lethal_zone_is_accepted() -> None:
     walls = np.array(
         [[0, 0, 10000, 0], [10000, 0, 10000, 10000], [10000, 10000, 0, 10000], [0, 10000, 0, 0]],
         dtype=np.float64,
     )
     grid = grid_from_map(ArnlMap(lines=walls), 0.1, 0.5)
-    assert not grid.is_free(0.45, 5.0)
-    route = plan_route(grid, (0.45, 5.0), (5.0, 5.0))
-    assert route.waypoints[0] == (0.45, 5.0)
+    assert not grid.is_free(0.3, 5.0)
+    route = plan_route(grid, (0.3, 5.0), (5.0, 5.0))
+    assert route.waypoints[0] == (0.3, 5.0)
     with pytest.raises(PlanningError, match="start is not in free space"):
-        plan_route(grid, (0.15, 5.0), (5.0, 5.0))
+        plan_route(grid, (0.02, 5.0), (5.0, 5.0))
 
 
 def test_add_disc_blocks_and_forces_a_detour() -> None:
@@ -249,13 +293,13 @@ def test_add_disc_blocks_and_forces_a_detour() -> None:
     grid: OccupancyGrid = grid_from_map(ArnlMap(lines=lines), 0.1, 0.5)
     route = plan_route(grid, (1.0, 1.0), (9.0, 1.0))
     assert route.length_m == pytest.approx(8.0, abs=0.01)
-    grid.add_disc(5.0, 1.0, 0.2)
+    grid.add_disc(5.0, 1.0, 0.6)  # leaves 0.4 m either side: less than the robot's width
     detour = plan_route(grid, (1.0, 1.0), (9.0, 1.0))  # around the open corridor ends
     assert detour.length_m > 12.0
     for (x1, y1), (x2, y2) in zip(detour.waypoints, detour.waypoints[1:], strict=False):
         for t in np.linspace(0, 1, 100):
-            assert math.hypot(x1 + t * (x2 - x1) - 5.0, y1 + t * (y2 - y1) - 1.0) > 0.6
-    grid.add_disc(0.0, 1.0, 0.3)  # now close the west end too
-    grid.add_disc(10.0, 1.0, 0.3)
+            assert math.hypot(x1 + t * (x2 - x1) - 5.0, y1 + t * (y2 - y1) - 1.0) > 0.85
+    grid.add_disc(0.0, 1.0, 0.6)  # now close the west end too
+    grid.add_disc(10.0, 1.0, 0.6)
     with pytest.raises(PlanningError, match="no collision-free path"):
         plan_route(grid, (2.0, 1.0), (8.0, 1.0))

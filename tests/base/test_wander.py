@@ -83,7 +83,8 @@ def forbidden_entries(trace: np.ndarray) -> int:
 def visited_share(sim: BaseSimulator, trace: np.ndarray, tile_m: float = 1.0) -> float:
     """Share of the 1 m tiles holding reachable free space that the robot's centre entered."""
     grid = sim.grid
-    labels, _ = ndimage.label(~grid.blocked, structure=np.ones((3, 3)))
+    clear = grid.clearance >= grid.turn_clearance  # where wandering may go
+    labels, _ = ndimage.label(clear, structure=np.ones((3, 3)))
     r0, c0 = grid.cell_of(trace[0, 0], trace[0, 1])
     reachable = labels == labels[r0, c0]
     k = round(tile_m / grid.resolution)
@@ -135,10 +136,10 @@ def test_wander_from_inside_the_inflated_zone_moves_out() -> None:
         sim = BaseSimulator(
             system.node("rosarnl_node"), MAP, start=(0.5, 3.0, math.pi), record_trace=True
         )
-        assert not sim.grid.is_free(0.5, 3.0)
+        assert not sim.grid.is_clear(0.5, 3.0)
         sim._on_wander(EmptyRequest())
         system.run_for(60.0)
         trace = np.array(sim.stats.trace)
         assert collisions(trace) == 0
-        assert sim.grid.is_free(*sim.pose[:2])
+        assert sim.grid.is_clear(*sim.pose[:2])
         assert sim.stats.distance_m > 5.0

@@ -2,18 +2,14 @@
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from cyborg.base.occupancy import (
-    PIONEER_LX_LENGTH,
-    PIONEER_LX_RADIUS,
-    PIONEER_LX_WIDTH,
-    OccupancyGrid,
-)
+from cyborg.base.occupancy import OccupancyGrid
 
 Pose2D = tuple[float, float, float]
 """x (m), y (m), yaw (rad) in the map frame."""
@@ -66,8 +62,9 @@ def integrate(pose: Pose2D, v: float, w: float, dt: float) -> Pose2D:
     return (x + v * dt * math.cos(mid), y + v * dt * math.sin(mid), wrap_angle(yaw + w * dt))
 
 
-def _perimeter_offsets(spacing: float = 0.05) -> np.ndarray:
-    half_l, half_w = PIONEER_LX_LENGTH / 2, PIONEER_LX_WIDTH / 2
+@functools.cache
+def _perimeter_offsets(length: float, width: float, spacing: float = 0.05) -> np.ndarray:
+    half_l, half_w = length / 2, width / 2
     corners = [(half_l, half_w), (-half_l, half_w), (-half_l, -half_w), (half_l, -half_w)]
     pts: list[tuple[float, float]] = []
     for (x1, y1), (x2, y2) in zip(corners, corners[1:] + corners[:1], strict=True):
@@ -76,23 +73,23 @@ def _perimeter_offsets(spacing: float = 0.05) -> np.ndarray:
     return np.array(pts)
 
 
-_PERIMETER = _perimeter_offsets()
-
-
 def footprint_collides(grid: OccupancyGrid, pose: Pose2D) -> bool:
-    """Whether the 0.70 x 0.50 m footprint at `pose` overlaps a physical obstacle cell."""
+    """Whether the grid's footprint (the Pioneer LX's 0.70 x 0.50 m unless configured)
+    at `pose` overlaps a physical obstacle cell."""
     x, y, yaw = pose
+    footprint = grid.footprint
     row, col = grid.cell_of(x, y)
     if not grid.inside(row, col):
         return True
     clearance = float(grid.obstacle_clearance[row, col])
-    if clearance >= PIONEER_LX_RADIUS:
+    if clearance >= footprint.circumscribed_radius:
         return False
-    if clearance < PIONEER_LX_WIDTH / 2:
+    if clearance < footprint.inscribed_radius:
         return True
+    perimeter = _perimeter_offsets(footprint.length, footprint.width)
     c, s = math.cos(yaw), math.sin(yaw)
-    xs = x + c * _PERIMETER[:, 0] - s * _PERIMETER[:, 1]
-    ys = y + s * _PERIMETER[:, 0] + c * _PERIMETER[:, 1]
+    xs = x + c * perimeter[:, 0] - s * perimeter[:, 1]
+    ys = y + s * perimeter[:, 0] + c * perimeter[:, 1]
     cols = np.floor((xs - grid.origin[0]) / grid.resolution).astype(np.int64)
     rows = np.floor((ys - grid.origin[1]) / grid.resolution).astype(np.int64)
     n_rows, n_cols = grid.shape

@@ -2,9 +2,13 @@
 
 Two layers: `obstacles` (physical: map points, map lines and obstacles added at
 run time) and `forbidden` (forbidden lines and areas: not physical, but the robot
-may not enter them). `blocked` is both, inflated by the robot's radius with a
-Euclidean distance transform (scipy), so a robot whose centre stays in a free
-cell cannot touch an obstacle in any orientation.
+may not enter them). Clearance is modelled the way ROS costmaps inflate obstacles:
+with a Euclidean distance transform (scipy) to both layers, a cell is `blocked`
+(lethal) when it lies within the inscribed radius of the robot's footprint (no
+orientation fits), and otherwise costs more the closer it is, the extra cost
+decaying exponentially to nothing at the inflation radius. The planner minimises
+that cost, so routes keep to the middle of corridors where there is room and
+still pass through doors only a little wider than the robot.
 """
 
 from __future__ import annotations
@@ -29,12 +33,13 @@ PIONEER_LX_LENGTH = 0.70
 PIONEER_LX_WIDTH = 0.50
 PIONEER_LX_RADIUS = math.hypot(PIONEER_LX_LENGTH / 2, PIONEER_LX_WIDTH / 2)
 """Circumscribed radius of the Pioneer LX footprint (0.43 m)."""
-DEFAULT_INFLATION = 0.5
-"""Planning clearance: the circumscribed radius plus a margin for the cell size."""
-MAX_GRID_CELLS = 20_000_000
-"""The largest grid built: building and planning take about 100 bytes a cell (a
-25-million-cell grid peaked at 2.6 GB), so 20 million cells stay near 2 GB. That is
-a 450 x 450 m building at the default 0.1 m."""
+DEFAULT_INFLATION = 1.0
+"""Inflation radius (m): beyond it a cell costs nothing extra. A 3 m corridor has a
+1 m wide band in its middle at the base cost."""
+COST_SCALE = 20.0
+"""Extra cost (in multiples of the base cost of a cell) at the inscribed radius."""
+COST_DECAY = 4.0
+"""Exponential decay (per metre) of the extra cost outside the inscribed radius."""
 
 
 class GridError(CyborgError, ValueError):
@@ -43,6 +48,50 @@ class GridError(CyborgError, ValueError):
 
 class GridTooLargeError(GridError):
     """The grid a map and resolution need is over the cell limit."""
+
+
+@dataclass(frozen=True, slots=True)
+class Footprint:
+    """A rectangular robot footprint in metres, centred on the robot's centre."""
+
+    length: float = PIONEER_LX_LENGTH
+    width: float = PIONEER_LX_WIDTH
+
+    def __post_init__(self) -> None:
+        for name, value in (("length", self.length), ("width", self.width)):
+            if not (math.isfinite(value) and value > 0):
+                raise GridError(f"footprint {name} must be a finite number > 0 m, got {value!r}")
+
+    @property
+    def inscribed_radius(self) -> float:
+        """Within this distance of an obstacle the robot collides in every orientation."""
+        return min(self.length, self.width) / 2
+
+    @property
+    def circumscribed_radius(self) -> float:
+        """Beyond this distance the robot is clear in every orientation."""
+        return math.hypot(self.length / 2, self.width / 2)
+
+    @classmethod
+    def parse(cls, text: str) -> Footprint:
+        """`LENGTHxWIDTH` in metres, e.g. `0.70x0.50`."""
+        parts = text.lower().replace("*", "x").split("x")
+        try:
+            if len(parts) != 2:
+                raise ValueError
+            length, width = float(parts[0]), float(parts[1])
+        except ValueError:
+            raise GridError(
+                f"footprint must be LENGTHxWIDTH in metres, e.g. 0.70x0.50, got {text!r}"
+            ) from None
+        return cls(length, width)
+
+
+PIONEER_LX = Footprint()
+MAX_GRID_CELLS = 20_000_000
+"""The largest grid built: building and planning take about 100 bytes a cell (a
+25-million-cell grid peaked at 2.6 GB), so 20 million cells stay near 2 GB. That is
+a 450 x 450 m building at the default 0.1 m."""
 
 
 @dataclass
@@ -54,6 +103,8 @@ class OccupancyGrid:
     obstacles: BoolGrid
     forbidden: BoolGrid
     inflation: float = DEFAULT_INFLATION
+    """Inflation radius (m): the distance out to which obstacles raise the cost."""
+    footprint: Footprint = PIONEER_LX
 
     def __post_init__(self) -> None:
         self.refresh()
@@ -65,7 +116,11 @@ class OccupancyGrid:
         """Distance (m) from each cell centre to the nearest physical obstacle cell,
         lowered by half a cell diagonal so it never overstates the true distance."""
         self.clearance = np.minimum(self.obstacle_clearance, self._clearance(self.forbidden))
-        self.blocked: BoolGrid = self.clearance < self.inflation
+        inscribed = self.footprint.inscribed_radius
+        self.blocked: BoolGrid = self.clearance < inscribed
+        self.costs: FloatGrid = cost_of_clearance(self.clearance, inscribed, self.inflation)
+        """Cost of each cell for the planner: 1 far from obstacles, up to
+        1 + COST_SCALE at the inscribed radius, inf where blocked."""
         self.version = getattr(self, "version", 0) + 1
         """Bumped on every change, so planners can cache per grid state."""
 
@@ -104,6 +159,16 @@ class OccupancyGrid:
         row, col = self.cell_of(x, y)
         return self.inside(row, col) and not bool(self.blocked[row, col])
 
+    def is_clear(self, x: float, y: float) -> bool:
+        """Whether a robot centred at (x, y) can turn on the spot there: its clearance is
+        at least the footprint's circumscribed radius plus half a cell. Wandering keeps
+        to such places; routes may pass closer (through doors, heading along them)."""
+        return self.clearance_at(x, y) >= self.turn_clearance
+
+    @property
+    def turn_clearance(self) -> float:
+        return self.footprint.circumscribed_radius + self.resolution / 2
+
     def clearance_at(self, x: float, y: float) -> float:
         row, col = self.cell_of(x, y)
         if not self.inside(row, col):
@@ -125,8 +190,27 @@ class OccupancyGrid:
         self.obstacles |= disc
         self.refresh()
 
+    def cost_at(self, x: float, y: float) -> float:
+        row, col = self.cell_of(x, y)
+        if not self.inside(row, col):
+            return math.inf
+        return float(self.costs[row, col])
+
     def free_share(self) -> float:
         return float((~self.blocked).mean())
+
+
+def cost_of_clearance(clearance: FloatGrid, inscribed: float, inflation: float) -> FloatGrid:
+    """Costmap-style inflation: inf within `inscribed`, then 1 + COST_SCALE decaying
+    exponentially with distance and reaching exactly 1 at `inflation` (continuous)."""
+    costs: FloatGrid = np.ones(clearance.shape, dtype=np.float64)
+    if inflation > inscribed:
+        floor = math.exp(-COST_DECAY * (inflation - inscribed))
+        near = clearance < inflation
+        decay = np.exp(-COST_DECAY * (clearance[near] - inscribed))
+        costs[near] = 1.0 + COST_SCALE * np.maximum(decay - floor, 0.0) / (1.0 - floor)
+    costs[clearance < inscribed] = np.inf
+    return costs
 
 
 def _mark_segments(
@@ -163,6 +247,7 @@ def grid_from_map(
     inflation: float = DEFAULT_INFLATION,
     margin: float = 1.0,
     max_cells: int = MAX_GRID_CELLS,
+    footprint: Footprint = PIONEER_LX,
 ) -> OccupancyGrid:
     """Rasterise `amap` (mm) into a grid (m) covering its bounds plus `margin` metres.
     GridTooLargeError (a CyborgError) when that takes more than `max_cells` cells."""
@@ -201,7 +286,7 @@ def grid_from_map(
         forbidden[rr, cc] = True
         outline = np.hstack([corners, np.roll(corners, -1, axis=0)])
         _mark_segments(forbidden, outline, resolution, origin)
-    return OccupancyGrid(resolution, origin, obstacles, forbidden, inflation)
+    return OccupancyGrid(resolution, origin, obstacles, forbidden, inflation, footprint)
 
 
 def _grid_layout(

@@ -1,14 +1,18 @@
-"""Shortest collision-free paths on an occupancy grid.
+"""Cheapest collision-free paths on an occupancy grid.
 
-The search is scikit-image's `MCP_Geometric` (Dijkstra in Cython over the
-8-connected grid, diagonal steps cost sqrt(2) cells, blocked cells are
-impassable), limited to an ellipse-like region around start and goal that is
+The grid's cells cost 1 far from obstacles and more near them (costmap-style
+inflation, see `cyborg.base.occupancy`); blocked cells are impassable. The search
+is scikit-image's `MCP_Geometric` (Dijkstra in Cython over the 8-connected grid, a
+step costs the mean of its two cells times its length, sqrt(2) cells diagonally),
+limited to an ellipse-like region around start and goal that is
 widened until it provably holds the optimum (see `grid_shortest_path`). MCP was
 chosen over pyastar2d, which is A* in C++ but charges a diagonal step the same as
 a straight one, and over scipy's csgraph, which needs the grid turned into a
 sparse graph first (slower than the search itself). The grid path is then
-shortened by string pulling with line-of-sight checks, so the robot drives
-straight lines instead of 45-degree zig-zags.
+shortened by string pulling: a straight shortcut replaces part of the path only
+when it is collision-free and costs no more than the part it replaces, so the
+robot drives straight lines instead of 45-degree zig-zags without cutting closer
+to walls than the optimal grid path did.
 """
 
 from __future__ import annotations
@@ -24,7 +28,7 @@ import numpy.typing as npt
 from scipy import ndimage
 from skimage.graph import MCP_Geometric
 
-from cyborg.base.occupancy import BoolGrid, OccupancyGrid
+from cyborg.base.occupancy import BoolGrid, FloatGrid, OccupancyGrid
 from cyborg.errors import CyborgError
 
 Cell = tuple[int, int]
@@ -41,9 +45,11 @@ class PlanningError(CyborgError):
 @dataclass(frozen=True, slots=True)
 class Route:
     cells: list[Cell]
-    """The optimal 8-connected grid path, start cell to goal cell."""
+    """The cheapest 8-connected grid path, start cell to goal cell."""
     grid_length_m: float
     """Its length: straight steps count one cell, diagonal steps sqrt(2) cells."""
+    cost: float
+    """Its cost (cell costs times step lengths, in cells): what the search minimised."""
     waypoints: list[tuple[float, float]]
     """The smoothed path in metres, from the start point to the goal point."""
     plan_ms: float
@@ -58,6 +64,11 @@ def polyline_length(points: list[tuple[float, float]]) -> float:
 
 
 SQRT2 = math.sqrt(2.0)
+FIRST_BOUND_FACTOR = 1.25
+"""The first search covers cells on paths up to this times the octile distance."""
+BOXED_IN_M2 = 0.5
+"""A start whose free space covers less than this (m2; the robot's centre can move
+about 0.4 m at most) is boxed in rather than cut off from the goal."""
 _EPS = 1e-9
 
 
@@ -67,6 +78,20 @@ def octile(dr: float | np.ndarray, dc: float | np.ndarray) -> Any:
     return np.maximum(dr, dc) + (SQRT2 - 1.0) * np.minimum(dr, dc)
 
 
+def cells_length(cells: list[Cell]) -> float:
+    """Length in cells of an 8-connected path (straight 1, diagonal sqrt 2)."""
+    return sum(
+        SQRT2 if (a[0] != b[0] and a[1] != b[1]) else 1.0 for a, b in itertools.pairwise(cells)
+    )
+
+
+def as_costs(grid: BoolGrid | FloatGrid) -> FloatGrid:
+    """A cost grid: a boolean grid means blocked (inf) or free (1)."""
+    if grid.dtype == np.bool_:
+        return np.where(grid, np.inf, 1.0)
+    return grid.astype(np.float64, copy=False)
+
+
 def component_labels(blocked: BoolGrid) -> npt.NDArray[np.int32]:
     """8-connected components of the free cells (0 = blocked)."""
     labels, _ = ndimage.label(~blocked, structure=np.ones((3, 3), dtype=bool))
@@ -74,12 +99,12 @@ def component_labels(blocked: BoolGrid) -> npt.NDArray[np.int32]:
 
 
 def _search_within(
-    blocked: BoolGrid, start: Cell, goal: Cell, bound: float
+    costs: FloatGrid, start: Cell, goal: Cell, bound: float
 ) -> tuple[list[Cell], float, bool]:
     """Dijkstra (MCP) over the cells x with octile(start, x) + octile(x, goal) <= bound,
     cropped to their bounding box. Returns the path, its cost (inf if none) and whether
     no free cell of the grid was left out (then the answer holds for the whole grid)."""
-    rows, cols = blocked.shape
+    rows, cols = costs.shape
     (sr, sc), (gr, gc) = start, goal
     # a cell with octile sum <= bound lies within (bound - axis gap) / 2 of the pair
     reach_r = (bound - abs(sr - gr)) / 2.0
@@ -92,10 +117,11 @@ def _search_within(
     cc = np.arange(c0, c1)[None, :]
     lower = octile(rr - sr, cc - sc) + octile(rr - gr, cc - gc)
     outside = lower > bound + _EPS
-    crop = blocked[r0:r1, c0:c1]
-    complete = (r0, r1, c0, c1) == (0, rows, 0, cols) and not bool((outside & ~crop).any())
-    costs = np.where(crop | outside, np.inf, 1.0)
-    mcp = MCP_Geometric(costs, fully_connected=True)
+    crop = costs[r0:r1, c0:c1]
+    complete = (r0, r1, c0, c1) == (0, rows, 0, cols) and not bool(
+        (outside & np.isfinite(crop)).any()
+    )
+    mcp = MCP_Geometric(np.where(outside, np.inf, crop), fully_connected=True)
     local_start, local_goal = (sr - r0, sc - c0), (gr - r0, gc - c0)
     cumulative, _ = mcp.find_costs([local_start], [local_goal], find_all_ends=True)
     length = float(cumulative[local_goal])
@@ -106,20 +132,25 @@ def _search_within(
 
 
 def grid_shortest_path(
-    blocked: BoolGrid,
+    grid: BoolGrid | FloatGrid,
     start: Cell,
     goal: Cell,
     labels: npt.NDArray[np.int32] | None = None,
 ) -> tuple[list[Cell], float]:
-    """The shortest 8-connected path from `start` to `goal` avoiding blocked cells,
-    and its length in cells. Raises PlanningError when there is none.
+    """The cheapest 8-connected path from `start` to `goal` avoiding blocked cells,
+    and its cost in cells. `grid` is a cost grid (every cell >= 1, inf = blocked) or
+    a boolean blocked grid (free cells cost 1: the cost is the length). Raises
+    PlanningError when there is none.
 
-    Exact, but faster than one Dijkstra over the whole grid: every cell of a path of
-    cost C has octile(start, x) + octile(x, goal) <= C, so a search limited to the
+    Exact, but faster than one Dijkstra over the whole grid: as no cell costs less
+    than 1, every cell of a path of cost C has octile(start, x) + octile(x, goal) <= C,
+    so a search limited to the
     cells within a bound B that finds a path of cost <= B has found the optimum.
     B starts a little above the octile distance and grows (to the cost found, or
     by a widening slack) until that holds. `labels` (from `component_labels`) lets an
     unreachable goal fail at once."""
+    costs = as_costs(grid)
+    blocked = ~np.isfinite(costs)
     for name, (row, col) in (("start", start), ("goal", goal)):
         if not (0 <= row < blocked.shape[0] and 0 <= col < blocked.shape[1]):
             raise PlanningError(f"{name} is outside the map")
@@ -131,9 +162,11 @@ def grid_shortest_path(
         raise PlanningError("no collision-free path to the goal")
     straight = float(octile(start[0] - goal[0], start[1] - goal[1]))
     slack = max(2.0, 0.02 * straight)
-    bound = straight + slack
+    # routes in buildings cost a little more than their length (detours, and the
+    # inflation near doors): start wide enough that one search usually suffices
+    bound = straight * FIRST_BOUND_FACTOR + slack
     while True:
-        cells, length, complete = _search_within(blocked, start, goal, bound)
+        cells, length, complete = _search_within(costs, start, goal, bound)
         if length <= bound + _EPS or (complete and math.isfinite(length)):
             return cells, length
         if complete:  # pragma: no cover - excluded by the component check
@@ -142,11 +175,13 @@ def grid_shortest_path(
             bound = length  # the optimum is at most this: the next search is final
         else:
             slack *= 4.0
-            bound = straight + slack
+            bound = straight * FIRST_BOUND_FACTOR + slack
 
 
-def segment_clear(grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, float]) -> bool:
-    """Whether every point of the segment a-b (metres) lies in free space."""
+def _samples(
+    grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, float]
+) -> tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]] | None:
+    """Cells under points every third of a cell along a-b; None if any is off the grid."""
     res = grid.resolution
     steps = max(2, math.ceil(math.dist(a, b) / (res / 3)) + 1)
     t = np.linspace(0.0, 1.0, steps)
@@ -156,25 +191,57 @@ def segment_clear(grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, f
     rows = np.floor((ys - grid.origin[1]) / res).astype(np.int64)
     rows_n, cols_n = grid.shape
     if rows.min() < 0 or cols.min() < 0 or rows.max() >= rows_n or cols.max() >= cols_n:
-        return False
-    return not bool(grid.blocked[rows, cols].any())
+        return None
+    return rows, cols
+
+
+def segment_clear(grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, float]) -> bool:
+    """Whether every point of the segment a-b (metres) lies in free space."""
+    cells = _samples(grid, a, b)
+    return cells is not None and not bool(grid.blocked[cells].any())
+
+
+def segment_cost(grid: OccupancyGrid, a: tuple[float, float], b: tuple[float, float]) -> float:
+    """The cost of driving straight from a to b, in cells (inf if it meets a blocked cell):
+    its length times the mean cost of the cells under it."""
+    cells = _samples(grid, a, b)
+    if cells is None:
+        return math.inf
+    return float(grid.costs[cells].mean()) * math.dist(a, b) / grid.resolution
 
 
 def smooth(grid: OccupancyGrid, points: list[tuple[float, float]]) -> list[tuple[float, float]]:
-    """String pulling: keep a point only where the straight line from the last kept
-    point to the next one would leave free space."""
+    """String pulling: skip points while the straight line from the last kept point
+    is collision-free and costs no more than the stretch of path it replaces."""
     if len(points) <= 2:
         return list(points)
+    # the cost along the path so far, by the same rule as `segment_cost` (a step costs
+    # the mean of its ends' cells times its length)
+    xy = np.asarray(points, dtype=np.float64)
+    cols = np.floor((xy[:, 0] - grid.origin[0]) / grid.resolution).astype(np.int64)
+    rows = np.floor((xy[:, 1] - grid.origin[1]) / grid.resolution).astype(np.int64)
+    rows = np.clip(rows, 0, grid.shape[0] - 1)
+    cols = np.clip(cols, 0, grid.shape[1] - 1)
+    cell_costs = grid.costs[rows, cols]
+    steps = np.hypot(*np.diff(xy, axis=0).T) / grid.resolution
+    prefix = np.concatenate([[0.0], np.cumsum(steps * (cell_costs[:-1] + cell_costs[1:]) / 2)])
+    # only the corners of the grid path are candidates: dropping the points inside a
+    # straight run leaves the same polyline, and saves most of the line checks
+    delta = np.round(np.diff(xy, axis=0), 9)
+    turns = np.any(delta[1:] != delta[:-1], axis=1)
+    keep = [0, *(np.nonzero(turns)[0] + 1).tolist(), len(points) - 1]
     out = [points[0]]
     anchor = 0
-    i = 1
-    while i < len(points) - 1:
-        if segment_clear(grid, points[anchor], points[i + 1]):
-            i += 1
+    k = 1
+    while k < len(keep) - 1:
+        i, nxt = keep[k], keep[k + 1]
+        along = float(prefix[nxt] - prefix[anchor])
+        if segment_cost(grid, points[anchor], points[nxt]) <= along * (1 + 1e-9) + _EPS:
+            k += 1
             continue
         out.append(points[i])
         anchor = i
-        i += 1
+        k += 1
     out.append(points[-1])
     return out
 
@@ -238,10 +305,23 @@ def plan_route(
     start_cell = nearest_free_cell(grid, start[0], start[1], start_tolerance)
     if start_cell is None:
         raise PlanningError("start is not in free space (the robot is boxed in)")
-    cells, length = grid_shortest_path(grid.blocked, start_cell, goal_cell, _labels_for(grid))
+    labels = _labels_for(grid)
+    if labels[start_cell] != labels[goal_cell]:
+        area = np.count_nonzero(labels == labels[start_cell]) * grid.resolution**2
+        if area < BOXED_IN_M2:
+            raise PlanningError("start is boxed in: no free way out of where the robot is")
+    cells, cost = grid_shortest_path(grid.costs, start_cell, goal_cell, labels)
     centres = [grid.centre_of(r, c) for r, c in cells]
     points = [start, *centres[1:-1], goal] if len(centres) >= 2 else [start, goal]
     if start_cell != grid.cell_of(*start):
-        points.insert(1, centres[0])
-    waypoints = smooth(grid, points)
-    return Route(cells, length * grid.resolution, waypoints, (time.perf_counter() - began) * 1000.0)
+        # the start is inside the lethal zone: leave it straight to the first free cell
+        waypoints = [start, *smooth(grid, [centres[0], *points[1:]])]
+    else:
+        waypoints = smooth(grid, points)
+    return Route(
+        cells,
+        cells_length(cells) * grid.resolution,
+        cost,
+        waypoints,
+        (time.perf_counter() - began) * 1000.0,
+    )

@@ -341,7 +341,7 @@ class BaseSimulator:
             # never leave free space; a robot already outside it may only move outwards
             here = self.grid.clearance_at(self.pose[0], self.pose[1])
             there = self.grid.clearance_at(candidate[0], candidate[1])
-            free_there = self.grid.is_free(candidate[0], candidate[1])
+            free_there = self.grid.is_clear(candidate[0], candidate[1])
             if not (free_there or there >= here):
                 return False
         return not footprint_collides(self.grid, candidate)

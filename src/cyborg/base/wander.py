@@ -1,13 +1,14 @@
 """ARIA-style wander: drive straight at 400 mm/s, turn away from anything within 450 mm.
 
 Obstacles here are everything the robot may not enter (walls, furniture, forbidden
-zones, run-time obstacles), i.e. the occupancy grid's blocked cells: the probe
+zones, run-time obstacles), kept at the distance at which the footprint can turn
+in any orientation (`OccupancyGrid.is_clear`, from the grid's footprint): the probe
 looks ahead by the avoid distance plus the stopping distance, so the robot turns
 before free space ends. Unlike ARIA's plain bounce, the new heading (after an
 obstacle, and every 2-6 m) is drawn at random weighted by how much little-visited
 free space lies that way (1 m tiles), so an hour covers rooms behind doors and not
-only the biggest hall. The simulator refuses any step that would leave free space,
-so wandering stays in free space by construction.
+only the biggest hall. The simulator refuses any step that would leave that clear space,
+so wandering stays in it by construction.
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ class Wander:
     def _passable(self, x: float, y: float, here: float) -> bool:
         """Free space, or (for a robot that ended up too close to something) a place
         no closer to obstacles than where it is now, so it can back out."""
-        return self.grid.is_free(x, y) or self.grid.clearance_at(x, y) >= here
+        return self.grid.is_clear(x, y) or self.grid.clearance_at(x, y) >= here
 
     def clear_ahead(self, pose: Pose2D, heading: float, v: float) -> bool:
         x, y, _ = pose
@@ -90,7 +91,7 @@ class Wander:
             self._next_swerve = self._swerve_distance()
             self._turn_target = self._open_heading(pose, include_ahead=True)
         if (
-            not self.grid.is_free(pose[0], pose[1])
+            not self.grid.is_clear(pose[0], pose[1])
             and not self.clear_ahead(pose, yaw, v)
             and self.clear_ahead(pose, wrap_angle(yaw + math.pi), 0.0)
         ):

@@ -40,7 +40,7 @@ def office_block(width_m: float = 100.0, height_m: float = 50.0, room: float = 1
 def bench_planner(quick: bool) -> list[Figure]:
     amap = office_block()
     began = time.perf_counter()
-    grid = grid_from_map(amap, 0.1, 0.5)
+    grid = grid_from_map(amap, 0.1)  # the default footprint and inflation
     grid_ms = (time.perf_counter() - began) * 1000
     times = []
     length = 0.0
@@ -55,7 +55,9 @@ def bench_planner(quick: bool) -> list[Figure]:
             "ms",
             f"corner to corner, {grid.shape[0]}x{grid.shape[1]} cells, {length:.1f} m",
         ),
-        Figure("planner.grid_50x100m_ms", grid_ms, "ms", "rasterise + inflate the map"),
+        Figure(
+            "planner.grid_50x100m_ms", grid_ms, "ms", "rasterise, distance transform, cost layer"
+        ),
     ]
 
 

@@ -2,7 +2,8 @@
 
 FILE is optional everywhere: without it the shipped Glassgarden map is used.
 Positions on the command line are goal names or `x,y` in millimetres (the map's
-units); `route --json` prints `length_m`, `plan_ms` and `waypoints` (in mm).
+units); waypoints are printed in metres, and `route --json` names the unit in
+every key (`length_m`, `plan_ms`, `waypoints_m`, ...).
 Problems the map reader survived are shown by `info` and printed to stderr as
 `cyborg: warning: ...` by `route` and `render`.
 """
@@ -24,6 +25,9 @@ from cyborg.base.occupancy import (
     DEFAULT_INFLATION,
     DEFAULT_RESOLUTION,
     MAX_GRID_CELLS,
+    PIONEER_LX,
+    Footprint,
+    GridError,
     grid_from_map,
 )
 from cyborg.base.planner import PlanningError, Route, plan_route
@@ -55,8 +59,9 @@ def register(subparsers: Any) -> None:
 
     route = sub.add_parser(
         "route",
-        help="plan the shortest collision-free route",
-        usage="%(prog)s [-h] [--json] [--resolution M] [--inflation M] [FILE] FROM TO",
+        help="plan the cheapest collision-free route (clear of walls where there is room)",
+        usage="%(prog)s [-h] [--json] [--resolution M] [--inflation M] [--footprint LxW]"
+        " [FILE] FROM TO",
     )
     route.add_argument(
         "positions",
@@ -79,9 +84,25 @@ def register(subparsers: Any) -> None:
         type=_metres(positive=False),
         default=DEFAULT_INFLATION,
         metavar="M",
-        help="clearance kept from obstacles in metres (default %(default)s)",
+        help="inflation radius in metres: out to it, cells near obstacles cost more, so"
+        " routes keep clear of walls where there is room (default %(default)s)",
+    )
+    route.add_argument(
+        "--footprint",
+        type=_footprint,
+        default=PIONEER_LX,
+        metavar="LxW",
+        help="robot footprint, length x width in metres; within half the smaller side of"
+        " an obstacle no route may pass (default: the Pioneer LX's 0.70x0.50)",
     )
     route.set_defaults(func=cmd_route)
+
+
+def _footprint(text: str) -> Footprint:
+    try:
+        return Footprint.parse(text)
+    except GridError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 ROUTE_USAGE = "cyborg map route [FILE] FROM TO"
@@ -219,10 +240,11 @@ def _plan(
     goal: str,
     resolution: float = DEFAULT_RESOLUTION,
     inflation: float = DEFAULT_INFLATION,
+    footprint: Footprint = PIONEER_LX,
 ) -> Route:
     a = resolve_position(arnl_map, start)
     b = resolve_position(arnl_map, goal)
-    grid = grid_from_map(arnl_map, resolution, inflation)
+    grid = grid_from_map(arnl_map, resolution, inflation, footprint=footprint)
     try:
         return plan_route(grid, a, b)
     except PlanningError as exc:
@@ -244,8 +266,9 @@ def cmd_route(args: argparse.Namespace) -> int:
             f" FROM and TO after it: {ROUTE_USAGE}"
         )
     _print_warnings(arnl_map)
-    route = _plan(arnl_map, start, goal, args.resolution, args.inflation)
-    waypoints = [[round(x * 1000), round(y * 1000)] for x, y in route.waypoints]
+    footprint: Footprint = args.footprint
+    route = _plan(arnl_map, start, goal, args.resolution, args.inflation, footprint)
+    waypoints = [[round(x, 3), round(y, 3)] for x, y in route.waypoints]
     if args.json:
         print(
             json.dumps(
@@ -254,9 +277,12 @@ def cmd_route(args: argparse.Namespace) -> int:
                     "to": goal,
                     "length_m": round(route.length_m, 3),
                     "grid_length_m": round(route.grid_length_m, 3),
+                    "cost_cells": round(route.cost, 3),
                     "plan_ms": round(route.plan_ms, 2),
-                    "waypoints": waypoints,
-                    "waypoints_unit": "mm",
+                    "resolution_m": args.resolution,
+                    "inflation_m": args.inflation,
+                    "footprint_m": [footprint.length, footprint.width],
+                    "waypoints_m": waypoints,
                 }
             )
         )
@@ -265,7 +291,7 @@ def cmd_route(args: argparse.Namespace) -> int:
         f"{start} -> {goal}: {route.length_m:.2f} m ({len(waypoints)} waypoints), "
         f"planned in {route.plan_ms:.1f} ms"
     )
-    print("  " + "  ".join(f"({x},{y})" for x, y in waypoints))
+    print("  waypoints (x, y in m): " + "  ".join(f"({x:.2f}, {y:.2f})" for x, y in waypoints))
     return 0
 
 
