@@ -65,7 +65,34 @@ def _places_list(args: argparse.Namespace) -> int:
     return 0
 
 
+def _robot_map(args: argparse.Namespace) -> tuple[Any, Any]:
+    """The grid of the map the robot drives on (--map, else the shipped map) and the
+    robot's start (metres): where the simulated base is docked."""
+    from pathlib import Path
+
+    from cyborg.base.arnl_map import read_map
+    from cyborg.base.default_map import DEFAULT_MAP_PATH
+    from cyborg.base.occupancy import grid_from_map
+    from cyborg.base.simulator import start_pose
+
+    amap = read_map(Path(args.map) if args.map else DEFAULT_MAP_PATH)
+    x, y, _ = start_pose(amap)
+    return grid_from_map(amap), (x, y)
+
+
 def _places_add(args: argparse.Namespace) -> int:
+    from cyborg.base.reachability import reach_problem
+
+    grid, start = _robot_map(args)
+    problem = reach_problem(grid, start, args.x, args.y)
+    if problem is not None and not args.force:
+        raise CyborgError(f"place {args.name!r} refused: {problem} (--force keeps it anyway)")
+    if problem is not None:
+        print(
+            f"cyborg: warning: place {args.name!r} kept though {problem}: the robot"
+            " cannot go there",
+            file=sys.stderr,
+        )
     with _db(args) as db:
         place = db.add_location(
             args.name,
@@ -83,6 +110,32 @@ def _places_add(args: argparse.Namespace) -> int:
         f"pleasantness {place.pleasantness:+.2f}"
     )
     return 0
+
+
+def _places_check(args: argparse.Namespace) -> int:
+    from cyborg.base.reachability import reach_problem
+
+    grid, start = _robot_map(args)
+    with _db(args, read_only=True) as db:
+        places = db.locations()
+    problems = {p.name: reach_problem(grid, start, p.x, p.y) for p in places}
+    bad = {name: why for name, why in problems.items() if why is not None}
+    if args.json:
+        _print_json(
+            {
+                "start_m": [round(start[0], 3), round(start[1], 3)],
+                "places": len(places),
+                "unreachable": [{"name": n, "reason": why} for n, why in bad.items()],
+            }
+        )
+    else:
+        for name, why in bad.items():
+            print(f"{name}: {why}")
+        print(
+            f"{len(places) - len(bad)} of {len(places)} places reachable from the start"
+            f" ({start[0]:.2f}, {start[1]:.2f}) m"
+        )
+    return 1 if bad else 0
 
 
 def _places_remove(args: argparse.Namespace) -> int:
@@ -223,6 +276,14 @@ def _common(parser: argparse.ArgumentParser, json_flag: bool = False) -> None:
         parser.add_argument("--json", action="store_true", help="print one JSON document")
 
 
+def _map_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--map",
+        metavar="FILE",
+        help="the ARNL .map the robot drives on (default: the shipped map)",
+    )
+
+
 def register(subparsers: Any) -> None:
     places = subparsers.add_parser("places", help="known places of the navigation module")
     psub = places.add_subparsers(dest="places_command", metavar="ACTION", required=True)
@@ -242,8 +303,19 @@ def register(subparsers: Any) -> None:
         action="store_true",
         help="update the place if it exists (only the values given change)",
     )
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="keep a place the robot cannot reach (in a wall, off the map, walled off),"
+        " with a warning",
+    )
+    _map_option(p)
     _common(p)
     p.set_defaults(func=_places_add)
+    p = psub.add_parser("check", help="list the places the robot cannot reach from where it starts")
+    _map_option(p)
+    _common(p, True)
+    p.set_defaults(func=_places_check)
     p = psub.add_parser("remove", help="remove a place")
     p.add_argument("name")
     p.add_argument("--force", action="store_true", help="also remove its calendar events")
