@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import datetime as _dt
 import json
+import math
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -83,8 +84,10 @@ def _robot_map(args: argparse.Namespace) -> tuple[Any, Any]:
 def _places_add(args: argparse.Namespace) -> int:
     from cyborg.base.reachability import reach_problem
 
-    grid, start = _robot_map(args)
-    problem = reach_problem(grid, start, args.x, args.y)
+    problem = None
+    if math.isfinite(args.x) and math.isfinite(args.y):  # else the database says why
+        grid, start = _robot_map(args)
+        problem = reach_problem(grid, start, args.x, args.y)
     if problem is not None and not args.force:
         raise CyborgError(f"place {args.name!r} refused: {problem} (--force keeps it anyway)")
     if problem is not None:
