@@ -80,6 +80,8 @@ class Ros2ActionServer(ActionServer):
         self._cls = action_class(action_type)
         self._closed = False
         self._goals: dict[str, _Goal] = {}
+        self._early_cancels: set[str] = set()
+        """Cancels taken before their goal's accepted callback ran (rclpy's threads race)."""
         self._lock = threading.Lock()
         self.core = ActionServerCore(
             name,
@@ -122,15 +124,24 @@ class Ros2ActionServer(ActionServer):
         goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
         goal = from_ros2(handle.request, self.action_type.Goal)
         entry = _Goal(handle)
+        # rclpy answers the goal request before it calls this, so the client's cancel can
+        # be taken on another executor thread first: the lock orders the two on the loop
         with self._lock:
             self._goals[goal_id] = entry
-        self._node.call_threadsafe(self.core.receive_goal, goal_id, goal, "", entry)
+            self._node.call_threadsafe(self.core.receive_goal, goal_id, goal, "", entry)
+            if goal_id in self._early_cancels:
+                self._early_cancels.discard(goal_id)
+                self._node.call_threadsafe(self.core.receive_cancel, goal_id)
 
     def _on_cancel_request(self, handle: Any) -> Any:
         from rclpy.action import CancelResponse
 
         goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
-        self._node.call_threadsafe(self.core.receive_cancel, goal_id)
+        with self._lock:
+            if goal_id in self._goals:
+                self._node.call_threadsafe(self.core.receive_cancel, goal_id)
+            else:  # its accepted callback has not run yet: it delivers the cancel
+                self._early_cancels.add(goal_id)
         return CancelResponse.ACCEPT
 
     def _execute(self, handle: Any) -> Any:
@@ -229,12 +240,31 @@ class _Client:
 
             class ForwardingClient(RclActionClient):
                 forward: Callable[[Any], None]
+                on_result: dict[int, tuple[Any, Callable[[Any], None]]]
 
                 async def execute(self, taken_data: Any) -> None:
-                    status = taken_data.get("status") if isinstance(taken_data, dict) else None
-                    if status is not None:
-                        self.forward(status)
+                    if isinstance(taken_data, dict):
+                        status = taken_data.get("status")
+                        if status is not None:
+                            self.forward(status)
+                        if "result" in taken_data:
+                            self._forward_result(*taken_data["result"])
                     await super().execute(taken_data)
+
+                def _forward_result(self, sequence: int, response: Any) -> None:
+                    # straight from the wire: rclpy's result future would run its done
+                    # callbacks as one more executor task, a round of the wait set later
+                    future = self._pending_result_requests.get(sequence)
+                    entry = self.on_result.pop(id(future), None)
+                    if entry is not None and entry[0] is future:
+                        entry[1](response)
+
+                def result_async(self, rcl_handle: Any, callback: Callable[[Any], None]) -> Any:
+                    """The goal's result future; `callback(response)` as soon as it is taken."""
+                    future = rcl_handle.get_result_async()
+                    # an answer taken before this line comes through the future instead
+                    self.on_result[id(future)] = (future, callback)
+                    return future
 
                 def cancel_before(self, stamp: Any) -> Any:
                     """ROS 2's cancel of every goal accepted at or before `stamp`."""
@@ -255,6 +285,7 @@ class _Client:
             cls.cls = ForwardingClient
         client = cls.cls(node, action, name, **kw)
         client.forward = on_status
+        client.on_result = {}
         return client
 
 
@@ -383,8 +414,11 @@ class Ros2ActionClient(ActionClient):
             handle.update_result(GoalStatus.REJECTED, None, "goal rejected")
             return
         self._rcl_handles[handle.goal_id] = rcl_handle
-        rcl_handle.get_result_async().add_done_callback(
-            lambda res: self._node.call_threadsafe(self._receive_result, handle, res)
+        self._client.result_async(
+            rcl_handle,
+            lambda response: self._node.call_threadsafe(self._receive_result, handle, response),
+        ).add_done_callback(
+            lambda done: self._node.call_threadsafe(self._receive_result_future, handle, done)
         )
         if handle.goal_id in self._cancel_when_accepted:
             self._cancel_when_accepted.discard(handle.goal_id)
@@ -405,11 +439,26 @@ class Ros2ActionClient(ActionClient):
                     GoalStatus.PREEMPTING if handle.was_active else GoalStatus.RECALLING
                 )
 
-    def _receive_result(self, handle: ClientGoal[Any, Any, Any], done: Any) -> None:
+    def _receive_result_future(self, handle: ClientGoal[Any, Any, Any], done: Any) -> None:
+        """rclpy's result future (the response was normally forwarded before)."""
+        self._client.on_result.pop(id(done), None)
+        if handle.done:
+            return
+        try:
+            response = done.result()
+        except Exception as exc:
+            self._rcl_handles.pop(handle.goal_id, None)
+            self.goals.pop(handle.goal_id, None)
+            handle.update_result(GoalStatus.ABORTED, None, f"no result: {exc}")
+            return
+        self._receive_result(handle, response)
+
+    def _receive_result(self, handle: ClientGoal[Any, Any, Any], response: Any) -> None:
+        if handle.done:
+            return
         self._rcl_handles.pop(handle.goal_id, None)
         self.goals.pop(handle.goal_id, None)
         try:
-            response = done.result()
             result = from_ros2(response.result, self.action_type.Result)
         except Exception as exc:
             handle.update_result(GoalStatus.ABORTED, None, f"malformed result: {exc}")
