@@ -47,12 +47,12 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     from cyborg.scenarios.runner import run_scenario, scenario
 
     spec = scenario(args.name)  # a CyborgError for an unknown name
-    if not getattr(args, "verbose", 0):
-        logging.getLogger("cyborg").setLevel(logging.ERROR)
     if args.ros and args.ros2:
         raise CyborgError("--ros and --ros2 exclude each other: choose one middleware")
     if args.speed is not None and not (args.ros or args.ros2):
         raise CyborgError("--speed is for --ros/--ros2 (the embedded run paces itself)")
+    if not getattr(args, "verbose", 0):
+        logging.getLogger("cyborg").setLevel(logging.ERROR)
     speed = 10.0 if args.speed is None else args.speed
     if args.ros:
         from cyborg.scenarios.processes import run_scenario_ros
