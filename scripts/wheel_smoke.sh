@@ -105,8 +105,13 @@ for name in ("app.js", "style.css"):
     body = urllib.request.urlopen(f"{base}/static/{name}", timeout=30).read()
     assert body, f"static/{name} is empty"
 
+from cyborg.tools.console.app import fetch_secret
+
 async def talk() -> None:
-    async with websockets.connect(base.replace("http", "ws", 1) + "/ws", open_timeout=30) as ws:
+    ws_url = base.replace("http", "ws", 1) + "/ws"
+    secret = fetch_secret(ws_url)  # the per-run secret, fetched as `cyborg console` does
+    headers = {"Authorization": f"Bearer {secret}"}
+    async with websockets.connect(ws_url, open_timeout=30, additional_headers=headers) as ws:
         first = json.loads(await asyncio.wait_for(ws.recv(), 30))
         assert isinstance(first, dict) and "type" in first, first
         print("websocket says", first["type"])

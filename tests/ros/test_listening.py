@@ -39,6 +39,7 @@ def test_a_stop_mid_trip_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
     assert stops and stops[0]["sender"] == "cyborg_conversation"  # from another process
 
 
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(450)
 @pytest.mark.parametrize("name", ["LISTEN", "SELFIE", "WANDER_END", "MUSIC_CMD"])
 def test_the_conversation_scenarios_over_ros(name: str, ros_tmp: Path, tmp_path: Path) -> None:

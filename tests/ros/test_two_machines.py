@@ -37,6 +37,7 @@ def cyborg(*args: str) -> list[str]:
     return [sys.executable, "-m", "cyborg.cli.main", *args]
 
 
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(300)
 def test_a_module_on_another_machine_is_entered_preempted_and_gated(hosts: Hosts) -> None:
     a, b = hosts.a, hosts.b

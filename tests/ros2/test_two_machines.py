@@ -23,6 +23,7 @@ def hosts(tmp_path: Path) -> Iterator[Hosts]:
     yield from two_hosts(tmp_path, environment(tmp_path))
 
 
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(300)
 def test_a_module_on_another_machine_is_entered_preempted_and_gated(hosts: Hosts) -> None:
     from cyborg.modules.speech import SAY_TOPIC
