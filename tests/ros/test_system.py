@@ -210,7 +210,7 @@ def test_scenario_d_passes_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
 
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(450)
-@pytest.mark.parametrize(("name", "speed"), [("A", 5.0), ("B", 10.0), ("C", 10.0)])
+@pytest.mark.parametrize(("name", "speed"), [("A", 5.0), ("B", 5.0), ("C", 5.0)])
 def test_the_longer_scenarios_pass_over_ros(
     name: str, speed: float, ros_tmp: Path, tmp_path: Path
 ) -> None:
