@@ -214,5 +214,5 @@ def test_scenario_d_passes_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
 def test_the_longer_scenarios_pass_over_ros(
     name: str, speed: float, ros_tmp: Path, tmp_path: Path
 ) -> None:
-    # A at half speed: at 10x its script ran out of simulated time once (see docs/ros.md)
+    # at half speed: at 10x A ran out of simulated time once (docs/ros.md), B missed steps once
     _scenario_over_ros(name, ros_tmp, tmp_path, speed)
