@@ -71,6 +71,16 @@ class GreeterModule(Node):
         )
         self.get_logger().info("greeter ready")
 
+    def wait_for_readers(self, publisher, topic, timeout=2.0):
+        """A ROS 2 topic is not latched: a message sent before a reader has matched this
+        publisher is lost to it. Just after start-up, wait (briefly) until every reader
+        the graph already shows (the speaker's gatekeeper) has matched."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if publisher.get_subscription_count() >= self.count_subscribers(topic):
+                return
+            time.sleep(0.01)
+
     def on_emotion(self, msg):
         self.emotion = msg.to_emotional_state
 
@@ -80,6 +90,7 @@ class GreeterModule(Node):
 
     def execute(self, goal_handle):
         line = LINES.get(self.emotion, DEFAULT_LINE)
+        self.wait_for_readers(self.speech_pub, "/cyborg_text_to_speech/text_to_speech")
         self.speech_pub.publish(String(data=line))
         self.feedback_pub.publish(
             EmotionalFeedback(delta_pleasure=0.05, delta_arousal=0.02, delta_dominance=0.0)

@@ -6,7 +6,7 @@ import logging
 
 import pytest
 
-from cyborg.controller.gatekeeper import Gatekeeper
+from cyborg.controller.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, Gatekeeper
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.std_msgs import String
@@ -112,7 +112,10 @@ def test_a_blocked_message_says_when_nobody_is_allowed(
     gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
     with caplog.at_level(logging.INFO):
         system.node("cyborg_idle").publisher("/speaker/in", String).publish(String("x"))
-        system.run_for(0.1)
+        system.run_for(HOLD_SECONDS - 0.1)
+        assert gate.blocked["cyborg_idle"] == 0  # held: no resource list seen yet
+        system.run_for(0.2)
+    assert gate.blocked["cyborg_idle"] == 1  # none came: blocked
     assert gate.allowed == frozenset()
     assert "speaker: blocked a message from cyborg_idle (allowed now: nobody)" in caplog.messages
     node.set_param("/state_resources", {"speaker": ["cyborg_music", "cyborg_joke"]})
@@ -124,3 +127,42 @@ def test_a_blocked_message_says_when_nobody_is_allowed(
         "speaker: blocked a message from cyborg_selfie (allowed now: cyborg_joke, cyborg_music)"
         in caplog.messages
     )
+
+
+def test_messages_before_the_first_resource_list_are_held_then_judged_by_it(
+    system: EmbeddedSystem,
+) -> None:
+    """Over ROS 2 a module's first words can reach a gatekeeper before the controller's
+    resource list does (discovery at start-up): they wait for the list, in order."""
+    node = system.node("cyborg_gatekeeper_speaker")
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    heard: list[str] = []
+    system.node("speaker_driver").subscribe(
+        "/speaker/out", String, lambda m, i: heard.append(m.data)
+    )
+    music = system.node("cyborg_music").publisher("/speaker/in", String)
+    idle = system.node("cyborg_idle").publisher("/speaker/in", String)
+    for text in ("one", "two"):
+        music.publish(String(text))
+    idle.publish(String("bored"))
+    system.run_for(0.5)
+    assert heard == [] and not gate.blocked
+    system.node("cyborg_controller").set_param("/state_resources", {"speaker": "cyborg_music"})
+    music.publish(String("three"))  # the next message finds the list and releases the held
+    system.run_for(0.1)
+    assert heard == ["one", "two", "three"]
+    assert gate.blocked == {"cyborg_idle": 1}
+    music.publish(String("four"))
+    system.run_for(0.1)
+    assert heard[-1] == "four"
+
+
+def test_at_most_hold_limit_messages_are_held(system: EmbeddedSystem) -> None:
+    node = system.node("cyborg_gatekeeper_speaker")
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    music = system.node("cyborg_music").publisher("/speaker/in", String)
+    for i in range(HOLD_LIMIT + 3):
+        music.publish(String(str(i)))
+    system.run_for(0.1)
+    assert gate.blocked["cyborg_music"] == 3  # the oldest, beyond the limit
+    assert len(gate._held) == HOLD_LIMIT

@@ -46,6 +46,37 @@ def topics() -> None:
     process.shutdown()
 
 
+def callback_fails() -> None:
+    """A callback raising inside rclpy's executor (as rclpy's own can) leaves the node
+    hearing: topics still arrive on the loop afterwards."""
+    from std_msgs.msg import String as RosString
+
+    from cyborg.msgs.std_msgs import String
+
+    process = _process()
+    node = process.node
+    failures = []
+
+    def fail(msg: object) -> None:
+        failures.append(msg)
+        raise RuntimeError("a failing callback")
+
+    node.rcl.create_subscription(RosString, "/peer/out", fail, 10)
+    got: list[str] = []
+    node.subscribe("/peer/out", String, lambda m, i: got.append(m.data))
+    pub = node.publisher("/peer/in", String)
+    _wait_peer(process)
+    process.run_until(lambda: pub.subscriber_count() > 0, 20, poll=0.05)
+    deadline = time.monotonic() + 30
+    while len(got) < 3 and time.monotonic() < deadline:
+        pub.publish(String("hi"))
+        process.run_until(lambda: len(got) >= 3, 0.5, poll=0.01)
+    say("FAILURES", len(failures) >= 3)
+    say("HEARD", len(got) >= 3)
+    say("SPINNING", process._spinner.is_alive())
+    process.shutdown()
+
+
 def services() -> None:
     from cyborg.msgs.cyborg_controller import EmotionalStateService, EmotionalStateServiceRequest
     from cyborg.node.api import ServiceUnavailable
@@ -196,6 +227,25 @@ def greeter() -> None:
         return all(r.get_publisher_count() > 0 for r in readers)
 
     process.run_until(matched, 30, poll=0.05)
+
+    # and the others found each other: the greeter speaks once, as soon as it is entered,
+    # and a volatile topic's message before its reader matched is lost (ROS 2 semantics)
+    def endpoints(topic: str, publishers: bool) -> set[str]:
+        rcl = node.rcl
+        infos = (rcl.get_publishers_info_by_topic if publishers
+                 else rcl.get_subscriptions_info_by_topic)(topic)  # fmt: skip
+        return {info.node_name for info in infos}
+
+    def connected() -> bool:
+        return (
+            "cyborg_greeter" in endpoints(SAY_TOPIC, True)
+            and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
+            and "cyborg_greeter" in endpoints(topics.TEXT_FROM_SPEECH, False)
+            and "cyborg_greeter" in endpoints(topics.REGISTER_EVENT, True)
+            and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
+        )
+
+    process.run_until(connected, 30, poll=0.05)
     process.run_for(1.0)
     in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
     deadline = time.monotonic() + 60
@@ -219,6 +269,7 @@ def greeter() -> None:
 if __name__ == "__main__":
     {
         "topics": topics,
+        "callback_fails": callback_fails,
         "services": services,
         "actions": actions,
         "sim_time": sim_time,

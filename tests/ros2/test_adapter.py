@@ -39,6 +39,11 @@ def test_a_subscriber_learns_which_node_published(netns: Namespace) -> None:
     assert seen["SENDER"] == "/cyborg_peer"  # and we see the peer
 
 
+def test_a_failing_callback_does_not_leave_the_node_deaf(netns: Namespace) -> None:
+    seen = _observed(netns, "callback_fails")
+    assert seen == {"FAILURES": "True", "HEARD": "True", "SPINNING": "True"}
+
+
 def test_services_answer_and_a_missing_one_is_unavailable(netns: Namespace) -> None:
     seen = _observed(netns, "services")
     assert seen["ANSWER"] == "echo:x 0.25 -0.5"

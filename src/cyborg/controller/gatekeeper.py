@@ -8,12 +8,17 @@ A message from a node not listed makes it re-read `/state_resources` once before
 it blocks: the controller writes the parameter before it sends the new state's
 goal, but the state change may reach the gatekeeper after the module's first
 words do (separate connections over ROS), and those words must not be lost.
+
+Before a gatekeeper has seen any resource list (just after start-up, while ROS 2
+discovery may not have matched it with the controller yet), it does not judge
+blind: it holds messages (at most HOLD_LIMIT, for HOLD_SECONDS on the node
+clock) and judges them once the first list arrives, or blocks them then.
 """
 
 from __future__ import annotations
 
 import logging
-from collections import Counter
+from collections import Counter, deque
 from typing import Any
 
 from cyborg.controller import topics
@@ -22,6 +27,12 @@ from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 from cyborg.node.ratelimit import RateLimitedLog
+
+HOLD_SECONDS = 2.0
+"""How long a message waits for the first resource list before it is blocked."""
+HOLD_LIMIT = 100
+"""Messages held at most while no resource list has been seen (the oldest is blocked)."""
+_UNKNOWN = object()
 
 
 def allowed_nodes(resources: Any, names: tuple[str, ...]) -> frozenset[str]:
@@ -57,6 +68,10 @@ class Gatekeeper:
         controller's `trollface` for the speaker)."""
         self._param = resources_param
         self.allowed: frozenset[str] = frozenset()
+        self.known = False
+        """A resource list has been seen (until then messages are held, not judged)."""
+        self._held: deque[tuple[Message, str]] = deque()
+        self._hold_timer: Any = None
         self.forwarded = 0
         self.blocked: Counter[str] = Counter()
         self._rl = RateLimitedLog(node.log, first=3, every=500)
@@ -66,8 +81,11 @@ class Gatekeeper:
         node.subscribe(input_topic, msg_type, self._on_message, queue_size=1000)
 
     def _reload(self) -> None:
-        resources: Any = self.node.get_param(self._param, {})
+        resources: Any = self.node.get_param(self._param, _UNKNOWN)
+        self.known = resources is not _UNKNOWN
         self.allowed = allowed_nodes(resources, self.names)
+        if self.known and self._held:
+            self._judge_held()
 
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self._reload()
@@ -76,10 +94,40 @@ class Gatekeeper:
         sender = base_name(info.sender)
         if sender not in self.allowed:
             self._reload()  # the state change may be on its way: the parameter is not
+        if not self.known or self._held:  # no list seen yet: wait for it (in order)
+            self._hold(msg, sender)
+            return
+        self._judge(msg, sender)
+
+    def _hold(self, msg: Message, sender: str) -> None:
+        if len(self._held) >= HOLD_LIMIT:
+            self._block(*self._held.popleft())
+        self._held.append((msg, sender))
+        if self._hold_timer is None:
+            self._hold_timer = self.node.call_later(HOLD_SECONDS, self._hold_expired)
+
+    def _hold_expired(self) -> None:
+        self._hold_timer = None
+        self._reload()
+        if self._held:  # still no list: judge them on what is known (nobody is allowed)
+            self._judge_held()
+
+    def _judge_held(self) -> None:
+        held, self._held = self._held, deque()
+        if self._hold_timer is not None:
+            self._hold_timer.cancel()
+            self._hold_timer = None
+        for msg, sender in held:
+            self._judge(msg, sender)
+
+    def _judge(self, msg: Message, sender: str) -> None:
         if sender in self.allowed:
             self.forwarded += 1
             self._out.publish(msg)
             return
+        self._block(msg, sender)
+
+    def _block(self, msg: Message, sender: str) -> None:
         self.blocked[sender] += 1
         self._rl.log(
             logging.INFO,

@@ -162,6 +162,7 @@ def run_clock(
 
     from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC, SimulatedClock
     from cyborg.middleware.ros2.qos import CLOCK_TOPIC, topic_qos
+    from cyborg.middleware.ros2.spin import spin_until_shutdown
 
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = rclpy.create_node("cyborg_clock")
@@ -174,7 +175,9 @@ def run_clock(
     node.create_subscription(Float64, SET_SPEED_TOPIC, lambda m: clock.set_speed(float(m.data)), 10)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
-    spinner = threading.Thread(target=executor.spin, daemon=True)
+    spinner = threading.Thread(
+        target=spin_until_shutdown, args=(executor, node.context), daemon=True
+    )
     spinner.start()
     period = 1.0 / rate
     try:

@@ -39,6 +39,7 @@ from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
 from cyborg.middleware.ros2.convert import service_class
 from cyborg.middleware.ros2.qos import CLOCK_TOPIC, PARAMETER_TOPIC, topic_qos
 from cyborg.middleware.ros2.services import Ros2ServiceServer, call_service
+from cyborg.middleware.ros2.spin import spin_until_shutdown
 from cyborg.middleware.ros2.topics import Ros2Publisher, Ros2Subscription, SenderNames
 from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
 from cyborg.middleware.wall_ticker import WallTicker
@@ -62,6 +63,8 @@ T = TypeVar("T")
 EXECUTOR_THREADS = 8
 PARAMETER_FETCH_TIMEOUT = 0.2
 """Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
+PARAMETER_SETTLE_TIMEOUT = 1.0
+"""Longest `get_param` of an unknown name waits for parameter writers still being matched."""
 
 
 class Ros2Unavailable(RuntimeError):
@@ -234,8 +237,14 @@ class Ros2Node(Node):
         resolved = self.resolve(name)
         with self._params_lock:
             origin = self._origins.get(resolved)
+        if origin is None and self._params_unsettled():
+            # a setter's transient-local values are on their way (discovery lags at start-up)
+            self._wait_for_params(resolved)
+            with self._params_lock:
+                origin = self._origins.get(resolved)
         if origin is not None and origin != self.name:
             fresh = self._fetch(origin, resolved)
+
             if fresh is not _MISSING:
                 with self._params_lock:
                     self._params[resolved] = fresh
@@ -278,13 +287,9 @@ class Ros2Node(Node):
         from rcl_interfaces.msg import ParameterType
         from rcl_interfaces.srv import GetParameters
 
-        client = self._param_clients.get(origin)
-        if client is None:
-            client = self.rcl.create_client(
-                GetParameters, f"{origin}/get_parameters", callback_group=self.process.reentrant
-            )
-            self._param_clients[origin] = client
-        if not client.service_is_ready():
+        client = self._param_client(origin)
+        # a client made a moment ago has not found its server yet: give discovery the budget
+        if not client.service_is_ready() and not client.wait_for_service(PARAMETER_FETCH_TIMEOUT):
             return _MISSING
         done = threading.Event()
         future = client.call_async(GetParameters.Request(names=[_local_name(resolved)]))
@@ -301,6 +306,44 @@ class Ros2Node(Node):
             return json.loads(values[0].string_value)
         except ValueError:
             return _MISSING
+
+    def _params_unsettled(self) -> bool:
+        """Some parameter writer the graph knows has not matched our reader yet."""
+        try:
+            known = self.rcl.count_publishers(PARAMETER_TOPIC)
+            return bool(self._param_sub.get_publisher_count() < known)
+        except Exception:  # shutting down
+            return False
+
+    def _wait_for_params(self, resolved: str) -> None:
+        """Block (at most PARAMETER_SETTLE_TIMEOUT wall seconds) until `resolved` arrives
+        or every known parameter writer has matched and had a moment to deliver."""
+        deadline = time.monotonic() + PARAMETER_SETTLE_TIMEOUT
+        settled_at: float | None = None
+        while time.monotonic() < deadline:
+            with self._params_lock:
+                if resolved in self._origins:
+                    return
+            if not self._params_unsettled():
+                settled_at = settled_at or time.monotonic()
+                if time.monotonic() - settled_at > 0.05:  # matched: the history follows
+                    return
+            time.sleep(0.005)
+
+    def _param_client(self, origin: str) -> Any:
+        """The GetParameters client of `origin`'s node, made once (from either thread)."""
+        from rcl_interfaces.srv import GetParameters
+
+        with self._params_lock:
+            client = self._param_clients.get(origin)
+            if client is None:
+                client = self.rcl.create_client(
+                    GetParameters,
+                    f"{origin}/get_parameters",
+                    callback_group=self.process.reentrant,
+                )
+                self._param_clients[origin] = client
+        return client
 
     def _declare(self, resolved: str, text: str) -> None:
         """The value as a parameter of this rclpy node (`/state_resources` -> `state_resources`)."""
@@ -324,13 +367,19 @@ class Ros2Node(Node):
             return
         if data.get("origin") == self.name:
             return  # our own, applied when we set it
+        origin = ""
         with self._params_lock:
             if data.get("deleted"):
                 self._params.pop(name, None)
                 self._origins.pop(name, None)
             else:
                 self._params[name] = data.get("value")
-                self._origins[name] = str(data.get("origin", ""))
+                self._origins[name] = origin = str(data.get("origin", ""))
+        if origin:
+            try:  # now, so it has found its server when a fetch needs it
+                self._param_client(origin)
+            except Exception as exc:  # not a node name: fetches fall back to the topic's value
+                self.log.debug("no parameter client for %r: %r", origin, exc)
 
     def _close_transport(self) -> None:
         self.ticker.stop()
@@ -435,10 +484,7 @@ class Ros2Process:
         )
 
     def _spin(self) -> None:
-        from rclpy.executors import ExternalShutdownException
-
-        with contextlib.suppress(ExternalShutdownException, Exception):
-            self.executor.spin()
+        spin_until_shutdown(self.executor, self.context)
 
     @property
     def simulated(self) -> bool:

@@ -11,6 +11,7 @@ ROS 1.
 from __future__ import annotations
 
 import threading
+import time
 from collections import deque
 from typing import TYPE_CHECKING, Any, TypeVar
 
@@ -24,6 +25,10 @@ if TYPE_CHECKING:
 
 M = TypeVar("M", bound=Message)
 
+SENDER_LOOKUP_TIMEOUT = 1.0
+"""Longest a message from a writer the graph does not know yet waits for its node's name."""
+UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+
 
 class SenderNames:
     """Publisher gid -> fully qualified node name, from the graph, cached per topic."""
@@ -34,17 +39,27 @@ class SenderNames:
         self._lock = threading.Lock()
 
     def name_of(self, topic: str, gid: bytes) -> str:
+        """The node of writer `gid`; "" if the graph does not learn it within
+        SENDER_LOOKUP_TIMEOUT (a message can arrive before its writer's node is in the
+        graph: rmw's node information lags DDS matching at start-up)."""
         with self._lock:
             name = self._names.get(gid)
-        if name is not None:
-            return name
-        found: dict[bytes, str] = {}
-        for info in self._node.get_publishers_info_by_topic(topic):
-            namespace = info.node_namespace.rstrip("/")
-            found[bytes(info.endpoint_gid)] = f"{namespace}/{info.node_name}"
-        with self._lock:
-            self._names.update(found)
-            return self._names.get(gid, "")
+        if name is not None or not gid:
+            return name or ""
+        deadline = time.monotonic() + SENDER_LOOKUP_TIMEOUT
+        while True:
+            found: dict[bytes, str] = {}
+            for info in self._node.get_publishers_info_by_topic(topic):
+                if info.node_name == UNKNOWN_NODE:
+                    continue  # not cached: the graph names it later
+                namespace = info.node_namespace.rstrip("/")
+                found[bytes(info.endpoint_gid)] = f"{namespace}/{info.node_name}"
+            with self._lock:
+                self._names.update(found)
+                name = self._names.get(gid)
+            if name is not None or time.monotonic() > deadline:
+                return name or ""
+            time.sleep(0.005)
 
 
 def gid_of(info: Any) -> bytes:
