@@ -118,7 +118,9 @@ def script_b(handle: ScenarioHandle) -> None:
 
 # -- C ------------------------------------------------------------------------
 def script_c(handle: ScenarioHandle) -> None:
-    if not wait_for(handle, "navigation_scheduler", "navigation_planning", 30):
+    # from the run's start: with every module its own process the scheduler's first check
+    # (0.5 s after the clock starts) can come before this script does
+    if not wait_for(handle, "navigation_scheduler", "navigation_planning", 30, since=0):
         return
     if not wait_for(handle, "succeeded", "idle", 400):
         return

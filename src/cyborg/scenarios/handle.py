@@ -122,9 +122,12 @@ class ScenarioHandle(ABC):
         """Run until the current state is `state`."""
         return self.run_until(lambda: self.state == state, timeout)
 
-    def wait_transition(self, event: str, to_state: str | None, timeout: float) -> bool:
-        """Run until a transition on `event` (into `to_state`, if given) after now."""
-        seen = len(self.transitions)
+    def wait_transition(
+        self, event: str, to_state: str | None, timeout: float, since: int | None = None
+    ) -> bool:
+        """Run until a transition on `event` (into `to_state`, if given) after now, or
+        after the `since`-th transition of the run (0: from its start)."""
+        seen = len(self.transitions) if since is None else since
 
         def happened() -> bool:
             return any(

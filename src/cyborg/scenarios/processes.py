@@ -81,7 +81,20 @@ class ProcessScenarioHandle(ScenarioHandle):
                 raise CyborgError(f"the system did not come up within {timeout:.0f} s: {missing}")
             time.sleep(0.1)
         time.sleep(1.0)  # subscriptions between the nodes settle (wall time: the clock is held)
-        self._clock_speed.publish(Float64(self.speed))
+        self._start_clock()
+
+    def _start_clock(self, attempts: int = 3, wait: float = 5.0) -> None:
+        """Set the clock's speed and see it run: the one message could be lost to a
+        subscription not matched yet (ROS 2), so it is sent again until /clock moves."""
+        held_at = self.process.node.now()
+        for _ in range(attempts):
+            self._clock_speed.publish(Float64(self.speed))
+            deadline = time.monotonic() + wait  # wall time: the node clock is held
+            while time.monotonic() < deadline:
+                if self.process.node.now() > held_at:  # /clock moves it, loop or not
+                    return
+                time.sleep(0.01)
+        raise CyborgError(f"the simulated clock did not start within {attempts * wait:.0f} s")
 
     # -- ScenarioHandle ----------------------------------------------------------
     def say(self, text: str) -> None:

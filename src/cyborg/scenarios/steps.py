@@ -50,8 +50,14 @@ def transition_after(
     return happened
 
 
-def wait_for(handle: ScenarioHandle, event: str, to_state: str | None, timeout: float) -> bool:
-    return handle.wait_transition(event, to_state, timeout)
+def wait_for(
+    handle: ScenarioHandle,
+    event: str,
+    to_state: str | None,
+    timeout: float,
+    since: int | None = None,
+) -> bool:
+    return handle.wait_transition(event, to_state, timeout, since)
 
 
 def follow_the_way(handle: ScenarioHandle, timeout: float = 400.0) -> bool:

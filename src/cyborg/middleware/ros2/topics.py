@@ -28,6 +28,8 @@ M = TypeVar("M", bound=Message)
 SENDER_LOOKUP_TIMEOUT = 1.0
 """Longest a message from a writer the graph does not know yet waits for its node's name."""
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
+FIRST_MESSAGE_WAIT = 1.0
+"""Longest a publisher's first message waits for readers the graph knows to match it."""
 
 
 class SenderNames:
@@ -78,6 +80,7 @@ class Ros2Publisher(Publisher[M]):
         qos = topic_qos(topic, latch=latch, publisher=True)
         self._pub = node.rcl.create_publisher(ros2_class(msg_type._type), topic, qos)
         self._closed = False
+        self._settled = False
 
     def publish(self, msg: M) -> None:
         if self._closed or self._node.closed:
@@ -86,7 +89,25 @@ class Ros2Publisher(Publisher[M]):
             raise MessageError(
                 f"{self.topic} carries {self.msg_type._type}, not {type(msg).__name__}"
             )
+        if not self._settled:
+            self._settle()
         self._pub.publish(to_ros2(msg))
+
+    def _settle(self) -> None:
+        """Before the first message: wait (at most FIRST_MESSAGE_WAIT) until every reader
+        the graph already shows has matched this writer. A ROS 2 topic is not latched: a
+        module entered right after start-up would lose its first words to a reader that
+        discovery has not matched yet. Done once: later readers join as on any topic."""
+        self._settled = True
+        deadline = time.monotonic() + FIRST_MESSAGE_WAIT
+        rcl = self._node.rcl
+        while time.monotonic() < deadline:
+            try:
+                if self._pub.get_subscription_count() >= rcl.count_subscribers(self.topic):
+                    return
+            except Exception:  # shutting down: publish fails or not, as it would anyway
+                return
+            time.sleep(0.002)
 
     def subscriber_count(self) -> int:
         return int(self._pub.get_subscription_count())
