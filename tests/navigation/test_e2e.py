@@ -17,7 +17,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.base.default_map import load_default_map
+from cyborg.base.default_map import DEFAULT_MAP_PATH, load_default_map
 from cyborg.base.simulator import BaseSimulator
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.node import ControllerNode
@@ -27,6 +27,7 @@ from cyborg.msgs.cyborg_controller import StateMachineAction, SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.node import NavigationModule
+from cyborg.navigation.reach import RouteCheck
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo
 
@@ -42,7 +43,11 @@ class World:
             system.node("cyborg_controller"), load_behaviour(default_behaviour_path())
         )
         self.base = BaseSimulator(system.node("rosarnl_node"), load_default_map())
-        self.navigation = NavigationModule(system.node("cyborg_navigation"), db)
+        self.navigation = NavigationModule(
+            system.node("cyborg_navigation"),
+            db,
+            route_check=RouteCheck.from_map_file(DEFAULT_MAP_PATH),
+        )
         stand_in = system.node("stand_ins")
         for name in ("/cyborg_idle/idle", "/cyborg_conversation/conversation"):
             stand_in.action_server(name, StateMachineAction, self._stay)
@@ -147,10 +152,55 @@ def test_go_to_entrance_2_from_idle(world: World) -> None:
     ]
 
 
-def test_an_unreachable_place_says_stuck_and_returns_to_idle(world: World) -> None:
-    # inside the staircase's forbidden area of the default map
+CANNOT = "cannot get there"
+
+
+def test_a_command_to_a_place_without_a_route_says_so_and_makes_no_trip(world: World) -> None:
+    # inside the staircase's forbidden area of the default map (kept as with --force)
     world.db.add_location("basement stairs", 2.5, 14.5)
     world.say("go to the basement stairs")
-    assert world.wait_said("I am stuck", 120)
+    assert world.wait_said(CANNOT, 10)
     assert world.wait_state("idle", 10)
+    world.system.run_for(5.0)
+    assert ("navigation_planning", "aborted", "idle") in world.path()
+    assert not any(s.to_system_state == "navigation_moving" for s in world.states)
+    assert world.base.stats.goals_succeeded + world.base.stats.goals_failed == 0
+    assert not any("stuck" in s or "At once" in s for s in world.speech)
+
+
+def test_no_offer_to_show_the_way_to_a_place_without_a_route(world: World) -> None:
+    world.db.add_location("roof garden", 25.0, 15.0)  # outside the walls
+    world.event("conversation_detected")
+    assert world.wait_state("conversation", 5)
+    world.say("Where is the roof garden?")
+    assert world.wait_said("I know where the roof garden is, but I " + CANNOT, 10)
+    assert world.wait_state("conversation", 10)
+    world.say("take me to the roof garden")
+    assert world.system.run_until(lambda: sum(CANNOT in s for s in world.speech) == 2, 10)
+    assert world.wait_state("conversation", 10)
+    world.system.run_for(5.0)
+    assert not any("show you" in s or "At once" in s for s in world.speech)
+    assert not any(s.to_system_state == "navigation_moving" for s in world.states)
+
+
+def test_a_trip_that_fails_on_the_way_says_so_once_after_the_confirmation(
+    world: World,
+) -> None:
+    world.event("conversation_detected")
+    assert world.wait_state("conversation", 5)
+    world.say("Where is the cafeteria?")
+    assert world.wait_said("would you like me to show you?", 10)
+    world.say("yes")
+    assert world.wait_state("navigation_moving", 10)
+    world.system.run_for(2.0)
+    x, y, _ = world.base.pose
+    for k in range(16):  # a ring of obstacles closes around the robot
+        a = 2 * math.pi * k / 16
+        world.base.add_obstacle(x + 1.0 * math.cos(a), y + 1.0 * math.sin(a), 0.3)
+    assert world.wait_state("idle", 60)
+    world.system.run_for(5.0)
     assert ("navigation_moving", "aborted", "navigation_talking") in world.path()
+    stuck = [i for i, s in enumerate(world.speech) if "I am stuck" in s]
+    confirmed = [i for i, s in enumerate(world.speech) if "At once." in s]
+    assert len(stuck) == 1 and len(confirmed) == 1 and confirmed[0] < stuck[0]
+    assert not any(CANNOT in s for s in world.speech)

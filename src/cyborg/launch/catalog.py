@@ -88,6 +88,11 @@ def start_navigation(node: Node, config: SystemConfig) -> Any:
 
     options = config.module_options("navigation")
     options.setdefault("db_timeout", RUNNING_DB_TIMEOUT)
+    options.setdefault("map_path", config.map_path)
+    base = config.module_options("base")  # plan on the grid the base drives on
+    options.setdefault(
+        "map_options", {k: base[k] for k in ("resolution", "inflation") if k in base}
+    )
     return start(node, options.pop("db", config.home / "navigation.db"), **options)
 
 

@@ -98,6 +98,7 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("No. I do not feel like going to the LOCATION.", "refuse", "angry"),
     ("Okay, maybe another time.", "declined", None),
     ("I am stuck, I cannot get to the LOCATION.", "stuck", None),
+    ("I know where the LOCATION is, but I cannot get there from here.", "unreachable", None),
     ("Sorry, I do not know that place yet.", "unknown_place", None),
     ("Why did the robot go on holiday? It needed to recharge its batteries.", "joke", None),
     ("What is a robot's favourite music? Heavy metal.", "joke", None),

@@ -28,6 +28,7 @@ PURPOSES: dict[str, str] = {
     "refuse": "refuses a command (when angry)",
     "declined": "answer to a 'no' after the show-the-way question",
     "stuck": "the base could not reach the place",
+    "unreachable": "the robot knows the place but has no route to it from where it is",
     "unknown_place": "a question about a place the robot does not know",
     "joke": "a joke the joke module tells (LOCATION is not replaced)",
 }

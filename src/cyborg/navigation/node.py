@@ -31,6 +31,7 @@ from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.planning import PlanningServer
+from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
 from cyborg.navigation.scheduler import EVENTS as SCHEDULER_EVENTS
 from cyborg.navigation.scheduler import Scheduler
@@ -90,12 +91,16 @@ class NavigationModule:
         feedback_period: float = 5.0,
         planning_action: str = "planning",
         scheduler_event: str = SCHEDULER_EVENT,
+        route_check: RouteCheck | None = None,
     ) -> None:
         self.node = node
         self.db = db
         self.log: logging.Logger = node.log
         self.ctx = NavigationContext()
         self.out = _Outputs(node)
+        self.route_check = route_check
+        """Plans on the robot's map before any promise (None: every place is taken as
+        reachable, and a trip that fails says so on the way)."""
         self.scheduler = scheduler or Scheduler()
         self.idle_question_window = idle_question_window
         self.scheduler_event = scheduler_event
@@ -105,8 +110,26 @@ class NavigationModule:
         self._held_question: tuple[float, Understanding, float] | None = None
         """A place question heard when the robot could not answer: when, what, how long kept."""
 
+        self.talking = TalkingServer(
+            self.ctx,
+            self.out,
+            self.sentences,
+            self.find_place,
+            node.random,
+            node.sleep,
+            unreachable=self.unreachable,
+            answer_timeout=answer_timeout,
+            handover_timeout=handover_timeout,
+        )
         self.planning = PlanningServer(
-            self.ctx, self.out, self.places, node.random, node.sleep, handover_timeout
+            self.ctx,
+            self.out,
+            self.places,
+            node.random,
+            node.sleep,
+            handover_timeout,
+            unreachable=self.unreachable,
+            say=self.talking.say,
         )
         self.moving = MovingServer(
             node,
@@ -115,16 +138,6 @@ class NavigationModule:
             self.places,
             handover_timeout=handover_timeout,
             feedback_period=feedback_period,
-        )
-        self.talking = TalkingServer(
-            self.ctx,
-            self.out,
-            self.sentences,
-            self.find_place,
-            node.random,
-            node.sleep,
-            answer_timeout=answer_timeout,
-            handover_timeout=handover_timeout,
         )
         base = node.name.rstrip("/")
         self._servers = [
@@ -150,6 +163,15 @@ class NavigationModule:
 
     def find_place(self, name: str) -> Location | None:
         return self.db.location(name)
+
+    def unreachable(self, place: Location) -> str | None:
+        """Why the robot cannot get to `place` from where it is now, or None."""
+        if self.route_check is None:
+            return None
+        why = self.route_check.problem(self.ctx.position, place.x, place.y)
+        if why is not None:
+            self.log.info("no route to %s: %s", place.name, why)
+        return why
 
     # -- inputs --------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
@@ -258,9 +280,22 @@ class NavigationModule:
 
 
 def start(
-    node: Node, db_path: Any = None, *, db_timeout: float = 2.0, **options: Any
+    node: Node,
+    db_path: Any = None,
+    *,
+    db_timeout: float = 2.0,
+    map_path: Any = None,
+    map_options: dict[str, Any] | None = None,
+    **options: Any,
 ) -> NavigationModule:
     """The navigation module on `node` with the database at `db_path` (default: CYBORG_HOME).
 
-    `db_timeout` bounds how long one query waits for a lock held by another program."""
-    return NavigationModule(node, NavigationDatabase(db_path, timeout=db_timeout), **options)
+    `db_timeout` bounds how long one query waits for a lock held by another program.
+    `map_path` is the map the robot drives on (with the base's `resolution` and
+    `inflation` in `map_options`): places without a route on it are not promised."""
+    check = None
+    if map_path is not None:
+        check = RouteCheck.from_map_file(map_path, **(map_options or {}))
+    return NavigationModule(
+        node, NavigationDatabase(db_path, timeout=db_timeout), route_check=check, **options
+    )

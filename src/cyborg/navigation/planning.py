@@ -7,6 +7,10 @@ event is kept (D--) unless angry, then a quiet place (D++); the motivator's
 (D++), bored / curious / unconcerned -> wander (D+), loved / dignified /
 neutral / elated -> a crowded place (D++). The thesis's "fear" is `puzzled`
 here, the nearest of our emotions in PAD space.
+
+Only places the robot has a route to are chosen by mood; a command or a
+scheduled event for a place it cannot get to ends the state without a trip
+(a command is answered: it knows the place but cannot get there).
 """
 
 from __future__ import annotations
@@ -63,25 +67,43 @@ def plan(
     places: Sequence[Location],
     here: tuple[float, float] | None,
     rng: random.Random,
+    reachable: Callable[[Location], bool] = lambda place: True,
 ) -> Plan:
+    """The plan for `event`; places picked by mood are among the `reachable` ones."""
     if event == COMMAND:
         if commanded is None:
             raise PlanningError("a command without a place")
         return Plan(False, commanded, D_MINUS_MINUS, "command: the commanded place")
     if event in SCHEDULERS:
         if emotion == "angry":
-            return _pick(False, places, here, rng, D_PLUS_PLUS, "scheduler, angry: a quiet place")
+            return _pick(
+                False, places, here, rng, D_PLUS_PLUS, "scheduler, angry: a quiet place", reachable
+            )
         if scheduled is None:
             raise PlanningError("a scheduler event without a place")
         return Plan(False, scheduled, D_MINUS_MINUS, "scheduler: the calendar event's place")
     if event == EMOTIONAL:
         if emotion in ALONE_EMOTIONS:
             return _pick(
-                False, places, here, rng, D_PLUS_PLUS, f"emotional, {emotion}: a quiet place"
+                False,
+                places,
+                here,
+                rng,
+                D_PLUS_PLUS,
+                f"emotional, {emotion}: a quiet place",
+                reachable,
             )
         if emotion in WANDER_EMOTIONS:
             return Plan(True, None, D_PLUS, f"emotional, {emotion}: wander")
-        return _pick(True, places, here, rng, D_PLUS_PLUS, f"emotional, {emotion}: a crowded place")
+        return _pick(
+            True,
+            places,
+            here,
+            rng,
+            D_PLUS_PLUS,
+            f"emotional, {emotion}: a crowded place",
+            reachable,
+        )
     raise PlanningError(f"planning does not handle the event {event!r}")
 
 
@@ -92,10 +114,12 @@ def _pick(
     rng: random.Random,
     dominance: float,
     rule: str,
+    reachable: Callable[[Location], bool],
 ) -> Plan:
-    """A random place of that crowdedness other than where the robot is; any other
-    place if there is none of that kind; wandering if there is no other place."""
+    """A random reachable place of that crowdedness other than where the robot is; any
+    other reachable place if there is none of that kind; wandering if there is none."""
     elsewhere = [p for p in places if here is None or math.dist(here, (p.x, p.y)) > HERE_RADIUS]
+    elsewhere = [p for p in elsewhere if reachable(p)]
     kind = [p for p in elsewhere if p.crowded == crowded]
     pool = kind or elsewhere
     if not pool:
@@ -114,10 +138,15 @@ class PlanningServer:
         rng: random.Random,
         sleep: Callable[[float], Awaitable[None]],
         handover_timeout: float = 10.0,
+        *,
+        unreachable: Callable[[Location], str | None] = lambda place: None,
+        say: Callable[[str, Location | None], object] = lambda purpose, place: None,
     ) -> None:
         self.ctx = ctx
         self.out = out
         self._places = places
+        self._unreachable = unreachable
+        self._say = say
         self.rng = rng
         self._sleep = sleep
         self.handover_timeout = handover_timeout
@@ -136,9 +165,18 @@ class PlanningServer:
                 places=places,
                 here=ctx.position,
                 rng=self.rng,
+                reachable=lambda place: self._unreachable(place) is None,
             )
+            why = None if decision.place is None else self._unreachable(decision.place)
         except Exception as exc:  # PlanningError or an unusable database
             goal.abort(StateMachineResult("aborted", str(exc)), str(exc))
+            return None
+        if why is not None and decision.place is not None:  # a command or the schedule
+            if event == COMMAND:
+                self._say("unreachable", decision.place)
+            ctx.show_way = False
+            reason = f"no route to {decision.place.name}: {why}"
+            goal.abort(StateMachineResult("aborted", reason), reason)
             return None
         self.last_plan = decision
         self.out.feedback(0.0, 0.0, decision.dominance)

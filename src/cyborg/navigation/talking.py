@@ -10,6 +10,11 @@ By the event that led here and the emotion:
   "no" or silence -> `navigation_feedback_completed` (back to the conversation);
 - `navigation_command`: refused when angry, otherwise "At once." and
   `navigation_command` on to planning.
+
+It never offers or accepts a trip to a place it has no route to (`unreachable`
+says why, from the robot's position): it says it knows the place but cannot get
+there, and the conversation goes on (or, for a command from elsewhere, the
+state ends) without a trip.
 """
 
 from __future__ import annotations
@@ -41,6 +46,7 @@ class TalkingServer:
         rng: random.Random,
         sleep: Callable[[float], Awaitable[None]],
         *,
+        unreachable: Callable[[Location], str | None] = lambda place: None,
         answer_timeout: float = 30.0,
         handover_timeout: float = 10.0,
     ) -> None:
@@ -48,6 +54,7 @@ class TalkingServer:
         self.out = out
         self._sentences = sentences
         self._find_place = find_place
+        self._unreachable = unreachable
         self.rng = rng
         self._sleep = sleep
         self.answer_timeout = answer_timeout
@@ -63,6 +70,13 @@ class TalkingServer:
         if text:
             self.out.say(text)
         return text
+
+    def cannot_reach(self, place: Location | None) -> bool:
+        """Whether there is no route to `place`; if so, says so."""
+        if place is None or self._unreachable(place) is None:
+            return False
+        self.say("unreachable", place)
+        return True
 
     async def _hand_over(self, goal: ServerGoal[Any, Any, Any], event: str) -> None:
         """Emit `event` and stay active until the controller preempts us for it."""
@@ -96,6 +110,11 @@ class TalkingServer:
                     await self._hand_over(goal, FEEDBACK_COMPLETED)
                     return None
                 return StateMachineResult("succeeded", "refused: angry")
+            if self.cannot_reach(ctx.commanded):
+                if previous == "conversation":
+                    await self._hand_over(goal, FEEDBACK_COMPLETED)
+                    return None
+                return StateMachineResult("succeeded", "no route: no trip")
             self.say("confirm", ctx.commanded)
             await self._hand_over(goal, COMMAND)
             return None
@@ -109,6 +128,9 @@ class TalkingServer:
             ctx.answers.get_nowait()  # stale answers of an earlier question
         chosen: Location | None = None
         for _ in range(3):  # a new 'where is ...' instead of an answer asks again
+            if self.cannot_reach(place):  # no offer it cannot keep
+                await self._hand_over(goal, FEEDBACK_COMPLETED)
+                return
             ctx.awaiting_answer = True
             try:
                 self.say("ask_show_way", place)
@@ -128,6 +150,9 @@ class TalkingServer:
             break
         if chosen is None:
             self.say("declined", place)
+            await self._hand_over(goal, FEEDBACK_COMPLETED)
+            return
+        if chosen is not place and self.cannot_reach(chosen):  # "take me to Y" instead
             await self._hand_over(goal, FEEDBACK_COMPLETED)
             return
         self.say("confirm", chosen)

@@ -64,6 +64,9 @@ class Scenario:
     start: dt.datetime = MORNING
     calendar: list[tuple[str, str, str]] = field(default_factory=list)
     """(place, start, end) calendar events, ISO local times, repeating on weekdays."""
+    places: list[tuple[str, float, float]] = field(default_factory=list)
+    """(name, x m, y m) places added to the database as they are, unchecked (as
+    `cyborg places add --force` keeps them)."""
 
 
 def _greet(handle: ScenarioHandle, states: tuple[str, ...] = ("idle",)) -> bool:
@@ -306,6 +309,47 @@ def script_music_command(handle: ScenarioHandle) -> None:
     handle.wait_transition("succeeded", "idle", 300)
 
 
+OUTSIDE = ("roof garden", 25.0, 15.0)
+"""A place outside the default map's walls: known, but no route leads there."""
+
+
+def script_unreachable(handle: ScenarioHandle) -> None:
+    """A user asks for a place the robot cannot get to: in a conversation (a question,
+    then a command) and from idle (a command); each time it says so and stays."""
+    if not _greet(handle):
+        return
+    handle.run_for(3.0)
+    for text, event in (
+        ("Where is the roof garden?", "navigation_information"),
+        ("Take me to the roof garden", "navigation_command"),
+    ):
+        since, seen = len(handle.utterances), len(handle.transitions)
+        if not say_in(handle, text, ("conversation",), event):
+            return
+        if not handle.wait_said("cannot get there", 15, since=since):
+            return
+        back = transition_after(handle, seen, event="navigation_feedback_completed")
+        if not handle.run_until(back, 15):
+            return
+        handle.run_for(2.0)
+    if not say_in(handle, "thank you, bye", ("conversation",), "succeeded", react=30.0):
+        return
+    since = len(handle.utterances)
+    if say_in(handle, "go to the roof garden", ("idle",), "navigation_command"):
+        handle.wait_said("cannot get there", 15, since=since)
+        handle.wait_state("idle", 15)
+    handle.run_for(5.0)
+
+
+def _never_moved_to(handle: ScenarioHandle) -> bool:
+    return not any(t.to_state == "navigation_moving" for t in handle.transitions)
+
+
+def _never_offered(handle: ScenarioHandle) -> bool:
+    texts = [u.text.lower() for u in handle.utterances]
+    return not any("show you" in t or "at once" in t or "stuck" in t for t in texts)
+
+
 SCENARIOS: dict[str, Scenario] = {
     "A": Scenario(
         "A",
@@ -461,5 +505,25 @@ SCENARIOS: dict[str, Scenario] = {
             ("navigation_moving", "succeeded", "navigation_talking"),
         ],
         [Check("it shows the place", said("cafeteria"))],
+    ),
+    "UNREACHABLE": Scenario(
+        "UNREACHABLE",
+        "a user asks for a place the robot cannot get to: it says so and makes no trip",
+        script_unreachable,
+        [
+            ("idle", "conversation_detected", "conversation"),
+            ("conversation", "navigation_information", "navigation_talking"),
+            ("navigation_talking", "navigation_feedback_completed", "conversation"),
+            ("conversation", "navigation_command", "navigation_talking"),
+            ("navigation_talking", "navigation_feedback_completed", "conversation"),
+            ("idle", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "aborted", "idle"),
+        ],
+        [
+            Check("it says it knows the place but cannot get there", said("cannot get there")),
+            Check("it makes no trip (never in navigation_moving)", _never_moved_to),
+            Check("it neither offers nor confirms a trip", _never_offered),
+        ],
+        places=[OUTSIDE],
     ),
 }

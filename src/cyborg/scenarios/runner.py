@@ -44,12 +44,14 @@ def scenario(name: str) -> Scenario:
 
 
 def prepare_home(home: Path, spec: Scenario) -> None:
-    """The scenario's calendar in a fresh navigation database."""
-    if not spec.calendar:
+    """The scenario's places and calendar in a fresh navigation database."""
+    if not spec.calendar and not spec.places:
         return
     from cyborg.navigation.database import NavigationDatabase
 
     with NavigationDatabase(home / "navigation.db") as db:
+        for name, x, y in spec.places:
+            db.add_location(name, x, y)
         for place, start, end in spec.calendar:
             db.add_event(place, start, end, "weekdays")
 

@@ -1,0 +1,46 @@
+"""Whether the robot can plan a route to a place from where it is now.
+
+Navigation offers to show the way, accepts a command or picks a place for its
+mood only when a route exists on the map the robot drives on: a promise it
+cannot keep ("would you like me to show you?", "yes", "At once.", "I am stuck")
+is worse than saying at once that it cannot get there. The check plans on its
+own copy of the map (the one the system was started with, as the base's), from
+the robot's last reported position, or from where the base starts before the
+first pose arrives.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, OccupancyGrid
+from cyborg.base.reachability import reach_problem
+
+
+@dataclass
+class RouteCheck:
+    grid: OccupancyGrid
+    start: tuple[float, float]
+    """metres: where the robot is assumed to be before it reports a pose"""
+
+    def problem(self, here: tuple[float, float] | None, x: float, y: float) -> str | None:
+        """Why the robot at `here` (None: at its start) cannot get to (x, y) m, or None."""
+        return reach_problem(self.grid, here if here is not None else self.start, x, y)
+
+    @classmethod
+    def from_map_file(
+        cls,
+        path: str | Path,
+        *,
+        resolution: float = DEFAULT_RESOLUTION,
+        inflation: float = DEFAULT_INFLATION,
+    ) -> RouteCheck:
+        """The check on the map at `path`, with the base's grid settings."""
+        from cyborg.base.arnl_map import read_map
+        from cyborg.base.occupancy import grid_from_map
+        from cyborg.base.simulator import start_pose
+
+        amap = read_map(path)
+        x, y, _ = start_pose(amap)
+        return cls(grid_from_map(amap, resolution, inflation), (x, y))
