@@ -19,6 +19,9 @@ import numpy as np
 from cyborg.base.arnl_map import ArnlMap, Cairn, read_map, write_map
 
 DEFAULT_MAP_PATH = Path(__file__).resolve().parent.parent / "data" / "maps" / "glassgarden.map"
+DEFAULT_MAP_SERVER_PATH = DEFAULT_MAP_PATH.with_suffix(".yaml")
+"""The same map as a ROS map_server map (+ .pgm, + .places.yaml), converted from the
+ARNL file by `main` (tests check that the shipped files are that conversion)."""
 START_GOAL = "information desk"
 
 # walls in metres: (x1, y1, x2, y2)
@@ -182,6 +185,10 @@ def main(argv: list[str] | None = None) -> int:
     target.parent.mkdir(parents=True, exist_ok=True)
     write_map(build_glassgarden(), target)
     print(f"wrote {target}")
+    from cyborg.base.map_files import save_map
+
+    for line in save_map(read_map(target), target.with_suffix(".yaml")):
+        print(line)
     return 0
 
 

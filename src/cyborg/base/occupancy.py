@@ -289,6 +289,28 @@ def grid_from_map(
     return OccupancyGrid(resolution, origin, obstacles, forbidden, inflation, footprint)
 
 
+def obstacle_layer(
+    amap: ArnlMap,
+    resolution: float = DEFAULT_RESOLUTION,
+    margin: float = 1.0,
+    bounds_mm: tuple[float, float, float, float] | None = None,
+) -> tuple[tuple[float, float], BoolGrid]:
+    """The origin (m) and physical obstacle cells (points and lines) of `amap`, laid
+    out as `grid_from_map` lays out its grid over the map's bounds (or `bounds_mm`);
+    forbidden objects are not included."""
+    bounds = tuple(v / 1000.0 for v in (bounds_mm or amap.bounds()))
+    origin, rows, cols = _grid_layout(bounds, resolution, margin)
+    if rows * cols > MAX_GRID_CELLS:
+        raise GridTooLargeError(
+            f"{amap.filename}: {rows:,} x {cols:,} cells at {resolution:g} m is more than"
+            f" the limit of {MAX_GRID_CELLS:,}; choose a coarser resolution"
+        )
+    layer = np.zeros((rows, cols), dtype=bool)
+    _mark_points(layer, amap.points / 1000.0, resolution, origin)
+    _mark_segments(layer, amap.lines / 1000.0, resolution, origin)
+    return origin, layer
+
+
 def _grid_layout(
     bounds: tuple[float, ...], resolution: float, margin: float
 ) -> tuple[tuple[float, float], int, int]:

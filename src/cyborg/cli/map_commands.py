@@ -1,6 +1,7 @@
-"""`cyborg map info|render|route`: look at an ARNL map and plan on it.
+"""`cyborg map info|render|route|convert`: look at a map, plan on it, convert it.
 
-FILE is optional everywhere: without it the shipped Glassgarden map is used.
+FILE is an ARNL `.map` or a ROS map_server `.yaml` (with its image); it is
+optional everywhere: without it the shipped Glassgarden map is used.
 Positions on the command line are goal names or `x,y` in millimetres (the map's
 units); waypoints are printed in metres, and `route --json` names the unit in
 every key (`length_m`, `plan_ms`, `waypoints_m`, ...).
@@ -19,8 +20,9 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from cyborg.base.arnl_map import ArnlMap, MapError, read_map
+from cyborg.base.arnl_map import ArnlMap, MapError
 from cyborg.base.default_map import DEFAULT_MAP_PATH
+from cyborg.base.map_files import is_map_server, load_map
 from cyborg.base.occupancy import (
     DEFAULT_INFLATION,
     DEFAULT_RESOLUTION,
@@ -36,7 +38,9 @@ from cyborg.errors import CyborgError
 
 
 def register(subparsers: Any) -> None:
-    parser = subparsers.add_parser("map", help="inspect ARNL maps, render them, plan routes")
+    parser = subparsers.add_parser(
+        "map", help="inspect maps (ARNL .map, map_server .yaml), render, plan routes, convert"
+    )
     sub = parser.add_subparsers(dest="map_command", metavar="SUBCOMMAND", required=True)
 
     info = sub.add_parser("info", help="counts, goals, forbidden zones and bounds of a map")
@@ -101,6 +105,27 @@ def register(subparsers: Any) -> None:
     )
     route.set_defaults(func=cmd_route)
 
+    convert = sub.add_parser(
+        "convert",
+        help="convert between ARNL .map and map_server .yaml (+ .pgm image, + .places.yaml)",
+        description="Convert a map; OUT's suffix chooses the format. A .yaml gets a PGM image"
+        " beside it, and the goals and forbidden areas an image cannot hold go to"
+        " OUT-stem.places.yaml, which is read back with the map.",
+    )
+    convert.add_argument("input", metavar="IN", help="ARNL .map or map_server .yaml")
+    convert.add_argument("output", metavar="OUT", help="the .map or .yaml to write")
+    convert.add_argument(
+        "--resolution",
+        type=_metres(positive=True),
+        default=DEFAULT_RESOLUTION,
+        metavar="M",
+        help="cell size in metres of a map_server image (default %(default)s, the planner's)",
+    )
+    convert.add_argument(
+        "--force", action="store_true", help="replace files that are not earlier maps"
+    )
+    convert.set_defaults(func=cmd_convert)
+
 
 def _footprint(text: str) -> Footprint:
     try:
@@ -124,7 +149,7 @@ class _RoutePositions(argparse.Action):
         option_string: str | None = None,
     ) -> None:
         positions = list(values)
-        if len(positions) == 2 and positions[0].lower().endswith(".map"):
+        if len(positions) == 2 and positions[0].lower().endswith((".map", ".yaml", ".yml")):
             parser.error(
                 f"{positions[0]!r} is a map file: give both FROM and TO after it"
                 f" (only {positions[1]!r} follows)"
@@ -155,11 +180,13 @@ def _metres(positive: bool) -> Callable[[str], float]:
 
 
 def _add_file(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("file", nargs="?", help="ARNL .map file (default: the shipped map)")
+    parser.add_argument(
+        "file", nargs="?", help="ARNL .map or map_server .yaml (default: the shipped map)"
+    )
 
 
 def _load(file: str | None) -> ArnlMap:
-    return read_map(Path(file) if file else DEFAULT_MAP_PATH)
+    return load_map(Path(file) if file else DEFAULT_MAP_PATH)
 
 
 def resolve_position(arnl_map: ArnlMap, text: str) -> tuple[float, float]:
@@ -182,7 +209,7 @@ def map_info(arnl_map: ArnlMap) -> dict[str, Any]:
     min_x, min_y, max_x, max_y = arnl_map.bounds()
     return {
         "file": arnl_map.filename,
-        "format": arnl_map.magic,
+        "format": "map_server" if is_map_server(arnl_map.filename) else arnl_map.magic,
         "points": len(arnl_map.points),
         "lines": len(arnl_map.lines),
         "goals": [
@@ -322,3 +349,63 @@ def _is_position(arnl_map: ArnlMap, text: str) -> bool:
     except CyborgError:
         return False
     return True
+
+
+_EARLIER_MAP = (b"2D-Map", b"P5", b"P2", b"# map_server map", b"# What the image of this map")
+
+
+def _check_convert_target(source: Path, target: Path, force: bool) -> None:
+    """Never write over the input, a folder, a database, or (without --force) a file
+    that is not an earlier map output."""
+    with_head = b""
+    if target.is_file():
+        with target.open("rb") as handle:
+            with_head = handle.read(64)
+    try:
+        same = target.exists() and target.resolve() == source.resolve()
+    except OSError:
+        same = False
+    if same:
+        raise CyborgError(f"{target} is the map being converted: choose another OUT")
+    if target.is_dir():
+        raise CyborgError(f"{target} is a folder; give a file name")
+    if with_head.startswith(b"SQLite format 3"):
+        raise CyborgError(f"{target} is an SQLite database: not overwritten, even with --force")
+    if (
+        target.exists()
+        and not force
+        and with_head.strip()
+        and not with_head.startswith(_EARLIER_MAP)
+    ):
+        raise CyborgError(
+            f"{target} exists and is not an earlier map file: not overwritten (choose another"
+            " OUT, or add --force to replace it)"
+        )
+
+
+def cmd_convert(args: argparse.Namespace) -> int:
+    from cyborg.base.map_files import save_map, wall_agreement
+    from cyborg.base.places_file import places_path
+
+    source, target = Path(args.input), Path(args.output)
+    if target.suffix.lower() not in (".map", ".yaml", ".yml"):
+        raise CyborgError(
+            f"{target}: OUT must end in .map (ARNL) or .yaml (map_server); the suffix"
+            " chooses the format"
+        )
+    outputs = [target]
+    if is_map_server(target):
+        outputs += [target.with_suffix(".pgm"), places_path(target)]
+    for path in outputs:
+        _check_convert_target(source, path, args.force)
+    arnl_map = load_map(source)
+    _print_warnings(arnl_map)
+    for line in save_map(arnl_map, target, args.resolution):
+        print(line)
+    back = load_map(target)  # what a user of OUT will get
+    agree = wall_agreement(arnl_map, back, args.resolution)
+    print(
+        f"walls agree with {source.name} on {agree * 100:.2f} % of {args.resolution:g} m"
+        f" cells; {len(back.goals())} of {len(arnl_map.goals())} goals kept"
+    )
+    return 0

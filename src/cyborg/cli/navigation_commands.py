@@ -71,12 +71,12 @@ def _robot_map(args: argparse.Namespace) -> tuple[Any, Any]:
     robot's start (metres): where the simulated base is docked."""
     from pathlib import Path
 
-    from cyborg.base.arnl_map import read_map
     from cyborg.base.default_map import DEFAULT_MAP_PATH
+    from cyborg.base.map_files import load_map
     from cyborg.base.occupancy import grid_from_map
     from cyborg.base.simulator import start_pose
 
-    amap = read_map(Path(args.map) if args.map else DEFAULT_MAP_PATH)
+    amap = load_map(Path(args.map) if args.map else DEFAULT_MAP_PATH)
     x, y, _ = start_pose(amap)
     return grid_from_map(amap), (x, y)
 
@@ -283,7 +283,8 @@ def _map_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--map",
         metavar="FILE",
-        help="the ARNL .map the robot drives on (default: the shipped map)",
+        help="the map the robot drives on, ARNL .map or map_server .yaml (default: the"
+        " shipped map)",
     )
 
 
@@ -324,8 +325,10 @@ def register(subparsers: Any) -> None:
     p.add_argument("--force", action="store_true", help="also remove its calendar events")
     _common(p)
     p.set_defaults(func=_places_remove)
-    p = psub.add_parser("import-map", help="make places of the goals of an ARNL .map file")
-    p.add_argument("file", metavar="FILE.map")
+    p = psub.add_parser(
+        "import-map", help="make places of the goals of a map (.map, or .yaml with its places file)"
+    )
+    p.add_argument("file", metavar="FILE")
     _common(p, True)
     p.set_defaults(func=_places_import)
 

@@ -30,7 +30,9 @@ from cyborg.errors import CyborgError
 def _node_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
     add_fragment_option(parser)
-    parser.add_argument("--map", metavar="FILE", help="ARNL .map file of the simulated base")
+    parser.add_argument(
+        "--map", metavar="FILE", help="map of the simulated base: ARNL .map or map_server .yaml"
+    )
     parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
 
 
@@ -118,7 +120,9 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     if args.behaviour:
         out += ["--behaviour", str(Path(args.behaviour).resolve())]
     if args.map:
-        out += ["--map", str(Path(args.map).resolve())]
+        from cyborg.base.map_files import checked_map_path
+
+        out += ["--map", str(checked_map_path(args.map))]
     for fragment in args.add:
         out += ["--add", str(fragment.resolve())]
     return out

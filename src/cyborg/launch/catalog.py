@@ -74,10 +74,10 @@ def start_motivator(node: Node, config: SystemConfig) -> Any:
 
 
 def start_base(node: Node, config: SystemConfig) -> Any:
-    from cyborg.base.arnl_map import read_map
+    from cyborg.base.map_files import load_map
     from cyborg.base.simulator import BaseSimulator
 
-    arnl_map = read_map(config.map_path)
+    arnl_map = load_map(config.map_path)
     for warning in arnl_map.warnings:  # skipped far points, a Latin-1 file, counts that differ
         node.log.warning("map %s: %s", config.map_path, warning)
     return BaseSimulator(node, arnl_map, **config.module_options("base"))

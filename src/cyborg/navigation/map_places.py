@@ -43,13 +43,13 @@ def read_map_goals(path: Path | str) -> tuple[list[MapGoal], list[str]]:
     if not path.is_file():
         raise CyborgError(f"map file {path} does not exist")
     try:
-        arnl_map = importlib.import_module("cyborg.base.arnl_map")
+        map_files = importlib.import_module("cyborg.base.map_files")
     except ModuleNotFoundError as exc:
         raise NotAvailableError(
-            "the ARNL map reader (cyborg.base.arnl_map) is not installed"
+            "the map reader (cyborg.base.map_files) is not installed"
         ) from exc
     try:
-        read = arnl_map.read_map(path)
+        read = map_files.load_map(path)  # ARNL .map or map_server .yaml
         goals = list(read.goals())
     except CyborgError:
         raise

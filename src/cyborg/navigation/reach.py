@@ -37,10 +37,10 @@ class RouteCheck:
         inflation: float = DEFAULT_INFLATION,
     ) -> RouteCheck:
         """The check on the map at `path`, with the base's grid settings."""
-        from cyborg.base.arnl_map import read_map
+        from cyborg.base.map_files import load_map
         from cyborg.base.occupancy import grid_from_map
         from cyborg.base.simulator import start_pose
 
-        amap = read_map(path)
+        amap = load_map(path)
         x, y, _ = start_pose(amap)
         return cls(grid_from_map(amap, resolution, inflation), (x, y))

@@ -71,8 +71,8 @@ def make_bridge(
     behaviour_path: str | Path | None = None,
     map_path: str | Path | None = None,
 ) -> Bridge:
-    from cyborg.base.arnl_map import read_map
     from cyborg.base.geometry import map_geometry
+    from cyborg.base.map_files import load_map
     from cyborg.launch.config import default_map_path
 
     modules = _modules(target) if target is not None else []
@@ -90,7 +90,7 @@ def make_bridge(
     if arnl_map is None:
         path = map_path or getattr(config, "map_path", None) or default_map_path()
         try:
-            arnl_map = read_map(path)
+            arnl_map = load_map(path)
         except Exception as exc:  # a broken map must not keep the rest from showing
             node.log.warning("no map for the dashboard: %s", exc)
     if arnl_map is not None:
