@@ -236,3 +236,18 @@ def test_convert_does_not_overwrite_what_is_not_a_map(capsys: Capsys, tmp_path: 
     assert (tmp_path / "notes.pgm").read_text() == "my notes\n"
     err = one_line_error(capsys, "map", "convert", str(DEFAULT_MAP_PATH), str(tmp_path / "x.txt"))
     assert "must end in .map" in err
+
+
+def test_places_commands_take_the_yaml_form(
+    capsys: Capsys, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setenv("CYBORG_HOME", str(tmp_path))
+    yaml_map = str(DEFAULT_MAP_SERVER_PATH)
+    code, out, err = run_cli(capsys, "places", "check", "--map", yaml_map, "--json")
+    assert code == 0, err
+    assert json.loads(out)["unreachable"] == []
+    err = one_line_error(capsys, "places", "add", "wall", "20", "10", "--map", yaml_map)
+    assert "inside a wall" in err
+    code, out, err = run_cli(capsys, "places", "import-map", yaml_map, "--json")
+    assert code == 0, err
+    assert json.loads(out)["goals"] == 9

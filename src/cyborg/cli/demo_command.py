@@ -68,6 +68,12 @@ def register(subparsers: Any) -> None:
         "--force", action="store_true", help="let --log replace a file that is not an earlier log"
     )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    parser.add_argument(
+        "--map",
+        metavar="FILE",
+        help="the map the robot drives on: ARNL .map or map_server .yaml (default: the"
+        " shipped map)",
+    )
     add_plugin_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
     parser.add_argument("--host", help="dashboard address (default 127.0.0.1; with --dashboard)")
@@ -382,6 +388,11 @@ def run_demo(args: argparse.Namespace) -> int:
         raise CyborgError("--host and --port are for the dashboard: add --dashboard")
     if not args.dashboard and getattr(args, "allow_origin", None):
         raise CyborgError("--allow-origin is for the dashboard: add --dashboard")
+    map_path = None
+    if getattr(args, "map", None):
+        from cyborg.base.map_files import checked_map_path
+
+        map_path = checked_map_path(args.map)  # a bad map: one line, before anything starts
     kind = _stdin_kind()
     script = _read_script(args.script) if args.script else None
     if script is None and kind == "file":
@@ -400,6 +411,8 @@ def run_demo(args: argparse.Namespace) -> int:
     with _quiet_logging(view, verbose):
         try:
             config = plugin_config(args, SystemConfig(home=home_dir(), seed=args.seed))
+            if map_path is not None:
+                config.map_path = map_path
             home_lock = HomeLock(config.home)
             if not home_lock.acquire():
                 view.print(shared_home_warning(config.home))

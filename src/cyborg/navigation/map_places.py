@@ -45,9 +45,7 @@ def read_map_goals(path: Path | str) -> tuple[list[MapGoal], list[str]]:
     try:
         map_files = importlib.import_module("cyborg.base.map_files")
     except ModuleNotFoundError as exc:
-        raise NotAvailableError(
-            "the map reader (cyborg.base.map_files) is not installed"
-        ) from exc
+        raise NotAvailableError("the map reader (cyborg.base.map_files) is not installed") from exc
     try:
         read = map_files.load_map(path)  # ARNL .map or map_server .yaml
         goals = list(read.goals())
