@@ -9,6 +9,9 @@ Everything lives under `/rosarnl_node/` (the node should be named `rosarnl_node`
 - topics `amcl_pose` (PoseWithCovarianceStamped, frame `map`), `current_goal`
   (Pose), `arnl_path_state` (String), `battery_status` (Float64, percent);
   subscribed: `goalname` (String, drive to a map goal by its label).
+- `/map` (nav_msgs/OccupancyGrid, latched / transient-local), as map_server
+  publishes it: the map's walls and obstacles (100) and free cells (0) on the
+  planner's grid, once at start.
 
 The robot moves by unicycle kinematics with the Pioneer LX limits at 10 Hz. A step
 that would make the footprint overlap an obstacle is refused (the robot stops and
@@ -24,6 +27,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+import numpy as np
+
 from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
 from cyborg.base.kinematics import (
     BaseLimits,
@@ -37,6 +42,7 @@ from cyborg.base.kinematics import (
 from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
 from cyborg.base.planner import PlanningError, Route, plan_route, segment_clear
 from cyborg.base.wander import Wander
+from cyborg.msgs.base import MessageError
 from cyborg.msgs.geometry_msgs import (
     Pose,
     PoseStamped,
@@ -44,10 +50,12 @@ from cyborg.msgs.geometry_msgs import (
     PoseWithCovarianceStamped,
 )
 from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
+from cyborg.msgs.nav_msgs import FREE, OCCUPIED, MapMetaData, OccupancyGrid
 from cyborg.msgs.std_msgs import Empty, EmptyResponse, Float64, Header, String
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
 
+MAP_TOPIC = "/map"
 PLANNING_PATH = "PLANNING_PATH"
 MOVING_TO_GOAL = "MOVING_TO_GOAL"
 REACHED_GOAL = "REACHED_GOAL"
@@ -147,6 +155,7 @@ class BaseSimulator:
         self._tick_count = 0
         self._timer = node.every(self.dt, self._tick, delay=0.0)
         self._publish_battery()
+        self._map_pub = self._publish_map()
 
     # -- plain data for tools and the dashboard --------------------------------
     @property
@@ -199,6 +208,26 @@ class BaseSimulator:
         goal = self._goal
         if goal is not None and goal.feedback is not None:
             goal.feedback.publish_feedback(MoveBaseFeedback(PoseStamped(msg.header, msg.pose.pose)))
+
+    def map_message(self) -> OccupancyGrid:
+        """The map as map_server would publish it: the grid's physical obstacles."""
+        grid = self.grid
+        rows, cols = grid.shape
+        cells = np.where(grid.obstacles, OCCUPIED, FREE).astype(np.int8)
+        now = self.node.now()
+        info = MapMetaData(
+            now, grid.resolution, cols, rows, Pose.from_xy_yaw(grid.origin[0], grid.origin[1])
+        )
+        return OccupancyGrid(Header(0, now, "map"), info, tuple(cells.ravel().tolist()))
+
+    def _publish_map(self) -> Any:
+        try:
+            publisher = self.node.publisher(MAP_TOPIC, OccupancyGrid, latch=True)
+        except MessageError as exc:  # ROS 1 without python3-nav-msgs
+            self.node.log.warning("no %s: %s", MAP_TOPIC, exc)
+            return None
+        publisher.publish(self.map_message())
+        return publisher
 
     def _publish_battery(self) -> None:
         self._battery_pub.publish(Float64(round(self.battery, 2)))

@@ -20,7 +20,14 @@ from pathlib import Path
 
 from cyborg.ros1build.genmsgs import PACKAGE, default_root
 
-MESSAGE_PACKAGES = ("std_msgs", "actionlib_msgs", "geometry_msgs", "move_base_msgs", "std_srvs")
+MESSAGE_PACKAGES = (
+    "std_msgs",
+    "actionlib_msgs",
+    "geometry_msgs",
+    "move_base_msgs",
+    "nav_msgs",
+    "std_srvs",
+)
 
 _PACKAGE_XML = """<?xml version="1.0"?>
 <package format="2">

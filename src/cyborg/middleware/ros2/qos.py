@@ -29,6 +29,7 @@ LATCHED_TOPICS = frozenset(
         "/rosarnl_node/current_goal",
         "/rosarnl_node/arnl_path_state",
         "/rosarnl_node/battery_status",
+        "/map",
     }
 )
 """Topics whose publishers latch: subscribers must ask for TRANSIENT_LOCAL to get the last
