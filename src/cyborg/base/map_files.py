@@ -9,7 +9,8 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cyborg.base.arnl_map import ArnlMap, MapError, read_map, write_map
+from cyborg.base import arnl_map as _arnl
+from cyborg.base.arnl_map import ArnlMap, MapError, write_map
 from cyborg.base.occupancy import DEFAULT_RESOLUTION
 
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -26,7 +27,7 @@ def load_map(path: str | Path) -> ArnlMap:
         from cyborg.base.map_server import read_map_server
 
         return read_map_server(path)
-    return read_map(path)
+    return _arnl.read_map(path)  # looked up on its module, so it can be stood in for
 
 
 def wall_agreement(a: ArnlMap, b: ArnlMap, resolution: float = DEFAULT_RESOLUTION) -> float:
