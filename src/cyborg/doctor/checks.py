@@ -20,7 +20,7 @@ from pathlib import Path
 ROS1_PACKAGES = (
     "python3-rospy python3-actionlib python3-rosmaster python3-genpy python3-genmsg "
     "ros-std-msgs ros-actionlib-msgs python3-roslaunch python3-rostopic python3-rosmsg "
-    "python3-move-base-msgs python3-geometry-msgs python3-std-srvs"
+    "python3-move-base-msgs python3-geometry-msgs python3-nav-msgs python3-std-srvs"
 )
 """What `.ci/run` installs for ROS 1 (docs/ros.md)."""
 DEBIAN_PYTHON = "/usr/bin/python3"
