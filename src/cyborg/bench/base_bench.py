@@ -78,8 +78,33 @@ def bench_map_load(quick: bool) -> list[Figure]:
             statistics.median(times),
             "ms",
             f"{len(text) / 1e6:.1f} MB of text",
-        )
+        ),
+        _map_server_load(quick),
     ]
+
+
+def _map_server_load(quick: bool) -> Figure:
+    """A 100 x 50 m building as a map_server map at 0.05 m (YAML + PGM), read back."""
+    import tempfile
+    from pathlib import Path
+
+    from cyborg.base.map_files import load_map, save_map
+
+    with tempfile.TemporaryDirectory(prefix="cyborg-bench-") as tmp:
+        path = Path(tmp) / "office.yaml"
+        save_map(office_block(), path, 0.05)
+        times = []
+        for _ in range(2 if quick else 5):
+            began = time.perf_counter()
+            loaded = load_map(path)
+            times.append((time.perf_counter() - began) * 1000)
+        size = path.with_suffix(".pgm").stat().st_size
+    return Figure(
+        "map.load_map_server_ms",
+        statistics.median(times),
+        "ms",
+        f"{size / 1e6:.1f} MB PGM at 0.05 m, {len(loaded.points):,} occupied cells",
+    )
 
 
 @benchmark("base")
