@@ -211,6 +211,11 @@ def test_bad_yaml_or_image_is_one_line_naming_the_file(
     assert expected in err
 
 
+def test_the_image_instead_of_its_yaml_says_so(capsys: Capsys, tmp_path: Path) -> None:
+    err = one_line_error(capsys, "map", "info", str(room(tmp_path)))
+    assert "room.pgm: is an image" in err and ".yaml" in err
+
+
 def test_a_broken_image_is_one_line_naming_the_image(capsys: Capsys, tmp_path: Path) -> None:
     (tmp_path / "room.pgm").write_bytes(b"P5\n40 30\n255\n" + b"\x00" * 10)  # truncated
     err = one_line_error(

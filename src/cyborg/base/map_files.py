@@ -27,6 +27,8 @@ def load_map(path: str | Path) -> ArnlMap:
         from cyborg.base.map_server import read_map_server
 
         return read_map_server(path)
+    if Path(path).suffix.lower() in (".pgm", ".png"):
+        raise MapError("is an image: a map_server map is the .yaml file that names it", str(path))
     return _arnl.read_map(path)  # looked up on its module, so it can be stood in for
 
 
