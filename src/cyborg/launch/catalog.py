@@ -74,10 +74,10 @@ def start_motivator(node: Node, config: SystemConfig) -> Any:
 
 
 def start_base(node: Node, config: SystemConfig) -> Any:
-    from cyborg.base.arnl_map import read_map
+    from cyborg.base.map_files import load_map
     from cyborg.base.simulator import BaseSimulator
 
-    arnl_map = read_map(config.map_path)
+    arnl_map = load_map(config.map_path)
     for warning in arnl_map.warnings:  # skipped far points, a Latin-1 file, counts that differ
         node.log.warning("map %s: %s", config.map_path, warning)
     return BaseSimulator(node, arnl_map, **config.module_options("base"))
@@ -88,6 +88,11 @@ def start_navigation(node: Node, config: SystemConfig) -> Any:
 
     options = config.module_options("navigation")
     options.setdefault("db_timeout", RUNNING_DB_TIMEOUT)
+    options.setdefault("map_path", config.map_path)
+    base = config.module_options("base")  # plan on the grid the base drives on
+    options.setdefault(
+        "map_options", {k: base[k] for k in ("resolution", "inflation") if k in base}
+    )
     return start(node, options.pop("db", config.home / "navigation.db"), **options)
 
 
