@@ -27,10 +27,16 @@ def behaviour_to_dot(
     behaviour: Behaviour,
     active: Set[str] = frozenset(),
     last_transition: tuple[str, str, str] | None = None,
+    *,
+    compact: bool = False,
 ) -> str:
     """The dot text of `behaviour`; `active` states are highlighted, and the edge of
-    `last_transition` (source state, event, target state) drawn in red."""
-    return _DotBuilder(behaviour, active, last_transition).build()
+    `last_transition` (source state, event, target state) drawn in red.
+
+    `compact` (the dashboard's view) labels a leaf with its name only, packs the layout and
+    writes edge labels larger, so the whole graph stays readable on one screen: the page
+    shows a state's action server and resources when it is clicked."""
+    return _DotBuilder(behaviour, active, last_transition, compact).build()
 
 
 def cluster_name(state: str) -> str:
@@ -43,15 +49,20 @@ class _DotBuilder:
         behaviour: Behaviour,
         active: Set[str],
         last_transition: tuple[str, str, str] | None,
+        compact: bool = False,
     ) -> None:
         self.b = behaviour
         self.active = active
         self.last = last_transition
+        self.compact = compact
+        graph_attr = {"compound": "true", "rankdir": "LR", "fontname": "Helvetica"}
+        if compact:
+            graph_attr.update(nodesep="0.05", ranksep="0.2")
         self.graph = graphviz.Digraph(
             "behaviour",
-            graph_attr={"compound": "true", "rankdir": "LR", "fontname": "Helvetica"},
+            graph_attr=graph_attr,
             node_attr={"shape": "box", "style": "rounded", "fontname": "Helvetica"},
-            edge_attr={"fontname": "Helvetica", "fontsize": "10"},
+            edge_attr={"fontname": "Helvetica", "fontsize": "12" if compact else "10"},
         )
 
     def build(self) -> str:
@@ -74,7 +85,8 @@ class _DotBuilder:
             if state.name in self.active:
                 attrs.update(fillcolor=ACTIVE_FILL, penwidth="2")
                 style += ",filled"
-            graph.node(state.name, label=self._leaf_label(state), style=style, **attrs)
+            label = state.name if self.compact else self._leaf_label(state)
+            graph.node(state.name, label=label, style=style, **attrs)
             return
         with graph.subgraph(name=cluster_name(state.name)) as cluster:
             styles = ["rounded"]

@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import logging
 import math
+import time
 from collections import deque
 from collections.abc import Callable
 from typing import Any
@@ -29,25 +30,32 @@ from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import Bool, String
 from cyborg.node.api import MessageInfo, Node, Publisher
 from cyborg.tools import graph_view
+from cyborg.tools.clock_control import ClockControl
 from cyborg.tools.commands import (
     Command,
+    CommandError,
     SendEvent,
     SendSpeech,
     SetEmotion,
     SetPad,
+    SteerClock,
     SwitchEmotions,
     parse_command,
 )
 from cyborg.tools.route import RouteProvider, RouteTracker
+from cyborg.tools.state_stats import StateStats, describe
 
 DECISION_TOPIC = "/cyborg_motivator/decision"
 SPOKEN_TOPIC = "/cyborg_text_to_speech/spoken"
+CUT_TOPIC = "/cyborg_text_to_speech/cut"
 POSE_TOPIC = "/rosarnl_node/amcl_pose"
 GOAL_TOPIC = "/rosarnl_node/current_goal"
 PATH_STATE_TOPIC = "/rosarnl_node/arnl_path_state"
 OUTCOMES = frozenset({"succeeded", "aborted"})
 TRAIL_STEP_M = 0.15
 """A trail point is kept each time the robot has moved this far."""
+CLOCK_EVERY_S = 0.25
+"""Real seconds between two clock updates to viewers (the simulated clock on screen)."""
 
 Item = tuple[str, Any]
 Listener = Callable[[list[Item]], None]
@@ -89,9 +97,16 @@ class Bridge:
         self.emotions_enabled: bool | None = None
         self.pad_history: deque[list[Any]] = deque(maxlen=history)
         self.transitions: deque[dict[str, Any]] = deque(maxlen=log_size)
-        self.decisions: deque[dict[str, Any]] = deque(maxlen=50)
+        self.decisions: deque[dict[str, Any]] = deque(maxlen=200)
         self.utterances: deque[dict[str, Any]] = deque(maxlen=log_size)
         self.log: deque[dict[str, Any]] = deque(maxlen=log_size)
+        self.last_choice: dict[str, Any] | None = None
+        """The newest decision that chose something: shown pinned above the stream."""
+        self._utterance_ids = 0
+        self.stats = StateStats(behaviour)
+        self.states_info = describe(behaviour) if behaviour is not None else {}
+        self.clock = ClockControl(node.loop)
+        self._clock_sent = 0.0
         self.pose: dict[str, float] | None = None
         self.goal: dict[str, float] | None = None
         self.path_state = ""
@@ -101,7 +116,9 @@ class Bridge:
         self.graph: dict[str, Any] = {"svg": "", "error": behaviour_error}
         if behaviour is not None and not behaviour_error:
             try:
-                self.graph["svg"] = graph_view.render_svg(graph_view.behaviour_to_dot(behaviour))
+                self.graph["svg"] = graph_view.render_svg(
+                    graph_view.behaviour_to_dot(behaviour, compact=True)
+                )
             except graph_view.GraphUnavailable as exc:
                 self.graph["error"] = str(exc)
         self._pubs: dict[str, Publisher[Any]] = {
@@ -122,10 +139,12 @@ class Bridge:
             node.subscribe(DECISION_TOPIC, String, self._on_decision),
             node.subscribe(topics.TEXT_TO_SPEECH, String, self._on_say),
             node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
+            node.subscribe(CUT_TOPIC, String, self._on_cut),
             node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose),
             node.subscribe(GOAL_TOPIC, Pose, self._on_goal),
             node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state),
         ]
+        self._clock_timer = node.every(1.0, self._tick)
 
     # -- viewers -------------------------------------------------------------
     def add_listener(self, listener: Listener) -> None:
@@ -135,10 +154,17 @@ class Bridge:
         if listener in self._listeners:
             self._listeners.remove(listener)
 
+    def now(self) -> float:
+        return self.node.now()
+
     def snapshot(self) -> dict[str, Any]:
         """Everything, JSON-ready: what a viewer needs when it (re)connects."""
         return {
             "now": self.node.now(),
+            "clock": self.clock.status(self.node.now()),
+            "states": self.states_info,
+            "state_stats": self.stats.snapshot(),
+            "last_choice": self.last_choice,
             "state": self.state,
             "highlight": self._highlight(),
             "graph": self.graph,
@@ -174,8 +200,9 @@ class Bridge:
             except Exception:
                 self.node.log.exception("bridge listener failed")
 
-    def _log(self, kind: str, text: str) -> Item:
-        entry = {"t": self.node.now(), "kind": kind, "text": text}
+    def _log(self, kind: str, text: str, node: str = "", level: str = "info") -> Item:
+        """A log line; `node` (who sent it) and `level` are what the page filters on."""
+        entry = {"t": self.node.now(), "kind": kind, "text": text, "node": node, "level": level}
         self.log.append(entry)
         return ("log", entry)
 
@@ -189,10 +216,37 @@ class Bridge:
         """Check and carry out one JSON command; returns what was done, raises CommandError."""
         names = tuple(["neutral", *self.emotions]) if self.emotions else ()
         cmd = parse_command(data, names)
+        if isinstance(cmd, SteerClock):
+            try:
+                done = self._steer(cmd)
+            except ValueError as exc:
+                raise CommandError(str(exc)) from None
+            self.node.log.info("operator: %s", done)
+            self._emit(self._log("command", done, self.node.name), self._clock_item())
+            return done
         done = self._execute(cmd)
         self.node.log.info("operator: %s", done)
-        self._emit(self._log("command", done))
+        self._emit(self._log("command", done, self.node.name))
         return done
+
+    def _steer(self, cmd: SteerClock) -> str:
+        if cmd.action == "pause":
+            return self.clock.pause()
+        if cmd.action == "resume":
+            return self.clock.resume()
+        if cmd.action == "step":
+            assert cmd.value is not None
+            return self.clock.step(cmd.value)
+        return self.clock.set_speed(cmd.value)
+
+    def _clock_item(self) -> Item:
+        self._clock_sent = time.monotonic()
+        return ("clock", self.clock.status(self.node.now()))
+
+    def _tick(self) -> None:
+        """The simulated clock for viewers, at most every CLOCK_EVERY_S real seconds."""
+        if self._listeners and time.monotonic() - self._clock_sent >= CLOCK_EVERY_S:
+            self._emit(self._clock_item())
 
     def _execute(self, cmd: Command) -> str:
         if isinstance(cmd, SendEvent):
@@ -253,11 +307,14 @@ class Bridge:
         )
         if msg.event == "aborted" and msg.note:
             text += f": {msg.note}"
+        level = "warning" if msg.event == "aborted" else "info"
+        changed = self.stats.on_transition(msg.stamp, msg.event, msg.from_states, msg.to_states)
         self._emit(
             ("state", self.state),
             ("highlight", self._highlight()),
             ("transition", entry),
-            self._log("transition", text),
+            ("state_stats", changed),
+            self._log("transition", text, msg.sender, level),
         )
 
     def _valid_events(self, leaves: Any) -> list[str]:
@@ -272,10 +329,11 @@ class Bridge:
 
     def _on_dropped(self, msg: Transition, info: MessageInfo) -> None:
         """The controller dropped an event: the reason, in the log every viewer shows."""
-        self._emit(self._log("dropped", f"dropped: {msg.note[:200]}  (from {msg.sender})"))
+        text = f"dropped: {msg.note[:200]}  (from {msg.sender})"
+        self._emit(self._log("dropped", text, msg.sender, "warning"))
 
     def _on_event(self, msg: String, info: MessageInfo) -> None:
-        self._emit(self._log("event", f"{msg.data[:80]}  from {info.sender}"))
+        self._emit(self._log("event", f"{msg.data[:80]}  from {info.sender}", info.sender))
 
     # -- emotion -------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, _info: MessageInfo) -> None:
@@ -294,7 +352,9 @@ class Bridge:
         if msg.from_emotional_state != msg.to_emotional_state:
             items.append(
                 self._log(
-                    "emotion", f"{msg.from_emotional_state or '?'} -> {msg.to_emotional_state}"
+                    "emotion",
+                    f"{msg.from_emotional_state or '?'} -> {msg.to_emotional_state}",
+                    _info.sender,
                 )
             )
         self._emit(*items)
@@ -314,22 +374,44 @@ class Bridge:
             self.node.log.warning("ignored a decision from %s that is not an object", info.sender)
             return
         self.decisions.append(decision)
+        if decision.get("chosen"):
+            self.last_choice = decision
         self._emit(("decision", decision))
 
     # -- speech --------------------------------------------------------------
-    def _utterance(self, kind: str, text: str) -> None:
-        entry = {"t": self.node.now(), "kind": kind, "text": text}
+    def _utterance(self, kind: str, text: str, status: str) -> None:
+        self._utterance_ids += 1
+        entry = {
+            "t": self.node.now(),
+            "kind": kind,
+            "text": text,
+            "id": self._utterance_ids,
+            "status": status,
+        }
         self.utterances.append(entry)
         self._emit(("utterance", entry))
 
+    def _settle(self, text: str, status: str) -> None:
+        """A line the robot was told to say has been spoken or cut off: the same entry
+        changes its label (`utterance_status`), so nothing is shown twice."""
+        for entry in reversed(self.utterances):
+            if entry["kind"] == "say" and entry["status"] == "said" and entry["text"] == text:
+                entry["status"] = status
+                self._emit(("utterance_status", {"id": entry["id"], "status": status}))
+                return
+        self._utterance("spoken" if status == "spoken" else "say", text, status)
+
     def _on_say(self, msg: String, _info: MessageInfo) -> None:
-        self._utterance("say", msg.data)
+        self._utterance("say", msg.data, "said")
 
     def _on_spoken(self, msg: String, _info: MessageInfo) -> None:
-        self._utterance("spoken", msg.data)
+        self._settle(msg.data, "spoken")
+
+    def _on_cut(self, msg: String, _info: MessageInfo) -> None:
+        self._settle(msg.data, "cut off")
 
     def _on_heard(self, msg: String, _info: MessageInfo) -> None:
-        self._utterance("heard", msg.data)
+        self._utterance("heard", msg.data, "heard")
 
     # -- base ----------------------------------------------------------------
     def _on_pose(self, msg: PoseWithCovarianceStamped, _info: MessageInfo) -> None:
@@ -358,9 +440,10 @@ class Bridge:
     def _on_path_state(self, msg: String, _info: MessageInfo) -> None:
         self.path_state = msg.data
         self._routes.on_path_state(msg.data)
-        self._emit(("path_state", msg.data), self._log("base", msg.data))
+        self._emit(("path_state", msg.data), self._log("base", msg.data, _info.sender))
 
     def close(self) -> None:
+        self._clock_timer.cancel()
         for sub in self._subs:
             sub.close()
         for pub in self._pubs.values():

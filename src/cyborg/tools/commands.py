@@ -49,7 +49,40 @@ class SwitchEmotions:
     on: bool
 
 
-Command = SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions
+@dataclass(frozen=True, slots=True)
+class SteerClock:
+    """pause, resume, step (`value` simulated seconds) or speed (`value`x, None: flat out)."""
+
+    action: str
+    value: float | None = None
+
+
+Command = SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions | SteerClock
+MAX_STEP_S = 3600.0
+MAX_SPEED = 1000.0
+
+
+def _positive(data: dict[str, Any], key: str, limit: float) -> float:
+    value = data.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise CommandError(f"'{key}' must be a number above 0 and at most {limit:g}")
+    number = float(value)
+    if not math.isfinite(number) or not 0 < number <= limit:
+        raise CommandError(f"'{key}' must be a number above 0 and at most {limit:g}, got {value}")
+    return number
+
+
+def _clock(data: dict[str, Any]) -> SteerClock:
+    action = data.get("action")
+    if action in ("pause", "resume"):
+        return SteerClock(str(action))
+    if action == "step":
+        return SteerClock("step", _positive(data, "seconds", MAX_STEP_S))
+    if action == "speed":
+        if data.get("speed") is None:
+            return SteerClock("speed", None)
+        return SteerClock("speed", _positive(data, "speed", MAX_SPEED))
+    raise CommandError(f"unknown clock action {action!r:.30}; use pause, resume, step or speed")
 
 
 def _unit(data: dict[str, Any], key: str) -> float:
@@ -100,11 +133,13 @@ def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
         return SetEmotion(name)
     if kind == "pad":
         return SetPad(_unit(data, "pleasure"), _unit(data, "arousal"), _unit(data, "dominance"))
+    if kind == "clock":
+        return _clock(data)
     if kind == "emotions":
         on = data.get("on")
         if not isinstance(on, bool):
             raise CommandError("'on' must be true or false")
         return SwitchEmotions(on)
     raise CommandError(
-        f"unknown command {kind!r:.40}; use event, stop, speech, emotion, pad or emotions"
+        f"unknown command {kind!r:.40}; use event, stop, speech, emotion, pad, emotions or clock"
     )

@@ -3,7 +3,8 @@
 asyncio asks its selector to wait until the next timer is due; this loop's
 selector polls the real file descriptors and then, instead of sleeping, moves
 virtual time forward by the wait (or by `rate` times the real time waited when
-the simulation is paced). Everything else is stock asyncio, so ordering is
+the simulation is paced; not at all while paused, except for a granted step).
+Everything else is stock asyncio, so ordering is
 FIFO per loop iteration and a run is deterministic for the same inputs.
 """
 
@@ -42,6 +43,8 @@ class _VirtualSelector(selectors.BaseSelector):
         loop = self._loop
         if timeout is not None and timeout <= 0:
             return self._real.select(0)
+        if loop.paused:
+            return self._select_paused(timeout)
         rate = loop.rate
         if rate is None:  # as fast as the CPU allows
             events = self._real.select(0)
@@ -56,6 +59,20 @@ class _VirtualSelector(selectors.BaseSelector):
         loop.advance(waited if timeout is None else min(waited, timeout) if events else timeout)
         return events
 
+    def _select_paused(self, timeout: float | None) -> list[tuple[selectors.SelectorKey, int]]:
+        """Held: time moves only by what `step` granted, flat out; otherwise wait for I/O
+        (a command to resume comes in on a socket)."""
+        loop = self._loop
+        if loop.step_left <= 0:
+            return self._real.select(None)
+        events = self._real.select(0)
+        if events:
+            return events
+        moved = loop.step_left if timeout is None else min(timeout, loop.step_left)
+        loop.step_left -= moved
+        loop.advance(moved)
+        return events
+
 
 class VirtualTimeLoop(asyncio.SelectorEventLoop):
     """`time()` is virtual; `rate` None runs flat out, a number paces it to wall time."""
@@ -63,6 +80,10 @@ class VirtualTimeLoop(asyncio.SelectorEventLoop):
     def __init__(self, rate: float | None = None, start: float = 0.0) -> None:
         self._now = start
         self.rate = rate
+        self.paused = False
+        """Held by an operator (the dashboard's pause): time stands still but I/O is served."""
+        self.step_left = 0.0
+        """While paused: simulated seconds still to run (the dashboard's step)."""
         super().__init__(_VirtualSelector(self))
 
     def time(self) -> float:

@@ -17,7 +17,7 @@ from typing import Any
 
 from cyborg.tools.bridge import Bridge, Item
 
-LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state"})
+LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state", "clock"})
 MAX_BATCH = 2000
 """Past this many pending items a client is sent a fresh snapshot instead."""
 
@@ -79,7 +79,7 @@ class ClientSession:
                 message = {
                     "type": "delta",
                     "seq": self.seq,
-                    "now": self.hub.bridge.node.now(),
+                    "now": self.hub.bridge.now(),
                     "items": [[k, d] for k, d in batch],
                 }
             else:

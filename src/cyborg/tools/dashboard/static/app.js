@@ -1,4 +1,6 @@
 // The cyborg dashboard: one websocket, a snapshot then deltas, drawn as SVG. No build step.
+// The same page serves `cyborg replay`: then the snapshot carries `replay` and every move of
+// the time slider asks the server for the snapshot of that moment.
 "use strict";
 
 const SVGNS = "http://www.w3.org/2000/svg";
@@ -7,7 +9,9 @@ const TOKEN = params.get("token");
 // the websocket's secret, written into the page by the server: another site's page cannot read it
 const SECRET = (document.querySelector('meta[name="cyborg-secret"]') || {}).content || "";
 const ACK = params.get("ack") === "1"; // the latency benchmark asks the page to confirm
-const MAX_LOG = 300, MAX_PAD = 2000, PLOT_SAMPLES = 600, MAX_DECISIONS = 20;
+const MAX_LOG = 300, MAX_PAD = 2000, PLOT_SAMPLES = 600, MAX_DECISIONS = 200;
+const LEVELS = { info: 0, warning: 1, error: 2 };
+const KIND_ORDER = ["transition", "event", "command", "emotion", "base", "dropped"];
 
 let S = null;            // the model: the last snapshot with every delta applied
 let ws = null;
@@ -16,6 +20,8 @@ let dirty = new Set();
 let frameQueued = false;
 let pendingAcks = [];
 let graphLoaded = "";
+let selected = "";       // the state whose details are open
+const logFilter = { hidden: new Set(), node: "", level: "info" };
 
 const $ = (id) => document.getElementById(id);
 
@@ -32,6 +38,15 @@ function clock(t) {
   const d = new Date(t * 1000);
   return d.toTimeString().slice(0, 8);
 }
+function duration(s) {
+  if (s == null || !isFinite(s)) return "–";
+  s = Math.max(0, s);
+  if (s < 60) return s.toFixed(1) + " s";
+  const m = Math.floor(s / 60);
+  return m < 60 ? `${m} min ${Math.round(s % 60)} s` : `${Math.floor(m / 60)} h ${m % 60} min`;
+}
+function now() { return S ? (S.now ?? (S.clock && S.clock.now) ?? 0) : 0; }
+function replaying() { return !!(S && S.replay); }
 
 // -- connection ---------------------------------------------------------------
 function wsUrl() {
@@ -45,6 +60,16 @@ function setStatus(kind, text) {
   const s = $("status");
   s.className = "status " + kind;
   s.textContent = text;
+  // without a connection nothing the page shows is current and no control would reach the robot
+  const offline = kind === "lost" || kind === "connecting";
+  document.body.classList.toggle("offline", offline);
+  syncControls();
+}
+
+function syncControls() {
+  const off = document.body.classList.contains("offline") || replaying();
+  document.querySelectorAll(".control, .control button, .control select, #valid-events button")
+    .forEach((c) => { if ("disabled" in c) c.disabled = off; });
 }
 
 function connect() {
@@ -82,13 +107,14 @@ function showReply(ok, text) {
 function onMessage(msg) {
   if (msg.type === "snapshot") {
     S = msg.data;
-    graphLoaded = "";
-    ["header", "graph", "highlight", "pad", "space", "map", "decisions", "log", "utterances", "controls"]
+    ["header", "graph", "highlight", "stats", "pad", "space", "map", "decisions", "log", "utterances", "controls", "clock", "replay"]
       .forEach((k) => dirty.add(k));
+    seekInFlight = false;
   } else if (msg.type === "delta" && S) {
+    if (msg.now != null) { S.now = msg.now; dirty.add("clock"); }
     for (const [kind, data] of msg.items) apply(kind, data, msg.seq);
   } else if (msg.type === "reply") {
-    showReply(msg.ok, msg.ok ? msg.done : msg.error);
+    if (msg.ok === false || !replaying()) showReply(msg.ok, msg.ok ? msg.done : msg.error);
     return;
   }
   schedule();
@@ -102,12 +128,21 @@ function apply(kind, data, seq) {
       if (ACK) pendingAcks.push({ seq: seq, state: data.current }); break;
     case "highlight": S.highlight = data; dirty.add("highlight"); break;
     case "transition": push(S.transitions, data, MAX_LOG); break;
+    case "state_stats": S.state_stats = Object.assign(S.state_stats || {}, data); dirty.add("stats"); break;
     case "log": push(S.log, data, MAX_LOG); dirty.add("log"); break;
     case "emotion": S.emotion = data; dirty.add("header"); dirty.add("space"); break;
     case "pad": push(S.pad_history, data, MAX_PAD); dirty.add("pad"); dirty.add("space"); break;
     case "emotions_enabled": S.emotions_enabled = data; dirty.add("header"); break;
-    case "decision": push(S.decisions, data, MAX_DECISIONS); dirty.add("decisions"); break;
+    case "decision": push(S.decisions, data, MAX_DECISIONS);
+      if (data && data.chosen) S.last_choice = data;
+      dirty.add("decisions"); break;
     case "utterance": push(S.utterances, data, MAX_LOG); dirty.add("utterances"); break;
+    case "utterance_status": {
+      const u = S.utterances.find((e) => e.id === data.id);
+      if (u) u.status = data.status;
+      dirty.add("utterances"); break;
+    }
+    case "clock": S.clock = data; S.now = data.now; dirty.add("clock"); break;
     case "pose": S.pose = data; dirty.add("robot"); break;
     case "trail": push(S.trail, data, 2000); dirty.add("trail"); break;
     case "route": S.route = data; dirty.add("route"); break;
@@ -128,8 +163,11 @@ function render() {
   const d = dirty; dirty = new Set();
   try {
     if (d.has("header")) renderHeader();
+    if (d.has("clock") || d.has("header")) renderClock();
+    if (d.has("replay")) renderReplay();
     if (d.has("graph")) renderGraph();
-    if (d.has("graph") || d.has("highlight")) renderHighlight();
+    if (d.has("graph") || d.has("highlight") || d.has("stats")) renderHighlight();
+    if (selected && (d.has("graph") || d.has("stats") || d.has("clock") || d.has("highlight"))) renderDetails();
     if (d.has("controls")) renderControls();
     if (d.has("pad")) renderPadPlot();
     if (d.has("space")) renderPadSpace();
@@ -138,8 +176,8 @@ function render() {
     if (d.has("map") || d.has("route") || d.has("trail")) renderRoute();
     if (d.has("map") || d.has("robot")) renderRobot();
     if (d.has("decisions")) renderDecisions();
-    if (d.has("log")) renderLog($("event-log"), S.log);
-    if (d.has("utterances")) renderLog($("utterances"), S.utterances);
+    if (d.has("log")) renderEventLog();
+    if (d.has("utterances")) renderUtterances();
   } catch (err) {
     console.error(err);
     showReply(false, "display error: " + err.message);
@@ -150,7 +188,7 @@ function render() {
   pendingAcks = [];
 }
 
-// -- header and controls ------------------------------------------------------
+// -- header, clock and controls -------------------------------------------------
 function renderHeader() {
   $("previous-state").textContent = S.state.previous || "–";
   $("last-event").textContent = S.state.event || "–";
@@ -160,6 +198,28 @@ function renderHeader() {
   $("current-pad").textContent = `(${fmt(pad[0])}, ${fmt(pad[1])}, ${fmt(pad[2])})`;
   $("emotions-enabled").textContent = S.emotions_enabled == null ? "?" : (S.emotions_enabled ? "on" : "off");
   $("path-state").textContent = S.path_state || "";
+}
+
+function renderClock() {
+  const c = S.clock || {};
+  const t = now();
+  let text = t ? clock(t) : "–";
+  if (!replaying() && c.controllable) {
+    text += c.paused ? (c.step_left > 0 ? "  stepping" : "  paused") : "  " + (c.speed == null ? "max" : c.speed + "x");
+  }
+  $("sim-clock").textContent = text;
+  const box = $("clock-controls");
+  box.hidden = replaying() || !c.controllable;
+  if (!box.hidden) {
+    $("clock-pause").textContent = c.paused ? "Resume" : "Pause";
+    $("clock-pause").dataset.paused = c.paused ? "1" : "0";
+    const speed = c.speed == null ? "max" : String(c.speed);
+    const sel = $("clock-speed");
+    if (![...sel.options].some((o) => o.value === speed)) {
+      const o = document.createElement("option"); o.value = speed; o.textContent = speed + "x"; sel.append(o);
+    }
+    if (document.activeElement !== sel) sel.value = speed;
+  }
 }
 
 function renderControls() {
@@ -178,6 +238,7 @@ function renderControls() {
     b.onclick = () => send({ cmd: "event", name: e });
     return b;
   }));
+  syncControls();
 }
 
 function wireControls() {
@@ -190,10 +251,91 @@ function wireControls() {
   };
   $("emotions-on").onclick = () => send({ cmd: "emotions", on: true });
   $("emotions-off").onclick = () => send({ cmd: "emotions", on: false });
+  $("stop-button").onclick = () => send({ cmd: "stop" });
+  $("clock-pause").onclick = () => send({ cmd: "clock", action: $("clock-pause").dataset.paused === "1" ? "resume" : "pause" });
+  $("clock-step").onclick = () => send({ cmd: "clock", action: "step", seconds: Number($("clock-step-size").value) });
+  $("clock-speed").onchange = () => {
+    const v = $("clock-speed").value;
+    send({ cmd: "clock", action: "speed", speed: v === "max" ? null : Number(v) });
+  };
   $("download-svg").href = "graph.svg" + (TOKEN ? "?token=" + encodeURIComponent(TOKEN) : "");
+  $("log-node").onchange = () => { logFilter.node = $("log-node").value; renderEventLog(); };
+  $("log-level").onchange = () => { logFilter.level = $("log-level").value; renderEventLog(); };
+  wireGraph();
+  wireReplay();
+  const sizes = () => {
+    const h = document.querySelector("header").offsetHeight;
+    const bar = $("replay-bar");
+    document.documentElement.style.setProperty("--header", h + "px");
+    document.documentElement.style.setProperty("--top", (h + (bar.hidden ? 0 : bar.offsetHeight)) + "px");
+  };
+  window.addEventListener("resize", sizes);
+  sizes();
+  window.layoutSizes = sizes;
 }
 
-// -- behaviour graph ----------------------------------------------------------
+// -- behaviour graph: zoom, pan, fit, status colours, details -------------------
+let base = null;     // the graph's own viewBox
+let view = null;     // what is shown now
+let drag = null;
+
+function svgOf() { return $("graph").querySelector("svg"); }
+
+function setView(v) {
+  view = v;
+  const svg = svgOf();
+  if (svg) svg.setAttribute("viewBox", `${v.x} ${v.y} ${v.w} ${v.h}`);
+}
+
+function fit() { if (base) setView({ ...base }); }
+
+function zoom(factor, cx, cy) {
+  const svg = svgOf();
+  if (!svg || !view) return;
+  let p = { x: view.x + view.w / 2, y: view.y + view.h / 2 };
+  if (cx != null) {
+    const m = svg.getScreenCTM();
+    if (m) { const q = new DOMPoint(cx, cy).matrixTransform(m.inverse()); p = { x: q.x, y: q.y }; }
+  }
+  const w = Math.min(Math.max(view.w * factor, base.w / 20), base.w * 4);
+  const f = w / view.w;
+  setView({ x: p.x - (p.x - view.x) * f, y: p.y - (p.y - view.y) * f, w: view.w * f, h: view.h * f });
+}
+
+function wireGraph() {
+  const box = $("graph");
+  $("graph-fit").onclick = fit;
+  $("graph-zoom-in").onclick = () => zoom(1 / 1.25);
+  $("graph-zoom-out").onclick = () => zoom(1.25);
+  $("details-close").onclick = () => { selected = ""; $("state-details").hidden = true; renderHighlight(); };
+  box.addEventListener("wheel", (ev) => { ev.preventDefault(); zoom(Math.exp(ev.deltaY * 0.0015), ev.clientX, ev.clientY); }, { passive: false });
+  box.addEventListener("pointerdown", (ev) => {
+    if (!view || ev.button !== 0) return;
+    const svg = svgOf();
+    const m = svg && svg.getScreenCTM();
+    drag = { x: ev.clientX, y: ev.clientY, view: { ...view }, scale: m ? m.a : 1, target: ev.target, moved: false };
+    box.setPointerCapture(ev.pointerId);
+  });
+  box.addEventListener("pointermove", (ev) => {
+    if (!drag) return;
+    const dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
+    if (Math.abs(dx) + Math.abs(dy) > 4) { drag.moved = true; box.classList.add("dragging"); }
+    if (drag.moved) setView({ ...drag.view, x: drag.view.x - dx / drag.scale, y: drag.view.y - dy / drag.scale });
+  });
+  const end = (ev) => {
+    if (!drag) return;
+    const d = drag; drag = null;
+    box.classList.remove("dragging");
+    if (!d.moved && ev.type === "pointerup") {
+      const g = d.target.closest && d.target.closest("g.node, g.cluster");
+      const name = g ? titleOf(g).replace(/^cluster_/, "") : "";
+      if (name && S && S.states && S.states[name]) openDetails(name);
+    }
+  };
+  box.addEventListener("pointerup", end);
+  box.addEventListener("pointercancel", end);
+}
+
 function renderGraph() {
   const err = $("graph-error");
   if (S.graph.error) {
@@ -206,20 +348,42 @@ function renderGraph() {
     const doc = new DOMParser().parseFromString(S.graph.svg, "image/svg+xml");
     const svg = doc.documentElement;
     svg.removeAttribute("width"); svg.removeAttribute("height");
+    svg.setAttribute("preserveAspectRatio", "xMidYMid meet");
     $("graph").replaceChildren(document.importNode(svg, true));
+    const vb = svgOf().viewBox.baseVal;
+    base = { x: vb.x, y: vb.y, w: vb.width, h: vb.height };
+    fit();
     graphLoaded = S.graph.svg;
   } else if (!S.graph.svg) {
     $("graph").replaceChildren();
+    base = view = null;
   }
 }
 
 function titleOf(g) { const t = g.querySelector(":scope > title"); return t ? t.textContent : ""; }
 
+function statusOf(name, active) {
+  if (active.has(name)) return "active";
+  const st = (S.state_stats || {})[name];
+  if (!st || !st.entered) return "never";
+  if (st.outcome === "succeeded" || st.outcome === "aborted" || st.outcome === "preempted") return st.outcome;
+  return "preempted";
+}
+
 function renderHighlight() {
   const h = S.highlight || { nodes: [], clusters: [], edge: null };
   const root = $("graph");
   const nodes = new Set(h.nodes), clusters = new Set(h.clusters);
-  root.querySelectorAll("g.node").forEach((g) => g.classList.toggle("active", nodes.has(titleOf(g))));
+  root.querySelectorAll("g.node").forEach((g) => {
+    const name = titleOf(g);
+    g.classList.toggle("active", nodes.has(name));
+    g.classList.toggle("selected", name === selected);
+    if (S.states && S.states[name]) {
+      const status = statusOf(name, nodes);
+      for (const k of ["active", "succeeded", "aborted", "preempted", "never"]) g.classList.toggle("st-" + k, k === status);
+      g.dataset.status = status;
+    }
+  });
   root.querySelectorAll("g.cluster").forEach((g) => g.classList.toggle("active", clusters.has(titleOf(g))));
   root.querySelectorAll("g.edge").forEach((g) => {
     const hit = h.edge && titleOf(g) === h.edge.title &&
@@ -227,6 +391,101 @@ function renderHighlight() {
     g.classList.toggle("last", !!hit);
   });
   root.dataset.active = h.nodes.join(",");
+}
+
+function openDetails(name) {
+  selected = name;
+  $("state-details").hidden = false;
+  renderDetails();
+  renderHighlight();
+}
+
+function renderDetails() {
+  const info = (S.states || {})[selected];
+  if (!info) { $("state-details").hidden = true; return; }
+  const st = (S.state_stats || {})[selected] || { entered: 0, since: null, total: 0, outcome: "", goal: null };
+  const active = new Set((S.highlight || {}).nodes || []);
+  $("details-name").textContent = selected;
+  const rows = [["kind", info.kind + (info.parent ? ` in ${info.parent}` : "")], ["description", info.description || "–"]];
+  if (info.kind === "leaf") {
+    rows.push(["action server", info.action || "none"]);
+    const res = Object.entries(info.resources || {}).map(([r, n]) => `${r}: ${n.join(", ")}`);
+    rows.push(["resources", res.length ? res.join("; ") : "none"]);
+    const l = info.limits || {};
+    rows.push(["limits", `server wait ${l.server_timeout ?? "∞"} s, preempt ${l.preempt_timeout ?? "∞"} s, at most ${l.max_duration == null ? "unbounded" : l.max_duration + " s"}`]);
+    rows.push(["status", statusOf(selected, active)]);
+    rows.push(["times entered", String(st.entered)]);
+    const inNow = st.since != null ? now() - st.since : null;
+    rows.push(["time in state", inNow != null ? duration(inNow) + " (now)" : "not active"]);
+    rows.push(["total time", duration((st.total || 0) + (inNow || 0))]);
+    rows.push(["last outcome", st.outcome || "–"]);
+    const g = st.goal;
+    rows.push(["last goal", g ? `StateMachineGoal(previous_state=${g.previous_state || "''"}, event=${g.event || "''"}, current_state=${g.current_state}, EXECUTE)` : "none sent yet"]);
+    const tr = Object.entries(info.transitions || {}).map(([e, t]) => `${e} → ${t}`);
+    rows.push(["transitions", tr.join(", ") || "none"]);
+  }
+  $("details-list").replaceChildren(...rows.flatMap(([k, v]) => {
+    const dt = document.createElement("dt"); dt.textContent = k;
+    const dd = document.createElement("dd"); dd.textContent = v; dd.dataset.key = k;
+    return [dt, dd];
+  }));
+}
+
+// -- replay ----------------------------------------------------------------------
+let seekInFlight = false, playing = null, replayT = 0;
+
+function seek(t) {
+  const r = S.replay;
+  replayT = Math.min(Math.max(t, r.start), r.end);
+  $("replay-slider").value = String(replayT);
+  showReplayTime();
+  seekInFlight = true;
+  send({ cmd: "seek", t: replayT });
+}
+
+function showReplayTime() {
+  const r = S.replay;
+  $("replay-time").textContent = `${clock(replayT)}  +${duration(replayT - r.start)}`;
+}
+
+function renderReplay() {
+  const r = S.replay;
+  document.body.classList.toggle("replay", !!r);
+  $("replay-bar").hidden = !r;
+  if (window.layoutSizes) window.layoutSizes();
+  if (!r) return;
+  setStatus("replay", "replay");
+  const slider = $("replay-slider");
+  slider.min = String(r.start); slider.max = String(r.end);
+  if (!playing && !seekInFlight) { replayT = r.t; slider.value = String(r.t); }
+  slider.dataset.t = String(r.t);
+  showReplayTime();
+  syncControls();
+}
+
+function wireReplay() {
+  const slider = $("replay-slider");
+  slider.addEventListener("input", () => seek(Number(slider.value)));
+  const jump = (dir) => {
+    const times = S.replay.transitions || [];
+    const t = dir > 0 ? times.find((x) => x > replayT + 1e-3) : [...times].reverse().find((x) => x < replayT - 1e-3);
+    if (t != null) seek(t);
+  };
+  $("replay-next").onclick = () => jump(1);
+  $("replay-prev").onclick = () => jump(-1);
+  $("replay-play").onclick = () => {
+    if (playing) { clearInterval(playing); playing = null; $("replay-play").textContent = "Play"; return; }
+    $("replay-play").textContent = "Pause";
+    let last = performance.now();
+    playing = setInterval(() => {
+      const t = performance.now();
+      const dt = (t - last) / 1000; last = t;
+      if (seekInFlight) { replayT += dt * Number($("replay-speed").value); return; }
+      const next = replayT + dt * Number($("replay-speed").value);
+      seek(next);
+      if (next >= S.replay.end) $("replay-play").click();
+    }, 100);
+  };
 }
 
 // -- PAD ----------------------------------------------------------------------
@@ -351,49 +610,119 @@ function renderRobot() {
 // -- decisions and logs -------------------------------------------------------
 function cell(tr, text, tag = "td") { const c = document.createElement(tag); c.textContent = text; tr.append(c); }
 
-function renderDecisions() {
-  const box = $("decisions");
-  const items = S.decisions.slice(-6).reverse().map((dec) => {
-    const div = document.createElement("div");
-    div.className = "decision";
-    const head = document.createElement("div");
-    const chosen = dec.chosen ? `chose ${dec.chosen}` : "chose nothing";
-    const pad = dec.pad || [0, 0, 0];
-    head.textContent = `${clock(dec.stamp)}  in ${dec.state ?? "?"}  ${dec.emotion ?? ""} (${pad.map(fmt).join(", ")}): ${chosen}`;
-    const why = document.createElement("div");
-    why.className = "why"; why.textContent = dec.reason || "";
-    div.append(head, why);
-    if ((dec.candidates || []).length) {
-      const table = document.createElement("table");
-      const hr = document.createElement("tr");
-      ["event", "R", "cost", "r_P", "r_A", "r_D", "sat", "verdict"].forEach((h) => cell(hr, h, "th"));
-      table.append(hr);
-      for (const c of dec.candidates.slice(0, 5)) {
-        const tr = document.createElement("tr");
-        if (c.verdict === "chosen") tr.className = "chosen";
-        const r = c.r || [0, 0, 0];
-        cell(tr, c.event); cell(tr, Number(c.R).toFixed(4)); cell(tr, Number(c.cost).toFixed(4));
-        r.forEach((v) => cell(tr, Number(v).toFixed(4)));
-        cell(tr, Number(c.saturation).toFixed(2)); cell(tr, c.verdict || "");
-        table.append(tr);
-      }
-      div.append(table);
+function decisionBox(dec, count, pinned) {
+  const div = document.createElement("div");
+  div.className = "decision";
+  const head = document.createElement("div");
+  const chosen = dec.chosen ? `chose ${dec.chosen}` : "chose nothing";
+  const pad = dec.pad || [0, 0, 0];
+  if (pinned) { const p = document.createElement("span"); p.className = "pin"; p.textContent = "last choice"; head.append(p); }
+  head.append(document.createTextNode(`${clock(dec.stamp)}  in ${dec.state ?? "?"}  ${dec.emotion ?? ""} (${pad.map(fmt).join(", ")}): ${chosen}`));
+  if (count > 1) {
+    const r = document.createElement("span"); r.className = "repeat"; r.textContent = ` × ${count}`;
+    head.append(r);
+  }
+  const why = document.createElement("div");
+  why.className = "why"; why.textContent = (dec.reason || "") + (count > 1 ? `  (since ${clock(dec.first)})` : "");
+  div.append(head, why);
+  if (dec.chosen && (dec.candidates || []).length) {
+    const table = document.createElement("table");
+    const hr = document.createElement("tr");
+    ["event", "R", "cost", "r_P", "r_A", "r_D", "sat", "verdict"].forEach((h) => cell(hr, h, "th"));
+    table.append(hr);
+    for (const c of dec.candidates.slice(0, 5)) {
+      const tr = document.createElement("tr");
+      if (c.verdict === "chosen") tr.className = "chosen";
+      const r = c.r || [0, 0, 0];
+      cell(tr, c.event); cell(tr, Number(c.R).toFixed(4)); cell(tr, Number(c.cost).toFixed(4));
+      r.forEach((v) => cell(tr, Number(v).toFixed(4)));
+      cell(tr, Number(c.saturation).toFixed(2)); cell(tr, c.verdict || "");
+      table.append(tr);
     }
-    return div;
-  });
-  box.replaceChildren(...items);
+    div.append(table);
+  }
+  return div;
 }
 
-function renderLog(ol, entries) {
+function renderDecisions() {
+  // the same decision again and again ("chose nothing" every 2 s) is one line with a count,
+  // and the last decision that chose something stays pinned above the stream
+  const groups = [];
+  for (const dec of S.decisions) {
+    const key = `${dec.chosen || ""}|${dec.state || ""}|${dec.reason || ""}`;
+    const last = groups[groups.length - 1];
+    if (last && last.key === key && !dec.chosen) { last.count++; last.dec = { ...dec, first: last.dec.first }; }
+    else groups.push({ key, count: 1, dec: { ...dec, first: dec.stamp } });
+  }
+  const pinned = S.last_choice;
+  $("last-choice").replaceChildren(...(pinned ? [decisionBox(pinned, 1, true)] : []));
+  $("decisions").replaceChildren(...groups.slice(-8).reverse().map((g) => decisionBox(g.dec, g.count, false)));
+}
+
+function logEntry(e, label) {
+  const li = document.createElement("li");
+  li.className = e.kind + (e.level && e.level !== "info" ? " " + e.level : "");
+  const t = document.createElement("span"); t.className = "t"; t.textContent = clock(e.t);
+  li.append(t);
+  if (label) { const l = document.createElement("span"); l.className = "label"; l.textContent = label; li.append(l); }
+  li.append(document.createTextNode(e.text));
+  return li;
+}
+
+function fillLog(ol, items) {
   const atBottom = ol.scrollTop + ol.clientHeight >= ol.scrollHeight - 4;
-  ol.replaceChildren(...entries.slice(-150).map((e) => {
-    const li = document.createElement("li");
-    li.className = e.kind;
-    const t = document.createElement("span"); t.className = "t"; t.textContent = clock(e.t);
-    li.append(t, document.createTextNode((e.kind === "heard" ? "heard: " : "") + e.text));
+  ol.replaceChildren(...items);
+  if (atBottom) ol.scrollTop = ol.scrollHeight;
+}
+
+function renderLogFilters() {
+  const kinds = new Set(S.log.map((e) => e.kind));
+  const ordered = [...KIND_ORDER.filter((k) => kinds.has(k)), ...[...kinds].filter((k) => !KIND_ORDER.includes(k)).sort()];
+  const box = $("log-kinds");
+  if (box.dataset.kinds !== ordered.join(",")) {
+    box.dataset.kinds = ordered.join(",");
+    box.replaceChildren(...ordered.map((k) => {
+      const label = document.createElement("label");
+      const cb = document.createElement("input");
+      cb.type = "checkbox"; cb.checked = !logFilter.hidden.has(k); cb.dataset.kind = k;
+      cb.onchange = () => { if (cb.checked) logFilter.hidden.delete(k); else logFilter.hidden.add(k); renderEventLog(); };
+      label.append(cb, document.createTextNode(k));
+      return label;
+    }));
+  }
+  const nodes = [...new Set(S.log.map((e) => e.node).filter((n) => n))].sort();
+  const sel = $("log-node");
+  if (sel.dataset.nodes !== nodes.join(",")) {
+    sel.dataset.nodes = nodes.join(",");
+    const keep = logFilter.node;
+    const all = document.createElement("option"); all.value = ""; all.textContent = "every node";
+    sel.replaceChildren(all, ...nodes.map((n) => { const o = document.createElement("option"); o.value = n; o.textContent = n; return o; }));
+    sel.value = nodes.includes(keep) ? keep : "";
+    logFilter.node = sel.value;
+  }
+}
+
+function renderEventLog() {
+  if (!S) return;
+  renderLogFilters();
+  const least = LEVELS[logFilter.level] || 0;
+  const shown = S.log.filter((e) => !logFilter.hidden.has(e.kind) &&
+    (!logFilter.node || e.node === logFilter.node) && (LEVELS[e.level] || 0) >= least);
+  const ol = $("event-log");
+  ol.dataset.total = String(S.log.length);
+  fillLog(ol, shown.slice(-150).map((e) => logEntry(e, "")));
+}
+
+const UTTERANCE_LABELS = { said: "said", spoken: "spoken", "cut off": "cut off", heard: "heard" };
+
+function renderUtterances() {
+  fillLog($("utterances"), S.utterances.slice(-150).map((e) => {
+    const status = e.status || (e.kind === "say" ? "said" : e.kind);
+    const li = logEntry(e, UTTERANCE_LABELS[status] || status);
+    li.classList.add("s-" + status.split(" ")[0]);
+    li.dataset.status = status;
     return li;
   }));
-  if (atBottom) ol.scrollTop = ol.scrollHeight;
 }
 
 wireControls();
