@@ -270,6 +270,8 @@ function wireControls() {
     document.documentElement.style.setProperty("--top", (h + (bar.hidden ? 0 : bar.offsetHeight)) + "px");
   };
   window.addEventListener("resize", sizes);
+  new ResizeObserver(sizes).observe(document.querySelector("header"));
+  new ResizeObserver(sizes).observe($("replay-bar"));
   sizes();
   window.layoutSizes = sizes;
 }
