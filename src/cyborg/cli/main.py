@@ -28,6 +28,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.navigation_commands",
     "cyborg.cli.tools_commands",
     "cyborg.cli.scenario_command",
+    "cyborg.cli.replay_command",
     "cyborg.cli.ros_commands",
     "cyborg.cli.ros2_commands",
     "cyborg.cli.doctor_command",

@@ -10,7 +10,7 @@ import argparse
 import json
 import logging
 import sys
-from typing import Any
+from typing import Any, TextIO
 
 from cyborg.cli.demo_view import format_record
 from cyborg.errors import CyborgError
@@ -40,6 +40,12 @@ def register(subparsers: Any) -> None:
         type=float,
         help="with --ros/--ros2: simulated seconds per wall second (default 10)",
     )
+    parser.add_argument(
+        "--log", metavar="FILE", help="write every record as JSON lines to FILE (cyborg replay)"
+    )
+    parser.add_argument(
+        "--force", action="store_true", help="let --log replace a file that is not an earlier log"
+    )
     parser.set_defaults(func=run_scenario_command)
 
 
@@ -54,20 +60,42 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
     speed = 10.0 if args.speed is None else args.speed
-    if args.ros:
-        from cyborg.scenarios.processes import run_scenario_ros
+    log = _open_log(args)
+    record = None
+    if log is not None:
+        log_file = log
 
-        result = run_scenario_ros(spec.name, seed=args.seed, speed=speed)
-    elif args.ros2:
-        from cyborg.cli.ros2_system_commands import in_ros2_env
-        from cyborg.scenarios.processes import run_scenario_ros2
+        def record(r: dict[str, Any]) -> None:
+            log_file.write(json.dumps(r) + "\n")
 
-        in_ros2_env()
-        result = run_scenario_ros2(spec.name, seed=args.seed, speed=speed)
-    else:
-        result = run_scenario(spec.name, seed=args.seed)
+    try:
+        if args.ros:
+            from cyborg.scenarios.processes import run_scenario_ros
+
+            result = run_scenario_ros(spec.name, seed=args.seed, speed=speed, record=record)
+        elif args.ros2:
+            from cyborg.cli.ros2_system_commands import in_ros2_env
+            from cyborg.scenarios.processes import run_scenario_ros2
+
+            in_ros2_env()
+            result = run_scenario_ros2(spec.name, seed=args.seed, speed=speed, record=record)
+        else:
+            result = run_scenario(spec.name, seed=args.seed, record=record)
+    finally:
+        if log is not None:
+            log.close()
     where = " over ROS" if args.ros else " over ROS 2" if args.ros2 else ""
     return report(result, args.json, where)
+
+
+def _open_log(args: argparse.Namespace) -> TextIO | None:
+    if getattr(args, "log", None) is None:
+        return None
+    from cyborg.cli.output_files import in_use, open_log
+    from cyborg.home import home_dir
+
+    protected = in_use(home_dir(create=False), None, [])
+    return open_log(args.log, force=getattr(args, "force", False), protected=protected)
 
 
 def report(result: Any, as_json: bool, where: str = "") -> int:

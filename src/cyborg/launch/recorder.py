@@ -1,11 +1,16 @@
 """Records what the running system does: state changes, events the controller dropped (with
-the reason), emotion changes, utterances, speech heard, motivator decisions and base poses.
+the reason), emotion changes, utterances, speech heard, motivator decisions and base poses;
+for `cyborg replay` also the PAD as it drifts (`pad`), lines finished (`spoken`), the base's
+goals (`goal`) and path states (`path_state`).
 
 A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
 a list (the scenario checks read them) and handed to every listener as a plain
 dict (the demo's live view and its JSON-lines log). Poses are sampled: one
 record when the robot moved 0.25 m or turned 15 degrees since the last one,
-at most one per second, so a 10 Hz pose topic does not flood the log.
+at most one per second, so a 10 Hz pose topic does not flood the log; PAD
+values likewise, one record when a value moved 0.01 since the last one, at
+most one per second. Record kinds are only ever added, never renamed: logs
+are read back (`cyborg replay`).
 """
 
 from __future__ import annotations
@@ -16,9 +21,9 @@ from collections.abc import Callable
 from typing import Any
 
 from cyborg.controller import topics
-from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC
+from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.msgs.cyborg_controller import EmotionalState, Transition
-from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
+from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
@@ -26,6 +31,9 @@ from cyborg.scenarios.handle import EmotionRecord, PoseRecord, TransitionRecord,
 
 DECISION_TOPIC = "/cyborg_motivator/decision"
 POSE_TOPIC = "/rosarnl_node/amcl_pose"
+GOAL_TOPIC = "/rosarnl_node/current_goal"
+PATH_STATE_TOPIC = "/rosarnl_node/arnl_path_state"
+PAD_STEP = 0.01
 Listener = Callable[[dict[str, Any]], None]
 
 
@@ -64,6 +72,7 @@ class Recorder:
         self.emotion = "neutral"
         self.pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.pose: tuple[float, float, float] | None = None
+        self._pad_logged: tuple[float, tuple[float, float, float]] | None = None
         self._listeners: list[Listener] = []
         self._t0 = node.loop.time()
         node.subscribe(topics.TRANSITION, Transition, self._on_transition)
@@ -71,6 +80,9 @@ class Recorder:
         node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion, queue_size=1000)
         node.subscribe(SPEAKING_TOPIC, String, self._on_speaking)
         node.subscribe(CUT_TOPIC, String, self._on_cut)
+        node.subscribe(SPOKEN_TOPIC, String, self._on_spoken)
+        node.subscribe(GOAL_TOPIC, Pose, self._on_goal)
+        node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state)
         node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
         node.subscribe(DECISION_TOPIC, String, self._on_decision)
         node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
@@ -142,6 +154,21 @@ class Recorder:
                 previous=previous,
                 pad=[round(v, 3) for v in pad],
             )
+            self._pad_logged = (self.node.now(), pad)
+            return
+        self._sample_pad(label, pad)
+
+    def _sample_pad(self, label: str, pad: tuple[float, float, float]) -> None:
+        if not all(math.isfinite(v) for v in pad):
+            return
+        now = self.node.now()
+        if self._pad_logged is not None:
+            stamp, last = self._pad_logged
+            moved = max(abs(a - b) for a, b in zip(pad, last, strict=True))
+            if now - stamp < 1.0 or moved < PAD_STEP:
+                return
+        self._pad_logged = (now, pad)
+        self._emit("pad", emotion=label, pad=[round(v, 3) for v in pad])
 
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
         _append_bounded(
@@ -150,6 +177,17 @@ class Recorder:
             self.limit,
         )
         self._emit("say", text=msg.data, state=self.state)
+
+    def _on_spoken(self, msg: String, info: MessageInfo) -> None:
+        self._emit("spoken", text=msg.data, state=self.state)
+
+    def _on_goal(self, msg: Pose, info: MessageInfo) -> None:
+        x, y, yaw = msg.position.x, msg.position.y, msg.orientation.yaw()
+        if all(math.isfinite(v) for v in (x, y, yaw)):
+            self._emit("goal", x=round(x, 3), y=round(y, 3), yaw=round(math.degrees(yaw), 1))
+
+    def _on_path_state(self, msg: String, info: MessageInfo) -> None:
+        self._emit("path_state", path_state=msg.data, sender=base_name(info.sender))
 
     def _on_cut(self, msg: String, info: MessageInfo) -> None:
         _append_bounded(self.cut, msg.data, self.limit)
@@ -173,6 +211,9 @@ class Recorder:
             chosen=decision.get("chosen"),
             reason=decision.get("reason"),
             emotion=decision.get("emotion"),
+            stamp=decision.get("stamp"),
+            pad=decision.get("pad"),
+            candidates=decision.get("candidates"),
         )
 
     def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:

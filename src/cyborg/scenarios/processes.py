@@ -118,7 +118,11 @@ class ProcessScenarioHandle(ScenarioHandle):
 
 
 def run_scenario_processes(
-    name: str, middleware: ProcessMiddleware, seed: int = 0, speed: float = DEFAULT_SPEED
+    name: str,
+    middleware: ProcessMiddleware,
+    seed: int = 0,
+    speed: float = DEFAULT_SPEED,
+    record: Callable[[dict[str, Any]], None] | None = None,
 ) -> Any:
     """Run scenario `name` with every module in its own process; a ScenarioResult."""
     from cyborg.launch.embedded import ordered_modules
@@ -147,6 +151,8 @@ def run_scenario_processes(
             handle = ProcessScenarioHandle(launcher, speed)
             try:
                 handle.recorder.listen(keep_for_trace(trace))
+                if record is not None:  # the same records as an embedded run's --log
+                    handle.recorder.listen(record)
                 handle.start(modules)
                 return play(spec, handle, seed, started, trace)
             finally:
@@ -156,16 +162,25 @@ def run_scenario_processes(
 
 
 def run_scenario_ros(
-    name: str, seed: int = 0, speed: float = DEFAULT_SPEED, master_uri: str | None = None
+    name: str,
+    seed: int = 0,
+    speed: float = DEFAULT_SPEED,
+    master_uri: str | None = None,
+    record: Callable[[dict[str, Any]], None] | None = None,
 ) -> Any:
     """Scenario `name` over ROS 1 (`cyborg scenario X --ros`, `cyborg ros scenario X`)."""
     from cyborg.launch.ros1 import Ros1Middleware
 
-    return run_scenario_processes(name, Ros1Middleware(master_uri), seed, speed)
+    return run_scenario_processes(name, Ros1Middleware(master_uri), seed, speed, record)
 
 
-def run_scenario_ros2(name: str, seed: int = 0, speed: float = DEFAULT_SPEED) -> Any:
+def run_scenario_ros2(
+    name: str,
+    seed: int = 0,
+    speed: float = DEFAULT_SPEED,
+    record: Callable[[dict[str, Any]], None] | None = None,
+) -> Any:
     """Scenario `name` over ROS 2 (`cyborg scenario X --ros2`); run in the ROS 2 env."""
     from cyborg.launch.ros2 import Ros2Middleware
 
-    return run_scenario_processes(name, Ros2Middleware(), seed, speed)
+    return run_scenario_processes(name, Ros2Middleware(), seed, speed, record)

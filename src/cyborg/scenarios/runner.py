@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import tempfile
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import Any
@@ -15,6 +16,9 @@ from cyborg.scenarios.checks import CheckResult, Step, contains_sequence, run_ch
 from cyborg.scenarios.definitions import SCENARIOS, Scenario
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 from cyborg.scenarios.handle import ScenarioHandle
+
+Recorded = Callable[[dict[str, Any]], None]
+"""A listener for every record of a run (what `--log` writes)."""
 
 
 @dataclass
@@ -60,9 +64,13 @@ def judge(spec: Scenario, handle: ScenarioHandle) -> tuple[bool, int, list[Check
     return ok and all(c.passed for c in checks), found, checks
 
 
+UNTRACED = frozenset({"pose", "decision", "pad", "spoken", "goal", "path_state"})
+"""Record kinds a scenario's trace leaves out (the --log file has them all)."""
+
+
 def keep_for_trace(trace: list[dict[str, Any]]) -> Any:
     """A recorder listener keeping what a trace shows (not poses or decisions)."""
-    return lambda r: trace.append(r) if r["kind"] not in ("pose", "decision") else None
+    return lambda r: trace.append(r) if r["kind"] not in UNTRACED else None
 
 
 def play(
@@ -88,7 +96,8 @@ def play(
     )
 
 
-def run_scenario(name: str, seed: int = 0) -> ScenarioResult:
+def run_scenario(name: str, seed: int = 0, record: Recorded | None = None) -> ScenarioResult:
+    """Scenario `name` on the embedded system; `record` gets every record (a --log file)."""
     spec = scenario(name)
     started = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="cyborg-scenario-") as tmp:
@@ -97,4 +106,6 @@ def run_scenario(name: str, seed: int = 0) -> ScenarioResult:
         trace: list[dict[str, Any]] = []
         with EmbeddedLauncher(SystemConfig(home=home, seed=seed), start=spec.start) as launcher:
             launcher.recorder.listen(keep_for_trace(trace))
+            if record is not None:
+                launcher.recorder.listen(record)
             return play(spec, EmbeddedHandle(launcher), seed, started, trace)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import logging
 import secrets
 import time
 from pathlib import Path
@@ -20,7 +21,6 @@ from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
-from cyborg.tools.bridge import Bridge
 from cyborg.tools.commands import CommandError
 from cyborg.tools.dashboard.guard import (
     TOKEN_COOKIE,
@@ -33,8 +33,10 @@ from cyborg.tools.dashboard.guard import (
     token_ok,
 )
 from cyborg.tools.dashboard.hub import Hub, to_json
+from cyborg.tools.dashboard.source import Source
 from cyborg.tools.graph_view import GraphUnavailable
 
+log = logging.getLogger(__name__)
 STATIC = Path(__file__).resolve().parent / "static"
 MAX_BODY = 64 * 1024
 """A command is a few hundred bytes: a bigger body is refused with 413, unread."""
@@ -61,7 +63,7 @@ async def _read_body(request: Request, limit: int = MAX_BODY) -> bytes:
 
 
 def create_app(
-    bridge: Bridge,
+    bridge: Source,
     token: str | None = None,
     *,
     host: str = "127.0.0.1",
@@ -206,7 +208,7 @@ async def _first_message_auth(websocket: WebSocket, secret: str, refusals: Refus
     return False
 
 
-def _handle(bridge: Bridge, text: str, refusals: RefusalLog | None = None) -> dict[str, Any] | None:
+def _handle(bridge: Source, text: str, refusals: RefusalLog | None = None) -> dict[str, Any] | None:
     """A client message: a command (answered with a reply) or an `ack` (for the benchmark)."""
     try:
         data = loads_limited(text)
@@ -224,5 +226,5 @@ def _handle(bridge: Bridge, text: str, refusals: RefusalLog | None = None) -> di
         if refusals is not None:
             refusals.refuse("an operator command", str(exc))
         else:
-            bridge.node.log.warning("operator command refused: %s", exc)
+            log.warning("operator command refused: %s", exc)
         return {"type": "reply", "id": request_id, "ok": False, "error": str(exc)}

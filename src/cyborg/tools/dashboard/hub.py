@@ -15,7 +15,7 @@ import math
 from collections.abc import Awaitable, Callable
 from typing import Any
 
-from cyborg.tools.bridge import Bridge, Item
+from cyborg.tools.dashboard.source import Item, Source
 
 LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state", "clock"})
 MAX_BATCH = 2000
@@ -50,6 +50,9 @@ class ClientSession:
 
     def push(self, items: list[Item]) -> None:
         for kind, data in items:
+            if kind == "resync":  # the source changed as a whole (a replay's seek)
+                self._resync = True
+                continue
             index = self._latest.get(kind)
             if kind in LATEST_ONLY and index is not None:
                 self._pending[index] = (kind, data)
@@ -88,7 +91,7 @@ class ClientSession:
 
 
 class Hub:
-    def __init__(self, bridge: Bridge) -> None:
+    def __init__(self, bridge: Source) -> None:
         self.bridge = bridge
         self.sessions: set[ClientSession] = set()
         bridge.add_listener(self._broadcast)

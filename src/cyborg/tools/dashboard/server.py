@@ -19,9 +19,9 @@ from typing import Any
 import uvicorn
 
 from cyborg.errors import CyborgError
-from cyborg.tools.bridge import Bridge
 from cyborg.tools.dashboard.app import MAX_BODY, create_app
 from cyborg.tools.dashboard.limits import ConnectionLimits
+from cyborg.tools.dashboard.source import Source
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
@@ -58,7 +58,7 @@ class DashboardServer:
 
     def __init__(
         self,
-        bridge: Bridge,
+        bridge: Source,
         loop: asyncio.AbstractEventLoop,
         host: str = DEFAULT_HOST,
         port: int = DEFAULT_PORT,
@@ -105,8 +105,12 @@ class DashboardServer:
     def start(self) -> asyncio.Task[None]:
         """Schedule serving on the loop (it binds once the loop runs)."""
         if self.task is None:
-            # owned by the bridge node: the system's shutdown cancels it with the node
-            self.task = self.bridge.node.spawn(self._serve(), name="dashboard")
+            node = getattr(self.bridge, "node", None)
+            if node is not None:
+                # owned by the bridge node: the system's shutdown cancels it with the node
+                self.task = node.spawn(self._serve(), name="dashboard")
+            else:
+                self.task = self.loop.create_task(self._serve(), name="dashboard")
         return self.task
 
     async def _serve(self) -> None:

@@ -439,6 +439,7 @@ let seekInFlight = false, playing = null, replayT = 0;
 function seek(t) {
   const r = S.replay;
   replayT = Math.min(Math.max(t, r.start), r.end);
+  r.index = -2;  // unknown until the snapshot of that moment arrives
   $("replay-slider").value = String(replayT);
   showReplayTime();
   seekInFlight = true;
@@ -447,7 +448,7 @@ function seek(t) {
 
 function showReplayTime() {
   const r = S.replay;
-  $("replay-time").textContent = `${clock(replayT)}  +${duration(replayT - r.start)}`;
+  $("replay-time").textContent = `${clock(r.epoch + replayT)}  +${duration(replayT - r.start)}`;
 }
 
 function renderReplay() {
@@ -468,10 +469,17 @@ function renderReplay() {
 function wireReplay() {
   const slider = $("replay-slider");
   slider.addEventListener("input", () => seek(Number(slider.value)));
+  // by record, not by time: two transitions often share a millisecond
   const jump = (dir) => {
-    const times = S.replay.transitions || [];
-    const t = dir > 0 ? times.find((x) => x > replayT + 1e-3) : [...times].reverse().find((x) => x < replayT - 1e-3);
-    if (t != null) seek(t);
+    const marks = S.replay.transitions || [];
+    const at = S.replay.index;
+    const m = dir > 0 ? marks.find(([, i]) => i > at) : [...marks].reverse().find(([, i]) => i < at);
+    if (!m) return;
+    replayT = m[0];
+    $("replay-slider").value = String(m[0]);
+    showReplayTime();
+    seekInFlight = true;
+    send({ cmd: "seek", index: m[1] });
   };
   $("replay-next").onclick = () => jump(1);
   $("replay-prev").onclick = () => jump(-1);
