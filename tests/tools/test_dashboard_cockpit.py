@@ -327,3 +327,36 @@ def test_a_lost_connection_greys_out_the_controls(live_system: Any, page: Any) -
     for control in ("#stop-button", "#event-form button", "#speech-input", "#pad-form button"):
         assert page.is_disabled(control), control
     assert page.locator("#valid-events button:not([disabled])").count() == 0
+
+
+def test_pad_plot_has_a_time_axis_and_hover_values(live_system: Any, page: Any) -> None:
+    system = live_system(speed=2.0, modules=["emotion", "base"])
+    page.goto(system.url)
+    page.wait_for_selector("#pad-plot polyline.series", state="attached")
+    page.fill("#pad-p", "0.5")
+    page.click("#pad-form button")
+    wait_for(lambda: page.text_content("#current-pad").startswith("(+0.50"))
+    ticks = page.eval_on_selector_all("#pad-plot text.tick", "ts => ts.map(t => t.textContent)")
+    assert len(ticks) == 3 and all(len(t) == 8 and t.count(":") == 2 for t in ticks)
+    box = page.locator("#pad-plot").bounding_box()
+    page.mouse.move(box["x"] + box["width"] - 2, box["y"] + box["height"] / 2)
+    page.wait_for_selector("#pad-hover[visibility=visible]", state="attached")
+    assert "P +0.50" in page.text_content("#pad-hover-text")
+
+
+def test_the_map_zooms_and_its_scale_bar_follows(live_system: Any, page: Any) -> None:
+    system = live_system(speed=1.0, modules=["emotion", "base"])
+    page.set_viewport_size({"width": 1280, "height": 720})
+    page.goto(system.url)
+    page.wait_for_selector("#map g#robot[visibility=visible]", state="attached")
+    page.locator("#map").scroll_into_view_if_needed()
+    before = float(page.get_attribute("#scale-bar", "data-metres"))
+    width = float(page.get_attribute("#map", "viewBox").split()[2])
+    box = page.locator("#map").bounding_box()
+    page.mouse.move(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    page.mouse.wheel(0, -600)
+    assert float(page.get_attribute("#map", "viewBox").split()[2]) < width / 2
+    after = float(page.get_attribute("#scale-bar", "data-metres"))
+    assert after < before  # a shorter bar for a closer view
+    page.dblclick("#map")
+    assert float(page.get_attribute("#map", "viewBox").split()[2]) == pytest.approx(width)
