@@ -263,6 +263,9 @@ function wireControls() {
   $("log-level").onchange = () => { logFilter.level = $("log-level").value; renderEventLog(); };
   wireGraph();
   wireReplay();
+  wireMap();
+  $("pad-plot").addEventListener("mousemove", padHover);
+  $("pad-plot").addEventListener("mouseleave", () => { const g = $("pad-hover"); if (g) g.setAttribute("visibility", "hidden"); });
   const sizes = () => {
     const h = document.querySelector("header").offsetHeight;
     const bar = $("replay-bar");
@@ -527,8 +530,17 @@ function renderPadPlot() {
       if (pts.length === 1) pts.unshift("0," + pts[0].split(",")[1]);
       parts.push(el("polyline", { points: pts.join(" "), fill: "none", stroke: colors[k], "stroke-width": 1.6, "vector-effect": "non-scaling-stroke", class: "series" }));
     }
-    parts.push(el("text", { x: W - 4, y: H - 4, "font-size": 10, fill: "#6b7280", "text-anchor": "end" }, `${samples.length} samples over ${span.toFixed(0)} s`));
+    // the time axis: clock times at the start, the middle and the end
+    for (const [frac, anchor] of [[0, "start"], [0.5, "middle"], [1, "end"]]) {
+      parts.push(el("line", { x1: frac * W, y1: H - 14, x2: frac * W, y2: H - 10, stroke: "#9ca3af" }));
+      parts.push(el("text", { x: frac * W + (frac === 0 ? 2 : frac === 1 ? -2 : 0), y: H - 2, "font-size": 9, fill: "#6b7280", "text-anchor": anchor, class: "tick" }, clock(t0 + frac * span)));
+    }
+    parts.push(el("text", { x: W - 4, y: 10, "font-size": 9, fill: "#6b7280", "text-anchor": "end" }, `${samples.length} samples over ${duration(span)}`));
+    padPlot = { samples, t0, span, W, yOf };
+  } else {
+    padPlot = null;
   }
+  parts.push(el("g", { id: "pad-hover", visibility: "hidden" }));
   svg.replaceChildren(...parts);
 }
 
@@ -563,7 +575,9 @@ function renderMap() {
   if (!m) { svg.replaceChildren(el("text", { x: 10, y: 20 }, "no map")); return; }
   const [x0, y0, x1, y1] = m.bounds;
   const pad = 1;
-  svg.setAttribute("viewBox", `${x0 - pad} ${-y1 - pad} ${x1 - x0 + 2 * pad} ${y1 - y0 + 2 * pad}`);
+  mapBase = { x: x0 - pad, y: -y1 - pad, w: x1 - x0 + 2 * pad, h: y1 - y0 + 2 * pad };
+  if (!mapView) mapView = { ...mapBase };
+  setMapView(mapView);
   const parts = [];
   for (const area of m.forbidden_areas) {
     parts.push(el("polygon", { points: area.corners.map(([x, y]) => `${x},${-y}`).join(" "), fill: "rgba(220,38,38,0.18)", stroke: "#dc2626", "stroke-width": 0.05, class: "forbidden" }));
@@ -588,7 +602,65 @@ function renderMap() {
   robot.append(el("rect", { x: -0.35, y: -0.25, width: 0.7, height: 0.5, rx: 0.1, fill: "#f59e0b", stroke: "#92400e", "stroke-width": 0.05 }));
   robot.append(el("polygon", { points: "0.1,-0.18 0.45,0 0.1,0.18", fill: "#92400e" }));
   parts.push(robot);
+  parts.push(el("g", { id: "scale-bar" }));
   svg.replaceChildren(...parts);
+  renderScaleBar();
+}
+
+let mapBase = null, mapView = null;
+
+function setMapView(v) {
+  mapView = v;
+  $("map").setAttribute("viewBox", `${v.x} ${v.y} ${v.w} ${v.h}`);
+  renderScaleBar();
+}
+
+function renderScaleBar() {
+  // a bar of a round length (1, 2, 5, 10 ... m) about a fifth of the view, bottom left
+  const g = $("scale-bar");
+  if (!g || !mapView) return;
+  const svg = $("map");
+  const m = svg.getScreenCTM();
+  const perPx = m && m.a ? 1 / m.a : mapView.w / 600;
+  const want = 120 * perPx;
+  const p10 = Math.pow(10, Math.floor(Math.log10(want)));
+  const len = [1, 2, 5, 10].map((k) => k * p10).filter((v) => v <= want).pop() || p10;
+  const [vx, vy] = [mapView.x + 14 * perPx, mapView.y + mapView.h - 14 * perPx];
+  g.dataset.metres = String(len);
+  g.replaceChildren(
+    el("line", { x1: vx, y1: vy, x2: vx + len, y2: vy, stroke: "#111827", "stroke-width": 3 * perPx }),
+    el("line", { x1: vx, y1: vy - 4 * perPx, x2: vx, y2: vy + 4 * perPx, stroke: "#111827", "stroke-width": 1.5 * perPx }),
+    el("line", { x1: vx + len, y1: vy - 4 * perPx, x2: vx + len, y2: vy + 4 * perPx, stroke: "#111827", "stroke-width": 1.5 * perPx }),
+    el("text", { x: vx + len / 2, y: vy - 6 * perPx, "font-size": 11 * perPx, "text-anchor": "middle", fill: "#111827" }, `${len} m`),
+  );
+}
+
+function wireMap() {
+  const svg = $("map");
+  svg.addEventListener("wheel", (ev) => {
+    if (!mapView) return;
+    ev.preventDefault();
+    const m = svg.getScreenCTM();
+    const q = m ? new DOMPoint(ev.clientX, ev.clientY).matrixTransform(m.inverse()) : { x: mapView.x + mapView.w / 2, y: mapView.y + mapView.h / 2 };
+    const f = Math.min(Math.max(Math.exp(ev.deltaY * 0.0015), 0.2), 5);
+    const w = Math.min(Math.max(mapView.w * f, 2), mapBase.w * 2);
+    const k = w / mapView.w;
+    setMapView({ x: q.x - (q.x - mapView.x) * k, y: q.y - (q.y - mapView.y) * k, w: mapView.w * k, h: mapView.h * k });
+  }, { passive: false });
+  svg.addEventListener("dblclick", () => { if (mapBase) setMapView({ ...mapBase }); });
+  let drag = null;
+  svg.addEventListener("pointerdown", (ev) => {
+    if (!mapView) return;
+    const m = svg.getScreenCTM();
+    drag = { x: ev.clientX, y: ev.clientY, view: { ...mapView }, scale: m ? m.a : 1 };
+    svg.setPointerCapture(ev.pointerId);
+  });
+  svg.addEventListener("pointermove", (ev) => {
+    if (!drag) return;
+    setMapView({ ...drag.view, x: drag.view.x - (ev.clientX - drag.x) / drag.scale, y: drag.view.y - (ev.clientY - drag.y) / drag.scale });
+  });
+  svg.addEventListener("pointerup", () => { drag = null; });
+  window.addEventListener("resize", renderScaleBar);
 }
 
 function renderTrail() {
@@ -615,6 +687,27 @@ function renderRobot() {
   r.setAttribute("visibility", "visible");
   const svg = $("map");
   svg.dataset.x = x.toFixed(3); svg.dataset.y = y.toFixed(3);
+}
+
+let padPlot = null;  // what the PAD plot shows, for the hover read-out
+
+function padHover(ev) {
+  const svg = $("pad-plot"), g = $("pad-hover");
+  if (!padPlot || !g) return;
+  const box = svg.getBoundingClientRect();
+  const x = ((ev.clientX - box.left) / box.width) * padPlot.W;
+  const t = padPlot.t0 + (x / padPlot.W) * padPlot.span;
+  let best = padPlot.samples[0];
+  for (const s of padPlot.samples) if (Math.abs(s[0] - t) < Math.abs(best[0] - t)) best = s;
+  const bx = padPlot.samples.length === 1 ? padPlot.W : ((best[0] - padPlot.t0) / Math.max(padPlot.span, 1e-9)) * padPlot.W;
+  const text = `${clock(best[0])}  P ${fmt(best[1])}  A ${fmt(best[2])}  D ${fmt(best[3])}  ${best[4] || ""}`;
+  const right = bx > padPlot.W * 0.55;
+  g.replaceChildren(
+    el("line", { x1: bx, y1: 0, x2: bx, y2: 166, stroke: "#6b7280", "stroke-dasharray": "3 2", "vector-effect": "non-scaling-stroke" }),
+    el("rect", { x: right ? bx - 236 : bx + 4, y: 14, width: 232, height: 14, fill: "#fff", stroke: "#d1d5db", "vector-effect": "non-scaling-stroke" }),
+    el("text", { x: right ? bx - 232 : bx + 8, y: 25, "font-size": 10, fill: "#111827", id: "pad-hover-text" }, text),
+  );
+  g.setAttribute("visibility", "visible");
 }
 
 // -- decisions and logs -------------------------------------------------------
