@@ -158,3 +158,29 @@ def test_the_clock_of_a_wall_time_loop_cannot_be_steered() -> None:
             clock.pause()
     finally:
         loop.close()
+
+
+def test_on_ros_simulated_time_pause_and_speed_go_to_the_clock_process() -> None:
+    from cyborg.middleware.sim_loop import SimTimeLoop
+
+    loop = SimTimeLoop()
+    sent: list[float] = []
+    try:
+        clock = ClockControl(loop, sent.append)
+        assert clock.controllable and clock.status(0.0)["kind"] == "ros"
+        clock.set_speed(5.0)
+        clock.pause()
+        assert clock.status(0.0)["paused"]
+        clock.resume()
+        assert sent == [5.0, 0.0, 5.0]  # resume goes back to the speed set
+        with pytest.raises(ValueError, match="embedded"):
+            clock.step(1.0)
+        with pytest.raises(ValueError, match="give a speed"):
+            clock.set_speed(None)
+        wall = asyncio.new_event_loop()  # wall time: nothing to send the speed to
+        try:
+            assert ClockControl(wall, sent.append).publish_speed is None
+        finally:
+            wall.close()
+    finally:
+        loop.close()

@@ -20,6 +20,8 @@ from typing import Any
 
 from cyborg.controller import topics
 from cyborg.controller.behaviour.model import Behaviour
+from cyborg.launch.sim_clock import SET_SPEED_TOPIC
+from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -27,7 +29,7 @@ from cyborg.msgs.cyborg_controller import (
     Transition,
 )
 from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
-from cyborg.msgs.std_msgs import Bool, String
+from cyborg.msgs.std_msgs import Bool, Float64, String
 from cyborg.node.api import MessageInfo, Node, Publisher
 from cyborg.tools import graph_view
 from cyborg.tools.clock_control import ClockControl
@@ -105,7 +107,7 @@ class Bridge:
         self._utterance_ids = 0
         self.stats = StateStats(behaviour)
         self.states_info = describe(behaviour) if behaviour is not None else {}
-        self.clock = ClockControl(node.loop)
+        self.clock = ClockControl(node.loop, self._speed_publisher(node))
         self._clock_sent = 0.0
         self.pose: dict[str, float] | None = None
         self.goal: dict[str, float] | None = None
@@ -145,6 +147,14 @@ class Bridge:
             node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state),
         ]
         self._clock_timer = node.every(1.0, self._tick)
+
+    @staticmethod
+    def _speed_publisher(node: Node) -> Callable[[float], None] | None:
+        """On ROS simulated time: a way to tell the clock process its speed."""
+        if not isinstance(node.loop, SimTimeLoop):
+            return None
+        publisher = node.publisher(SET_SPEED_TOPIC, Float64)
+        return lambda speed: publisher.publish(Float64(speed))
 
     # -- viewers -------------------------------------------------------------
     def add_listener(self, listener: Listener) -> None:

@@ -211,14 +211,21 @@ function renderClock() {
   const box = $("clock-controls");
   box.hidden = replaying() || !c.controllable;
   if (!box.hidden) {
+    // over ROS the clock process takes a speed (0 holds it); stepping needs the embedded loop
+    const ros = c.kind === "ros";
+    $("clock-step").hidden = $("clock-step-size").hidden = ros;
+    $("clock-speed").querySelector("option[value=max]").hidden = ros;
     $("clock-pause").textContent = c.paused ? "Resume" : "Pause";
     $("clock-pause").dataset.paused = c.paused ? "1" : "0";
     const speed = c.speed == null ? "max" : String(c.speed);
     const sel = $("clock-speed");
-    if (![...sel.options].some((o) => o.value === speed)) {
+    if (ros) {
+      // a measured speed is not one of the choices: show it, keep the choices
+      $("sim-clock").textContent = `${clock(t)}  ${c.paused ? "held" : "~" + c.speed + "x"}`;
+    } else if (![...sel.options].some((o) => o.value === speed)) {
       const o = document.createElement("option"); o.value = speed; o.textContent = speed + "x"; sel.append(o);
     }
-    if (document.activeElement !== sel) sel.value = speed;
+    if (!ros && document.activeElement !== sel) sel.value = speed;
   }
 }
 
