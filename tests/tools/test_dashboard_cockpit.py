@@ -360,3 +360,42 @@ def test_the_map_zooms_and_its_scale_bar_follows(live_system: Any, page: Any) ->
     assert after < before  # a shorter bar for a closer view
     page.dblclick("#map")
     assert float(page.get_attribute("#map", "viewBox").split()[2]) == pytest.approx(width)
+
+
+def node_titles(page: Any) -> list[str]:
+    return page.eval_on_selector_all(
+        "#graph g.node", "gs => gs.map(g => g.querySelector('title').textContent)"
+    )
+
+
+def test_a_compound_state_collapses_and_expands(live_system: Any, page: Any) -> None:
+    system = live_system(speed=5.0, modules=NO_MOTIVATOR)
+    page.set_viewport_size({"width": 1280, "height": 720})
+    page.goto(system.url)
+    wait_for(lambda: active_states(page) == ["idle"])
+    page.fill("#speech-input", "go to the cafeteria")
+    page.click("#speech-form button")
+    wait_for(lambda: active_states(page) == ["navigation_moving"], timeout=20)
+    page.evaluate("window.scrollTo(0, 0)")  # typing scrolled the form into view
+    label = page.locator(
+        "#graph g.cluster", has=page.locator("title:text-is('cluster_navigation')")
+    ).locator("text")
+    box = label.first.bounding_box()
+    page.mouse.dblclick(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    wait_for(lambda: page.get_attribute("#graph", "data-collapsed") == "navigation")
+    titles = node_titles(page)
+    assert "navigation" in titles and "navigation_moving" not in titles
+    assert active_states(page) == ["navigation"]  # the active leaf is inside it
+    assert page.evaluate(STATES_IN_VIEW) and page.evaluate(OVERFLOWS) == []
+    shot(page, "collapsed")
+    _click_state(page, "navigation")
+    page.wait_for_selector("#details-toggle:not([hidden])")
+    assert page.text_content("#details-toggle") == "expand"
+    page.click("#details-toggle")
+    wait_for(lambda: page.get_attribute("#graph", "data-collapsed") == "")
+    assert "navigation_moving" in node_titles(page)
+    # the server checks the names
+    status = page.evaluate(
+        "fetch('graph/view.svg?collapse=idle').then(r => r.text().then(t => [r.status, t]))"
+    )
+    assert status == [400, "not a compound or parallel state: idle"]

@@ -29,14 +29,17 @@ def behaviour_to_dot(
     last_transition: tuple[str, str, str] | None = None,
     *,
     compact: bool = False,
+    collapsed: Set[str] = frozenset(),
 ) -> str:
     """The dot text of `behaviour`; `active` states are highlighted, and the edge of
     `last_transition` (source state, event, target state) drawn in red.
 
     `compact` (the dashboard's view) labels a leaf with its name only, packs the layout and
     writes edge labels larger, so the whole graph stays readable on one screen: the page
-    shows a state's action server and resources when it is clicked."""
-    return _DotBuilder(behaviour, active, last_transition, compact).build()
+    shows a state's action server and resources when it is clicked. `collapsed` compound
+    or parallel states are drawn as one node (named by the state): edges from and to
+    their children end at it, edges inside it are left out."""
+    return _DotBuilder(behaviour, active, last_transition, compact, collapsed).build()
 
 
 def cluster_name(state: str) -> str:
@@ -50,8 +53,11 @@ class _DotBuilder:
         active: Set[str],
         last_transition: tuple[str, str, str] | None,
         compact: bool = False,
+        collapsed: Set[str] = frozenset(),
     ) -> None:
         self.b = behaviour
+        self.collapsed = {c for c in collapsed if c in behaviour.states}
+        self._drawn: set[tuple[str, str, str]] = set()
         self.active = active
         self.last = last_transition
         self.compact = compact
@@ -77,8 +83,31 @@ class _DotBuilder:
 
     # -- states ------------------------------------------------------------
 
+    def _shown(self, name: str) -> str:
+        """The node that stands for `name`: its outermost collapsed ancestor, or itself."""
+        shown = name
+        for parent in self.b.ancestors(name):
+            if parent in self.collapsed:
+                shown = parent
+        return shown
+
+    def _is_node(self, name: str) -> bool:
+        """Drawn as a node: a leaf, or a collapsed state (not hidden in a collapsed one)."""
+        return self._shown(name) == name and (
+            self.b.states[name].kind == "leaf" or name in self.collapsed
+        )
+
     def _add_state(self, graph: graphviz.Digraph, state: StateSpec) -> None:
         in_parallel = state.parent is not None and self.b.states[state.parent].kind == "parallel"
+        if state.kind != "leaf" and state.name in self.collapsed:
+            inside = sum(1 for s in self.b.states if state.name in self.b.ancestors(s))
+            attrs = {"tooltip": state.description or state.name, "peripheries": "2"}
+            style = "rounded,bold"
+            if state.name in self.active:
+                attrs.update(fillcolor=ACTIVE_CLUSTER_FILL)
+                style += ",filled"
+            graph.node(state.name, label=f"{state.name} (+{inside})", style=style, **attrs)
+            return
         if state.kind == "leaf":
             attrs = {"tooltip": state.description or state.name}
             style = "rounded,dashed" if in_parallel else "rounded"
@@ -123,26 +152,39 @@ class _DotBuilder:
     # -- edges -------------------------------------------------------------
 
     def _entry_leaf(self, name: str) -> str:
-        """The node an edge into `name` points at: its first default leaf."""
-        return self.b.initial_leaves(name)[0]
+        """The node an edge into `name` points at: its first default leaf (or the collapsed
+        state that hides it)."""
+        return self._shown(self.b.initial_leaves(name)[0])
 
     def _inside(self, node: str, state: str) -> bool:
         return node == state or state in self.b.ancestors(node)
 
     def _edge(self, tail: str, head_state: str, label: str, attrs: dict[str, str]) -> None:
         head = self._entry_leaf(head_state)
-        if self.b.states[head_state].kind != "leaf" and not self._inside(tail, head_state):
+        if (
+            self.b.states[head_state].kind != "leaf"
+            and not self._is_node(head_state)
+            and self._shown(head_state) == head_state
+            and not self._inside(tail, head_state)
+        ):
             attrs = {**attrs, "lhead": cluster_name(head_state)}
+        if tail == head and tail in self.collapsed:
+            return  # a transition inside a collapsed state
+        if (tail, head, label) in self._drawn:
+            return  # several hidden children's edges become one
+        self._drawn.add((tail, head, label))
         self.graph.edge(tail, head, label=label, **attrs)
 
     def _transition(self, state: StateSpec, event: str, target: str) -> None:
         attrs: dict[str, str] = {}
-        if state.kind == "leaf":
+        if state.kind == "leaf" or self._shown(state.name) != state.name:
+            tail = self._shown(state.name)
+        elif state.name in self.collapsed:
             tail = state.name
         else:
             tail = self._entry_leaf(state.name)
             head = self._entry_leaf(target)
-            if not self._inside(head, state.name):
+            if not self._inside(head, state.name) and tail != state.name:
                 attrs["ltail"] = cluster_name(state.name)
         if event == "aborted":
             attrs.update(color="gray50", fontcolor="gray40", style="dashed")

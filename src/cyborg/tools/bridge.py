@@ -202,6 +202,11 @@ class Bridge:
             raise graph_view.GraphUnavailable(self.graph["error"] or "no behaviour loaded")
         return graph_view.download_svg(self.behaviour, self.state["active"], self.last)
 
+    def view_svg(self, collapsed: list[str]) -> str:
+        if self.behaviour is None:
+            raise graph_view.GraphUnavailable(self.graph["error"] or "no behaviour loaded")
+        return graph_view.view_svg(self.behaviour, collapsed)
+
     def _emit(self, *items: Item) -> None:
         batch = list(items)
         for listener in list(self._listeners):

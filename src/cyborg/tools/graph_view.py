@@ -92,6 +92,30 @@ def active_states(behaviour: Behaviour, leaves: Iterable[str]) -> set[str]:
     return out
 
 
+def collapsible(behaviour: Behaviour) -> set[str]:
+    """States that can be drawn as one node: the compound and parallel ones."""
+    return {name for name, spec in behaviour.states.items() if spec.kind != "leaf"}
+
+
+def view_svg(behaviour: Behaviour, collapsed: Iterable[str]) -> str:
+    """The page's graph with `collapsed` states drawn as one node each (ValueError for a
+    name that is not a compound or parallel state)."""
+    wanted = frozenset(collapsed)
+    unknown = sorted(wanted - collapsible(behaviour))
+    if unknown:
+        raise ValueError(f"not a compound or parallel state: {', '.join(unknown)[:200]}")
+    cached = _views.get((id(behaviour), wanted))
+    if cached is None:
+        cached = render_svg(behaviour_to_dot(behaviour, compact=True, collapsed=wanted))
+        if len(_views) > 64:
+            _views.clear()
+        _views[(id(behaviour), wanted)] = cached
+    return cached
+
+
+_views: dict[tuple[int, frozenset[str]], str] = {}
+
+
 def download_svg(
     behaviour: Behaviour, leaves: Iterable[str], last: tuple[str, str, str] | None
 ) -> str:

@@ -101,6 +101,19 @@ def create_app(
             headers={"Content-Disposition": 'attachment; filename="behaviour.svg"'},
         )
 
+    async def graph_view(request: Request) -> Response:
+        """The page's graph with some compound states collapsed (`?collapse=a,b`)."""
+        names = [n for n in request.query_params.get("collapse", "").split(",") if n]
+        if len(names) > 64:
+            return PlainTextResponse("too many states to collapse", 400)
+        try:
+            svg = await asyncio.get_running_loop().run_in_executor(None, bridge.view_svg, names)
+        except ValueError as exc:
+            return PlainTextResponse(str(exc), 400)
+        except GraphUnavailable as exc:
+            return PlainTextResponse(str(exc), 503)
+        return Response(svg, media_type="image/svg+xml", headers={"Cache-Control": "no-store"})
+
     async def snapshot(request: Request) -> Response:
         return Response(to_json(bridge.snapshot()), media_type="application/json")
 
@@ -171,6 +184,7 @@ def create_app(
         routes=[
             Route("/", index),
             Route("/graph.svg", graph_svg),
+            Route("/graph/view.svg", graph_view),
             Route("/api/snapshot", snapshot),
             Route("/api/session", session),
             Route("/api/command", command, methods=["POST"]),

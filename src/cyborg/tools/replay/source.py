@@ -70,5 +70,11 @@ class ReplaySource:
         last = graph_view.last_transition(b, state["previous"].split("+"), state["event"])
         return graph_view.download_svg(b, state["active"], last)
 
+    def view_svg(self, collapsed: list[str]) -> str:
+        b = self.timeline.behaviour
+        if b is None:
+            raise graph_view.GraphUnavailable(self.timeline.graph.get("error") or "no behaviour")
+        return graph_view.view_svg(b, collapsed)
+
     def close(self) -> None:
         self._listeners.clear()

@@ -21,6 +21,8 @@ let frameQueued = false;
 let pendingAcks = [];
 let graphLoaded = "";
 let selected = "";       // the state whose details are open
+let collapsed = new Set();  // compound states drawn as one node (double-click a cluster)
+let viewLoaded = "";     // the collapsed set whose SVG is shown
 const logFilter = { hidden: new Set(), node: "", level: "info" };
 
 const $ = (id) => document.getElementById(id);
@@ -326,12 +328,14 @@ function wireGraph() {
     const svg = svgOf();
     const m = svg && svg.getScreenCTM();
     drag = { x: ev.clientX, y: ev.clientY, view: { ...view }, scale: m ? m.a : 1, target: ev.target, moved: false };
-    box.setPointerCapture(ev.pointerId);
   });
   box.addEventListener("pointermove", (ev) => {
     if (!drag) return;
     const dx = ev.clientX - drag.x, dy = ev.clientY - drag.y;
-    if (Math.abs(dx) + Math.abs(dy) > 4) { drag.moved = true; box.classList.add("dragging"); }
+    if (!drag.moved && Math.abs(dx) + Math.abs(dy) > 4) {
+      // captured only once it is a drag: a click or double-click keeps its target
+      drag.moved = true; box.classList.add("dragging"); box.setPointerCapture(ev.pointerId);
+    }
     if (drag.moved) setView({ ...drag.view, x: drag.view.x - dx / drag.scale, y: drag.view.y - dy / drag.scale });
   });
   const end = (ev) => {
@@ -345,6 +349,11 @@ function wireGraph() {
     }
   };
   box.addEventListener("pointerup", end);
+  box.addEventListener("dblclick", (ev) => {
+    const g = ev.target.closest && ev.target.closest("g.node, g.cluster");
+    if (!g || !S) return;
+    toggleCollapse(titleOf(g).replace(/^cluster_/, ""));
+  });
   box.addEventListener("pointercancel", end);
 }
 
@@ -357,14 +366,8 @@ function renderGraph() {
     err.hidden = true;
   }
   if (S.graph.svg && S.graph.svg !== graphLoaded) {
-    const doc = new DOMParser().parseFromString(S.graph.svg, "image/svg+xml");
-    const svg = doc.documentElement;
-    svg.removeAttribute("width"); svg.removeAttribute("height");
-    svg.setAttribute("preserveAspectRatio", "xMidYMid meet");
-    $("graph").replaceChildren(document.importNode(svg, true));
-    const vb = svgOf().viewBox.baseVal;
-    base = { x: vb.x, y: vb.y, w: vb.width, h: vb.height };
-    fit();
+    collapsed = new Set();  // a new behaviour: everything expanded
+    loadSvg(S.graph.svg, "");
     graphLoaded = S.graph.svg;
   } else if (!S.graph.svg) {
     $("graph").replaceChildren();
@@ -372,10 +375,55 @@ function renderGraph() {
   }
 }
 
+function loadSvg(text, key) {
+  const doc = new DOMParser().parseFromString(text, "image/svg+xml");
+  const svg = doc.documentElement;
+  svg.removeAttribute("width"); svg.removeAttribute("height");
+  svg.setAttribute("preserveAspectRatio", "xMidYMid meet");
+  $("graph").replaceChildren(document.importNode(svg, true));
+  const vb = svgOf().viewBox.baseVal;
+  base = { x: vb.x, y: vb.y, w: vb.width, h: vb.height };
+  fit();
+  viewLoaded = key;
+  $("graph").dataset.collapsed = key;
+  if (S) renderHighlight();
+}
+
+async function setCollapsed(next) {
+  collapsed = next;
+  const key = [...collapsed].sort().join(",");
+  if (!key) { loadSvg(S.graph.svg, ""); return; }
+  const url = "graph/view.svg?collapse=" + encodeURIComponent(key) + (TOKEN ? "&token=" + encodeURIComponent(TOKEN) : "");
+  const response = await fetch(url);
+  if (!response.ok) { showReply(false, await response.text()); return; }
+  const text = await response.text();
+  if ([...collapsed].sort().join(",") === key) loadSvg(text, key);
+}
+
+function toggleCollapse(name) {
+  const info = (S.states || {})[name];
+  if (!info || info.kind === "leaf") return;
+  const next = new Set(collapsed);
+  if (next.has(name)) next.delete(name); else next.add(name);
+  setCollapsed(next);
+}
+
+function shownAs(leaf) {
+  // the node that stands for a leaf: its outermost collapsed ancestor, or the leaf
+  let shown = leaf, s = (S.states || {})[leaf];
+  while (s && s.parent) { if (collapsed.has(s.parent)) shown = s.parent; s = S.states[s.parent]; }
+  return shown;
+}
+
 function titleOf(g) { const t = g.querySelector(":scope > title"); return t ? t.textContent : ""; }
 
 function statusOf(name, active) {
   if (active.has(name)) return "active";
+  const info = (S.states || {})[name];
+  if (info && info.kind !== "leaf") {  // a collapsed state: entered or not, by its leaves
+    const inside = Object.keys(S.states).filter((k) => S.states[k].kind === "leaf" && shownAs(k) === name);
+    return inside.some((k) => ((S.state_stats || {})[k] || {}).entered) ? "visited" : "never";
+  }
   const st = (S.state_stats || {})[name];
   if (!st || !st.entered) return "never";
   if (st.outcome === "succeeded" || st.outcome === "aborted" || st.outcome === "preempted") return st.outcome;
@@ -385,14 +433,14 @@ function statusOf(name, active) {
 function renderHighlight() {
   const h = S.highlight || { nodes: [], clusters: [], edge: null };
   const root = $("graph");
-  const nodes = new Set(h.nodes), clusters = new Set(h.clusters);
+  const nodes = new Set(h.nodes.map(shownAs)), clusters = new Set(h.clusters);
   root.querySelectorAll("g.node").forEach((g) => {
     const name = titleOf(g);
     g.classList.toggle("active", nodes.has(name));
     g.classList.toggle("selected", name === selected);
     if (S.states && S.states[name]) {
       const status = statusOf(name, nodes);
-      for (const k of ["active", "succeeded", "aborted", "preempted", "never"]) g.classList.toggle("st-" + k, k === status);
+      for (const k of ["active", "succeeded", "aborted", "preempted", "never", "visited"]) g.classList.toggle("st-" + k, k === status);
       g.dataset.status = status;
     }
   });
@@ -418,6 +466,10 @@ function renderDetails() {
   const st = (S.state_stats || {})[selected] || { entered: 0, since: null, total: 0, outcome: "", goal: null };
   const active = new Set((S.highlight || {}).nodes || []);
   $("details-name").textContent = selected;
+  const toggle = $("details-toggle");
+  toggle.hidden = info.kind === "leaf";
+  toggle.textContent = collapsed.has(selected) ? "expand" : "collapse";
+  toggle.onclick = () => { toggleCollapse(selected); setTimeout(renderDetails, 0); };
   const rows = [["kind", info.kind + (info.parent ? ` in ${info.parent}` : "")], ["description", info.description || "–"]];
   if (info.kind === "leaf") {
     rows.push(["action server", info.action || "none"]);
