@@ -184,3 +184,20 @@ def test_on_ros_simulated_time_pause_and_speed_go_to_the_clock_process() -> None
             wall.close()
     finally:
         loop.close()
+
+
+def test_a_collapsed_state_is_one_node_with_its_leaves_edges() -> None:
+    from cyborg.controller.graph import behaviour_to_dot
+    from cyborg.tools import graph_view
+
+    dot = behaviour_to_dot(BEHAVIOUR, compact=True, collapsed={"navigation"})
+    assert "cluster_navigation" not in dot and "navigation_moving" not in dot
+    assert '\tnavigation [label="navigation (+3)"' in dot
+    edges = [line.strip() for line in dot.splitlines() if "->" in line]
+    assert len(edges) == len(set(edges))  # the children's shared edges drawn once
+    assert any(e.startswith("idle -> navigation ") for e in edges)
+    assert not any(e.startswith("navigation -> navigation ") for e in edges)
+    full = behaviour_to_dot(BEHAVIOUR, compact=True)
+    assert "cluster_navigation" in full and behaviour_to_dot(BEHAVIOUR, compact=True) == full
+    with pytest.raises(ValueError, match="not a compound or parallel state: idle"):
+        graph_view.view_svg(BEHAVIOUR, ["idle"])
