@@ -21,6 +21,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.understanding_bench",
     "cyborg.bench.demo_bench",
     "cyborg.bench.dashboard_bench",
+    "cyborg.bench.replay_bench",
     "cyborg.bench.ros_bench",
     "cyborg.bench.ros2_bench",
     "cyborg.bench.system_bench",

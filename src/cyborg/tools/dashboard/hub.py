@@ -23,8 +23,14 @@ MAX_BATCH = 2000
 
 
 def to_json(data: Any) -> str:
-    """JSON without NaN/Infinity (which browsers' JSON.parse refuses): they become null."""
-    return json.dumps(_finite(data), separators=(",", ":"))
+    """JSON without NaN/Infinity (which browsers' JSON.parse refuses): they become null.
+
+    The C encoder first (refusing non-finite numbers); only a message that has one is
+    walked in Python, which costs tens of ms for a replay's snapshot."""
+    try:
+        return json.dumps(data, separators=(",", ":"), allow_nan=False)
+    except ValueError:
+        return json.dumps(_finite(data), separators=(",", ":"))
 
 
 def _finite(value: Any) -> Any:

@@ -45,6 +45,9 @@ class Timeline:
         self.geometry = geometry
         self.emotions = emotions
         self.transitions = [i for i, r in enumerate(self.records) if r["kind"] == "state"]
+        self._fold: _Fold | None = None
+        self._folded = -1
+        """The fold kept between snapshots: playing forward folds only the new records."""
 
     @property
     def start(self) -> float:
@@ -69,9 +72,12 @@ class Timeline:
         index = max(-1, min(index, len(self.records) - 1))
         if t is None:
             t = self.times[index] if index >= 0 else self.start
-        fold = _Fold(self)
-        for record in self.records[: index + 1]:
+        if self._fold is None or index < self._folded:
+            self._fold, self._folded = _Fold(self), -1
+        fold = self._fold
+        for record in self.records[self._folded + 1 : index + 1]:
             fold.apply(record)
+        self._folded = index
         now = self.epoch + t
         return fold.snapshot(now) | {
             "now": now,
