@@ -29,6 +29,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.tools_commands",
     "cyborg.cli.scenario_command",
     "cyborg.cli.replay_command",
+    "cyborg.cli.record_command",
     "cyborg.cli.ros_commands",
     "cyborg.cli.ros2_commands",
     "cyborg.cli.doctor_command",

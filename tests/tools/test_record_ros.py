@@ -1,0 +1,91 @@
+"""`cyborg record` on ROS 1: a rosmaster on a free port, the real controller node and the
+recorder as separate processes; the log it writes is replayed."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from tests.tools.test_dashboard_ros import REPO, free_port, stop  # skips without ROS 1
+
+
+def test_record_writes_a_log_that_replays(tmp_path: Path) -> None:
+    import rosgraph
+
+    from cyborg.tools.replay.server import load_replay
+
+    uri = f"http://localhost:{free_port()}"
+    env = dict(
+        os.environ,
+        ROS_MASTER_URI=uri,
+        ROS_HOME=str(tmp_path / "ros_home"),
+        ROS_LOG_DIR=str(tmp_path / "ros_log"),
+        ROS_HOSTNAME="localhost",
+        CYBORG_HOME=str(tmp_path / "home"),
+    )
+    log = tmp_path / "live.jsonl"
+    cyborg = [sys.executable, "-m", "cyborg.cli.main"]
+    procs: list[subprocess.Popen[bytes]] = []
+
+    def start(args: list[str]) -> subprocess.Popen[bytes]:
+        proc = subprocess.Popen(
+            args,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            start_new_session=True,
+            cwd=REPO,
+        )
+        procs.append(proc)
+        return proc
+
+    try:
+        start(["rosmaster", "--core", "-p", uri.rsplit(":", 1)[1]])
+        deadline = time.monotonic() + 10
+        while not rosgraph.is_master_online(uri):
+            assert time.monotonic() < deadline, "rosmaster did not start"
+            time.sleep(0.1)
+        record = start([*cyborg, "record", "--log", str(log)])
+        assert record.stdout is not None
+        line = record.stdout.readline().decode()
+        assert line.startswith("recording as /cyborg_record to "), line
+        start([*cyborg, "ros", "node", "controller"])
+
+        def states() -> list[dict[str, object]]:
+            if not log.exists():
+                return []
+            lines = log.read_text().splitlines()
+            return [r for r in map(json.loads, lines) if r["kind"] == "state"]
+
+        deadline = time.monotonic() + 30
+        while not any(r["to_state"] == "idle" for r in states()):
+            assert time.monotonic() < deadline, "the recorder never saw the controller start"
+            time.sleep(0.2)
+        os.killpg(record.pid, signal.SIGINT)  # Ctrl+C
+        assert record.wait(10) == 0
+    finally:
+        for proc in reversed(procs):
+            stop(proc)
+    snapshot = load_replay(log).snapshot()
+    assert snapshot["state"]["current"] == "idle"
+    assert snapshot["highlight"]["nodes"] == ["idle"]
+
+
+def test_record_without_ros_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    from cyborg.cli.main import main
+
+    old = os.environ.pop("ROS_MASTER_URI", None)
+    try:
+        assert main(["record", "--log", "/tmp/never-written.jsonl"]) != 0
+    finally:
+        if old is not None:
+            os.environ["ROS_MASTER_URI"] = old
+    err = capsys.readouterr().err
+    assert "attaches to a running ROS system" in err and "Traceback" not in err
