@@ -15,16 +15,22 @@ import math
 from collections.abc import Awaitable, Callable
 from typing import Any
 
-from cyborg.tools.bridge import Bridge, Item
+from cyborg.tools.dashboard.source import Item, Source
 
-LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state"})
+LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state", "clock"})
 MAX_BATCH = 2000
 """Past this many pending items a client is sent a fresh snapshot instead."""
 
 
 def to_json(data: Any) -> str:
-    """JSON without NaN/Infinity (which browsers' JSON.parse refuses): they become null."""
-    return json.dumps(_finite(data), separators=(",", ":"))
+    """JSON without NaN/Infinity (which browsers' JSON.parse refuses): they become null.
+
+    The C encoder first (refusing non-finite numbers); only a message that has one is
+    walked in Python, which costs tens of ms for a replay's snapshot."""
+    try:
+        return json.dumps(data, separators=(",", ":"), allow_nan=False)
+    except ValueError:
+        return json.dumps(_finite(data), separators=(",", ":"))
 
 
 def _finite(value: Any) -> Any:
@@ -50,6 +56,9 @@ class ClientSession:
 
     def push(self, items: list[Item]) -> None:
         for kind, data in items:
+            if kind == "resync":  # the source changed as a whole (a replay's seek)
+                self._resync = True
+                continue
             index = self._latest.get(kind)
             if kind in LATEST_ONLY and index is not None:
                 self._pending[index] = (kind, data)
@@ -79,7 +88,7 @@ class ClientSession:
                 message = {
                     "type": "delta",
                     "seq": self.seq,
-                    "now": self.hub.bridge.node.now(),
+                    "now": self.hub.bridge.now(),
                     "items": [[k, d] for k, d in batch],
                 }
             else:
@@ -88,7 +97,7 @@ class ClientSession:
 
 
 class Hub:
-    def __init__(self, bridge: Bridge) -> None:
+    def __init__(self, bridge: Source) -> None:
         self.bridge = bridge
         self.sessions: set[ClientSession] = set()
         bridge.add_listener(self._broadcast)
