@@ -21,15 +21,7 @@ import time
 from pathlib import Path
 
 from cyborg.bench.registry import Figure, benchmark
-
-LINES = (
-    "hello",
-    "where is the cafeteria?",
-    "yes",
-    "go to entrance 2",
-    "tell me a joke",
-    "no",
-)
+from cyborg.bench.system_run import drive
 
 
 def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
@@ -43,13 +35,7 @@ def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
         EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
     ):
         run_start = time.perf_counter()
-        elapsed, line = 0.0, 0
-        while elapsed < seconds:
-            step = min(60.0, seconds - elapsed)
-            launcher.run_for(step)
-            elapsed += step
-            launcher.say(LINES[line % len(LINES)])
-            line += 1
+        drive(launcher, seconds)
         wall = time.perf_counter() - run_start
         transitions = len(launcher.recorder.transitions)
     return {
