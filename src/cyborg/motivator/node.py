@@ -11,6 +11,7 @@ JSON of `cyborg.motivator.decision`), to the log, to memory and to the database.
 
 from __future__ import annotations
 
+import asyncio
 import json
 import logging
 import math
@@ -21,6 +22,7 @@ from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
 from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.decision import LISTED, EventTable, decide
 from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEvent
+from cyborg.motivator.writes import GroupedWrites
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, EmotionalState, SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node, Subscription, Timer
@@ -98,7 +100,7 @@ class Motivator:
         self.problems: list[str] = []
         self._pending_reward: tuple[str, EmotionalFeedback, float] | None = None
         self._rl = RateLimitedLog(node.log, first=3, every=100)
-        self._unsaved = False
+        self._writes = GroupedWrites(store)
         self._data_version = -1
         self._outcomes_warned: set[tuple[str, str]] = set()
         self.table = EventTable([])
@@ -113,6 +115,7 @@ class Motivator:
             node.subscribe(TEXT_FROM_SPEECH_TOPIC, String, self._on_speech),
         ]
         self._timer: Timer = node.every(period, self.decide)
+        node.spawn(self._flush_at_shutdown(), name=f"{node.name}:flush")
 
     # -- events ------------------------------------------------------------------
     def reload(self) -> None:
@@ -131,7 +134,8 @@ class Motivator:
                     self.node.log.warning("motivational event left out: %s", problem)
             events = usable
         self.table = EventTable(events)
-        self._unsaved = False
+        # the file is the truth now: saturations held for it would undo the other program's
+        self._writes.forget_saturations()
 
     def _without_outcomes(self, events: list[StoredEvent]) -> list[StoredEvent]:
         kept: list[StoredEvent] = []
@@ -213,16 +217,15 @@ class Motivator:
             self.node.log.info(
                 "motivator in %s chose nothing: %s", self.state, explanation["reason"]
             )
+        changed: list[tuple[int, float]] = []
         if explanation["candidates_total"]:
             # saturations move only in decisions that had something to choose from:
             # a long activity in a state without motivational events leaves them be
-            self._save(self.table.apply(decision.chosen, self.node.now()))
+            changed = self.table.changed_since(self.table.apply(decision.chosen, self.node.now()))
         self.decisions.append(explanation)
-        self._decision_pub.publish(String(json.dumps(explanation)))
-        try:
-            self.store.add_decision(explanation)
-        except MotivatorStoreError as exc:
-            self._rl.log(logging.WARNING, "record", "decision not recorded: %s", exc)
+        text = json.dumps(explanation)
+        self._decision_pub.publish(String(text))
+        self._record(changed, explanation, text)
         return explanation
 
     def _why_wait(self) -> tuple[str, str] | None:
@@ -260,25 +263,34 @@ class Motivator:
             )
         return None
 
-    def _save(self, before: Any) -> None:
-        if self._unsaved:
-            pairs = [
-                (int(i), float(s))
-                for i, s in zip(self.table.ids, self.table.saturations, strict=True)
-            ]
-        else:
-            pairs = self.table.changed_since(before)
-        if not pairs:
-            return
+    def _record(self, changed: list[tuple[int, float]], explanation: Any, text: str) -> None:
+        """Saturations and the decision to the database (grouped in a fast simulation)."""
+        commits = self._writes.commits
         try:
-            self.store.save_saturations(pairs)
-            self._unsaved = False
-            self._data_version = self.store.data_version()
+            self._writes.add(changed, explanation, text)
         except MotivatorStoreError as exc:
-            self._unsaved = True
             self._rl.log(
-                logging.WARNING, "save", "saturations kept in memory only for now: %s", exc
+                logging.WARNING,
+                "record",
+                "saturations and decision kept in memory only for now: %s",
+                exc,
             )
+            return
+        if self._writes.commits != commits and changed:
+            self._data_version = self.store.data_version()
+
+    def flush(self) -> None:
+        """Commit the writes held back (at close and when the node shuts down)."""
+        try:
+            self._writes.flush()
+        except MotivatorStoreError as exc:
+            self.node.log.warning("motivator: last decisions not recorded: %s", exc)
+
+    async def _flush_at_shutdown(self) -> None:
+        try:
+            await asyncio.get_running_loop().create_future()
+        finally:
+            self.flush()
 
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
@@ -317,6 +329,7 @@ class Motivator:
 
     def close(self) -> None:
         self._timer.cancel()
+        self.flush()
         for sub in self._subs:
             sub.close()
         for pub in (self._event_pub, self._feedback_pub, self._decision_pub):

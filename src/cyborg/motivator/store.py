@@ -375,17 +375,34 @@ class MotivatorStore:
     # -- decisions -------------------------------------------------------------
     def add_decision(self, explanation: dict[str, Any], keep: int = KEEP_DECISIONS) -> None:
         """Record one decision (its explanation as JSON) and forget all but the last `keep`."""
-        with self._guard("recording a decision", write=True) as conn:
-            cursor = conn.execute(
-                "INSERT INTO decisions (stamp, state, chosen, explanation) VALUES (?, ?, ?, ?)",
-                (
-                    explanation.get("stamp", 0.0),
-                    explanation.get("state") or "",
-                    explanation.get("chosen"),
-                    json.dumps(explanation),
-                ),
-            )
-            conn.execute("DELETE FROM decisions WHERE id <= ?", ((cursor.lastrowid or 0) - keep,))
+        self.write((), [(explanation, json.dumps(explanation))], keep)
+
+    def write(
+        self,
+        saturations: Iterable[tuple[int, float]],
+        decisions: Iterable[tuple[dict[str, Any], str]],
+        keep: int = KEEP_DECISIONS,
+    ) -> None:
+        """Save (event id, saturation) pairs and record decisions (each its explanation and
+        that as JSON), oldest first, in one transaction; all but the last `keep` decisions
+        are forgotten."""
+        pairs = [(min(1.0, max(0.0, s)), i) for i, s in saturations]
+        rows = [
+            (e.get("stamp", 0.0), e.get("state") or "", e.get("chosen"), text)
+            for e, text in decisions
+        ]
+        doing = "recording a decision" if rows else "saving saturations"
+        with self._guard(doing, write=True) as conn:
+            if pairs:
+                conn.executemany("UPDATE events SET saturation = ? WHERE id = ?", pairs)
+            last = None
+            for row in rows[-keep:]:
+                last = conn.execute(
+                    "INSERT INTO decisions (stamp, state, chosen, explanation) VALUES (?, ?, ?, ?)",
+                    row,
+                ).lastrowid
+            if last is not None:
+                conn.execute("DELETE FROM decisions WHERE id <= ?", (last - keep,))
 
     def decisions(self, limit: int = 10) -> list[dict[str, Any]]:
         """The last `limit` (a positive integer; huge ones are clamped) decisions, oldest first."""
