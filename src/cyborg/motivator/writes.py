@@ -28,7 +28,7 @@ from typing import Any
 
 from cyborg.motivator.store import KEEP_DECISIONS, MotivatorStore
 
-RATE = 10.0
+RATE = 2.0
 """Commits a wall second before writes are grouped."""
 BURST = 10
 
