@@ -128,6 +128,7 @@ class BaseSimulator:
         self.w = 0.0
         self.mode = "idle"
         """'idle', 'goal' or 'wander'."""
+        self._pose_msg: tuple[Pose2D, PoseWithCovariance] | None = None
         self.path_state = ""
         self.stats = BaseStats()
         self.record_trace = record_trace
@@ -189,16 +190,26 @@ class BaseSimulator:
             self._state_pub.publish(String(state))
 
     def _publish_pose(self) -> None:
-        x, y, yaw = self.pose
         self._seq += 1
         msg = PoseWithCovarianceStamped(
-            Header(self._seq, self.node.now(), "map"),
-            PoseWithCovariance(Pose.from_xy_yaw(x, y, yaw), _COVARIANCE),
+            Header(self._seq, self.node.now(), "map"), self._pose_with_covariance()
         )
         self._pose_pub.publish(msg)
         goal = self._goal
         if goal is not None and goal.feedback is not None:
             goal.feedback.publish_feedback(MoveBaseFeedback(PoseStamped(msg.header, msg.pose.pose)))
+
+    def _pose_with_covariance(self) -> PoseWithCovariance:
+        """The pose as a message, made again only when the robot moved (messages are
+        immutable; a robot standing still publishes the same one every tick)."""
+        cached = self._pose_msg
+        if cached is None or cached[0] != self.pose:
+            x, y, yaw = self.pose
+            cached = self._pose_msg = (
+                self.pose,
+                PoseWithCovariance(Pose.from_xy_yaw(x, y, yaw), _COVARIANCE),
+            )
+        return cached[1]
 
     def _publish_battery(self) -> None:
         self._battery_pub.publish(Float64(round(self.battery, 2)))

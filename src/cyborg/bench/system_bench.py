@@ -34,13 +34,15 @@ def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
         tempfile.TemporaryDirectory(prefix="cyborg-bench-") as home,
         EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
     ):
-        run_start = time.perf_counter()
+        run_start, cpu_start = time.perf_counter(), time.process_time()
         drive(launcher, seconds)
         wall = time.perf_counter() - run_start
+        cpu = time.process_time() - cpu_start
         transitions = len(launcher.recorder.transitions)
     return {
         "simulated_s": seconds,
         "wall_s": wall,
+        "cpu_s": cpu,
         "transitions": float(transitions),
         "peak_rss_mb": peak_rss_mb(),
     }

@@ -126,17 +126,78 @@ class ActionClient(ABC):
 
 
 class Timer:
-    """A periodic callback on the node clock; callbacks never overlap."""
+    """A periodic callback on the node clock; callbacks never overlap.
 
-    def __init__(self, task: asyncio.Task[None]) -> None:
-        self._task = task
+    Driven by loop callbacks, not a task: a tick costs no task step and no sleep
+    future. The loop sees the same callbacks in the same order as a task sleeping
+    between ticks would make (a timer, then the callback one turn later; the first
+    turn when the loop starts), so a seeded run is the same as with such a task. A
+    tick whose callback returns an awaitable goes on in a task that awaits it."""
+
+    def __init__(self, node: Node, period: float, callback: Callable[[], Any], first: float):
+        self._node = node
+        self._period = period
+        self._callback = callback
+        self._first = first
+        self._start = 0.0
+        self._count = 0
+        self._handle: asyncio.Handle | None = None
+        self._task: asyncio.Task[None] | None = None
+        self._cancelled = False
+        self._handle = node.loop.call_soon(self._begin)
 
     def cancel(self) -> None:
-        self._task.cancel()
+        self._cancelled = True
+        if self._handle is not None:
+            self._handle.cancel()
+        if self._task is not None:
+            self._task.cancel()
 
     @property
     def active(self) -> bool:
-        return not self._task.done()
+        return not self._cancelled and not self._node.closed
+
+    def _begin(self) -> None:
+        self._start = self._node.loop.time() + self._first
+        self._sleep()
+
+    def _sleep(self) -> None:
+        if self._cancelled or self._node.closed:
+            return
+        loop = self._node.loop
+        delay = self._start + self._count * self._period - loop.time()
+        if delay <= 0:  # as asyncio.sleep(0): one turn of the loop
+            self._handle = loop.call_soon(self._tick)
+        else:
+            self._handle = loop.call_later(delay, self._wake)
+
+    def _wake(self) -> None:
+        self._handle = self._node.loop.call_soon(self._tick)
+
+    def _tick(self) -> None:
+        self._handle = None
+        if self._cancelled or self._node.closed:
+            return
+        self._count += 1
+        try:
+            out = self._callback()
+        except Exception:
+            self._node.log.exception("timer callback failed")
+            out = None
+        if inspect.isawaitable(out):
+            self._task = self._node.spawn(self._finish(out), name=f"{self._node.name}:timer")
+        else:
+            self._sleep()
+
+    async def _finish(self, out: Awaitable[Any]) -> None:
+        try:
+            await out
+        except asyncio.CancelledError:
+            raise
+        except Exception:
+            self._node.log.exception("timer callback failed")
+        self._task = None
+        self._sleep()
 
 
 class Node(ABC):
@@ -256,24 +317,7 @@ class Node(ABC):
         if not period > 0:
             raise ValueError(f"timer period must be positive, got {period!r}")
 
-        async def run() -> None:
-            start = self.loop.time()
-            count = 0
-            first = period if delay is None else delay
-            while True:
-                target = start + first + count * period
-                await asyncio.sleep(max(0.0, target - self.loop.time()))
-                count += 1
-                try:
-                    out = callback()
-                    if inspect.isawaitable(out):
-                        await out
-                except asyncio.CancelledError:
-                    raise
-                except Exception:
-                    self.log.exception("timer callback failed")
-
-        return Timer(self.spawn(run(), name=f"{self.name}:timer"))
+        return Timer(self, period, callback, period if delay is None else delay)
 
     def call_later(self, delay: float, callback: Callable[[], Any]) -> asyncio.TimerHandle:
         return self.loop.call_later(max(0.0, delay), self._guarded, callback)
