@@ -11,6 +11,7 @@ Run it alone: `python -m cyborg.bench.system_bench --seconds 3600`. (The demo's
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import resource
@@ -48,6 +49,46 @@ def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
     }
 
 
+def soak(hours: float, seed: int = 0, warm_s: float = 3600.0) -> dict[str, float]:
+    """Run the whole system for `hours` simulated hours; resident memory after the first
+    `warm_s` simulated seconds and at the end (after a garbage collection each)."""
+    from cyborg.launch.config import SystemConfig
+    from cyborg.launch.embedded import EmbeddedLauncher
+
+    samples: dict[float, float] = {}
+
+    def sample(_launcher: EmbeddedLauncher, elapsed: float) -> None:
+        if elapsed % 3600.0 == 0.0 or elapsed == warm_s:
+            samples[elapsed] = rss_mb()
+
+    logging.disable(logging.WARNING)
+    with (
+        tempfile.TemporaryDirectory(prefix="cyborg-soak-") as home,
+        EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
+    ):
+        run_start = time.perf_counter()
+        drive(launcher, hours * 3600.0, every=sample)
+        wall = time.perf_counter() - run_start
+        transitions = len(launcher.recorder.transitions)
+    warm, end = samples[warm_s], samples[max(samples)]
+    return {
+        "simulated_s": hours * 3600.0,
+        "wall_s": wall,
+        "transitions_kept": float(transitions),
+        "rss_warm_mb": warm,
+        "rss_end_mb": end,
+        "growth_percent": 100.0 * (end - warm) / warm,
+        "hourly_rss_mb": [round(samples[k], 2) for k in sorted(samples)],  # type: ignore[dict-item]
+    }
+
+
+def rss_mb() -> float:
+    """This process's resident memory now (after collecting garbage)."""
+    gc.collect()
+    pages = int(Path("/proc/self/statm").read_text().split()[1])
+    return pages * resource.getpagesize() / 2**20
+
+
 def peak_rss_mb() -> float:
     """This process's peak resident memory. VmHWM, not ru_maxrss: a child's ru_maxrss
     counts the parent's memory it was forked from, VmHWM starts again at exec."""
@@ -60,9 +101,12 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
-def run_in_child(seconds: float) -> dict[str, float]:
+def run_in_child(seconds: float, *, soak_hours: float | None = None) -> dict[str, float]:
+    args = ["--seconds", str(seconds)]
+    if soak_hours is not None:
+        args = ["--soak-hours", str(soak_hours)]
     out = subprocess.run(
-        [sys.executable, "-m", "cyborg.bench.system_bench", "--seconds", str(seconds)],
+        [sys.executable, "-m", "cyborg.bench.system_bench", *args],
         check=True,
         capture_output=True,
         text=True,
@@ -95,8 +139,14 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seconds", type=float, default=3600.0, help="simulated seconds")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--soak-hours", type=float, help="instead: the memory soak, this many simulated hours"
+    )
     args = parser.parse_args(argv)
-    print(json.dumps(run_system(args.seconds, args.seed)))
+    if args.soak_hours is not None:
+        print(json.dumps(soak(args.soak_hours, args.seed)))
+    else:
+        print(json.dumps(run_system(args.seconds, args.seed)))
     return 0
 
 

@@ -33,8 +33,43 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.doctor_command",
 )
 
+COMMAND_MODULE_OF: dict[str, str] = {
+    "check": "cyborg.cli.behaviour_commands",
+    "graph": "cyborg.cli.behaviour_commands",
+    "schema": "cyborg.cli.behaviour_commands",
+    "bench": "cyborg.cli.bench_command",
+    "demo": "cyborg.cli.demo_command",
+    "map": "cyborg.cli.map_commands",
+    "motivator": "cyborg.cli.motivator_commands",
+    "places": "cyborg.cli.navigation_commands",
+    "schedule": "cyborg.cli.navigation_commands",
+    "sentences": "cyborg.cli.navigation_commands",
+    "understand": "cyborg.cli.navigation_commands",
+    "dashboard": "cyborg.cli.tools_commands",
+    "console": "cyborg.cli.tools_commands",
+    "scenario": "cyborg.cli.scenario_command",
+    "ros": "cyborg.cli.ros_commands",
+    "ros2": "cyborg.cli.ros2_commands",
+    "doctor": "cyborg.cli.doctor_command",
+}
+"""Which module registers a command: `cyborg ros node joke` imports only `ros_commands`,
+not the dashboard's web stack or the map's scipy (a module process on a robot runs
+this entry, one per module, issue 19). A command missing here still works: an unknown
+first word imports every module, as `--help` does."""
 
-def build_parser() -> argparse.ArgumentParser:
+
+def command_word(argv: Sequence[str]) -> str | None:
+    """The sub-command named in `argv` (skipping the top-level options), if any."""
+    args = iter(argv)
+    for arg in args:
+        if arg == "--home":
+            next(args, None)
+        elif not arg.startswith("-"):
+            return arg
+    return None
+
+
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="cyborg",
         description="Behaviour controller for modular social robots.",
@@ -48,7 +83,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("-v", "--verbose", action="count", default=0, help="more log output")
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for module_name in COMMAND_MODULES:
+    only = COMMAND_MODULE_OF.get(command or "")
+    for module_name in COMMAND_MODULES if only is None else (only,):
         try:
             module = importlib.import_module(module_name)
         except ModuleNotFoundError as exc:
@@ -70,7 +106,7 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return 1
-    parser = build_parser()
+    parser = build_parser(command_word(argv))
     args = parser.parse_args(argv)
     logging.basicConfig(
         level=logging.WARNING - 10 * min(args.verbose, 2),

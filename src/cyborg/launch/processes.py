@@ -30,7 +30,6 @@ from typing import Any, Protocol, TypeVar
 
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
-from cyborg.launch.embedded import ordered_modules, with_plugins
 from cyborg.launch.plugins import parse_plugins
 from cyborg.node.api import Node, Publisher
 
@@ -185,6 +184,9 @@ class ProcessLauncher:
             self._wait_clock()
         self._reset_motivator()
         plugins = self._plugin_specs
+        # here, not at the top: a module process imports this file, not the embedded system
+        from cyborg.launch.embedded import ordered_modules, with_plugins
+
         for spec in with_plugins(ordered_modules(self.modules), plugins):
             argv = self.middleware.module_argv(plugins.get(spec, spec.name), self.node_args)
             self._spawn(spec.name, argv)

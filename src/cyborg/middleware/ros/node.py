@@ -15,8 +15,9 @@ import logging
 import os
 import random
 import signal
+import sys
 import zlib
-from collections.abc import Callable, Coroutine
+from collections.abc import Callable, Coroutine, Iterator
 from typing import Any, TypeVar
 
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
@@ -52,12 +53,32 @@ class RosUnavailable(RuntimeError):
 
 def ros_installed() -> bool:
     try:
-        import actionlib_msgs.msg  # noqa: F401
-        import rosgraph  # noqa: F401
-        import rospy  # noqa: F401
+        with _without_numpy():
+            import actionlib_msgs.msg  # noqa: F401
+            import rosgraph  # noqa: F401
+            import rospy  # noqa: F401
     except ImportError:
         return False
     return True
+
+
+@contextlib.contextmanager
+def _without_numpy() -> Iterator[None]:
+    """Import ROS's Python packages without numpy, unless this process has it already.
+
+    genpy imports numpy only to accept numpy scalars in float fields, and goes on
+    without it; our messages reach it with plain floats (`cyborg.msgs` coerces them).
+    numpy is a fifth of a placeholder module's process (issue 19); a module that
+    uses numpy (the base, the motivator) imports it itself later, as usual."""
+    if "numpy" in sys.modules:
+        yield
+        return
+    sys.modules["numpy"] = None  # type: ignore[assignment]  # import numpy: ImportError
+    try:
+        yield
+    finally:
+        if "numpy" in sys.modules and sys.modules["numpy"] is None:
+            del sys.modules["numpy"]
 
 
 def master_online(uri: str | None = None) -> bool:
