@@ -22,6 +22,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.demo_bench",
     "cyborg.bench.dashboard_bench",
     "cyborg.bench.ros_bench",
+    "cyborg.bench.ros_memory_bench",
     "cyborg.bench.ros2_bench",
     "cyborg.bench.system_bench",
 )
