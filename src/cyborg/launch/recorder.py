@@ -6,12 +6,19 @@ a list (the scenario checks read them) and handed to every listener as a plain
 dict (the demo's live view and its JSON-lines log). Poses are sampled: one
 record when the robot moved 0.25 m or turned 15 degrees since the last one,
 at most one per second, so a 10 Hz pose topic does not flood the log.
+
+The in-memory lists are bounded so that a robot (or a simulation) running for days
+keeps a flat memory: a record older than `keep_s` (two hours of loop time) is
+dropped, ten per cent of the window at a time, and so are the oldest tenth of a list
+past `limit` (100,000) records; decisions keep the last `decision_limit` (2,000).
+Listeners (the demo's live view, its `--log` file, the dashboard) see every record.
 """
 
 from __future__ import annotations
 
 import json
 import math
+from collections import deque
 from collections.abc import Callable
 from typing import Any
 
@@ -29,6 +36,10 @@ POSE_TOPIC = "/rosarnl_node/amcl_pose"
 Listener = Callable[[dict[str, Any]], None]
 
 
+KEEP_S = 7200.0
+"""Seconds of loop time the in-memory records cover."""
+
+
 def _append_bounded(records: list[Any], record: Any, limit: int) -> None:
     """Append, dropping the oldest tenth once `limit` is reached: a demo may run for days.
 
@@ -36,6 +47,32 @@ def _append_bounded(records: list[Any], record: Any, limit: int) -> None:
     records.append(record)
     if len(records) > limit:
         del records[: max(1, limit // 10)]
+
+
+class _Window:
+    """When each record of one list was made (loop time), to drop those past `keep_s`.
+
+    The lists are edited in place only (scenario handles share them); a list emptied
+    from outside (the soak's flush) is noticed by its length."""
+
+    def __init__(self, keep_s: float) -> None:
+        self.keep_s = keep_s
+        self.times: deque[float] = deque()
+
+    def append(self, records: list[Any], record: Any, limit: int, now: float) -> None:
+        times = self.times
+        _append_bounded(records, record, limit)
+        times.append(now)
+        while len(times) > len(records):  # cut by the count limit, or emptied from outside
+            times.popleft()
+        if now - times[0] > self.keep_s * 1.1:
+            cutoff = now - self.keep_s
+            old = 0
+            while old < len(times) and times[old] < cutoff:
+                old += 1
+            del records[:old]
+            for _ in range(old):
+                times.popleft()
 
 
 class Recorder:
@@ -47,9 +84,12 @@ class Recorder:
         pose_angle: float = math.radians(15),
         limit: int = 100_000,
         decision_limit: int = 2_000,
+        keep_s: float = KEEP_S,
     ) -> None:
         self.node = node
         self.limit = limit
+        self.keep_s = keep_s
+        self._windows: dict[str, _Window] = {}
         self.decision_limit = decision_limit
         self.pose_distance = pose_distance
         self.pose_angle = pose_angle
@@ -74,6 +114,13 @@ class Recorder:
         node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
         node.subscribe(DECISION_TOPIC, String, self._on_decision)
         node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
+
+    def _keep(self, name: str, record: Any, limit: int | None = None) -> None:
+        """Append `record` to the list `name`, within the count and time bounds."""
+        window = self._windows.get(name)
+        if window is None:
+            window = self._windows[name] = _Window(self.keep_s)
+        window.append(getattr(self, name), record, limit or self.limit, self.node.loop.time())
 
     def listen(self, listener: Listener) -> None:
         self._listeners.append(listener)
@@ -105,7 +152,7 @@ class Recorder:
         record = TransitionRecord(
             msg.stamp, self._time(), msg.event, source, target, base_name(msg.sender)
         )
-        _append_bounded(self.transitions, record, self.limit)
+        self._keep("transitions", record)
         self.state = target
         self._emit(
             "state",
@@ -131,10 +178,8 @@ class Recorder:
         label = msg.to_emotional_state
         if label != self.emotion or not self.emotions:
             previous, self.emotion = self.emotion, label
-            _append_bounded(
-                self.emotions,
-                EmotionRecord(self.node.now(), self._time(), label, previous, pad),
-                self.limit,
+            self._keep(
+                "emotions", EmotionRecord(self.node.now(), self._time(), label, previous, pad)
             )
             self._emit(
                 "emotion",
@@ -144,19 +189,17 @@ class Recorder:
             )
 
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
-        _append_bounded(
-            self.utterances,
-            UtteranceRecord(self.node.now(), self._time(), msg.data, self.state),
-            self.limit,
+        self._keep(
+            "utterances", UtteranceRecord(self.node.now(), self._time(), msg.data, self.state)
         )
         self._emit("say", text=msg.data, state=self.state)
 
     def _on_cut(self, msg: String, info: MessageInfo) -> None:
-        _append_bounded(self.cut, msg.data, self.limit)
+        self._keep("cut", msg.data)
         self._emit("cut", text=msg.data, state=self.state)
 
     def _on_heard(self, msg: String, info: MessageInfo) -> None:
-        _append_bounded(self.heard, msg.data, self.limit)
+        self._keep("heard", msg.data)
         self._emit("heard", text=msg.data, state=self.state)
 
     def _on_decision(self, msg: String, info: MessageInfo) -> None:
@@ -166,7 +209,7 @@ class Recorder:
             return
         if not isinstance(decision, dict):
             return
-        _append_bounded(self.decisions, decision, self.decision_limit)
+        self._keep("decisions", decision, self.decision_limit)
         self._emit(
             "decision",
             state=decision.get("state"),
@@ -189,5 +232,5 @@ class Recorder:
             moved = math.hypot(x - last.x, y - last.y)
             if now - last.stamp < 1.0 or (moved < self.pose_distance and turned < self.pose_angle):
                 return
-        _append_bounded(self.poses, PoseRecord(now, self._time(), x, y, yaw), self.limit)
+        self._keep("poses", PoseRecord(now, self._time(), x, y, yaw))
         self._emit("pose", x=round(x, 3), y=round(y, 3), yaw=round(math.degrees(yaw), 1))

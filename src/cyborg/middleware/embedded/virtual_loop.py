@@ -14,11 +14,25 @@ import selectors
 import time
 from typing import Any
 
+POLL_EVERY = 0.001
+"""Wall seconds between looks at the real file descriptors while the loop has work."""
+
 
 class _VirtualSelector(selectors.BaseSelector):
     def __init__(self, loop_ref: VirtualTimeLoop) -> None:
         self._real = selectors.DefaultSelector()
         self._loop = loop_ref
+        self._polled = -1.0
+
+    def _poll_now(self) -> list[tuple[selectors.SelectorKey, int]]:
+        """The ready file descriptors, looked at no more than once a `POLL_EVERY`: a
+        flat-out simulation turns the loop ~30 times a simulated second with nothing to
+        read (a dashboard's socket waits at most a millisecond more)."""
+        now = time.monotonic()
+        if now - self._polled < POLL_EVERY:
+            return []
+        self._polled = now
+        return self._real.select(0)
 
     def register(self, fileobj: Any, events: int, data: Any = None) -> selectors.SelectorKey:
         return self._real.register(fileobj, events, data)
@@ -41,10 +55,10 @@ class _VirtualSelector(selectors.BaseSelector):
     def select(self, timeout: float | None = None) -> list[tuple[selectors.SelectorKey, int]]:
         loop = self._loop
         if timeout is not None and timeout <= 0:
-            return self._real.select(0)
+            return self._poll_now()
         rate = loop.rate
         if rate is None:  # as fast as the CPU allows
-            events = self._real.select(0)
+            events = self._poll_now()
             if events or timeout is None:
                 return events if events or timeout is not None else self._real.select(None)
             loop.advance(timeout)
