@@ -38,6 +38,10 @@ TARGETS: list[tuple[str, str, float, str]] = [
     ("*.state_change_to_page_max_ms", "<", 100.0, "issue 8"),
     ("understanding.intent_accuracy_test", ">=", 95.0, "issue 14"),
     ("understanding.out_of_scope_false_positive_rate", "<=", 5.0, "issue 14"),
+    ("system.sim_seconds_per_wall_second", ">=", 3000.0, "issue 19"),
+    ("system.soak_rss_growth_percent", "<", 2.0, "issue 19"),
+    ("ros.module_process_rss_mb", "<", 40.0, "issue 19"),
+    ("ros.event_to_active_p50_vs_stock", "<=", 0.8, "issue 19"),
 ]
 RATIOS = [
     # derived name, figure, baseline measured in the same run

@@ -17,7 +17,7 @@ def test_float64_takes_numbers_as_plain_floats() -> None:
     assert (p.x, p.y, p.z) == (1.0, 2.5, 3.0)
     assert type(p.x) is float and type(p.y) is float
     for bad in (True, "1", None):
-        with pytest.raises(MessageError, match="geometry_msgs/Point.x: expected a number"):
+        with pytest.raises(MessageError, match=r"geometry_msgs/Point\.x: expected a number"):
             Point(bad, 0.0, 0.0)  # type: ignore[arg-type]
 
 
@@ -41,7 +41,7 @@ def test_float32_is_rounded_as_the_wire_would() -> None:
 
 
 def test_strings_integers_and_nested_messages_are_checked() -> None:
-    with pytest.raises(MessageError, match="std_msgs/String.data: expected a string, got int"):
+    with pytest.raises(MessageError, match=r"std_msgs/String\.data: expected a string, got int"):
         String(3)  # type: ignore[arg-type]
     with pytest.raises(MessageError, match="out of range for uint32"):
         Header(-1, 0.0, "map")

@@ -131,7 +131,29 @@ def whole_system(quick: bool) -> list[Figure]:
             "s/s",
             note + "",
         ),
+        Figure(
+            "system.sim_seconds_per_cpu_second",
+            run["simulated_s"] / run["cpu_s"],
+            "s/s",
+            "the same run over its CPU time: less dependent on the machine's other load",
+        ),
         Figure("system.peak_rss_mb", run["peak_rss_mb"], "MB", "peak resident memory, " + note),
+    ]
+
+
+@benchmark("system")
+def soak_memory(quick: bool) -> list[Figure]:
+    hours = 3.0 if quick else 24.0
+    run = run_in_child(0.0, soak_hours=hours)
+    return [
+        Figure(
+            "system.soak_rss_growth_percent",
+            run["growth_percent"],
+            "%",
+            f"resident memory after {hours:g} simulated hours against after the first "
+            f"({run['rss_warm_mb']:.1f} -> {run['rss_end_mb']:.1f} MB; every module, a line "
+            f"of user speech a minute, {run['wall_s']:.0f} s of wall time)",
+        )
     ]
 
 

@@ -8,9 +8,9 @@ record when the robot moved 0.25 m or turned 15 degrees since the last one,
 at most one per second, so a 10 Hz pose topic does not flood the log.
 
 The in-memory lists are bounded so that a robot (or a simulation) running for days
-keeps a flat memory: a record older than `keep_s` (two hours of loop time) is
+keeps a flat memory: a record older than `keep_s` (an hour of loop time) is
 dropped, ten per cent of the window at a time, and so are the oldest tenth of a list
-past `limit` (100,000) records; decisions keep the last `decision_limit` (2,000).
+past `limit` (100,000) records; decisions keep the last `decision_limit` (1,000).
 Listeners (the demo's live view, its `--log` file, the dashboard) see every record.
 """
 
@@ -36,7 +36,7 @@ POSE_TOPIC = "/rosarnl_node/amcl_pose"
 Listener = Callable[[dict[str, Any]], None]
 
 
-KEEP_S = 7200.0
+KEEP_S = 3600.0
 """Seconds of loop time the in-memory records cover."""
 
 
@@ -83,7 +83,7 @@ class Recorder:
         pose_distance: float = 0.25,
         pose_angle: float = math.radians(15),
         limit: int = 100_000,
-        decision_limit: int = 2_000,
+        decision_limit: int = 1_000,
         keep_s: float = KEEP_S,
     ) -> None:
         self.node = node
