@@ -11,6 +11,7 @@ Run it alone: `python -m cyborg.bench.system_bench --seconds 3600`. (The demo's
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import logging
 import resource
@@ -21,15 +22,7 @@ import time
 from pathlib import Path
 
 from cyborg.bench.registry import Figure, benchmark
-
-LINES = (
-    "hello",
-    "where is the cafeteria?",
-    "yes",
-    "go to entrance 2",
-    "tell me a joke",
-    "no",
-)
+from cyborg.bench.system_run import drive
 
 
 def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
@@ -42,22 +35,58 @@ def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
         tempfile.TemporaryDirectory(prefix="cyborg-bench-") as home,
         EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
     ):
-        run_start = time.perf_counter()
-        elapsed, line = 0.0, 0
-        while elapsed < seconds:
-            step = min(60.0, seconds - elapsed)
-            launcher.run_for(step)
-            elapsed += step
-            launcher.say(LINES[line % len(LINES)])
-            line += 1
+        run_start, cpu_start = time.perf_counter(), time.process_time()
+        drive(launcher, seconds)
         wall = time.perf_counter() - run_start
+        cpu = time.process_time() - cpu_start
         transitions = len(launcher.recorder.transitions)
     return {
         "simulated_s": seconds,
         "wall_s": wall,
+        "cpu_s": cpu,
         "transitions": float(transitions),
         "peak_rss_mb": peak_rss_mb(),
     }
+
+
+def soak(hours: float, seed: int = 0, warm_s: float = 3600.0) -> dict[str, float]:
+    """Run the whole system for `hours` simulated hours; resident memory after the first
+    `warm_s` simulated seconds and at the end (after a garbage collection each)."""
+    from cyborg.launch.config import SystemConfig
+    from cyborg.launch.embedded import EmbeddedLauncher
+
+    samples: dict[float, float] = {}
+
+    def sample(_launcher: EmbeddedLauncher, elapsed: float) -> None:
+        if elapsed % 3600.0 == 0.0 or elapsed == warm_s:
+            samples[elapsed] = rss_mb()
+
+    logging.disable(logging.WARNING)
+    with (
+        tempfile.TemporaryDirectory(prefix="cyborg-soak-") as home,
+        EmbeddedLauncher(SystemConfig(home=Path(home), seed=seed)) as launcher,
+    ):
+        run_start = time.perf_counter()
+        drive(launcher, hours * 3600.0, every=sample)
+        wall = time.perf_counter() - run_start
+        transitions = len(launcher.recorder.transitions)
+    warm, end = samples[warm_s], samples[max(samples)]
+    return {
+        "simulated_s": hours * 3600.0,
+        "wall_s": wall,
+        "transitions_kept": float(transitions),
+        "rss_warm_mb": warm,
+        "rss_end_mb": end,
+        "growth_percent": 100.0 * (end - warm) / warm,
+        "hourly_rss_mb": [round(samples[k], 2) for k in sorted(samples)],  # type: ignore[dict-item]
+    }
+
+
+def rss_mb() -> float:
+    """This process's resident memory now (after collecting garbage)."""
+    gc.collect()
+    pages = int(Path("/proc/self/statm").read_text().split()[1])
+    return pages * resource.getpagesize() / 2**20
 
 
 def peak_rss_mb() -> float:
@@ -72,9 +101,12 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
-def run_in_child(seconds: float) -> dict[str, float]:
+def run_in_child(seconds: float, *, soak_hours: float | None = None) -> dict[str, float]:
+    args = ["--seconds", str(seconds)]
+    if soak_hours is not None:
+        args = ["--soak-hours", str(soak_hours)]
     out = subprocess.run(
-        [sys.executable, "-m", "cyborg.bench.system_bench", "--seconds", str(seconds)],
+        [sys.executable, "-m", "cyborg.bench.system_bench", *args],
         check=True,
         capture_output=True,
         text=True,
@@ -99,7 +131,29 @@ def whole_system(quick: bool) -> list[Figure]:
             "s/s",
             note + "",
         ),
+        Figure(
+            "system.sim_seconds_per_cpu_second",
+            run["simulated_s"] / run["cpu_s"],
+            "s/s",
+            "the same run over its CPU time: less dependent on the machine's other load",
+        ),
         Figure("system.peak_rss_mb", run["peak_rss_mb"], "MB", "peak resident memory, " + note),
+    ]
+
+
+@benchmark("system")
+def soak_memory(quick: bool) -> list[Figure]:
+    hours = 3.0 if quick else 24.0
+    run = run_in_child(0.0, soak_hours=hours)
+    return [
+        Figure(
+            "system.soak_rss_growth_percent",
+            run["growth_percent"],
+            "%",
+            f"resident memory after {hours:g} simulated hours against after the first "
+            f"({run['rss_warm_mb']:.1f} -> {run['rss_end_mb']:.1f} MB; every module, a line "
+            f"of user speech a minute, {run['wall_s']:.0f} s of wall time)",
+        )
     ]
 
 
@@ -107,8 +161,14 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--seconds", type=float, default=3600.0, help="simulated seconds")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument(
+        "--soak-hours", type=float, help="instead: the memory soak, this many simulated hours"
+    )
     args = parser.parse_args(argv)
-    print(json.dumps(run_system(args.seconds, args.seed)))
+    if args.soak_hours is not None:
+        print(json.dumps(soak(args.soak_hours, args.seed)))
+    else:
+        print(json.dumps(run_system(args.seconds, args.seed)))
     return 0
 
 
