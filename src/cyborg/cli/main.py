@@ -50,6 +50,8 @@ COMMAND_MODULE_OF: dict[str, str] = {
     "dashboard": "cyborg.cli.tools_commands",
     "console": "cyborg.cli.tools_commands",
     "scenario": "cyborg.cli.scenario_command",
+    "replay": "cyborg.cli.replay_command",
+    "record": "cyborg.cli.record_command",
     "ros": "cyborg.cli.ros_commands",
     "ros2": "cyborg.cli.ros2_commands",
     "doctor": "cyborg.cli.doctor_command",
