@@ -15,14 +15,12 @@ import asyncio
 import copy
 import datetime as _dt
 import inspect
-import logging
-import random
-import zlib
 from collections import deque
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
+from cyborg.middleware.node_base import MiddlewareNode
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
     ActionServerCore,
@@ -37,7 +35,6 @@ from cyborg.node.api import (
     ActionServer,
     MessageCallback,
     MessageInfo,
-    Node,
     Publisher,
     ServiceError,
     ServiceServer,
@@ -45,7 +42,7 @@ from cyborg.node.api import (
     Subscription,
 )
 from cyborg.node.clock import DEFAULT_SIM_START, Clock, SimClock, WallClock
-from cyborg.node.names import is_valid_name, resolve
+from cyborg.node.names import resolve
 
 M = TypeVar("M", bound=Message)
 T = TypeVar("T")
@@ -295,17 +292,14 @@ class _EmbeddedActionClient(ActionClient):
         self._node.system.action_clients.discard(self)
 
 
-class EmbeddedNode(Node):
+class EmbeddedNode(MiddlewareNode):
     """A node of the embedded middleware."""
 
     def __init__(self, system: EmbeddedSystem, name: str, namespace: str = "/") -> None:
         super().__init__()
         self.system = system
-        self.name = resolve(name, "/", namespace)
-        self.namespace = namespace
+        self._identify(resolve(name, "/", namespace), namespace, system.seed)
         self.clock = system.clock
-        self.log = logging.getLogger(f"cyborg.node.{self.name.strip('/').replace('/', '.')}")
-        self.random = random.Random((system.seed << 32) ^ zlib.crc32(self.name.encode()))
         self._publishers: list[Publisher[Any]] = []
         self._subscriptions: list[Subscription] = []
         self._services: list[ServiceServer] = []
@@ -315,12 +309,6 @@ class EmbeddedNode(Node):
     @property
     def loop(self) -> asyncio.AbstractEventLoop:
         return self.system.loop
-
-    def resolve(self, name: str) -> str:
-        resolved = resolve(name, self.name, self.namespace)
-        if not is_valid_name(resolved):
-            raise ValueError(f"invalid graph name {name!r}")
-        return resolved
 
     def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
         pub: _EmbeddedPublisher[M] = _EmbeddedPublisher(

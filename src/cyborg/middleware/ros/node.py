@@ -11,11 +11,8 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import logging
 import os
-import random
 import signal
-import zlib
 from collections.abc import Callable, Coroutine
 from typing import Any, TypeVar
 
@@ -23,23 +20,10 @@ from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
 from cyborg.middleware.ros.clock import follow_clock
 from cyborg.middleware.ros.services import RosServiceServer, call_service
 from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
-from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
-from cyborg.middleware.wall_ticker import WallTicker
-from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
-from cyborg.node.actions import ExecuteCallback
-from cyborg.node.api import (
-    _MISSING,
-    ActionClient,
-    ActionServer,
-    MessageCallback,
-    Node,
-    Publisher,
-    ServiceServer,
-    Subscription,
-)
-from cyborg.node.names import is_valid_name, resolve
+from cyborg.middleware.sim_loop import SimTimeLoop
+from cyborg.middleware.threaded_node import ThreadedNode
+from cyborg.node.api import _MISSING
 
-M = TypeVar("M", bound=Message)
 T = TypeVar("T")
 
 _PROCESS: Any = None
@@ -66,88 +50,19 @@ def master_online(uri: str | None = None) -> bool:
     return bool(rosgraph.is_master_online(uri))
 
 
-class RosNode(Node):
+class RosNode(ThreadedNode):
     """The one node of a ROS process."""
 
+    publisher_class = RosPublisher
+    subscription_class = RosSubscription
+    service_server_class = RosServiceServer
+    action_server_class = RosActionServer
+    action_client_class = RosActionClient
+    _call_service = staticmethod(call_service)
+
     def __init__(self, process: RosProcess, name: str, seed: int) -> None:
-        super().__init__()
-        self.process = process
-        self.name = name
-        self.namespace = "/" + name.strip("/").rpartition("/")[0]
-        self.clock = make_clock(process.loop)
-        self.log = logging.getLogger(f"cyborg.node.{name.strip('/').replace('/', '.')}")
-        self.random = random.Random((seed << 32) ^ zlib.crc32(name.encode()))
-        self._closables: list[Any] = []
-        self.ticker = WallTicker(self.call_threadsafe)
-        """Wall-time periodic callbacks (heartbeats, liveness), on this node's loop."""
-
-    @property
-    def loop(self) -> asyncio.AbstractEventLoop:
-        return self.process.loop
-
-    def call_threadsafe(self, callback: Callable[..., Any], *args: Any) -> None:
-        """Run `callback(*args)` on the loop, from any thread; dropped once the loop closed."""
-        try:
-            self.loop.call_soon_threadsafe(self._guarded_call, callback, args)
-        except RuntimeError:
-            pass  # the loop is closed: the process is ending
-
-    def _guarded_call(self, callback: Callable[..., Any], args: tuple[Any, ...]) -> None:
-        if self._closed:
-            return
-        try:
-            callback(*args)
-        except Exception:
-            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
-
-    def resolve(self, name: str) -> str:
-        resolved = resolve(name, self.name, self.namespace)
-        if not is_valid_name(resolved):
-            raise ValueError(f"invalid graph name {name!r}")
-        return resolved
-
-    def _keep(self, thing: T) -> T:
-        self._closables.append(thing)
-        return thing
-
-    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
-        return self._keep(RosPublisher(self, self.resolve(topic), msg_type, latch))
-
-    def subscribe(
-        self,
-        topic: str,
-        msg_type: type[M],
-        callback: MessageCallback[M],
-        *,
-        queue_size: int = 100,
-    ) -> Subscription:
-        return self._keep(
-            RosSubscription(self, self.resolve(topic), msg_type, callback, queue_size)
-        )
-
-    def serve(
-        self, name: str, srv_type: type[ServiceSpec], handler: Callable[[Any], Any]
-    ) -> ServiceServer:
-        return self._keep(RosServiceServer(self, self.resolve(name), srv_type, handler))
-
-    async def call(
-        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
-    ) -> Any:
-        return await call_service(self, self.resolve(name), srv_type, request, timeout)
-
-    def action_server(
-        self,
-        name: str,
-        action_type: type[ActionSpec],
-        execute: ExecuteCallback,
-        *,
-        cancel_by_task: bool = True,
-    ) -> ActionServer:
-        server = RosActionServer(self, self.resolve(name), action_type, execute, cancel_by_task)
-        return self._keep(server)
-
-    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
-        return self._keep(RosActionClient(self, self.resolve(name), action_type))
+        super().__init__(process, name, "/" + name.strip("/").rpartition("/")[0], seed)
+        self.process: RosProcess = process
 
     def get_param(self, name: str, default: Any = _MISSING) -> Any:
         import rospy
@@ -170,15 +85,6 @@ class RosNode(Node):
 
         with contextlib.suppress(KeyError):
             rospy.delete_param(self.resolve(name))
-
-    def _close_transport(self) -> None:
-        self.ticker.stop()
-        for thing in reversed(self._closables):
-            try:
-                thing.close()
-            except Exception as exc:  # rospy may already be shutting down
-                self.log.debug("close of %r failed: %r", thing, exc)
-        self._closables.clear()
 
 
 class RosProcess:

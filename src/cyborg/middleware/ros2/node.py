@@ -26,12 +26,9 @@ import concurrent.futures
 import contextlib
 import copy
 import json
-import logging
-import random
 import signal
 import threading
 import time
-import zlib
 from collections.abc import Callable, Coroutine
 from typing import Any, TypeVar
 
@@ -41,23 +38,11 @@ from cyborg.middleware.ros2.qos import CLOCK_TOPIC, PARAMETER_TOPIC, topic_qos
 from cyborg.middleware.ros2.services import Ros2ServiceServer, call_service
 from cyborg.middleware.ros2.spin import spin_until_shutdown
 from cyborg.middleware.ros2.topics import Ros2Publisher, Ros2Subscription, SenderNames
-from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
-from cyborg.middleware.wall_ticker import WallTicker
-from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
-from cyborg.node.actions import ExecuteCallback
-from cyborg.node.api import (
-    _MISSING,
-    ActionClient,
-    ActionServer,
-    MessageCallback,
-    Node,
-    Publisher,
-    ServiceServer,
-    Subscription,
-)
-from cyborg.node.names import is_valid_name, resolve
+from cyborg.middleware.sim_loop import SimTimeLoop
+from cyborg.middleware.threaded_node import ThreadedNode
+from cyborg.msgs.base import ServiceSpec
+from cyborg.node.api import _MISSING
 
-M = TypeVar("M", bound=Message)
 T = TypeVar("T")
 
 EXECUTOR_THREADS = 8
@@ -86,23 +71,23 @@ def split_name(name: str) -> tuple[str, str]:
     return "/" + namespace, base
 
 
-class Ros2Node(Node):
+class Ros2Node(ThreadedNode):
     """The one node of a ROS 2 process."""
 
+    publisher_class = Ros2Publisher
+    subscription_class = Ros2Subscription
+    service_server_class = Ros2ServiceServer
+    action_server_class = Ros2ActionServer
+    action_client_class = Ros2ActionClient
+    _call_service = staticmethod(call_service)
+
     def __init__(self, process: Ros2Process, seed: int) -> None:
-        super().__init__()
-        self.process = process
-        self.rcl = process.rcl
-        self.name = self.rcl.get_fully_qualified_name()
-        self.namespace = self.rcl.get_namespace()
-        self.clock = make_clock(process.loop)
-        self.log = logging.getLogger(f"cyborg.node.{self.name.strip('/').replace('/', '.')}")
-        self.random = random.Random((seed << 32) ^ zlib.crc32(self.name.encode()))
+        rcl = process.rcl
+        super().__init__(process, rcl.get_fully_qualified_name(), rcl.get_namespace(), seed)
+        self.process: Ros2Process = process
+        self.rcl = rcl
         self.senders = SenderNames(self.rcl)
-        self._closables: list[Any] = []
         self._clients: dict[str, Any] = {}
-        self.ticker = WallTicker(self.call_threadsafe)
-        """Wall-time periodic callbacks (liveness checks), on this node's loop."""
         self._params: dict[str, Any] = {}
         self._origins: dict[str, str] = {}
         """Which node set each parameter last (it has it as its own ROS 2 parameter)."""
@@ -119,26 +104,7 @@ class Ros2Node(Node):
             callback_group=process.in_order,
         )
 
-    @property
-    def loop(self) -> asyncio.AbstractEventLoop:
-        return self.process.loop
-
     # -- threads ------------------------------------------------------------
-    def call_threadsafe(self, callback: Callable[..., Any], *args: Any) -> None:
-        """Run `callback(*args)` on the loop, from any thread; dropped once the loop closed."""
-        try:
-            self.loop.call_soon_threadsafe(self._guarded_call, callback, args)
-        except RuntimeError:
-            pass  # the loop is closed: the process is ending
-
-    def _guarded_call(self, callback: Callable[..., Any], args: tuple[Any, ...]) -> None:
-        if self._closed:
-            return
-        try:
-            callback(*args)
-        except Exception:
-            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
-
     def wait_on_loop(self, coro: Coroutine[Any, Any, T], timeout: float) -> T:
         """From an executor thread: run `coro` on the loop and block for its result."""
         future = asyncio.run_coroutine_threadsafe(coro, self.loop)
@@ -171,38 +137,7 @@ class Ros2Node(Node):
         rcl_future.add_done_callback(on_done)
         return await future
 
-    # -- names ----------------------------------------------------------------
-    def resolve(self, name: str) -> str:
-        resolved = resolve(name, self.name, self.namespace)
-        if not is_valid_name(resolved):
-            raise ValueError(f"invalid graph name {name!r}")
-        return resolved
-
-    def _keep(self, thing: T) -> T:
-        self._closables.append(thing)
-        return thing
-
     # -- node API ---------------------------------------------------------------
-    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
-        return self._keep(Ros2Publisher(self, self.resolve(topic), msg_type, latch))
-
-    def subscribe(
-        self,
-        topic: str,
-        msg_type: type[M],
-        callback: MessageCallback[M],
-        *,
-        queue_size: int = 100,
-    ) -> Subscription:
-        return self._keep(
-            Ros2Subscription(self, self.resolve(topic), msg_type, callback, queue_size)
-        )
-
-    def serve(
-        self, name: str, srv_type: type[ServiceSpec], handler: Callable[[Any], Any]
-    ) -> ServiceServer:
-        return self._keep(Ros2ServiceServer(self, self.resolve(name), srv_type, handler))
-
     def service_client(self, name: str, srv_type: type[ServiceSpec]) -> Any:
         """One rclpy client per service name, kept for the node's life."""
         client = self._clients.get(name)
@@ -212,25 +147,6 @@ class Ros2Node(Node):
             )
             self._clients[name] = client
         return client
-
-    async def call(
-        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
-    ) -> Any:
-        return await call_service(self, self.resolve(name), srv_type, request, timeout)
-
-    def action_server(
-        self,
-        name: str,
-        action_type: type[ActionSpec],
-        execute: ExecuteCallback,
-        *,
-        cancel_by_task: bool = True,
-    ) -> ActionServer:
-        server = Ros2ActionServer(self, self.resolve(name), action_type, execute, cancel_by_task)
-        return self._keep(server)
-
-    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
-        return self._keep(Ros2ActionClient(self, self.resolve(name), action_type))
 
     # -- parameters ---------------------------------------------------------------
     def get_param(self, name: str, default: Any = _MISSING) -> Any:
@@ -380,15 +296,6 @@ class Ros2Node(Node):
                 self._param_client(origin)
             except Exception as exc:  # not a node name: fetches fall back to the topic's value
                 self.log.debug("no parameter client for %r: %r", origin, exc)
-
-    def _close_transport(self) -> None:
-        self.ticker.stop()
-        for thing in reversed(self._closables):
-            try:
-                thing.close()
-            except Exception as exc:  # rclpy may already be shutting down
-                self.log.debug("close of %r failed: %r", thing, exc)
-        self._closables.clear()
 
 
 def _local_name(resolved: str) -> str:
