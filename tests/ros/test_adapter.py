@@ -64,7 +64,7 @@ def test_a_slow_subscriber_keeps_exactly_its_queue_size(ros: Any) -> None:
         # the loop is not running: messages pile up on our side of the subscription until
         # the last one is in (waited for on the queue itself, not for a fixed time)
         deadline = time.monotonic() + 30.0
-        while not (sub._queue and sub._queue[-1][0].data == "199"):
+        while not (sub._queue.items and sub._queue.items[-1][0].data == "199"):
             assert time.monotonic() < deadline, "the burst did not arrive"
             time.sleep(0.01)
         ros.run_for(0.1)

@@ -15,11 +15,11 @@ import asyncio
 import copy
 import datetime as _dt
 import inspect
-from collections import deque
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
+from cyborg.middleware.loop_queue import DropOldest
 from cyborg.middleware.node_base import MiddlewareNode
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
@@ -101,25 +101,19 @@ class _EmbeddedSubscription(Subscription):
         self._topic = topic
         self.topic = topic.name
         self._callback = callback
-        self._queue: deque[tuple[Message, MessageInfo]] = deque()
-        self._queue_size = max(1, queue_size)
+        self._bounded: DropOldest[tuple[Message, MessageInfo]] = DropOldest(
+            topic.name, queue_size, node.log
+        )
+        self._queue = self._bounded.items
         self._scheduled = False
-        self._dropped = 0
         self._closed = False
 
     @property
     def dropped(self) -> int:
-        return self._dropped
+        return self._bounded.dropped
 
     def enqueue(self, msg: Message, info: MessageInfo) -> None:
-        if len(self._queue) >= self._queue_size:
-            self._queue.popleft()
-            self._dropped += 1
-            if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
-                self._node.log.warning(
-                    "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
-                )
-        self._queue.append((msg, info))
+        self._bounded.append((msg, info))
         if not self._scheduled:
             self._scheduled = True
             self._node.loop.call_soon(self._drain)

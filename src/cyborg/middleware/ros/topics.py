@@ -9,10 +9,9 @@ as on the embedded middleware. The sender is the connection header's
 
 from __future__ import annotations
 
-import threading
-from collections import deque
 from typing import TYPE_CHECKING, Any, TypeVar
 
+from cyborg.middleware.loop_queue import LoopQueue
 from cyborg.middleware.ros.convert import from_ros, ros_class, to_ros
 from cyborg.msgs.base import Message, MessageError
 from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
@@ -72,26 +71,23 @@ class RosSubscription(Subscription):
         self._node = node
         self._msg_type = msg_type
         self._callback = callback
-        self._queue_size = max(1, queue_size)
-        self._queue: deque[tuple[Message, MessageInfo]] = deque()
-        self._lock = threading.Lock()
-        self._scheduled = False
-        self._dropped = 0
-        self._closed = False
+        self._queue: LoopQueue[tuple[Message, MessageInfo]] = LoopQueue(
+            topic, queue_size, node.log, node.call_threadsafe, self._deliver
+        )
         self._sub = rospy.Subscriber(
             topic,
             ros_class(msg_type._type),
             self._on_ros,
-            queue_size=self._queue_size,
+            queue_size=self._queue.size,
             tcp_nodelay=True,
         )
 
     @property
     def dropped(self) -> int:
-        return self._dropped
+        return self._queue.dropped
 
     def _on_ros(self, ros_msg: Any) -> None:  # a rospy thread
-        if self._closed:
+        if self._queue.closed:
             return
         try:
             msg = from_ros(ros_msg, self._msg_type)
@@ -99,33 +95,12 @@ class RosSubscription(Subscription):
             self._node.log.warning("%s: dropped a malformed message: %s", self.topic, exc)
             return
         info = MessageInfo(sender_of(ros_msg), self.topic, self._node.clock.now())
-        with self._lock:
-            if len(self._queue) >= self._queue_size:
-                self._queue.popleft()
-                self._dropped += 1
-                if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
-                    self._node.log.warning(
-                        "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
-                    )
-            self._queue.append((msg, info))
-            if self._scheduled:
-                return
-            self._scheduled = True
-        self._node.call_threadsafe(self._drain)
+        self._queue.put((msg, info))
 
-    def _drain(self) -> None:  # the loop
-        with self._lock:
-            batch = list(self._queue)
-            self._queue.clear()
-            self._scheduled = False
-        for msg, info in batch:
-            if self._closed:
-                return
-            self._node.run_callback(self._callback, msg, info)
+    def _deliver(self, item: tuple[Message, MessageInfo]) -> None:  # the loop
+        self._node.run_callback(self._callback, *item)
 
     def close(self) -> None:
-        if not self._closed:
-            self._closed = True
+        if not self._queue.closed:
+            self._queue.close()
             self._sub.unregister()
-            with self._lock:
-                self._queue.clear()

@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import threading
 import time
-from collections import deque
 from typing import TYPE_CHECKING, Any, TypeVar
 
+from cyborg.middleware.loop_queue import LoopQueue
 from cyborg.middleware.ros2.convert import from_ros2, ros2_class, to_ros2
 from cyborg.middleware.ros2.qos import topic_qos
 from cyborg.msgs.base import Message, MessageError
@@ -131,13 +131,10 @@ class Ros2Subscription(Subscription):
         self._node = node
         self._msg_type = msg_type
         self._callback = callback
-        self._queue_size = max(1, queue_size)
-        self._queue: deque[tuple[Message, MessageInfo]] = deque()
-        self._lock = threading.Lock()
-        self._scheduled = False
-        self._dropped = 0
-        self._closed = False
-        qos = topic_qos(topic, depth=self._queue_size, publisher=False)
+        self._queue: LoopQueue[tuple[Message, MessageInfo]] = LoopQueue(
+            topic, queue_size, node.log, node.call_threadsafe, self._deliver
+        )
+        qos = topic_qos(topic, depth=self._queue.size, publisher=False)
         self._sub = node.rcl.create_subscription(
             ros2_class(msg_type._type),
             topic,
@@ -148,10 +145,10 @@ class Ros2Subscription(Subscription):
 
     @property
     def dropped(self) -> int:
-        return self._dropped
+        return self._queue.dropped
 
     def _on_ros(self, ros_msg: Any, ros_info: Any) -> None:  # the executor's thread
-        if self._closed:
+        if self._queue.closed:
             return
         try:
             msg = from_ros2(ros_msg, self._msg_type)
@@ -160,33 +157,12 @@ class Ros2Subscription(Subscription):
             return
         sender = self._node.senders.name_of(self.topic, gid_of(ros_info))
         info = MessageInfo(sender, self.topic, self._node.clock.now())
-        with self._lock:
-            if len(self._queue) >= self._queue_size:
-                self._queue.popleft()
-                self._dropped += 1
-                if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
-                    self._node.log.warning(
-                        "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
-                    )
-            self._queue.append((msg, info))
-            if self._scheduled:
-                return
-            self._scheduled = True
-        self._node.call_threadsafe(self._drain)
+        self._queue.put((msg, info))
 
-    def _drain(self) -> None:  # the loop
-        with self._lock:
-            batch = list(self._queue)
-            self._queue.clear()
-            self._scheduled = False
-        for msg, info in batch:
-            if self._closed:
-                return
-            self._node.run_callback(self._callback, msg, info)
+    def _deliver(self, item: tuple[Message, MessageInfo]) -> None:  # the loop
+        self._node.run_callback(self._callback, *item)
 
     def close(self) -> None:
-        if not self._closed:
-            self._closed = True
+        if not self._queue.closed:
+            self._queue.close()
             self._node.rcl.destroy_subscription(self._sub)
-            with self._lock:
-                self._queue.clear()
