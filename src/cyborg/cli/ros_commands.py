@@ -11,11 +11,11 @@
 from __future__ import annotations
 
 import argparse
-import datetime as dt
 import time
 from typing import Any
 
 from cyborg.cli.plugin_options import add_fragment_option
+from cyborg.cli.up_command import map_and_fragment_args, run_up
 from cyborg.errors import CyborgError
 
 
@@ -102,44 +102,13 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     out = ["--seed", str(args.seed), "--profile", args.profile]
     if args.behaviour:
         out += ["--behaviour", args.behaviour]
-    if args.map:
-        from cyborg.base.map_files import checked_map_path
-
-        out += ["--map", str(checked_map_path(args.map))]
-    for fragment in args.add:
-        out += ["--add", str(fragment.resolve())]
-    return out
+    return out + map_and_fragment_args(args)
 
 
 def _up(args: argparse.Namespace) -> int:
-    from cyborg.launch.processes import ProcessLauncher
     from cyborg.launch.ros1 import Ros1Middleware
 
-    if not args.speed > 0:
-        raise CyborgError(f"--speed must be positive, got {args.speed}")
-    start = None
-    if args.start:
-        try:
-            start = dt.datetime.fromisoformat(args.start).timestamp()
-        except ValueError as exc:
-            raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
-    modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
-    launcher = ProcessLauncher(
-        Ros1Middleware(args.master),
-        sim_time=args.sim_time,
-        speed=args.speed,
-        start_time=start,
-        modules=modules,
-        node_args=_node_args(args),
-        plugins=args.plugin,
-    )
-    try:
-        launcher.start()
-        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
-        launcher.wait()
-    finally:
-        launcher.stop()
-    return 0
+    return run_up(args, lambda: Ros1Middleware(args.master), _node_args)
 
 
 def _node(args: argparse.Namespace) -> int:

@@ -19,7 +19,9 @@ from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
+from cyborg.middleware.goal_client import GoalClient
 from cyborg.middleware.loop_queue import DropOldest
+from cyborg.middleware.loop_service import check_request
 from cyborg.middleware.node_base import MiddlewareNode
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
@@ -27,7 +29,6 @@ from cyborg.node.actions import (
     ClientGoal,
     ExecuteCallback,
     ServerGoal,
-    open_goal,
 )
 from cyborg.node.api import (
     _MISSING,
@@ -210,7 +211,9 @@ class _EmbeddedActionServer(ActionServer):
         self._node.system._remove_action_server(self, abrupt=False)
 
 
-class _EmbeddedActionClient(ActionClient):
+class _EmbeddedActionClient(GoalClient):
+    _node: EmbeddedNode
+
     def __init__(self, node: EmbeddedNode, name: str, action_type: type[ActionSpec]) -> None:
         self._node = node
         self.name = name
@@ -251,23 +254,13 @@ class _EmbeddedActionClient(ActionClient):
         on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
         on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
     ) -> ClientGoal[Any, Any, Any]:
-        node = self._node
-        handle = open_goal(
-            self.name,
-            self.action_type,
-            goal,
-            node.name,
-            node.clock.now,
-            self._send_cancel,
-            self.goals,
-            on_feedback,
-            on_status,
+        handle, reachable = self._open(
+            goal, on_feedback, on_status, lambda: self._server is not None and not self._closed
         )
         server = self._server
-        if server is None or self._closed:
-            del self.goals[handle.goal_id]
-            node.loop.call_soon(handle.lost, f"no action server {self.name}")
+        if not reachable or server is None:
             return handle
+        node = self._node
         node.loop.call_soon(server.core.receive_goal, handle.goal_id, goal, node.name, handle)
         return handle
 
@@ -341,8 +334,7 @@ class EmbeddedNode(MiddlewareNode):
         self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
     ) -> Any:
         resolved = self.resolve(name)
-        if not isinstance(request, srv_type.Request):
-            raise MessageError(f"{resolved} takes {srv_type.Request._type} requests")
+        check_request(resolved, srv_type, request)
         system = self.system
         deadline = self.loop.time() + timeout
         while resolved not in system.services:

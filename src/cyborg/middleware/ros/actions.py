@@ -17,6 +17,7 @@ from collections import deque
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from cyborg.middleware.goal_client import GoalClient
 from cyborg.middleware.ros.convert import from_ros, ros_action_classes, to_ros
 from cyborg.middleware.ros.topics import sender_of
 from cyborg.msgs.actionlib_msgs import GoalStatus
@@ -27,9 +28,8 @@ from cyborg.node.actions import (
     ExecuteCallback,
     ServerGoal,
     new_goal_id,
-    open_goal,
 )
-from cyborg.node.api import ActionClient, ActionServer
+from cyborg.node.api import ActionServer
 
 if TYPE_CHECKING:
     from cyborg.middleware.ros.node import RosNode
@@ -258,8 +258,10 @@ class RosActionServer(ActionServer):
                 pub.unregister()
 
 
-class RosActionClient(ActionClient):
+class RosActionClient(GoalClient):
     """An action client on the actionlib wire protocol."""
+
+    _node: RosNode
 
     def __init__(
         self,
@@ -311,9 +313,6 @@ class RosActionClient(ActionClient):
             return False
         return bool(self._goal_pub.get_num_connections() and self._cancel_pub.get_num_connections())
 
-    async def wait_for_server(self, timeout: float) -> bool:
-        return await self._node.wait_until(lambda: self.server_available, timeout)
-
     # -- goals ------------------------------------------------------------------------
     def send_goal(
         self,
@@ -325,21 +324,10 @@ class RosActionClient(ActionClient):
         from actionlib_msgs.msg import GoalID
         from std_msgs.msg import Header
 
-        node = self._node
-        handle = open_goal(
-            self.name,
-            self.action_type,
-            goal,
-            node.name,
-            node.clock.now,
-            self._send_cancel,
-            self.goals,
-            on_feedback,
-            on_status,
+        handle, reachable = self._open(
+            goal, on_feedback, on_status, lambda: not self._closed and self.server_available
         )
-        if self._closed or not self.server_available:
-            del self.goals[handle.goal_id]
-            node.loop.call_soon(handle.lost, f"no action server {self.name}")
+        if not reachable:
             return handle
         self._flush_cancel_all()  # its stamp is older than this goal's: it stays
         self._sent = {k: v for k, v in self._sent.items() if k in self.goals}

@@ -9,13 +9,13 @@ loop with the caller's timeout: a stuck server cannot hang the node or a test.
 from __future__ import annotations
 
 import asyncio
-import inspect
 import threading
 from typing import TYPE_CHECKING, Any
 
+from cyborg.middleware.loop_service import LoopServiceServer, check_request, read_answer
 from cyborg.middleware.ros.convert import from_ros, ros_service_class, to_ros
-from cyborg.msgs.base import Message, MessageError, ServiceSpec
-from cyborg.node.api import ServiceError, ServiceServer, ServiceUnavailable
+from cyborg.msgs.base import Message, ServiceSpec
+from cyborg.node.api import ServiceError, ServiceUnavailable
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -26,7 +26,7 @@ HANDLER_TIMEOUT = 30.0
 """Longest a service handler may take before rospy's thread gives up on it."""
 
 
-class RosServiceServer(ServiceServer):
+class RosServiceServer(LoopServiceServer):
     def __init__(
         self,
         node: RosNode,
@@ -36,19 +36,9 @@ class RosServiceServer(ServiceServer):
     ) -> None:
         import rospy
 
-        self.name = name
-        self.srv_type = srv_type
-        self._node = node
-        self._handler = handler
+        super().__init__(node, name, srv_type, handler)
+        self._node: RosNode = node
         self._service = rospy.Service(name, ros_service_class(srv_type), self._on_request)
-
-    async def _answer(self, request: Message) -> Message:
-        out = self._handler(request)
-        if inspect.isawaitable(out):
-            out = await out
-        if not isinstance(out, self.srv_type.Response):
-            raise ServiceError(f"handler returned {type(out).__name__}")
-        return out
 
     def _on_request(self, ros_request: Any) -> Any:  # a rospy thread
         import rospy
@@ -72,8 +62,7 @@ async def call_service(
     """Call `name` and convert the answer; ServiceUnavailable / ServiceError on failure."""
     import rospy
 
-    if not isinstance(request, srv_type.Request):
-        raise MessageError(f"{name} takes {srv_type.Request._type} requests")
+    check_request(name, srv_type, request)
     loop = node.loop
     future: asyncio.Future[Any] = loop.create_future()
 
@@ -110,10 +99,7 @@ async def call_service(
         answer = await asyncio.wait_for(future, timeout + 1.0)
     except TimeoutError as exc:
         raise ServiceError(f"service {name} timed out") from exc
-    try:
-        return from_ros(answer, srv_type.Response)
-    except MessageError as exc:
-        raise ServiceError(f"service {name} returned a malformed answer: {exc}") from exc
+    return read_answer(name, srv_type, answer, from_ros)
 
 
 def _wait_registered(name: str, timeout: float) -> None:

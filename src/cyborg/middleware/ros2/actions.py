@@ -36,11 +36,12 @@ import uuid
 from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
+from cyborg.middleware.goal_client import GoalClient
 from cyborg.middleware.ros2.convert import action_class, from_ros2, to_ros2
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.base import ActionSpec, Message, MessageError
-from cyborg.node.actions import ActionServerCore, ClientGoal, ExecuteCallback, ServerGoal, open_goal
-from cyborg.node.api import ActionClient, ActionServer
+from cyborg.node.actions import ActionServerCore, ClientGoal, ExecuteCallback, ServerGoal
+from cyborg.node.api import ActionServer
 
 if TYPE_CHECKING:
     from cyborg.middleware.ros2.node import Ros2Node
@@ -289,7 +290,9 @@ class _Client:
         return client
 
 
-class Ros2ActionClient(ActionClient):
+class Ros2ActionClient(GoalClient):
+    _node: Ros2Node
+
     def __init__(
         self,
         node: Ros2Node,
@@ -325,30 +328,16 @@ class Ros2ActionClient(ActionClient):
     def server_available(self) -> bool:
         return not self._closed and bool(self._client.server_is_ready())
 
-    async def wait_for_server(self, timeout: float) -> bool:
-        return await self._node.wait_until(lambda: self.server_available, timeout)
-
     def send_goal(
         self,
         goal: Message,
         on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
         on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
     ) -> ClientGoal[Any, Any, Any]:
-        node = self._node
-        handle = open_goal(
-            self.name,
-            self.action_type,
-            goal,
-            node.name,
-            node.clock.now,
-            self._send_cancel,
-            self.goals,
-            on_feedback,
-            on_status,
+        handle, reachable = self._open(
+            goal, on_feedback, on_status, lambda: not self._closed and self.server_available
         )
-        if self._closed or not self.server_available:
-            del self.goals[handle.goal_id]
-            node.loop.call_soon(handle.lost, f"no action server {self.name}")
+        if not reachable:
             return handle
         self._flush_cancel_all()
         if self._cancel_sent_at is not None:  # a cancel-all goes first: it must not hit this

@@ -10,12 +10,12 @@ caller's timeout.
 from __future__ import annotations
 
 import asyncio
-import inspect
 from typing import TYPE_CHECKING, Any
 
+from cyborg.middleware.loop_service import LoopServiceServer, check_request, read_answer
 from cyborg.middleware.ros2.convert import from_ros2, service_class, to_ros2
-from cyborg.msgs.base import Message, MessageError, ServiceSpec
-from cyborg.node.api import ServiceError, ServiceServer, ServiceUnavailable
+from cyborg.msgs.base import Message, ServiceSpec
+from cyborg.node.api import ServiceError, ServiceUnavailable
 
 if TYPE_CHECKING:
     from collections.abc import Callable
@@ -26,7 +26,7 @@ HANDLER_TIMEOUT = 30.0
 """Longest a service handler may take before the request is answered as failed."""
 
 
-class Ros2ServiceServer(ServiceServer):
+class Ros2ServiceServer(LoopServiceServer):
     def __init__(
         self,
         node: Ros2Node,
@@ -34,21 +34,11 @@ class Ros2ServiceServer(ServiceServer):
         srv_type: type[ServiceSpec],
         handler: Callable[[Any], Any],
     ) -> None:
-        self.name = name
-        self.srv_type = srv_type
-        self._node = node
-        self._handler = handler
+        super().__init__(node, name, srv_type, handler)
+        self._node: Ros2Node = node
         self._service = node.rcl.create_service(
             service_class(srv_type), name, self._on_request, callback_group=node.process.reentrant
         )
-
-    async def _answer(self, request: Message) -> Message:
-        out = self._handler(request)
-        if inspect.isawaitable(out):
-            out = await out
-        if not isinstance(out, self.srv_type.Response):
-            raise ServiceError(f"handler returned {type(out).__name__}")
-        return out
 
     def _on_request(self, ros_request: Any, ros_response: Any) -> Any:  # an executor thread
         try:
@@ -68,8 +58,7 @@ async def call_service(
     node: Ros2Node, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float
 ) -> Any:
     """Call `name` and convert the answer; ServiceUnavailable / ServiceError on failure."""
-    if not isinstance(request, srv_type.Request):
-        raise MessageError(f"{name} takes {srv_type.Request._type} requests")
+    check_request(name, srv_type, request)
     client = node.service_client(name, srv_type)
     if not await node.wait_until(client.service_is_ready, timeout, poll=0.01):
         raise ServiceUnavailable(f"service {name} is not available")
@@ -80,7 +69,4 @@ async def call_service(
         raise ServiceError(f"service {name} timed out") from exc
     except Exception as exc:
         raise ServiceError(f"service {name} failed: {exc}") from exc
-    try:
-        return from_ros2(answer, srv_type.Response)
-    except MessageError as exc:
-        raise ServiceError(f"service {name} returned a malformed answer: {exc}") from exc
+    return read_answer(name, srv_type, answer, from_ros2)

@@ -1,0 +1,65 @@
+"""`cyborg ros up` and `cyborg ros2 up`: every module as its own process, until Ctrl-C.
+
+Both check `--speed` and `--start` the same way, start one `ProcessLauncher`
+over their middleware and stop every child on the way out; only the middleware
+and the node arguments differ.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime as dt
+import sys
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from cyborg.errors import CyborgError
+
+
+def map_and_fragment_args(args: argparse.Namespace) -> list[str]:
+    """The node arguments naming `--map` (checked first) and every `--add` fragment."""
+    out: list[str] = []
+    if args.map:
+        from cyborg.base.map_files import checked_map_path
+
+        out += ["--map", str(checked_map_path(args.map))]
+    for fragment in args.add:
+        out += ["--add", str(Path(fragment).resolve())]
+    return out
+
+
+def run_up(
+    args: argparse.Namespace,
+    middleware: Callable[[], Any],
+    node_args: Callable[[argparse.Namespace], list[str]],
+) -> int:
+    """Check the options, then run the launcher over `middleware()` until it ends."""
+    from cyborg.launch.processes import ProcessLauncher
+
+    if not args.speed > 0:
+        raise CyborgError(f"--speed must be positive, got {args.speed}")
+    start = None
+    if args.start:
+        try:
+            start = dt.datetime.fromisoformat(args.start).timestamp()
+        except ValueError as exc:
+            raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
+    modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
+    launcher = ProcessLauncher(
+        middleware(),
+        sim_time=args.sim_time,
+        speed=args.speed,
+        start_time=start,
+        modules=modules,
+        node_args=node_args(args),
+        plugins=args.plugin,
+    )
+    try:
+        launcher.start()
+        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
+        sys.stdout.flush()
+        launcher.wait()
+    finally:
+        launcher.stop()
+    return 0
