@@ -135,7 +135,7 @@ class Hosts:
     b: Host
 
 
-def _holder(ready: Path) -> subprocess.Popen[str]:
+def holder(ready: Path) -> subprocess.Popen[str]:
     proc = subprocess.Popen(
         ["unshare", "-n", "sh", "-c", 'ip link set lo up && touch "$0" && exec sleep 3600',
          str(ready)],
@@ -173,7 +173,7 @@ def two_hosts(tmp_path: Path, env: dict[str, str]) -> Iterator[Hosts]:
             home = tmp_path / name
             home.mkdir()
             host_env = dict(env, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
-            made.append(Host(name, address, home, host_env, _holder(home / "netns.ready")))
+            made.append(Host(name, address, home, host_env, holder(home / "netns.ready")))
         a, b = made
         # made inside A, its peer end moved straight into B: never in this machine's namespace
         _ip(a.netns, "link", "add", "veth_a", "type", "veth", "peer", "name", "veth_b",

@@ -9,6 +9,8 @@ import sys
 import time
 from typing import Any
 
+from tests.greeter_walk import enter_greeter, leave_greeter, say
+
 
 def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
     from cyborg.middleware.ros2.node import Ros2Process
@@ -20,10 +22,6 @@ def _wait_peer(process: Any, timeout: float = 30.0) -> None:
     names = lambda: {n for n, _ in process.node.rcl.get_node_names_and_namespaces()}  # noqa: E731
     if not process.run_until(lambda: "cyborg_peer" in names(), timeout, poll=0.05):
         raise SystemExit("the peer did not come up")
-
-
-def say(key: str, value: object) -> None:
-    print(key, value, flush=True)
 
 
 def topics() -> None:
@@ -247,22 +245,11 @@ def greeter() -> None:
 
     process.run_until(connected, 30, poll=0.05)
     process.run_for(1.0)
-    in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
-    deadline = time.monotonic() + 60
-    while not in_greeter() and time.monotonic() < deadline:
-        text.publish(String("Good morning, robot"))
-        process.run_until(in_greeter, 2.0, poll=0.05)
-    entered = next((s for s in states if s.to_system_state == "greeter"), None)
-    say("ENTERED", f"{entered.event} {entered.from_system_state}" if entered else "no")
+    enter_greeter(process, states, text)
     process.run_until(lambda: bool(spoken), 20, poll=0.05)
     say("SAID", said[0] if said else "nothing")
     say("SPOKEN", spoken[0] if spoken else "nothing")
-    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
-    event.publish(String("greeter_stop"))
-    left = lambda: any(s.from_system_state == "greeter" for s in states)  # noqa: E731
-    process.run_until(left, 20, poll=0.05)
-    leaving = next((s for s in states if s.from_system_state == "greeter"), None)
-    say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    leave_greeter(process, states, event)
     process.shutdown()
 
 

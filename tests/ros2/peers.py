@@ -16,30 +16,15 @@ import sys
 def echo(*flags: str) -> None:
     from cyborg.middleware.ros2.node import Ros2Process
     from cyborg.msgs.cyborg_controller import (
-        EmotionalStateService,
-        EmotionalStateServiceResponse,
         StateMachineAction,
         StateMachineFeedback,
         StateMachineResult,
     )
-    from cyborg.msgs.std_msgs import String
+    from tests.peer_echo import serve_echo
 
     process = Ros2Process("cyborg_peer", sim_time=True if "--sim-time" in flags else None)
     node = process.node
-    out = node.publisher("/peer/out", String)
-    node.subscribe("/peer/in", String, lambda m, i: out.publish(String(f"{i.sender}|{m.data}")))
-
-    def answer(request: EmotionalStateService.Request) -> EmotionalStateServiceResponse:
-        if request.nothing == "fail":
-            raise ValueError("asked to fail")
-        return EmotionalStateServiceResponse(f"echo:{request.nothing}", 0.25, -0.5, 0.0)
-
-    node.serve("/peer/srv", EmotionalStateService, answer)
-    node.serve(
-        "/peer/now",
-        EmotionalStateService,
-        lambda r: EmotionalStateServiceResponse(repr(node.now()), 0.0, 0.0, 0.0),
-    )
+    serve_echo(node)
 
     async def execute(goal: object) -> StateMachineResult:
         seconds = float(goal.goal.event or 0)  # type: ignore[attr-defined]

@@ -8,11 +8,7 @@ remote greeter entered and its speech let through, then preempt it with the vali
 
 from __future__ import annotations
 
-import time
-
-
-def say(key: str, value: object) -> None:
-    print(key, value, flush=True)
+from tests.greeter_walk import enter_greeter, leave_greeter, say
 
 
 def main() -> None:
@@ -38,22 +34,11 @@ def main() -> None:
     process.run_until(lambda: speak._sub.get_publisher_count() > 0, 30, poll=0.05)  # type: ignore[attr-defined]
     process.run_for(2.0)  # other_talker talks, twice a second, while nobody holds the speaker
     say("BEFORE", sorted({data for data, _ in spoken}))
-    in_greeter = lambda: bool(states) and states[-1].to_system_state == "greeter"  # noqa: E731
-    deadline = time.monotonic() + 60
-    while not in_greeter() and time.monotonic() < deadline:
-        text.publish(String("Good morning, robot"))
-        process.run_until(in_greeter, 2.0, poll=0.05)
-    entered = next((s for s in states if s.to_system_state == "greeter"), None)
-    say("ENTERED", f"{entered.event} {entered.from_system_state}" if entered else "no")
+    enter_greeter(process, states, text)
     greeting = "Hello, nice to meet you."
     process.run_until(lambda: any(d == greeting for d, _ in spoken), 20, poll=0.05)
     say("SPOKEN", next(((d, s) for d, s in spoken if d == greeting), "nothing"))
-    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
-    event.publish(String("greeter_stop"))
-    left = lambda: any(s.from_system_state == "greeter" for s in states)  # noqa: E731
-    process.run_until(left, 20, poll=0.05)
-    leaving = next((s for s in states if s.from_system_state == "greeter"), None)
-    say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    leave_greeter(process, states, event)
     process.run_for(2.0)
     say("ALL", sorted({data for data, _ in spoken}))
     process.shutdown()
