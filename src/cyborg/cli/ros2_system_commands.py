@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.cli.up_command import map_and_fragment_args, run_up
+from cyborg.cli.up_command import add_up_options, map_and_fragment_args, run_up
 from cyborg.errors import CyborgError
 
 
@@ -46,17 +46,7 @@ def register_into(sub: Any) -> None:
     up = sub.add_parser("up", help="start every module as its own ROS 2 node; Ctrl-C stops all")
     _domain_option(up)
     up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
-    up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
-    up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
-    up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
-    up.add_argument(
-        "--plugin",
-        metavar="NODE=TARGET",
-        action="append",
-        default=[],
-        help="also start your module as node NODE: TARGET is package.module:function or "
-        "file.py:function, called with the node (repeatable)",
-    )
+    add_up_options(up)
     _node_options(up)
     up.set_defaults(func=_up)
 

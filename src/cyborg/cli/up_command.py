@@ -17,6 +17,21 @@ from typing import Any
 from cyborg.errors import CyborgError
 
 
+def add_up_options(up: argparse.ArgumentParser) -> None:
+    """`--speed`, `--start`, `--modules` and `--plugin` of an `up` command."""
+    up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
+    up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
+    up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
+    up.add_argument(
+        "--plugin",
+        metavar="NODE=TARGET",
+        action="append",
+        default=[],
+        help="also start your module as node NODE: TARGET is package.module:function or "
+        "file.py:function, called with the node (repeatable)",
+    )
+
+
 def map_and_fragment_args(args: argparse.Namespace) -> list[str]:
     """The node arguments naming `--map` (checked first) and every `--add` fragment."""
     out: list[str] = []

@@ -12,10 +12,9 @@ from __future__ import annotations
 import asyncio
 import contextlib
 import os
-import signal
-from collections.abc import Callable, Coroutine
-from typing import Any, TypeVar
+from typing import Any
 
+from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
 from cyborg.middleware.ros.clock import follow_clock
 from cyborg.middleware.ros.services import RosServiceServer, call_service
@@ -23,8 +22,6 @@ from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.middleware.threaded_node import ThreadedNode
 from cyborg.node.api import _MISSING
-
-T = TypeVar("T")
 
 _PROCESS: Any = None
 """The process's RosProcess once rospy.init_node ran (there can be only one)."""
@@ -87,7 +84,7 @@ class RosNode(ThreadedNode):
             rospy.delete_param(self.resolve(name))
 
 
-class RosProcess:
+class RosProcess(LoopProcess):
     """rospy's node for this process plus the asyncio loop its callbacks run on.
 
     `sim_time=None` follows the parameter server's `/use_sim_time`; True sets it
@@ -145,34 +142,8 @@ class RosProcess:
                 )
         else:
             self.loop = asyncio.new_event_loop()
-        self.node = RosNode(self, rospy.get_name(), seed)
+        self.node: RosNode = RosNode(self, rospy.get_name(), seed)
         self._stopping = False
-
-    @property
-    def simulated(self) -> bool:
-        return isinstance(self.loop, SimTimeLoop)
-
-    def run(self, coro: Coroutine[Any, Any, T]) -> T:
-        return self.loop.run_until_complete(coro)
-
-    def run_for(self, seconds: float) -> None:
-        self.loop.run_until_complete(asyncio.sleep(seconds))
-
-    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
-        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
-
-    def run_forever(self) -> None:
-        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
-        for sig in (signal.SIGTERM, signal.SIGINT):
-            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
-                self.loop.add_signal_handler(sig, self.stop)
-        try:
-            self.loop.run_forever()
-        finally:
-            self.shutdown()
-
-    def stop(self) -> None:
-        self.loop.call_soon_threadsafe(self.loop.stop)
 
     def shutdown(self) -> None:
         """Close the node, let cancellations run, stop rospy and close the loop."""

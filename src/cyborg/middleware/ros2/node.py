@@ -29,9 +29,10 @@ import json
 import signal
 import threading
 import time
-from collections.abc import Callable, Coroutine
+from collections.abc import Coroutine
 from typing import Any, TypeVar
 
+from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
 from cyborg.middleware.ros2.convert import service_class
 from cyborg.middleware.ros2.qos import CLOCK_TOPIC, PARAMETER_TOPIC, topic_qos
@@ -309,7 +310,7 @@ def _string_class() -> Any:
     return String
 
 
-class Ros2Process:
+class Ros2Process(LoopProcess):
     """rclpy's node for this process, its executor threads and the asyncio loop.
 
     `sim_time=True` follows `/clock` (and sets the node's `use_sim_time`); False or
@@ -373,7 +374,7 @@ class Ros2Process:
                 f"use_sim_time is set but nothing published /clock within "
                 f"{clock_timeout:.0f} s (start `cyborg ros2 clock` or a simulator)"
             )
-        self.node = Ros2Node(self, seed)
+        self.node: Ros2Node = Ros2Node(self, seed)
         self._stopping = False
 
     def _follow_clock(self, loop: SimTimeLoop) -> None:
@@ -392,32 +393,6 @@ class Ros2Process:
 
     def _spin(self) -> None:
         spin_until_shutdown(self.executor, self.context)
-
-    @property
-    def simulated(self) -> bool:
-        return isinstance(self.loop, SimTimeLoop)
-
-    def run(self, coro: Coroutine[Any, Any, T]) -> T:
-        return self.loop.run_until_complete(coro)
-
-    def run_for(self, seconds: float) -> None:
-        self.loop.run_until_complete(asyncio.sleep(seconds))
-
-    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
-        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
-
-    def run_forever(self) -> None:
-        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
-        for sig in (signal.SIGTERM, signal.SIGINT):
-            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
-                self.loop.add_signal_handler(sig, self.stop)
-        try:
-            self.loop.run_forever()
-        finally:
-            self.shutdown()
-
-    def stop(self) -> None:
-        self.loop.call_soon_threadsafe(self.loop.stop)
 
     def _stop_rclpy(self) -> None:
         with contextlib.suppress(Exception):

@@ -1,0 +1,56 @@
+"""What the ROS 1 and ROS 2 processes share: running their one node's asyncio loop.
+
+A process owns the loop its node runs on (a `SimTimeLoop` under simulated time);
+`run_forever` runs it until SIGTERM, SIGINT or `stop()`, then `shutdown()`, which
+each adapter writes for its middleware.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import signal
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Coroutine
+from typing import Any, TypeVar
+
+from cyborg.middleware.sim_loop import SimTimeLoop
+from cyborg.node.api import Node
+
+T = TypeVar("T")
+
+
+class LoopProcess(ABC):
+    """One middleware process: its node and the loop it runs on."""
+
+    loop: asyncio.AbstractEventLoop
+    node: Node
+
+    @abstractmethod
+    def shutdown(self) -> None: ...
+
+    @property
+    def simulated(self) -> bool:
+        return isinstance(self.loop, SimTimeLoop)
+
+    def run(self, coro: Coroutine[Any, Any, T]) -> T:
+        return self.loop.run_until_complete(coro)
+
+    def run_for(self, seconds: float) -> None:
+        self.loop.run_until_complete(asyncio.sleep(seconds))
+
+    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
+        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
+
+    def run_forever(self) -> None:
+        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
+        for sig in (signal.SIGTERM, signal.SIGINT):
+            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
+                self.loop.add_signal_handler(sig, self.stop)
+        try:
+            self.loop.run_forever()
+        finally:
+            self.shutdown()
+
+    def stop(self) -> None:
+        self.loop.call_soon_threadsafe(self.loop.stop)
