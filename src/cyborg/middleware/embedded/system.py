@@ -23,6 +23,7 @@ from cyborg.middleware.goal_client import GoalClient
 from cyborg.middleware.loop_queue import DropOldest
 from cyborg.middleware.loop_service import check_request
 from cyborg.middleware.node_base import MiddlewareNode
+from cyborg.middleware.publish_check import check_publish
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
     ActionServerCore,
@@ -69,12 +70,7 @@ class _EmbeddedPublisher(Publisher[M]):
         topic.publishers += 1
 
     def publish(self, msg: M) -> None:
-        if self._closed or self._node.closed:
-            raise RuntimeError(f"publisher on {self.topic} is closed")
-        if not isinstance(msg, self._topic.msg_type):
-            raise MessageError(
-                f"{self.topic} carries {self._topic.msg_type._type}, not {type(msg).__name__}"
-            )
+        check_publish(self.topic, self._topic.msg_type, msg, self._closed or self._node.closed)
         info = MessageInfo(self._node.name, self.topic, self._node.clock.now())
         if self._latch:
             self._topic.latched = (msg, info)

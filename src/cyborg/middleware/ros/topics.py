@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from cyborg.middleware.loop_queue import LoopQueue
+from cyborg.middleware.publish_check import check_publish
 from cyborg.middleware.ros.convert import from_ros, ros_class, to_ros
 from cyborg.msgs.base import Message, MessageError
 from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
@@ -39,12 +40,7 @@ class RosPublisher(Publisher[M]):
         self._closed = False
 
     def publish(self, msg: M) -> None:
-        if self._closed or self._node.closed:
-            raise RuntimeError(f"publisher on {self.topic} is closed")
-        if not isinstance(msg, self.msg_type):
-            raise MessageError(
-                f"{self.topic} carries {self.msg_type._type}, not {type(msg).__name__}"
-            )
+        check_publish(self.topic, self.msg_type, msg, self._closed or self._node.closed)
         self._pub.publish(to_ros(msg))
 
     def subscriber_count(self) -> int:

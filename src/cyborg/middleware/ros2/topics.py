@@ -15,6 +15,7 @@ import time
 from typing import TYPE_CHECKING, Any, TypeVar
 
 from cyborg.middleware.loop_queue import LoopQueue
+from cyborg.middleware.publish_check import check_publish
 from cyborg.middleware.ros2.convert import from_ros2, ros2_class, to_ros2
 from cyborg.middleware.ros2.qos import topic_qos
 from cyborg.msgs.base import Message, MessageError
@@ -83,12 +84,7 @@ class Ros2Publisher(Publisher[M]):
         self._settled = False
 
     def publish(self, msg: M) -> None:
-        if self._closed or self._node.closed:
-            raise RuntimeError(f"publisher on {self.topic} is closed")
-        if not isinstance(msg, self.msg_type):
-            raise MessageError(
-                f"{self.topic} carries {self.msg_type._type}, not {type(msg).__name__}"
-            )
+        check_publish(self.topic, self.msg_type, msg, self._closed or self._node.closed)
         if not self._settled:
             self._settle()
         self._pub.publish(to_ros2(msg))
