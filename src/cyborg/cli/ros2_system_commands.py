@@ -22,18 +22,14 @@ import time
 from pathlib import Path
 from typing import Any
 
-from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.cli.up_command import add_up_options, map_and_fragment_args, run_up
+from cyborg.cli.launch_options import (
+    add_module_argument,
+    add_node_options,
+    add_up_options,
+    map_and_fragment_args,
+    run_up,
+)
 from cyborg.errors import CyborgError
-
-
-def _node_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
-    add_fragment_option(parser)
-    parser.add_argument(
-        "--map", metavar="FILE", help="map of the simulated base: ARNL .map or map_server .yaml"
-    )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
 
 
 def _domain_option(parser: argparse.ArgumentParser) -> None:
@@ -47,16 +43,14 @@ def register_into(sub: Any) -> None:
     _domain_option(up)
     up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
     add_up_options(up)
-    _node_options(up)
+    add_node_options(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
-    node.add_argument(
-        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
-    )
+    add_module_argument(node)
     _domain_option(node)
     node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
-    _node_options(node)
+    add_node_options(node)
     node.set_defaults(func=_node)
 
     clock = sub.add_parser("clock", help="publish a simulated /clock")

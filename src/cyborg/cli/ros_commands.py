@@ -14,18 +14,18 @@ import argparse
 import time
 from typing import Any
 
-from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.cli.up_command import add_up_options, map_and_fragment_args, run_up
+from cyborg.cli.launch_options import (
+    add_module_argument,
+    add_node_options,
+    add_up_options,
+    map_and_fragment_args,
+    run_up,
+)
 from cyborg.errors import CyborgError
 
 
 def _node_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
-    add_fragment_option(parser)
-    parser.add_argument(
-        "--map", metavar="FILE", help="map of the simulated base: ARNL .map or map_server .yaml"
-    )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+    add_node_options(parser)
     parser.add_argument(
         "--profile",
         default="default",
@@ -55,9 +55,7 @@ def register(subparsers: Any) -> None:
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS node")
-    node.add_argument(
-        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
-    )
+    add_module_argument(node)
     _master_options(node)
     _node_options(node)
     node.set_defaults(func=_node)

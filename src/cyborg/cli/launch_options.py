@@ -1,8 +1,9 @@
-"""`cyborg ros up` and `cyborg ros2 up`: every module as its own process, until Ctrl-C.
+"""`cyborg ros up|node` and `cyborg ros2 up|node`: what the two middlewares' commands share.
 
-Both check `--speed` and `--start` the same way, start one `ProcessLauncher`
-over their middleware and stop every child on the way out; only the middleware
-and the node arguments differ.
+`up` runs every module as its own process until Ctrl-C, `node` one module; both
+take the same node options. `up` on either middleware checks `--speed` and
+`--start` the same way, starts one `ProcessLauncher` over it and stops every
+child on the way out; only the middleware and the node arguments differ.
 """
 
 from __future__ import annotations
@@ -14,7 +15,25 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
+from cyborg.cli.plugin_options import add_fragment_option
 from cyborg.errors import CyborgError
+
+
+def add_node_options(parser: argparse.ArgumentParser) -> None:
+    """`--behaviour`, `--add`, `--map` and `--seed`: what every node of the system is given."""
+    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
+    add_fragment_option(parser)
+    parser.add_argument(
+        "--map", metavar="FILE", help="map of the simulated base: ARNL .map or map_server .yaml"
+    )
+    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+
+
+def add_module_argument(node: argparse.ArgumentParser) -> None:
+    """The `node` command's MODULE."""
+    node.add_argument(
+        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
+    )
 
 
 def add_up_options(up: argparse.ArgumentParser) -> None:
