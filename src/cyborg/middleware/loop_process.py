@@ -11,7 +11,7 @@ import asyncio
 import contextlib
 import signal
 from abc import ABC, abstractmethod
-from collections.abc import Callable, Coroutine
+from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.sim_loop import SimTimeLoop
@@ -54,3 +54,27 @@ class LoopProcess(ABC):
 
     def stop(self) -> None:
         self.loop.call_soon_threadsafe(self.loop.stop)
+
+    def _cancel_tasks(
+        self,
+        settle: Callable[[list[asyncio.Task[Any]]], Awaitable[Any]],
+        *ignored: type[Exception],
+    ) -> None:
+        """Cancel the loop's tasks (unless it runs) and run `settle(pending)` to let them
+        clean up, `ignored` errors of that run suppressed; tasks started while others were
+        cancelled get a second round."""
+        if self.loop.is_running():
+            return
+        for _ in range(2):
+            pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
+            for task in pending:
+                task.cancel()
+            if pending:
+                with contextlib.suppress(*ignored):
+                    self.loop.run_until_complete(settle(pending))
+
+    def _close_loop(self) -> None:
+        """Finish the async generators and close the loop (unless it runs)."""
+        if not self.loop.is_running():
+            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
+            self.loop.close()

@@ -153,19 +153,11 @@ class RosProcess(LoopProcess):
         import rospy
 
         self.node.shutdown()
-        if not self.loop.is_running():
-            for _ in range(2):  # tasks started while others were cancelled get a second round
-                pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
-                for task in pending:
-                    task.cancel()
-                if pending:
-                    self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+        self._cancel_tasks(lambda pending: asyncio.wait(pending, timeout=1.0))
         if self._clock_sub is not None:
             self._clock_sub.unregister()
         rospy.signal_shutdown("cyborg node shut down")
-        if not self.loop.is_running():
-            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
-            self.loop.close()
+        self._close_loop()
         # _PROCESS stays set: rospy refuses a second init_node in this process
 
 

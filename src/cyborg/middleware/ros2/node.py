@@ -413,20 +413,11 @@ class Ros2Process(LoopProcess):
                 self.loop.remove_signal_handler(sig)
                 signal.signal(sig, signal.SIG_IGN)
         self.node.shutdown()
-        if not self.loop.is_running():
-            for _ in range(2):  # tasks started while others were cancelled get a second round
-                pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
-                for task in pending:
-                    task.cancel()
-                if pending:
-                    # wall-bounded: under a stopped /clock the loop's own timeouts never end
-                    with contextlib.suppress(RuntimeError):
-                        self.loop.run_until_complete(_settle(pending))
+        # wall-bounded: under a stopped /clock the loop's own timeouts never end
+        self._cancel_tasks(_settle, RuntimeError)
         time.sleep(0.05)  # final results and statuses leave (executor threads) before the node
         self._stop_rclpy()
-        if not self.loop.is_running():
-            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
-            self.loop.close()
+        self._close_loop()
 
 
 async def _settle(tasks: list[asyncio.Task[Any]]) -> None:
