@@ -11,21 +11,21 @@
 from __future__ import annotations
 
 import argparse
-import datetime as dt
 import time
 from typing import Any
 
-from cyborg.cli.plugin_options import add_fragment_option
+from cyborg.cli.launch_options import (
+    add_module_argument,
+    add_node_options,
+    add_up_options,
+    map_and_fragment_args,
+    run_up,
+)
 from cyborg.errors import CyborgError
 
 
 def _node_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--behaviour", metavar="FILE", help="behaviour file (default: built in)")
-    add_fragment_option(parser)
-    parser.add_argument(
-        "--map", metavar="FILE", help="map of the simulated base: ARNL .map or map_server .yaml"
-    )
-    parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
+    add_node_options(parser)
     parser.add_argument(
         "--profile",
         default="default",
@@ -50,24 +50,12 @@ def register(subparsers: Any) -> None:
 
     up = sub.add_parser("up", help="start every module as its own ROS node; Ctrl-C stops all")
     _master_options(up)
-    up.add_argument("--speed", type=float, default=1.0, help="simulated seconds per second")
-    up.add_argument("--start", metavar="ISO", help="simulated start time, e.g. 2026-12-14T15:29")
-    up.add_argument("--modules", metavar="A,B", help="only these modules (default: all)")
-    up.add_argument(
-        "--plugin",
-        metavar="NODE=TARGET",
-        action="append",
-        default=[],
-        help="also start your module as node NODE: TARGET is package.module:function or "
-        "file.py:function, called with the node (repeatable)",
-    )
+    add_up_options(up)
     _node_options(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS node")
-    node.add_argument(
-        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
-    )
+    add_module_argument(node)
     _master_options(node)
     _node_options(node)
     node.set_defaults(func=_node)
@@ -102,44 +90,13 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     out = ["--seed", str(args.seed), "--profile", args.profile]
     if args.behaviour:
         out += ["--behaviour", args.behaviour]
-    if args.map:
-        from cyborg.base.map_files import checked_map_path
-
-        out += ["--map", str(checked_map_path(args.map))]
-    for fragment in args.add:
-        out += ["--add", str(fragment.resolve())]
-    return out
+    return out + map_and_fragment_args(args)
 
 
 def _up(args: argparse.Namespace) -> int:
-    from cyborg.launch.processes import ProcessLauncher
     from cyborg.launch.ros1 import Ros1Middleware
 
-    if not args.speed > 0:
-        raise CyborgError(f"--speed must be positive, got {args.speed}")
-    start = None
-    if args.start:
-        try:
-            start = dt.datetime.fromisoformat(args.start).timestamp()
-        except ValueError as exc:
-            raise CyborgError(f"--start: not an ISO date and time: {args.start!r}") from exc
-    modules = [m.strip() for m in args.modules.split(",") if m.strip()] if args.modules else None
-    launcher = ProcessLauncher(
-        Ros1Middleware(args.master),
-        sim_time=args.sim_time,
-        speed=args.speed,
-        start_time=start,
-        modules=modules,
-        node_args=_node_args(args),
-        plugins=args.plugin,
-    )
-    try:
-        launcher.start()
-        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
-        launcher.wait()
-    finally:
-        launcher.stop()
-    return 0
+    return run_up(args, lambda: Ros1Middleware(args.master), _node_args)
 
 
 def _node(args: argparse.Namespace) -> int:

@@ -15,21 +15,21 @@ import asyncio
 import copy
 import datetime as _dt
 import inspect
-import logging
-import random
-import zlib
-from collections import deque
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
+from cyborg.middleware.goal_client import GoalClient
+from cyborg.middleware.loop_queue import DropOldest
+from cyborg.middleware.loop_service import check_request
+from cyborg.middleware.node_base import MiddlewareNode
+from cyborg.middleware.publish_check import check_publish
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 from cyborg.node.actions import (
     ActionServerCore,
     ClientGoal,
     ExecuteCallback,
     ServerGoal,
-    open_goal,
 )
 from cyborg.node.api import (
     _MISSING,
@@ -37,7 +37,6 @@ from cyborg.node.api import (
     ActionServer,
     MessageCallback,
     MessageInfo,
-    Node,
     Publisher,
     ServiceError,
     ServiceServer,
@@ -45,7 +44,7 @@ from cyborg.node.api import (
     Subscription,
 )
 from cyborg.node.clock import DEFAULT_SIM_START, Clock, SimClock, WallClock
-from cyborg.node.names import is_valid_name, resolve
+from cyborg.node.names import resolve
 
 M = TypeVar("M", bound=Message)
 T = TypeVar("T")
@@ -71,12 +70,7 @@ class _EmbeddedPublisher(Publisher[M]):
         topic.publishers += 1
 
     def publish(self, msg: M) -> None:
-        if self._closed or self._node.closed:
-            raise RuntimeError(f"publisher on {self.topic} is closed")
-        if not isinstance(msg, self._topic.msg_type):
-            raise MessageError(
-                f"{self.topic} carries {self._topic.msg_type._type}, not {type(msg).__name__}"
-            )
+        check_publish(self.topic, self._topic.msg_type, msg, self._closed or self._node.closed)
         info = MessageInfo(self._node.name, self.topic, self._node.clock.now())
         if self._latch:
             self._topic.latched = (msg, info)
@@ -104,25 +98,19 @@ class _EmbeddedSubscription(Subscription):
         self._topic = topic
         self.topic = topic.name
         self._callback = callback
-        self._queue: deque[tuple[Message, MessageInfo]] = deque()
-        self._queue_size = max(1, queue_size)
+        self._bounded: DropOldest[tuple[Message, MessageInfo]] = DropOldest(
+            topic.name, queue_size, node.log
+        )
+        self._queue = self._bounded.items
         self._scheduled = False
-        self._dropped = 0
         self._closed = False
 
     @property
     def dropped(self) -> int:
-        return self._dropped
+        return self._bounded.dropped
 
     def enqueue(self, msg: Message, info: MessageInfo) -> None:
-        if len(self._queue) >= self._queue_size:
-            self._queue.popleft()
-            self._dropped += 1
-            if self._dropped in (1, 10, 100, 1000) or self._dropped % 10000 == 0:
-                self._node.log.warning(
-                    "%s: subscriber too slow, %d messages dropped", self.topic, self._dropped
-                )
-        self._queue.append((msg, info))
+        self._bounded.append((msg, info))
         if not self._scheduled:
             self._scheduled = True
             self._node.loop.call_soon(self._drain)
@@ -219,7 +207,9 @@ class _EmbeddedActionServer(ActionServer):
         self._node.system._remove_action_server(self, abrupt=False)
 
 
-class _EmbeddedActionClient(ActionClient):
+class _EmbeddedActionClient(GoalClient):
+    _node: EmbeddedNode
+
     def __init__(self, node: EmbeddedNode, name: str, action_type: type[ActionSpec]) -> None:
         self._node = node
         self.name = name
@@ -260,23 +250,13 @@ class _EmbeddedActionClient(ActionClient):
         on_feedback: Callable[[ClientGoal[Any, Any, Any], Message], None] | None = None,
         on_status: Callable[[ClientGoal[Any, Any, Any]], None] | None = None,
     ) -> ClientGoal[Any, Any, Any]:
-        node = self._node
-        handle = open_goal(
-            self.name,
-            self.action_type,
-            goal,
-            node.name,
-            node.clock.now,
-            self._send_cancel,
-            self.goals,
-            on_feedback,
-            on_status,
+        handle, reachable = self._open(
+            goal, on_feedback, on_status, lambda: self._server is not None and not self._closed
         )
         server = self._server
-        if server is None or self._closed:
-            del self.goals[handle.goal_id]
-            node.loop.call_soon(handle.lost, f"no action server {self.name}")
+        if not reachable or server is None:
             return handle
+        node = self._node
         node.loop.call_soon(server.core.receive_goal, handle.goal_id, goal, node.name, handle)
         return handle
 
@@ -295,17 +275,14 @@ class _EmbeddedActionClient(ActionClient):
         self._node.system.action_clients.discard(self)
 
 
-class EmbeddedNode(Node):
+class EmbeddedNode(MiddlewareNode):
     """A node of the embedded middleware."""
 
     def __init__(self, system: EmbeddedSystem, name: str, namespace: str = "/") -> None:
         super().__init__()
         self.system = system
-        self.name = resolve(name, "/", namespace)
-        self.namespace = namespace
+        self._identify(resolve(name, "/", namespace), namespace, system.seed)
         self.clock = system.clock
-        self.log = logging.getLogger(f"cyborg.node.{self.name.strip('/').replace('/', '.')}")
-        self.random = random.Random((system.seed << 32) ^ zlib.crc32(self.name.encode()))
         self._publishers: list[Publisher[Any]] = []
         self._subscriptions: list[Subscription] = []
         self._services: list[ServiceServer] = []
@@ -315,12 +292,6 @@ class EmbeddedNode(Node):
     @property
     def loop(self) -> asyncio.AbstractEventLoop:
         return self.system.loop
-
-    def resolve(self, name: str) -> str:
-        resolved = resolve(name, self.name, self.namespace)
-        if not is_valid_name(resolved):
-            raise ValueError(f"invalid graph name {name!r}")
-        return resolved
 
     def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
         pub: _EmbeddedPublisher[M] = _EmbeddedPublisher(
@@ -359,8 +330,7 @@ class EmbeddedNode(Node):
         self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
     ) -> Any:
         resolved = self.resolve(name)
-        if not isinstance(request, srv_type.Request):
-            raise MessageError(f"{resolved} takes {srv_type.Request._type} requests")
+        check_request(resolved, srv_type, request)
         system = self.system
         deadline = self.loop.time() + timeout
         while resolved not in system.services:

@@ -11,37 +11,19 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
-import logging
 import os
-import random
-import signal
 import sys
-import zlib
-from collections.abc import Callable, Coroutine, Iterator
-from typing import Any, TypeVar
+from collections.abc import Iterator
+from typing import Any
 
+from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
 from cyborg.middleware.ros.clock import follow_clock
 from cyborg.middleware.ros.services import RosServiceServer, call_service
 from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
-from cyborg.middleware.sim_loop import SimTimeLoop, make_clock
-from cyborg.middleware.wall_ticker import WallTicker
-from cyborg.msgs.base import ActionSpec, Message, ServiceSpec
-from cyborg.node.actions import ExecuteCallback
-from cyborg.node.api import (
-    _MISSING,
-    ActionClient,
-    ActionServer,
-    MessageCallback,
-    Node,
-    Publisher,
-    ServiceServer,
-    Subscription,
-)
-from cyborg.node.names import is_valid_name, resolve
-
-M = TypeVar("M", bound=Message)
-T = TypeVar("T")
+from cyborg.middleware.sim_loop import SimTimeLoop
+from cyborg.middleware.threaded_node import ThreadedNode
+from cyborg.node.api import _MISSING
 
 _PROCESS: Any = None
 """The process's RosProcess once rospy.init_node ran (there can be only one)."""
@@ -87,88 +69,19 @@ def master_online(uri: str | None = None) -> bool:
     return bool(rosgraph.is_master_online(uri))
 
 
-class RosNode(Node):
+class RosNode(ThreadedNode):
     """The one node of a ROS process."""
 
+    publisher_class = RosPublisher
+    subscription_class = RosSubscription
+    service_server_class = RosServiceServer
+    action_server_class = RosActionServer
+    action_client_class = RosActionClient
+    _call_service = staticmethod(call_service)
+
     def __init__(self, process: RosProcess, name: str, seed: int) -> None:
-        super().__init__()
-        self.process = process
-        self.name = name
-        self.namespace = "/" + name.strip("/").rpartition("/")[0]
-        self.clock = make_clock(process.loop)
-        self.log = logging.getLogger(f"cyborg.node.{name.strip('/').replace('/', '.')}")
-        self.random = random.Random((seed << 32) ^ zlib.crc32(name.encode()))
-        self._closables: list[Any] = []
-        self.ticker = WallTicker(self.call_threadsafe)
-        """Wall-time periodic callbacks (heartbeats, liveness), on this node's loop."""
-
-    @property
-    def loop(self) -> asyncio.AbstractEventLoop:
-        return self.process.loop
-
-    def call_threadsafe(self, callback: Callable[..., Any], *args: Any) -> None:
-        """Run `callback(*args)` on the loop, from any thread; dropped once the loop closed."""
-        try:
-            self.loop.call_soon_threadsafe(self._guarded_call, callback, args)
-        except RuntimeError:
-            pass  # the loop is closed: the process is ending
-
-    def _guarded_call(self, callback: Callable[..., Any], args: tuple[Any, ...]) -> None:
-        if self._closed:
-            return
-        try:
-            callback(*args)
-        except Exception:
-            self.log.exception("callback %s failed", getattr(callback, "__qualname__", callback))
-
-    def resolve(self, name: str) -> str:
-        resolved = resolve(name, self.name, self.namespace)
-        if not is_valid_name(resolved):
-            raise ValueError(f"invalid graph name {name!r}")
-        return resolved
-
-    def _keep(self, thing: T) -> T:
-        self._closables.append(thing)
-        return thing
-
-    def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
-        return self._keep(RosPublisher(self, self.resolve(topic), msg_type, latch))
-
-    def subscribe(
-        self,
-        topic: str,
-        msg_type: type[M],
-        callback: MessageCallback[M],
-        *,
-        queue_size: int = 100,
-    ) -> Subscription:
-        return self._keep(
-            RosSubscription(self, self.resolve(topic), msg_type, callback, queue_size)
-        )
-
-    def serve(
-        self, name: str, srv_type: type[ServiceSpec], handler: Callable[[Any], Any]
-    ) -> ServiceServer:
-        return self._keep(RosServiceServer(self, self.resolve(name), srv_type, handler))
-
-    async def call(
-        self, name: str, srv_type: type[ServiceSpec], request: Message, timeout: float = 5.0
-    ) -> Any:
-        return await call_service(self, self.resolve(name), srv_type, request, timeout)
-
-    def action_server(
-        self,
-        name: str,
-        action_type: type[ActionSpec],
-        execute: ExecuteCallback,
-        *,
-        cancel_by_task: bool = True,
-    ) -> ActionServer:
-        server = RosActionServer(self, self.resolve(name), action_type, execute, cancel_by_task)
-        return self._keep(server)
-
-    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
-        return self._keep(RosActionClient(self, self.resolve(name), action_type))
+        super().__init__(process, name, "/" + name.strip("/").rpartition("/")[0], seed)
+        self.process: RosProcess = process
 
     def get_param(self, name: str, default: Any = _MISSING) -> Any:
         import rospy
@@ -192,17 +105,8 @@ class RosNode(Node):
         with contextlib.suppress(KeyError):
             rospy.delete_param(self.resolve(name))
 
-    def _close_transport(self) -> None:
-        self.ticker.stop()
-        for thing in reversed(self._closables):
-            try:
-                thing.close()
-            except Exception as exc:  # rospy may already be shutting down
-                self.log.debug("close of %r failed: %r", thing, exc)
-        self._closables.clear()
 
-
-class RosProcess:
+class RosProcess(LoopProcess):
     """rospy's node for this process plus the asyncio loop its callbacks run on.
 
     `sim_time=None` follows the parameter server's `/use_sim_time`; True sets it
@@ -260,34 +164,8 @@ class RosProcess:
                 )
         else:
             self.loop = asyncio.new_event_loop()
-        self.node = RosNode(self, rospy.get_name(), seed)
+        self.node: RosNode = RosNode(self, rospy.get_name(), seed)
         self._stopping = False
-
-    @property
-    def simulated(self) -> bool:
-        return isinstance(self.loop, SimTimeLoop)
-
-    def run(self, coro: Coroutine[Any, Any, T]) -> T:
-        return self.loop.run_until_complete(coro)
-
-    def run_for(self, seconds: float) -> None:
-        self.loop.run_until_complete(asyncio.sleep(seconds))
-
-    def run_until(self, predicate: Callable[[], bool], timeout: float, poll: float = 0.005) -> bool:
-        return self.loop.run_until_complete(self.node.wait_until(predicate, timeout, poll))
-
-    def run_forever(self) -> None:
-        """Run until SIGTERM or SIGINT (or `stop()`), then shut down."""
-        for sig in (signal.SIGTERM, signal.SIGINT):
-            with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):
-                self.loop.add_signal_handler(sig, self.stop)
-        try:
-            self.loop.run_forever()
-        finally:
-            self.shutdown()
-
-    def stop(self) -> None:
-        self.loop.call_soon_threadsafe(self.loop.stop)
 
     def shutdown(self) -> None:
         """Close the node, let cancellations run, stop rospy and close the loop."""
@@ -297,19 +175,11 @@ class RosProcess:
         import rospy
 
         self.node.shutdown()
-        if not self.loop.is_running():
-            for _ in range(2):  # tasks started while others were cancelled get a second round
-                pending = [t for t in asyncio.all_tasks(self.loop) if not t.done()]
-                for task in pending:
-                    task.cancel()
-                if pending:
-                    self.loop.run_until_complete(asyncio.wait(pending, timeout=1.0))
+        self._cancel_tasks(lambda pending: asyncio.wait(pending, timeout=1.0))
         if self._clock_sub is not None:
             self._clock_sub.unregister()
         rospy.signal_shutdown("cyborg node shut down")
-        if not self.loop.is_running():
-            self.loop.run_until_complete(self.loop.shutdown_asyncgens())
-            self.loop.close()
+        self._close_loop()
         # _PROCESS stays set: rospy refuses a second init_node in this process
 
 
