@@ -16,7 +16,7 @@ from cyborg.launch.embedded import EmbeddedLauncher, ordered_modules
 def test_every_module_starts_and_the_recorder_samples_poses(tmp_path: Path) -> None:
     config = SystemConfig(home=tmp_path, options={"music": {"duration": 5.0}})
     with EmbeddedLauncher(config) as launcher:
-        assert set(launcher.modules) == set(MODULES)
+        assert set(launcher.modules) == {n for n, spec in MODULES.items() if spec.default}
         assert launcher.modules["music"].duration == 5.0
         launcher.run_for(120)
         recorder = launcher.recorder

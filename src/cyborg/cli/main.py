@@ -23,6 +23,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.behaviour_commands",
     "cyborg.cli.bench_command",
     "cyborg.cli.demo_command",
+    "cyborg.cli.listen_command",
     "cyborg.cli.map_commands",
     "cyborg.cli.motivator_commands",
     "cyborg.cli.navigation_commands",

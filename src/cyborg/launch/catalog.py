@@ -32,6 +32,9 @@ class ModuleSpec:
     """The node's name on the middleware ('cyborg_controller', 'rosarnl_node', ...)."""
     start: StartFn
     description: str = ""
+    default: bool = True
+    """Started when no module list is given; False for one that needs a device or an
+    option (the microphone of `speech_recognition`)."""
 
     def start_on(self, node: Node, config: SystemConfig) -> Any:
         """Start the module; its own failure becomes a one-line CyborgError naming it."""
@@ -132,6 +135,17 @@ def start_speaker_gatekeeper(node: Node, config: SystemConfig) -> Any:
     return speaker_gatekeeper(node)
 
 
+def start_speech_recognition(node: Node, config: SystemConfig) -> Any:
+    from cyborg.navigation.database import NavigationDatabase
+    from cyborg.voice.module import SpeechRecognition
+
+    options = config.module_options("speech_recognition")
+    db_path = config.module_options("navigation").get("db", config.home / "navigation.db")
+
+    db = NavigationDatabase(db_path, timeout=RUNNING_DB_TIMEOUT)
+    return SpeechRecognition(node, places=db.locations, **options)
+
+
 _QUESTION_LINES = {
     "joke": "asks for a joke",
     "weather": "talks about the weather",
@@ -166,6 +180,13 @@ MODULES: dict[str, ModuleSpec] = {
             "cyborg_gatekeeper_speaker",
             start_speaker_gatekeeper,
             "lets through speech of the modules the state allows",
+        ),
+        ModuleSpec(
+            "speech_recognition",
+            "cyborg_speech_recognition",
+            start_speech_recognition,
+            "hears people (microphone or recording) on /text_from_speech",
+            default=False,
         ),
     )
 }

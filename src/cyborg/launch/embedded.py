@@ -27,6 +27,7 @@ START_ORDER: tuple[str, ...] = (
     "gatekeeper_speaker",
     "base",
     "navigation",
+    "speech_recognition",
     "idle",
     "music",
     "conversation",
@@ -42,7 +43,7 @@ START_ORDER: tuple[str, ...] = (
 
 
 def ordered_modules(names: Iterable[str] | None = None) -> list[ModuleSpec]:
-    wanted = list(MODULES) if names is None else list(names)
+    wanted = [n for n, s in MODULES.items() if s.default] if names is None else list(names)
     unknown = [n for n in wanted if n not in MODULES]
     if unknown:
         raise CyborgError(f"unknown module(s) {', '.join(unknown)} (known: {', '.join(MODULES)})")

@@ -1,0 +1,247 @@
+"""Recognisers behind one interface, so a stronger one can replace the default.
+
+- `pocketsphinx` (default): offline, its US English model ships in the wheel; it
+  searches only the robot's grammar (`Vocabulary.jsgf`) and decodes while the user
+  speaks, so an utterance's end costs little.
+- `vosk`: a Kaldi model from a folder the user gives (`--model DIR`), restricted
+  to the vocabulary's phrases.
+- `whisper`: faster-whisper with a CTranslate2 model folder (`--model DIR`), told
+  the vocabulary as its prompt; it decodes each utterance once it ended.
+
+None of them fetches anything: a missing package or model folder is one line.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Protocol
+
+import numpy as np
+
+from cyborg.errors import CyborgError, NotAvailableError
+from cyborg.voice.audio import RATE
+from cyborg.voice.vocabulary import Vocabulary
+
+BACKENDS = ("pocketsphinx", "vosk", "whisper")
+SEARCHES = ("lm", "grammar")
+"""pocketsphinx's searches: a trigram model of the robot's sentences, or their grammar."""
+
+
+@dataclass(frozen=True, slots=True)
+class Transcript:
+    text: str
+    confidence: float
+    """In [0, 1]: the recogniser's posterior where it has one."""
+
+
+class Recogniser(Protocol):
+    name: str
+
+    def known(self, word: str) -> bool:
+        """Whether the recogniser can hear `word` (its dictionary has it)."""
+
+    def set_vocabulary(self, vocabulary: Vocabulary) -> None:
+        """Listen for `vocabulary` from the next utterance on."""
+
+    def start(self) -> None:
+        """An utterance starts."""
+
+    def feed(self, audio: bytes) -> None:
+        """16 kHz mono 16-bit samples of the utterance."""
+
+    def finish(self) -> Transcript | None:
+        """The utterance ended: what was said, or None when nothing was recognised."""
+
+
+class PocketsphinxRecogniser:
+    name = "pocketsphinx"
+
+    def __init__(self, model_dir: Path | None = None, search: str = "lm") -> None:
+        if search not in SEARCHES:
+            raise CyborgError(f"unknown search {search!r} (known: {', '.join(SEARCHES)})")
+        self.search = search
+        try:
+            from pocketsphinx import Config, Decoder, get_model_path
+        except ImportError as exc:
+            raise NotAvailableError(
+                "pocketsphinx is not installed: pip install 'cyborg[voice]'"
+            ) from exc
+        config = Config(lm=None, loglevel="FATAL")
+        if model_dir is not None:
+            hmm, dictionary = model_dir / "acoustic-model", model_dir / "dictionary.dict"
+            if not hmm.is_dir() or not dictionary.is_file():
+                raise CyborgError(
+                    f"{model_dir}: not a pocketsphinx model (needs acoustic-model/ and "
+                    "dictionary.dict)"
+                )
+        else:
+            base = Path(get_model_path()) / "en-us"
+            hmm, dictionary = base / "en-us", base / "cmudict-en-us.dict"
+        config["hmm"], config["dict"] = str(hmm), str(dictionary)
+        self._decoder = Decoder(config)
+        self._active = False
+        self._in_utterance = False
+
+    def known(self, word: str) -> bool:
+        return self._decoder.lookup_word(word) is not None
+
+    def set_vocabulary(self, vocabulary: Vocabulary) -> None:
+        if self._in_utterance:
+            self._decoder.end_utt()
+            self._in_utterance = False
+        if self.search == "grammar":
+            self._decoder.add_jsgf_string("cyborg", vocabulary.jsgf())
+        else:
+            import tempfile
+
+            from pocketsphinx import NGramModel
+
+            with tempfile.NamedTemporaryFile("w", suffix=".arpa") as file:
+                file.write(vocabulary.arpa())
+                file.flush()
+                model = NGramModel(self._decoder.config, self._decoder.logmath, file.name)
+            self._decoder.add_lm("cyborg", model)
+        self._decoder.activate_search("cyborg")
+        self._active = True
+
+    def start(self) -> None:
+        if not self._active:
+            raise CyborgError("the recogniser has no vocabulary yet")
+        if self._in_utterance:
+            self._decoder.end_utt()
+        self._decoder.start_utt()
+        self._in_utterance = True
+
+    def feed(self, audio: bytes) -> None:
+        self._decoder.process_raw(audio, False, False)
+
+    def finish(self) -> Transcript | None:
+        if not self._in_utterance:
+            return None
+        self._decoder.end_utt()
+        self._in_utterance = False
+        hyp = self._decoder.hyp()
+        if hyp is None or not hyp.hypstr.strip():
+            return None
+        confidence = self._decoder.logmath.exp(hyp.prob)
+        return Transcript(hyp.hypstr.strip(), float(min(1.0, max(0.0, confidence))))
+
+
+class _Buffered:
+    """Collects an utterance's audio for recognisers that decode it whole."""
+
+    def __init__(self) -> None:
+        self._chunks: list[bytes] = []
+
+    def start(self) -> None:
+        self._chunks = []
+
+    def feed(self, audio: bytes) -> None:
+        self._chunks.append(audio)
+
+    def _audio(self) -> bytes:
+        audio, self._chunks = b"".join(self._chunks), []
+        return audio
+
+
+def _model_folder(model_dir: Path | None, backend: str, hint: str) -> Path:
+    if model_dir is None:
+        raise CyborgError(f"the {backend} recogniser needs a model folder: --model DIR ({hint})")
+    if not model_dir.is_dir() or not any(model_dir.iterdir()):
+        raise CyborgError(f"{model_dir}: no {backend} model there ({hint})")
+    return model_dir
+
+
+class VoskRecogniser(_Buffered):
+    name = "vosk"
+
+    def __init__(self, model_dir: Path | None) -> None:
+        super().__init__()
+        folder = _model_folder(model_dir, "vosk", "an unpacked model from alphacephei's list")
+        try:
+            import vosk
+        except ImportError as exc:
+            raise NotAvailableError("vosk is not installed: pip install vosk") from exc
+        vosk.SetLogLevel(-1)
+        try:
+            self._model = vosk.Model(str(folder))
+        except Exception as exc:
+            raise CyborgError(f"{folder}: vosk cannot load this model ({exc})") from exc
+        self._vosk = vosk
+        self._phrases: list[str] = []
+        self._words: set[str] | None = None
+
+    def known(self, word: str) -> bool:
+        return bool(self._model.find_word(word) >= 0)
+
+    def set_vocabulary(self, vocabulary: Vocabulary) -> None:
+        carriers = [" ".join(p.split()) for p in vocabulary.sentences]
+        self._phrases = sorted(set(carriers) | set(vocabulary.words()))
+
+    def finish(self) -> Transcript | None:
+        grammar = json.dumps([*self._phrases, "[unk]"])
+        recogniser = self._vosk.KaldiRecognizer(self._model, RATE, grammar)
+        recogniser.SetWords(True)
+        recogniser.AcceptWaveform(self._audio())
+        result: dict[str, Any] = json.loads(recogniser.FinalResult())
+        text = " ".join(w for w in result.get("text", "").split() if w != "[unk]")
+        if not text:
+            return None
+        words = result.get("result", [])
+        confidence = float(np.mean([w.get("conf", 0.0) for w in words])) if words else 0.5
+        return Transcript(text, confidence)
+
+
+class WhisperRecogniser(_Buffered):
+    name = "whisper"
+
+    def __init__(self, model_dir: Path | None) -> None:
+        super().__init__()
+        folder = _model_folder(
+            model_dir, "whisper", "a CTranslate2 conversion such as faster-whisper-base.en"
+        )
+        try:
+            from faster_whisper import WhisperModel
+        except ImportError as exc:
+            raise NotAvailableError(
+                "faster-whisper is not installed: pip install faster-whisper"
+            ) from exc
+        try:
+            self._model = WhisperModel(str(folder), device="cpu", compute_type="int8")
+        except Exception as exc:
+            raise CyborgError(f"{folder}: faster-whisper cannot load this model ({exc})") from exc
+        self._prompt = ""
+
+    def known(self, word: str) -> bool:
+        return True  # an open vocabulary
+
+    def set_vocabulary(self, vocabulary: Vocabulary) -> None:
+        self._prompt = "Places: " + ", ".join(vocabulary.places) + "."
+
+    def finish(self) -> Transcript | None:
+        audio = np.frombuffer(self._audio(), np.int16).astype(np.float32) / 32768.0
+        segments, _ = self._model.transcribe(
+            audio, language="en", beam_size=1, initial_prompt=self._prompt or None
+        )
+        parts = list(segments)
+        text = " ".join(s.text.strip() for s in parts).strip()
+        if not text:
+            return None
+        logprob = float(np.mean([s.avg_logprob for s in parts]))
+        return Transcript(text, float(min(1.0, math.exp(logprob))))
+
+
+def make_recogniser(
+    name: str = "pocketsphinx", model_dir: Path | None = None, search: str = "lm"
+) -> Recogniser:
+    """The recogniser called `name` (one of BACKENDS), its model from `model_dir`."""
+    if name == "pocketsphinx":
+        return PocketsphinxRecogniser(model_dir, search)
+    if name == "vosk":
+        return VoskRecogniser(model_dir)
+    if name == "whisper":
+        return WhisperRecogniser(model_dir)
+    raise CyborgError(f"unknown recogniser {name!r} (known: {', '.join(BACKENDS)})")

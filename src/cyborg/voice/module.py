@@ -1,0 +1,138 @@
+"""The speech recognition node (`cyborg_speech_recognition`): what it hears, on `/text_from_speech`.
+
+It listens to a source (a microphone, a recording), finds utterances, recognises
+them against the robot's vocabulary and publishes each transcript on
+`/text_from_speech`, where the robot's modules read typed speech too. Every
+`places_every` seconds it reads the navigation database's places and rebuilds
+the vocabulary when they changed.
+
+The robot does not hear itself: from the text-to-speech node's `speaking` until
+its `spoken` or `cut` and `echo_tail` seconds after (the room's echo), sound is
+dropped and an utterance in progress is thrown away.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Iterable
+from pathlib import Path
+from typing import Any
+
+from cyborg.controller import topics
+from cyborg.errors import CyborgError
+from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
+from cyborg.msgs.std_msgs import String
+from cyborg.navigation.understanding import NamedPlace
+from cyborg.node.api import MessageInfo, Node
+from cyborg.voice.audio import Samples
+from cyborg.voice.backends import make_recogniser
+from cyborg.voice.listener import Listener, Utterance
+from cyborg.voice.sources import FileSource, MicrophoneSource, open_source
+
+NODE_NAME = "cyborg_speech_recognition"
+HEARD_TOPIC = "/cyborg_speech_recognition/heard"
+"""Each utterance as JSON (transcript, confidence, event, place), for tools."""
+
+
+class SpeechRecognition:
+    def __init__(
+        self,
+        node: Node,
+        *,
+        source: str | Path | None = None,
+        places: Callable[[], Iterable[str | NamedPlace]] | None = None,
+        recogniser: str = "pocketsphinx",
+        model: str | Path | None = None,
+        search: str = "lm",
+        places_every: float = 2.0,
+        echo_tail: float = 0.3,
+        min_confidence: float = 0.0,
+    ) -> None:
+        self.node = node
+        self.log = node.log
+        self._places = places
+        self.min_confidence = min_confidence
+        self.echo_tail = echo_tail
+        backend = make_recogniser(recogniser, Path(model) if model else None, search)
+        self.listener = Listener(backend, self._read_places())
+        self.heard: list[Utterance] = []
+        self.dropped_while_speaking = 0
+        self.finished = source is None
+        self._speaking = 0
+        self._reopen: Any = None
+        self._text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+        self._json = node.publisher(HEARD_TOPIC, String)
+        node.subscribe(SPEAKING_TOPIC, String, self._on_speaking, queue_size=100)
+        node.subscribe(SPOKEN_TOPIC, String, self._on_spoken, queue_size=100)
+        node.subscribe(CUT_TOPIC, String, self._on_spoken, queue_size=100)
+        if places is not None and places_every > 0:
+            node.every(places_every, self._refresh_places)
+        self.source: FileSource | MicrophoneSource | None = None
+        if source is not None:
+            self.source = open_source(source)
+            self.log.info("listening to %s with %s", self.source.description, backend.name)
+            node.spawn(self._run_source(), name="hearing")
+
+    # -- places ----------------------------------------------------------------
+    def _read_places(self) -> list[str | NamedPlace]:
+        if self._places is None:
+            return []
+        try:
+            return list(self._places())
+        except CyborgError as exc:
+            self.log.warning("cannot read the places: %s", exc)
+            return list(self.listener.places) if hasattr(self, "listener") else []
+
+    def _refresh_places(self) -> None:
+        if self.listener.set_places(self._read_places()):
+            self.log.info("vocabulary rebuilt: %d places", len(self.listener.places))
+
+    # -- the robot's own voice -------------------------------------------------
+    def _on_speaking(self, msg: String, info: MessageInfo) -> None:
+        self._speaking += 1
+        if self._reopen is not None:
+            self._reopen.cancel()
+            self._reopen = None
+        self.listener.gate(True)
+
+    def _on_spoken(self, msg: String, info: MessageInfo) -> None:
+        self._speaking = max(0, self._speaking - 1)
+        if self._speaking == 0 and self.listener.gated:
+            if self._reopen is not None:
+                self._reopen.cancel()
+            self._reopen = self.node.call_later(self.echo_tail, self._open)
+
+    def _open(self) -> None:
+        self._reopen = None
+        if self._speaking == 0:
+            self.listener.gate(False)
+
+    # -- hearing ---------------------------------------------------------------
+    def feed(self, frame: Samples) -> None:
+        """One 30 ms frame of sound (sources call this; so may tests)."""
+        if self.listener.gated:
+            self.dropped_while_speaking += 1
+        for utterance in self.listener.push(frame):
+            self._publish(utterance)
+
+    def _publish(self, utterance: Utterance) -> None:
+        if utterance.confidence < self.min_confidence:
+            self.log.info(
+                "not sure enough of %r (%.2f)", utterance.transcript, utterance.confidence
+            )
+            return
+        self.heard.append(utterance)
+        self.log.info("heard %r", utterance.transcript)
+        self._text.publish(String(utterance.transcript))
+        self._json.publish(String(json.dumps(utterance.to_dict())))
+
+    async def _run_source(self) -> None:
+        assert self.source is not None
+        try:
+            await self.source.run(self.feed, self.node.sleep)
+            for utterance in self.listener.flush():
+                self._publish(utterance)
+        except CyborgError as exc:
+            self.log.error("%s", exc)
+        finally:
+            self.finished = True
