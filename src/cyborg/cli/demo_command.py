@@ -27,6 +27,7 @@ from typing import TYPE_CHECKING, Any, TextIO
 
 from cyborg.cli.demo_input import HELP, apply_line
 from cyborg.cli.demo_view import LiveView, describe_position
+from cyborg.cli.demo_voice import add_voice_options, after_audio, voice_config
 from cyborg.cli.output_files import HomeLock, in_use, open_log, shared_home_warning
 from cyborg.cli.plugin_options import add_plugin_options, plugin_config
 from cyborg.errors import CyborgError
@@ -45,6 +46,9 @@ LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
 CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
+AUDIO_ANSWER_WAIT = 30.0
+"""Simulated seconds `--audio` without a script waits for the robot's answer after the
+recording ended."""
 """The controller node's logger: its warnings reach the screen without -v."""
 
 
@@ -69,6 +73,7 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_plugin_options(parser)
+    add_voice_options(parser)
     parser.add_argument("--dashboard", action="store_true", help="also serve the web dashboard")
     parser.add_argument("--host", help="dashboard address (default 127.0.0.1; with --dashboard)")
     parser.add_argument("--port", type=int, help="dashboard port (default 8765; with --dashboard)")
@@ -400,10 +405,13 @@ def run_demo(args: argparse.Namespace) -> int:
     with _quiet_logging(view, verbose):
         try:
             config = plugin_config(args, SystemConfig(home=home_dir(), seed=args.seed))
+            modules = voice_config(args, config, view.print)
             home_lock = HomeLock(config.home)
             if not home_lock.acquire():
                 view.print(shared_home_warning(config.home))
-            launcher = EmbeddedLauncher(config, speed=speed, plugins=parse_plugins(args.plugin))
+            launcher = EmbeddedLauncher(
+                config, speed=speed, plugins=parse_plugins(args.plugin), modules=modules
+            )
             session = DemoSession(launcher, view, out)
             view.status = session.status
             recorder = launcher.recorder
@@ -431,6 +439,8 @@ def run_demo(args: argparse.Namespace) -> int:
                 )
             if script is not None:
                 session.feed(script)
+            elif args.audio and kind != "tty":
+                session.feed([f"/wait {AUDIO_ANSWER_WAIT:g}"])
             elif kind == "tty":
                 fd = sys.stdin.fileno()
                 saved_tty = _cbreak(fd)
@@ -440,7 +450,10 @@ def run_demo(args: argparse.Namespace) -> int:
             else:
                 session.feed([])
             gap = SCRIPT_GAP if not interactive else 0.0
-            run_interruptible(launcher.system.loop, session.consume(gap))
+            consume = session.consume(gap)
+            if args.audio and not interactive:
+                consume = after_audio(launcher, consume)
+            run_interruptible(launcher.system.loop, consume)
             launcher.run_for(0.5)
             view.tick(recorder.elapsed() + 3600, clock.datetime().strftime("%H:%M:%S"))
             view.close()

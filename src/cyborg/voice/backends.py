@@ -27,6 +27,10 @@ from cyborg.voice.vocabulary import Vocabulary
 
 BACKENDS = ("pocketsphinx", "vosk", "whisper")
 SEARCHES = ("lm", "grammar")
+CMN_SHIFT = 1.5
+"""How far the first cepstral mean may move in one utterance before it is decoded again:
+pocketsphinx normalises each frame by a running mean that starts from a generic one, so
+the first utterances on a new channel are heard through the wrong mean."""
 """pocketsphinx's searches: a trigram model of the robot's sentences, or their grammar."""
 
 
@@ -84,6 +88,10 @@ class PocketsphinxRecogniser:
         self._decoder = Decoder(config)
         self._active = False
         self._in_utterance = False
+        self._audio: list[bytes] = []
+        self._cmn_before: list[float] = []
+        self.redecoded = 0
+        """Utterances decoded a second time because the channel's mean moved."""
 
     def known(self, word: str) -> bool:
         return self._decoder.lookup_word(word) is not None
@@ -112,17 +120,31 @@ class PocketsphinxRecogniser:
             raise CyborgError("the recogniser has no vocabulary yet")
         if self._in_utterance:
             self._decoder.end_utt()
+        self._cmn_before = self._cmn()
+        self._audio = []
         self._decoder.start_utt()
         self._in_utterance = True
 
     def feed(self, audio: bytes) -> None:
+        self._audio.append(audio)
         self._decoder.process_raw(audio, False, False)
+
+    def _cmn(self) -> list[float]:
+        return [float(x) for x in self._decoder.get_cmn(False).split(",")]
 
     def finish(self) -> Transcript | None:
         if not self._in_utterance:
             return None
         self._decoder.end_utt()
         self._in_utterance = False
+        if abs(self._cmn()[0] - self._cmn_before[0]) > CMN_SHIFT:
+            # the cepstral mean (the channel: microphone, room, voice) was far from what this
+            # utterance had: decode it again with the mean it just taught the decoder
+            self.redecoded += 1
+            self._decoder.start_utt()
+            self._decoder.process_raw(b"".join(self._audio), False, False)
+            self._decoder.end_utt()
+        self._audio = []
         hyp = self._decoder.hyp()
         if hyp is None or not hyp.hypstr.strip():
             return None

@@ -1,0 +1,21 @@
+"""Speech made once per test session with espeak-ng (the recogniser's tests hear it)."""
+
+from __future__ import annotations
+
+import shutil
+from functools import cache
+
+import pytest
+
+from cyborg.voice.audio import Samples
+
+pytest.importorskip("pocketsphinx")
+if shutil.which("espeak-ng") is None:
+    pytest.skip("espeak-ng is not installed", allow_module_level=True)
+
+
+@cache
+def spoken(text: str, voice: str = "en-us", speed: int = 160) -> Samples:
+    from cyborg.voice.synthesis import synthesise
+
+    return synthesise(text, voice, speed)
