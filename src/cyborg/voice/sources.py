@@ -55,6 +55,15 @@ def default_input() -> str:
     return str(device["name"])
 
 
+def has_input() -> bool:
+    """Whether a microphone can be opened (PortAudio and a default input device)."""
+    try:
+        default_input()
+    except CyborgError:
+        return False
+    return True
+
+
 class MicrophoneSource:
     """The default input device, 16 kHz mono, frames handed to the node's loop."""
 
