@@ -8,7 +8,7 @@ parser's intent (and, for navigation, the place) is the one meant.
 
 Latency is from the end of the speech in the recording to the event: the
 silence the detector waits for (audio time) plus the computing done after the
-last frame (wall time). `speech.real_time_factor` is all computing over the
+last frame (this process's CPU time: other programs on the machine do not count). `speech.real_time_factor` is all computing over the
 audio's duration: above 1 a live microphone would fall behind.
 """
 
@@ -113,18 +113,18 @@ def speech_bench(quick: bool) -> list[Figure]:
                     heard: list[Utterance] = []
                     listener.segmenter.time = 0.0
                     for frame in frames(samples):
-                        started = time.perf_counter()
+                        started = time.process_time()
                         got = listener.push(frame)
-                        spent = time.perf_counter() - started
+                        spent = time.process_time() - started
                         compute += spent
                         if got and name == "clean" and not heard:
                             latencies.append(
                                 (listener.segmenter.time - speech_end) * 1000 + spent * 1000
                             )
                         heard.extend(got)
-                    started = time.perf_counter()
+                    started = time.process_time()
                     heard.extend(listener.flush())
-                    compute += time.perf_counter() - started
+                    compute += time.process_time() - started
                     audio_seconds += len(samples) / RATE
                     total[name] += 1
                     if _understood(heard, intent, place):

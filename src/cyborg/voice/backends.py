@@ -73,7 +73,9 @@ class PocketsphinxRecogniser:
             raise NotAvailableError(
                 "pocketsphinx is not installed: pip install 'cyborg[voice]'"
             ) from exc
-        config = Config(lm=None, loglevel="FATAL")
+        # dither: a recording's digital silence (exact zeros) has no spectrum to normalise;
+        # real microphones never give it, files written by programs often do
+        config = Config(lm=None, loglevel="FATAL", dither=True, seed=18)
         if model_dir is not None:
             hmm, dictionary = model_dir / "acoustic-model", model_dir / "dictionary.dict"
             if not hmm.is_dir() or not dictionary.is_file():
