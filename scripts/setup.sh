@@ -22,6 +22,6 @@ fi
 if [ ! -x .venv/bin/python ]; then
   "$python" -m venv "${venv_flags[@]}" .venv
 fi
-.venv/bin/python -m pip install -q --disable-pip-version-check .
+.venv/bin/python -m pip install -q --disable-pip-version-check '.[voice]'
 echo "setup: cyborg installed in .venv"
 .venv/bin/cyborg doctor

@@ -48,7 +48,7 @@ def test_listen_mistakes_are_one_line(tmp_path: Path, capsys: pytest.CaptureFixt
         (("listen", str(bad)), "not a PCM WAV file"),
         (("listen", str(bad), "--recogniser", "vosk"), "not a PCM WAV file"),
     ):
-        code, out, err = run_cli(capsys, *argv)
+        code, _, err = run_cli(capsys, *argv)
         assert code == 1 and len(err.strip().splitlines()) == 1 and words in err, err
 
 

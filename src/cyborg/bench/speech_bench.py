@@ -8,8 +8,9 @@ parser's intent (and, for navigation, the place) is the one meant.
 
 Latency is from the end of the speech in the recording to the event: the
 silence the detector waits for (audio time) plus the computing done after the
-last frame (this process's CPU time: other programs on the machine do not count). `speech.real_time_factor` is all computing over the
-audio's duration: above 1 a live microphone would fall behind.
+last frame (this process's CPU time: other programs on the machine do not
+count). `speech.real_time_factor` is all computing over the audio's duration:
+above 1 a live microphone would fall behind.
 """
 
 from __future__ import annotations

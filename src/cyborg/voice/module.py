@@ -30,6 +30,8 @@ from cyborg.voice.listener import Listener, Utterance
 from cyborg.voice.sources import FileSource, MicrophoneSource, open_source
 
 NODE_NAME = "cyborg_speech_recognition"
+SOURCE_PARAM = f"/{NODE_NAME}/source"
+"""Where the node listens when started without a source: 'microphone' or a WAV path."""
 HEARD_TOPIC = "/cyborg_speech_recognition/heard"
 """Each utterance as JSON (transcript, confidence, event, place), for tools."""
 
@@ -68,6 +70,9 @@ class SpeechRecognition:
         if places is not None and places_every > 0:
             node.every(places_every, self._refresh_places)
         self.source: FileSource | MicrophoneSource | None = None
+        if source is None:  # on ROS: `rosparam set /cyborg_speech_recognition/source microphone`
+            source = node.get_param(SOURCE_PARAM, None) or None
+            self.finished = source is None
         if source is not None:
             self.source = open_source(source)
             self.log.info("listening to %s with %s", self.source.description, backend.name)
