@@ -43,6 +43,10 @@ def voice_config(
         return None
     from cyborg.cli.listen_command import recogniser_options
 
+    if args.listen:
+        from cyborg.voice.sources import default_input
+
+        default_input()  # no microphone: one line before anything starts
     options = {"source": args.audio or "microphone", **recogniser_options(args)}
     config.options.setdefault("speech_recognition", {}).update(options)
     if args.listen and not args.mute:
