@@ -61,3 +61,10 @@ def test_nothing_is_heard_while_gated_and_an_open_utterance_is_dropped() -> None
     heard += listener.flush()
     assert heard == []
     assert _hear(listener, question) == [("navigation_information", "cafeteria")]
+
+
+def test_a_sentence_outside_the_vocabulary_has_a_lower_confidence() -> None:
+    listener = _listener()
+    [known] = listener.hear(spoken("where is the cafeteria"))
+    strange = list(listener.hear(spoken("the quick brown fox jumps over the lazy dog")))
+    assert strange and max(u.confidence for u in strange) < known.confidence / 10

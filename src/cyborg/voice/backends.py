@@ -150,8 +150,9 @@ class PocketsphinxRecogniser:
         hyp = self._decoder.hyp()
         if hyp is None or not hyp.hypstr.strip():
             return None
-        confidence = self._decoder.logmath.exp(hyp.prob)
-        return Transcript(hyp.hypstr.strip(), float(min(1.0, max(0.0, confidence))))
+        # the Python API gives the posterior as a probability already (an out-of-vocabulary
+        # sentence read as the robot's words scored 6e-5, the robot's own 0.02 to 0.1)
+        return Transcript(hyp.hypstr.strip(), float(min(1.0, max(0.0, hyp.prob))))
 
 
 class _Buffered:
