@@ -27,6 +27,11 @@ from cyborg.voice.vocabulary import Vocabulary
 
 BACKENDS = ("pocketsphinx", "vosk", "whisper")
 SEARCHES = ("lm", "grammar")
+NOISE_FLOOR = 150.0
+"""Standard deviation of the white noise added before pocketsphinx (-47 dB below full
+scale, a quiet microphone's own noise). Its features are ill-defined on a file's digital
+silence: on 90 clean espeak-ng recordings 65 were understood without it, 76 with a floor
+of 30 and 77 with 150; a live microphone has such a floor already."""
 CMN_SHIFT = 1.5
 """How far the first cepstral mean may move in one utterance before it is decoded again:
 pocketsphinx normalises each frame by a running mean that starts from a generic one, so
@@ -91,6 +96,7 @@ class PocketsphinxRecogniser:
         self._active = False
         self._in_utterance = False
         self._audio: list[bytes] = []
+        self._rng = np.random.default_rng(18)
         self._cmn_before: list[float] = []
         self.redecoded = 0
         """Utterances decoded a second time because the channel's mean moved."""
@@ -128,6 +134,9 @@ class PocketsphinxRecogniser:
         self._in_utterance = True
 
     def feed(self, audio: bytes) -> None:
+        samples = np.frombuffer(audio, np.int16).astype(np.float64)
+        samples += self._rng.normal(0.0, NOISE_FLOOR, len(samples))
+        audio = np.clip(samples, -32768, 32767).astype(np.int16).tobytes()
         self._audio.append(audio)
         self._decoder.process_raw(audio, False, False)
 
