@@ -9,9 +9,10 @@ import pytest
 
 from cyborg.voice.audio import Samples
 
-pytest.importorskip("pocketsphinx")
+# missing parts skip here and fail in CI (tests/conftest.py's MISSING_PART)
+pytest.importorskip("pocketsphinx", reason="needs audio: pip install 'cyborg[voice]'")
 if shutil.which("espeak-ng") is None:
-    pytest.skip("espeak-ng is not installed", allow_module_level=True)
+    pytest.skip("needs espeak-ng (apt-get install espeak-ng)", allow_module_level=True)
 
 
 @cache
