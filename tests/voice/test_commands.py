@@ -11,7 +11,7 @@ import pytest
 
 from cyborg.voice.audio import RATE, write_wav
 from tests.cli import run_cli
-from tests.voice.conftest import spoken
+from tests.voice.speech import spoken
 
 
 @pytest.fixture(autouse=True)

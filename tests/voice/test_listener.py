@@ -10,7 +10,7 @@ import numpy as np
 from cyborg.voice.audio import RATE, frames
 from cyborg.voice.backends import make_recogniser
 from cyborg.voice.listener import Listener
-from tests.voice.conftest import spoken
+from tests.voice.speech import spoken
 from tests.voice.test_vocabulary import Place
 
 PLACES = [Place("cafeteria", ("canteen",)), Place("el6"), Place("elevator", ("lift",))]

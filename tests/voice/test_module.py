@@ -15,7 +15,7 @@ from cyborg.node.api import MessageInfo
 from cyborg.voice.audio import FRAME_SAMPLES, RATE, frames, speech_bounds
 from cyborg.voice.module import SpeechRecognition
 from tests.modules.helpers import speech_rig
-from tests.voice.conftest import spoken
+from tests.voice.speech import spoken
 from tests.voice.test_vocabulary import Place
 
 PLACES = [Place("cafeteria"), Place("elevator")]

@@ -6,7 +6,7 @@ import numpy as np
 
 from cyborg.voice.audio import RATE, add_noise, frames, speech_bounds
 from cyborg.voice.vad import Segmenter
-from tests.voice.conftest import spoken
+from tests.voice.speech import spoken
 
 
 def _segments(samples: np.ndarray, **options: float) -> list[tuple[float, float]]:
