@@ -9,7 +9,7 @@ import numpy as np
 
 from cyborg.controller import topics
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.modules.speech import SPEAK_TOPIC, SPEAKING_TOPIC
+from cyborg.modules.speech import CUT_TOPIC, SPEAK_TOPIC, SPEAKING_TOPIC
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
 from cyborg.voice.audio import FRAME_SAMPLES, RATE, frames, speech_bounds
@@ -81,3 +81,26 @@ def test_the_robots_own_speech_in_the_microphone_is_not_heard(
     _play(system, hearing, np.concatenate([_speech_only(LINE), np.zeros(RATE, np.int16)]))
     assert system.run_until(lambda: bool(heard), 10)
     assert heard == [LINE]
+
+
+def test_with_barge_in_a_user_speaking_over_the_robot_cuts_its_line(
+    system: EmbeddedSystem, tmp_path: Path
+) -> None:
+    speech_rig(system, tmp_path)
+    hearing = SpeechRecognition(
+        system.node("cyborg_speech_recognition"), places=lambda: PLACES, barge_in=True
+    )
+    probe = system.node("probe")
+    cut: list[str] = []
+    heard: list[str] = []
+    probe.subscribe(CUT_TOPIC, String, lambda m, i: cut.append(m.data))
+    probe.subscribe(topics.TEXT_FROM_SPEECH, String, lambda m, i: heard.append(m.data))
+    say = system.node("fake_gatekeeper").publisher(SPEAK_TOPIC, String)
+    long_line = "I can tell you where a place is, tell you a joke or play some music for you."
+    system.run_for(0.5)
+    say.publish(String(long_line))
+    system.run_for(1.0)
+    _play(system, hearing, np.concatenate([_speech_only(LINE), np.zeros(RATE, np.int16)]))
+    assert system.run_until(lambda: bool(heard), 10)
+    assert cut == [long_line]
+    assert heard == [LINE]  # and what the user said is heard

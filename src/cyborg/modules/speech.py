@@ -28,6 +28,8 @@ SPEAKING_TOPIC = "/cyborg_text_to_speech/speaking"
 """Each utterance when it starts."""
 CUT_TOPIC = "/cyborg_text_to_speech/cut"
 """Each utterance that was cut off or dropped (its owner was preempted)."""
+BARGE_IN_TOPIC = "/cyborg_text_to_speech/barge_in"
+"""A user started speaking over the robot: the utterance being spoken stops (barge-in)."""
 
 WORDS_PER_MINUTE = 160.0
 

@@ -32,6 +32,7 @@ from typing import Any
 from cyborg.controller import topics
 from cyborg.controller.gatekeeper import allowed_nodes
 from cyborg.modules.speech import (
+    BARGE_IN_TOPIC,
     CUT_TOPIC,
     SAY_TOPIC,
     SPEAK_TOPIC,
@@ -87,6 +88,7 @@ class TextToSpeech:
         node.subscribe(SAY_TOPIC, String, self._on_request, queue_size=1000)
         node.subscribe(SPEAK_TOPIC, String, self._on_speak, queue_size=1000)
         node.subscribe(topics.TRANSITION, Transition, self._on_transition)
+        node.subscribe(BARGE_IN_TOPIC, String, self._on_barge_in)
         node.log.info("text to speech: %s", self.voice.description)
         self._worker = node.spawn(self._work(), name="tts")
 
@@ -144,6 +146,17 @@ class TextToSpeech:
                 task.cancel()
             self._cut(current, "cut off")
             self.current = None
+
+    def _on_barge_in(self, msg: String, info: MessageInfo) -> None:
+        """A user speaks over the robot: the current utterance stops (the queue goes on)."""
+        current = self.current
+        if current is None:
+            return
+        task = self._speaking_task
+        if task is not None and not task.done():
+            task.cancel()
+        self._cut(current, "cut off by the user's voice:")
+        self.current = None
 
     def _cut(self, utterance: Utterance, how: str) -> None:
         self.cut_count += 1

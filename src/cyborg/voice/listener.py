@@ -11,7 +11,7 @@ utterance in progress is thrown away, so the robot never answers itself.
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
@@ -71,6 +71,8 @@ class Listener:
         self.vocabulary: Vocabulary | None = None
         self._gated = False
         self._start = 0.0
+        self.on_start: Callable[[], None] | None = None
+        """Called when an utterance starts (barge-in)."""
         self.set_places(places)
 
     # -- vocabulary ------------------------------------------------------------
@@ -118,6 +120,8 @@ class Listener:
         for event in self.segmenter.push(frame):
             if event.kind == "start":
                 self._start = event.time
+                if self.on_start is not None:
+                    self.on_start()
                 self.recogniser.start()
                 self.recogniser.feed(event.audio)
             elif event.kind == "audio":

@@ -9,6 +9,10 @@ the vocabulary when they changed.
 The robot does not hear itself: from the text-to-speech node's `speaking` until
 its `spoken` or `cut` and `echo_tail` seconds after (the room's echo), sound is
 dropped and an utterance in progress is thrown away.
+
+Barge-in (`barge_in=True`, for a microphone the robot's voice does not reach: a headset,
+an echo-cancelling array): the gate stays open, and a user who starts speaking while
+the robot talks stops its current utterance (`/cyborg_text_to_speech/barge_in`).
 """
 
 from __future__ import annotations
@@ -20,7 +24,7 @@ from typing import Any
 
 from cyborg.controller import topics
 from cyborg.errors import CyborgError
-from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
+from cyborg.modules.speech import BARGE_IN_TOPIC, CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.msgs.std_msgs import String
 from cyborg.navigation.understanding import NamedPlace
 from cyborg.node.api import MessageInfo, Node
@@ -49,6 +53,7 @@ class SpeechRecognition:
         places_every: float = 2.0,
         echo_tail: float = 0.3,
         min_confidence: float = 0.0,
+        barge_in: bool = False,
     ) -> None:
         self.node = node
         self.log = node.log
@@ -62,6 +67,9 @@ class SpeechRecognition:
         self.finished = source is None
         self._speaking = 0
         self._reopen: Any = None
+        self.barge_in = barge_in
+        self._barge_in = node.publisher(BARGE_IN_TOPIC, String)
+        self.listener.on_start = self._on_utterance_start
         self._text = node.publisher(topics.TEXT_FROM_SPEECH, String)
         self._json = node.publisher(HEARD_TOPIC, String)
         node.subscribe(SPEAKING_TOPIC, String, self._on_speaking, queue_size=100)
@@ -95,6 +103,8 @@ class SpeechRecognition:
     # -- the robot's own voice -------------------------------------------------
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
         self._speaking += 1
+        if self.barge_in:
+            return  # no echo reaches the microphone (a headset): the user may interrupt
         if self._reopen is not None:
             self._reopen.cancel()
             self._reopen = None
@@ -111,6 +121,11 @@ class SpeechRecognition:
         self._reopen = None
         if self._speaking == 0:
             self.listener.gate(False)
+
+    def _on_utterance_start(self) -> None:
+        if self.barge_in and self._speaking > 0:
+            self.log.info("the user speaks over the robot: its speech stops")
+            self._barge_in.publish(String("barge_in"))
 
     # -- hearing ---------------------------------------------------------------
     def feed(self, frame: Samples) -> None:
