@@ -139,7 +139,9 @@ class Vocabulary:
     def corpus(self) -> list[str]:
         """Every sentence spelled out (what the language model is trained on): each
         request alone and with a lead and a tail, each carrier before each place."""
-        out = list(self.sentences)
+        # each request as often as a carrier phrase is followed by a place: otherwise the
+        # hundreds of 'take me to <place>' outweigh the one 'take a selfie'
+        out = list(self.sentences) * max(1, len(self.places))
         for lead in LEADS:
             out.extend(f"{lead} {s}" for s in self.sentences[:: max(1, len(LEADS))])
         for tail in TAILS:
