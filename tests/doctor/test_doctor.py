@@ -11,7 +11,7 @@ import pytest
 from cyborg.doctor import checks
 from tests.cli import run_cli
 
-PARTS = ("ROS 1", "ROS 2", "graphviz", "espeak-ng", "audio device", "Chromium")
+PARTS = ("ROS 1", "ROS 2", "graphviz", "espeak-ng", "audio device", "hearing", "Chromium")
 
 
 def test_one_line_per_part_and_exit_0(capsys: pytest.CaptureFixture[str]) -> None:
@@ -40,6 +40,7 @@ def nothing_installed(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
         (checks.check_graphviz, "sudo apt-get install graphviz"),
         (checks.check_espeak, "sudo apt-get install espeak-ng"),
         (checks.check_chromium, "sudo apt-get install chromium"),
+        (checks.check_voice, "pip install 'cyborg[voice]'"),
         (checks.check_ros1, "sudo apt-get install python3-rospy python3-actionlib"),
     ],
 )

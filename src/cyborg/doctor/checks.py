@@ -157,6 +157,27 @@ def check_audio() -> Check:
     return Check("audio device", True, f"a sound device; music plays with {players[0]}")
 
 
+def check_voice() -> Check:
+    """Hearing: pocketsphinx (recognition) and a microphone through PortAudio."""
+    if not _importable("pocketsphinx"):
+        return Check(
+            "hearing",
+            False,
+            "pocketsphinx is not installed: cyborg listen and demo --listen cannot hear",
+            "pip install 'cyborg[voice]'",
+        )
+    from cyborg.errors import CyborgError
+    from cyborg.voice.sources import default_input
+
+    try:
+        device = default_input()
+    except CyborgError as exc:
+        fix = "sudo apt-get install libportaudio2" if "PortAudio" in str(exc) else ""
+        ok = not fix  # no microphone on this machine is no missing install: files still work
+        return Check("hearing", ok, f"pocketsphinx; {exc} (recordings work)", fix)
+    return Check("hearing", True, f"pocketsphinx; the microphone {device!r}")
+
+
 def check_chromium() -> Check:
     found = _which("chromium") or (CHROMIUM if os.path.exists(CHROMIUM) else None)
     if found:
@@ -175,6 +196,7 @@ CHECKS: tuple[Callable[[], Check], ...] = (
     check_graphviz,
     check_espeak,
     check_audio,
+    check_voice,
     check_chromium,
 )
 
