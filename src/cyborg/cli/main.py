@@ -42,6 +42,7 @@ COMMAND_MODULE_OF: dict[str, str] = {
     "schema": "cyborg.cli.behaviour_commands",
     "bench": "cyborg.cli.bench_command",
     "demo": "cyborg.cli.demo_command",
+    "listen": "cyborg.cli.listen_command",
     "map": "cyborg.cli.map_commands",
     "motivator": "cyborg.cli.motivator_commands",
     "places": "cyborg.cli.navigation_commands",
