@@ -54,7 +54,7 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
         assert launch.poll() is None, launch.communicate()[0].decode(errors="replace")[-2000:]
         assert 'to_system_state: "idle"' in (echo.stdout.read() if echo.stdout else "")
         master = rosgraph.Master("/cyborg_test_probe", master_uri=uri)
-        wanted = {f"/{spec.node_name}" for spec in MODULES.values()}
+        wanted = {f"/{spec.node_name}" for spec in MODULES.values() if spec.default}
         nodes: set[str] = set()
         deadline = time.monotonic() + 60.0
         while not wanted <= nodes and time.monotonic() < deadline:

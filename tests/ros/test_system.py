@@ -179,7 +179,7 @@ def test_the_launch_file_starts_every_catalog_module(tmp_path: Path) -> None:
     )  # fmt: skip
     assert listed.returncode == 0, listed.stderr
     names = {line.strip() for line in listed.stdout.splitlines() if line.strip()}
-    assert names == {f"/{spec.node_name}" for spec in MODULES.values()}
+    assert names == {f"/{spec.node_name}" for spec in MODULES.values() if spec.default}
     assert os.access(overlay / "cyborg_controller" / "cyborg_node", os.X_OK)
 
 

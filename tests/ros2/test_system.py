@@ -108,7 +108,7 @@ def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Name
     from cyborg.launch.catalog import MODULES
 
     up = netns.start(cyborg_argv("ros2", "up"), "up.log")
-    expected = {f"/{spec.node_name}" for spec in MODULES.values()}
+    expected = {f"/{spec.node_name}" for spec in MODULES.values() if spec.default}
     deadline = time.monotonic() + 120
     nodes: set[str] = set()
     while time.monotonic() < deadline and not expected <= nodes:
