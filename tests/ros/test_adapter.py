@@ -199,8 +199,8 @@ def test_a_stock_simple_action_client_drives_our_server(ros: Any, peers: Any) ->
     try:
         peer = peers.start("stock_client", "/ours/act")
 
-        def finished() -> bool:
-            return "RESULT" in peer.output()
+        def finished() -> bool:  # the whole line: print writes it in pieces
+            return re.search(r"RESULT .*\n", peer.output()) is not None
 
         assert ros.run_until(finished, 20.0), peer.output()
         line = re.search(r"RESULT .*", peer.output())
@@ -228,7 +228,8 @@ def test_cancel_all_before_the_server_is_connected_still_lands(ros: Any, peers: 
     try:
         assert not client.server_available  # not connected yet: ROS would drop a publish
         client.cancel_all()
-        assert ros.run_until(lambda: "RESULT" in predecessor.output(), 15.0), (
+        result_line = lambda: re.search(r"RESULT .*\n", predecessor.output())  # noqa: E731
+        assert ros.run_until(lambda: result_line() is not None, 15.0), (
             "the cancel-all was lost: " + predecessor.output()
         )
         line = re.search(r"RESULT .*", predecessor.output())
