@@ -14,7 +14,7 @@ import socket
 import subprocess
 import sys
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -50,13 +50,9 @@ def stop(proc: subprocess.Popen[bytes]) -> None:
             proc.wait(5)
 
 
-@pytest.fixture
-def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
-    import rosgraph
-
-    master_port, dash_port = free_port(), free_port()
-    uri = f"http://localhost:{master_port}"
-    env = dict(
+def ros_env(tmp_path: Path, uri: str) -> dict[str, str]:
+    """The environment of a test's ROS 1 processes: its own master, homes and logs."""
+    return dict(
         os.environ,
         ROS_MASTER_URI=uri,
         ROS_HOME=str(tmp_path / "ros_home"),
@@ -64,8 +60,12 @@ def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
         ROS_HOSTNAME="localhost",
         CYBORG_HOME=str(tmp_path / "home"),
     )
-    cyborg = [sys.executable, "-m", "cyborg.cli.main"]
-    procs: list[subprocess.Popen[bytes]] = []
+
+
+def starter(
+    env: dict[str, str], procs: list[subprocess.Popen[bytes]]
+) -> Callable[[list[str]], subprocess.Popen[bytes]]:
+    """`start(argv)`: a process in its own session with `env`, kept in `procs` to stop."""
 
     def start(args: list[str]) -> subprocess.Popen[bytes]:
         proc = subprocess.Popen(
@@ -78,6 +78,20 @@ def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
         )
         procs.append(proc)
         return proc
+
+    return start
+
+
+@pytest.fixture
+def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
+    import rosgraph
+
+    master_port, dash_port = free_port(), free_port()
+    uri = f"http://localhost:{master_port}"
+    env = ros_env(tmp_path, uri)
+    cyborg = [sys.executable, "-m", "cyborg.cli.main"]
+    procs: list[subprocess.Popen[bytes]] = []
+    start = starter(env, procs)
 
     try:
         start(["rosmaster", "--core", "-p", str(master_port)])

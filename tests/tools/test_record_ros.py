@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.tools.test_dashboard_ros import REPO, free_port, stop  # skips without ROS 1
+from tests.tools.test_dashboard_ros import free_port, ros_env, starter, stop  # skips w/o ROS 1
 
 
 def test_record_writes_a_log_that_replays(tmp_path: Path) -> None:
@@ -22,29 +22,11 @@ def test_record_writes_a_log_that_replays(tmp_path: Path) -> None:
     from cyborg.tools.replay.server import load_replay
 
     uri = f"http://localhost:{free_port()}"
-    env = dict(
-        os.environ,
-        ROS_MASTER_URI=uri,
-        ROS_HOME=str(tmp_path / "ros_home"),
-        ROS_LOG_DIR=str(tmp_path / "ros_log"),
-        ROS_HOSTNAME="localhost",
-        CYBORG_HOME=str(tmp_path / "home"),
-    )
+    env = ros_env(tmp_path, uri)
     log = tmp_path / "live.jsonl"
     cyborg = [sys.executable, "-m", "cyborg.cli.main"]
     procs: list[subprocess.Popen[bytes]] = []
-
-    def start(args: list[str]) -> subprocess.Popen[bytes]:
-        proc = subprocess.Popen(
-            args,
-            env=env,
-            stdout=subprocess.PIPE,
-            stderr=subprocess.STDOUT,
-            start_new_session=True,
-            cwd=REPO,
-        )
-        procs.append(proc)
-        return proc
+    start = starter(env, procs)
 
     try:
         start(["rosmaster", "--core", "-p", uri.rsplit(":", 1)[1]])

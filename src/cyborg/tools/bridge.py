@@ -63,6 +63,16 @@ Item = tuple[str, Any]
 Listener = Callable[[list[Item]], None]
 
 
+def empty_state() -> dict[str, Any]:
+    """The page's state before the first transition (the live bridge and replay)."""
+    return {"previous": "", "event": "", "current": "", "active": [], "valid": []}
+
+
+def empty_emotion() -> dict[str, Any]:
+    """The page's emotion before the first emotional state."""
+    return {"previous": "", "current": "", "pad": [0.0, 0.0, 0.0]}
+
+
 class Bridge:
     """Run on a node of its own (e.g. `cyborg_dashboard`); see the module docstring."""
 
@@ -87,15 +97,8 @@ class Bridge:
         self._listeners: list[Listener] = []
         self.ack_listener: Callable[[dict[str, Any], float], None] | None = None
         """Called with a page's `ack` message and its arrival time (the latency benchmark)."""
-        self.state: dict[str, Any] = {
-            "previous": "",
-            "event": "",
-            "current": "",
-            "active": [],
-            "valid": [],
-        }
+        self.state, self.emotion = empty_state(), empty_emotion()
         self.last: tuple[str, str, str] | None = None
-        self.emotion: dict[str, Any] = {"previous": "", "current": "", "pad": [0.0, 0.0, 0.0]}
         self.emotions_enabled: bool | None = None
         self.pad_history: deque[list[Any]] = deque(maxlen=history)
         self.transitions: deque[dict[str, Any]] = deque(maxlen=log_size)

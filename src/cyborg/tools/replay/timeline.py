@@ -17,6 +17,7 @@ from typing import Any
 
 from cyborg.controller.behaviour.model import Behaviour
 from cyborg.tools import graph_view
+from cyborg.tools.bridge import empty_emotion, empty_state
 from cyborg.tools.state_stats import StateStats, describe
 
 OUTCOMES = frozenset({"succeeded", "aborted"})
@@ -99,15 +100,8 @@ class _Fold:
     def __init__(self, timeline: Timeline) -> None:
         self.tl = timeline
         self.b = timeline.behaviour
-        self.state: dict[str, Any] = {
-            "previous": "",
-            "event": "",
-            "current": "",
-            "active": [],
-            "valid": [],
-        }
+        self.state, self.emotion = empty_state(), empty_emotion()
         self.last: tuple[str, str, str] | None = None
-        self.emotion: dict[str, Any] = {"previous": "", "current": "", "pad": [0.0, 0.0, 0.0]}
         self.pad_history: deque[list[Any]] = deque(maxlen=PAD_SIZE)
         self.transitions: deque[dict[str, Any]] = deque(maxlen=LOG_SIZE)
         self.decisions: deque[dict[str, Any]] = deque(maxlen=DECISIONS)
