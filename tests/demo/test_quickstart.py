@@ -19,6 +19,7 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 
 
+@pytest.mark.slow  # a minute of pip: CI's long step (scripts/wheel_smoke.sh covers the wheel too)
 @pytest.mark.timeout(300)
 def test_quick_start_in_a_fresh_venv_reaches_idle(tmp_path: Path) -> None:
     if not (ROOT / "pyproject.toml").exists():
