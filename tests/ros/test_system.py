@@ -210,9 +210,12 @@ def test_scenario_d_passes_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
 
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(450)
-@pytest.mark.parametrize(("name", "speed"), [("A", 5.0), ("B", 5.0), ("C", 5.0)])
+@pytest.mark.parametrize(("name", "speed"), [("A", 2.5), ("B", 5.0), ("C", 5.0)])
 def test_the_longer_scenarios_pass_over_ros(
     name: str, speed: float, ros_tmp: Path, tmp_path: Path
 ) -> None:
-    # at half speed: at 10x A ran out of simulated time once (docs/ros.md), B missed steps once
+    # at half speed: at 10x A ran out of simulated time once (docs/ros.md), B missed steps once.
+    # A at a quarter: in CI its command ("go to entrance 2", said in idle) was understood
+    # after the motivator had started music (a race in simulated time between processes);
+    # at 2.5x every hop costs half as many simulated seconds
     _scenario_over_ros(name, ros_tmp, tmp_path, speed)
