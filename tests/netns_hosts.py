@@ -163,6 +163,27 @@ def _ip(host_netns: str, *args: str) -> None:
         raise AssertionError(f"ip {' '.join(args)}: {run.stderr.strip()}")
 
 
+def _wait_until_configured(host_netns: str, dev: str, timeout: float = 10.0) -> None:
+    """Wait until no address of `dev` is tentative (IPv6 duplicate address detection, about
+    1.3 s after the link comes up). A DDS participant made before that never uses the
+    link: Fast DDS lists the interfaces once, and this one leaves it out (a process started
+    at once on a host made a moment ago was never discovered from the other host)."""
+    deadline = time.monotonic() + timeout
+    while True:
+        run = subprocess.run(
+            ["nsenter", f"--net={host_netns}", "--", "ip", "-o", "addr", "show", "dev", dev],
+            capture_output=True,
+            text=True,
+            timeout=30,
+            check=False,
+        )
+        if run.returncode == 0 and "tentative" not in run.stdout:
+            return
+        if time.monotonic() > deadline:
+            raise AssertionError(f"{dev} not configured after {timeout} s: {run.stdout.strip()}")
+        time.sleep(0.05)
+
+
 def two_hosts(tmp_path: Path, env: dict[str, str]) -> Iterator[Hosts]:
     """Body of a fixture: hosts A and B (homes tmp_path/a and tmp_path/b), joined by a
     veth pair; every process, both namespaces and the veth removed after."""
@@ -181,6 +202,8 @@ def two_hosts(tmp_path: Path, env: dict[str, str]) -> Iterator[Hosts]:
         for host, dev in ((a, "veth_a"), (b, "veth_b")):
             _ip(host.netns, "addr", "add", f"{host.address}/{SUBNET_PREFIX}", "dev", dev)
             _ip(host.netns, "link", "set", dev, "multicast", "on", "up")
+        for host, dev in ((a, "veth_a"), (b, "veth_b")):
+            _wait_until_configured(host.netns, dev)
         yield Hosts(a, b)
     finally:
         for host in reversed(made):
