@@ -41,13 +41,15 @@ BAD_TEXTS = [
     "\udcff\udcfe broken surrogates",
     "🤖" * 10_000,
 ]
-STALL_LIMIT = 2.0  # wall seconds any input may take (a 1 MB question once took 38 s)
+STALL_LIMIT = 2.0
+"""CPU seconds of this process any input may take (a 1 MB question once took 38 s; 1 MB
+of sentiment scoring 1.2 s). CPU, not wall time: other processes' load does not count."""
 
 
 def timed_run(world: World, seconds: float) -> float:
-    start = time.perf_counter()
+    start = time.process_time()
     world.run(seconds)
-    return time.perf_counter() - start
+    return time.process_time() - start
 
 
 def test_nan_inf_and_absurd_pad_is_refused(world: World) -> None:
@@ -93,7 +95,7 @@ def test_bad_speech_text_is_survived_without_stalling(world: World, state_event:
     for text in BAD_TEXTS:
         world.launcher.say(text)
         wall = timed_run(world, 0.5)
-        assert wall < STALL_LIMIT, f"{len(text)} chars of {text[:20]!r} took {wall:.1f} s"
+        assert wall < STALL_LIMIT, f"{len(text)} chars of {text[:20]!r} took {wall:.1f} s of CPU"
     world.run(5.0)
     assert world.state in {"idle", "conversation", "navigation_talking"}
     world.launcher.send_event("conversation_detected")

@@ -124,3 +124,17 @@ def test_understand_on_the_command_line(capsys: pytest.CaptureFixture[str], tmp_
     )
     code, out, _ = run_cli(capsys, "understand", "tell me a joke", "--db", db)
     assert out.splitlines()[0] == "joke_tell"
+
+
+def test_only_the_first_thousand_characters_are_understood() -> None:
+    # a 1 MB line must not hold the loop: what lies beyond the limit is not read
+    assert PARSER.parse(" " * 990 + "thank you").intent == "thanks"  # 999 characters
+    assert PARSER.parse(" " * 997 + "thank you").intent is None  # read: "thank"
+
+
+def test_only_the_first_characters_are_scored_for_sentiment() -> None:
+    from cyborg.modules.sentiment import MAX_CHARS, sentiment
+
+    padding = "x" * (MAX_CHARS - len("you are wonderful") - 1)
+    assert sentiment(f"{padding} you are wonderful").pleasure > 0
+    assert sentiment(f"{padding}xx you are wonderful").pleasure == 0

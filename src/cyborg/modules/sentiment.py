@@ -16,6 +16,9 @@ WEIGHT = 0.3
 """Pleasure moved by a line of compound +-1 ("you are wonderful" is +0.57 -> +0.17)."""
 NEUTRAL = 0.05
 """VADER's own threshold: |compound| below it is neutral."""
+MAX_CHARS = 1000
+"""Only the first this many characters are scored, as the understanding reads them: VADER
+is linear but slow (a 1 MB line held the loop for seconds)."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -43,6 +46,6 @@ def _analyzer() -> Any:
 
 def sentiment(text: str, weight: float = WEIGHT) -> Sentiment:
     """The compound score of `text` and the pleasure delta it gives."""
-    compound = float(_analyzer().polarity_scores(text)["compound"])
+    compound = float(_analyzer().polarity_scores(text[:MAX_CHARS])["compound"])
     pleasure = 0.0 if abs(compound) < NEUTRAL else round(weight * compound, 4)
     return Sentiment(compound, pleasure)
