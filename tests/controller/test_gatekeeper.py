@@ -166,3 +166,41 @@ def test_at_most_hold_limit_messages_are_held(system: EmbeddedSystem) -> None:
     system.run_for(0.1)
     assert gate.blocked["cyborg_music"] == 3  # the oldest, beyond the limit
     assert len(gate._held) == HOLD_LIMIT
+
+
+def test_a_message_is_judged_by_the_list_in_force_when_it_was_sent(
+    system: EmbeddedSystem,
+) -> None:
+    """Over ROS 2 (which tells when a message was sent) a state's last words can arrive
+    after the state change its result caused: they were sent while it held the speaker."""
+    from cyborg.controller import topics
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.node.api import MessageInfo
+
+    node = system.node("cyborg_gatekeeper_speaker")
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    heard: list[str] = []
+    system.node("speaker_driver").subscribe(
+        "/speaker/out", String, lambda m, i: heard.append(m.data)
+    )
+    controller = system.node("cyborg_controller")
+    controller.set_param("/state_resources", {"speaker": "cyborg_navigation"})
+    system.run_for(0.1)
+    gate._reload()
+    controller.set_param("/state_resources", {})  # talking -> idle: nobody speaks
+    gate._on_state_change(
+        SystemState("succeeded", "navigation_talking", "idle"),
+        MessageInfo("/cyborg_controller", topics.STATE_CHANGE, 10.0, sent=1000.0),
+    )
+
+    def words(text: str, sent: float | None) -> None:
+        gate._on_message(String(text), MessageInfo("/cyborg_navigation", "/speaker/in", 10.0, sent))
+
+    words("Here we are, this is el6.", 999.99)  # sent before the change, arrived after
+    words("and one more thing", 1000.01)  # sent after it
+    words("no time given", None)  # judged by the list now
+    system.run_for(0.1)
+    assert heard == ["Here we are, this is el6."]
+    assert gate.blocked["cyborg_navigation"] == 2
+    assert gate.allowed_when(999.0) == frozenset({"cyborg_navigation"})
+    assert gate.allowed_when(1001.0) == frozenset()

@@ -30,7 +30,13 @@ def topics() -> None:
     process = _process()
     node = process.node
     got: list[tuple[str, str]] = []
-    node.subscribe("/peer/out", String, lambda m, i: got.append((m.data, i.sender)))
+    sent: list[float | None] = []
+
+    def heard(msg: String, info: Any) -> None:
+        got.append((msg.data, info.sender))
+        sent.append(info.sent)
+
+    node.subscribe("/peer/out", String, heard)
     pub = node.publisher("/peer/in", String)
     _wait_peer(process)
     process.run_until(lambda: pub.subscriber_count() > 0, 20, poll=0.05)
@@ -41,6 +47,8 @@ def topics() -> None:
     data, sender = got[0] if got else ("", "")
     say("ECHO", data)
     say("SENDER", sender)
+    # when the peer sent it, on its wall clock (the gatekeepers judge by it)
+    say("SENT_AGO", "none" if not sent or sent[0] is None else 0 <= time.time() - sent[0] < 5)
     process.shutdown()
 
 

@@ -37,6 +37,7 @@ def test_a_subscriber_learns_which_node_published(netns: Namespace) -> None:
     seen = _observed(netns, "topics")
     assert seen["ECHO"] == "/cyborg_check|hi"  # the peer saw us as the sender
     assert seen["SENDER"] == "/cyborg_peer"  # and we see the peer
+    assert seen["SENT_AGO"] == "True"  # and when it sent the message
 
 
 def test_a_failing_callback_does_not_leave_the_node_deaf(netns: Namespace) -> None:

@@ -9,6 +9,12 @@ it blocks: the controller writes the parameter before it sends the new state's
 goal, but the state change may reach the gatekeeper after the module's first
 words do (separate connections over ROS), and those words must not be lost.
 
+Where the middleware tells when a message was sent (ROS 2), it is judged by the list in
+force then: a state's last words, sent before its result, may arrive after the state
+change that its result caused (DDS keeps no order across topics and processes) and
+are still the words of the state that held the resource. A message sent after a change
+is judged by the list after it, however early it arrives.
+
 Before a gatekeeper has seen any resource list (just after start-up, while ROS 2
 discovery may not have matched it with the controller yet), it does not judge
 blind: it holds messages (at most HOLD_LIMIT, for HOLD_SECONDS on the node
@@ -32,6 +38,8 @@ HOLD_SECONDS = 2.0
 """How long a message waits for the first resource list before it is blocked."""
 HOLD_LIMIT = 100
 """Messages held at most while no resource list has been seen (the oldest is blocked)."""
+PAST_LISTS = 8
+"""State changes whose previous list is kept, to judge messages sent before them."""
 _UNKNOWN = object()
 
 
@@ -70,7 +78,9 @@ class Gatekeeper:
         self.allowed: frozenset[str] = frozenset()
         self.known = False
         """A resource list has been seen (until then messages are held, not judged)."""
-        self._held: deque[tuple[Message, str]] = deque()
+        self._held: deque[tuple[Message, str, float | None]] = deque()
+        self._past: deque[tuple[float, frozenset[str]]] = deque(maxlen=PAST_LISTS)
+        """(sent time of a state change, the list in force until it), oldest first."""
         self._hold_timer: Any = None
         self.forwarded = 0
         self.blocked: Counter[str] = Counter()
@@ -88,21 +98,32 @@ class Gatekeeper:
             self._judge_held()
 
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
+        before, known = self.allowed, self.known
         self._reload()
+        if known and info.sent is not None:
+            self._past.append((info.sent, before))
+
+    def allowed_when(self, sent: float | None) -> frozenset[str]:
+        """The nodes allowed when a message sent at `sent` (None: now) was sent."""
+        if sent is not None:
+            for until, allowed in self._past:
+                if sent < until:
+                    return allowed
+        return self.allowed
 
     def _on_message(self, msg: Message, info: MessageInfo) -> None:
         sender = base_name(info.sender)
-        if sender not in self.allowed:
+        if sender not in self.allowed_when(info.sent):
             self._reload()  # the state change may be on its way: the parameter is not
         if not self.known or self._held:  # no list seen yet: wait for it (in order)
-            self._hold(msg, sender)
+            self._hold(msg, sender, info.sent)
             return
-        self._judge(msg, sender)
+        self._judge(msg, sender, info.sent)
 
-    def _hold(self, msg: Message, sender: str) -> None:
+    def _hold(self, msg: Message, sender: str, sent: float | None) -> None:
         if len(self._held) >= HOLD_LIMIT:
-            self._block(*self._held.popleft())
-        self._held.append((msg, sender))
+            self._block(*self._held.popleft()[:2])
+        self._held.append((msg, sender, sent))
         if self._hold_timer is None:
             self._hold_timer = self.node.call_later(HOLD_SECONDS, self._hold_expired)
 
@@ -117,11 +138,11 @@ class Gatekeeper:
         if self._hold_timer is not None:
             self._hold_timer.cancel()
             self._hold_timer = None
-        for msg, sender in held:
-            self._judge(msg, sender)
+        for msg, sender, sent in held:
+            self._judge(msg, sender, sent)
 
-    def _judge(self, msg: Message, sender: str) -> None:
-        if sender in self.allowed:
+    def _judge(self, msg: Message, sender: str, sent: float | None = None) -> None:
+        if sender in self.allowed_when(sent):
             self.forwarded += 1
             self._out.publish(msg)
             return

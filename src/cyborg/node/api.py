@@ -45,6 +45,10 @@ class MessageInfo:
     topic: str
     stamp: float
     """Receive time on the node's clock (seconds)."""
+    sent: float | None = None
+    """When the sender published it, on the sender's wall clock (seconds since the epoch),
+    where the middleware says so (ROS 2's source timestamp); None where delivery keeps
+    the order of sending anyway (embedded) or carries no time (ROS 1)."""
 
 
 MessageCallback = Callable[[M, MessageInfo], "Awaitable[None] | None"]

@@ -73,6 +73,12 @@ def gid_of(info: Any) -> bytes:
     return bytes(data)
 
 
+def sent_time_of(info: Any) -> float | None:
+    """The writer's source timestamp (wall clock, ns) in seconds, when rmw gives one."""
+    stamp = info.get("source_timestamp") if isinstance(info, dict) else None
+    return stamp / 1e9 if isinstance(stamp, int) and stamp > 0 else None
+
+
 class Ros2Publisher(Publisher[M]):
     def __init__(self, node: Ros2Node, topic: str, msg_type: type[M], latch: bool) -> None:
         self.topic = topic
@@ -152,7 +158,7 @@ class Ros2Subscription(Subscription):
             self._node.log.warning("%s: dropped a malformed message: %s", self.topic, exc)
             return
         sender = self._node.senders.name_of(self.topic, gid_of(ros_info))
-        info = MessageInfo(sender, self.topic, self._node.clock.now())
+        info = MessageInfo(sender, self.topic, self._node.clock.now(), sent_time_of(ros_info))
         self._queue.put((msg, info))
 
     def _deliver(self, item: tuple[Message, MessageInfo]) -> None:  # the loop
