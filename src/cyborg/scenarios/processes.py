@@ -58,6 +58,7 @@ class ProcessScenarioHandle(ScenarioHandle):
         self._set_values = node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback)
         self._clock_time = node.publisher(SET_TIME_TOPIC, Float64)
         self._clock_speed = node.publisher(SET_SPEED_TOPIC, Float64)
+        self._servers: list[Any] | None = None
 
     def start(self, modules: list[str], timeout: float = STARTUP_TIMEOUT) -> None:
         """Wait (wall time) until every module's node and our publishers are connected,
@@ -71,7 +72,7 @@ class ProcessScenarioHandle(ScenarioHandle):
             connected = all(
                 self.middleware.publisher_ready(pub, listeners.get(pub.topic, 0)) for pub in ours
             )
-            if wanted <= nodes and connected:
+            if wanted <= nodes and connected and self._servers_up(wanted):
                 break
             dead = [c.name for c in self.launcher.dead()]
             if dead:
@@ -82,6 +83,24 @@ class ProcessScenarioHandle(ScenarioHandle):
             time.sleep(0.1)
         time.sleep(1.0)  # subscriptions between the nodes settle (wall time: the clock is held)
         self._start_clock()
+
+    def _servers_up(self, nodes: set[str]) -> bool:
+        """Every action server of the behaviour's states that one of `nodes` serves is
+        reachable: a node shows in the graph before its module has made its servers (the
+        navigation module loads its map first), and the controller gives a server 5 s."""
+        if self._servers is None:
+            from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+            from cyborg.msgs.cyborg_controller import StateMachineAction
+
+            node = self.process.node
+            states = load_behaviour(default_behaviour_path()).states.values()
+            actions = {node.resolve(s.action) for s in states if s.action}
+            self._servers = [
+                node.action_client(a, StateMachineAction)
+                for a in sorted(actions)
+                if "/" + a.strip("/").split("/")[0] in nodes
+            ]
+        return all(client.server_available for client in self._servers)
 
     def _start_clock(self, attempts: int = 3, wait: float = 5.0) -> None:
         """Set the clock's speed and see it run: the one message could be lost to a
