@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import logging
 
 import pytest
@@ -172,9 +173,8 @@ def test_a_message_is_judged_by_the_list_in_force_when_it_was_sent(
     system: EmbeddedSystem,
 ) -> None:
     """Over ROS 2 (which tells when a message was sent) a state's last words can arrive
-    after the state change its result caused: they were sent while it held the speaker."""
+    after the next state's list: they were sent while their state held the speaker."""
     from cyborg.controller import topics
-    from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.node.api import MessageInfo
 
     node = system.node("cyborg_gatekeeper_speaker")
@@ -183,24 +183,26 @@ def test_a_message_is_judged_by_the_list_in_force_when_it_was_sent(
     system.node("speaker_driver").subscribe(
         "/speaker/out", String, lambda m, i: heard.append(m.data)
     )
-    controller = system.node("cyborg_controller")
-    controller.set_param("/state_resources", {"speaker": "cyborg_navigation"})
-    system.run_for(0.1)
-    gate._reload()
-    controller.set_param("/state_resources", {})  # talking -> idle: nobody speaks
-    gate._on_state_change(
-        SystemState("succeeded", "navigation_talking", "idle"),
-        MessageInfo("/cyborg_controller", topics.STATE_CHANGE, 10.0, sent=1000.0),
-    )
+
+    def published(resources: dict[str, str], sent: float) -> None:
+        info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, sent)
+        gate._on_resources(String(json.dumps(resources)), info)
 
     def words(text: str, sent: float | None) -> None:
         gate._on_message(String(text), MessageInfo("/cyborg_navigation", "/speaker/in", 10.0, sent))
 
-    words("Here we are, this is el6.", 999.99)  # sent before the change, arrived after
+    controller = system.node("cyborg_controller")
+    published({"speaker": "cyborg_navigation"}, 990.0)  # navigation_talking entered
+    published({}, 1000.0)  # then idle: nobody speaks
+    published({"speaker": "cyborg_navigation"}, 995.0)  # a stale copy changes nothing
+    controller.set_param("/state_resources", {})
+    system.run_for(0.1)
+    words("Here we are, this is el6.", 999.99)  # sent before idle's list, arrived after
     words("and one more thing", 1000.01)  # sent after it
     words("no time given", None)  # judged by the list now
+    words("before every list", 900.0)
     system.run_for(0.1)
     assert heard == ["Here we are, this is el6."]
-    assert gate.blocked["cyborg_navigation"] == 2
-    assert gate.allowed_when(999.0) == frozenset({"cyborg_navigation"})
+    assert gate.blocked["cyborg_navigation"] == 3
+    assert gate.allowed_when(995.0) == frozenset({"cyborg_navigation"})
     assert gate.allowed_when(1001.0) == frozenset()

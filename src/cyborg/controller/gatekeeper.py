@@ -10,10 +10,12 @@ goal, but the state change may reach the gatekeeper after the module's first
 words do (separate connections over ROS), and those words must not be lost.
 
 Where the middleware tells when a message was sent (ROS 2), it is judged by the list in
-force then: a state's last words, sent before its result, may arrive after the state
-change that its result caused (DDS keeps no order across topics and processes) and
-are still the words of the state that held the resource. A message sent after a change
-is judged by the list after it, however early it arrives.
+force then, from the lists the controller publishes on `STATE_RESOURCES_TOPIC` as it
+enters each state: a state's last words, sent before its result, may arrive after the
+next list (DDS keeps no order across topics and processes) and are still the words of
+the state that held the resource; a message sent after a list is judged by it, however
+early it arrives. A rogue sender could claim an old send time: that gains it only a list
+among the last PAST_LISTS that allowed it anyway.
 
 Before a gatekeeper has seen any resource list (just after start-up, while ROS 2
 discovery may not have matched it with the controller yet), it does not judge
@@ -23,6 +25,7 @@ clock) and judges them once the first list arrives, or blocks them then.
 
 from __future__ import annotations
 
+import json
 import logging
 from collections import Counter, deque
 from typing import Any
@@ -30,6 +33,7 @@ from typing import Any
 from cyborg.controller import topics
 from cyborg.msgs.base import Message
 from cyborg.msgs.cyborg_controller import SystemState
+from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 from cyborg.node.ratelimit import RateLimitedLog
@@ -39,7 +43,7 @@ HOLD_SECONDS = 2.0
 HOLD_LIMIT = 100
 """Messages held at most while no resource list has been seen (the oldest is blocked)."""
 PAST_LISTS = 8
-"""State changes whose previous list is kept, to judge messages sent before them."""
+"""Published lists kept (with their send times) to judge messages sent while they held."""
 _UNKNOWN = object()
 
 
@@ -79,8 +83,8 @@ class Gatekeeper:
         self.known = False
         """A resource list has been seen (until then messages are held, not judged)."""
         self._held: deque[tuple[Message, str, float | None]] = deque()
-        self._past: deque[tuple[float, frozenset[str]]] = deque(maxlen=PAST_LISTS)
-        """(sent time of a state change, the list in force until it), oldest first."""
+        self._lists: deque[tuple[float, frozenset[str]]] = deque(maxlen=PAST_LISTS)
+        """(send time, allowed nodes) of the lists published on STATE_RESOURCES_TOPIC."""
         self._hold_timer: Any = None
         self.forwarded = 0
         self.blocked: Counter[str] = Counter()
@@ -88,6 +92,7 @@ class Gatekeeper:
         self._out = node.publisher(output_topic, msg_type)
         self._reload()
         node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change)
+        node.subscribe(topics.STATE_RESOURCES_TOPIC, String, self._on_resources, queue_size=50)
         node.subscribe(input_topic, msg_type, self._on_message, queue_size=1000)
 
     def _reload(self) -> None:
@@ -98,22 +103,42 @@ class Gatekeeper:
             self._judge_held()
 
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
-        before, known = self.allowed, self.known
         self._reload()
-        if known and info.sent is not None:
-            self._past.append((info.sent, before))
+
+    def _on_resources(self, msg: String, info: MessageInfo) -> None:
+        if info.sent is None:
+            return  # no send time (ROS 1, embedded: delivery keeps order): the parameter
+        try:
+            resources = json.loads(msg.data)
+        except ValueError:
+            self.node.log.warning("%s: ignored a malformed resource list", self.resource)
+            return
+        if self._lists and info.sent < self._lists[-1][0]:
+            return  # an older list than one seen (a latched copy): history, not news
+        self._lists.append((info.sent, allowed_nodes(resources, self.names)))
+
+    def _sent_before_latest_list(self, sent: float | None) -> bool:
+        return sent is not None and bool(self._lists) and sent < self._lists[-1][0]
 
     def allowed_when(self, sent: float | None) -> frozenset[str]:
-        """The nodes allowed when a message sent at `sent` (None: now) was sent."""
-        if sent is not None:
-            for until, allowed in self._past:
-                if sent < until:
-                    return allowed
+        """The nodes allowed when a message sent at `sent` was sent: by the published list
+        in force then, if it was sent before the latest one; otherwise by the list now."""
+        if self._sent_before_latest_list(sent):
+            assert sent is not None
+            chosen = None
+            for since, allowed in self._lists:
+                if since > sent:
+                    break
+                chosen = allowed
+            if chosen is not None:
+                return chosen
         return self.allowed
 
     def _on_message(self, msg: Message, info: MessageInfo) -> None:
         sender = base_name(info.sender)
-        if sender not in self.allowed_when(info.sent):
+        if sender not in self.allowed_when(info.sent) and not self._sent_before_latest_list(
+            info.sent
+        ):
             self._reload()  # the state change may be on its way: the parameter is not
         if not self.known or self._held:  # no list seen yet: wait for it (in order)
             self._hold(msg, sender, info.sent)

@@ -17,6 +17,7 @@ does not answer within its `server_timeout` is named in a warning.
 from __future__ import annotations
 
 import asyncio
+import json
 import logging
 import re
 from collections import deque
@@ -89,6 +90,7 @@ class ControllerNode:
         self._active_listeners: list[Callable[[LeafRunner], None]] = []
         self.history: deque[Transition] = deque(maxlen=1000)
         self._state_pub = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
+        self._resources_pub = node.publisher(topics.STATE_RESOURCES_TOPIC, String, latch=True)
         self._transition_pub = node.publisher(topics.TRANSITION, Transition, latch=True)
         self._dropped_pub = node.publisher(topics.DROPPED_EVENT, Transition)
         self._sub = node.subscribe(
@@ -325,7 +327,9 @@ class ControllerNode:
         node = self.node
         now_leaves = self._current = self.engine.active_leaves()
         event = pending.event if pending else ""
-        node.set_param(topics.STATE_RESOURCES, state_resources(self._resources(now_leaves)))
+        resources = state_resources(self._resources(now_leaves))
+        node.set_param(topics.STATE_RESOURCES, resources)
+        self._resources_pub.publish(String(json.dumps(resources)))
         from_name = join_states(step.exited_leaves)
         to_name = join_states(step.entered_leaves)
         self._state_pub.publish(SystemState(event, from_name, to_name))

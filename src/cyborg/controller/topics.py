@@ -13,5 +13,9 @@ SET_EMOTIONAL_VALUES = "/cyborg_controller/set_emotional_values"
 EMOTIONAL_CONTROLLER = "/cyborg_controller/emotional_controller"
 EMOTIONAL_CONTROLLER_STATUS = "/cyborg_controller/emotional_controller_status"
 STATE_RESOURCES = "/state_resources"
+STATE_RESOURCES_TOPIC = "/cyborg_controller/state_resources"
+"""The same list as `/state_resources`, as JSON on a latched topic, one message per state
+entered, published before the state change: over ROS 2 each carries when it was sent, so a
+gatekeeper knows which list was in force when a message was sent."""
 TEXT_FROM_SPEECH = "/text_from_speech"
 TEXT_TO_SPEECH = "/cyborg_text_to_speech/text_to_speech"
