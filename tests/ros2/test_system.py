@@ -85,14 +85,11 @@ def _no_cyborg_process_left(ns: Namespace) -> None:
     assert not ns.members()
 
 
-# C and A are not reliable over ROS 2 yet under a loaded machine (docs/ros2.md, "Measured"):
-# A (speed 5) failed 1 of 5 runs, C (speed 10) failed 5 of 7, in some of them because the
-# simulated clock stayed at 1x (the one set_speed message was not applied): not run here.
-# B too: it found 0 of its transitions in the final CI-like run on a quiet machine (it had
-# passed before), so only D is held to passing until the clock start-up is fixed
+# every scenario of the thesis, at the speeds ROS 1 runs them (A's command races the
+# motivator's music in simulated time at 5x, docs/ros.md)
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(600)
-@pytest.mark.parametrize(("name", "speed"), [("D", 10.0)])
+@pytest.mark.parametrize(("name", "speed"), [("A", 2.5), ("B", 5.0), ("C", 5.0), ("D", 10.0)])
 def test_the_scenarios_pass_over_ros2_with_every_module_its_own_process(
     netns: Namespace, name: str, speed: float
 ) -> None:

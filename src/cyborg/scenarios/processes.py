@@ -17,6 +17,7 @@ processes are scheduled by the operating system.
 
 from __future__ import annotations
 
+import asyncio
 import datetime as dt
 import tempfile
 import time
@@ -100,6 +101,7 @@ class ProcessScenarioHandle(ScenarioHandle):
                 for a in sorted(actions)
                 if "/" + a.strip("/").split("/")[0] in nodes
             ]
+        self.process.run(asyncio.sleep(0))  # what the clients heard (ROS 1: status) reaches them
         return all(client.server_available for client in self._servers)
 
     def _start_clock(self, attempts: int = 3, wait: float = 5.0) -> None:

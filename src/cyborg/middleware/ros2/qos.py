@@ -23,6 +23,7 @@ CLOCK_TOPIC = "/clock"
 LATCHED_TOPICS = frozenset(
     {
         "/cyborg_controller/state_change",
+        "/cyborg_controller/state_resources",
         "/cyborg_controller/transition",
         "/cyborg_controller/emotional_state",
         "/cyborg_controller/emotional_controller_status",

@@ -174,6 +174,10 @@ def create_app(
                     await websocket.send_text(to_json(reply))
         except (WebSocketDisconnect, RuntimeError):
             pass
+        except asyncio.CancelledError:
+            # the server is stopping (Ctrl-C) and a slow shutdown cancelled this
+            # connection: it ends here, not as an "Exception in ASGI application"
+            pass
         finally:
             hub.close(session)
             sender.cancel()
