@@ -123,16 +123,10 @@ class Gatekeeper:
     def allowed_when(self, sent: float | None) -> frozenset[str]:
         """The nodes allowed when a message sent at `sent` was sent: by the published list
         in force then, if it was sent before the latest one; otherwise by the list now."""
-        if self._sent_before_latest_list(sent):
-            assert sent is not None
-            chosen = None
-            for since, allowed in self._lists:
-                if since > sent:
-                    break
-                chosen = allowed
-            if chosen is not None:
-                return chosen
-        return self.allowed
+        if sent is None or not self._sent_before_latest_list(sent):
+            return self.allowed
+        then = [allowed for since, allowed in self._lists if since <= sent]
+        return then[-1] if then else self.allowed
 
     def _on_message(self, msg: Message, info: MessageInfo) -> None:
         sender = base_name(info.sender)
