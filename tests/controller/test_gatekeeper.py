@@ -7,10 +7,12 @@ import logging
 
 import pytest
 
-from cyborg.controller.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, Gatekeeper
+from cyborg.controller import topics
+from cyborg.controller.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, LIST_WAIT, Gatekeeper
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo
 from tests.controller.scripted import Script, ScriptedModule, build
 
 SPEC = {
@@ -169,40 +171,100 @@ def test_at_most_hold_limit_messages_are_held(system: EmbeddedSystem) -> None:
     assert len(gate._held) == HOLD_LIMIT
 
 
+class _Lists:
+    """A gatekeeper fed as over ROS 2: lists and words with send times, by hand."""
+
+    def __init__(self, system: EmbeddedSystem) -> None:
+        self.gate = Gatekeeper(
+            system.node("cyborg_gatekeeper_speaker"), "speaker", "/speaker/in", "/speaker/out",
+            String,
+        )  # fmt: skip
+        self.heard: list[str] = []
+        system.node("speaker_driver").subscribe(
+            "/speaker/out", String, lambda m, i: self.heard.append(m.data)
+        )
+        self.controller = system.node("cyborg_controller")
+
+    def published(self, resources: dict[str, str], sent: float) -> None:
+        info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, sent)
+        self.gate._on_resources(String(json.dumps(resources)), info)
+
+    def words(self, text: str, sent: float | None, sender: str = "/cyborg_navigation") -> None:
+        self.gate._on_message(String(text), MessageInfo(sender, "/speaker/in", 10.0, sent))
+
+
 def test_a_message_is_judged_by_the_list_in_force_when_it_was_sent(
     system: EmbeddedSystem,
 ) -> None:
     """Over ROS 2 (which tells when a message was sent) a state's last words can arrive
     after the next state's list: they were sent while their state held the speaker."""
-    from cyborg.controller import topics
-    from cyborg.node.api import MessageInfo
-
-    node = system.node("cyborg_gatekeeper_speaker")
-    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
-    heard: list[str] = []
-    system.node("speaker_driver").subscribe(
-        "/speaker/out", String, lambda m, i: heard.append(m.data)
-    )
-
-    def published(resources: dict[str, str], sent: float) -> None:
-        info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, sent)
-        gate._on_resources(String(json.dumps(resources)), info)
-
-    def words(text: str, sent: float | None) -> None:
-        gate._on_message(String(text), MessageInfo("/cyborg_navigation", "/speaker/in", 10.0, sent))
-
-    controller = system.node("cyborg_controller")
-    published({"speaker": "cyborg_navigation"}, 990.0)  # navigation_talking entered
-    published({}, 1000.0)  # then idle: nobody speaks
-    published({"speaker": "cyborg_navigation"}, 995.0)  # a stale copy changes nothing
-    controller.set_param("/state_resources", {})
+    lists = _Lists(system)
+    lists.published({"speaker": "cyborg_navigation"}, 990.0)  # navigation_talking entered
+    lists.published({}, 1000.0)  # then idle: nobody speaks
+    lists.published({"speaker": "cyborg_navigation"}, 995.0)  # a stale copy changes nothing
+    lists.controller.set_param("/state_resources", {})
     system.run_for(0.1)
-    words("Here we are, this is el6.", 999.99)  # sent before idle's list, arrived after
-    words("and one more thing", 1000.01)  # sent after it
-    words("no time given", None)  # judged by the list now
-    words("before every list", 900.0)
+    lists.words("Here we are, this is el6.", 999.99)  # sent before idle's list, arrived after
+    lists.words("no time given", None)  # judged by the parameter now
+    lists.words("before every list", 900.0)
     system.run_for(0.1)
-    assert heard == ["Here we are, this is el6."]
-    assert gate.blocked["cyborg_navigation"] == 3
-    assert gate.allowed_when(995.0) == frozenset({"cyborg_navigation"})
-    assert gate.allowed_when(1001.0) == frozenset()
+    assert lists.heard == ["Here we are, this is el6."]
+    assert lists.gate.blocked["cyborg_navigation"] == 2
+    assert lists.gate.allowed_when(995.0) == frozenset({"cyborg_navigation"})
+    assert lists.gate.allowed_when(1001.0) == frozenset()
+
+
+def test_first_words_that_overtake_their_state_list_wait_for_it(system: EmbeddedSystem) -> None:
+    """The controller publishes a state's list before it sends the goal, but DDS may
+    deliver the module's first words first (and a parameter fetch may time out on a
+    loaded machine): words sent after the newest list, not allowed by it, wait for the
+    next one, and are judged by it."""
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)  # idle
+    lists.words("Hello, nice to meet you.", 1000.5)  # the greeter's state's list is late
+    lists.words("I am bored", 1000.6, sender="/cyborg_idle")
+    system.run_for(0.1)
+    assert lists.heard == [] and not lists.gate.blocked  # they wait
+    lists.published({"speaker": "cyborg_navigation"}, 1000.4)
+    system.run_for(0.01)
+    assert lists.heard == ["Hello, nice to meet you."]  # at once, when the list came
+    assert not lists.gate.blocked  # idle's words were sent after it too: still waiting
+    lists.words("and more", 1000.7)  # now allowed by the newest list
+    system.run_for(0.01)
+    assert lists.heard[-1] == "and more"
+    lists.published({}, 1000.8)  # the next list, sent after idle's words: it said no
+    assert lists.gate.blocked == {"cyborg_idle": 1}
+    assert lists.heard == ["Hello, nice to meet you.", "and more"]
+
+
+def test_words_wait_for_a_newer_list_only_list_wait(system: EmbeddedSystem) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)
+    lists.words("rogue", 1000.5, sender="/cyborg_rogue")
+    system.run_for(LIST_WAIT - 0.1)
+    assert not lists.gate.blocked
+    system.run_for(0.2)
+    assert lists.gate.blocked == {"cyborg_rogue": 1} and lists.heard == []
+    # a list lost on its way: the parameter, read when the wait ends, is a second source
+    lists.words("late but allowed", 1001.0)
+    lists.controller.set_param("/state_resources", {"speaker": "cyborg_navigation"})
+    system.run_for(LIST_WAIT + 0.1)
+    assert lists.heard == ["late but allowed"]
+
+
+def test_messages_held_for_the_first_list_are_released_by_the_published_one(
+    system: EmbeddedSystem,
+) -> None:
+    lists = _Lists(system)  # no parameter yet, no list: messages are held
+    lists.words("one", 1000.5)
+    lists.words("two", 1000.6, sender="/cyborg_idle")
+    system.run_for(0.1)
+    assert lists.heard == [] and not lists.gate.blocked
+    lists.published({"speaker": "cyborg_navigation"}, 1000.0)
+    system.run_for(0.01)
+    assert lists.heard == ["one"]
+    assert not lists.gate.blocked  # idle's words wait for a newer list, then are blocked
+    system.run_for(LIST_WAIT + 0.1)
+    assert lists.gate.blocked == {"cyborg_idle": 1}

@@ -154,7 +154,7 @@ def sim_time() -> None:
     say("PEER", f"{float(answer.emotional_state):.1f}")
     before = node.now()
     wall = time.monotonic()
-    process.run_for(2.0)
+    process.run_for(10.0)  # 2 wall seconds: a scheduling hiccup of the VM does not dominate
     say("RATE", f"{(node.now() - before) / (time.monotonic() - wall):.1f}")
     process.shutdown()
 

@@ -11,11 +11,15 @@ words do (separate connections over ROS), and those words must not be lost.
 
 Where the middleware tells when a message was sent (ROS 2), it is judged by the list in
 force then, from the lists the controller publishes on `STATE_RESOURCES_TOPIC` as it
-enters each state: a state's last words, sent before its result, may arrive after the
-next list (DDS keeps no order across topics and processes) and are still the words of
-the state that held the resource; a message sent after a list is judged by it, however
-early it arrives. A rogue sender could claim an old send time: that gains it only a list
-among the last PAST_LISTS that allowed it anyway.
+enters each state (DDS keeps no order across topics and processes, and a parameter
+fetch can time out on a loaded machine, so these lists alone decide):
+- a state's last words, sent before its result, may arrive after the next list: they
+  are judged by the list in force when they were sent, the state that held the resource;
+- a module's first words may arrive before its state's list (the controller publishes
+  it before it sends the goal): a message sent after the newest list, from a node that
+  list does not allow, waits up to LIST_WAIT for a newer list before it is blocked.
+A rogue sender could claim an old send time: that gains it only a list among the last
+PAST_LISTS that allowed it anyway.
 
 Before a gatekeeper has seen any resource list (just after start-up, while ROS 2
 discovery may not have matched it with the controller yet), it does not judge
@@ -44,6 +48,9 @@ HOLD_LIMIT = 100
 """Messages held at most while no resource list has been seen (the oldest is blocked)."""
 PAST_LISTS = 8
 """Published lists kept (with their send times) to judge messages sent while they held."""
+LIST_WAIT = 1.0
+"""How long (node clock) a message sent after the newest list, from a node it does not
+allow, waits for a newer list (its state's, overtaken by the module's first words)."""
 _UNKNOWN = object()
 
 
@@ -86,6 +93,9 @@ class Gatekeeper:
         self._lists: deque[tuple[float, frozenset[str]]] = deque(maxlen=PAST_LISTS)
         """(send time, allowed nodes) of the lists published on STATE_RESOURCES_TOPIC."""
         self._hold_timer: Any = None
+        self._waiting: deque[tuple[Message, str, float, float]] = deque()
+        """(message, sender, send time, give-up time) of messages waiting for a newer list."""
+        self._wait_timer: Any = None
         self.forwarded = 0
         self.blocked: Counter[str] = Counter()
         self._rl = RateLimitedLog(node.log, first=3, every=500)
@@ -116,28 +126,74 @@ class Gatekeeper:
         if self._lists and info.sent < self._lists[-1][0]:
             return  # an older list than one seen (a latched copy): history, not news
         self._lists.append((info.sent, allowed_nodes(resources, self.names)))
+        if self._held:  # the first list: what waited for one is judged by it
+            self.known = True
+            self._judge_held()
+        self._rejudge_waiting()
 
     def _sent_before_latest_list(self, sent: float | None) -> bool:
         return sent is not None and bool(self._lists) and sent < self._lists[-1][0]
 
     def allowed_when(self, sent: float | None) -> frozenset[str]:
         """The nodes allowed when a message sent at `sent` was sent: by the published list
-        in force then, if it was sent before the latest one; otherwise by the list now."""
-        if sent is None or not self._sent_before_latest_list(sent):
+        in force then; without a send time or a list as old, by the parameter now."""
+        if sent is None:
             return self.allowed
         then = [allowed for since, allowed in self._lists if since <= sent]
         return then[-1] if then else self.allowed
 
     def _on_message(self, msg: Message, info: MessageInfo) -> None:
         sender = base_name(info.sender)
-        if sender not in self.allowed_when(info.sent) and not self._sent_before_latest_list(
-            info.sent
-        ):
+        if self._lists and info.sent is not None:
+            self._judge_by_lists(msg, sender, info.sent)
+            return
+        if sender not in self.allowed:
             self._reload()  # the state change may be on its way: the parameter is not
         if not self.known or self._held:  # no list seen yet: wait for it (in order)
             self._hold(msg, sender, info.sent)
             return
-        self._judge(msg, sender, info.sent)
+        self._judge(msg, sender)
+
+    def _judge_by_lists(self, msg: Message, sender: str, sent: float) -> None:
+        if sender in self.allowed_when(sent):
+            self._forward(msg)
+        elif self._sent_before_latest_list(sent):
+            self._block(msg, sender)  # the list in force when it was sent said no
+        else:  # its state's list may still be on its way
+            if len(self._waiting) >= HOLD_LIMIT:
+                self._block(*self._waiting.popleft()[:2])
+            self._waiting.append((msg, sender, sent, self.node.now() + LIST_WAIT))
+            if self._wait_timer is None:
+                self._wait_timer = self.node.call_later(LIST_WAIT, self._wait_expired)
+
+    def _rejudge_waiting(self) -> None:
+        """A newer list came: judge by it what waited for one (in order); keep waiting
+        what was sent after it and is still not allowed."""
+        waiting, self._waiting = self._waiting, deque()
+        for msg, sender, sent, give_up in waiting:
+            if sender in self.allowed_when(sent):
+                self._forward(msg)
+            elif self._sent_before_latest_list(sent):
+                self._block(msg, sender)
+            else:
+                self._waiting.append((msg, sender, sent, give_up))
+
+    def _wait_expired(self) -> None:
+        """No newer list came in time: the parameter is a second source (a lost list),
+        then what waited is blocked."""
+        self._wait_timer = None
+        now = self.node.now()
+        if self._waiting and self._waiting[0][3] <= now:
+            self._reload()
+        while self._waiting and self._waiting[0][3] <= now:
+            msg, sender, sent, _ = self._waiting.popleft()
+            if sender in self.allowed_when(sent) or sender in self.allowed:
+                self._forward(msg)
+            else:
+                self._block(msg, sender)
+        if self._waiting:
+            delay = max(self._waiting[0][3] - now, 0.0)
+            self._wait_timer = self.node.call_later(delay, self._wait_expired)
 
     def _hold(self, msg: Message, sender: str, sent: float | None) -> None:
         if len(self._held) >= HOLD_LIMIT:
@@ -158,14 +214,20 @@ class Gatekeeper:
             self._hold_timer.cancel()
             self._hold_timer = None
         for msg, sender, sent in held:
-            self._judge(msg, sender, sent)
+            if self._lists and sent is not None:
+                self._judge_by_lists(msg, sender, sent)
+            else:
+                self._judge(msg, sender)
 
-    def _judge(self, msg: Message, sender: str, sent: float | None = None) -> None:
-        if sender in self.allowed_when(sent):
-            self.forwarded += 1
-            self._out.publish(msg)
+    def _judge(self, msg: Message, sender: str) -> None:
+        if sender in self.allowed:
+            self._forward(msg)
             return
         self._block(msg, sender)
+
+    def _forward(self, msg: Message) -> None:
+        self.forwarded += 1
+        self._out.publish(msg)
 
     def _block(self, msg: Message, sender: str) -> None:
         self.blocked[sender] += 1
