@@ -19,8 +19,9 @@ def test_bench_json_prints_one_object_per_figure(capsys: pytest.CaptureFixture[s
         "controller.load_1000_states_s",
         "controller.transitions_per_s_flood",
     ):
-        assert set(figures[name]) == {"name", "value", "unit"}
+        assert {"name", "value", "unit"} <= set(figures[name]) <= {"name", "value", "unit", "note"}
         assert figures[name]["value"] > 0
+    assert "transitions" in figures["controller.event_to_active_p50_ms"]["note"]  # how measured
     assert figures["controller.flood_invariant_violations"]["value"] == 0
 
 

@@ -51,16 +51,11 @@ def run(args: argparse.Namespace) -> int:
                 continue
             for figure in figures:
                 if args.json:
-                    print(
-                        json.dumps(
-                            {
-                                "name": figure.name,
-                                "value": round(figure.value, 6),
-                                "unit": figure.unit,
-                            }
-                        ),
-                        flush=True,
-                    )
+                    value = round(figure.value, 6)
+                    row = {"name": figure.name, "value": value, "unit": figure.unit}
+                    if figure.note:  # what was measured how (docs/performance.md's note column)
+                        row["note"] = figure.note
+                    print(json.dumps(row), flush=True)
                 else:
                     note = f"  ({figure.note})" if figure.note else ""
                     print(f"{figure.name:48s} {figure.value:12.3f} {figure.unit}{note}", flush=True)
