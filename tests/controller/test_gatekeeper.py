@@ -249,9 +249,10 @@ def test_words_wait_for_a_newer_list_only_list_wait(system: EmbeddedSystem) -> N
     assert lists.gate.blocked == {"cyborg_rogue": 1} and lists.heard == []
     # a list lost on its way: the parameter, read when the wait ends, is a second source
     lists.words("late but allowed", 1001.0)
+    lists.words("and its next words", 1001.1)  # arrived at the same moment
     lists.controller.set_param("/state_resources", {"speaker": "cyborg_navigation"})
     system.run_for(LIST_WAIT + 0.1)
-    assert lists.heard == ["late but allowed"]
+    assert lists.heard == ["late but allowed", "and its next words"]
 
 
 def test_messages_held_for_the_first_list_are_released_by_the_published_one(
@@ -268,3 +269,145 @@ def test_messages_held_for_the_first_list_are_released_by_the_published_one(
     assert not lists.gate.blocked  # idle's words wait for a newer list, then are blocked
     system.run_for(LIST_WAIT + 0.1)
     assert lists.gate.blocked == {"cyborg_idle": 1}
+
+
+def test_each_waiting_message_waits_list_wait_from_its_own_arrival(
+    system: EmbeddedSystem,
+) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)
+    lists.words("first", 1000.1, sender="/cyborg_rogue")
+    system.run_for(0.5)
+    lists.words("second", 1000.6, sender="/cyborg_other")
+    system.run_for(LIST_WAIT - 0.5 + 0.05)
+    assert lists.gate.blocked == {"cyborg_rogue": 1}  # the first one's wait is over
+    system.run_for(0.4)
+    assert lists.gate.blocked == {"cyborg_rogue": 1}  # the second still waits
+    system.run_for(0.1)
+    assert lists.gate.blocked == {"cyborg_rogue": 1, "cyborg_other": 1}
+    assert lists.gate._wait_timer is None  # nothing waits: no timer runs
+
+
+def test_a_list_that_releases_the_oldest_waiting_message_restarts_the_wait_of_the_next(
+    system: EmbeddedSystem,
+) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)
+    lists.words("hello", 1000.1)  # navigation's, waiting for its list
+    system.run_for(0.5)
+    lists.words("psst", 1000.6, sender="/cyborg_rogue")
+    lists.published({"speaker": "cyborg_navigation"}, 1000.05)
+    system.run_for(LIST_WAIT - 0.5 + 0.05)  # when "hello" would have given up
+    assert lists.heard == ["hello"] and not lists.gate.blocked  # "psst" waits on
+    system.run_for(0.5)
+    assert lists.gate.blocked == {"cyborg_rogue": 1}
+
+
+def test_at_most_hold_limit_messages_wait_for_a_newer_list(system: EmbeddedSystem) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)
+    lists.words("oldest", 1000.1, sender="/cyborg_old")
+    for i in range(HOLD_LIMIT):
+        lists.words(str(i), 1000.2, sender="/cyborg_rogue")
+    assert lists.gate.blocked == {"cyborg_old": 1}  # beyond the limit: the oldest, at once
+    assert len(lists.gate._waiting) == HOLD_LIMIT
+    system.run_for(LIST_WAIT + 0.1)
+    assert lists.gate.blocked == {"cyborg_old": 1, "cyborg_rogue": HOLD_LIMIT}
+
+
+def test_a_message_sent_at_a_list_s_very_time_is_judged_by_that_list(
+    system: EmbeddedSystem,
+) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 990.0)
+    lists.published({"speaker": "cyborg_navigation"}, 1000.0)
+    lists.words("now", 1000.0)
+    system.run_for(0.01)
+    assert lists.heard == ["now"]
+    lists.words("not mine", 1000.0, sender="/cyborg_idle")
+    assert not lists.gate.blocked  # not sent before the newest list: it may be overtaken
+    assert len(lists.gate._waiting) == 1
+
+
+def test_held_messages_with_send_times_are_judged_by_the_parameter_without_lists(
+    system: EmbeddedSystem,
+) -> None:
+    """A controller that only writes the parameter (no published lists): what was held
+    for it is judged at once, with nothing left waiting for a list that never comes."""
+    lists = _Lists(system)
+    lists.words("one", 1000.5)
+    lists.words("two", 1000.6, sender="/cyborg_idle")
+    system.run_for(0.1)
+    lists.controller.set_param("/state_resources", {"speaker": "cyborg_navigation"})
+    lists.gate._reload()
+    system.run_for(0.01)
+    assert lists.heard == ["one"]
+    assert lists.gate.blocked == {"cyborg_idle": 1}
+    assert not lists.gate._waiting
+
+
+def test_only_the_last_past_lists_lists_are_kept_and_copies_do_not_push_them_out(
+    system: EmbeddedSystem,
+) -> None:
+    from cyborg.controller.gatekeeper import PAST_LISTS
+
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {"speaker": "cyborg_param"})
+    lists.gate._reload()
+    lists.published({"speaker": "cyborg_first"}, 1000.0)
+    for i in range(1, PAST_LISTS):
+        lists.published({"speaker": f"cyborg_{i}"}, 1000.0 + i)
+    for _ in range(PAST_LISTS):  # the latched copy of the newest, delivered again
+        lists.published({"speaker": f"cyborg_{PAST_LISTS - 1}"}, 1000.0 + PAST_LISTS - 1)
+    assert lists.gate.allowed_when(1000.5) == frozenset({"cyborg_first"})
+    lists.published({}, 1000.0 + PAST_LISTS)  # one more: the first is forgotten
+    assert lists.gate.allowed_when(1000.5) == frozenset({"cyborg_param"})  # the parameter
+    assert lists.gate.allowed_when(1001.5) == frozenset({"cyborg_1"})
+
+
+def test_a_malformed_published_list_is_logged_and_changes_nothing(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    lists = _Lists(system)
+    lists.published({"speaker": "cyborg_navigation"}, 1000.0)
+    info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, 1001.0)
+    with caplog.at_level(logging.WARNING):
+        lists.gate._on_resources(String("{not json"), info)
+    assert "speaker: ignored a malformed resource list" in caplog.messages
+    assert lists.gate.allowed_when(1002.0) == frozenset({"cyborg_navigation"})
+
+
+def test_a_wait_after_every_waiting_message_was_released_still_ends(
+    system: EmbeddedSystem,
+) -> None:
+    lists = _Lists(system)
+    lists.controller.set_param("/state_resources", {})
+    lists.published({}, 1000.0)
+    lists.words("hello", 1000.1)
+    lists.published({"speaker": "cyborg_navigation"}, 1000.05)  # releases it: no wait left
+    lists.words("psst", 1000.2, sender="/cyborg_rogue")
+    system.run_for(LIST_WAIT + 0.1)
+    assert lists.gate.blocked == {"cyborg_rogue": 1}
+
+
+def test_messages_are_held_again_when_the_parameter_goes_away(system: EmbeddedSystem) -> None:
+    """A controller that restarts deletes `/state_resources` for a moment: what comes then
+    is held for the next list, and blocked after HOLD_SECONDS without one."""
+    node = system.node("cyborg_gatekeeper_speaker")
+    controller = system.node("cyborg_controller")
+    gate = Gatekeeper(node, "speaker", "/speaker/in", "/speaker/out", String)
+    music = system.node("cyborg_music").publisher("/speaker/in", String)
+    music.publish(String("early"))
+    system.run_for(0.1)
+    controller.set_param("/state_resources", {})
+    gate._reload()  # releases "early" (blocked: nobody may speak)
+    controller.delete_param("/state_resources")
+    music.publish(String("while gone"))
+    system.run_for(0.1)
+    assert gate.blocked == {"cyborg_music": 1}  # held, not judged
+    system.run_for(HOLD_SECONDS)
+    assert gate.blocked == {"cyborg_music": 2}

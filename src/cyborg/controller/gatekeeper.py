@@ -123,11 +123,10 @@ class Gatekeeper:
         except ValueError:
             self.node.log.warning("%s: ignored a malformed resource list", self.resource)
             return
-        if self._lists and info.sent < self._lists[-1][0]:
-            return  # an older list than one seen (a latched copy): history, not news
+        if self._lists and info.sent <= self._lists[-1][0]:
+            return  # not newer than one seen (a latched copy again): history, not news
         self._lists.append((info.sent, allowed_nodes(resources, self.names)))
         if self._held:  # the first list: what waited for one is judged by it
-            self.known = True
             self._judge_held()
         self._rejudge_waiting()
 
@@ -158,13 +157,14 @@ class Gatekeeper:
         if sender in self.allowed_when(sent):
             self._forward(msg)
         elif self._sent_before_latest_list(sent):
-            self._block(msg, sender)  # the list in force when it was sent said no
+            self._block(sender)  # the list in force when it was sent said no
         else:  # its state's list may still be on its way
-            if len(self._waiting) >= HOLD_LIMIT:
-                self._block(*self._waiting.popleft()[:2])
+            full = len(self._waiting) >= HOLD_LIMIT
+            if full:
+                self._block(self._waiting.popleft()[1])
             self._waiting.append((msg, sender, sent, self.node.now() + LIST_WAIT))
-            if self._wait_timer is None:
-                self._wait_timer = self.node.call_later(LIST_WAIT, self._wait_expired)
+            if full or self._wait_timer is None:
+                self._arm_wait()
 
     def _rejudge_waiting(self) -> None:
         """A newer list came: judge by it what waited for one (in order); keep waiting
@@ -174,30 +174,37 @@ class Gatekeeper:
             if sender in self.allowed_when(sent):
                 self._forward(msg)
             elif self._sent_before_latest_list(sent):
-                self._block(msg, sender)
+                self._block(sender)
             else:
                 self._waiting.append((msg, sender, sent, give_up))
+        self._arm_wait()
+
+    def _arm_wait(self) -> None:
+        """The wait timer runs for the oldest waiting message, and only while one waits."""
+        if self._wait_timer is not None:
+            self._wait_timer.cancel()
+            self._wait_timer = None
+        if self._waiting:
+            delay = self._waiting[0][3] - self.node.now()
+            self._wait_timer = self.node.call_later(delay, self._wait_expired)
 
     def _wait_expired(self) -> None:
-        """No newer list came in time: the parameter is a second source (a lost list),
-        then what waited is blocked."""
+        """The oldest waiting message waited LIST_WAIT for a newer list: read the parameter
+        (a second source, in case a list was lost) and judge by it every message whose
+        wait has ended."""
         self._wait_timer = None
+        self._reload()
+        msg, sender = self._waiting.popleft()[:2]  # the timer ran for this one
+        self._judge(msg, sender)
         now = self.node.now()
-        if self._waiting and self._waiting[0][3] <= now:
-            self._reload()
         while self._waiting and self._waiting[0][3] <= now:
-            msg, sender, sent, _ = self._waiting.popleft()
-            if sender in self.allowed_when(sent) or sender in self.allowed:
-                self._forward(msg)
-            else:
-                self._block(msg, sender)
-        if self._waiting:
-            delay = max(self._waiting[0][3] - now, 0.0)
-            self._wait_timer = self.node.call_later(delay, self._wait_expired)
+            msg, sender = self._waiting.popleft()[:2]
+            self._judge(msg, sender)
+        self._arm_wait()
 
     def _hold(self, msg: Message, sender: str, sent: float | None) -> None:
         if len(self._held) >= HOLD_LIMIT:
-            self._block(*self._held.popleft()[:2])
+            self._block(self._held.popleft()[1])
         self._held.append((msg, sender, sent))
         if self._hold_timer is None:
             self._hold_timer = self.node.call_later(HOLD_SECONDS, self._hold_expired)
@@ -223,13 +230,13 @@ class Gatekeeper:
         if sender in self.allowed:
             self._forward(msg)
             return
-        self._block(msg, sender)
+        self._block(sender)
 
     def _forward(self, msg: Message) -> None:
         self.forwarded += 1
         self._out.publish(msg)
 
-    def _block(self, msg: Message, sender: str) -> None:
+    def _block(self, sender: str) -> None:
         self.blocked[sender] += 1
         self._rl.log(
             logging.INFO,
