@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import time
 from typing import Any
 
 import numpy as np
@@ -14,10 +15,13 @@ from hypothesis import strategies as st
 
 from cyborg.base.occupancy import Footprint, OccupancyGrid
 from cyborg.base.planner import (
+    BOXED_IN_M2,
     PlanningError,
+    _labels_for,
     cells_length,
     component_labels,
     grid_shortest_path,
+    nearest_free_cell,
     octile,
     plan_route,
     segment_clear,
@@ -212,3 +216,95 @@ def test_string_pulling_keeps_ends_clearance_and_cost_and_drops_only_what_it_may
         nxt = ordered[ordered.index(here) + 1]
         shortcut = segment_cost(grid, points[prev], points[nxt])
         assert shortcut > _cost_of_path(grid, points[prev : nxt + 1]) * (1 + 1e-9)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    st.integers(0, 2**32 - 1),
+    st.floats(-0.5, 2.5),
+    st.floats(-0.5, 1.5),
+    st.sampled_from([0.0, 0.05, 0.12, 0.3]),
+)
+def test_the_nearest_free_cell_is_the_nearest_within_the_radius(
+    seed: int, x: float, y: float, radius: float
+) -> None:
+    rng = np.random.default_rng(seed)
+    obstacles = rng.random((10, 20)) < 0.7
+    grid = OccupancyGrid(0.1, (0.0, 0.0), obstacles, np.zeros_like(obstacles), 0.0, SMALL)
+    grid.blocked = obstacles.copy()
+    row, col = grid.cell_of(x, y)
+    reach = math.ceil(radius / grid.resolution)
+    free = [(int(r), int(c)) for r, c in np.argwhere(~grid.blocked)]
+    d2 = {cell: (cell[0] - row) ** 2 + (cell[1] - col) ** 2 for cell in free}
+    within = [cell for cell in free if d2[cell] <= reach**2]
+    found = nearest_free_cell(grid, x, y, radius)
+    if grid.inside(row, col) and not grid.blocked[row, col]:
+        assert found == (row, col)
+    elif not within:
+        assert found is None
+    else:
+        assert found is not None and d2[found] == min(d2[cell] for cell in within)
+
+
+def test_component_labels_are_cached_per_grid_until_it_changes() -> None:
+    first, second = free_grid(10, 10), free_grid(12, 12)
+    labels = _labels_for(first)
+    assert _labels_for(second) is not labels
+    assert _labels_for(first) is labels  # each grid keeps its own
+    first.add_disc(0.5, 0.5, 0.1)
+    changed = _labels_for(first)
+    assert changed is not labels and changed[5, 5] == 0
+    first.blocked = first.blocked.copy()  # a layer swapped without a version bump
+    assert _labels_for(first) is not changed
+
+
+def test_route_errors_are_one_reason_each() -> None:
+    obstacles = np.zeros((40, 40), dtype=bool)
+    obstacles[20, :] = True  # a wall across the middle
+    grid = OccupancyGrid(0.1, (0.0, 0.0), obstacles, np.zeros_like(obstacles), 0.0, SMALL)
+    grid.blocked[5:8, 5:8] = False
+    for start, goal, reason in (
+        ((1.0, 1.0), (math.nan, 1.0), "start (1.0, 1.0) and goal (nan, 1.0) must be finite"),
+        ((1.0, 1.0), (5.0, 1.0), "goal is outside the map"),
+        ((1.0, 1.0), (1.0, 2.05), "goal is not in free space (in or too close to an obstacle"
+         " or a forbidden area)"),
+        ((1.0, 2.05), (1.0, 1.0), "start is not in free space (the robot is boxed in)"),
+        ((1.0, 1.0), (1.0, 3.0), "no collision-free path to the goal"),
+    ):  # fmt: skip
+        with pytest.raises(PlanningError) as caught:
+            plan_route(grid, start, goal, start_tolerance=0.05)
+        assert caught.value.reason == reason
+
+
+def test_a_start_in_a_pocket_smaller_than_boxed_in_m2_is_boxed_in() -> None:
+    """A free pocket of exactly BOXED_IN_M2 is not boxed in; one cell less is."""
+    cells_needed = round(BOXED_IN_M2 / 0.01)
+    for free_cells, reason in (
+        (cells_needed - 1, "start is boxed in: no free way out of where the robot is"),
+        (cells_needed, "no collision-free path to the goal"),
+    ):
+        blocked = np.ones((60, 60), dtype=bool)
+        pocket = np.zeros(60 * 60, dtype=bool)
+        pocket[:free_cells] = True  # rows of the pocket, filled from the top left
+        blocked[:30, :] &= ~pocket.reshape(60, 60)[:30, :]
+        blocked[50:, 50:] = False  # the goal's region, far away
+        grid = free_grid(60, 60)
+        grid.blocked = blocked
+        grid.costs = np.where(blocked, np.inf, 1.0)
+        with pytest.raises(PlanningError) as caught:
+            plan_route(grid, (0.05, 0.05), (5.5, 5.5))
+        assert caught.value.reason == reason
+
+
+def test_a_route_reports_its_grid_path_cost_and_length() -> None:
+    grid = free_grid(30, 30)
+    began = time.perf_counter()
+    route = plan_route(grid, (0.05, 0.05), (2.05, 1.05))
+    outer_ms = (time.perf_counter() - began) * 1000.0
+    cells, cost = grid_shortest_path(grid.costs, (0, 0), (10, 20))
+    assert route.cells == cells and route.cost == pytest.approx(cost)
+    assert route.grid_length_m == pytest.approx(cells_length(cells) * 0.1)
+    assert route.waypoints == [(0.05, 0.05), (2.05, 1.05)]
+    assert 0 < route.plan_ms <= outer_ms
+    same_cell = plan_route(grid, (0.01, 0.01), (0.09, 0.02))
+    assert same_cell.cells == [(0, 0)] and same_cell.waypoints == [(0.01, 0.01), (0.09, 0.02)]
