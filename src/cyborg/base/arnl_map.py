@@ -306,8 +306,7 @@ def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
             index += 1
             continue
         section = _SECTION_RE.match(raw)
-        if section is None:
-            raise MapError(f"expected a section name, got {raw[:60]!r}", filename, index + 1)
+        assert section is not None  # a section's rows end where `_is_section` sees the next
         sensor, kind = section.group(1), section.group(2)
         start = index + 1
         end = start

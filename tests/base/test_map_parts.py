@@ -1,0 +1,187 @@
+"""The ARNL map reader's parts one by one: every error's exact text with its file and line,
+warnings for skipped rows, extents and derived header lines (the mutation run's
+survivors, docs/testing.md)."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from cyborg.base.arnl_map import (
+    MAX_MAP_BYTES,
+    ArnlMap,
+    Cairn,
+    MapError,
+    format_map,
+    parse_map,
+    read_map,
+)
+
+BOUND = "the coordinate bound of +-10000000 mm (10 km)"
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("", "m.map:1: empty map file"),
+        ("\n  \n", "m.map:1: empty map file"),
+        ("\n" + "x" * 50, "m.map:2: not an ARNL map: first line is " + repr("x" * 40)
+         + ", expected one of 2D-Map, 2D-Map-Ex, 2D-Map-Ex2"),
+        ("2D-Map\nNumPoints: 1\n\n" + "y" * 70,
+         "m.map:4: expected 'Key: values' or a section, got " + repr("y" * 60)),
+        ("2D-Map\nDATA\n1 2\n\nLINES\n0 0 1 1\n" + "1 2 3\n",
+         "m.map:7: LINES: expected 4 numbers, got 3 in '1 2 3'"),
+        ("2D-Map\nDATA\n1 x\n", "m.map:3: DATA: 'x' is not a number"),
+    ],
+)  # fmt: skip
+def test_every_map_error_names_the_file_the_line_and_the_problem(text: str, message: str) -> None:
+    with pytest.raises(MapError) as caught:
+        parse_map(text, "m.map")
+    assert str(caught.value) == message
+
+
+def test_read_errors_name_the_file(tmp_path: Path) -> None:
+    folder = tmp_path / "maps"
+    folder.mkdir()
+    missing = tmp_path / "gone.map"
+    for path, message in (
+        (folder, f"{folder}: is a folder, not a map file"),
+        (Path("/dev/null"), "/dev/null: not a regular file (a device, pipe or socket?)"),
+        (missing, f"{missing}: cannot read map: No such file or directory"),
+    ):
+        with pytest.raises(MapError) as caught:
+            read_map(path)
+        assert str(caught.value) == message
+        assert caught.value.filename == str(path)
+
+
+def test_a_map_of_exactly_the_size_bound_is_read_and_one_byte_more_is_not(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import cyborg.base.arnl_map as arnl_map
+
+    body = "2D-Map\nDATA\n1 2\n"
+    monkeypatch.setattr(arnl_map, "MAX_MAP_BYTES", len(body))
+    path = tmp_path / "m.map"
+    path.write_text(body, encoding="utf-8")
+    assert len(read_map(path).points) == 1
+    path.write_text(body + "\n", encoding="utf-8")
+    with pytest.raises(MapError) as caught:
+        read_map(path)
+    assert str(caught.value).startswith(f"{path}: ")
+    assert MAX_MAP_BYTES == 200_000_000
+
+
+def test_the_reader_s_encoding_note_comes_first_and_names_the_file(tmp_path: Path) -> None:
+    path = tmp_path / "m.map"
+    path.write_bytes(b'2D-Map\nCairn: Goal 0 0 0 "" ICON "Kantina \xd8st"\nDATA\n20000000 0\n')
+    amap = read_map(path)
+    assert amap.warnings[0].startswith(f"{path}: ") and "read as Windows-1252" in amap.warnings[0]
+    assert amap.warnings[1].startswith(f"{path}:4: DATA: 1 row beyond")
+    assert amap.filename == str(path)
+
+
+@pytest.mark.parametrize(
+    ("skipped", "shown"),
+    [
+        (1, "1 row beyond {b} skipped (line 3)"),
+        (5, "5 rows beyond {b} skipped (line 3, 4, 5, 6, 7)"),
+        (6, "6 rows beyond {b} skipped (line 3, 4, 5, 6, 7 and 1 more)"),
+        (8, "8 rows beyond {b} skipped (line 3, 4, 5, 6, 7 and 3 more)"),
+    ],
+)
+def test_skipped_rows_are_counted_and_the_first_five_named(skipped: int, shown: str) -> None:
+    rows = "\n".join(["2e7 0"] * skipped)
+    amap = parse_map(f"2D-Map\nDATA\n{rows}\n1 2\n", "m.map")
+    assert amap.warnings == [f"m.map:3: DATA: {shown.format(b=BOUND)}"]
+    assert amap.points.tolist() == [[1.0, 2.0]]
+
+
+def test_a_cairn_beyond_the_bound_is_skipped_by_any_of_its_coordinates() -> None:
+    for cairn in (
+        'Cairn: Goal 0 2e7 0 "" ICON "far"',
+        'Cairn: ForbiddenLine 0 0 0 "" ICON "far" 0 0 0 2e7',
+    ):
+        amap = parse_map(f"2D-Map\n{cairn}\nDATA\n", "m.map")
+        assert amap.cairns == []
+        kind = cairn.split()[1]
+        assert amap.warnings == [f"m.map:2: Cairn {kind} 'far' lies beyond {BOUND}: skipped"]
+
+
+def test_sections_of_one_kind_add_up_and_the_counts_see_them_all() -> None:
+    amap = parse_map(
+        "2D-Map\nNumPoints: 3\nNumLines: 2\nLINES\n0 0 1 1\nDATA\n1 1\nLINES\n2 2 3 3\n"
+        "DATA\n2 2\n3 3\nSONAR_DATA\n5 5\nSONAR_DATA\n6 6\n",
+        "m.map",
+    )
+    assert amap.points.tolist() == [[1, 1], [2, 2], [3, 3]]
+    assert amap.lines.tolist() == [[0, 0, 1, 1], [2, 2, 3, 3]]
+    assert amap.sensor_points["SONAR"].tolist() == [[5, 5], [6, 6]]
+    assert amap.warnings == []  # both counts agree with every section's rows
+    short = parse_map("2D-Map\nNumPoints: 4\nDATA\n1 1\nDATA\n2 2\n", "m.map")
+    assert short.warnings == [
+        "m.map: header says NumPoints 4 but the DATA section has 2 points"
+        " (a truncated or hand-edited file?)"
+    ]
+
+
+_coord = st.integers(-50_000, 50_000).map(float)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    points=st.lists(st.tuples(_coord, _coord), max_size=8),
+    lines=st.lists(st.tuples(_coord, _coord, _coord, _coord), max_size=5),
+    cairns=st.lists(
+        st.builds(
+            Cairn,
+            type=st.sampled_from(["Goal", "ForbiddenArea", "ForbiddenLine"]),
+            x=_coord,
+            y=_coord,
+            theta=st.sampled_from([0.0, 30.0, 90.0]),
+            extra=st.tuples(_coord, _coord, _coord, _coord),
+        ),
+        max_size=4,
+    ),
+)
+def test_bounds_and_the_derived_header_cover_every_coordinate(
+    points: list[tuple[float, float]],
+    lines: list[tuple[float, ...]],
+    cairns: list[Cairn],
+) -> None:
+    amap = ArnlMap(
+        points=np.array(points, dtype=np.float64).reshape(-1, 2),
+        lines=np.array(lines, dtype=np.float64).reshape(-1, 4),
+        cairns=cairns,
+    )
+    xy = [*points, *((x1, y1) for x1, y1, _, _ in lines), *((x2, y2) for _, _, x2, y2 in lines)]
+    for c in cairns:
+        xy.append((c.x, c.y))
+        if c.type == "ForbiddenArea":
+            xy += c.area_corners()
+    if xy:
+        xs, ys = zip(*xy, strict=True)
+        assert amap.bounds() == pytest.approx((min(xs), min(ys), max(xs), max(ys)))
+    else:
+        assert amap.bounds() == (0.0, 0.0, 0.0, 0.0)
+    header = dict(parse_map(format_map(amap)).header)
+    assert header["NumPoints"] == str(len(points)) and header["NumLines"] == str(len(lines))
+
+    def pair(values: list[tuple[float, float]], pick: object) -> str:
+        return " ".join(str(int(pick(v[i] for v in values))) for i in (0, 1))  # type: ignore[operator]
+
+    if points:
+        assert header["MinPos"] == pair(points, min) and header["MaxPos"] == pair(points, max)
+    else:
+        assert "MinPos" not in header
+    ends = list(itertools.chain.from_iterable(((a, b), (c, d)) for a, b, c, d in lines))
+    if lines:
+        assert header["LineMinPos"] == pair(ends, min)
+        assert header["LineMaxPos"] == pair(ends, max)
+    else:
+        assert "LineMinPos" not in header
