@@ -45,6 +45,7 @@ def test_path_length_counts_diagonal_steps_sqrt2_and_straight_ones_1() -> None:
         2 * SQRT2 + 2
     )
     assert cells_length([(5, 5)]) == 0
+    assert cells_length([(0, 1), (0, 2)]) == 1  # along a row, off the diagonal
     assert octile(3, -1) == pytest.approx(3 - 1 + SQRT2)
 
 
@@ -278,21 +279,21 @@ def test_route_errors_are_one_reason_each() -> None:
 
 def test_a_start_in_a_pocket_smaller_than_boxed_in_m2_is_boxed_in() -> None:
     """A free pocket of exactly BOXED_IN_M2 is not boxed in; one cell less is."""
-    cells_needed = round(BOXED_IN_M2 / 0.01)
+    cell_area = 0.5**2  # 0.5 m cells: areas are exact in binary floating point
+    cells_needed = round(BOXED_IN_M2 / cell_area)
     for free_cells, reason in (
         (cells_needed - 1, "start is boxed in: no free way out of where the robot is"),
         (cells_needed, "no collision-free path to the goal"),
     ):
-        blocked = np.ones((60, 60), dtype=bool)
-        pocket = np.zeros(60 * 60, dtype=bool)
-        pocket[:free_cells] = True  # rows of the pocket, filled from the top left
-        blocked[:30, :] &= ~pocket.reshape(60, 60)[:30, :]
-        blocked[50:, 50:] = False  # the goal's region, far away
-        grid = free_grid(60, 60)
+        blocked = np.ones((20, 20), dtype=bool)
+        blocked[0, :free_cells] = False  # the pocket, along the first row
+        blocked[15:, 15:] = False  # the goal's region, far away
+        empty = np.zeros_like(blocked)
+        grid = OccupancyGrid(0.5, (0.0, 0.0), empty, empty.copy(), 0.0, SMALL)
         grid.blocked = blocked
         grid.costs = np.where(blocked, np.inf, 1.0)
         with pytest.raises(PlanningError) as caught:
-            plan_route(grid, (0.05, 0.05), (5.5, 5.5))
+            plan_route(grid, (0.25, 0.25), (9.0, 9.0))
         assert caught.value.reason == reason
 
 
