@@ -185,3 +185,104 @@ def test_bounds_and_the_derived_header_cover_every_coordinate(
         assert header["LineMaxPos"] == pair(ends, max)
     else:
         assert "LineMinPos" not in header
+
+
+def test_a_map_error_carries_its_file_and_line() -> None:
+    error = MapError("bad", "f.map", 3)
+    assert (str(error), error.filename, error.line) == ("f.map:3: bad", "f.map", 3)
+    error = MapError("bad")
+    assert (str(error), error.filename, error.line) == ("<map>: bad", "<map>", None)
+
+
+def test_an_unknown_goal_lists_the_known_ones_or_none() -> None:
+    amap = parse_map(
+        '2D-Map\nCairn: Goal 0 0 0 "" ICON "b"\nCairn: Goal 0 0 0 "" ICON "a"\nDATA\n', "m.map"
+    )
+    with pytest.raises(MapError) as caught:
+        amap.goal("c")
+    assert str(caught.value) == "m.map: no goal named 'c' (goals: a, b)"
+    with pytest.raises(MapError) as caught:
+        parse_map("2D-Map\nDATA\n", "m.map").goal("c")
+    assert str(caught.value) == "m.map: no goal named 'c' (goals: none)"
+
+
+def test_the_size_refusal_says_both_sizes_in_megabytes() -> None:
+    from cyborg.base.arnl_map import _too_big
+
+    assert _too_big(350_000_000) == "file is 350 MB, more than the 200 MB a map may have"
+
+
+def test_undecodable_bytes_are_named_by_line_and_the_codec_used() -> None:
+    from cyborg.base.arnl_map import decode_map_bytes
+
+    assert decode_map_bytes(b"\xef\xbb\xbf2D-Map\n") == ("2D-Map\n", None)  # UTF-8, BOM dropped
+    assert decode_map_bytes(b"\n\xd8") == (
+        "\n\u00d8", "not valid UTF-8 (byte 0xd8 on line 2): read as Windows-1252"
+    )
+    assert decode_map_bytes(b"\xd8\n") == (
+        "\u00d8\n", "not valid UTF-8 (byte 0xd8 on line 1): read as Windows-1252"
+    )
+    assert decode_map_bytes(b"2D-Map\n\x81x") == (
+        "2D-Map\n\x81x", "not valid UTF-8 (byte 0x81 on line 2): read as Latin-1"
+    )
+
+
+@pytest.mark.parametrize(
+    ("cairn", "message"),
+    [
+        ('Cairn: Goal 0 x 0 "" ICON "a"', "m.map:2: Cairn: 'x' is not a number"),
+        ('Cairn: ForbiddenLine 0 0 0 "" ICON "a" 1 2 3 nan',
+         "m.map:2: Cairn: 'nan' is not a finite number"),
+        ("Cairn: Goal 0 0", 'm.map:2: Cairn needs at least: Type X Y Theta "InternalName" ICON'
+         ' "Label"'),
+    ],
+)  # fmt: skip
+def test_a_bad_cairn_is_named_with_its_line(cairn: str, message: str) -> None:
+    with pytest.raises(MapError) as caught:
+        parse_map(f"2D-Map\n{cairn}\nDATA\n", "m.map")
+    assert str(caught.value) == message
+
+
+def test_cairn_words_after_the_label_are_its_description_and_an_empty_icon_is_written_icon() -> None:
+    amap = parse_map('2D-Map\nCairn: Goal 1.5 0 0 "" "" "a" no go\nDATA\n')
+    assert amap.cairns[0].description == "no go"
+    assert 'Cairn: Goal 1.5 0 0 "" ICON "a" "no go"' in format_map(amap)
+    custom = parse_map('2D-Map\nCairn: Goal 0 0 0 "" MyIcon "a"\nDATA\n')
+    assert 'Cairn: Goal 0 0 0 "" MyIcon "a"' in format_map(custom)
+
+
+def test_rows_are_written_as_integers_when_every_value_is_one() -> None:
+    text = format_map(parse_map("2D-Map\nLINES\n0 0 1.5 2\nDATA\n1 2\n-3 4\n"))
+    assert text.endswith("LINES\n0 0 1.5 2\nDATA\n1 2\n-3 4\n")
+    assert "LineMinPos: 0 0\nLineMaxPos: 1.5 2\n" in text
+    assert "MinPos: -3 2\nMaxPos: 1 4\n" in text
+    halves = format_map(parse_map("2D-Map\nDATA\n2 4\n1 3.5\n"))
+    assert halves.endswith("DATA\n2 4\n1 3.5\n")
+
+
+def test_a_written_map_is_utf8_replaces_the_old_file_and_leaves_no_temporary(
+    tmp_path: Path,
+) -> None:
+    from cyborg.base.arnl_map import write_map
+
+    path = tmp_path / "m.map"
+    path.write_text("old", encoding="utf-8")
+    write_map(parse_map('2D-Map\nCairn: Goal 0 0 0 "" ICON "Kantina \u00d8st"\nDATA\n'), path)
+    assert "Kantina \u00d8st".encode() in path.read_bytes()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["m.map"]
+    missing = tmp_path / "no" / "m.map"
+    with pytest.raises(MapError) as caught:
+        write_map(ArnlMap(), missing)
+    assert str(caught.value) == f"{missing}: cannot write map: No such file or directory"
+
+
+def test_with_cairns_copies_the_cairn_list_and_the_header() -> None:
+    from cyborg.base.arnl_map import with_cairns
+
+    amap = parse_map('2D-Map\nKey: v\nCairn: Goal 0 0 0 "" ICON "a"\nDATA\n1 2\n')
+    goal = Cairn("Goal", 5, 5, 0, label="b")
+    cairns = [goal]
+    copy = with_cairns(amap, cairns)
+    assert copy.cairns == [goal] and copy.cairns is not cairns
+    assert copy.header == amap.header and copy.header is not amap.header
+    assert amap.cairns[0].label == "a" and copy.points is amap.points
