@@ -243,7 +243,7 @@ def test_a_bad_cairn_is_named_with_its_line(cairn: str, message: str) -> None:
     assert str(caught.value) == message
 
 
-def test_cairn_words_after_the_label_are_its_description_and_an_empty_icon_is_written_icon() -> None:
+def test_words_after_the_label_are_the_description_and_an_empty_icon_is_written_icon() -> None:
     amap = parse_map('2D-Map\nCairn: Goal 1.5 0 0 "" "" "a" no go\nDATA\n')
     assert amap.cairns[0].description == "no go"
     assert 'Cairn: Goal 1.5 0 0 "" ICON "a" "no go"' in format_map(amap)
