@@ -29,7 +29,7 @@ TARGETS=(
   "motivator-node       src/cyborg/motivator/node.py            tests/motivator/test_motivator_node.py tests/motivator/test_motivator_late_ack.py"
   "planner              src/cyborg/base/planner.py              tests/base/test_planner_parts.py tests/base/test_planner.py"
   "map-reader           src/cyborg/base/arnl_map.py             tests/base/test_map_parts.py tests/base/test_arnl_map.py tests/base/test_map_reader_mistakes.py"
-  "dashboard-auth       src/cyborg/tools/dashboard/guard.py     tests/tools/test_dashboard_guard.py tests/tools/test_server.py"
+  "dashboard-auth       src/cyborg/tools/dashboard/guard.py     tests/tools/test_guard_parts.py tests/tools/test_dashboard_guard.py tests/tools/test_server.py"
   "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
   "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_adapter.py"
 )
