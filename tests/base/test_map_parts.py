@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -286,3 +287,87 @@ def test_with_cairns_copies_the_cairn_list_and_the_header() -> None:
     assert copy.cairns == [goal] and copy.cairns is not cairns
     assert copy.header == amap.header and copy.header is not amap.header
     assert amap.cairns[0].label == "a" and copy.points is amap.points
+
+
+def test_without_a_file_name_errors_say_map() -> None:
+    from cyborg.base.arnl_map import parse_cairn
+
+    with pytest.raises(MapError) as caught:
+        parse_map("")
+    assert str(caught.value) == "<map>:1: empty map file"
+    with pytest.raises(MapError) as caught:
+        parse_cairn("Goal 0")
+    assert str(caught.value).startswith("<map>:0: Cairn needs at least")
+
+
+def test_a_map_with_a_header_and_no_section_has_no_points() -> None:
+    amap = parse_map("2D-Map\nResolution: 100\nEmpty:\n")
+    assert len(amap.points) == 0 and amap.header == [("Resolution", "100"), ("Empty", "")]
+    assert format_map(amap) == "2D-Map\nResolution: 100\nEmpty:\nNumPoints: 0\nNumLines: 0\nDATA\n"
+
+
+def test_derived_header_lines_keep_their_place_once_and_vanish_without_data() -> None:
+    text = (
+        "2D-Map\nMaxPos: 9 9\nResolution: 100\nMinPos: 0 0\nMinPos: 1 1\nLineMinPos: 0 0\n"
+        "DATA\n1 2\n"
+    )
+    out = format_map(parse_map(text))
+    assert out.startswith("2D-Map\nMaxPos: 1 2\nResolution: 100\nMinPos: 1 2\nNumPoints: 1\n")
+    assert "LineMinPos" not in out and out.count("MinPos") == 1
+
+
+def test_data_rows_are_checked_one_by_one_whatever_numpy_accepts() -> None:
+    for rows, message in (
+        ("1 2 # a comment", "m.map:3: DATA: expected 2 numbers, got 5 in '1 2 # a comment'"),
+        ("5", "m.map:3: DATA: expected 2 numbers, got 1 in '5'"),
+        ("1 " * 40, f"m.map:3: DATA: expected 2 numbers, got 40 in {('1 ' * 40).strip()[:60]!r}"),
+    ):
+        with pytest.raises(MapError) as caught:
+            parse_map(f"2D-Map\nDATA\n{rows}\n", "m.map")
+        assert str(caught.value) == message
+
+
+def test_a_section_of_blank_lines_has_no_rows_and_a_sensor_name_may_hold_digits() -> None:
+    amap = parse_map("2D-Map\nLINES\n\n   \nDATA\n1 2\nS1_DATA\n3 4\n")
+    assert amap.lines.shape == (0, 4) and amap.points.tolist() == [[1, 2]]
+    assert amap.sensor_points["S1"].tolist() == [[3, 4]]
+
+
+def test_coordinates_exactly_at_the_bound_are_kept() -> None:
+    amap = parse_map("2D-Map\nCairn: Goal 10000000 -10000000 0 \"\" ICON \"edge\"\nDATA\n"
+                     "10000000 -10000000\n")  # fmt: skip
+    assert amap.points.tolist() == [[1e7, -1e7]] and len(amap.cairns) == 1
+    assert amap.warnings == []
+
+
+def test_a_forbidden_area_without_its_rectangle_has_no_corners() -> None:
+    area = Cairn("ForbiddenArea", 1.0, 2.0, 30.0)
+    assert area.area_corners() == []
+    assert ArnlMap(cairns=[area]).bounds() == (1.0, 2.0, 1.0, 2.0)
+
+
+def test_a_file_that_grew_past_the_bound_after_its_size_was_checked_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import os
+
+    import cyborg.base.arnl_map as arnl_map
+    from cyborg.base.arnl_map import _too_big
+
+    body = "2D-Map\nDATA\n1 2\n"
+    monkeypatch.setattr(arnl_map, "MAX_MAP_BYTES", len(body))
+    path = tmp_path / "m.map"
+    path.write_text(body + "3 4\n", encoding="utf-8")
+    real_stat = Path.stat
+
+    def stat_before_growth(self: Path, **kw: Any) -> os.stat_result:
+        info = real_stat(self, **kw)
+        if self == path:  # what stat saw, a moment before the file grew
+            return os.stat_result((*info[:6], len(body), *info[7:]))
+        return info
+
+    monkeypatch.setattr(Path, "stat", stat_before_growth)
+    with pytest.raises(MapError) as caught:
+        read_map(path)
+    assert str(caught.value) == f"{path}: {_too_big(len(body) + 1)}"
+    assert _too_big(1_500_000) == "file is 2 MB, more than the 0 MB a map may have"

@@ -300,13 +300,10 @@ def parse_map(text: str, filename: str = "<map>") -> ArnlMap:
         index += 1
     # data sections
     rows_read = {"DATA": 0, "LINES": 0}  # rows of the main sections, skipped ones included
-    while index < len(lines):
+    while index < len(lines):  # at a section's name: the header ended at one, rows end at one
         raw = lines[index].strip()
-        if not raw:
-            index += 1
-            continue
         section = _SECTION_RE.match(raw)
-        assert section is not None  # a section's rows end where `_is_section` sees the next
+        assert section is not None
         sensor, kind = section.group(1), section.group(2)
         start = index + 1
         end = start
