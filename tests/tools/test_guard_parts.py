@@ -349,3 +349,60 @@ def test_send_text_can_ask_to_close_the_connection() -> None:
         ]},
         {"type": "http.response.body", "body": body},
     ]  # fmt: skip
+
+
+def test_a_refusal_is_logged_with_the_request_it_refused(caplog: pytest.LogCaptureFixture) -> None:
+    with caplog.at_level(logging.WARNING, logger="cyborg.tools.dashboard"):
+        Run()(scope(host=None))
+        Run()(scope("websocket", host="evil.example"))
+    assert caplog.messages == [
+        "dashboard refused a request without a Host header: POST /api/state",
+        "dashboard refused a request for a foreign Host 'evil.example': websocket /api/state",
+    ]
+
+
+def test_a_foreign_host_without_a_token_is_a_403_not_a_401() -> None:
+    run = Run(token="sesame")(scope(host="evil.example"))
+    assert run.sent[0]["status"] == 403 and run.sent[1]["body"] == REFUSED
+    assert run.reason == "a request for a foreign Host 'evil.example'"
+
+
+def test_a_scope_without_headers_or_local_address_is_refused_not_a_crash() -> None:
+    bare = {"type": "http", "method": "GET", "path": "/"}
+    assert Run()(bare).reason == "a request without a Host header"
+    assert Run()(scope(server=None)).reason == f"a request for a foreign Host 'localhost:{PORT}'"
+    allowed = Run(allowed=["robot.lan:9000"])
+    assert allowed(scope(host="robot.lan:9000", origin="http://robot.lan:9000", server=None)).passed
+
+
+def test_json_depth_counts_down_at_each_close() -> None:
+    with pytest.raises(JsonRefused) as caught:  # two top-level values: not JSON, not too deep
+        loads_limited("[]" + "[" * MAX_JSON_DEPTH + "]" * MAX_JSON_DEPTH)
+    assert str(caught.value) == "a message must be JSON"
+    with pytest.raises(JsonRefused) as caught:  # one level deeper after a closed sibling
+        loads_limited("[[]," + "[" * MAX_JSON_DEPTH + "]" * (MAX_JSON_DEPTH + 1))
+    assert str(caught.value) == f"JSON nested deeper than {MAX_JSON_DEPTH} levels"
+
+
+def test_an_allowed_origin_s_trailing_slash_goes_and_nothing_else() -> None:
+    assert parse_allowed(["http://ROBOX/"]) == [("robox", None)]
+
+
+def test_by_default_refusals_are_logged_once_every_ten_seconds(
+    caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import cyborg.tools.dashboard.guard as guard
+
+    clock = [50.0]
+    monkeypatch.setattr(guard.time, "monotonic", lambda: clock[0])
+    refusals = RefusalLog()
+    with caplog.at_level(logging.WARNING, logger="cyborg.tools.dashboard"):
+        refusals.refuse("one")
+        clock[0] += 9.99
+        refusals.refuse("two")
+        clock[0] += 0.01
+        refusals.refuse("three")
+    assert caplog.messages == [
+        "dashboard refused one",
+        "dashboard refused three (1 more refused since the last report)",
+    ]
