@@ -371,3 +371,9 @@ def test_a_file_that_grew_past_the_bound_after_its_size_was_checked_is_refused(
         read_map(path)
     assert str(caught.value) == f"{path}: {_too_big(len(body) + 1)}"
     assert _too_big(1_500_000) == "file is 2 MB, more than the 0 MB a map may have"
+
+
+def test_backslashes_and_quotes_in_names_survive_a_write_and_a_read() -> None:
+    cairn = Cairn("Goal", 0, 0, 0, internal_name='a\\b "c"', label="C:\\maps\\", description="\\")
+    again = parse_map(format_map(ArnlMap(cairns=[cairn])))
+    assert again.cairns == [cairn]
