@@ -52,6 +52,9 @@ class LeafRunner:
         self.stopping = False
         self.entered_at = node.now()
         self._deadline: asyncio.TimerHandle | None = None
+        self._reported = False
+        """An outcome was posted: the goal's later end (e.g. the cancel after max_duration)
+        is not a second one."""
 
     def start(self, goal: StateMachineGoal) -> None:
         if self.client is None:
@@ -104,6 +107,9 @@ class LeafRunner:
         self._finish("aborted", f"exceeded max_duration {self.spec.limits.max_duration:g} s")
 
     def _finish(self, event: str, note: str) -> None:
+        if self._reported:
+            return
+        self._reported = True
         if self._deadline is not None:
             self._deadline.cancel()
             self._deadline = None
