@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+from typing import Any
 
 import pytest
 
@@ -172,3 +173,24 @@ def test_state_machine_clients_are_named_absolutely(system: EmbeddedSystem) -> N
     node = system.node("cyborg_controller")
     assert state_machine_client(node, "cyborg_idle/idle").name == "/cyborg_idle/idle"
     assert state_machine_client(node, "/cyborg_idle/idle").name == "/cyborg_idle/idle"
+
+
+def test_an_abort_without_a_reason_is_noted_without_a_dangling_colon(
+    system: EmbeddedSystem,
+) -> None:
+    from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineResult
+
+    async def execute(goal: Any) -> None:
+        goal.abort(StateMachineResult("aborted", ""), "")
+
+    system.node("cyborg_test").action_server(ACTION, StateMachineAction, execute)
+    leaf = Leaf(system, None).start()
+    system.run_for(0.5)
+    assert [o.note for o in leaf.outcomes] == ["goal aborted"]
+
+
+def test_a_stop_after_an_outcome_within_the_max_duration_is_quiet(system: EmbeddedSystem) -> None:
+    leaf = Leaf(system, Script("succeed", after=0.2), max_duration=5.0).start()
+    system.run_for(0.5)
+    assert leaf.stop() == (0.0, True)
+    assert [o.event for o in leaf.outcomes] == ["succeeded"]
