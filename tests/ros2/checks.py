@@ -105,6 +105,49 @@ def services() -> None:
     process.shutdown()
 
 
+def busy() -> None:
+    """Two slow service calls at once, and the peer echoes topics meanwhile: a handler
+    waiting on the loop holds no executor (rclpy's executor is single-threaded here)."""
+    import asyncio
+
+    from cyborg.msgs.cyborg_controller import EmotionalStateService, EmotionalStateServiceRequest
+    from cyborg.msgs.std_msgs import String
+
+    process = _process()
+    node = process.node
+    echoes: list[float] = []
+    node.subscribe("/peer/out", String, lambda m, i: echoes.append(time.monotonic()))
+    pub = node.publisher("/peer/in", String)
+    _wait_peer(process)
+    process.run_until(lambda: pub.subscriber_count() > 0, 20, poll=0.05)
+    process.run(node.call("/peer/slow", EmotionalStateService,
+                          EmotionalStateServiceRequest("0"), timeout=20))  # fmt: skip
+    round_trips: list[float] = []
+
+    async def echo_meanwhile(calls: asyncio.Future[Any]) -> None:
+        while not calls.done():
+            sent, heard = time.monotonic(), len(echoes)
+            pub.publish(String("ping"))
+            while len(echoes) == heard and time.monotonic() - sent < 3.0:
+                await asyncio.sleep(0.005)
+            round_trips.append(time.monotonic() - sent)
+            await asyncio.sleep(0.05)
+
+    async def both() -> tuple[list[str], float]:
+        start = time.monotonic()
+        calls = asyncio.gather(*(node.call("/peer/slow", EmotionalStateService,
+                                           EmotionalStateServiceRequest("1.5"), timeout=10)
+                                 for _ in range(2)))  # fmt: skip
+        await echo_meanwhile(calls)
+        return [a.emotional_state for a in await calls], time.monotonic() - start
+
+    answers, took = process.run(both())
+    say("ANSWERS", " ".join(answers))
+    say("CONCURRENT", took < 2.7)  # one after the other would be 3 s
+    say("ECHOES", len(round_trips) >= 5 and max(round_trips) < 1.0)
+    process.shutdown()
+
+
 def actions() -> None:
     from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineGoal
 
@@ -266,6 +309,7 @@ if __name__ == "__main__":
         "topics": topics,
         "callback_fails": callback_fails,
         "services": services,
+        "busy": busy,
         "actions": actions,
         "sim_time": sim_time,
         "parameters": parameters,

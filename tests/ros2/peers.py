@@ -3,7 +3,8 @@
 - `echo [--sim-time]`: our adapter as `/cyborg_peer`; republishes `/peer/in` on `/peer/out`
   as "<sender>|<data>", serves `/peer/srv` and `/peer/now` (node.now()), the action
   `/peer/act` (succeeds after the goal's `event` seconds, with one feedback a second;
-  honours cancel) and sets the parameter `/state_resources`.
+  honours cancel), `/peer/slow` (answers after the request's `nothing` seconds, awaited on
+  the loop) and sets the parameter `/state_resources`.
 - `talker NAME TOPIC TEXT`: our adapter as node NAME; publishes TEXT on TOPIC twice a second.
 """
 
@@ -16,6 +17,9 @@ import sys
 def echo(*flags: str) -> None:
     from cyborg.middleware.ros2.node import Ros2Process
     from cyborg.msgs.cyborg_controller import (
+        EmotionalStateService,
+        EmotionalStateServiceRequest,
+        EmotionalStateServiceResponse,
         StateMachineAction,
         StateMachineFeedback,
         StateMachineResult,
@@ -35,6 +39,11 @@ def echo(*flags: str) -> None:
             left -= 1.0
         return StateMachineResult("succeeded", f"after {seconds}")
 
+    async def slow(request: EmotionalStateServiceRequest) -> EmotionalStateServiceResponse:
+        await asyncio.sleep(float(request.nothing))
+        return EmotionalStateServiceResponse("slept", 0.0, 0.0, 0.0)
+
+    node.serve("/peer/slow", EmotionalStateService, slow)
     node.action_server("/peer/act", StateMachineAction, execute)
     node.set_param("/state_resources", {"speech": ["cyborg_peer"]})
     print("READY", flush=True)

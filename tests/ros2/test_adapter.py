@@ -52,6 +52,11 @@ def test_services_answer_and_a_missing_one_is_unavailable(netns: Namespace) -> N
     assert seen["MISSING"].startswith("unavailable")
 
 
+def test_a_waiting_service_handler_holds_up_neither_calls_nor_topics(netns: Namespace) -> None:
+    seen = _observed(netns, "busy")
+    assert seen == {"ANSWERS": "slept slept", "CONCURRENT": "True", "ECHOES": "True"}
+
+
 def test_actions_succeed_are_preempted_and_canceled(netns: Namespace) -> None:
     seen = _observed(netns, "actions")
     assert seen["SERVER"] == "True"

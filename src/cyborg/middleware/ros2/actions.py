@@ -17,8 +17,8 @@ decisions are mapped onto ROS 2's goal states:
 ROS 2 has no PREEMPTED: a goal preempted by a newer one (not by a cancel
 request) is moved to CANCELING by the server itself, with the goal handle's
 `_update_state(CANCEL_GOAL)` (rclpy has no public call for a server-initiated
-cancel), then CANCELED. The execute callback blocks its executor thread until
-the core's outcome is known (rclpy busy-polls a coroutine callback).
+cancel), then CANCELED. The execute callback is a coroutine awaiting the core's
+outcome (an rclpy future the loop completes), so it holds no executor thread.
 
 The client is rclpy's `ActionClient`, with its status updates forwarded to the
 `ClientGoal` (so ACTIVE is seen as soon as the server executes), results and
@@ -29,7 +29,6 @@ accepted before this stamp" request (an empty goal id with a stamp).
 
 from __future__ import annotations
 
-import concurrent.futures
 import threading
 import time
 import uuid
@@ -56,12 +55,11 @@ _UNKNOWN, _ACCEPTED, _EXECUTING, _CANCELING, _SUCCEEDED, _CANCELED, _ABORTED = r
 class _Goal:
     """A goal as both sides of the server see it."""
 
-    def __init__(self, handle: Any) -> None:
+    def __init__(self, handle: Any, outcome: Any) -> None:
         self.handle = handle
         self.executed = False
-        self.outcome: concurrent.futures.Future[tuple[GoalStatus, Any]] = (
-            concurrent.futures.Future()
-        )
+        self.outcome = outcome
+        """rclpy future of (GoalStatus, ROS 2 result): the execute coroutine awaits it."""
 
 
 class Ros2ActionServer(ActionServer):
@@ -93,6 +91,7 @@ class Ros2ActionServer(ActionServer):
             node.log,
             cancel_by_task=cancel_by_task,
         )
+        node.process.action_servers.append(self)
         self._server = RclActionServer(
             node.rcl,
             self._cls,
@@ -124,7 +123,7 @@ class Ros2ActionServer(ActionServer):
     def _on_accepted(self, handle: Any) -> None:
         goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
         goal = from_ros2(handle.request, self.action_type.Goal)
-        entry = _Goal(handle)
+        entry = _Goal(handle, self._node.process.rcl_future())
         # rclpy answers the goal request before it calls this, so the client's cancel can
         # be taken on another executor thread first: the lock orders the two on the loop
         with self._lock:
@@ -145,22 +144,15 @@ class Ros2ActionServer(ActionServer):
                 self._early_cancels.add(goal_id)
         return CancelResponse.ACCEPT
 
-    def _execute(self, handle: Any) -> Any:
-        """rclpy's execute callback: wait for the core's outcome, then end the goal so."""
+    async def _execute(self, handle: Any) -> Any:
+        """rclpy's execute callback: await the core's outcome, then end the goal so."""
         goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
         with self._lock:
             entry = self._goals.get(goal_id)
         if entry is None:
             handle.abort()
             return self._cls.Result()
-        while True:
-            try:
-                status, result = entry.outcome.result(timeout=1.0)
-                break
-            except concurrent.futures.TimeoutError:
-                if self._closed and not self._node.loop.is_running():
-                    status, result = GoalStatus.ABORTED, self._cls.Result()
-                    break
+        status, result = await entry.outcome
         with self._lock:
             self._goals.pop(goal_id, None)
         try:
@@ -208,8 +200,7 @@ class Ros2ActionServer(ActionServer):
         except MessageError as exc:
             self._node.log.warning("%s: result not converted: %s", self.name, exc)
             payload = self._cls.Result()
-        if not entry.outcome.done():
-            entry.outcome.set_result((goal.status, payload))
+        self._node.process.settle(entry.outcome, (goal.status, payload))
         if not entry.executed:  # recalled (or refused) before it ran: rclpy still needs
             entry.executed = True  # the execute callback to give the client its result
             try:
@@ -225,6 +216,14 @@ class Ros2ActionServer(ActionServer):
         self.core.close()
         # the core aborts the active goal when its task ends; the rclpy server stays
         # until the process ends so that the client hears the outcome
+
+    def abandon(self) -> None:
+        """The loop has stopped: goals it never finished end ABORTED (their execute
+        coroutines would otherwise wait for an outcome nobody sends)."""
+        with self._lock:
+            entries = list(self._goals.values())
+        for entry in entries:
+            self._node.process.settle(entry.outcome, (GoalStatus.ABORTED, self._cls.Result()))
 
 
 class _Client:

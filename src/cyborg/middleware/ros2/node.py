@@ -1,16 +1,17 @@
 """The node API on ROS 2: one process, one rclpy node, one asyncio loop.
 
 `Ros2Process` creates the rclpy context and node once per process and spins a
-`MultiThreadedExecutor` on background threads. Everything rclpy delivers
+`SingleThreadedExecutor` on one background thread. Everything rclpy delivers
 (messages, service requests, action traffic, `/clock`) is handed to the loop
 with `call_soon_threadsafe`, so module code runs exactly as on the embedded
-middleware and on ROS 1. Subscriptions share one mutually exclusive callback
-group (messages stay in order); services and actions are reentrant (a handler
-waiting for the loop holds one executor thread, not the executor).
+middleware and on ROS 1.
 
-rclpy awaits a coroutine callback by re-running it on every executor
-iteration (a busy loop), so no callback here is a coroutine: a callback that
-must wait for the loop blocks its own thread on a `concurrent.futures.Future`.
+No executor callback blocks: one that needs the loop's answer (a service
+request, an action goal's outcome) is a coroutine awaiting an rclpy future that
+the loop completes (`settle`), which also wakes the executor. rclpy's
+`MultiThreadedExecutor` was measured on this path (docs/ros2.md): it spins its
+wait set on every worker hand-off and took a published message 30 ms at the
+median and over 600 ms at p99 to deliver, against 0.14 / 0.4 ms single-threaded.
 
 Parameters: ROS 2 has no global parameter server. `set_param` sets the value
 in this process, publishes it on the transient-local topic
@@ -46,7 +47,6 @@ from cyborg.node.api import _MISSING
 
 T = TypeVar("T")
 
-EXECUTOR_THREADS = 8
 PARAMETER_FETCH_TIMEOUT = 0.2
 """Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
 PARAMETER_SETTLE_TIMEOUT = 1.0
@@ -106,14 +106,17 @@ class Ros2Node(ThreadedNode):
         )
 
     # -- threads ------------------------------------------------------------
-    def wait_on_loop(self, coro: Coroutine[Any, Any, T], timeout: float) -> T:
-        """From an executor thread: run `coro` on the loop and block for its result."""
-        future = asyncio.run_coroutine_threadsafe(coro, self.loop)
-        try:
-            return future.result(timeout)
-        except concurrent.futures.TimeoutError:
-            future.cancel()
-            raise
+    async def await_loop(self, coro: Coroutine[Any, Any, T]) -> T:
+        """From an executor callback (a coroutine): run `coro` on the loop and await its
+        result without holding the executor's thread."""
+        done = self.process.rcl_future()
+
+        def settle(loop_future: concurrent.futures.Future[T]) -> None:
+            self.process.settle(done, loop_future)
+
+        asyncio.run_coroutine_threadsafe(coro, self.loop).add_done_callback(settle)
+        result: T = await done  # rclpy's future raises the coroutine's error here
+        return result
 
     async def bridge(self, rcl_future: Any) -> Any:
         """Await an rclpy future on the loop."""
@@ -334,7 +337,7 @@ class Ros2Process(LoopProcess):
         import rclpy
         from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
         from rclpy.context import Context
-        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.executors import SingleThreadedExecutor
         from rclpy.parameter import Parameter
 
         self.context = Context()
@@ -353,6 +356,7 @@ class Ros2Process(LoopProcess):
             self.context.try_shutdown()
             raise Ros2Unavailable(f"cannot create the ROS 2 node {node_name!r}: {exc}") from exc
         self.node_name = self.rcl.get_fully_qualified_name()
+        self.action_servers: list[Ros2ActionServer] = []
         self.in_order = MutuallyExclusiveCallbackGroup()
         self.reentrant = ReentrantCallbackGroup()
         self.loop: asyncio.AbstractEventLoop
@@ -362,7 +366,7 @@ class Ros2Process(LoopProcess):
             self._follow_clock(loop)
         else:
             self.loop = asyncio.new_event_loop()
-        self.executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS, context=self.context)
+        self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.rcl)
         self._spinner = threading.Thread(target=self._spin, name="rclpy executor", daemon=True)
         self._spinner.start()
@@ -394,6 +398,31 @@ class Ros2Process(LoopProcess):
     def _spin(self) -> None:
         spin_until_shutdown(self.executor, self.context)
 
+    # -- handing results to executor coroutines -------------------------------------
+    def rcl_future(self) -> Any:
+        """An rclpy future an executor coroutine awaits and another thread completes."""
+        from rclpy.task import Future
+
+        return Future(executor=self.executor)
+
+    def settle(self, future: Any, outcome: concurrent.futures.Future[Any] | Any) -> None:
+        """Complete `future` (from any thread) with a value, or with a finished
+        `concurrent.futures.Future`'s result or error, and wake the executor: rclpy
+        resumes a waiting coroutine only when its executor wakes."""
+        if future.done():
+            return
+        if isinstance(outcome, concurrent.futures.Future):
+            if outcome.cancelled():
+                future.set_exception(concurrent.futures.CancelledError())
+            elif outcome.exception() is not None:
+                future.set_exception(outcome.exception())
+            else:
+                future.set_result(outcome.result())
+        else:
+            future.set_result(outcome)
+        with contextlib.suppress(Exception):  # shutting down: nothing waits any more
+            self.executor.wake()
+
     def _stop_rclpy(self) -> None:
         with contextlib.suppress(Exception):
             self.executor.shutdown(timeout_sec=2.0)
@@ -415,6 +444,8 @@ class Ros2Process(LoopProcess):
         self.node.shutdown()
         # wall-bounded: under a stopped /clock the loop's own timeouts never end
         self._cancel_tasks(_settle, RuntimeError)
+        for server in self.action_servers:
+            server.abandon()
         time.sleep(0.05)  # final results and statuses leave (executor threads) before the node
         self._stop_rclpy()
         self._close_loop()

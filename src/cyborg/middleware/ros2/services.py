@@ -1,8 +1,8 @@
 """Services over rclpy, with handlers run on the node's asyncio loop.
 
 A request arrives on the executor's thread; the handler runs on the loop and
-the rclpy callback (reentrant) blocks its executor thread until the answer
-comes, so the other executor threads keep serving meanwhile. A call is sent
+the rclpy callback, a coroutine in a reentrant group, awaits the answer without
+holding the executor, which keeps serving meanwhile. A call is sent
 from the loop and its rclpy future is bridged back to the loop, bounded by the
 caller's timeout.
 """
@@ -40,10 +40,12 @@ class Ros2ServiceServer(LoopServiceServer):
             service_class(srv_type), name, self._on_request, callback_group=node.process.reentrant
         )
 
-    def _on_request(self, ros_request: Any, ros_response: Any) -> Any:  # an executor thread
+    async def _on_request(self, ros_request: Any, ros_response: Any) -> Any:  # the executor
         try:
             request = from_ros2(ros_request, self.srv_type.Request)
-            response = self._node.wait_on_loop(self._answer(request), HANDLER_TIMEOUT)
+            response = await self._node.await_loop(
+                asyncio.wait_for(self._answer(request), HANDLER_TIMEOUT)
+            )
             return to_ros2(response)
         except Exception as exc:
             # ROS 2 services have no error reply: the caller gets the empty response

@@ -10,6 +10,7 @@ ROS 1.
 
 from __future__ import annotations
 
+import collections
 import threading
 import time
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -41,25 +42,31 @@ class SenderNames:
         self._names: dict[bytes, str] = {}
         self._lock = threading.Lock()
 
+    def known(self, topic: str, gid: bytes) -> str | None:
+        """The node of writer `gid` if the graph knows it now ("" for no gid), else None."""
+        if not gid:
+            return ""
+        with self._lock:
+            name = self._names.get(gid)
+        if name is not None:
+            return name
+        found: dict[bytes, str] = {}
+        for info in self._node.get_publishers_info_by_topic(topic):
+            if info.node_name == UNKNOWN_NODE:
+                continue  # not cached: the graph names it later
+            namespace = info.node_namespace.rstrip("/")
+            found[bytes(info.endpoint_gid)] = f"{namespace}/{info.node_name}"
+        with self._lock:
+            self._names.update(found)
+            return self._names.get(gid)
+
     def name_of(self, topic: str, gid: bytes) -> str:
         """The node of writer `gid`; "" if the graph does not learn it within
         SENDER_LOOKUP_TIMEOUT (a message can arrive before its writer's node is in the
-        graph: rmw's node information lags DDS matching at start-up)."""
-        with self._lock:
-            name = self._names.get(gid)
-        if name is not None or not gid:
-            return name or ""
+        graph: rmw's node information lags DDS matching at start-up). Blocks meanwhile."""
         deadline = time.monotonic() + SENDER_LOOKUP_TIMEOUT
         while True:
-            found: dict[bytes, str] = {}
-            for info in self._node.get_publishers_info_by_topic(topic):
-                if info.node_name == UNKNOWN_NODE:
-                    continue  # not cached: the graph names it later
-                namespace = info.node_namespace.rstrip("/")
-                found[bytes(info.endpoint_gid)] = f"{namespace}/{info.node_name}"
-            with self._lock:
-                self._names.update(found)
-                name = self._names.get(gid)
+            name = self.known(topic, gid)
             if name is not None or time.monotonic() > deadline:
                 return name or ""
             time.sleep(0.005)
@@ -136,6 +143,11 @@ class Ros2Subscription(Subscription):
         self._queue: LoopQueue[tuple[Message, MessageInfo]] = LoopQueue(
             topic, queue_size, node.log, node.call_threadsafe, self._deliver
         )
+        self._unnamed: collections.deque[tuple[Message, bytes, tuple[float, float | None]]] = (
+            collections.deque()
+        )
+        """Messages whose writer the graph did not know yet, oldest first (the resolver's)."""
+        self._unnamed_lock = threading.Lock()
         qos = topic_qos(topic, depth=self._queue.size, publisher=False)
         self._sub = node.rcl.create_subscription(
             ros2_class(msg_type._type),
@@ -157,9 +169,29 @@ class Ros2Subscription(Subscription):
         except (MessageError, TypeError, ValueError) as exc:
             self._node.log.warning("%s: dropped a malformed message: %s", self.topic, exc)
             return
-        sender = self._node.senders.name_of(self.topic, gid_of(ros_info))
-        info = MessageInfo(sender, self.topic, self._node.clock.now(), sent_time_of(ros_info))
-        self._queue.put((msg, info))
+        gid = gid_of(ros_info)
+        arrival = (self._node.clock.now(), sent_time_of(ros_info))
+        with self._unnamed_lock:
+            sender = None if self._unnamed else self._node.senders.known(self.topic, gid)
+            if sender is not None:
+                self._queue.put((msg, MessageInfo(sender, self.topic, *arrival)))
+                return
+            # the executor must not wait for the graph: a resolver thread names the
+            # writer and delivers this and every later message in order meanwhile
+            self._unnamed.append((msg, gid, arrival))
+            if len(self._unnamed) == 1:
+                threading.Thread(target=self._resolve, name="sender names", daemon=True).start()
+
+    def _resolve(self) -> None:  # the resolver thread, while messages wait for names
+        while True:
+            with self._unnamed_lock:
+                if not self._unnamed:
+                    return
+                msg, gid, arrival = self._unnamed[0]
+            sender = self._node.senders.name_of(self.topic, gid)
+            with self._unnamed_lock:
+                self._unnamed.popleft()
+                self._queue.put((msg, MessageInfo(sender, self.topic, *arrival)))
 
     def _deliver(self, item: tuple[Message, MessageInfo]) -> None:  # the loop
         self._node.run_callback(self._callback, *item)
