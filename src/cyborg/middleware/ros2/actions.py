@@ -107,7 +107,7 @@ class Ros2ActionServer(ActionServer):
     def active_goal(self) -> ServerGoal[Any, Any, Any] | None:
         return self.core.active
 
-    # -- executor threads ---------------------------------------------------------
+    # -- the executor's thread ----------------------------------------------------
     def _on_goal_request(self, ros_goal: Any) -> Any:
         from rclpy.action import GoalResponse
 
@@ -125,7 +125,7 @@ class Ros2ActionServer(ActionServer):
         goal = from_ros2(handle.request, self.action_type.Goal)
         entry = _Goal(handle, self._node.process.rcl_future())
         # rclpy answers the goal request before it calls this, so the client's cancel can
-        # be taken on another executor thread first: the lock orders the two on the loop
+        # be taken first (another executor task): the lock orders the two on the loop
         with self._lock:
             self._goals[goal_id] = entry
             self._node.call_threadsafe(self.core.receive_goal, goal_id, goal, "", entry)

@@ -134,7 +134,7 @@ class Ros2Node(ThreadedNode):
             else:
                 future.set_result(done.result())
 
-        def on_done(done: Any) -> None:  # an executor thread
+        def on_done(done: Any) -> None:  # the executor's thread
             with contextlib.suppress(RuntimeError):
                 self.loop.call_soon_threadsafe(settle, done)
 
@@ -203,7 +203,7 @@ class Ros2Node(ThreadedNode):
         The topic alone would let a message the setter published after the value (the
         controller's state_change after the state resources) overtake it: the gatekeepers
         re-read on state_change, so they ask the setter, as ROS 1 nodes ask the parameter
-        server. Blocks the loop for one service round trip (the executor threads answer)."""
+        server. Blocks the loop for one service round trip (the executor's thread answers)."""
         from rcl_interfaces.msg import ParameterType
         from rcl_interfaces.srv import GetParameters
 
@@ -278,7 +278,7 @@ class Ros2Node(ThreadedNode):
         except Exception as exc:  # a name ROS 2 does not allow: the topic still carries it
             self.log.debug("parameter %s not declared: %r", local, exc)
 
-    def _on_param(self, msg: Any) -> None:  # an executor thread
+    def _on_param(self, msg: Any) -> None:  # the executor's thread
         try:
             data = json.loads(msg.data)
             name = str(data["name"])
@@ -314,7 +314,7 @@ def _string_class() -> Any:
 
 
 class Ros2Process(LoopProcess):
-    """rclpy's node for this process, its executor threads and the asyncio loop.
+    """rclpy's node for this process, its executor's thread and the asyncio loop.
 
     `sim_time=True` follows `/clock` (and sets the node's `use_sim_time`); False or
     None is wall time (ROS 2 has no global `use_sim_time`: the launcher passes it).
@@ -446,7 +446,7 @@ class Ros2Process(LoopProcess):
         self._cancel_tasks(_settle, RuntimeError)
         for server in self.action_servers:
             server.abandon()
-        time.sleep(0.05)  # final results and statuses leave (executor threads) before the node
+        time.sleep(0.05)  # final results and statuses leave (the executor) before the node
         self._stop_rclpy()
         self._close_loop()
 
