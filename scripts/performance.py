@@ -42,6 +42,8 @@ TARGETS: list[tuple[str, str, float, str]] = [
     ("system.soak_rss_growth_percent", "<", 2.0, "issue 19"),
     ("ros.module_process_rss_mb", "<", 40.0, "issue 19"),
     ("ros.event_to_active_p50_vs_stock", "<=", 0.8, "issue 19"),
+    ("ros2.event_to_active_p99_ms", "<", 5.0, "issue 13"),
+    ("ros2.event_to_active_p99_vs_stock", "<=", 0.7, "issue 13"),
 ]
 RATIOS = [
     # derived name, figure, baseline measured in the same run
