@@ -10,6 +10,7 @@ import pytest
 from cyborg.controller import topics
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import Transition
+from tests.controller.scripted import Script
 from tests.controller.test_controller import Rig
 from tests.controller.test_controller_limits import controller_with
 
@@ -79,3 +80,42 @@ def test_an_event_that_finds_the_queue_full_is_logged_and_reported(
         ("talk", "/second", (), "the controller's event queue is full")
     ]
     assert controller.stats.max_queue == 1
+
+
+def test_an_event_the_state_has_no_transition_for_is_counted_by_name_and_reported(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level(logging.INFO)
+    reports = _reports(system)
+    rig = Rig(system)
+    rig.run(0.5)
+    rig.send("joke", "joke", "no_such_event")  # joke is conversation's, not idle's
+    rig.run(0.5)
+    assert rig.state == ("idle",)
+    assert rig.controller.stats.dropped_invalid == 3
+    assert rig.controller.stats.dropped_by_reason == {"invalid:joke": 2, "invalid:no_such_event": 1}
+    assert [(r.event, r.sender, r.note) for r in reports] == [
+        ("joke", "/user", "joke is not valid in idle"),
+        ("joke", "/user", "joke is not valid in idle"),
+        ("no_such_event", "/user",
+         "no_such_event is not valid in idle: no state of the behaviour has it"),
+    ]  # fmt: skip
+    infos = [r.getMessage() for r in caplog.records if r.levelno == logging.INFO]
+    assert "dropped event 'joke' from /user: not valid in idle" in infos
+    assert "dropped event 'no_such_event' from /user: not valid in idle" in infos
+
+
+def test_a_module_outcome_with_no_transition_is_counted_but_not_reported(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level(logging.INFO)
+    reports = _reports(system)
+    rig = Rig(system, conversation=Script("succeed", after=1.0))  # conversation has no
+    rig.run(0.5)  # "succeeded" transition: the module is done, the state stays
+    rig.send("talk")
+    rig.run(2.0)
+    assert rig.state == ("conversation",)
+    assert rig.controller.stats.dropped_by_reason == {"invalid:succeeded": 1}
+    assert reports == []  # nobody sent it: there is no one to tell
+    infos = [r.getMessage() for r in caplog.records if r.levelno == logging.INFO]
+    assert "dropped event 'succeeded' from /cyborg_controller: not valid in conversation" in infos
