@@ -1,0 +1,80 @@
+"""What the controller records and tells about each transition: the `Transition` message,
+its history, its log line, the state resources topic and the in-process listeners."""
+
+from __future__ import annotations
+
+import json
+import logging
+from typing import Any
+
+import pytest
+
+from cyborg.controller import topics
+from cyborg.middleware.embedded import EmbeddedSystem
+from cyborg.msgs.cyborg_controller import Transition
+from cyborg.msgs.std_msgs import String
+from tests.controller.scripted import Script
+from tests.controller.test_controller import Rig
+
+
+def test_a_transition_is_recorded_published_and_logged_as_it_happened(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level(logging.INFO)
+    resources: list[Any] = []
+    system.node("listener").subscribe(
+        topics.STATE_RESOURCES_TOPIC, String, lambda m, i: resources.append(json.loads(m.data))
+    )
+    rig = Rig(system)
+    rig.run(0.5)
+    start = rig.transitions[0]
+    assert (start.event, start.sender, start.from_states, start.to_states) == (
+        "", "/cyborg_controller", (), ("idle",)
+    )  # fmt: skip
+    assert (start.queued_for, start.note) == (0.0, "")
+    sent_at = rig.user.now()
+    rig.send("music_play")
+    rig.run(0.5)
+    moved = rig.transitions[-1]
+    assert (moved.event, moved.sender, moved.from_states, moved.to_states, moved.note) == (
+        "music_play", "/user", ("idle",), ("music",), ""
+    )  # fmt: skip
+    assert moved.stamp == pytest.approx(sent_at, abs=0.05)
+    assert 0.0 <= moved.queued_for < 0.05  # nothing was queued before it
+    assert list(rig.controller.history) == rig.transitions
+    assert rig.controller.stats.transitions == 1  # the start is not a transition
+    assert resources[-1] == {"speaker": "cyborg_music"}  # as the parameter: one name, a string
+    infos = [r.getMessage() for r in caplog.records if r.levelno == logging.INFO]
+    assert "(start) ----> idle (from /cyborg_controller)" in infos
+    assert "idle --music_play--> music (from /user)" in infos
+
+
+def test_an_outcome_transition_carries_the_modules_note(system: EmbeddedSystem) -> None:
+    rig = Rig(system, music=Script("abort", after=1.0))
+    rig.run(0.2)
+    rig.send("music_play")
+    rig.run(2.0)
+    back = rig.transitions[-1]
+    assert (back.event, back.sender, back.to_states) == ("aborted", "/cyborg_controller", ("idle",))
+    assert back.note == "goal aborted: scripted abort"
+
+
+def test_listeners_hear_each_transition_and_a_failing_one_is_logged(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    rig = Rig(system)
+    heard: list[Transition] = []
+
+    def fails(_t: Transition) -> None:
+        raise RuntimeError("a broken listener")
+
+    rig.controller.on_transition(fails)
+    rig.controller.on_transition(heard.append)
+    active: list[str] = []
+    rig.controller.on_goal_active(lambda runner: active.append(runner.spec.name))
+    rig.run(0.5)
+    rig.send("music_play")
+    rig.run(0.5)
+    assert heard == rig.transitions  # the later listener still heard both (start, music)
+    assert any(r.getMessage() == "transition listener failed" for r in caplog.records)
+    assert active == ["idle", "music"]  # each state's goal, as it went ACTIVE
