@@ -78,3 +78,60 @@ def test_listeners_hear_each_transition_and_a_failing_one_is_logged(
     assert heard == rig.transitions  # the later listener still heard both (start, music)
     assert any(r.getMessage() == "transition listener failed" for r in caplog.records)
     assert active == ["idle", "music"]  # each state's goal, as it went ACTIVE
+
+
+def test_a_late_subscriber_gets_the_last_state_resources_and_transition_at_once(
+    system: EmbeddedSystem,
+) -> None:
+    from cyborg.msgs.cyborg_controller import SystemState
+
+    rig = Rig(system)
+    rig.run(0.5)
+    rig.send("music_play")
+    rig.run(0.5)
+    late = system.node("late")
+    seen: dict[str, Any] = {}
+    late.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: seen.update(state=m))
+    late.subscribe(topics.STATE_RESOURCES_TOPIC, String, lambda m, i: seen.update(res=m.data))
+    late.subscribe(topics.TRANSITION, Transition, lambda m, i: seen.update(transition=m))
+    system.run_for(0.01)  # latched: nothing new is published meanwhile
+    assert seen["state"] == rig.state_changes[-1]
+    assert json.loads(seen["res"]) == {"speaker": "cyborg_music"}
+    assert seen["transition"] == rig.transitions[-1]
+
+
+def test_the_history_keeps_the_last_thousand_transitions(system: EmbeddedSystem) -> None:
+    rig = Rig(system)
+    rig.run(0.5)
+    rig.send("music_play")
+    rig.run(0.1)
+    for _ in range(11):  # music -talk-> conversation -joke-> music, 100 at a time
+        for _ in range(50):
+            rig.send("talk", "joke")
+        rig.run(0.5)
+    history = rig.controller.history
+    assert rig.controller.stats.transitions == 1101
+    assert len(history) == 1000
+    assert list(history) == rig.transitions[-1000:]
+
+
+def test_an_error_while_processing_an_event_is_logged_and_the_controller_goes_on(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    rig = Rig(system)
+    rig.run(0.5)
+    fire = rig.controller.engine.fire
+
+    def broken(event: str, **kw: Any) -> Any:
+        if event == "music_play":
+            raise RuntimeError("a broken engine")
+        return fire(event, **kw)
+
+    monkeypatch.setattr(rig.controller.engine, "fire", broken)
+    rig.send("music_play", "talk")
+    rig.run(0.5)
+    failed = [r for r in caplog.records if r.levelno == logging.ERROR]
+    assert [r.getMessage() for r in failed] == ["failed to process event 'music_play'"]
+    assert failed[0].exc_info is not None  # with the traceback, for whoever reads the log
+    assert rig.state == ("conversation",)  # the next event was processed
+    assert rig.transitions[0].preempt_duration == 0.0  # the start preempted nothing
