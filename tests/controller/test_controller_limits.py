@@ -76,3 +76,22 @@ def test_the_default_preempt_timeout_is_two_seconds(system: EmbeddedSystem) -> N
     assert rig.state == ("idle",)
     assert rig.controller.stats.abandoned_modules == 1
     assert rig.transitions[-1].preempt_duration == pytest.approx(2.0, abs=0.01)
+
+
+def test_each_module_that_never_confirms_its_cancel_is_counted_abandoned(
+    system: EmbeddedSystem,
+) -> None:
+    stubborn = Script("ignore_cancel", after=0.0)
+    rig = Rig(system, music=stubborn, conversation=stubborn)
+    rig.run(0.5)
+    rig.send("music_play")
+    rig.run(0.5)
+    assert rig.controller.stats.abandoned_modules == 0
+    rig.send("talk")  # music ignores the cancel: after its preempt_timeout it is left
+    rig.run(3.0)
+    assert rig.state == ("conversation",)
+    assert rig.controller.stats.abandoned_modules == 1
+    rig.send("bye")  # and so does the conversation
+    rig.run(5.0)
+    assert rig.state == ("idle",)
+    assert rig.controller.stats.abandoned_modules == 2
