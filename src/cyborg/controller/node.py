@@ -167,12 +167,9 @@ class ControllerNode:
         self._enqueue(_Pending(event, info.sender, self.node.now()))
 
     def _post_outcome(self, outcome: Outcome) -> None:
-        self._enqueue(
-            _Pending(outcome.event, self.node.name, self.node.now(), outcome=outcome),
-            front=False,
-        )
+        self._enqueue(_Pending(outcome.event, self.node.name, self.node.now(), outcome=outcome))
 
-    def _enqueue(self, pending: _Pending, front: bool = False) -> None:
+    def _enqueue(self, pending: _Pending) -> None:
         if len(self._queue) >= self._queue_limit and pending.outcome is None:
             self.stats.dropped_malformed += 1
             self._rl.log(logging.WARNING, "overflow", "event queue full: dropped %r", pending.event)
