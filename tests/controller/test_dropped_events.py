@@ -119,3 +119,23 @@ def test_a_module_outcome_with_no_transition_is_counted_but_not_reported(
     assert reports == []  # nobody sent it: there is no one to tell
     infos = [r.getMessage() for r in caplog.records if r.levelno == logging.INFO]
     assert "dropped event 'succeeded' from /cyborg_controller: not valid in conversation" in infos
+    rig.send("bye")  # leaving the state: its finished module is not cancelled again
+    rig.run(1.0)
+    assert rig.state == ("idle",)
+    assert rig.modules["conversation"].cancelled == 0
+    assert [r for r in caplog.records if r.levelno >= logging.ERROR] == []
+
+
+def test_an_event_posted_in_process_is_a_transition_from_its_sender(
+    system: EmbeddedSystem,
+) -> None:
+    rig = Rig(system)
+    rig.run(0.5)
+    rig.controller.post("music_play", sender="/console")
+    rig.controller.post("talk")  # no sender: the controller's own name
+    rig.run(0.5)
+    assert [(t.event, t.sender) for t in rig.transitions[1:]] == [
+        ("music_play", "/console"),
+        ("talk", "/cyborg_controller"),
+    ]
+    assert all(0.0 <= t.queued_for < 0.05 for t in rig.transitions)
