@@ -25,16 +25,24 @@ def _reports(system: EmbeddedSystem) -> list[Transition]:
     return seen
 
 
-def test_a_malformed_event_is_logged_and_reported_cut_to_sixty_characters(
-    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
-) -> None:
-    caplog.set_level(logging.WARNING)
+def _send_to_idle(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture, level: int, *events: str
+) -> tuple[Rig, list[Transition]]:
+    """A controller in idle after a simulated second; `events` sent, half a second run."""
+    caplog.set_level(level)
     reports = _reports(system)
     rig = Rig(system)
     rig.run(1.0)
-    sent_at = rig.user.now()
-    rig.send("Bad Name!", "y" * 1000)
+    rig.send(*events)
     rig.run(0.5)
+    return rig, reports
+
+
+def test_a_malformed_event_is_logged_and_reported_cut_to_sixty_characters(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    rig, reports = _send_to_idle(system, caplog, logging.WARNING, "Bad Name!", "y" * 1000)
+    sent_at = rig.user.now() - 0.5
     assert _warnings(caplog) == [
         "dropped malformed event 'Bad Name!' (9 chars) from /user",
         f"dropped malformed event {repr('y' * 1000)[:60]} (1000 chars) from /user",
@@ -50,12 +58,7 @@ def test_a_malformed_event_is_logged_and_reported_cut_to_sixty_characters(
 def test_an_outcome_sent_as_an_event_is_logged_and_reported(
     system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
 ) -> None:
-    caplog.set_level(logging.WARNING)
-    reports = _reports(system)
-    rig = Rig(system)
-    rig.run(0.5)
-    rig.send("succeeded")
-    rig.run(0.5)
+    rig, reports = _send_to_idle(system, caplog, logging.WARNING, "succeeded")
     assert _warnings(caplog) == [
         "dropped event 'succeeded' from /user: outcomes are raised by the controller only"
     ]
@@ -85,12 +88,8 @@ def test_an_event_that_finds_the_queue_full_is_logged_and_reported(
 def test_an_event_the_state_has_no_transition_for_is_counted_by_name_and_reported(
     system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
 ) -> None:
-    caplog.set_level(logging.INFO)
-    reports = _reports(system)
-    rig = Rig(system)
-    rig.run(0.5)
-    rig.send("joke", "joke", "no_such_event")  # joke is conversation's, not idle's
-    rig.run(0.5)
+    # joke is conversation's, not idle's
+    rig, reports = _send_to_idle(system, caplog, logging.INFO, "joke", "joke", "no_such_event")
     assert rig.state == ("idle",)
     assert rig.controller.stats.dropped_invalid == 3
     assert rig.controller.stats.dropped_by_reason == {"invalid:joke": 2, "invalid:no_such_event": 1}
