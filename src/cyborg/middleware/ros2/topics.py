@@ -187,11 +187,14 @@ class Ros2Subscription(Subscription):
             with self._unnamed_lock:
                 if not self._unnamed:
                     return
-                msg, gid, arrival = self._unnamed[0]
+                gid = self._unnamed[0][1]
             sender = self._node.senders.name_of(self.topic, gid)
             with self._unnamed_lock:
-                self._unnamed.popleft()
-                self._queue.put((msg, MessageInfo(sender, self.topic, *arrival)))
+                # every waiting message of that writer at the head takes the one answer
+                # (a writer the graph never names costs one wait, not one per message)
+                while self._unnamed and self._unnamed[0][1] == gid:
+                    msg, _, arrival = self._unnamed.popleft()
+                    self._queue.put((msg, MessageInfo(sender, self.topic, *arrival)))
 
     def _deliver(self, item: tuple[Message, MessageInfo]) -> None:  # the loop
         self._node.run_callback(self._callback, *item)
