@@ -135,3 +135,27 @@ def test_an_error_while_processing_an_event_is_logged_and_the_controller_goes_on
     assert failed[0].exc_info is not None  # with the traceback, for whoever reads the log
     assert rig.state == ("conversation",)  # the next event was processed
     assert rig.transitions[0].preempt_duration == 0.0  # the start preempted nothing
+
+
+def test_in_transition_while_the_old_module_is_preempted_and_the_resources_meanwhile(
+    system: EmbeddedSystem,
+) -> None:
+    rig = Rig(system, music=Script("ignore_cancel", after=0.0))  # takes its 1 s timeout
+    controller = rig.controller
+    rig.run(0.5)
+    assert controller.in_transition is False
+    rig.send("music_play")
+    rig.run(0.5)
+    assert controller.in_transition is False
+    assert controller.current_resources() == {"speaker": ["cyborg_music"]}  # always lists
+    rig.send("talk")
+    rig.run(0.3)  # music has not confirmed its cancel yet
+    assert controller.in_transition is True
+    assert controller.active_leaves() == ("music",)  # the old configuration, meanwhile
+    assert controller.current_resources() == {"speaker": ["cyborg_music"]}
+    rig.run(2.0)
+    assert controller.in_transition is False
+    assert rig.state == ("conversation",)
+    assert controller.current_resources() == {
+        "speaker": ["cyborg_conversation", "cyborg_navigation"]
+    }
