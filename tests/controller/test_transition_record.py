@@ -159,3 +159,21 @@ def test_in_transition_while_the_old_module_is_preempted_and_the_resources_meanw
     assert controller.current_resources() == {
         "speaker": ["cyborg_conversation", "cyborg_navigation"]
     }
+
+
+def test_parallel_leaves_are_joined_with_a_plus_in_the_state_change_and_the_log(
+    system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
+) -> None:
+    from cyborg.msgs.cyborg_controller import SystemState
+    from tests.controller.test_controller import HIERARCHY
+
+    caplog.set_level(logging.INFO)
+    rig = Rig(system, HIERARCHY)
+    rig.run(0.1)
+    rig.send("both")
+    rig.run(0.1)
+    assert rig.state_changes[-1] == SystemState("both", "idle", "smile+hum")
+    assert "idle --both--> smile+hum (from /user)" in [r.getMessage() for r in caplog.records]
+    rig.send("stop")
+    rig.run(0.1)
+    assert rig.state_changes[-1] == SystemState("stop", "hum+smile", "idle")  # exit order
