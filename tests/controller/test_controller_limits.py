@@ -95,3 +95,24 @@ def test_each_module_that_never_confirms_its_cancel_is_counted_abandoned(
     rig.run(5.0)
     assert rig.state == ("idle",)
     assert rig.controller.stats.abandoned_modules == 2
+
+
+def test_shutdown_cancels_the_running_goal_and_posts_no_outcome(system: EmbeddedSystem) -> None:
+    rig = Rig(system)
+    rig.run(0.5)
+    rig.send("music_play")
+    rig.run(0.5)
+    task = rig.controller.start()  # the running task (start is idempotent)
+    rig.controller.shutdown()
+    rig.run(1.0)
+    assert rig.modules["music"].cancelled == 1  # the module was told
+    assert task.done()  # the controller's loop ended
+    assert rig.path()[-1] == ("music_play", "music")  # its cancel posted no transition
+    assert rig.controller.queue_length == 0  # nor an outcome waiting for one
+
+
+def test_shutdown_before_start_is_harmless(system: EmbeddedSystem) -> None:
+    controller = controller_with(system, 5)
+    controller.shutdown()
+    system.run_for(0.1)
+    assert controller.queue_length == 0
