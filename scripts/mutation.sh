@@ -26,7 +26,7 @@ TARGETS=(
   "gatekeeper           src/cyborg/controller/gatekeeper.py     tests/controller/test_gatekeeper.py"
   "controller-runner    src/cyborg/controller/runner.py         tests/controller"
   "controller-node      src/cyborg/controller/node.py           tests/controller"
-  "motivator-node       src/cyborg/motivator/node.py            tests/motivator/test_motivator_node.py tests/motivator/test_motivator_late_ack.py"
+  "motivator-node       src/cyborg/motivator/node.py            tests/motivator"
   "planner              src/cyborg/base/planner.py              tests/base/test_planner_parts.py tests/base/test_planner.py"
   "map-reader           src/cyborg/base/arnl_map.py             tests/base/test_map_parts.py tests/base/test_arnl_map.py tests/base/test_map_reader_mistakes.py"
   "dashboard-auth       src/cyborg/tools/dashboard/guard.py     tests/tools/test_guard_parts.py tests/tools/test_dashboard_guard.py tests/tools/test_server.py"

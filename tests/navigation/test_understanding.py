@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from cyborg.navigation.defaults import PLACES as DEFAULTS
 from cyborg.navigation.models import Location
-from cyborg.navigation.understanding import normalise, understand
+from cyborg.navigation.understanding import normalise, spoken_key, understand
 
 CMD, INFO, FEED = "navigation_command", "navigation_information", "navigation_feedback"
 
@@ -212,3 +212,147 @@ def test_the_exact_name_beats_a_near_one_whatever_the_order(places: list[str]) -
 def test_an_alias_without_words_does_not_hide_the_next_alias() -> None:
     kitchen = Location(1, "kitchen", 0.0, 0.0, aliases=("???", "cookhouse"))
     assert understand("go to the cookhouse", [kitchen]).place == "kitchen"
+
+
+@pytest.mark.parametrize(
+    ("heard", "name"),
+    [
+        ("waitingarea", "waiting area"),  # one word fewer than the name
+        ("cafe teria", "cafeteria"),  # one word more
+    ],
+)
+def test_a_name_heard_with_one_word_more_or_fewer_is_found(heard: str, name: str) -> None:
+    understood = understand(f"go to the {heard}", [name])
+    assert (understood.place, understood.typos) == (name, 0)
+
+
+_EIGHT = "north wing east corridor small quiet meeting room"
+
+
+def test_a_name_of_the_longest_length_is_found_and_a_longer_one_is_not() -> None:
+    assert understand(f"go to the {_EIGHT}", [_EIGHT]).place == _EIGHT
+    nine = f"{_EIGHT} annex"
+    assert understand(f"go to the {nine}", [nine]).place is None
+
+
+def test_a_number_or_a_name_before_the_place_does_not_stop_the_search() -> None:
+    # spans starting at '2' (a digit the name lacks) and at 'at' (followed by a digit)
+    # come before the place and are passed over, not the end of the search
+    assert understand("at 2 go to the kitchen", ["kitchen"]).place == "kitchen"
+    # a place named before the keyword is passed over for the one after it
+    understood = understand("from the kitchen go to the lobby", ["kitchen", "lobby"])
+    assert (understood.event, understood.place) == (CMD, "lobby")
+
+
+@pytest.mark.parametrize("places", [["kitchen", "kitchen table"], ["kitchen table", "kitchen"]])
+def test_the_longer_of_two_exact_names_wins_whatever_the_order(places: list[str]) -> None:
+    assert understand("go to the kitchen table", places).place == "kitchen table"
+
+
+@pytest.mark.parametrize(
+    ("text", "event"),
+    [
+        ("never go to the kitchen", None),  # the negation is the first word
+        ("i do not really want to go to the kitchen", None),  # four words before the verb
+        ("no i would like to go to the kitchen", CMD),  # five words before: not the verb's
+    ],
+)
+def test_a_negation_counts_within_four_words_before_the_verb(text: str, event: str | None) -> None:
+    assert understand(text, ["kitchen"]).event == event
+
+
+def test_a_command_takes_four_filler_words_before_the_place_and_no_more() -> None:
+    assert understand("go back over to the kitchen", ["kitchen"]).place == "kitchen"
+    assert understand("go now back over to the kitchen", ["kitchen"]).place is None
+
+
+def test_the_spoken_key_is_the_normalised_words_with_single_spaces() -> None:
+    assert spoken_key("  Café-EL6 ") == "cafe el 6"
+    assert spoken_key("waiting   area") == "waiting area"
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("Where\u2019s the lift", ["where", "is", "the", "lift"]),  # a typographic apostrophe
+        ("where`s the lift", ["where", "is", "the", "lift"]),  # a backtick for one
+        ("'don't'", ["do", "not"]),  # quotes around a contraction
+        ("'the cafeteria's'", ["the", "cafeteria"]),
+        ("the cafeteria's door", ["the", "cafeteria", "door"]),
+        ("rock'n'roll", ["rocknroll"]),  # an apostrophe inside a word goes
+        ('"go to the lift"', ["go", "to", "the", "lift"]),  # leading punctuation
+        ("entrance two three", ["entrance", "2", "3"]),
+    ],
+)
+def test_normalise_apostrophes_quotes_and_numbers(text: str, words: list[str]) -> None:
+    assert normalise(text) == words
+
+
+def test_a_name_in_three_pieces_is_not_a_name() -> None:
+    assert understand("go to the ca fe teria", ["cafeteria"]).place is None
+
+
+def test_a_place_named_with_common_words_is_found_when_heard_exactly() -> None:
+    assert understand("go to IT", ["IT"]).place == "IT"
+
+
+def test_a_near_miss_that_changes_the_first_letter_does_not_stop_the_search() -> None:
+    assert understand("my hobby aside, go to the lobby", ["lobby"]).place == "lobby"
+
+
+def test_two_places_after_the_verb_the_first_one_is_meant() -> None:
+    places = ["kitchen", "waiting area"]
+    assert understand("go to the kitchen or the waiting area", places).place == "kitchen"
+    assert understand("go to the kitchen waiting area", places).place == "kitchen"
+
+
+def test_a_tie_between_two_near_names_goes_to_the_one_listed_first() -> None:
+    assert understand("go to the kitchan", ["kitchen", "kitchon"]).place == "kitchen"
+    assert understand("go to the kitchan", ["kitchon", "kitchen"]).place == "kitchon"
+
+
+def test_a_negated_command_does_not_hide_the_next_one() -> None:
+    understood = understand("do not go to the kitchen, go to the lobby", ["kitchen", "lobby"])
+    assert (understood.event, understood.place) == (CMD, "lobby")
+
+
+def test_a_request_naming_a_known_place_beats_an_earlier_one_that_does_not() -> None:
+    understood = understand("go left and then go to the kitchen", ["kitchen"])
+    assert (understood.event, understood.place) == (CMD, "kitchen")
+
+
+@pytest.mark.parametrize(
+    ("text", "intent", "words"),
+    [
+        ("go to the library and find the gym", CMD, "library"),
+        ("where is the library? then go to the gym", INFO, "library"),
+    ],
+)
+def test_with_no_known_place_the_first_request_is_kept(text: str, intent: str, words: str) -> None:
+    understood = understand(text, ["kitchen"])
+    assert (understood.event, understood.intent) == (None, intent)
+    assert (understood.place_text or "").split()[0] == words
+
+
+def test_an_unknown_place_is_heard_as_at_most_three_words() -> None:
+    assert understand("where is the old red brick library", []).place_text == "old red brick"
+
+
+@pytest.mark.parametrize("places", [[], ["kitchen"]])
+def test_every_field_is_filled_with_a_known_place_and_without(places: list[str]) -> None:
+    heard = understand("yes, take me to the kitchen", places, expecting_answer=True)
+    known = bool(places)
+    assert heard.to_dict() == {
+        "event": CMD if known else None,
+        "place": "kitchen" if known else None,
+        "answer": "yes",
+        "intent": CMD,
+        "place_text": "kitchen",
+        "show_way": True,
+        "typos": 0,
+    }
+
+
+def test_the_place_is_reported_as_heard() -> None:
+    heard = understand("go to the waitng area", ["waiting area"])
+    assert (heard.place, heard.place_text, heard.typos) == ("waiting area", "waitng area", 1)
