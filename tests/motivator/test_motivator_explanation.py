@@ -3,10 +3,7 @@
 from __future__ import annotations
 
 import json
-from collections.abc import Iterator
 from pathlib import Path
-
-import pytest
 
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem
@@ -15,12 +12,6 @@ from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
 from tests.motivator.test_motivator_node import FakeController
-
-
-@pytest.fixture
-def system() -> Iterator[EmbeddedSystem]:
-    with EmbeddedSystem(seed=3) as sys_:
-        yield sys_
 
 
 def test_a_decision_names_the_emotion_and_the_time(system: EmbeddedSystem, tmp_path: Path) -> None:

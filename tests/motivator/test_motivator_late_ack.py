@@ -3,9 +3,6 @@ a fake controller that acknowledges after a chosen delay, before and after the d
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from pathlib import Path
-
 import pytest
 
 from cyborg.emotion.node import EmotionSystem
@@ -36,18 +33,6 @@ class SlowController(FakeController):
     def _acknowledge(self, event: str) -> None:
         self.acknowledged_at.append(self.node.now())
         self.state_pub.publish(SystemState(event, self.state, self.state))
-
-
-@pytest.fixture
-def system() -> Iterator[EmbeddedSystem]:
-    with EmbeddedSystem(seed=3) as sys_:
-        yield sys_
-
-
-@pytest.fixture
-def store(tmp_path: Path) -> Iterator[MotivatorStore]:
-    with MotivatorStore(tmp_path / "m.db") as s:
-        yield s
 
 
 def run(system: EmbeddedSystem, store: MotivatorStore, delay: float) -> SlowController:

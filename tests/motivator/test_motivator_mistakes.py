@@ -145,7 +145,10 @@ def test_the_node_never_chooses_an_outcome(
         assert motivator.decisions[-1]["candidates_total"] == 0
         motivator.close()
     warnings = [r.getMessage() for r in caplog.records if "idle/aborted" in r.getMessage()]
-    assert len(warnings) == 1 and "outcome" in warnings[0]
+    assert warnings == [
+        "motivational event idle/aborted left out: an outcome is raised only by the "
+        "controller (remove it with `cyborg motivator remove idle aborted`)"
+    ]
 
 
 # -- 2. --replace keeps what is not given ---------------------------------------------

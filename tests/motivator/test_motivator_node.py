@@ -6,7 +6,6 @@ import itertools
 import json
 import logging
 import sqlite3
-from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
@@ -59,18 +58,6 @@ class FakeController:
 
     def _on_decision(self, msg: String, info: MessageInfo) -> None:
         self.decisions.append(json.loads(msg.data))
-
-
-@pytest.fixture
-def system() -> Iterator[EmbeddedSystem]:
-    with EmbeddedSystem(seed=3) as sys_:
-        yield sys_
-
-
-@pytest.fixture
-def store(tmp_path: Path) -> Iterator[MotivatorStore]:
-    with MotivatorStore(tmp_path / "m.db") as s:
-        yield s
 
 
 def start(system: EmbeddedSystem, store: MotivatorStore, takes_events: bool = True, **kw: object):

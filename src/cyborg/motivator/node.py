@@ -264,8 +264,11 @@ class Motivator:
         return None
 
     def _record(self, changed: list[tuple[int, float]], explanation: Any, text: str) -> None:
-        """Saturations and the decision to the database (grouped in a fast simulation)."""
-        commits = self._writes.commits
+        """Saturations and the decision to the database (grouped in a fast simulation).
+
+        Our own commits leave `data_version` as it is (SQLite counts only other
+        connections' commits), so there is nothing to refresh: refreshing here could
+        hide another program's change made since the last check."""
         try:
             self._writes.add(changed, explanation, text)
         except MotivatorStoreError as exc:
@@ -275,9 +278,6 @@ class Motivator:
                 "saturations and decision kept in memory only for now: %s",
                 exc,
             )
-            return
-        if self._writes.commits != commits and changed:
-            self._data_version = self.store.data_version()
 
     def flush(self) -> None:
         """Commit the writes held back (at close and when the node shuts down)."""
