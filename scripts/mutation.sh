@@ -30,9 +30,14 @@ TARGETS=(
   "planner              src/cyborg/base/planner.py              tests/base/test_planner_parts.py tests/base/test_planner.py"
   "map-reader           src/cyborg/base/arnl_map.py             tests/base/test_map_parts.py tests/base/test_arnl_map.py tests/base/test_map_reader_mistakes.py"
   "dashboard-auth       src/cyborg/tools/dashboard/guard.py     tests/tools/test_guard_parts.py tests/tools/test_dashboard_guard.py tests/tools/test_server.py"
+  "goal-handling        src/cyborg/node/actions.py              tests/node"
+  "loop-queue           src/cyborg/middleware/loop_queue.py     tests/middleware"
   "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
   "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_adapter.py"
 )
+# the ROS adapters' tests start a rospy node in the test process, which a forked
+# worker cannot reuse: their mutants each run in a fresh process
+SPAWNED=(ros-topics ros-actions)
 
 if [ ! -x .venv/bin/mutmut ]; then
   bash scripts/test.sh --co -q >/dev/null
@@ -52,7 +57,7 @@ for line in "${TARGETS[@]}"; do
   mkdir -p "$work"
   # a fresh copy of the project; mutmut's own state (mutants/) is kept between runs
   find "$work" -mindepth 1 -maxdepth 1 ! -name mutants -exec rm -rf {} +
-  tar -c --exclude=__pycache__ src tests ros examples pyproject.toml README.md | tar -x -C "$work"
+  tar -c --exclude=__pycache__ src tests ros examples docs pyproject.toml README.md | tar -x -C "$work"
   cat >>"$work/pyproject.toml" <<TOML
 
 [tool.mutmut]
@@ -60,8 +65,11 @@ source_paths = ["src"]
 only_mutate = ["$module"]
 pytest_add_cli_args_test_selection = [${selection%, }]
 pytest_add_cli_args = ["-p", "no:cacheprovider", "-x", "-q"]
-also_copy = ["ros/", "examples/", "README.md"]
+also_copy = ["ros/", "examples/", "docs/", "README.md"]
 TOML
+  if [[ " ${SPAWNED[*]} " =~ " $name " ]]; then
+    echo 'process_isolation = "spawn"' >>"$work/pyproject.toml"
+  fi
   started=$(date +%s)
   (cd "$work" && nice -n 10 "$root/.venv/bin/mutmut" run --max-children "$jobs" >run.log 2>&1) ||
     { echo "$name: mutmut failed, see $work/run.log" >&2; tail -20 "$work/run.log" >&2; continue; }

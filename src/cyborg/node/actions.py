@@ -163,10 +163,8 @@ class ActionServerCore:
             self._request_preempt(handle, "cancel requested")
 
     def receive_cancel_all(self) -> None:
-        for goal_id in list(self.goals):
+        for goal_id in list(self.goals):  # the active goal too: it is listed until it ends
             self.receive_cancel(goal_id)
-        if self.active is not None:
-            self.receive_cancel(self.active.goal_id)
 
     # -- server side ---------------------------------------------------------
     def _request_preempt(self, handle: ServerGoal[Any, Any, Any], why: str) -> None:
@@ -199,21 +197,15 @@ class ActionServerCore:
             self._start_pending()
 
     async def _run(self, handle: ServerGoal[Any, Any, Any]) -> None:
+        """Execute the goal; a cancelled task is finished by `_ended`, its done callback."""
         try:
             out = self._execute(handle)
             result = await out if inspect.isawaitable(out) else out
             if not handle.done:
                 if handle.status is GoalStatus.PREEMPTING and not self.cancel_by_task:
-                    self.finish(handle, GoalStatus.PREEMPTED, result, "")
+                    self.finish(handle, GoalStatus.PREEMPTED, result, handle.status_text)
                 else:
                     self.finish(handle, GoalStatus.SUCCEEDED, result, "")
-        except asyncio.CancelledError:
-            if not handle.done:
-                if handle.status is GoalStatus.PREEMPTING:
-                    self.finish(handle, GoalStatus.PREEMPTED, None, handle.status_text)
-                else:
-                    self.finish(handle, GoalStatus.ABORTED, None, "server shutting down")
-            raise
         except Exception as exc:
             self.log.error("%s: execute failed: %r", self.name, exc, exc_info=exc)
             if not handle.done:
@@ -343,7 +335,7 @@ class ClientGoal(Generic[G, R, F]):
         """Apply a status update; stale or backward updates are ignored."""
         if self.done or status.is_terminal:
             return  # terminal states only arrive with the result
-        if _CLIENT_ORDER.get(status, -1) <= _CLIENT_ORDER.get(self.status, -1):
+        if _CLIENT_ORDER[status] <= _CLIENT_ORDER[self.status]:  # both not terminal here
             return
         if status in (GoalStatus.ACTIVE, GoalStatus.PREEMPTING) and self.active_at is None:
             self.active_at = self._now()
