@@ -304,3 +304,21 @@ def test_status_never_moves_backwards(updates: list[GoalStatus]) -> None:
         seen.append(goal.status)
     assert all(s in _ORDER for s in seen)
     assert [_ORDER[s] for s in seen] == sorted(_ORDER[s] for s in seen)
+
+
+def test_updates_without_a_text_have_an_empty_one() -> None:
+    goal, _, _ = make()
+    goal.update_status(S.ACTIVE, "running")
+    goal.update_status(S.PREEMPTING)
+    assert goal.status_text == ""
+    goal.update_result(S.PREEMPTED, None)
+    assert goal.status_text == ""
+
+
+def test_waiting_for_active_gives_up_at_its_timeout() -> None:
+    async def main() -> None:
+        goal, _, _ = make()
+        assert await goal.wait_active(0.01) is False
+        assert not goal.done
+
+    asyncio.run(main())

@@ -541,3 +541,15 @@ def test_a_finished_goal_leaves_the_server_idle() -> None:
         assert rig.core.active is None and rig.core.pending is None and len(rig.tasks) == 1
 
     run(main)
+
+
+@pytest.mark.parametrize("outcome", ["succeed", "abort", "preempted"])
+def test_an_outcome_without_a_text_has_an_empty_one(outcome: str) -> None:
+    async def main() -> None:
+        rig = Rig(forever)
+        goal = rig.goal("g1")
+        await settle()
+        getattr(goal, outcome)()
+        assert goal.done and goal.status_text == ""
+
+    run(main)
