@@ -37,6 +37,7 @@ def wait_ready(peer: Any, timeout: float = 15.0) -> None:
 def test_publisher_identity_and_latching(ros: Any) -> None:
     node = ros.node
     pub = node.publisher("/latched_topic", String, latch=True)
+    before = node.clock.now()
     pub.publish(String("first"))
     pub.publish(String("last"))
     got: list[tuple[String, MessageInfo]] = []
@@ -47,12 +48,16 @@ def test_publisher_identity_and_latching(ros: Any) -> None:
         assert [m.data for m, _ in got] == ["last"]
         assert got[0][1].sender == "/cyborg_test"
         assert got[0][1].topic == "/latched_topic"
+        assert before <= got[0][1].stamp <= node.clock.now()  # received on the node's clock
     finally:
         sub.close()
         pub.close()
 
 
-def test_a_slow_subscriber_keeps_exactly_its_queue_size(ros: Any) -> None:
+def test_a_slow_subscriber_keeps_exactly_its_queue_size(
+    ros: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    caplog.set_level("WARNING")
     node = ros.node
     got: list[str] = []
     sub = node.subscribe("/burst", String, lambda m, i: got.append(m.data), queue_size=5)
@@ -70,6 +75,7 @@ def test_a_slow_subscriber_keeps_exactly_its_queue_size(ros: Any) -> None:
         ros.run_for(0.1)
         assert got == [str(i) for i in range(195, 200)]  # the newest 5, in order
         assert sub.dropped > 0  # the older ones were dropped on our side, and counted
+        assert "/burst: subscriber too slow, 1 messages dropped" in caplog.messages
     finally:
         sub.close()
         pub.close()
@@ -303,3 +309,69 @@ def test_a_server_that_forgets_a_goal_while_it_keeps_publishing_loses_it(
         assert client.server_available  # the server itself is still there
     finally:
         client.close()
+
+
+def test_the_adapter_asks_rospy_for_queued_publishing_and_tcp_nodelay(ros: Any) -> None:
+    pub = ros.node.publisher("/options", String)
+    sub = ros.node.subscribe("/options", String, lambda m, i: None)
+    try:
+        assert pub._pub.impl.queue_size == 100  # publish never waits for a slow subscriber
+        assert sub._sub.impl.tcp_nodelay is True  # no delayed-ACK tails
+    finally:
+        sub.close()
+        pub.close()
+
+
+def test_closing_unregisters_and_a_closed_publisher_refuses_to_publish(ros: Any) -> None:
+    from cyborg.msgs.base import MessageError
+    from cyborg.msgs.cyborg_controller import EmotionalFeedback
+
+    node = ros.node
+    pub = node.publisher("/closing", String)
+    sub = node.subscribe("/closing", String, lambda m, i: None)
+    assert ros.run_until(lambda: pub.subscriber_count() > 0, 10.0)
+    with pytest.raises(MessageError, match="^/closing carries std_msgs/String, not Emotional"):
+        pub.publish(EmotionalFeedback())  # type: ignore[arg-type]
+    sub.close()
+    sub.close()  # twice is fine
+    assert ros.run_until(lambda: pub.subscriber_count() == 0, 10.0)
+    pub.close()
+    pub.close()
+    with pytest.raises(RuntimeError, match="^publisher on /closing is closed$"):
+        pub.publish(String("late"))
+
+
+def test_a_malformed_message_is_dropped_and_logged_with_its_topic(
+    ros: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    from std_msgs.msg import Int32
+
+    from cyborg.middleware.ros.convert import from_ros
+    from cyborg.msgs.base import MessageError
+
+    with pytest.raises(MessageError) as why:
+        from_ros(Int32(5), String)
+    got: list[String] = []
+    sub = ros.node.subscribe("/malformed", String, lambda m, i: got.append(m))
+    try:
+        with caplog.at_level("WARNING"):
+            sub._on_ros(Int32(5))  # what rospy's thread would hand over
+            ros.run_for(0.1)
+        assert got == []
+        assert f"/malformed: dropped a malformed message: {why.value}" in caplog.messages
+    finally:
+        sub.close()
+
+
+def test_the_sender_is_the_connection_headers_callerid() -> None:
+    from cyborg.middleware.ros.topics import sender_of
+
+    class Received:
+        _connection_header = {"callerid": "/talker", "type": "std_msgs/String"}
+
+    class NoCaller:
+        _connection_header = {"type": "std_msgs/String"}
+
+    assert sender_of(Received()) == "/talker"
+    assert sender_of(NoCaller()) == ""
+    assert sender_of(object()) == ""  # made here, not received: no header at all
