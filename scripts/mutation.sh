@@ -68,7 +68,7 @@ pytest_add_cli_args = ["-p", "no:cacheprovider", "-x", "-q"]
 also_copy = ["ros/", "examples/", "docs/", "README.md"]
 TOML
   if [[ " ${SPAWNED[*]} " =~ " $name " ]]; then
-    echo 'process_isolation = "spawn"' >>"$work/pyproject.toml"
+    echo 'process_isolation = "forkserver"' >>"$work/pyproject.toml"
   fi
   started=$(date +%s)
   (cd "$work" && nice -n 10 "$root/.venv/bin/mutmut" run --max-children "$jobs" >run.log 2>&1) ||
