@@ -33,10 +33,11 @@ TARGETS=(
   "goal-handling        src/cyborg/node/actions.py              tests/node"
   "loop-queue           src/cyborg/middleware/loop_queue.py     tests/middleware"
   "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
-  "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_adapter.py"
+  "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_action_wire.py tests/ros/test_adapter.py"
 )
-# the ROS adapters' tests start a rospy node in the test process, which a forked
-# worker cannot reuse: their mutants each run in a fresh process
+# the ROS adapters' tests make the test process a rospy node, and rospy allows one per
+# process: their mutants run from mutmut's fork server, which forks each worker from a
+# process that has collected the tests but run none
 SPAWNED=(ros-topics ros-actions)
 
 if [ ! -x .venv/bin/mutmut ]; then

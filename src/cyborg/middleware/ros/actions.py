@@ -151,8 +151,12 @@ class RosActionServer(ActionServer):
         goal_id = ros_goal.goal_id
         if not goal_id.id:
             goal_id.id = new_goal_id(self._node.name, self._node.now())
-        if goal_id.id in self._ros_ids or goal_id.id in self.core.goals:
-            return  # a resend of a goal we know
+        if (
+            goal_id.id in self._ros_ids
+            or goal_id.id in self.core.goals
+            or self._finished_id(goal_id.id)
+        ):
+            return  # a resend of a goal we know, or finished lately (as actionlib ignores it)
         if goal_id.stamp.is_zero():
             goal_id.stamp = rospy.get_rostime()
         self._ros_ids[goal_id.id] = goal_id
@@ -164,6 +168,9 @@ class RosActionServer(ActionServer):
         self.core.receive_goal(goal_id.id, goal, sender, goal_id)
         if 0.0 < _stamp_sec(goal_id.stamp) <= self._last_cancel:
             self.core.receive_cancel(goal_id.id)  # canceled before it arrived
+
+    def _finished_id(self, goal_id: str) -> bool:
+        return any(status.goal_id.id == goal_id for _, status in self._finished)
 
     def _receive_cancel(self, ros_id: Any) -> None:
         stamp = _stamp_sec(ros_id.stamp)
