@@ -4,7 +4,6 @@ after a goodbye), the lines it logs for a user to read, and what it records."""
 from __future__ import annotations
 
 import logging
-import sqlite3
 from pathlib import Path
 
 import pytest
@@ -15,6 +14,7 @@ from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import EmotionalState, SystemState
 from cyborg.msgs.std_msgs import String
+from tests.faults.locker import DatabaseLocker
 from tests.motivator.test_motivator_node import QUESTIONS, FakeController, start
 
 
@@ -93,13 +93,8 @@ def test_a_locked_database_is_reported_rate_limited(
     with MotivatorStore(tmp_path / "m.db", timeout=0.001) as store:
         controller, _, _ = start(system, store, period=1.0)
         controller.enter("idle")
-        holder = sqlite3.connect(store.path)
-        holder.execute("BEGIN EXCLUSIVE")
-        try:
+        with DatabaseLocker(store.path):
             system.run_for(200.5)
-        finally:
-            holder.rollback()
-            holder.close()
     checks = messages(caplog, "cannot check the motivator database: ")
     assert len(checks) == 5  # the first three, then every hundredth
     assert all("locked" in m for m in checks)
@@ -119,13 +114,8 @@ def test_writes_that_cannot_be_saved_at_the_end_are_reported(
         controller.enter("idle")
         system.run_for(60.5)  # a fast simulation: writes are held for the next commit
         assert motivator._writes.held > 0
-        holder = sqlite3.connect(store.path)
-        holder.execute("BEGIN EXCLUSIVE")
-        try:
+        with DatabaseLocker(store.path):
             motivator.flush()
-        finally:
-            holder.rollback()
-            holder.close()
     [line] = messages(caplog, "motivator: last decisions not recorded: ")
     assert "locked" in line
 
@@ -450,9 +440,7 @@ def test_it_lists_as_many_candidates_as_asked(
     assert decision["candidates_total"] == 5 and len(decision["candidates"]) == 2
 
 
-def test_a_held_back_decision_has_no_reward(
-    system: EmbeddedSystem, store: MotivatorStore
-) -> None:
+def test_a_held_back_decision_has_no_reward(system: EmbeddedSystem, store: MotivatorStore) -> None:
     controller, _, _ = start(system, store, period=1.0, user_quiet=10.0)
     controller.enter("conversation")
     system.node("user").publisher("/text_from_speech", String).publish(String("hi"))

@@ -5,7 +5,9 @@ feedback and result message, against a real rosmaster."""
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import logging
+from collections.abc import Iterator
 from typing import Any
 
 import pytest
@@ -315,52 +317,46 @@ class Raw:
             setattr(self, key, value)
 
 
-def started_goal(ros: Any, name: str) -> tuple[Any, Any, Any]:
+@contextlib.contextmanager
+def started_goal(ros: Any, name: str) -> Iterator[tuple[Any, Any]]:
+    """Our client with a goal running on our server, both closed afterwards."""
     server = ros.node.action_server(name, StateMachineAction, sleepy)
     client = ros.node.action_client(name, StateMachineAction)
-    assert ros.run(client.wait_for_server(10.0))
-    goal = client.send_goal(StateMachineGoal("a", "30", "b"))
-    assert ros.run(goal.wait_active(10.0))
-    return server, client, goal
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        goal = client.send_goal(StateMachineGoal("a", "30", "b"))
+        assert ros.run(goal.wait_active(10.0))
+        yield client, goal
+    finally:
+        client.close()
+        server.close()
 
 
 def test_a_malformed_result_aborts_the_goal(ros: Any, caplog: pytest.LogCaptureFixture) -> None:
     from std_msgs.msg import Int32
 
-    server, client, goal = started_goal(ros, "/wire_bad_result")
-    try:
+    with started_goal(ros, "/wire_bad_result") as (client, goal):
         with caplog.at_level(logging.WARNING):
             client._receive_result(Raw(goal.goal_id, int(S.SUCCEEDED), result=Int32(1)))
         assert goal.status is S.ABORTED and goal.status_text.startswith("malformed result: ")
         assert any(m.startswith("/wire_bad_result: malformed result: ") for m in caplog.messages)
         assert goal.goal_id not in client.goals
-    finally:
-        client.close()
-        server.close()
 
 
 def test_a_result_with_a_status_that_is_not_final_ends_the_goal_aborted(ros: Any) -> None:
     from cyborg.middleware.ros.convert import to_ros as convert
 
-    server, client, goal = started_goal(ros, "/wire_not_final")
-    try:
+    with started_goal(ros, "/wire_not_final") as (client, goal):
         result = convert(StateMachineResult("odd", "x"))
         client._receive_result(Raw(goal.goal_id, int(S.ACTIVE), "still", result=result))
         assert (goal.status, goal.status_text) == (S.ABORTED, "still")
         assert goal.result == StateMachineResult("odd", "x")
-    finally:
-        client.close()
-        server.close()
 
 
 def test_a_result_for_an_unknown_goal_is_ignored(ros: Any) -> None:
-    server, client, goal = started_goal(ros, "/wire_unknown_result")
-    try:
+    with started_goal(ros, "/wire_unknown_result") as (client, goal):
         client._receive_result(Raw("nobody", int(S.SUCCEEDED)))
         assert goal.status is S.ACTIVE
-    finally:
-        client.close()
-        server.close()
 
 
 def test_an_unknown_status_value_is_logged_and_the_goal_goes_on(
@@ -368,16 +364,12 @@ def test_an_unknown_status_value_is_logged_and_the_goal_goes_on(
 ) -> None:
     from actionlib_msgs.msg import GoalStatusArray
 
-    server, client, goal = started_goal(ros, "/wire_odd_status")
-    try:
+    with started_goal(ros, "/wire_odd_status") as (client, goal):
         msg = GoalStatusArray(status_list=[Raw(goal.goal_id, 42).status])
         with caplog.at_level(logging.WARNING):
             client._receive_status(msg)
         assert "/wire_odd_status: unknown goal status 42" in caplog.messages
         assert goal.status is S.ACTIVE
-    finally:
-        client.close()
-        server.close()
 
 
 def test_malformed_feedback_is_logged_and_dropped(
@@ -385,8 +377,7 @@ def test_malformed_feedback_is_logged_and_dropped(
 ) -> None:
     from std_msgs.msg import Int32
 
-    server, client, goal = started_goal(ros, "/wire_bad_feedback")
-    try:
+    with started_goal(ros, "/wire_bad_feedback") as (client, goal):
         before = goal.feedback
         with caplog.at_level(logging.WARNING):
             client._receive_feedback(Raw(goal.goal_id, int(S.ACTIVE), feedback=Int32(1)))
@@ -394,6 +385,3 @@ def test_malformed_feedback_is_logged_and_dropped(
         assert goal.feedback == before
         lines = [m for m in caplog.messages if "malformed feedback" in m]
         assert len(lines) == 1 and lines[0].startswith("/wire_bad_feedback: malformed feedback: ")
-    finally:
-        client.close()
-        server.close()
