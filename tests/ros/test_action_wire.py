@@ -385,3 +385,97 @@ def test_malformed_feedback_is_logged_and_dropped(
         assert goal.feedback == before
         lines = [m for m in caplog.messages if "malformed feedback" in m]
         assert len(lines) == 1 and lines[0].startswith("/wire_bad_feedback: malformed feedback: ")
+
+
+def test_the_action_topics_use_the_options_the_adapter_promises(ros: Any) -> None:
+    server = ros.node.action_server("/wire_options", StateMachineAction, sleepy)
+    client = ros.node.action_client("/wire_options", StateMachineAction)
+    try:
+        # the small, rare action messages are written in the caller's thread ...
+        for pub in (server._status_pub, server._result_pub, client._goal_pub, client._cancel_pub):
+            assert pub.impl.queue_size is None
+        assert server._feedback_pub.impl.queue_size == 100  # ... feedback through a queue
+        # and every subscriber asks for TCP_NODELAY
+        for sub in (server._goal_sub, server._cancel_sub, *client._subs):
+            assert sub.impl.tcp_nodelay is True
+    finally:
+        client.close()
+        server.close()
+
+
+def test_feedback_that_cannot_be_converted_is_logged_and_not_sent(
+    served: Any, ros: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    class Elsewhere(StateMachineFeedback):
+        _type = "no_such_package/Thing"  # a type ROS has no class for
+
+    server, wire = served
+    wire.send("g1", "30")
+    assert wire.wait_listed("g1", S.ACTIVE)
+    before = len(wire.feedback)
+    with caplog.at_level(logging.WARNING):
+        server.active_goal.publish_feedback(Elsewhere())
+        ros.run_for(0.2)
+    assert len(wire.feedback) == before
+    [line] = [m for m in caplog.messages if "feedback not sent" in m]
+    assert line.startswith(f"{server.name}: feedback not sent: no Python class for ROS type")
+
+
+def test_a_closed_client_sends_nothing_and_is_never_available(ros: Any) -> None:
+    server = ros.node.action_server("/wire_closed_client", StateMachineAction, sleepy)
+    wire_cancels: list[Any] = []
+    import rospy
+    from actionlib_msgs.msg import GoalID
+
+    listener = rospy.Subscriber("/wire_closed_client/cancel", GoalID, wire_cancels.append)
+    client = ros.node.action_client("/wire_closed_client", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        goal = client.send_goal(StateMachineGoal("a", "30", "b"))
+        assert ros.run(goal.wait_active(10.0))
+        client.close()
+        client.close()  # twice is fine
+        assert not client.server_available
+        client.cancel_all()
+        goal.cancel()
+        ros.run_for(0.3)
+        assert wire_cancels == []
+        late = client.send_goal(StateMachineGoal())
+        assert ros.run(late.wait_done(2.0)) and late.status is S.LOST
+    finally:
+        listener.unregister()
+        server.close()
+
+
+def test_cancel_all_is_stamped_and_spares_later_goals(ros: Any) -> None:
+    import rospy
+    from actionlib_msgs.msg import GoalID
+
+    server = ros.node.action_server("/wire_cancel_all", StateMachineAction, sleepy)
+    heard: list[Any] = []
+    listener = rospy.Subscriber("/wire_cancel_all/cancel", GoalID, heard.append)
+    client = ros.node.action_client("/wire_cancel_all", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        assert ros.run_until(lambda: listener.get_num_connections() > 0, 10.0)
+        first = client.send_goal(StateMachineGoal("a", "30", "b"))
+        assert ros.run(first.wait_active(10.0))
+        client.cancel_all()
+        assert ros.run(first.wait_done(10.0)) and first.status is S.PREEMPTED
+        assert ros.run_until(lambda: bool(heard), 5.0)
+        assert heard[0].id == "" and heard[0].stamp.to_sec() > 0  # "everything before now"
+        second = client.send_goal(StateMachineGoal("a", "0.1", "b"))
+        assert ros.run(second.wait_done(10.0)) and second.status is S.SUCCEEDED
+    finally:
+        listener.unregister()
+        client.close()
+        server.close()
+
+
+def test_a_status_from_the_server_keeps_its_goals_acknowledged(ros: Any) -> None:
+    with started_goal(ros, "/wire_acknowledged") as (client, goal):
+        seen = client._acknowledged.get(goal.goal_id)
+        assert seen is not None and client._last_status is not None
+        ros.run_for(0.5)  # heartbeats refresh both
+        assert client._acknowledged[goal.goal_id] > seen
+        assert goal.status is S.ACTIVE
