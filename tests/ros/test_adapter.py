@@ -330,14 +330,14 @@ def test_closing_unregisters_and_a_closed_publisher_refuses_to_publish(ros: Any)
     pub = node.publisher("/closing", String)
     sub = node.subscribe("/closing", String, lambda m, i: None)
     assert ros.run_until(lambda: pub.subscriber_count() > 0, 10.0)
-    with pytest.raises(MessageError, match="^/closing carries std_msgs/String, not Emotional"):
+    with pytest.raises(MessageError, match=r"^/closing carries std_msgs/String, not Emotional"):
         pub.publish(EmotionalFeedback())  # type: ignore[arg-type]
     sub.close()
     sub.close()  # twice is fine
     assert ros.run_until(lambda: pub.subscriber_count() == 0, 10.0)
     pub.close()
     pub.close()
-    with pytest.raises(RuntimeError, match="^publisher on /closing is closed$"):
+    with pytest.raises(RuntimeError, match=r"^publisher on /closing is closed$"):
         pub.publish(String("late"))
 
 
