@@ -395,9 +395,11 @@ def test_the_action_topics_use_the_options_the_adapter_promises(ros: Any) -> Non
         for pub in (server._status_pub, server._result_pub, client._goal_pub, client._cancel_pub):
             assert pub.impl.queue_size is None
         assert server._feedback_pub.impl.queue_size == 100  # ... feedback through a queue
-        # and every subscriber asks for TCP_NODELAY
+        # and every subscriber asks for TCP_NODELAY, with rospy queues that hold a burst
         for sub in (server._goal_sub, server._cancel_sub, *client._subs):
             assert sub.impl.tcp_nodelay is True
+        queues = [s.impl.queue_size for s in (server._goal_sub, server._cancel_sub, *client._subs)]
+        assert queues == [100, 100, 10, 100, 100]  # goal, cancel; status, result, feedback
     finally:
         client.close()
         server.close()
