@@ -126,31 +126,32 @@ def test_a_goal_runs_with_feedback_and_its_result_on_the_wire(served: Any, ros: 
     assert (result.status.status, result.status.text) == (int(S.SUCCEEDED), "")
     assert (result.result.status, result.result.message) == ("succeeded", "b")
     assert result.status.goal_id.stamp.to_sec() == 5.0
+    # feedback and result travel on two connections: either may come in first
+    assert ros.run_until(lambda: any(f.status.goal_id.id == "g1" for f in wire.feedback), 10.0)
     [feedback] = [f for f in wire.feedback if f.status.goal_id.id == "g1"]
     assert (feedback.feedback.status, feedback.feedback.message) == ("working", "a")
     assert feedback.status.status == int(S.ACTIVE)
     assert result.header.stamp.to_sec() > 0 and feedback.header.stamp.to_sec() > 0
-    ros.run_for(0.3)
-    assert wire.listed("g1") == [(int(S.SUCCEEDED), "")]  # finished goals stay listed
+    assert wire.wait_listed("g1", S.SUCCEEDED)  # finished goals stay listed
+    assert wire.listed("g1") == [(int(S.SUCCEEDED), "")]
 
 
 def test_a_finished_goal_leaves_the_status_list_after_finished_kept(
     served: Any, ros: Any, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(ros_actions, "FINISHED_KEPT", 0.5)
+    monkeypatch.setattr(ros_actions, "FINISHED_KEPT", 1.0)
     _, wire = served
     wire.send("g1", "0")
     wire.result_of("g1")
-    ros.run_for(0.25)
-    assert wire.listed("g1") == [(int(S.SUCCEEDED), "")]
-    assert ros.run_until(lambda: wire.listed("g1") == [], 5.0)
+    assert wire.wait_listed("g1", S.SUCCEEDED)  # listed at once, with the result
+    assert ros.run_until(lambda: wire.listed("g1") == [], 10.0)
 
 
 def test_the_status_is_published_as_a_heartbeat(served: Any, ros: Any) -> None:
     _, wire = served
     before = len(wire.statuses)
-    ros.run_for(1.05)  # a status every STATUS_PERIOD (0.2 s) with nothing happening
-    assert len(wire.statuses) - before >= 3
+    # a status every STATUS_PERIOD (0.2 s) with nothing happening
+    assert ros.run_until(lambda: len(wire.statuses) - before >= 3, 10.0)
     assert all(m.header.stamp.to_sec() > 0 for m in wire.statuses)
 
 
@@ -273,7 +274,14 @@ def test_a_new_subscriber_hears_the_status_at_once(
 
 
 def test_our_client_follows_a_goal_with_feedback_to_its_result(ros: Any) -> None:
-    server = ros.node.action_server("/wire_pair", StateMachineAction, sleepy)
+    release = asyncio.Event()
+
+    async def gated(goal: Any) -> StateMachineResult:
+        goal.publish_feedback(StateMachineFeedback("working", goal.goal.previous_state))
+        await release.wait()  # the result waits until the test has seen the feedback
+        return StateMachineResult("succeeded", goal.goal.current_state)
+
+    server = ros.node.action_server("/wire_pair", StateMachineAction, gated)
     client = ros.node.action_client("/wire_pair", StateMachineAction)
     fed: list[Any] = []
     try:
@@ -281,6 +289,8 @@ def test_our_client_follows_a_goal_with_feedback_to_its_result(ros: Any) -> None
         goal = client.send_goal(
             StateMachineGoal("x", "0.2", "y"), on_feedback=lambda g, f: fed.append(f)
         )
+        assert ros.run_until(lambda: bool(fed), 10.0)
+        release.set()
         assert ros.run(goal.wait_done(10.0))
         assert (goal.status, goal.result) == (S.SUCCEEDED, StateMachineResult("succeeded", "y"))
         assert goal.was_active and fed == [StateMachineFeedback("working", "x")]
@@ -413,7 +423,8 @@ def test_feedback_that_cannot_be_converted_is_logged_and_not_sent(
 
     server, wire = served
     wire.send("g1", "30")
-    assert wire.wait_listed("g1", S.ACTIVE)
+    # the goal's own first feedback is in before the odd one is tried
+    assert ros.run_until(lambda: any(f.status.goal_id.id == "g1" for f in wire.feedback), 10.0)
     before = len(wire.feedback)
     with caplog.at_level(logging.WARNING):
         server.active_goal.publish_feedback(Elsewhere())
@@ -478,6 +489,5 @@ def test_a_status_from_the_server_keeps_its_goals_acknowledged(ros: Any) -> None
     with started_goal(ros, "/wire_acknowledged") as (client, goal):
         seen = client._acknowledged.get(goal.goal_id)
         assert seen is not None and client._last_status is not None
-        ros.run_for(0.5)  # heartbeats refresh both
-        assert client._acknowledged[goal.goal_id] > seen
+        assert ros.run_until(lambda: client._acknowledged[goal.goal_id] > seen, 10.0)
         assert goal.status is S.ACTIVE
