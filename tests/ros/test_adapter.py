@@ -269,6 +269,9 @@ def test_simulated_time_follows_clock(ros: Any, peers: Any) -> None:
 
     try:
         wait_ready(peers.start("echo", "--sim-time"))
+        # ticks published before our subscription has connected to the peer are lost
+        # (the first one, at 1001, went missing so once): connected first
+        assert ros.run_until(lambda: sub._sub.get_num_connections() > 0, 30.0)
         assert peer_now() == 1000.0
         stamp = 1000.0
         while stamp < 1005.5:  # 5.5 simulated seconds, in steps
