@@ -13,8 +13,9 @@ from typing import Any
 import pytest
 
 from cyborg.middleware.ros import actions as ros_actions
-from cyborg.middleware.ros.convert import ros_action_classes, to_ros
+from cyborg.middleware.ros.convert import from_ros, ros_action_classes, to_ros
 from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.msgs.base import MessageError
 from cyborg.msgs.cyborg_controller import (
     StateMachineAction,
     StateMachineFeedback,
@@ -125,6 +126,7 @@ def test_a_goal_runs_with_feedback_and_its_result_on_the_wire(served: Any, ros: 
     result = wire.result_of("g1")
     assert (result.status.status, result.status.text) == (int(S.SUCCEEDED), "")
     assert (result.result.status, result.result.message) == ("succeeded", "b")
+    assert server._ros_ids == {}  # a finished goal is forgotten (its id stays listed a while)
     assert result.status.goal_id.stamp.to_sec() == 5.0
     # feedback and result travel on two connections: either may come in first
     assert ros.run_until(lambda: any(f.status.goal_id.id == "g1" for f in wire.feedback), 10.0)
@@ -234,7 +236,9 @@ def test_a_malformed_goal_is_rejected_and_logged(
         result = wire.result_of("bad")
     assert result.status.status == int(S.REJECTED)
     [line] = [m for m in caplog.messages if "malformed goal" in m]
-    assert line.startswith(f"{server.name}: malformed goal from /odd_peer: ")
+    with pytest.raises(MessageError) as why:
+        from_ros(Int32(3), StateMachineGoal)
+    assert line == f"{server.name}: malformed goal from /odd_peer: {why.value}"
 
 
 def test_closing_aborts_the_running_goal_on_the_wire_then_takes_no_more(
@@ -394,7 +398,9 @@ def test_malformed_feedback_is_logged_and_dropped(
             client._receive_feedback(Raw("nobody", int(S.ACTIVE), feedback=Int32(1)))
         assert goal.feedback == before
         lines = [m for m in caplog.messages if "malformed feedback" in m]
-        assert len(lines) == 1 and lines[0].startswith("/wire_bad_feedback: malformed feedback: ")
+        with pytest.raises(MessageError) as why:
+            from_ros(Int32(1), StateMachineFeedback)
+        assert lines == [f"/wire_bad_feedback: malformed feedback: {why.value}"]
 
 
 def test_the_action_topics_use_the_options_the_adapter_promises(ros: Any) -> None:
@@ -491,3 +497,35 @@ def test_a_status_from_the_server_keeps_its_goals_acknowledged(ros: Any) -> None
         assert seen is not None and client._last_status is not None
         assert ros.run_until(lambda: client._acknowledged[goal.goal_id] > seen, 10.0)
         assert goal.status is S.ACTIVE
+
+
+@pytest.mark.parametrize("stamp", [0.25, 300.0])
+def test_a_goal_stamped_at_or_before_a_cancel_is_cancelled_also_near_zero_time(
+    served: Any, ros: Any, stamp: float
+) -> None:
+    """Simulated time starts at 0: stamps under a second are real stamps too."""
+    _, wire = served
+    wire.send("early", "30", stamp=stamp)
+    assert wire.wait_listed("early", S.ACTIVE)
+    wire.cancel("", stamp)  # "everything stamped up to here"
+    assert wire.result_of("early").status.status == int(S.PREEMPTED)
+    wire.send("same", "30", stamp=stamp)  # arriving after, stamped exactly at the cancel
+    assert wire.result_of("same").status.status == int(S.PREEMPTED)
+
+
+def test_a_client_cancels_one_goal_by_its_id_alone(ros: Any) -> None:
+    import rospy
+    from actionlib_msgs.msg import GoalID
+
+    heard: list[Any] = []
+    listener = rospy.Subscriber("/wire_cancel_one/cancel", GoalID, heard.append)
+    try:
+        with started_goal(ros, "/wire_cancel_one") as (_client, goal):
+            assert ros.run_until(lambda: listener.get_num_connections() > 0, 10.0)
+            goal.cancel()
+            assert ros.run(goal.wait_done(10.0)) and goal.status is S.PREEMPTED
+            assert ros.run_until(lambda: bool(heard), 5.0)
+            [cancel] = heard
+            assert (cancel.id, cancel.stamp.to_sec()) == (goal.goal_id, 0.0)  # not by stamp
+    finally:
+        listener.unregister()
