@@ -529,3 +529,62 @@ def test_a_client_cancels_one_goal_by_its_id_alone(ros: Any) -> None:
             assert (cancel.id, cancel.stamp.to_sec()) == (goal.goal_id, 0.0)  # not by stamp
     finally:
         listener.unregister()
+
+
+def test_an_execute_that_fails_aborts_its_goal_and_is_logged_with_the_action(
+    ros: Any, caplog: pytest.LogCaptureFixture
+) -> None:
+    async def broken(goal: Any) -> StateMachineResult:
+        raise RuntimeError("no hardware")
+
+    server = ros.node.action_server("/wire_broken", StateMachineAction, broken)
+    wire = Wire(ros, "/wire_broken")
+    try:
+        with caplog.at_level(logging.ERROR):
+            wire.send("g1", "0")
+            result = wire.result_of("g1")
+        assert (result.status.status, result.status.text) == (
+            int(S.ABORTED),
+            "exception in execute: RuntimeError('no hardware')",
+        )
+        assert "/wire_broken: execute failed: RuntimeError('no hardware')" in caplog.messages
+    finally:
+        wire.close()
+        server.close()
+
+
+def test_a_cooperative_server_ends_a_cancelled_goal_itself_with_its_result(ros: Any) -> None:
+    async def cooperative(goal: Any) -> StateMachineResult:
+        await goal.cancel_requested.wait()
+        return StateMachineResult("stopped", "tidied up")
+
+    server = ros.node.action_server(
+        "/wire_cooperative", StateMachineAction, cooperative, cancel_by_task=False
+    )
+    wire = Wire(ros, "/wire_cooperative")
+    try:
+        wire.send("g1", "30")
+        assert wire.wait_listed("g1", S.ACTIVE)
+        wire.cancel("g1")
+        result = wire.result_of("g1")
+        assert result.status.status == int(S.PREEMPTED)
+        assert (result.result.status, result.result.message) == ("stopped", "tidied up")
+    finally:
+        wire.close()
+        server.close()
+
+
+def test_a_status_that_cannot_be_published_is_noted_in_the_debug_log(
+    served: Any, ros: Any, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    server, _ = served
+
+    def refuse(msg: Any) -> None:
+        raise OSError("rospy is shutting down")
+
+    monkeypatch.setattr(server._status_pub, "publish", refuse)
+    with caplog.at_level(logging.DEBUG):
+        server._publish_status()
+    assert (
+        f"{server.name}: status not published: OSError('rospy is shutting down')" in caplog.messages
+    )
