@@ -268,6 +268,7 @@ def test_a_new_subscriber_hears_the_status_at_once(
     monkeypatch.setattr(ros_actions, "STATUS_PERIOD", 1000.0)  # no heartbeat to wait for
     server = ros.node.action_server("/wire_at_once", StateMachineAction, sleepy)
     try:
+        ros.run_for(0.3)  # the status published at start went to nobody
         wire = Wire(ros, "/wire_at_once")  # waits for a first status
         wire.close()
     finally:
