@@ -353,8 +353,10 @@ def test_a_malformed_result_aborts_the_goal(ros: Any, caplog: pytest.LogCaptureF
     with started_goal(ros, "/wire_bad_result") as (client, goal):
         with caplog.at_level(logging.WARNING):
             client._receive_result(Raw(goal.goal_id, int(S.SUCCEEDED), result=Int32(1)))
-        assert goal.status is S.ABORTED and goal.status_text.startswith("malformed result: ")
-        assert any(m.startswith("/wire_bad_result: malformed result: ") for m in caplog.messages)
+        with pytest.raises(MessageError) as why:
+            from_ros(Int32(1), StateMachineResult)
+        assert (goal.status, goal.status_text) == (S.ABORTED, f"malformed result: {why.value}")
+        assert f"/wire_bad_result: malformed result: {why.value}" in caplog.messages
         assert goal.goal_id not in client.goals
 
 
@@ -589,3 +591,65 @@ def test_a_status_that_cannot_be_published_is_noted_in_the_debug_log(
     assert (
         f"{server.name}: status not published: OSError('rospy is shutting down')" in caplog.messages
     )
+
+
+def test_our_client_stamps_its_goals_and_forgets_them_once_done(ros: Any) -> None:
+    import rospy
+
+    goal_cls, _, _ = ros_action_classes(StateMachineAction)
+    sent: list[Any] = []
+    listener = rospy.Subscriber("/wire_stamped/goal", goal_cls, sent.append)
+    statuses: list[str] = []
+    server = ros.node.action_server("/wire_stamped", StateMachineAction, sleepy)
+    client = ros.node.action_client("/wire_stamped", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        assert ros.run_until(lambda: listener.get_num_connections() > 0, 10.0)
+        goal = client.send_goal(
+            StateMachineGoal("a", "0.1", "b"), on_status=lambda g: statuses.append(g.status.name)
+        )
+        assert ros.run(goal.wait_done(10.0)) and goal.status is S.SUCCEEDED
+        assert ros.run_until(lambda: bool(sent), 5.0)
+        [wire_goal] = sent
+        stamp = wire_goal.goal_id.stamp.to_sec()
+        assert wire_goal.goal_id.id == goal.goal_id and stamp > 0  # "cancel all before" works
+        assert wire_goal.header.stamp.to_sec() == stamp
+        assert statuses[0] == "ACTIVE" and statuses[-1] == "SUCCEEDED"
+        assert goal.goal_id not in client._acknowledged  # nothing kept of a finished goal
+    finally:
+        listener.unregister()
+        client.close()
+        server.close()
+
+
+def test_a_goal_longer_than_the_status_timeout_stays_with_a_live_server(ros: Any) -> None:
+    with started_goal(ros, "/wire_long") as (client, goal):
+        ros.run_for(ros_actions.STATUS_TIMEOUT + 0.5)  # heartbeats keep it acknowledged
+        assert goal.status is S.ACTIVE
+        assert client.server_available
+
+
+def test_the_servers_status_text_reaches_the_client(ros: Any) -> None:
+    release = asyncio.Event()
+
+    async def cooperative(goal: Any) -> StateMachineResult:
+        await goal.cancel_requested.wait()
+        await release.wait()
+        return StateMachineResult("stopped", "")
+
+    server = ros.node.action_server(
+        "/wire_text", StateMachineAction, cooperative, cancel_by_task=False
+    )
+    client = ros.node.action_client("/wire_text", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        goal = client.send_goal(StateMachineGoal())
+        assert ros.run(goal.wait_active(10.0))
+        goal.cancel()
+        assert ros.run_until(lambda: goal.status is S.PREEMPTING, 10.0)
+        assert goal.status_text == "cancel requested"
+        release.set()
+        assert ros.run(goal.wait_done(10.0)) and goal.status is S.PREEMPTED
+    finally:
+        client.close()
+        server.close()

@@ -159,7 +159,10 @@ def test_actions_succeed_preempt_and_are_lost_with_their_server(ros: Any, peers:
     os.killpg(peer.proc.pid, signal.SIGKILL)  # a crash: no goodbye
     started = time.monotonic()
     assert ros.run(orphan.wait_done(10.0))
-    assert orphan.status is GoalStatus.LOST
+    assert (orphan.status, orphan.status_text) == (
+        GoalStatus.LOST,
+        "action server /peer/act: server silent",
+    )
     # lost after STATUS_TIMEOUT of silence (the margin is for a loaded machine)
     assert time.monotonic() - started < STATUS_TIMEOUT + 3.0
     assert not client.server_available
@@ -171,7 +174,7 @@ def test_a_goal_to_a_missing_server_is_lost_at_once(ros: Any) -> None:
     assert not ros.run(client.wait_for_server(0.2))
     goal = client.send_goal(StateMachineGoal())
     assert ros.run(goal.wait_done(1.0))
-    assert goal.status is GoalStatus.LOST
+    assert (goal.status, goal.status_text) == (GoalStatus.LOST, "no action server /nobody/here")
     client.close()
 
 
@@ -301,8 +304,8 @@ def test_a_server_that_forgets_a_goal_while_it_keeps_publishing_loses_it(
     client = ros.node.action_client("/forgetful/act", StateMachineAction)
     try:
         assert ros.run(client.wait_for_server(20.0))
-        listed = client.send_goal(StateMachineGoal("a", "1.0", "b"))  # listed for 1 s
         never = client.send_goal(StateMachineGoal("a", "0", "b"))  # never listed
+        listed = client.send_goal(StateMachineGoal("a", "1.0", "b"))  # listed for 1 s
         assert ros.run(listed.wait_active(10.0))
         assert ros.run(never.wait_done(STATUS_TIMEOUT + 20.0))
         assert ros.run(listed.wait_done(STATUS_TIMEOUT + 20.0))
