@@ -36,6 +36,7 @@ class Wire:
         from actionlib_msgs.msg import GoalID, GoalStatusArray
 
         self.ros = ros
+        self.name = name
         goal_cls, result_cls, feedback_cls = ros_action_classes(StateMachineAction)
         self._goal_cls = goal_cls
         self.statuses: list[Any] = []
@@ -238,7 +239,7 @@ def test_a_malformed_goal_is_rejected_and_logged(
     [line] = [m for m in caplog.messages if "malformed goal" in m]
     with pytest.raises(MessageError) as why:
         from_ros(Int32(3), StateMachineGoal)
-    assert line == f"{server.name}: malformed goal from /odd_peer: {why.value}"
+    assert line == f"{wire.name}: malformed goal from /odd_peer: {why.value}"
 
 
 def test_closing_aborts_the_running_goal_on_the_wire_then_takes_no_more(
@@ -440,7 +441,7 @@ def test_feedback_that_cannot_be_converted_is_logged_and_not_sent(
         ros.run_for(0.2)
     assert len(wire.feedback) == before
     [line] = [m for m in caplog.messages if "feedback not sent" in m]
-    assert line.startswith(f"{server.name}: feedback not sent: no Python class for ROS type")
+    assert line.startswith(f"{wire.name}: feedback not sent: no Python class for ROS type")
 
 
 def test_a_closed_client_sends_nothing_and_is_never_available(ros: Any) -> None:
@@ -580,7 +581,7 @@ def test_a_cooperative_server_ends_a_cancelled_goal_itself_with_its_result(ros: 
 def test_a_status_that_cannot_be_published_is_noted_in_the_debug_log(
     served: Any, ros: Any, caplog: pytest.LogCaptureFixture, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    server, _ = served
+    server, wire = served
 
     def refuse(msg: Any) -> None:
         raise OSError("rospy is shutting down")
@@ -589,7 +590,7 @@ def test_a_status_that_cannot_be_published_is_noted_in_the_debug_log(
     with caplog.at_level(logging.DEBUG):
         server._publish_status()
     assert (
-        f"{server.name}: status not published: OSError('rospy is shutting down')" in caplog.messages
+        f"{wire.name}: status not published: OSError('rospy is shutting down')" in caplog.messages
     )
 
 

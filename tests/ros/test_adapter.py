@@ -312,6 +312,7 @@ def test_a_server_that_forgets_a_goal_while_it_keeps_publishing_loses_it(
         for goal in (listed, never):
             assert goal.status is GoalStatus.LOST
             assert goal.status_text == "action server /forgetful/act: server forgot the goal"
+            assert goal.goal_id not in client.goals and goal.goal_id not in client._acknowledged
         assert client.server_available  # the server itself is still there
     finally:
         client.close()
