@@ -34,6 +34,7 @@ TARGETS: list[tuple[str, str, float, str]] = [
     ("map.load_100k_points_ms", "<", 1000.0, "issue 4"),
     ("ros.event_to_active_p99_ms", "<", 10.0, "issue 7"),
     ("ros.event_to_active_p99_vs_stock", "<=", 3.0, "issue 9"),
+    ("ros.event_to_active_p99_vs_stock", "<=", 0.5, "issue 19"),
     ("*.state_change_to_page_p50_ms", "<", 100.0, "issue 8"),
     ("*.state_change_to_page_max_ms", "<", 100.0, "issue 8"),
     ("understanding.intent_accuracy_test", ">=", 95.0, "issue 14"),
@@ -68,18 +69,22 @@ class Row:
     note: str = ""
 
     def target(self) -> tuple[str, str]:
-        """(target text, 'yes'/'no'), or empty strings when no issue sets one."""
+        """(target text, 'yes'/'no'), or empty strings when no issue sets one. A figure
+        two issues set targets for shows both, and is met only when both are."""
+        texts, met = [], True
         for pattern, op, bound, source in TARGETS:
             if fnmatch.fnmatchcase(self.name, pattern):
-                met = {
+                met &= {
                     "<": self.value < bound,
                     "<=": self.value <= bound,
                     ">=": self.value >= bound,
                     "==": self.value == bound,
                 }[op]
                 unit = "x" if self.name.endswith("_vs_stock") else self.unit
-                return f"{op} {bound:g} {unit} ({source})", "yes" if met else "**no**"
-        return "", ""
+                texts.append(f"{op} {bound:g} {unit} ({source})")
+        if not texts:
+            return "", ""
+        return "; ".join(texts), "yes" if met else "**no**"
 
 
 def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], str]:
@@ -95,7 +100,12 @@ def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], str]:
         item = json.loads(line)
         rows.append(Row(item["name"], float(item["value"]), item["unit"], item.get("note", "")))
     failures = "\n".join(
-        line for line in done.stderr.splitlines() if "benchmark" in line and "failed" in line
+        line
+        for line in done.stderr.splitlines()
+        if ("benchmark" in line and "failed" in line)
+        # a benchmark that cannot run here (no ROS 2, no espeak-ng...) logs why and gives
+        # no figures: say so in the table's page, not only on the terminal
+        or (line.startswith("WARNING cyborg.bench") and "figures" in line)
     )
     return rows, failures
 
@@ -180,7 +190,14 @@ def render(rows: list[Row], quick: bool, failures: str, host: list[tuple[str, st
         note = row.note.replace("|", "/")
         out.append(f"| `{row.name}` | {row.value:.4g} | {row.unit} | {target} | {met} | {note} |")
     if failures:
-        out += ["", "Benchmarks that failed in this run:", "", "```", failures, "```"]
+        out += [
+            "",
+            "Benchmarks that failed or gave no figures in this run:",
+            "",
+            "```",
+            failures,
+            "```",
+        ]
     out += ["", "## Machine", "", "| | |", "|---|---|"]
     out += [f"| {key} | {value} |" for key, value in host]
     return "\n".join(out) + "\n"
@@ -201,7 +218,8 @@ def main(argv: list[str] | None = None) -> int:
     add_ratios(rows)
     args.output.write_text(render(rows, args.quick, failures, host), encoding="utf-8")
     print(f"wrote {len(rows)} figures to {args.output}")
-    return 1 if failures else 0
+    broken = [line for line in failures.splitlines() if line.startswith("cyborg: benchmark")]
+    return 1 if broken else 0  # a benchmark that cannot run here is listed, not an error
 
 
 if __name__ == "__main__":
