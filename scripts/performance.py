@@ -87,7 +87,9 @@ class Row:
         return "; ".join(texts), "yes" if met else "**no**"
 
 
-def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], str]:
+def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], list[str], list[str]]:
+    """The figures, the benchmarks that failed, and those that cannot run here (no ROS 2,
+    no espeak-ng...: they log why and give no figures), as the bench command printed them."""
     command = [sys.executable, "-m", "cyborg.cli.main", "bench", "--json", *areas]
     if quick:
         command.append("--quick")
@@ -99,15 +101,12 @@ def run_benchmarks(quick: bool, areas: list[str]) -> tuple[list[Row], str]:
             continue
         item = json.loads(line)
         rows.append(Row(item["name"], float(item["value"]), item["unit"], item.get("note", "")))
-    failures = "\n".join(
-        line
-        for line in done.stderr.splitlines()
-        if ("benchmark" in line and "failed" in line)
-        # a benchmark that cannot run here (no ROS 2, no espeak-ng...) logs why and gives
-        # no figures: say so in the table's page, not only on the terminal
-        or (line.startswith("WARNING cyborg.bench") and "figures" in line)
-    )
-    return rows, failures
+    lines = done.stderr.splitlines()
+    failed = [line for line in lines if "benchmark" in line and "failed" in line]
+    missing = [
+        line for line in lines if line.startswith("WARNING cyborg.bench") and "figures" in line
+    ]
+    return rows, failed, missing
 
 
 def add_ratios(rows: list[Row]) -> None:
@@ -210,7 +209,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--output", type=Path, default=ROOT / "docs" / "performance.md")
     args = parser.parse_args(argv)
     host = machine()
-    rows, failures = run_benchmarks(args.quick, args.areas)
+    rows, failed, missing = run_benchmarks(args.quick, args.areas)
+    failures = "\n".join(failed + missing)
     host.append(("load average at end (1, 5, 15 min)", load_average()))
     if not rows:
         print(f"performance: no figures came back\n{failures}", file=sys.stderr)
@@ -218,8 +218,7 @@ def main(argv: list[str] | None = None) -> int:
     add_ratios(rows)
     args.output.write_text(render(rows, args.quick, failures, host), encoding="utf-8")
     print(f"wrote {len(rows)} figures to {args.output}")
-    broken = [line for line in failures.splitlines() if line.startswith("cyborg: benchmark")]
-    return 1 if broken else 0  # a benchmark that cannot run here is listed, not an error
+    return 1 if failed else 0  # a benchmark that cannot run here is listed, not an error
 
 
 if __name__ == "__main__":
