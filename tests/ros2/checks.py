@@ -182,7 +182,33 @@ def actions() -> None:
     client.cancel_all()
     process.run(third.wait_done(10))
     say("CANCEL_ALL", third.status.name)
+    say("KEPT", _goals_listed_later(process, client, goal(60)))
     process.shutdown()
+
+
+def _goals_listed_later(process: Any, client: Any, goal: Any) -> int:
+    """How many goals the server's status lists once its finished ones are past keeping."""
+    from action_msgs.msg import GoalStatus, GoalStatusArray
+    from rclpy.action.client import qos_profile_action_status_default
+
+    from cyborg.middleware.ros2.actions import RESULT_KEPT_SECONDS
+
+    lists: list[list[int]] = []
+    process.node.rcl.create_subscription(
+        GoalStatusArray, "/peer/act/_action/status",
+        lambda msg: lists.append([s.status for s in msg.status_list]),
+        qos_profile_action_status_default,
+    )  # fmt: skip
+    time.sleep(2 * RESULT_KEPT_SECONDS + 1.0)  # rcl expires on a timer of that period: up to twice
+    lists.clear()
+    fresh = client.send_goal(goal)
+    process.run(fresh.wait_active(10))
+    executing = lambda: any(GoalStatus.STATUS_EXECUTING in codes for codes in lists)  # noqa: E731
+    process.run_until(executing, 10.0)
+    listed = next(len(codes) for codes in lists if GoalStatus.STATUS_EXECUTING in codes)
+    fresh.cancel()
+    process.run(fresh.wait_done(10))
+    return listed
 
 
 def sim_time() -> None:

@@ -68,6 +68,9 @@ def test_actions_succeed_are_preempted_and_canceled(netns: Namespace) -> None:
     assert seen["FIRST"] == "PREEMPTED"  # a newer goal preempts the active one
     assert seen["CANCELED"] == "PREEMPTED"  # cancel of an active goal
     assert seen["CANCEL_ALL"] == "PREEMPTED"
+    # finished goals leave the server's status list after RESULT_KEPT_SECONDS (rclpy's own
+    # default would still list all five): only the goal executing now is in it
+    assert seen["KEPT"] == "1"
 
 
 def test_nodes_follow_the_simulated_clock(netns: Namespace) -> None:

@@ -48,6 +48,16 @@ if TYPE_CHECKING:
 STATUS_TIMEOUT = 2.0
 """A client's open goal is LOST after its server has been unreachable this long (wall time)."""
 
+RESULT_KEPT_SECONDS = 2
+"""How long a server keeps a finished goal (its result, and its entry in the status list),
+on wall time. rclpy keeps 10 s; every status message lists every goal kept, and every
+client converts them all in Python, so at a goal a second or more that list became most
+of a transition's cost (docs/ros2.md, "Measured"). Our clients ask for the result when
+the goal is accepted, so they need no more; ROS 1's actionlib keeps 5 s."""
+RESULT_KEPT_SIMULATED = 10
+"""The same under simulated time, in simulated seconds: a clock running ten times faster
+than wall time leaves a result request in flight one wall second."""
+
 # action_msgs/GoalStatus values
 _UNKNOWN, _ACCEPTED, _EXECUTING, _CANCELING, _SUCCEEDED, _CANCELED, _ABORTED = range(7)
 
@@ -101,6 +111,7 @@ class Ros2ActionServer(ActionServer):
             handle_accepted_callback=self._on_accepted,
             cancel_callback=self._on_cancel_request,
             callback_group=node.process.reentrant,
+            result_timeout=RESULT_KEPT_SIMULATED if node.process.simulated else RESULT_KEPT_SECONDS,
         )
 
     @property
