@@ -91,6 +91,10 @@ class ControllerNode:
         self.history: deque[Transition] = deque(maxlen=1000)
         self._state_pub = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
         self._resources_pub = node.publisher(topics.STATE_RESOURCES_TOPIC, String, latch=True)
+        self._resources_written: dict[str, str | list[str]] | None = None
+        """The `/state_resources` parameter as last written: a transition between states
+        with the same resources writes it no more (an XML-RPC call on ROS 1, a parameter
+        change and two publications on ROS 2, on the way to the next goal)."""
         self._transition_pub = node.publisher(topics.TRANSITION, Transition, latch=True)
         self._dropped_pub = node.publisher(topics.DROPPED_EVENT, Transition)
         self._sub = node.subscribe(
@@ -325,7 +329,9 @@ class ControllerNode:
         now_leaves = self._current = self.engine.active_leaves()
         event = pending.event if pending else ""
         resources = state_resources(self._resources(now_leaves))
-        node.set_param(topics.STATE_RESOURCES, resources)
+        if resources != self._resources_written:
+            node.set_param(topics.STATE_RESOURCES, resources)
+            self._resources_written = resources
         self._resources_pub.publish(String(json.dumps(resources)))
         from_name = join_states(step.exited_leaves)
         to_name = join_states(step.entered_leaves)
