@@ -197,9 +197,11 @@ def driver(count: int) -> None:
         if fresh[target].wait(SWITCH_TIMEOUT):
             if i >= warm_up:
                 latencies.append((stamps[target] - start) * 1000.0)
-            current = target
         elif i >= warm_up:
             missed += 1
+        # a miss too: the controller may have switched and been seen late (a paused
+        # process): keep sending the same event and every later one would be invalid
+        current = target
         time.sleep(rng.uniform(0.01, 0.04))
     print(json.dumps({"latencies_ms": latencies, "missed": missed}), flush=True)
     executor.shutdown(timeout_sec=1.0)
