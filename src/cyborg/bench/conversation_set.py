@@ -103,7 +103,10 @@ def _line(item: Any, where: str) -> Line:
         text = item.strip()
         return Line(text, bool(text) and not text.startswith(("/", "#")))
     if not isinstance(item, dict) or not isinstance(item.get("say"), str):
-        raise CyborgError(f"{where}: a line is a string or a mapping with 'say', got {item!r}")
+        raise CyborgError(
+            f"{where}: a line is a string or a mapping with 'say' (a text: quote yes/no), "
+            f"got {item!r}"
+        )
     expect = {k: v for k, v in item.items() if k != "say"}
     unknown = sorted(set(expect) - set(LINE_KEYS))
     if unknown:
