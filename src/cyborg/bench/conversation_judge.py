@@ -182,10 +182,11 @@ class Judge:
     def _turn(
         self, line: Line, t: float, until: float, records: Sequence[dict[str, Any]]
     ) -> TurnVerdict:
+        end = max(until, t + REPLY_S + 1e-9)
         says = [
             r
             for r in records
-            if r.get("kind") == "say" and t <= float(r["t"]) < max(until, t + REPLY_S + 1e-9)
+            if r.get("kind") == "say" and t <= float(r["t"]) < end and not _own_offer(records, r, t)
         ]
         first = [r for r in says if float(r["t"]) <= t + REPLY_S]
         replies = [str(r["text"]) for r in says]
@@ -199,7 +200,7 @@ class Judge:
             )
         )
         expect = line.expect
-        if expect.get("fallback") != "ok":
+        if answered and expect.get("fallback") != "ok":
             turn.checks.append(
                 Check(
                     f"{quote} not the fallback",
@@ -378,6 +379,16 @@ class Judge:
                 )
             )
         return checks
+
+
+def _own_offer(records: Sequence[dict[str, Any]], say: dict[str, Any], t: float) -> bool:
+    """Whether `say` is a question the motivator chose after the line heard at `t`: the
+    robot's own initiative, not a reply to the visitor."""
+    if str(say.get("state")) not in QUESTION_STATES:
+        return False
+    entered = [r for r in _states(records) if float(r["t"]) <= float(say["t"])]
+    last = entered[-1] if entered else None
+    return last is not None and float(last["t"]) > t and last.get("sender") == "cyborg_motivator"
 
 
 def _states(records: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:

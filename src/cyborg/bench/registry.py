@@ -19,6 +19,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.behaviour_bench",
     "cyborg.bench.navigation_bench",
     "cyborg.bench.understanding_bench",
+    "cyborg.bench.conversation_bench",
     "cyborg.bench.speech_bench",
     "cyborg.bench.demo_bench",
     "cyborg.bench.dashboard_bench",

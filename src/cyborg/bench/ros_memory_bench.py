@@ -95,9 +95,7 @@ def ros_up(uri: str, env: dict[str, str]) -> tuple[float, int]:
         line = proc.stdout.readline().decode()  # "cyborg: N nodes on URI; ..." once all started
         if "nodes on" not in line:
             raise RuntimeError(f"cyborg ros up did not start: {line.strip()!r}")
-        _wait_for(
-            lambda: _node_up(uri, "/cyborg_controller/state_change"), 60.0, "no controller"
-        )
+        _wait_for(lambda: _node_up(uri, "/cyborg_controller/state_change"), 60.0, "no controller")
         time.sleep(SETTLE_S)
         pids = descendants(proc.pid)
         return sum(rss_mb(pid) for pid in pids), len(pids)
