@@ -225,3 +225,30 @@ def test_the_clock_and_the_day() -> None:
         not result['"what time is it" tells the time 09:00']
         and not result['"what day is it" tells the day monday']
     )
+
+
+@pytest.mark.parametrize(
+    ("reply", "passed"),
+    [
+        ("It is nine o'clock.", True),
+        ("It's 9 am.", True),
+        ("It is 09:01.", True),
+        ("It is 9:30.", False),
+    ],
+)
+def test_the_time_said_in_words_or_digits(reply: str, passed: bool) -> None:
+    c = conversation(Line("what time is it", True, {"says_time": True}), Line("ok", True))
+    result = judge(c, records(heard(1, "what time is it"), say(1.1, reply)))
+    assert result['"what time is it" tells the time 09:00'] is passed
+
+
+def test_lines_are_matched_to_what_was_heard_by_their_text() -> None:
+    c = conversation(Line("hello", True), Line("where is el6", True))
+    other = {"t": 0.5, "time": "", "kind": "heard", "text": "(someone else)", "state": "idle"}
+    recs = records(
+        other, heard(1, "hello"), say(1.1, "Hi!"), heard(5, "where is el6"), say(5.2, "Right.")
+    )
+    verdict = Judge(PLACES).judge(c, recs)
+    assert [t.t for t in verdict.turns] == [1, 5] and verdict.turns[0].answered
+    missing = Judge(PLACES).judge(conversation(Line("never said", True)), recs)
+    assert not missing.passed and missing.failures() == ['"never said" heard: never heard']

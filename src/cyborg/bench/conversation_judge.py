@@ -50,6 +50,10 @@ FALLBACK = re.compile(
     re.I,
 )
 """The wording of the robot's reply to a line it did not understand."""
+HOUR_WORDS = (
+    "twelve", "one", "two", "three", "four", "five",
+    "six", "seven", "eight", "nine", "ten", "eleven",
+)  # fmt: skip
 WEEKDAYS = ("monday", "tuesday", "wednesday", "thursday", "friday", "saturday", "sunday")
 DIRECTIONS: tuple[tuple[str, re.Pattern[str]], ...] = (
     ("ahead", re.compile(r"\b(ahead|straight on|in front of (you|us|me)|forward)\b")),
@@ -158,23 +162,22 @@ class Judge:
     def judge(self, conversation: Conversation, records: Sequence[dict[str, Any]]) -> Verdict:
         """The verdict on `records` (a run of `conversation.script`)."""
         heard = [r for r in records if r.get("kind") == "heard"]
-        spoken = conversation.spoken
+        times = [float(r["t"]) for r in heard]
         turns: list[TurnVerdict] = []
-        for index, line in enumerate(spoken):
-            if index >= len(heard):
-                turns.append(
-                    TurnVerdict(
-                        line.text,
-                        math.inf,
-                        [],
-                        False,
-                        False,
-                        [Check(line.text, False, "never heard")],
-                    )
-                )
+        position = 0
+        for line in conversation.spoken:
+            # the visitor's line, in order (other speech on the topic is not the visitor's)
+            found = next(
+                (i for i in range(position, len(heard)) if heard[i].get("text") == line.text),
+                None,
+            )
+            if found is None:
+                check = Check(f'"{line.text}" heard', False, "never heard")
+                turns.append(TurnVerdict(line.text, math.inf, [], False, False, [check]))
                 continue
-            t = float(heard[index]["t"])
-            following = float(heard[index + 1]["t"]) if index + 1 < len(heard) else math.inf
+            position = found + 1
+            t = times[found]
+            following = times[found + 1] if found + 1 < len(heard) else math.inf
             turns.append(self._turn(line, t, min(following, t + CONTENT_S), records))
         return Verdict(conversation.id, turns, self._outcome(conversation.outcome, records))
 
@@ -433,21 +436,5 @@ def _says_time(text: str, clock: str) -> bool:
         h, mi = int(m.group(1)) % 12, int(m.group(2))
         if h == hour % 12 and abs(mi - minute) <= 1:
             return True
-    hours = (
-        "twelve",
-        "one",
-        "two",
-        "three",
-        "four",
-        "five",
-        "six",
-        "seven",
-        "eight",
-        "nine",
-        "ten",
-        "eleven",
-    )
-    return (
-        minute <= 1
-        and re.search(rf"\b({hour % 12}|{hours[hour % 12]}) o'?clock\b", text) is not None
-    )
+    whole = rf"\b({hour % 12 or 12}|{HOUR_WORDS[hour % 12]})( o'?clock| ?[ap]\.?m\b)"
+    return minute <= 1 and re.search(whole, text) is not None
