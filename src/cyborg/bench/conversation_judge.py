@@ -231,7 +231,7 @@ class Judge:
             words = [str(w).lower() for w in expect["mentions"]]
             hit = any(re.search(r"\b" + re.escape(w) + r"\b", text) for w in words)
             turn.checks.append(Check(f"{quote} mentions one of {words}", hit, text))
-        if "max_words" in expect:
+        if answered and "max_words" in expect:  # a silence has failed already
             count = len(first[0]["text"].split()) if first else 0
             turn.checks.append(
                 Check(
@@ -311,7 +311,8 @@ class Judge:
             Check(
                 f"{quote} distance to {name}",
                 turn.distance_correct,
-                f"said {numbers[0] if numbers else 'no'} m, the map says {low:.0f}-{high:.0f} m",
+                f"said {f'{numbers[0]:g} m' if numbers else 'no distance'},"
+                f" the map says {low:.0f}-{high:.0f} m",
             )
         )
 
