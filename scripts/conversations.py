@@ -23,6 +23,7 @@ from cyborg.launch.config import SystemConfig
 
 
 def main(argv: list[str]) -> int:
+    """Run the chosen conversations and print each transcript with its verdict."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("ids", nargs="*", help="conversation ids (default: all of --half)")
     parser.add_argument("--half", choices=("dev", "test"), default="dev")

@@ -53,6 +53,7 @@ def with_transcript(page: str, text: str) -> str:
 
 
 def main(argv: list[str]) -> int:
+    """Rewrite the transcript, or with --check report (exit 1) that it is stale."""
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--check", action="store_true", help="only check; exit 1 if stale")
     parser.add_argument("--doc", type=Path, default=DOC, help=argparse.SUPPRESS)

@@ -9,6 +9,7 @@ import pytest
 
 from cyborg.bench.conversation_judge import Judge, first_direction, is_fallback, sector
 from cyborg.bench.conversation_set import Conversation, Line
+from cyborg.errors import CyborgError
 from cyborg.navigation.models import Location
 
 PLACES = [
@@ -252,3 +253,9 @@ def test_lines_are_matched_to_what_was_heard_by_their_text() -> None:
     assert [t.t for t in verdict.turns] == [1, 5] and verdict.turns[0].answered
     missing = Judge(PLACES).judge(conversation(Line("never said", True)), recs)
     assert not missing.passed and missing.failures() == ['"never said" heard: never heard']
+
+
+def test_a_label_naming_no_place_is_a_clear_error() -> None:
+    c = conversation(Line("where is the library", True, {"direction": "library"}), Line("ok", True))
+    with pytest.raises(CyborgError, match="'library', not in the places database"):
+        Judge(PLACES).judge(c, records(heard(1, "where is the library"), say(1.1, "Hm.")))

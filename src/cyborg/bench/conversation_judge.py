@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from cyborg.bench.conversation_set import Conversation, Line
+from cyborg.errors import CyborgError
 from cyborg.navigation.models import Location
 
 REPLY_S = 2.0
@@ -99,13 +100,16 @@ class Verdict:
 
     @property
     def checks(self) -> list[Check]:
+        """Every expectation judged: the lines' in order, then the outcome's."""
         return [c for turn in self.turns for c in turn.checks] + self.outcome
 
     @property
     def passed(self) -> bool:
+        """A conversation passes only when every expectation holds."""
         return all(c.passed for c in self.checks)
 
     def failures(self) -> list[str]:
+        """The expectations that did not hold, each with what the records showed."""
         return [f"{c.what}: {c.detail}" for c in self.checks if not c.passed]
 
 
@@ -149,14 +153,15 @@ def first_direction(text: str) -> str | None:
 class Judge:
     """Judges conversations against one map's places (and optionally its routes)."""
 
-    def __init__(self, places: Sequence[Location], route_length: RouteLength | None = None):
+    def __init__(self, places: Sequence[Location], route_length: RouteLength | None = None) -> None:
         self.places = {p.name: p for p in places}
         self.route_length = route_length
 
     def place(self, name: str) -> Location:
+        """The place a label names; a label naming no place is the label's mistake."""
         found = self.places.get(name)
         if found is None:
-            raise KeyError(f"no place {name!r} in the places database")
+            raise CyborgError(f"a conversation expects {name!r}, not in the places database")
         return found
 
     def judge(self, conversation: Conversation, records: Sequence[dict[str, Any]]) -> Verdict:

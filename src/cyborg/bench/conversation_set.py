@@ -95,6 +95,7 @@ class Conversation:
 
     @property
     def spoken(self) -> list[Line]:
+        """The visitor's lines (each judged), without the stage directions."""
         return [line for line in self.lines if line.spoken]
 
 
