@@ -20,6 +20,7 @@ from cyborg.controller import topics
 from cyborg.launch.config import SystemConfig
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import String
+from tests.tools.demo_process import demo  # noqa: F401 (the fixture, for every module here)
 
 COMMAND_TOPICS: tuple[tuple[str, type[Any]], ...] = (
     (topics.REGISTER_EVENT, String),
