@@ -43,8 +43,10 @@ class LiveSystem:
         behaviour_path: Path | None = None,
         host: str = "127.0.0.1",
         token: str | None = None,
+        limits: Any = None,
     ) -> None:
         self.home = home
+        self.limits = limits
         self.speed = speed
         self.modules = modules
         self.behaviour_path = behaviour_path
@@ -87,6 +89,7 @@ class LiveSystem:
                 0,
                 token=self.token,
                 behaviour_path=self.behaviour_path,
+                limits=self.limits,
             )
 
             async def main() -> None:

@@ -55,10 +55,16 @@ def page(browser: Any) -> Iterator[Any]:
     page = browser.new_page()
     errors: list[str] = []
     page.on("pageerror", lambda exc: errors.append(str(exc)))
+    blocked: list[str] = []  # what the page's Content-Security-Policy stopped (issue 34)
+    page.on(
+        "console",
+        lambda msg: "Content Security Policy" in msg.text and blocked.append(msg.text),
+    )
     page.errors = errors
     yield page
     page.close()
     assert not errors, f"JavaScript errors on the page: {errors}"
+    assert not blocked, f"the page's CSP blocked what the page needs: {blocked}"
 
 
 def shot(page: Any, name: str) -> None:

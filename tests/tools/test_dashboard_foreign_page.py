@@ -88,3 +88,39 @@ def test_a_page_of_another_origin_cannot_command_the_robot(
     assert system.published("/text_from_speech") == []
     counts = system.server.app.state.refusals.counts
     assert sum(counts.values()) >= 2, counts  # both attempts reached it and were refused
+
+
+FRAMER = """<!doctype html><html><body>
+<iframe id="victim" style="opacity:0.01;width:1200px;height:900px" src="{url}"></iframe>
+</body></html>"""
+
+
+@pytest.mark.parametrize("token", [None, "tok-0123456789abcdef"])
+def test_a_page_of_another_origin_cannot_frame_the_dashboard(
+    live_system: Any, attacker: str, tmp_path: Path, token: str | None
+) -> None:
+    """Clickjacking (issue 34): framed invisibly, one click switched the emotions off."""
+    system = live_system(speed=1.0, modules=["emotion"], token=token)
+    (tmp_path / "frame.html").write_text(FRAMER.format(url=system.url))
+    framer = attacker.rsplit("/", 1)[0] + "/frame.html"
+    with playwright_api.sync_playwright() as p:
+        browser = p.chromium.launch_persistent_context(
+            str(tmp_path / "profile"),
+            executable_path=CHROMIUM,
+            headless=True,
+            args=["--headless", "--no-sandbox", "--disable-gpu", "--no-first-run"],
+        )
+        try:
+            page = browser.new_page()
+            page.goto(system.url)  # the operator's page: with a token, it sets the cookie
+            page.wait_for_function("document.querySelector('#status').textContent === 'live'")
+            evil = browser.new_page()
+            evil.goto(framer)
+            evil.wait_for_load_state("load")
+            frame = evil.frame_locator("#victim")
+            shown = frame.locator("#status").count()
+            evil.mouse.click(600, 450)  # a click over wherever the frame is
+        finally:
+            browser.close()
+    assert shown == 0, "the dashboard rendered inside another origin's frame"
+    assert system.published("/cyborg_controller/emotional_controller") == []

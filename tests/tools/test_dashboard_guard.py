@@ -19,6 +19,7 @@ import websockets.sync.client
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 
 from cyborg.tools.dashboard.guard import MAX_JSON_DEPTH, Addresses, RefusalLog, loads_limited
+from cyborg.tools.dashboard.limits import Limits
 from tests.tools.conftest import wait_for
 
 EMOTION_TOPIC = "/cyborg_controller/set_emotional_state"
@@ -318,8 +319,7 @@ def test_json_depth_and_address_rules() -> None:
 def test_a_connection_that_sends_no_request_in_time_is_closed(live_system: Any) -> None:
     import socket
 
-    system = live_system(speed=1.0, modules=["emotion"])
-    system.server.limits.request_timeout = 0.5
+    system = live_system(speed=1.0, modules=["emotion"], limits=Limits(header_timeout=0.5))
     parts = urlsplit(system.url)
     silent = socket.create_connection((parts.hostname, parts.port), timeout=10)
     half = socket.create_connection((parts.hostname, parts.port), timeout=10)

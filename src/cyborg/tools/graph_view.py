@@ -119,5 +119,16 @@ _views: dict[tuple[int, frozenset[str]], str] = {}
 def download_svg(
     behaviour: Behaviour, leaves: Iterable[str], last: tuple[str, str, str] | None
 ) -> str:
-    leaves = list(leaves)
-    return render_svg(behaviour_to_dot(behaviour, active_states(behaviour, leaves), last))
+    """The graph with `leaves` active and `last` highlighted, rendered once per such state
+    (the dashboard's download: a page asking again and again gets the same rendering)."""
+    key = (id(behaviour), tuple(sorted(leaves)), last)
+    cached = _downloads.get(key)
+    if cached is None:
+        cached = render_svg(behaviour_to_dot(behaviour, active_states(behaviour, key[1]), last))
+        if len(_downloads) > 64:
+            _downloads.clear()
+        _downloads[key] = cached
+    return cached
+
+
+_downloads: dict[tuple[int, tuple[str, ...], tuple[str, str, str] | None], str] = {}

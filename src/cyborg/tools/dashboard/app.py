@@ -15,13 +15,15 @@ from pathlib import Path
 from typing import Any
 
 from starlette.applications import Starlette
-from starlette.requests import Request
+from starlette.requests import ClientDisconnect, Request
 from starlette.responses import HTMLResponse, JSONResponse, PlainTextResponse, Response
 from starlette.routing import Mount, Route, WebSocketRoute
 from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from cyborg.tools.commands import CommandError
+from cyborg.tools.dashboard.gate import AUTHENTICATED
+from cyborg.tools.dashboard.graph_cache import RateLimitedRender
 from cyborg.tools.dashboard.guard import (
     TOKEN_COOKIE,
     Addresses,
@@ -32,8 +34,10 @@ from cyborg.tools.dashboard.guard import (
     loads_limited,
     token_ok,
 )
+from cyborg.tools.dashboard.headers import SecurityHeaders
 from cyborg.tools.dashboard.hub import Hub, to_json
 from cyborg.tools.dashboard.source import Source
+from cyborg.tools.dashboard.throttle import GuessThrottle, peer_key
 from cyborg.tools.graph_view import GraphUnavailable
 
 log = logging.getLogger(__name__)
@@ -41,13 +45,15 @@ STATIC = Path(__file__).resolve().parent / "static"
 MAX_BODY = 64 * 1024
 """A command is a few hundred bytes: a bigger body is refused with 413, unread."""
 MAX_WEBSOCKETS = 32
-AUTH_TIMEOUT = 10.0
-"""Loop seconds a websocket that carried no secret in its handshake has to send it."""
 SECRET_META = '<meta name="cyborg-secret" content="">'
 
 
 class BodyTooLarge(Exception):
-    pass
+    """A body over the limit: refused with 413 before the rest is read."""
+
+
+class BodyCut(Exception):
+    """The client went, or was cut at its body's deadline, before its body was complete."""
 
 
 async def _read_body(request: Request, limit: int = MAX_BODY) -> bytes:
@@ -55,10 +61,13 @@ async def _read_body(request: Request, limit: int = MAX_BODY) -> bytes:
     if length is not None and (not length.isdigit() or int(length) > limit):
         raise BodyTooLarge
     body = bytearray()
-    async for chunk in request.stream():
-        body += chunk
-        if len(body) > limit:
-            raise BodyTooLarge
+    try:
+        async for chunk in request.stream():
+            body += chunk
+            if len(body) > limit:
+                raise BodyTooLarge
+    except ClientDisconnect as exc:  # counted where it was cut (`limits.py`), not a traceback
+        raise BodyCut from exc
     return bytes(body)
 
 
@@ -78,6 +87,7 @@ def create_app(
     holds the hub, the secret and the refusal counts."""
     hub = Hub(bridge)
     refusals = RefusalLog()
+    throttle = GuessThrottle()
     secret = token if token is not None else (secret or secrets.token_urlsafe(18))
     page = (STATIC / "index.html").read_text(encoding="utf-8")
     if SECRET_META not in page:
@@ -90,9 +100,11 @@ def create_app(
             response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
         return response
 
+    download = RateLimitedRender(bridge.download_svg)
+
     async def graph_svg(request: Request) -> Response:
         try:
-            svg = await asyncio.get_running_loop().run_in_executor(None, bridge.download_svg)
+            svg = await download.get()
         except GraphUnavailable as exc:
             return PlainTextResponse(str(exc), 503)
         return Response(
@@ -130,6 +142,8 @@ def create_app(
             )
         try:
             body = await _read_body(request)
+        except BodyCut:
+            return Response(status_code=400)  # nobody is left to read it
         except BodyTooLarge:
             refusals.refuse("a command body over the limit", f"{MAX_BODY} bytes")
             return JSONResponse(
@@ -146,7 +160,8 @@ def create_app(
 
     async def ws(websocket: WebSocket) -> None:
         given = handshake_token(websocket.scope)
-        if given is not None and not token_ok(secret, given):
+        peer = peer_key(websocket.scope.get("client"))
+        if given is not None and not await throttle.checked(peer, lambda: token_ok(secret, given)):
             refusals.refuse("a websocket with a wrong secret")
             await websocket.close(code=1008)  # before accept: a 403
             return
@@ -155,8 +170,11 @@ def create_app(
             await websocket.close(code=1013)
             return
         await websocket.accept()
-        if given is None and not await _first_message_auth(websocket, secret, refusals):
+        if given is None and not await _first_message_auth(websocket, secret, refusals, throttle):
             return
+        authenticated = websocket.scope.get(AUTHENTICATED)
+        if authenticated is not None:  # served by the gate (`gate.py`): no longer pending
+            authenticated()
         session = hub.open(websocket.send_text)
         sender = asyncio.ensure_future(session.run())
         try:
@@ -200,25 +218,33 @@ def create_app(
     app.state.ack_times = []
     app.state.secret = secret
     app.state.refusals = refusals
+    app.state.throttle = throttle
     app.add_middleware(
-        Guard, addresses=Addresses(host, allow_origins), token=token, refusals=refusals
+        Guard,
+        addresses=Addresses(host, allow_origins),
+        token=token,
+        refusals=refusals,
+        throttle=throttle,
     )
+    app.add_middleware(SecurityHeaders)  # added last: outermost, so refusals get them too
     return app
 
 
-async def _first_message_auth(websocket: WebSocket, secret: str, refusals: RefusalLog) -> bool:
-    """A websocket that carried no secret in its handshake must send `{"cmd": "auth", "token"}`."""
-    try:
-        message = await asyncio.wait_for(websocket.receive(), AUTH_TIMEOUT)
-    except TimeoutError:
-        message = {}
+async def _first_message_auth(
+    websocket: WebSocket, secret: str, refusals: RefusalLog, throttle: GuessThrottle
+) -> bool:
+    """A websocket that carried no secret in its handshake must send `{"cmd": "auth", "token"}`
+    first. The deadline is the gate's, in real seconds (`limits.py`): a socket past it is
+    closed, and this wait ends with its disconnect."""
+    message = await websocket.receive()
     text = message.get("text") if message.get("type") == "websocket.receive" else None
     try:
         data = loads_limited(text) if text is not None else None
     except ValueError:
         data = None
     given = data.get("token") if isinstance(data, dict) and data.get("cmd") == "auth" else None
-    if isinstance(given, str) and token_ok(secret, given):
+    peer = peer_key(websocket.scope.get("client"))
+    if isinstance(given, str) and await throttle.checked(peer, lambda: token_ok(secret, given)):
         return True
     refusals.refuse("a websocket without the secret")
     with contextlib.suppress(Exception):

@@ -32,6 +32,8 @@ from collections.abc import Awaitable, Callable, Iterable, MutableMapping
 from typing import Any
 from urllib.parse import parse_qs, urlsplit
 
+from cyborg.tools.dashboard.throttle import GuessThrottle, peer_key
+
 log = logging.getLogger("cyborg.tools.dashboard")
 
 Scope = MutableMapping[str, Any]
@@ -230,15 +232,23 @@ class Addresses:
 
 
 class Guard:
-    """ASGI middleware: Host/Origin on everything, the token on HTTP (see the module docstring)."""
+    """ASGI middleware: Host/Origin on everything, the token on HTTP, wrong guesses
+    throttled per peer (see the module docstring)."""
 
     def __init__(
-        self, app: ASGIApp, *, addresses: Addresses, token: str | None, refusals: RefusalLog
+        self,
+        app: ASGIApp,
+        *,
+        addresses: Addresses,
+        token: str | None,
+        refusals: RefusalLog,
+        throttle: GuessThrottle | None = None,
     ) -> None:
         self.app = app
         self.addresses = addresses
         self.token = token
         self.refusals = refusals
+        self.throttle = throttle or GuessThrottle()
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         kind = scope["type"]
@@ -251,11 +261,21 @@ class Guard:
             given = handshake_token(scope)
             if kind == "http" and given is None:
                 given = cookie_token(scope)
-            if kind == "http" and not token_ok(self.token, given):
+            peer = peer_key(scope.get("client"))
+            right = False
+            if given is not None:
+                checked = await self.throttle.checked(peer, lambda: token_ok(self.token, given))
+                if checked is None:
+                    problem, status = "a token from a peer with too many wrong guesses", 429
+                    body = "too many wrong tokens: try again in a few seconds"
+                right = bool(checked)
+            if problem is not None or right:
+                pass
+            elif kind == "http":
                 problem = "a request without the right token"
                 status = 401
                 body = "this dashboard needs its token: open the URL it printed (…?token=…)"
-            elif kind == "websocket" and given is not None and not token_ok(self.token, given):
+            elif given is not None:
                 problem = "a websocket with a wrong token"
         if problem is None:
             await self.app(scope, receive, send)

@@ -20,11 +20,15 @@ import uvicorn
 
 from cyborg.errors import CyborgError
 from cyborg.tools.dashboard.app import MAX_BODY, create_app
-from cyborg.tools.dashboard.limits import ConnectionLimits
+from cyborg.tools.dashboard.gate import GatedWebSocketProtocol
+from cyborg.tools.dashboard.limits import ConnectionLimits, Limits
+from cyborg.tools.dashboard.quiet_log import quiet_server_logs
 from cyborg.tools.dashboard.source import Source
 
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
+MIN_TOKEN_LENGTH = 16
+"""Characters a token needs off loopback: 16 of the URL-safe alphabet are 96 bits."""
 ACCEPT_BURST = 64
 log = logging.getLogger(__name__)
 
@@ -46,11 +50,27 @@ def is_loopback(host: str) -> bool:
 
 def choose_token(host: str, token: str | None) -> str | None:
     """No token on loopback unless one is given; elsewhere the given one or a new one."""
+    return choose_token_saying(host, token)[0]
+
+
+def choose_token_saying(host: str, token: str | None) -> tuple[str | None, str | None]:
+    """`choose_token`, and a sentence for the operator when a given token was replaced.
+
+    Off loopback anyone on the network can guess, so a token shorter than
+    `MIN_TOKEN_LENGTH` is replaced by a new one (and the operator told)."""
     if token is not None and not token.strip():
         raise CyborgError("the dashboard token must not be empty")
-    if token is not None:
-        return token
-    return None if is_loopback(host) else secrets.token_urlsafe(18)
+    if is_loopback(host):
+        return token, None
+    if token is not None and len(token) >= MIN_TOKEN_LENGTH:
+        return token, None
+    new = secrets.token_urlsafe(18)
+    if token is None:
+        return new, None
+    return new, (
+        f"the given dashboard token is too weak for {host} (under {MIN_TOKEN_LENGTH} "
+        "characters): a new one was made, see the URL"
+    )
 
 
 class DashboardServer:
@@ -64,20 +84,24 @@ class DashboardServer:
         port: int = DEFAULT_PORT,
         token: str | None = None,
         allow_origins: tuple[str, ...] = (),
+        limits: Limits | None = None,
     ) -> None:
         if not 0 <= port <= 65535:
             raise CyborgError(f"port must be in 0..65535, got {port}")
         self.bridge = bridge
         self.loop = loop
         self.host = host
-        self.token = choose_token(host, token)
+        self.token, self.notice = choose_token_saying(host, token)
+        """`notice`: a sentence to show the operator (a weak token replaced), or None."""
+        if self.notice is not None:
+            log.warning("%s", self.notice)
         try:
             self.app = create_app(bridge, self.token, host=host, allow_origins=allow_origins)
         except ValueError as exc:  # a malformed --allow-origin
             raise CyborgError(str(exc)) from exc
         self.secret: str = self.app.state.secret
         """What a websocket must present: the token, or the per-run secret of the page."""
-        self.limits = ConnectionLimits(self.app.state.refusals)
+        self.limits = ConnectionLimits(self.app.state.refusals, limits)
         virtual = runs_on_simulated_time(loop)
         self.config = uvicorn.Config(
             self.app,
@@ -90,7 +114,7 @@ class DashboardServer:
             # asyncio accepts up to `backlog` sockets in one go before any of them runs
             # connection_made (where the cap evicts): a small burst keeps the cap real
             backlog=ACCEPT_BURST,
-            ws="websockets-sansio",
+            ws=GatedWebSocketProtocol.bound(self.limits),
             ws_max_size=MAX_BODY,
             ws_max_queue=8,
             h11_max_incomplete_event_size=16 * 1024,
@@ -116,6 +140,7 @@ class DashboardServer:
     async def _serve(self) -> None:
         # Server._serve is serve() without its signal capture (see the module docstring)
         self.limits.start(asyncio.get_running_loop())
+        quiet_server_logs()
         try:
             await self.server._serve()
         except SystemExit as exc:  # uvicorn exits when it cannot bind
@@ -182,6 +207,7 @@ def serve_embedded(
     token: str | None = None,
     behaviour_path: Any = None,
     allow_origins: tuple[str, ...] = (),
+    limits: Limits | None = None,
 ) -> DashboardServer:
     """Attach a bridge node to the embedded system in `launcher` (or `launcher` itself, an
     `EmbeddedSystem`) and schedule the dashboard on its loop. Returns at once; the caller
@@ -192,7 +218,7 @@ def serve_embedded(
     if system is None:
         raise CyborgError("serve_embedded needs an EmbeddedSystem (or a launcher holding one)")
     bridge = make_bridge(system.node(BRIDGE_NODE), launcher, behaviour_path=behaviour_path)
-    server = DashboardServer(bridge, system.loop, host, port, token, allow_origins)
+    server = DashboardServer(bridge, system.loop, host, port, token, allow_origins, limits)
     server.start()
     log.info("dashboard on %s", server.public_url)  # never the token
     return server
