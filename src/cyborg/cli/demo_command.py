@@ -325,12 +325,13 @@ def _start_dashboard(
 ) -> DashboardServer | None:
     try:
         from cyborg.tools.dashboard import serve_embedded
+        from cyborg.tools.token_source import given_token
     except ImportError:
         view.print("cyborg demo: the dashboard is not available in this installation")
         return None
     logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)  # we report failures ourselves
     try:
-        server = serve_embedded(launcher, host, port, allow_origins=allow)
+        server = serve_embedded(launcher, host, port, token=given_token(None), allow_origins=allow)
     except Exception as exc:  # a busy port must not stop the demo
         view.print(f"cyborg demo: the dashboard could not start: {exc}")
         return None

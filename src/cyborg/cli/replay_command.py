@@ -17,6 +17,7 @@ from typing import Any
 
 from cyborg.errors import CyborgError
 from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT
+from cyborg.tools.token_source import TOKEN_ENV, given_token
 
 
 def register(subparsers: Any) -> None:
@@ -29,7 +30,11 @@ def register(subparsers: Any) -> None:
     parser.add_argument("log", metavar="LOG.jsonl", type=Path, help="the --log file")
     parser.add_argument("--host", default=DEFAULT_HOST, help=f"address (default {DEFAULT_HOST})")
     parser.add_argument("--port", type=int, default=DEFAULT_PORT, help=f"default {DEFAULT_PORT}")
-    parser.add_argument("--token", help="access token (default: none on loopback, else a new one)")
+    parser.add_argument(
+        "--token",
+        help=f"access token (default: ${TOKEN_ENV}, else none on loopback and a new one "
+        "elsewhere); visible in ps: prefer the variable",
+    )
     parser.add_argument(
         "--behaviour", type=Path, help="the behaviour the run used (default: the shipped one)"
     )
@@ -60,7 +65,7 @@ def run_replay(args: argparse.Namespace) -> int:
             loop,
             args.host,
             args.port,
-            token=args.token,
+            token=given_token(args.token),
             allow_origins=tuple(args.allow_origin),
         )
 

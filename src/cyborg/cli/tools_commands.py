@@ -20,6 +20,7 @@ from pathlib import Path
 
 from cyborg.errors import CyborgError
 from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT, DashboardServer
+from cyborg.tools.token_source import TOKEN_ENV, console_hint, given_token
 
 DEFAULT_URL = f"ws://{DEFAULT_HOST}:{DEFAULT_PORT}/ws"
 
@@ -37,7 +38,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         help=f"address to bind (default {DEFAULT_HOST}; any other address requires a token)",
     )
     dash.add_argument("--port", type=int, default=DEFAULT_PORT, help=f"default {DEFAULT_PORT}")
-    dash.add_argument("--token", help="access token (default: none on loopback, else a new one)")
+    dash.add_argument(
+        "--token",
+        help=f"access token (default: ${TOKEN_ENV}, else none on loopback and a new one "
+        "elsewhere); visible in ps: prefer the variable",
+    )
     dash.add_argument("--behaviour", type=Path, help="behaviour file (default: the shipped one)")
     dash.add_argument(
         "--allow-origin",
@@ -73,7 +78,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "to a running system through the dashboard's websocket.",
     )
     console.add_argument("--url", default=DEFAULT_URL, help=f"websocket (default {DEFAULT_URL})")
-    console.add_argument("--token", help="the dashboard's token, if it has one")
+    console.add_argument(
+        "--token",
+        help=f"the dashboard's token, if it has one (default: ${TOKEN_ENV}); visible in ps: "
+        "prefer the variable",
+    )
     console.set_defaults(func=run_console)
 
 
@@ -82,7 +91,7 @@ def run_console(args: argparse.Namespace) -> int:
 
     if not str(args.url).startswith(("ws://", "wss://")):
         raise CyborgError(f"--url must be a ws:// or wss:// address, got '{args.url}'")
-    ConsoleApp(args.url, args.token).run()
+    ConsoleApp(args.url, given_token(args.token)).run()
     return 0
 
 
@@ -104,10 +113,11 @@ def run_dashboard(args: argparse.Namespace) -> int:
     from cyborg.tools.dashboard import serve_embedded
 
     config = SystemConfig(behaviour_path=args.behaviour)
+    token = given_token(args.token)
     launcher = EmbeddedLauncher(config, speed=args.speed)
     try:
         server = serve_embedded(
-            launcher, args.host, args.port, token=args.token, allow_origins=tuple(args.allow_origin)
+            launcher, args.host, args.port, token=token, allow_origins=tuple(args.allow_origin)
         )
         launcher.system.run(_serve(server))
     except KeyboardInterrupt:
@@ -130,7 +140,8 @@ def _dashboard_on_ros(args: argparse.Namespace) -> int:
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
-            bridge, process.loop, args.host, args.port, args.token, tuple(args.allow_origin)
+            bridge, process.loop, args.host, args.port, given_token(args.token),
+            tuple(args.allow_origin),
         )
         server.start()
         process.run(_announce(server))
@@ -159,7 +170,8 @@ def _dashboard_on_ros2(args: argparse.Namespace) -> int:
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
-            bridge, process.loop, args.host, args.port, args.token, tuple(args.allow_origin)
+            bridge, process.loop, args.host, args.port, given_token(args.token),
+            tuple(args.allow_origin),
         )
         server.start()
         process.run(_announce(server))
@@ -171,9 +183,7 @@ def _dashboard_on_ros2(args: argparse.Namespace) -> int:
 
 async def _announce(server: DashboardServer) -> None:
     await server.wait_started()
-    console = f"cyborg console --url {server.ws_url}"
-    if server.token:
-        console += f" --token {server.token}"
+    console = console_hint(server.ws_url, server.token)
     print(f"dashboard: {server.url}  (console: {console})", flush=True)
 
 

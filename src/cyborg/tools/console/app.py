@@ -23,6 +23,7 @@ from textual.widgets import Button, Footer, Input, Label, RichLog, Static
 
 from cyborg.terminal import safe
 from cyborg.tools.console.model import ConsoleModel, parse_pad
+from cyborg.tools.token_source import TOKEN_ENV
 
 FIELDS = (
     ("previous", "Previous state"),
@@ -44,7 +45,9 @@ def fetch_secret(ws_url: str, timeout: float = 5.0) -> str:
         with urllib.request.urlopen(url, timeout=timeout) as response:
             secret = json.loads(response.read(4096)).get("secret")
     except urllib.error.HTTPError as exc:
-        raise ConnectionError(f"the dashboard refused the console ({exc.code}): --token?") from exc
+        raise ConnectionError(
+            f"the dashboard refused the console ({exc.code}): set {TOKEN_ENV} to its token"
+        ) from exc
     except AttributeError as exc:
         raise ValueError("the dashboard's session answer is not an object") from exc
     if not isinstance(secret, str):
