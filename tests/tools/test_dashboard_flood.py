@@ -110,14 +110,18 @@ def test_websockets_without_a_secret_cannot_use_up_the_descriptors(
             except OSError:
                 continue
             held.append(sock)
+        time.sleep(1.0)  # let the server take in what it will
+        in_use = len(os.listdir(f"/proc/{demo['proc'].pid}/fd"))
         answered = time.monotonic()
         assert snapshot(demo, timeout=5)["state"]
         assert time.monotonic() - answered < 5.0
+        # at most 256 HTTP connections, 64 websockets without the secret, 32 with, and the
+        # system's own files: far from the 1,000 the demo may open
+        assert in_use < 600, f"{in_use} descriptors open with {len(held)} sockets held"
     finally:
         for sock in held:
             sock.close()
         resource.setrlimit(resource.RLIMIT_NOFILE, (soft, hard))
-    os.sched_yield()
     log = demo["stderr"].read_text(errors="replace").splitlines()
     assert len(log) < 20, log[:5]  # refusals are rate-limited, no traceback flood
     assert not any("Traceback" in line for line in log), log[:20]

@@ -125,10 +125,22 @@ def test_a_websocket_without_the_secret_is_closed_in_real_time_even_with_the_clo
         assert waited < 2.5, waited
 
 
-def test_websockets_without_the_secret_are_capped_per_peer_and_the_operator_gets_in(
-    live_system: Any,
+@pytest.mark.parametrize(
+    ("limits", "reason"),
+    [
+        (
+            Limits(auth_timeout=30.0, max_pending_per_peer=3, max_pending=100),
+            "a websocket without the secret over the per-peer limit",
+        ),
+        (
+            Limits(auth_timeout=30.0, max_pending_per_peer=100, max_pending=3),
+            "a websocket without the secret over the limit",
+        ),
+    ],
+)
+def test_websockets_without_the_secret_are_capped_and_the_operator_gets_in(
+    live_system: Any, limits: Limits, reason: str
 ) -> None:
-    limits = Limits(auth_timeout=30.0, max_pending_per_peer=3, max_pending=100)
     system = live_system(speed=1.0, modules=["emotion"], limits=limits)
     with contextlib.ExitStack() as stack:
         bare = [
@@ -146,7 +158,7 @@ def test_websockets_without_the_secret_are_capped_per_peer_and_the_operator_gets
             assert json.loads(ws.recv(timeout=5))["type"]  # the operator's data flows
     assert cut == 3
     counts = system.server.app.state.refusals.counts
-    assert counts["a websocket without the secret over the per-peer limit"] >= 3, counts
+    assert counts[reason] >= 3, counts
 
 
 def test_every_answer_forbids_framing_and_carries_the_csp(live_system: Any) -> None:
@@ -254,3 +266,32 @@ def test_the_token_comes_from_the_environment_and_the_hint_keeps_it_out_of_ps(
     hint = console_hint("ws://10.0.0.2:8765/ws", "s3cret")
     assert hint == f"{TOKEN_ENV}=s3cret cyborg console --url ws://10.0.0.2:8765/ws"
     assert "--token" not in hint
+
+
+def test_the_servers_own_error_lines_are_rate_limited_without_repeated_tracebacks() -> None:
+    from cyborg.tools.dashboard.quiet_log import RateFilter
+
+    records: list[logging.LogRecord] = []
+
+    class Keep(logging.Handler):
+        def emit(self, record: logging.LogRecord) -> None:
+            records.append(record)
+
+    logger = logging.getLogger("test.quiet_log")
+    logger.propagate = False
+    logger.addHandler(Keep())
+    rate = RateFilter(interval=0.2)
+    logger.addFilter(rate)
+    try:
+        for _ in range(500):  # a flood of one kind, each with a traceback
+            try:
+                raise OSError(24, "Too many open files")
+            except OSError:
+                logger.exception("socket.accept() out of system resource")
+        time.sleep(0.25)
+        logger.error("socket.accept() out of system resource")
+    finally:
+        logger.removeFilter(rate)
+    assert len(records) == 2, len(records)
+    assert records[0].exc_info is not None  # the first in full
+    assert records[1].exc_info is None and "499 more" in records[1].getMessage()
