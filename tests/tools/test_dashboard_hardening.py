@@ -14,6 +14,7 @@ import json
 import logging
 import socket
 import time
+from pathlib import Path
 from typing import Any
 from urllib.parse import urlsplit
 
@@ -295,3 +296,45 @@ def test_the_servers_own_error_lines_are_rate_limited_without_repeated_traceback
     assert len(records) == 2, len(records)
     assert records[0].exc_info is not None  # the first in full
     assert records[1].exc_info is None and "499 more" in records[1].getMessage()
+
+
+def test_graph_views_asked_for_at_once_run_graphviz_one_at_a_time(
+    live_system: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import itertools
+    import threading
+
+    hierarchy = Path(__file__).resolve().parents[1] / "data" / "valid" / "hierarchy.yaml"
+    system = live_system(speed=1.0, modules=["emotion"], behaviour_path=hierarchy)
+    names = sorted(graph_view.collapsible(system.server.bridge.behaviour))
+    subsets = (itertools.combinations(names, k) for k in range(1, len(names) + 1))
+    sets = [",".join(c) for c in itertools.chain.from_iterable(subsets)][:8]
+    assert len(sets) >= 3, names
+    running, most = [0], [0]
+    guard = threading.Lock()
+    real = graph_view.render_svg
+
+    def counted(dot: str) -> str:
+        with guard:
+            running[0] += 1
+            most[0] = max(most[0], running[0])
+        try:
+            time.sleep(0.05)  # widen the window in which two runs would overlap
+            return real(dot)
+        finally:
+            with guard:
+                running[0] -= 1
+
+    monkeypatch.setattr(graph_view, "render_svg", counted)
+    statuses: list[int] = []
+
+    def ask(collapse: str) -> None:
+        statuses.append(request(system, "GET", f"/graph/view.svg?collapse={collapse}")[0])
+
+    threads = [threading.Thread(target=ask, args=(c,)) for c in sets]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert statuses == [200] * len(sets), statuses
+    assert most[0] == 1, f"{most[0]} graphviz runs at once"

@@ -23,7 +23,7 @@ from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from cyborg.tools.commands import CommandError
 from cyborg.tools.dashboard.gate import AUTHENTICATED
-from cyborg.tools.dashboard.graph_cache import RateLimitedRender
+from cyborg.tools.dashboard.graph_cache import RateLimitedRender, Renderer
 from cyborg.tools.dashboard.guard import (
     TOKEN_COOKIE,
     Addresses,
@@ -100,7 +100,8 @@ def create_app(
             response.set_cookie(TOKEN_COOKIE, token, httponly=True, samesite="strict")
         return response
 
-    download = RateLimitedRender(bridge.download_svg)
+    renderer = Renderer()
+    download = RateLimitedRender(bridge.download_svg, renderer)
 
     async def graph_svg(request: Request) -> Response:
         try:
@@ -119,7 +120,7 @@ def create_app(
         if len(names) > 64:
             return PlainTextResponse("too many states to collapse", 400)
         try:
-            svg = await asyncio.get_running_loop().run_in_executor(None, bridge.view_svg, names)
+            svg = await renderer.run(bridge.view_svg, names)
         except ValueError as exc:
             return PlainTextResponse(str(exc), 400)
         except GraphUnavailable as exc:
