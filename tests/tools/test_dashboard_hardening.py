@@ -338,3 +338,31 @@ def test_graph_views_asked_for_at_once_run_graphviz_one_at_a_time(
         thread.join(30)
     assert statuses == [200] * len(sets), statuses
     assert most[0] == 1, f"{most[0]} graphviz runs at once"
+
+
+def test_a_server_off_loopback_with_a_weak_token_uses_a_new_one_and_warns(
+    caplog: pytest.LogCaptureFixture,
+) -> None:
+    """Built, never started: no socket is bound off loopback."""
+    import asyncio
+
+    class Quiet:  # the one piece under test is the server's token choice
+        def add_listener(self, listener: Any) -> None:
+            pass
+
+        def close(self) -> None:
+            pass
+
+        def download_svg(self) -> str:
+            return "<svg/>"
+
+    loop = asyncio.new_event_loop()
+    try:
+        with caplog.at_level(logging.WARNING):
+            server = server_module.DashboardServer(Quiet(), loop, "0.0.0.0", 0, "a")  # type: ignore[arg-type]
+    finally:
+        loop.close()
+    assert server.token is not None and server.token != "a" and len(server.token) >= 16
+    assert server.secret == server.token and f"token={server.token}" in server.url
+    assert any("too weak" in r.getMessage() for r in caplog.records)
+    assert server.token not in caplog.text  # never logged
