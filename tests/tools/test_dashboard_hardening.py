@@ -366,3 +366,47 @@ def test_a_server_off_loopback_with_a_weak_token_uses_a_new_one_and_warns(
     assert server.secret == server.token and f"token={server.token}" in server.url
     assert any("too weak" in r.getMessage() for r in caplog.records)
     assert server.token not in caplog.text  # never logged
+
+
+def test_cyborg_dashboard_takes_the_token_from_the_environment_and_keeps_it_out_of_ps(
+    tmp_path: Path,
+) -> None:
+    import os
+    import subprocess
+    import sys
+    import urllib.request
+
+    token = "tok-from-the-environment"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "cyborg.cli.main", "dashboard", "--port", "0", "--speed", "5"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env={**os.environ, TOKEN_ENV: token, "CYBORG_HOME": str(tmp_path / "home")},
+    )
+    try:
+        assert proc.stdout is not None
+        line = ""
+        deadline = time.monotonic() + 60
+        while not line.startswith("dashboard: "):
+            line = proc.stdout.readline().decode()
+            assert line and time.monotonic() < deadline, "no dashboard line"
+        url = line.split()[1]
+        assert f"{TOKEN_ENV}={token} cyborg console --url ws://" in line, line
+        assert "--token" not in line, line
+        arguments = Path(f"/proc/{proc.pid}/cmdline").read_bytes().decode()
+        assert token not in arguments
+        base = url.split("?")[0].rstrip("/")
+        with urllib.request.urlopen(f"{base}/api/snapshot?token={token}", timeout=10) as r:
+            assert r.status == 200
+        with pytest.raises(urllib.error.HTTPError) as refused:
+            urllib.request.urlopen(f"{base}/api/snapshot", timeout=10)
+        assert refused.value.code == 401
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(15)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            proc.wait()
+    assert proc.stderr is not None
+    assert token not in proc.stderr.read().decode(errors="replace")
