@@ -410,3 +410,28 @@ def test_cyborg_dashboard_takes_the_token_from_the_environment_and_keeps_it_out_
             proc.wait()
     assert proc.stderr is not None
     assert token not in proc.stderr.read().decode(errors="replace")
+
+
+def test_slow_bodies_holding_every_connection_do_not_shut_out_a_request(
+    live_system: Any,
+) -> None:
+    """256 slow POST bodies made every request fail (issue 34): they are evictable."""
+    limits = Limits(max_connections=8, body_timeout=30.0)
+    system = live_system(speed=1.0, modules=["emotion"], limits=limits)
+    port = urlsplit(system.url).port
+    head = (
+        f"POST /api/command HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+        "Content-Type: application/json\r\nContent-Length: 1000\r\n\r\n{"
+    ).encode()
+    slow = []
+    try:
+        for _ in range(8):
+            sock = connect(system)
+            sock.sendall(head)
+            slow.append(sock)
+        time.sleep(0.3)  # all eight are in their bodies
+        assert request(system, "GET", "/api/snapshot")[0] == 200
+    finally:
+        for sock in slow:
+            sock.close()
+    assert system.server.app.state.refusals.counts["a connection over the limit"] >= 1

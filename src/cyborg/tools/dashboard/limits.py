@@ -7,8 +7,10 @@ its h11 protocol, and the websocket protocol a connection upgrades to
 
 - a cap: past `max_connections` open HTTP connections, a new one evicts the
   longest-waiting connection that has no request in progress (one that sent
-  nothing or half a header), or is closed itself when every one is busy. The
-  descriptors therefore never run out and a real request still gets in;
+  nothing or half a header), else the oldest whose body is still arriving
+  (256 slow bodies shut everyone out), or is closed itself when every one is
+  being answered. The descriptors therefore never run out and a real request
+  still gets in;
 - total deadlines in real seconds that no byte resets (a thread ticks them,
   so they hold on simulated or paused time too): the headers of a request
   must be complete `header_timeout` after the connection started waiting for
@@ -81,9 +83,10 @@ class ConnectionLimits:
         self.open[protocol] = None
         if len(self.open) <= self.limits.max_connections:
             return
-        victim = next((p for p in self.open if p.waiting), None)
-        if victim is None:
-            victim = protocol
+        others = [p for p in self.open if p is not protocol]
+        victim = next((p for p in others if p.waiting), None)
+        if victim is None:  # a body still arriving has not reached the app's work yet
+            victim = next((p for p in others if p.receiving_body), protocol)
         self.refusals.refuse("a connection over the limit", f"{self.limits.max_connections} open")
         victim.drop()
 
