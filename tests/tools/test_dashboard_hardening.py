@@ -81,27 +81,45 @@ def test_a_header_sent_a_byte_at_a_time_is_cut_at_its_total_deadline(live_system
     assert counts["a connection that sent no request in time"] >= 1, counts
 
 
-def test_a_body_sent_a_byte_at_a_time_is_cut_and_logs_no_traceback(
-    live_system: Any, caplog: pytest.LogCaptureFixture
-) -> None:
+class Kept(logging.Handler):
+    """Every record of the loggers it is put on (uvicorn's do not reach the root)."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.DEBUG)
+        self.records: list[logging.LogRecord] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.records.append(record)
+
+
+def test_a_body_sent_a_byte_at_a_time_is_cut_and_logs_no_traceback(live_system: Any) -> None:
     system = live_system(speed=1.0, modules=["emotion"], limits=SHORT)
     port = urlsplit(system.url).port
-    sock = connect(system)
-    body = json.dumps({"cmd": "speech", "text": "x" * 200}).encode()
-    sock.sendall(
-        f"POST /api/command HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
-        f"Content-Type: application/json\r\nContent-Length: {len(body)}\r\n\r\n".encode()
-    )
-    caplog.set_level(logging.WARNING)
+    kept = Kept()
+    loggers = [logging.getLogger(n) for n in ("uvicorn.error", "asyncio", "cyborg")]
+    for logger in loggers:
+        logger.addHandler(kept)
     try:
-        held = trickle(sock, body, every=0.3, limit=6.0)
+        sock = connect(system)
+        body = json.dumps({"cmd": "speech", "text": "x" * 200}).encode()
+        sock.sendall(
+            f"POST /api/command HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\n"
+            f"Content-Type: application/json\r\nContent-Length: {len(body)}\r\n\r\n".encode()
+        )
+        try:
+            held = trickle(sock, body, every=0.3, limit=6.0)
+        finally:
+            sock.close()
+        assert held < 2.5, f"held {held:.1f} s: the deadline reset on every byte"
+        refusals = system.server.app.state.refusals.counts
+        assert refusals["a request whose body did not arrive in time"]
+        time.sleep(0.3)  # the app's end of the cut request
+        assert request(system, "GET", "/api/snapshot")[0] == 200
     finally:
-        sock.close()
-    assert held < 2.5, f"held {held:.1f} s: the deadline reset on every byte"
-    assert system.server.app.state.refusals.counts["a request whose body did not arrive in time"]
-    time.sleep(0.3)  # the app's end of the cut request
-    assert not [r for r in caplog.records if r.exc_info], [r.getMessage() for r in caplog.records]
-    assert request(system, "GET", "/api/snapshot")[0] == 200
+        for logger in loggers:
+            logger.removeHandler(kept)
+    tracebacks = [r.getMessage() for r in kept.records if r.exc_info]
+    assert not tracebacks, tracebacks
 
 
 def test_a_websocket_without_the_secret_is_closed_in_real_time_even_with_the_clock_paused(
