@@ -453,3 +453,20 @@ def test_slow_bodies_holding_every_connection_do_not_shut_out_a_request(
         for sock in slow:
             sock.close()
     assert system.server.app.state.refusals.counts["a connection over the limit"] >= 1
+
+
+def test_wrong_websocket_secrets_are_throttled_too(live_system: Any) -> None:
+    """Loopback mode's per-run secret, guessed in first messages."""
+    system = live_system(speed=1.0, modules=["emotion"])
+    started = time.monotonic()
+    for i in range(BURST + 4):
+        with websockets.sync.client.connect(system.bare_ws_url) as ws:
+            ws.send(json.dumps({"cmd": "auth", "token": f"guess-{i}"}))
+            with pytest.raises(ConnectionClosed) as closed:
+                ws.recv(timeout=10)
+            assert closed.value.rcvd is not None and closed.value.rcvd.code == 4401
+    spent = time.monotonic() - started
+    assert spent >= 4 / RATE * 0.8, f"{BURST + 4} guesses in {spent:.2f} s"
+    with websockets.sync.client.connect(system.bare_ws_url) as ws:
+        ws.send(json.dumps({"cmd": "auth", "token": system.server.secret}))
+        assert json.loads(ws.recv(timeout=10))["type"]  # still gets in, after its turn
