@@ -20,6 +20,7 @@ from cyborg.controller import topics
 from cyborg.launch.config import SystemConfig
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import String
+from tests.tools.demo_process import demo  # noqa: F401 (the fixture, for every module here)
 
 COMMAND_TOPICS: tuple[tuple[str, type[Any]], ...] = (
     (topics.REGISTER_EVENT, String),
@@ -42,8 +43,10 @@ class LiveSystem:
         behaviour_path: Path | None = None,
         host: str = "127.0.0.1",
         token: str | None = None,
+        limits: Any = None,
     ) -> None:
         self.home = home
+        self.limits = limits
         self.speed = speed
         self.modules = modules
         self.behaviour_path = behaviour_path
@@ -86,6 +89,7 @@ class LiveSystem:
                 0,
                 token=self.token,
                 behaviour_path=self.behaviour_path,
+                limits=self.limits,
             )
 
             async def main() -> None:
