@@ -29,6 +29,7 @@ import yaml
 
 from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
 from cyborg.base.occupancy import DEFAULT_RESOLUTION, MAX_GRID_CELLS, obstacle_layer
+from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 MODES = ("trinary", "scale", "raw")
 DEFAULT_OCCUPIED_THRESH = 0.65
@@ -92,6 +93,9 @@ def read_info(path: str | Path) -> MapServerInfo:
         raise MapError("is not UTF-8 text (is it the image rather than the YAML?)", name) from None
     except OSError as exc:
         raise MapError(f"cannot read map: {exc.strerror or exc}", name) from exc
+    deep = yaml_too_deep(text)
+    if deep is not None:
+        raise MapError(f"nested deeper than {MAX_DEPTH} levels: not a map_server map", name, deep)
     try:
         doc = yaml.safe_load(text)
     except yaml.MarkedYAMLError as exc:

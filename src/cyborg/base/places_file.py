@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
+from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 SUFFIX = ".places.yaml"
 _DERIVED = frozenset({"MinPos", "MaxPos", "NumPoints", "LineMinPos", "LineMaxPos", "NumLines"})
@@ -114,7 +115,11 @@ def read_places(
     the file and the entry."""
     name = str(path)
     try:
-        doc = yaml.safe_load(path.read_text(encoding="utf-8"))
+        text = path.read_text(encoding="utf-8")
+        deep = yaml_too_deep(text)
+        if deep is not None:
+            raise MapError(f"nested deeper than {MAX_DEPTH} levels: not a places file", name, deep)
+        doc = yaml.safe_load(text)
     except OSError as exc:
         raise MapError(f"cannot read places file: {exc.strerror or exc}", name) from exc
     except UnicodeDecodeError:

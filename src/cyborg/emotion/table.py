@@ -17,6 +17,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_valida
 
 from cyborg.emotion.model import DECAY_RATE, MAX_DELTA, NEUTRAL, PAD, NamedEmotion
 from cyborg.errors import CyborgError
+from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 DEFAULT_THRESHOLD = 0.4
 """Radius of each named emotion unless the table says otherwise (see the docs for why)."""
@@ -129,6 +130,9 @@ def load_config(path: str | Path | None = None) -> EmotionConfig:
             text = Path(path).read_text("utf-8")
         except OSError as exc:
             raise EmotionConfigError(f"cannot read emotion table {source}: {exc.strerror}") from exc
+    deep = yaml_too_deep(text)
+    if deep is not None:
+        raise EmotionConfigError(f"{source}:{deep}: nested deeper than {MAX_DEPTH} levels")
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as exc:

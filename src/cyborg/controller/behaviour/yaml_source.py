@@ -16,13 +16,12 @@ from typing import Any
 import yaml
 
 from cyborg.controller.behaviour.problems import Problem
+from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 Path_ = tuple[Any, ...]
 """A location inside a document: keys and list indices from the root."""
 
 _Loader: type[yaml.SafeLoader] = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
-MAX_DEPTH = 64
-"""Deeper nesting is refused: a behaviour is a few levels deep (states in states)."""
 MAX_VALUES = 1_000_000
 """Values after expanding aliases (a 1,000-state behaviour has about 32,000): more is
 a YAML 'billion laughs', refused before it eats the memory."""
@@ -57,6 +56,10 @@ class YamlDocument:
 def read_yaml(text: str, file: Path) -> YamlDocument:
     table = LineTable()
     problems: list[Problem] = []
+    deep = yaml_too_deep(text)
+    if deep is not None:  # before composing: the C composer crashes on ~50,000 levels
+        problems.append(Problem(file, deep, "the YAML is nested too deeply", _TOO_DEEP_HINT))
+        return YamlDocument(None, table, problems)
     try:
         node = yaml.compose(text, Loader=_Loader)
     except yaml.MarkedYAMLError as exc:

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.errors import CyborgError
+from cyborg.nesting import MAX_DEPTH, json_too_deep
 
 MAX_BYTES = 512 * 1024 * 1024
 
@@ -48,6 +49,8 @@ def read_log(path: str | Path) -> list[dict[str, Any]]:
 
 
 def _record(file: Path, number: int, line: str) -> dict[str, Any]:
+    if json_too_deep(line):  # json.loads would recurse into a RecursionError
+        raise CyborgError(f"{file}:{number}: nested deeper than {MAX_DEPTH} levels: not a record")
     try:
         record = json.loads(line)
     except ValueError:
