@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import math
 import re
-import shlex
 import stat
 import warnings
 from collections.abc import Iterable
@@ -29,6 +28,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from cyborg.base.cairn_words import split_words
 from cyborg.errors import CyborgError
 
 MAGICS = ("2D-Map", "2D-Map-Ex", "2D-Map-Ex2")
@@ -214,7 +214,7 @@ def _number(token: str, what: str, filename: str, lineno: int) -> float:
 def parse_cairn(value: str, filename: str = "<map>", lineno: int = 0) -> Cairn:
     """Parse the part after `Cairn:`: Type X Y Theta "Name" Icon "Label" [x1 y1 x2 y2] ["desc"]."""
     try:
-        tokens = shlex.split(value, posix=True)
+        tokens = split_words(value)  # shlex.split's words, in linear time
     except ValueError as exc:
         raise MapError(f"Cairn: {exc}", filename, lineno) from None
     if len(tokens) < 7:
@@ -227,13 +227,16 @@ def parse_cairn(value: str, filename: str = "<map>", lineno: int = 0) -> Cairn:
     rest = tokens[7:]
     extra: tuple[float, ...] | None = None
     description: str | None = None
-    numbers: list[float] = []
-    while rest and _is_number(rest[0]):
-        numbers.append(_number(rest.pop(0), "Cairn", filename, lineno))
+    count = 0
+    while count < len(rest) and count <= 4 and _is_number(rest[count]):
+        count += 1  # more than 4 is an error: no need to read a million of them
+    numbers = [_number(t, "Cairn", filename, lineno) for t in rest[:count]]
+    rest = rest[count:]
     if numbers:
         if len(numbers) != 4:
             raise MapError(
-                f"Cairn {kind}: expected 4 region numbers x1 y1 x2 y2, got {len(numbers)}",
+                f"Cairn {kind}: expected 4 region numbers x1 y1 x2 y2, got "
+                f"{'more than 4' if count > 4 else count}",
                 filename,
                 lineno,
             )
