@@ -21,8 +21,9 @@ MEGABYTES_4 = 4_000_000
 QUOTING = st.sampled_from(list(" \t\r\n\v'\"\\"))
 WORDS = st.text(st.sampled_from(list("abcXYZ019._-:#()")) | QUOTING, max_size=40)
 ORDINARY = st.lists(
-    st.text(st.sampled_from(list("abcXYZ019._-")), min_size=1)
-    .map(lambda word: shlex.quote(word) if word[0] in "._" else word)
+    st.text(st.sampled_from(list("abcXYZ019._-")), min_size=1).map(
+        lambda word: shlex.quote(word) if word[0] in "._" else word
+    )
     | st.text(st.sampled_from(list("abc 'x\\")), max_size=10).map(lambda w: f'"{w}"')
     | st.text(st.sampled_from(list('abc "x\\')), max_size=10).map(lambda w: f"'{w}'"),
     max_size=10,

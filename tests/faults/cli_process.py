@@ -14,7 +14,9 @@ from pathlib import Path
 _MAIN = "import sys; from cyborg.cli.main import main; sys.exit(main())"
 
 
-def limited(*, address_space: int | None = None, file_size: int | None = None) -> Callable[[], None]:
+def limited(
+    *, address_space: int | None = None, file_size: int | None = None
+) -> Callable[[], None]:
     """A `preexec_fn` lowering RLIMIT_AS and RLIMIT_FSIZE; SIGXFSZ is ignored so a write
     past the size limit fails with EFBIG, as a full disk fails with ENOSPC."""
 

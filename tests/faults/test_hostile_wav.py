@@ -25,13 +25,23 @@ ADDRESS_SPACE = 1536 * 1024 * 1024
 
 
 def wav_bytes(
-    samples: bytes, *, rate: int = 16000, channels: int = 1, width: int = 2, claim: int | None = None
+    samples: bytes,
+    *,
+    rate: int = 16000,
+    channels: int = 1,
+    width: int = 2,
+    claim: int | None = None,
 ) -> bytes:
     """A PCM WAV whose header says `rate`, `channels`, `width` and a data size of `claim`
     (default: the real one), followed by `samples`."""
     size = len(samples) if claim is None else claim
     fmt = struct.pack(
-        "<HHIIHH", 1, channels, rate, (rate * channels * width) & 0xFFFFFFFF, channels * width,
+        "<HHIIHH",
+        1,
+        channels,
+        rate,
+        (rate * channels * width) & 0xFFFFFFFF,
+        channels * width,
         8 * width,
     )
     body = b"WAVE" + b"fmt " + struct.pack("<I", len(fmt)) + fmt
@@ -41,7 +51,10 @@ def wav_bytes(
 
 def _listen(tmp_path: Path, file: Path) -> tuple[int, str]:
     done = run_cyborg(
-        tmp_path / "home", "listen", str(file), preexec=limited(address_space=ADDRESS_SPACE),
+        tmp_path / "home",
+        "listen",
+        str(file),
+        preexec=limited(address_space=ADDRESS_SPACE),
         timeout=60,
     )
     assert "Traceback" not in done.stderr and "MemoryError" not in done.stderr, done.stderr[-800:]
