@@ -36,7 +36,8 @@ def yaml_too_deep(text: str, limit: int = MAX_DEPTH) -> int | None:
             if isinstance(event, _OPEN):
                 depth += 1
                 if depth > limit:
-                    return int(event.start_mark.line) + 1
+                    mark = event.start_mark
+                    return mark.line + 1 if mark is not None else 1
             elif isinstance(event, _CLOSE):
                 depth -= 1
     except yaml.YAMLError:

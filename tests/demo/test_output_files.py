@@ -13,7 +13,9 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.base.default_map import DEFAULT_MAP_PATH
 from cyborg.cli.output_files import HomeLock
+from cyborg.controller.behaviour import loader
 from cyborg.controller.behaviour.loader import default_behaviour_path
 from tests.cli import run_cli
 
@@ -69,8 +71,24 @@ def test_the_log_replaces_only_an_earlier_log_unless_forced(
     assert json.loads(notes.read_text().splitlines()[0])["kind"]
 
 
-def test_outputs_of_graph_schema_and_render_are_guarded(
+def test_the_log_never_replaces_a_file_that_only_starts_blank(
     home: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "quit.txt"
+    script.write_text("/quit\n")
+    padded = tmp_path / "padded.txt"
+    padded.write_text(" " * 4096 + "\n".join(f"line {n}" for n in range(100)) + "\n")
+    content = padded.read_bytes()
+    code, _, err = run_cli(capsys, "demo", "--script", str(script), "--log", str(padded))
+    assert code == 1 and "not an earlier --log record file" in err
+    assert padded.read_bytes() == content
+    blank = tmp_path / "blank.txt"
+    blank.write_text(" \n" * 5000)  # nothing but blanks: nothing to lose
+    assert run_cli(capsys, "demo", "--script", str(script), "--log", str(blank))[0] == 0
+
+
+def test_outputs_of_graph_schema_and_render_are_guarded(
+    home: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     assert run_cli(capsys, "places", "add", "kiosk", "3", "4")[0] == 0
     db = home / "navigation.db"
@@ -95,6 +113,12 @@ def test_outputs_of_graph_schema_and_render_are_guarded(
         assert code == 1 and message in err, (argv, err)
         assert len(err.strip().splitlines()) == 1
         assert target.read_bytes() == content
+    content = behaviour.read_bytes()
+    with monkeypatch.context() as patch:  # the copy as the behaviour in use
+        patch.setattr(loader, "default_behaviour_path", lambda: behaviour)
+        argv = ["map", "convert", str(DEFAULT_MAP_PATH), str(behaviour), "--force"]
+        code, _, err = run_cli(capsys, *argv)
+    assert code == 1 and "in use" in err and behaviour.read_bytes() == content
     schema = tmp_path / "schema.json"
     for _ in range(2):
         assert run_cli(capsys, "schema", "-o", str(schema))[0] == 0

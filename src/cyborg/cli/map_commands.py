@@ -33,7 +33,7 @@ from cyborg.base.occupancy import (
     grid_from_map,
 )
 from cyborg.base.planner import PlanningError, Route, plan_route
-from cyborg.cli.output_files import guarded_output
+from cyborg.cli.output_files import guarded_output, in_use, refuse_live
 from cyborg.errors import CyborgError
 
 
@@ -355,8 +355,12 @@ _EARLIER_MAP = (b"2D-Map", b"P5", b"P2", b"# map_server map", b"# What the image
 
 
 def _check_convert_target(source: Path, target: Path, force: bool) -> None:
-    """Never write over the input, a folder, a database, or (without --force) a file
-    that is not an earlier map output."""
+    """Never write over the input, a folder, a database, a file in use (the home's
+    databases and their companions, the behaviour), or (without --force) a file that is
+    not an earlier map output."""
+    from cyborg.home import home_dir
+
+    refuse_live(target, in_use(home_dir(create=False)))
     with_head = b""
     if target.is_file():
         with target.open("rb") as handle:

@@ -5,7 +5,10 @@ An existing file is overwritten only when it looks like an earlier output of the
 same kind (a JSON-lines record log, an image, a schema), or is empty; anything
 else needs `--force`. A file the system is using (the navigation and motivator
 databases in the home folder, the behaviour files, the script) is refused even
-with `--force`: writing there would silently replace what the user entered.
+with `--force`: writing there would silently replace what the user entered. So
+are any SQLite database and its companions (`-wal`, `-shm`, `-journal`): a live
+database keeps its latest commits in its write-ahead log, and replacing that
+loses them without a trace (the integrity check still says "ok").
 """
 
 from __future__ import annotations
@@ -20,6 +23,9 @@ from typing import IO, Any, TextIO
 from cyborg.errors import CyborgError
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
+SQLITE_COMPANIONS = ("-wal", "-shm", "-journal")
+"""The files SQLite keeps beside a database `X` (`X-wal`, ...): part of it while it lives."""
+_WAL_MAGIC = (b"\x37\x7f\x06\x82", b"\x37\x7f\x06\x83")
 LOCK_NAME = ".demo.lock"
 _IMAGE_MAGIC = {
     "png": (b"\x89PNG",),
@@ -61,11 +67,56 @@ def _head(path: Path, size: int = 4096) -> bytes:
         return b""
 
 
+def _blank(path: Path) -> bool:
+    """Whether the whole file is whitespace (a file of blank first 4 KiB may go on)."""
+    try:
+        with path.open("rb") as handle:
+            while chunk := handle.read(1 << 16):
+                if chunk.strip():
+                    return False
+    except OSError:
+        return False
+    return True
+
+
+def sqlite_companion(path: Path) -> str | None:
+    """What SQLite companion file `path` is ("an SQLite write-ahead log", "the shm file
+    of the SQLite database X", ...), or None. A companion is known by its magic (a WAL)
+    or by the database beside it (an -shm file has no magic; a journal may be empty)."""
+    if _head(path, 4) in _WAL_MAGIC:
+        return "an SQLite write-ahead log"
+    for suffix in SQLITE_COMPANIONS:
+        if path.name.endswith(suffix) and len(path.name) > len(suffix):
+            base = path.with_name(path.name[: -len(suffix)])
+            if _head(base, 16).startswith(SQLITE_MAGIC):
+                return f"the {suffix[1:]} file of the SQLite database {base}"
+    return None
+
+
+def refuse_live(target: Path, protected: Iterable[Path] = ()) -> None:
+    """CyborgError if `target` is a file in use (`protected`, or an SQLite companion of
+    one) or the companion of any SQLite database: never written, even with --force.
+    (An SQLite database itself each writer refuses in its own words.)"""
+    for used in protected:
+        for part in (used, *(used.with_name(used.name + s) for s in SQLITE_COMPANIONS)):
+            if _same(target, part):
+                what = _what(used)
+                if part != used:
+                    what = f"the {part.name[len(used.name) + 1 :]} file of {what}"
+                raise CyborgError(
+                    f"{target} is {what} in use: writing there would destroy it; "
+                    "choose another file"
+                )
+    companion = sqlite_companion(target)
+    if companion is not None:
+        raise CyborgError(f"{target} is {companion}: not overwritten, even with --force")
+
+
 def looks_like(kind: str, path: Path) -> bool:
     """Whether the file at `path` is an earlier output of `kind` ("log", "schema", or an
     image format such as "png" / "svg" / "dot")."""
     head = _head(path)
-    if not head.strip():
+    if not head.strip() and _blank(path):
         return True  # empty: nothing to lose
     if head.startswith(SQLITE_MAGIC):
         return False
@@ -87,12 +138,7 @@ def check_output(
 ) -> Path:
     """`path` if the tool may write it, else CyborgError saying why (see the docstring)."""
     target = Path(path)
-    for used in protected:
-        if _same(target, used):
-            raise CyborgError(
-                f"{path} is {_what(used)} in use: writing there would destroy it; "
-                "choose another file"
-            )
+    refuse_live(target, protected)
     if target.is_dir():
         raise CyborgError(f"{path} is a folder; give a file name")
     if target.exists() and not force and not looks_like(kind, target):
@@ -181,5 +227,6 @@ __all__ = [
     "in_use",
     "looks_like",
     "open_log",
+    "refuse_live",
     "shared_home_warning",
 ]
