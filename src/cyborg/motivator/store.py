@@ -200,6 +200,7 @@ class MotivatorStore:
     def _prepare(self) -> None:
         """Check the file is ours (or empty: then create our tables and the defaults)."""
         with self._guard("opening it") as conn:
+            self._check_intact(conn)
             if self._check_ours(conn):
                 return
         with self._guard("creating it", write=True) as conn:
@@ -210,6 +211,23 @@ class MotivatorStore:
                     conn.execute(statement)
             conn.execute(f"PRAGMA user_version = {SCHEMA_VERSION}")
             self._insert_defaults(conn)
+
+    def _check_intact(self, conn: sqlite3.Connection) -> None:
+        """Refuse a damaged file before anything reads or writes it: SQLite answers many
+        queries over a zeroed page, and writing there spreads the damage."""
+        try:
+            rows = [str(row[0]) for row in conn.execute("PRAGMA quick_check(3)")]
+        except sqlite3.DatabaseError as exc:
+            if "malformed" not in str(exc):
+                raise  # locked, not a database: said by `_guard`
+            rows = [str(exc)]
+        if rows != ["ok"]:
+            why = "; ".join(" ".join(row.split()) for row in rows)[:200]
+            raise MotivatorStoreError(
+                f"the motivator database {self.path} is damaged ({why}); "
+                "it was left untouched: move it away to start again with the default "
+                "events (or restore a backup)"
+            )
 
     def _check_ours(self, conn: sqlite3.Connection) -> bool:
         """True for a motivator database, False for an empty file; raises for anything else."""
