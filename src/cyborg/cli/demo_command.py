@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
-import json
 import logging
 import os
 import signal
@@ -30,6 +29,7 @@ from cyborg.cli.demo_view import LiveView, describe_position
 from cyborg.cli.demo_voice import add_voice_options, after_audio, voice_config
 from cyborg.cli.output_files import HomeLock, in_use, open_log, shared_home_warning
 from cyborg.cli.plugin_options import add_plugin_options, plugin_config
+from cyborg.cli.record_log import RecordLog
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.launch.config import SystemConfig
@@ -302,7 +302,7 @@ class DemoSession:
         loop.add_reader(fd, readable)
 
 
-def _open_log(args: argparse.Namespace) -> TextIO | None:
+def _open_log(args: argparse.Namespace) -> RecordLog | None:
     path, script = args.log, args.script
     if path is None:
         return None
@@ -429,12 +429,8 @@ def run_demo(args: argparse.Namespace) -> int:
             view.status = session.status
             recorder = launcher.recorder
             if log is not None:
-                log_file = log
-
-                def write(record: dict[str, Any]) -> None:
-                    log_file.write(json.dumps(record) + "\n")
-
-                recorder.listen(write)
+                log.warn = view.print  # a full disk: one line in the view, the demo goes on
+                recorder.listen(log.write)
             recorder.listen(view.on_record)
             clock = launcher.system.clock
             launcher.user.every(
@@ -475,8 +471,10 @@ def run_demo(args: argparse.Namespace) -> int:
                 f"{len(recorder.transitions)} state changes, {len(recorder.utterances)} "
                 f"utterances"
             )
-            if args.log:
+            if log is not None:
                 summary += f"; log in {args.log}"
+                if log.stopped is not None:
+                    summary += f" (stopped after {log.records} records: {log.stopped})"
             if view.tty:
                 out.write(summary + "\n")
             else:

@@ -16,10 +16,12 @@ from __future__ import annotations
 import contextlib
 import fcntl
 import json
+import os
 from collections.abc import Iterable
 from pathlib import Path
-from typing import IO, Any, TextIO
+from typing import IO, Any
 
+from cyborg.cli.record_log import RecordLog
 from cyborg.errors import CyborgError
 
 SQLITE_MAGIC = b"SQLite format 3\x00"
@@ -161,14 +163,15 @@ def guarded_output(path: Path, kind: str, args: Any, extra: Iterable[Any] = ()) 
     return check_output(path, kind, force=getattr(args, "force", False), protected=protected)
 
 
-def open_log(path: str | Path, *, force: bool = False, protected: Iterable[Path] = ()) -> TextIO:
-    """The `--log` file, checked as above and line-buffered: each record reaches the file
-    as it is written, so a killed demo keeps every record up to the kill."""
+def open_log(path: str | Path, *, force: bool = False, protected: Iterable[Path] = ()) -> RecordLog:
+    """The `--log` file, checked as above, emptied and open: each record reaches the file
+    as it is written, and a full disk stops the log, never the run (see `RecordLog`)."""
     target = check_output(path, "log", force=force, protected=protected)
     try:
-        return target.open("w", encoding="utf-8", buffering=1)
+        fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_CLOEXEC, 0o666)
     except OSError as exc:
         raise CyborgError(f"cannot write the log {path}: {exc.strerror or exc}") from exc
+    return RecordLog(target, fd)
 
 
 def _what(path: Path) -> str:

@@ -10,7 +10,6 @@ on disk as it is written.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 from typing import Any
 
@@ -54,14 +53,9 @@ def run_record(args: argparse.Namespace) -> int:
         log = open_log(args.log, force=args.force, protected=in_use(home_dir(create=False)))
         from cyborg.launch.recorder import Recorder
 
-        out = log
         recorder = Recorder(process.node)
         recorder.start_clock()
-
-        def write(record: dict[str, Any]) -> None:
-            out.write(json.dumps(record) + "\n")
-
-        recorder.listen(write)
+        recorder.listen(log.write)
         print(f"recording as {process.node.name} to {args.log} (Ctrl+C stops)", flush=True)
         process.run_forever()
     except KeyboardInterrupt:

@@ -12,6 +12,7 @@ import argparse
 import asyncio
 import contextlib
 import signal
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -52,7 +53,12 @@ def run_replay(args: argparse.Namespace) -> int:
     for option, path in (("--behaviour", args.behaviour), ("--map", args.map)):
         if path is not None and not path.is_file():
             raise CyborgError(f"{option}: no file at '{path}'")
-    source = load_replay(args.log, behaviour_path=args.behaviour, map_path=args.map)
+    source = load_replay(
+        args.log,
+        behaviour_path=args.behaviour,
+        map_path=args.map,
+        warn=lambda text: print(f"cyborg replay: warning: {text}", file=sys.stderr),
+    )
     loop = asyncio.new_event_loop()
     try:
         server = replay_server(

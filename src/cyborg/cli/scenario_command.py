@@ -10,11 +10,14 @@ import argparse
 import json
 import logging
 import sys
-from typing import Any, TextIO
+from typing import TYPE_CHECKING, Any
 
 from cyborg.cli.demo_view import format_record
 from cyborg.errors import CyborgError
 from cyborg.scenarios.definitions import SCENARIOS
+
+if TYPE_CHECKING:
+    from cyborg.cli.record_log import RecordLog
 
 
 def register(subparsers: Any) -> None:
@@ -61,12 +64,7 @@ def run_scenario_command(args: argparse.Namespace) -> int:
         logging.getLogger("cyborg").setLevel(logging.ERROR)
     speed = 10.0 if args.speed is None else args.speed
     log = _open_log(args)
-    record = None
-    if log is not None:
-        log_file = log
-
-        def record(r: dict[str, Any]) -> None:
-            log_file.write(json.dumps(r) + "\n")
+    record = log.write if log is not None else None
 
     try:
         if args.ros:
@@ -88,7 +86,7 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     return report(result, args.json, where)
 
 
-def _open_log(args: argparse.Namespace) -> TextIO | None:
+def _open_log(args: argparse.Namespace) -> RecordLog | None:
     if getattr(args, "log", None) is None:
         return None
     from cyborg.cli.output_files import in_use, open_log

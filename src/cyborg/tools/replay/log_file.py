@@ -11,8 +11,11 @@ from __future__ import annotations
 import datetime as dt
 import json
 import math
+import os
+import stat
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TextIO
 
 from cyborg.errors import CyborgError
 from cyborg.nesting import MAX_DEPTH, json_too_deep
@@ -20,25 +23,37 @@ from cyborg.nesting import MAX_DEPTH, json_too_deep
 MAX_BYTES = 512 * 1024 * 1024
 
 
-def read_log(path: str | Path) -> list[dict[str, Any]]:
-    """The records of `path` in file order; CyborgError (file:line) for a broken one."""
+def read_log(path: str | Path, warn: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+    """The records of `path` in file order; CyborgError (file:line) for a broken one.
+
+    A last line without its newline that is not a record is the one a run was writing
+    when it stopped (a full disk, a kill): the complete lines before it are read and
+    `warn` is told about it. Only a regular file is read, and never more than
+    `MAX_BYTES` of it (a device or a pipe has no end to check beforehand).
+    """
     file = Path(path)
-    try:
-        size = file.stat().st_size
-    except FileNotFoundError:
-        raise CyborgError(f"{file}: no such log file") from None
-    except OSError as exc:
-        raise CyborgError(f"{file}: cannot read the log: {exc.strerror or exc}") from None
-    if file.is_dir():
-        raise CyborgError(f"{file} is a folder: give the .jsonl file that --log wrote")
-    if size > MAX_BYTES:
-        raise CyborgError(f"{file}: {size} bytes is over the {MAX_BYTES} bytes a replay reads")
+    handle = _open_regular(file)
     records: list[dict[str, Any]] = []
     try:
-        with file.open(encoding="utf-8") as lines:
-            for number, line in enumerate(lines, 1):
-                if line.strip():
-                    records.append(_record(file, number, line))
+        with handle:
+            if os.fstat(handle.fileno()).st_size > MAX_BYTES:
+                raise CyborgError(_too_big(file))
+            read = 0
+            for number, line in enumerate(handle, 1):
+                read += len(line)
+                if read > MAX_BYTES:  # it grew while read
+                    raise CyborgError(_too_big(file))
+                if not line.strip():
+                    continue
+                if not line.endswith("\n") and not _complete(line):
+                    if warn is not None:
+                        warn(
+                            f"{file}:{number}: the last line is cut ({len(line)} characters, "
+                            "no end: the run stopped while writing it); the "
+                            f"{len(records)} complete records before it are replayed"
+                        )
+                    break
+                records.append(_record(file, number, line))
     except UnicodeDecodeError:
         raise CyborgError(f"{file}: not a text file (a --log file is JSON lines)") from None
     except OSError as exc:
@@ -46,6 +61,43 @@ def read_log(path: str | Path) -> list[dict[str, Any]]:
     if not records:
         raise CyborgError(f"{file}: the log has no records")
     return records
+
+
+def _open_regular(file: Path) -> TextIO:
+    """`file` open for reading if it is a regular file (opened without blocking: a FIFO
+    is refused, not waited on)."""
+    try:
+        fd = os.open(file, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
+    except FileNotFoundError:
+        raise CyborgError(f"{file}: no such log file") from None
+    except OSError as exc:
+        raise CyborgError(f"{file}: cannot read the log: {exc.strerror or exc}") from None
+    mode = os.fstat(fd).st_mode
+    if not stat.S_ISREG(mode):
+        os.close(fd)
+        if stat.S_ISDIR(mode):
+            raise CyborgError(f"{file} is a folder: give the .jsonl file that --log wrote")
+        raise CyborgError(
+            f"{file} is not a regular file (a pipe or a device): give the .jsonl file that "
+            "--log wrote"
+        )
+    os.set_blocking(fd, True)
+    return os.fdopen(fd, encoding="utf-8")
+
+
+def _too_big(file: Path) -> str:
+    return f"{file}: over the {MAX_BYTES // 2**20} MB a replay reads"
+
+
+def _complete(line: str) -> bool:
+    """Whether a last line without its newline is still a whole JSON value."""
+    if json_too_deep(line):
+        return True  # not cut: refused as too deep by `_record`
+    try:
+        json.loads(line)
+    except ValueError:
+        return False
+    return True
 
 
 def _record(file: Path, number: int, line: str) -> dict[str, Any]:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
@@ -18,15 +19,16 @@ def load_replay(
     *,
     behaviour_path: str | Path | None = None,
     map_path: str | Path | None = None,
+    warn: Callable[[str], None] | None = None,
 ) -> ReplaySource:
     """The recorded run in `log`, drawn on the behaviour and map it ran with (the shipped
-    ones unless given: a log names neither)."""
+    ones unless given: a log names neither); `warn` hears of a cut last line."""
     from cyborg.base.arnl_map import read_map
     from cyborg.base.geometry import map_geometry
     from cyborg.launch.config import default_map_path
     from cyborg.tools.attach import emotion_table, load_behaviour_or_error
 
-    records = read_log(log)
+    records = read_log(log, warn)
     behaviour, error = load_behaviour_or_error(behaviour_path)
     graph: dict[str, Any] = {"svg": "", "error": error}
     if behaviour is not None:
