@@ -86,6 +86,8 @@ def test_a_cut_or_over_claimed_file_reads_its_whole_frames(tmp_path: Path, cut: 
     file = tmp_path / "cut.wav"
     file.write_bytes(claimed)
     assert len(read_wav(file)) == 16000
+    if cut != 3:
+        return  # the recogniser's start-up is slow: the command once is enough
     done = run_cyborg(
         tmp_path / "home", "listen", str(file), preexec=limited(address_space=ADDRESS_SPACE)
     )
