@@ -2,9 +2,10 @@
 
 A real scenario C is recorded (as `--log` writes it) and repeated end to end
 into a long log (quick: 20 runs, about 9,000 records; full: 200 runs, about
-92,000 records, some 13 simulated hours). Figures: loading it, a seek far
-back (the fold starts over from the first record), a step forward (only the
-new records are folded), each including the JSON the page is sent.
+92,000 records, some 13 simulated hours). Figures: loading it (which folds it
+once, keeping a fold every 5,000 records), a seek far back (from the nearest kept
+fold), a step forward (only the new records are folded), each including the JSON
+the page is sent.
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ def replay_seek(quick: bool) -> list[Figure]:
 
     last = len(timeline.records) - 1
     seek_ms(last)  # the whole fold once
-    far = [seek_ms(i) for i in ((3 * last) // 4, last // 2, last // 4)]  # back: starts over
+    far = [seek_ms(i) for i in ((3 * last) // 4, last // 2, last // 4)]  # back: a kept fold
     base = last // 2
     seek_ms(base)
     steps = [seek_ms(base + 10 * k) for k in range(1, 21)]  # playing forward
@@ -62,6 +63,6 @@ def replay_seek(quick: bool) -> list[Figure]:
     return [
         Figure("replay.records", count, "count", note),
         Figure("replay.load_s", round(load_s, 3), "s", note),
-        Figure("replay.seek_far_ms", round(max(far), 1), "ms", note + ", fold from the start"),
+        Figure("replay.seek_far_ms", round(max(far), 1), "ms", note + ", from a kept fold"),
         Figure("replay.seek_step_ms", round(sorted(steps)[len(steps) // 2], 1), "ms", note),
     ]

@@ -11,6 +11,7 @@ in the same millisecond (`navigation_moving --succeeded--> navigation_talking
 from __future__ import annotations
 
 import bisect
+import copy
 import math
 from collections import deque
 from typing import Any
@@ -25,6 +26,9 @@ LOG_SIZE = 300
 PAD_SIZE = 2000
 DECISIONS = 200
 TRAIL_SIZE = 2000
+CHECKPOINT_EVERY = 5_000
+"""Records between two kept folds: a seek anywhere folds at most this many records
+(about 15 ms), never the whole log from its start."""
 
 
 class Timeline:
@@ -49,6 +53,19 @@ class Timeline:
         self._fold: _Fold | None = None
         self._folded = -1
         """The fold kept between snapshots: playing forward folds only the new records."""
+        self._checkpoints = self._fold_checkpoints()
+        """`_checkpoints[k]`: the fold after the first (k + 1) * CHECKPOINT_EVERY records."""
+
+    def _fold_checkpoints(self) -> list[_Fold]:
+        """Fold the whole log once, at load, keeping a copy every CHECKPOINT_EVERY records:
+        the page's seeks then never hold the server's loop for a long fold."""
+        kept: list[_Fold] = []
+        fold = _Fold(self)
+        for i, record in enumerate(self.records):
+            if i and i % CHECKPOINT_EVERY == 0:
+                kept.append(fold.copy())
+            fold.apply(record)
+        return kept
 
     @property
     def start(self) -> float:
@@ -73,8 +90,8 @@ class Timeline:
         index = max(-1, min(index, len(self.records) - 1))
         if t is None:
             t = self.times[index] if index >= 0 else self.start
-        if self._fold is None or index < self._folded:
-            self._fold, self._folded = _Fold(self), -1
+        if self._fold is None or not 0 <= index - self._folded <= CHECKPOINT_EVERY:
+            self._fold, self._folded = self._nearest_fold(index)
         fold = self._fold
         for record in self.records[self._folded + 1 : index + 1]:
             fold.apply(record)
@@ -92,6 +109,13 @@ class Timeline:
                 "transitions": [[self.times[i], i] for i in self.transitions],
             },
         }
+
+    def _nearest_fold(self, index: int) -> tuple[_Fold, int]:
+        """A fresh copy of the last kept fold at or before `index`, and its last record."""
+        k = min((index + 1) // CHECKPOINT_EVERY, len(self._checkpoints))
+        if k == 0:
+            return _Fold(self), -1
+        return self._checkpoints[k - 1].copy(), k * CHECKPOINT_EVERY - 1
 
 
 class _Fold:
@@ -114,6 +138,11 @@ class _Fold:
         self.trail: deque[list[float]] = deque(maxlen=TRAIL_SIZE)
         self.stats = StateStats(self.b)
         self._ids = 0
+
+    def copy(self) -> _Fold:
+        """An independent copy; the timeline, its behaviour and tables stay shared."""
+        shared = {id(self.tl): self.tl, id(self.b): self.b}
+        return copy.deepcopy(self, shared)
 
     def apply(self, r: dict[str, Any]) -> None:
         handler = getattr(self, "_on_" + r["kind"], None)

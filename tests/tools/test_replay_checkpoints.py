@@ -1,0 +1,69 @@
+"""A seek in a long replay folds a bounded number of records, and shows the same page.
+
+Before, a seek backwards folded the log again from its first record (a 100 MB log
+held the server's loop 3.2 s). The timeline now keeps a fold every
+`CHECKPOINT_EVERY` records, made once at load; a seek starts from the nearest.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+from cyborg.tools.dashboard.hub import to_json
+from cyborg.tools.replay import timeline as timeline_module
+from cyborg.tools.replay.server import load_replay
+from tests.tools.replay_fixtures import record_scenario
+
+EVERY = 40
+"""A small interval, so that a scenario repeated a few times spans many checkpoints."""
+
+
+@pytest.fixture(scope="module")
+def long_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    folder = tmp_path_factory.mktemp("replay-long")
+    one = record_scenario(folder / "c.jsonl")
+    records = [json.loads(line) for line in one.read_text().splitlines()]
+    span = float(records[-1]["t"]) + 1.0
+    path = folder / "long.jsonl"
+    with path.open("w") as out:
+        for k in range(4):
+            for record in records:
+                shifted = dict(record, t=round(float(record["t"]) + k * span, 3))
+                if isinstance(record.get("stamp"), int | float):
+                    shifted["stamp"] = record["stamp"] + k * span
+                out.write(json.dumps(shifted) + "\n")
+    return path
+
+
+def _page(snapshot: dict[str, Any]) -> Any:
+    return json.loads(to_json(snapshot))
+
+
+def test_any_seek_folds_at_most_one_interval_and_shows_the_same_page(
+    long_log: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    plain = load_replay(long_log).timeline  # its log is shorter than the default interval
+    last = len(plain.records) - 1
+    assert last > 10 * EVERY
+    expected = {i: _page(plain.snapshot(i)) for i in range(-1, last + 1, 29)}
+
+    monkeypatch.setattr(timeline_module, "CHECKPOINT_EVERY", EVERY, raising=False)
+    kept = load_replay(long_log).timeline
+    applied = 0
+    apply = timeline_module._Fold.apply
+
+    def counted(fold: Any, record: dict[str, Any]) -> None:
+        nonlocal applied
+        applied += 1
+        apply(fold, record)
+
+    monkeypatch.setattr(timeline_module._Fold, "apply", counted)
+    order = sorted(expected, key=lambda i: (i * 7919) % (last + 1))  # back and forth
+    for index in order:
+        applied = 0
+        assert _page(kept.snapshot(index)) == expected[index], index
+        assert applied <= EVERY, (index, applied)
