@@ -13,9 +13,9 @@ import json
 import math
 import os
 import stat
-from collections.abc import Callable
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import Any, TextIO
+from typing import Any, TextIO, overload
 
 from cyborg.errors import CyborgError
 from cyborg.nesting import MAX_DEPTH, json_too_deep
@@ -23,7 +23,43 @@ from cyborg.nesting import MAX_DEPTH, json_too_deep
 MAX_BYTES = 512 * 1024 * 1024
 
 
-def read_log(path: str | Path, warn: Callable[[str], None] | None = None) -> list[dict[str, Any]]:
+class LogRecords(Sequence[dict[str, Any]]):
+    """The records of a log, kept as their JSON lines and parsed again when read.
+
+    A parsed record takes about seven times its line (a 100 MB log needed 723 MB),
+    and hundreds of thousands of dicts make every full garbage collection walk them
+    all (a seek of a 73 MB log once took 8 s). A line is a single object the
+    collector skips. Reading a record parses its line (a few microseconds); each
+    record returned is a new dict, so a reader may keep or change it.
+    """
+
+    def __init__(self, lines: list[str]) -> None:
+        self._lines = lines
+
+    def __len__(self) -> int:
+        return len(self._lines)
+
+    @overload
+    def __getitem__(self, index: int) -> dict[str, Any]: ...
+
+    @overload
+    def __getitem__(self, index: slice) -> list[dict[str, Any]]: ...
+
+    def __getitem__(self, index: int | slice) -> dict[str, Any] | list[dict[str, Any]]:
+        if isinstance(index, slice):
+            return [json.loads(line) for line in self._lines[index]]
+        record: dict[str, Any] = json.loads(self._lines[index])
+        return record
+
+    def __iter__(self) -> Iterator[dict[str, Any]]:
+        return (json.loads(line) for line in self._lines)
+
+    def reordered(self, order: Sequence[int]) -> LogRecords:
+        """The records in `order` (a permutation of their indices)."""
+        return LogRecords([self._lines[i] for i in order])
+
+
+def read_log(path: str | Path, warn: Callable[[str], None] | None = None) -> LogRecords:
     """The records of `path` in file order; CyborgError (file:line) for a broken one.
 
     A last line without its newline that is not a record is the one a run was writing
@@ -33,7 +69,7 @@ def read_log(path: str | Path, warn: Callable[[str], None] | None = None) -> lis
     """
     file = Path(path)
     handle = _open_regular(file)
-    records: list[dict[str, Any]] = []
+    records: list[str] = []
     try:
         with handle:
             if os.fstat(handle.fileno()).st_size > MAX_BYTES:
@@ -53,14 +89,15 @@ def read_log(path: str | Path, warn: Callable[[str], None] | None = None) -> lis
                             f"{len(records)} complete records before it are replayed"
                         )
                     break
-                records.append(_record(file, number, line))
+                _record(file, number, line)  # checked now; kept as its line
+                records.append(line)
     except UnicodeDecodeError:
         raise CyborgError(f"{file}: not a text file (a --log file is JSON lines)") from None
     except OSError as exc:
         raise CyborgError(f"{file}: cannot read the log: {exc.strerror or exc}") from None
     if not records:
         raise CyborgError(f"{file}: the log has no records")
-    return records
+    return LogRecords(records)
 
 
 def _open_regular(file: Path) -> TextIO:
@@ -117,7 +154,7 @@ def _record(file: Path, number: int, line: str) -> dict[str, Any]:
     return record
 
 
-def start_epoch(records: list[dict[str, Any]]) -> float:
+def start_epoch(records: Sequence[dict[str, Any]]) -> float:
     """The clock time (seconds since the epoch) at `t` = 0: from a decision's exact stamp
     when there is one, else from the first record's `time` (whole seconds)."""
     for record in records:

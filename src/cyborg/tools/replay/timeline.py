@@ -14,11 +14,13 @@ import bisect
 import copy
 import math
 from collections import deque
+from collections.abc import Sequence
 from typing import Any
 
 from cyborg.controller.behaviour.model import Behaviour
 from cyborg.tools import graph_view
 from cyborg.tools.bridge import empty_emotion, empty_state
+from cyborg.tools.replay.log_file import LogRecords
 from cyborg.tools.state_stats import StateStats, describe
 
 OUTCOMES = frozenset({"succeeded", "aborted"})
@@ -27,14 +29,18 @@ PAD_SIZE = 2000
 DECISIONS = 200
 TRAIL_SIZE = 2000
 CHECKPOINT_EVERY = 5_000
-"""Records between two kept folds: a seek anywhere folds at most this many records
-(about 15 ms), never the whole log from its start."""
+"""Records between two kept folds, at least: a seek anywhere folds at most this many
+records (about 25 ms), never the whole log from its start."""
+MAX_CHECKPOINTS = 48
+"""Kept folds, at most (one is about 2 MB: its decisions, PAD history, trail and log):
+a log of more than 240,000 records spaces them wider (a 512 MB log, some 3 million
+records, folds up to 65,000 on a seek)."""
 
 
 class Timeline:
     def __init__(
         self,
-        records: list[dict[str, Any]],
+        records: Sequence[dict[str, Any]],
         *,
         epoch: float,
         behaviour: Behaviour | None,
@@ -42,27 +48,42 @@ class Timeline:
         geometry: dict[str, Any] | None,
         emotions: dict[str, tuple[float, float, float]],
     ) -> None:
-        self.records = sorted(records, key=lambda r: float(r["t"]))  # stable: file order kept
-        self.times = [float(r["t"]) for r in self.records]
+        times, states = [], []
+        for i, record in enumerate(records):  # one pass: a LogRecords parses as it goes
+            times.append(float(record["t"]))
+            if record["kind"] == "state":
+                states.append(i)
+        order = sorted(range(len(times)), key=times.__getitem__)  # stable: file order kept
+        if order != list(range(len(times))):
+            records = _reordered(records, order)
+            place = {old: new for new, old in enumerate(order)}
+            states = sorted(place[i] for i in states)
+            times = [times[i] for i in order]
+        self.records = records
+        self.times = times
         self.epoch = epoch
         self.behaviour = behaviour
         self.graph = graph
         self.geometry = geometry
         self.emotions = emotions
-        self.transitions = [i for i, r in enumerate(self.records) if r["kind"] == "state"]
+        self.transitions = states
+        self._marks = [[self.times[i], i] for i in self.transitions]
+        """The slider's transition marks: made once (a long log has tens of thousands)."""
         self._fold: _Fold | None = None
         self._folded = -1
         """The fold kept between snapshots: playing forward folds only the new records."""
+        self.checkpoint_every = max(CHECKPOINT_EVERY, -(-len(times) // MAX_CHECKPOINTS))
+        """Records between two kept folds: the most a seek folds."""
         self._checkpoints = self._fold_checkpoints()
-        """`_checkpoints[k]`: the fold after the first (k + 1) * CHECKPOINT_EVERY records."""
+        """`_checkpoints[k]`: the fold after the first (k + 1) * checkpoint_every records."""
 
     def _fold_checkpoints(self) -> list[_Fold]:
-        """Fold the whole log once, at load, keeping a copy every CHECKPOINT_EVERY records:
-        the page's seeks then never hold the server's loop for a long fold."""
+        """Fold the whole log once, at load, keeping a copy every `checkpoint_every`
+        records: the page's seeks then never hold the server's loop for a long fold."""
         kept: list[_Fold] = []
         fold = _Fold(self)
         for i, record in enumerate(self.records):
-            if i and i % CHECKPOINT_EVERY == 0:
+            if i and i % self.checkpoint_every == 0:
                 kept.append(fold.copy())
             fold.apply(record)
         return kept
@@ -90,7 +111,7 @@ class Timeline:
         index = max(-1, min(index, len(self.records) - 1))
         if t is None:
             t = self.times[index] if index >= 0 else self.start
-        if self._fold is None or not 0 <= index - self._folded <= CHECKPOINT_EVERY:
+        if self._fold is None or not 0 <= index - self._folded <= self.checkpoint_every:
             self._fold, self._folded = self._nearest_fold(index)
         fold = self._fold
         for record in self.records[self._folded + 1 : index + 1]:
@@ -106,16 +127,23 @@ class Timeline:
                 "t": t,
                 "index": index,
                 "epoch": self.epoch,
-                "transitions": [[self.times[i], i] for i in self.transitions],
+                "transitions": self._marks,
             },
         }
 
     def _nearest_fold(self, index: int) -> tuple[_Fold, int]:
         """A fresh copy of the last kept fold at or before `index`, and its last record."""
-        k = min((index + 1) // CHECKPOINT_EVERY, len(self._checkpoints))
+        every = self.checkpoint_every
+        k = min((index + 1) // every, len(self._checkpoints))
         if k == 0:
             return _Fold(self), -1
-        return self._checkpoints[k - 1].copy(), k * CHECKPOINT_EVERY - 1
+        return self._checkpoints[k - 1].copy(), k * every - 1
+
+
+def _reordered(records: Sequence[dict[str, Any]], order: list[int]) -> Sequence[dict[str, Any]]:
+    if isinstance(records, LogRecords):
+        return records.reordered(order)  # still lines
+    return [records[i] for i in order]
 
 
 class _Fold:

@@ -1,13 +1,16 @@
-"""A seek in a long replay folds a bounded number of records, and shows the same page.
+"""Long replays: a seek folds a bounded number of records and shows the same page,
+and the records take about what their file takes.
 
 Before, a seek backwards folded the log again from its first record (a 100 MB log
-held the server's loop 3.2 s). The timeline now keeps a fold every
-`CHECKPOINT_EVERY` records, made once at load; a seek starts from the nearest.
+held the server's loop 3.2 s), and the parsed records took about 7 times the file
+(723 MB). The timeline now keeps a fold every `checkpoint_every` records, made once
+at load, and the records stay JSON lines until a fold reads them.
 """
 
 from __future__ import annotations
 
 import json
+import tracemalloc
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +18,7 @@ import pytest
 
 from cyborg.tools.dashboard.hub import to_json
 from cyborg.tools.replay import timeline as timeline_module
+from cyborg.tools.replay.log_file import read_log
 from cyborg.tools.replay.server import load_replay
 from tests.tools.replay_fixtures import record_scenario
 
@@ -53,6 +57,7 @@ def test_any_seek_folds_at_most_one_interval_and_shows_the_same_page(
 
     monkeypatch.setattr(timeline_module, "CHECKPOINT_EVERY", EVERY, raising=False)
     kept = load_replay(long_log).timeline
+    assert kept.checkpoint_every == EVERY
     applied = 0
     apply = timeline_module._Fold.apply
 
@@ -67,3 +72,15 @@ def test_any_seek_folds_at_most_one_interval_and_shows_the_same_page(
         applied = 0
         assert _page(kept.snapshot(index)) == expected[index], index
         assert applied <= EVERY, (index, applied)
+
+
+def test_the_records_of_a_log_take_about_what_its_file_takes(long_log: Path) -> None:
+    size = long_log.stat().st_size
+    tracemalloc.start()
+    try:
+        records = read_log(long_log)
+        kept, _ = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert len(records) > 1000 and records[0]["kind"]
+    assert kept < 2 * size, f"{kept:,} bytes kept for a {size:,}-byte log"  # parsed: ~7x
