@@ -26,10 +26,10 @@ MAX_BYTES = 512 * 1024 * 1024
 class LogRecords(Sequence[dict[str, Any]]):
     """The records of a log, kept as their JSON lines and parsed again when read.
 
-    A parsed record takes about seven times its line (a 100 MB log needed 723 MB),
-    and hundreds of thousands of dicts make every full garbage collection walk them
-    all (a seek of a 73 MB log once took 8 s). A line is a single object the
-    collector skips. Reading a record parses its line (a few microseconds); each
+    A parsed record takes about six or seven times its line (a 100 MB log needed
+    723 MB), and hundreds of thousands of dicts give the garbage collector much to
+    walk (a far seek in a 73 MB log took 1-8 s with them, 0.06-0.2 s without). A line
+    is one object, which the collector does not track. Reading a record parses its line (a few microseconds); each
     record returned is a new dict, so a reader may keep or change it.
     """
 
