@@ -84,3 +84,15 @@ def test_the_records_of_a_log_take_about_what_its_file_takes(long_log: Path) -> 
         tracemalloc.stop()
     assert len(records) > 1000 and records[0]["kind"]
     assert kept < 2 * size, f"{kept:,} bytes kept for a {size:,}-byte log"  # parsed: ~7x
+
+
+def test_records_out_of_time_order_are_sorted_with_their_transitions(tmp_path: Path) -> None:
+    log = tmp_path / "shuffled.jsonl"
+    rows = [(3, "state", "c"), (1, "pose", ""), (2, "state", "b"), (1, "state", "a")]
+    log.write_text(
+        "".join(json.dumps({"t": t, "kind": kind, "to_state": to}) + "\n" for t, kind, to in rows)
+    )
+    timeline = load_replay(log).timeline
+    assert timeline.times == [1, 1, 2, 3]
+    assert [r["kind"] for r in timeline.records] == ["pose", "state", "state", "state"]
+    assert [timeline.records[i]["to_state"] for i in timeline.transitions] == ["a", "b", "c"]
