@@ -2,7 +2,8 @@
 
 Injected: a behaviour YAML 50,000 levels deep in flow (`[[[...]]]`) and block
 (`- - - ...`) style, through `cyborg check` and `demo --behaviour` / `--add`; a
-map_server YAML 3,000 levels deep; a replay log line 100,000 levels deep.
+map_server YAML and a places file 3,000 levels deep; a replay log line 100,000
+levels deep.
 Expected: one clean error naming the file and the line, exit code 1, no crash
 (PyYAML's C composer used to end the process with SIGSEGV, rc 139) and no
 traceback (RecursionError).
@@ -45,6 +46,16 @@ def test_a_3000_deep_map_server_yaml_is_one_clean_error(tmp_path: Path) -> None:
     done = run_cyborg(tmp_path / "home", "map", "info", str(deep))
     assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr[-500:]
     assert f"{deep}:3: nested deeper than {MAX_DEPTH} levels" in done.stderr
+
+
+def test_a_deep_places_file_beside_a_map_is_one_clean_error(tmp_path: Path) -> None:
+    (tmp_path / "m.pgm").write_bytes(b"P5\n1 1\n255\n\xff")
+    (tmp_path / "m.yaml").write_text("image: m.pgm\nresolution: 0.05\norigin: [0, 0, 0]\n")
+    places = tmp_path / "m.places.yaml"
+    places.write_text("goals:\n  - " + "[" * 3000 + "]" * 3000 + "\n")
+    done = run_cyborg(tmp_path / "home", "map", "info", str(tmp_path / "m.yaml"))
+    assert done.returncode == 1 and "Traceback" not in done.stderr, done.stderr[-500:]
+    assert f"{places}:2: nested deeper than {MAX_DEPTH} levels" in done.stderr
 
 
 def test_a_deep_replay_line_is_one_clean_error(tmp_path: Path) -> None:
