@@ -29,8 +29,9 @@ class LogRecords(Sequence[dict[str, Any]]):
     A parsed record takes about six or seven times its line (a 100 MB log needed
     723 MB), and hundreds of thousands of dicts give the garbage collector much to
     walk (a far seek in a 73 MB log took 1-8 s with them, 0.06-0.2 s without). A line
-    is one object, which the collector does not track. Reading a record parses its line (a few microseconds); each
-    record returned is a new dict, so a reader may keep or change it.
+    is one object, which the collector does not track. Reading a record parses its
+    line (a few microseconds); each record returned is a new dict, so a reader may
+    keep or change it.
     """
 
     def __init__(self, lines: list[str]) -> None:
