@@ -34,6 +34,8 @@ def test_places(capsys: pytest.CaptureFixture[str], home: Path) -> None:
             "yes",
             "--pleasantness",
             "0.8",
+            "--tag",
+            "view",
         )[0]
         == 0
     )
@@ -45,6 +47,7 @@ def test_places(capsys: pytest.CaptureFixture[str], home: Path) -> None:
             "id": roof[0]["id"],
             "name": "roof",
             "aliases": ["terrace"],
+            "tags": ["view"],
             "x": 1.5,
             "y": 2.0,
             "heading": 0.0,

@@ -58,10 +58,11 @@ def _places_list(args: argparse.Namespace) -> int:
                 "yes" if p.crowded else "no",
                 f"{p.pleasantness:+.2f}",
                 ", ".join(p.aliases),
+                ", ".join(p.tags),
             )
             for p in places
         ],
-        ("name", "x [m]", "y [m]", "heading", "crowded", "pleasant", "aliases"),
+        ("name", "x [m]", "y [m]", "heading", "crowded", "pleasant", "aliases", "tags"),
     )
     return 0
 
@@ -106,11 +107,13 @@ def _places_add(args: argparse.Namespace) -> int:
             args.pleasantness,
             args.alias or (),
             replace=args.replace,
+            tags=args.tag or (),
+            untag=args.untag or (),
         )
     print(
         f"place {place.name!r} at ({place.x:.2f}, {place.y:.2f}) m, heading "
         f"{place.heading:g}, crowded {'yes' if place.crowded else 'no'}, "
-        f"pleasantness {place.pleasantness:+.2f}"
+        f"pleasantness {place.pleasantness:+.2f}, tags {', '.join(place.tags) or 'none'}"
     )
     return 0
 
@@ -302,6 +305,13 @@ def register(subparsers: Any) -> None:
     p.add_argument("--crowded", type=_bool, metavar="yes|no", help="(default no)")
     p.add_argument("--pleasantness", type=float, help="-1..1 (default 0)")
     p.add_argument("--alias", action="append", help="another name (repeatable)")
+    p.add_argument(
+        "--tag",
+        action="append",
+        help="what the place is for, a word or short phrase a visitor may use ('coffee',"
+        " 'upper floor'; repeatable)",
+    )
+    p.add_argument("--untag", action="append", help="remove this tag (with --replace; repeatable)")
     p.add_argument(
         "--replace",
         action="store_true",

@@ -48,7 +48,11 @@ __all__ = [
 
 DB_NAME = "navigation.db"
 _SQLITE_MAGIC = b"SQLite format 3\x00"
-_OUR_TABLES = frozenset({"locations", "calendar", "sentences", "location_aliases"})
+_OUR_TABLES = frozenset({"locations", "calendar", "sentences", "location_aliases", "location_tags"})
+MAX_TAG_WORDS = 4
+"""A tag is a word or a short phrase ('upper floor'), not a description to parse."""
+TAGS_SINCE = 3
+"""The schema version that added tags: a file migrated to it gets the default tags."""
 
 
 def default_path() -> Path:
@@ -292,6 +296,17 @@ class NavigationDatabase:
             if fresh:
                 self._insert_defaults(conn)
                 self.created = True
+            elif version < TAGS_SINCE:
+                self._default_tags(conn)
+
+    def _default_tags(self, conn: sqlite3.Connection) -> None:
+        """Give the default places of an older file their default tags, so a robot
+        upgraded in place knows the cafeteria by 'coffee' too (other places get none)."""
+        ids = {name.casefold(): i for i, name in conn.execute("SELECT id, name FROM locations")}
+        for place in default_places()[0]:
+            location_id = ids.get(place.name.casefold())
+            if location_id is not None:
+                self._add_tags(conn, location_id, place.tags)
 
     def _insert_defaults(self, conn: sqlite3.Connection) -> None:
         places, from_map = default_places()
@@ -306,6 +321,7 @@ class NavigationDatabase:
                 place.crowded,
                 place.pleasantness,
                 place.aliases,
+                place.tags,
             )
         conn.executemany(
             "INSERT INTO sentences (text, purpose, emotion) VALUES (?, ?, ?)", SENTENCES
@@ -345,8 +361,23 @@ class NavigationDatabase:
             "SELECT location_id, alias FROM location_aliases ORDER BY rowid"
         ):
             aliases.setdefault(location_id, []).append(alias)
+        tags: dict[int, list[str]] = {}
+        for location_id, tag in conn.execute(
+            "SELECT location_id, tag FROM location_tags ORDER BY rowid"
+        ):
+            tags.setdefault(location_id, []).append(tag)
         return [
-            Location(r[0], r[1], r[2], r[3], r[4], bool(r[5]), r[6], tuple(aliases.get(r[0], ())))
+            Location(
+                r[0],
+                r[1],
+                r[2],
+                r[3],
+                r[4],
+                bool(r[5]),
+                r[6],
+                tuple(aliases.get(r[0], ())),
+                tuple(tags.get(r[0], ())),
+            )
             for r in rows
         ]
 
@@ -374,13 +405,16 @@ class NavigationDatabase:
         aliases: Sequence[str] = (),
         *,
         replace: bool = False,
+        tags: Sequence[str] = (),
+        untag: Sequence[str] = (),
     ) -> Location:
         """Add a place (heading, crowded, pleasantness default to 0, no, 0).
 
         With `replace`, update the existing place of that name instead: only the
-        fields given (not None) change, its calendar events stay, the aliases
-        given are added. Names are cleaned (`clean_name`) and must not sound like
-        another place's name or alias to the speech parser (`spoken_key`)."""
+        fields given (not None) change, its calendar events stay, the aliases and
+        tags given are added and the tags in `untag` removed. Names are cleaned
+        (`clean_name`) and must not sound like another place's name or alias to the
+        speech parser (`spoken_key`); tags are words or short phrases."""
         with self._write() as conn:
             clean = self._check_name(name)
             row = next(
@@ -398,6 +432,8 @@ class NavigationDatabase:
                     )
                 self._update_location(conn, row[0], x, y, heading, crowded, pleasantness, aliases)
                 location_id = row[0]
+                self._remove_tags(conn, location_id, untag)
+                self._add_tags(conn, location_id, tags)
             else:
                 location_id = self._insert_location(
                     conn,
@@ -408,6 +444,7 @@ class NavigationDatabase:
                     bool(crowded),
                     0.0 if pleasantness is None else pleasantness,
                     aliases,
+                    tags,
                 )
             return self._location_by_id(conn, location_id)
 
@@ -507,6 +544,7 @@ class NavigationDatabase:
         crowded: bool,
         pleasantness: float,
         aliases: Iterable[str],
+        tags: Iterable[str] = (),
     ) -> int:
         clean = self._check_name(name)
         x, y, heading, pleasant = self._check_values(x, y, heading, pleasantness)
@@ -520,7 +558,41 @@ class NavigationDatabase:
         )
         assert cursor.lastrowid is not None
         self._add_aliases(conn, cursor.lastrowid, aliases)
+        self._add_tags(conn, cursor.lastrowid, tags)
         return cursor.lastrowid
+
+    @staticmethod
+    def _check_tag(tag: str) -> str:
+        clean = clean_name(tag)
+        if not spoken_key(clean) or "\ufffd" in clean:
+            raise CyborgError(f"tag {clean!r} has no letters or digits a visitor could say")
+        if len(spoken_key(clean).split()) > MAX_TAG_WORDS:
+            raise CyborgError(
+                f"tag {clean!r} is longer than {MAX_TAG_WORDS} words: give each word or short"
+                " phrase as a tag of its own"
+            )
+        return clean
+
+    def _add_tags(self, conn: sqlite3.Connection, location_id: int, tags: Iterable[str]) -> None:
+        for tag in tags:
+            clean = self._check_tag(tag)
+            conn.execute(
+                "INSERT OR IGNORE INTO location_tags (location_id, tag) VALUES (?, ?)",
+                (location_id, clean),
+            )
+
+    def _remove_tags(self, conn: sqlite3.Connection, location_id: int, tags: Iterable[str]) -> None:
+        for tag in tags:
+            clean = clean_name(tag)
+            gone = conn.execute(
+                "DELETE FROM location_tags WHERE location_id = ? AND tag = ?", (location_id, clean)
+            ).rowcount
+            if not gone:
+                place = self._location_by_id(conn, location_id)
+                have = ", ".join(place.tags) or "none"
+                raise CyborgError(
+                    f"{place.name!r} has no tag {clean!r} (its tags: {have}); nothing was changed"
+                )
 
     def _update_location(
         self,

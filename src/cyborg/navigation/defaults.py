@@ -24,23 +24,84 @@ class DefaultPlace:
     heading: float
     crowded: bool
     pleasantness: float
+    tags: tuple[str, ...] = ()
+    """what the place is for, in a visitor's words (see `Location.tags`)"""
 
 
 # Placeholder coordinates (metres), used only when the default map is missing.
 PLACES: tuple[DefaultPlace, ...] = (
     DefaultPlace(
-        "information desk", ("info desk", "information", "reception"), 5.0, 5.0, 0.0, True, 0.3
+        "information desk",
+        ("info desk", "information", "reception"),
+        5.0,
+        5.0,
+        0.0,
+        True,
+        0.3,
+        ("appointment", "visitor pass", "check in", "sign in", "lost and found"),
     ),
-    DefaultPlace("cafeteria", ("cafe", "canteen", "kantina"), 20.0, 5.0, 0.0, True, 0.7),
     DefaultPlace(
-        "entrance", ("main entrance", "front door", "entrance 1"), 1.0, 2.0, 180.0, True, 0.0
+        "cafeteria",
+        ("cafe", "canteen", "kantina"),
+        20.0,
+        5.0,
+        0.0,
+        True,
+        0.7,
+        ("food", "eat", "coffee", "lunch", "drink", "snack", "tea", "hungry", "thirsty"),
     ),
-    DefaultPlace("entrance 2", ("second entrance", "back entrance"), 35.0, 2.0, 0.0, False, 0.1),
-    DefaultPlace("el5", ("el 5", "EL5"), 10.0, 18.0, 90.0, False, 0.2),
-    DefaultPlace("el6", ("el 6", "EL6"), 25.0, 18.0, 90.0, False, 0.3),
-    DefaultPlace("waiting area", ("lobby", "waiting room"), 12.0, 8.0, 0.0, True, -0.1),
-    DefaultPlace("elevator", ("lift", "elevators"), 30.0, 10.0, 270.0, False, -0.3),
-    DefaultPlace("home", ("dock", "charger", "charging station"), 3.0, 8.0, 0.0, False, 0.5),
+    DefaultPlace(
+        "entrance",
+        ("main entrance", "front door", "entrance 1"),
+        1.0,
+        2.0,
+        180.0,
+        True,
+        0.0,
+        ("exit", "way out", "outside", "taxi", "bus"),
+    ),
+    DefaultPlace(
+        "entrance 2",
+        ("second entrance", "back entrance"),
+        35.0,
+        2.0,
+        0.0,
+        False,
+        0.1,
+        ("back door", "parking", "car park", "bicycle"),
+    ),
+    DefaultPlace("el5", ("el 5", "EL5"), 10.0, 18.0, 90.0, False, 0.2, ("lecture", "lecture hall")),
+    DefaultPlace("el6", ("el 6", "EL6"), 25.0, 18.0, 90.0, False, 0.3, ("lab", "laboratory")),
+    DefaultPlace(
+        "waiting area",
+        ("lobby", "waiting room"),
+        12.0,
+        8.0,
+        0.0,
+        True,
+        -0.1,
+        ("sit", "seat", "wait", "bench", "chair", "rest"),
+    ),
+    DefaultPlace(
+        "elevator",
+        ("lift", "elevators"),
+        30.0,
+        10.0,
+        270.0,
+        False,
+        -0.3,
+        ("upstairs", "downstairs", "floor", "upper floor", "wheelchair"),
+    ),
+    DefaultPlace(
+        "home",
+        ("dock", "charger", "charging station"),
+        3.0,
+        8.0,
+        0.0,
+        False,
+        0.5,
+        ("charge", "recharge", "battery"),
+    ),
 )
 
 _HOME_TYPES = ("RobotHome", "Dock")

@@ -72,12 +72,16 @@ class Location:
     pleasantness: float = 0.0
     """-1 (awful) .. 1 (lovely): the pleasure feedback while going there"""
     aliases: tuple[str, ...] = field(default_factory=tuple)
+    tags: tuple[str, ...] = field(default_factory=tuple)
+    """what the place is for, in a visitor's words ('food', 'coffee'): 'where can I get
+    a coffee' finds the cafeteria"""
 
     def to_dict(self) -> dict[str, object]:
         return {
             "id": self.id,
             "name": self.name,
             "aliases": list(self.aliases),
+            "tags": list(self.tags),
             "x": self.x,
             "y": self.y,
             "heading": self.heading,

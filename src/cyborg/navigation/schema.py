@@ -38,5 +38,13 @@ MIGRATIONS: tuple[str, ...] = (
     CREATE INDEX location_aliases_by_location ON location_aliases(location_id);
     ALTER TABLE calendar ADD COLUMN recurrence TEXT;
     """,
+    # 3: what places are for ('food, coffee' for the cafeteria), words a visitor may use
+    """
+    CREATE TABLE location_tags (
+        location_id INTEGER NOT NULL REFERENCES locations(id) ON DELETE CASCADE,
+        tag TEXT NOT NULL COLLATE NOCASE,
+        UNIQUE (location_id, tag)
+    );
+    """,
 )
 SCHEMA_VERSION = len(MIGRATIONS)
