@@ -44,7 +44,7 @@ def test_tags_are_added_removed_and_checked(db: NavigationDatabase) -> None:
     assert db.location("roof").tags == ("view", "fresh air")  # type: ignore[union-attr]
     db.add_location("roof", 1, 2, replace=True, tags=["sun"], untag=["view"])
     assert db.location("roof").tags == ("fresh air", "sun")  # type: ignore[union-attr]
-    with pytest.raises(CyborgError, match="has no tag 'rain'.*nothing was changed"):
+    with pytest.raises(CyborgError, match=r"has no tag 'rain'.*nothing was changed"):
         db.add_location("roof", 5, 5, replace=True, untag=["rain"])
     with pytest.raises(CyborgError, match="longer than 4 words"):
         db.add_location("roof", 5, 5, replace=True, tags=["a place to sit in the sun"])
