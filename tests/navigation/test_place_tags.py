@@ -84,3 +84,17 @@ def test_places_command_edits_and_shows_tags(capsys: pytest.CaptureFixture[str])
     assert [p["tags"] for p in listed if p["name"] == "roof"] == [["sun"]]
     table = run_cli(capsys, "places", "list")[1]
     assert "tags" in table.splitlines()[0] and "coffee" in table
+
+
+@pytest.mark.usefixtures("home")
+def test_understand_says_which_place_a_description_matched_and_why(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    code, out, _ = run_cli(capsys, "understand", "where can i get a coffee around here", "--json")
+    data = json.loads(out)
+    assert code == 0 and (data["event"], data["place"]) == ("navigation_information", "cafeteria")
+    assert data["place_reason"] == "the cafeteria is known for 'coffee'"
+    out = run_cli(capsys, "understand", "go to the cafeteria no wait the lift")[1]
+    assert out.splitlines()[0] == "navigation_command elevator"
+    assert "place: corrected from 'cafeteria'; 'lift' is another name for the elevator" in out
+    assert json.loads(run_cli(capsys, "understand", "hello", "--json")[1])["place_reason"] is None

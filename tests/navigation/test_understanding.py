@@ -350,6 +350,7 @@ def test_every_field_is_filled_with_a_known_place_and_without(places: list[str])
         "place_text": "kitchen",
         "show_way": True,
         "typos": 0,
+        "reason": "'kitchen' is the place's name" if known else None,
     }
 
 

@@ -383,8 +383,8 @@ def test_another_user_can_list_a_database_they_cannot_write(shared_folder: Path)
         return subprocess.run(command, env=env, capture_output=True, text=True, timeout=60)
 
     listed = cyborg("places", "list")
-    unreadable = "Permission denied" in listed.stderr and "cyborg" not in (
-        listed.stderr.splitlines()[-1]
+    unreadable = (
+        "Permission denied" in listed.stderr and "cyborg" not in (listed.stderr.splitlines()[-1])
     )
     if unreadable or "No module named 'cyborg'" in listed.stderr:  # e.g. a clone in a 0700 dir
         pytest.skip("the project's files are not readable by nobody here")

@@ -252,12 +252,15 @@ def _sentences_remove(args: argparse.Namespace) -> int:
 # -- understand ----------------------------------------------------------------
 def _understand(args: argparse.Namespace) -> int:
     from cyborg.modules.understanding import default_understander
+    from cyborg.navigation.understanding import understand
 
     with _db(args, read_only=True) as db:
         places = db.locations()
     heard = default_understander().parse(args.text, places)
+    # why that place (its name, an alias, a tag, a correction): navigation's parser knows
+    why = understand(args.text, places).reason if heard.place is not None else None
     if args.json:
-        _print_json({**heard.to_dict(), "show_way": heard.show_way})
+        _print_json({**heard.to_dict(), "show_way": heard.show_way, "place_reason": why})
         return 0
     unknown_place = heard.slots.get("place_text")
     if heard.intent is None:
@@ -271,6 +274,8 @@ def _understand(args: argparse.Namespace) -> int:
         print(heard.intent if heard.event else f"{heard.intent} (answered, no event)")
     runner = f", runner-up {heard.runner_up} {heard.runner_up_confidence:.2f}"
     print(f"confidence {heard.confidence:.2f}{runner if heard.runner_up else ''}")
+    if why:
+        print(f"place: {why}")
     if heard.answer is not None and (args.answer or heard.intent in ("yes", "no")):
         print(f"answer: {heard.answer}")
     return 0

@@ -68,7 +68,7 @@ PLACES: tuple[DefaultPlace, ...] = (
         0.0,
         False,
         0.1,
-        ("back door", "parking", "car park", "bicycle"),
+        ("back door", "parking", "car park"),
     ),
     DefaultPlace("el5", ("el 5", "EL5"), 10.0, 18.0, 90.0, False, 0.2, ("lecture", "lecture hall")),
     DefaultPlace("el6", ("el 6", "EL6"), 25.0, 18.0, 90.0, False, 0.3, ("lab", "laboratory")),

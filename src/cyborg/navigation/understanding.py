@@ -59,6 +59,9 @@ class NamedPlace(Protocol):
     def aliases(self) -> tuple[str, ...]: ...
 
 
+# a place may also have `tags` (what it is for); read with getattr, as plain names have none
+
+
 @dataclass(frozen=True, slots=True)
 class Understanding:
     event: str | None
@@ -75,6 +78,9 @@ class Understanding:
     """the user wants to be taken there ('take me to ...')"""
     typos: int = 0
     """edits between the heard words and the place's name"""
+    reason: str | None = None
+    """why this place: its name, an alias, a tag it is known by, or a correction
+    ('the cafeteria is tagged coffee')"""
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -85,6 +91,7 @@ class Understanding:
             "place_text": self.place_text,
             "show_way": self.show_way,
             "typos": self.typos,
+            "reason": self.reason,
         }
 
 
@@ -167,6 +174,11 @@ class _Rule:
     filler_only: bool
     """the gap must consist of filler words"""
     show_way: bool = False
+    before: bool = False
+    """the place comes before the keyword ('is the cafeteria any good')"""
+    needs_place: bool = False
+    """the keyword means this intent only with a known place ('how is the cafeteria' but
+    not 'how is it going'; 'i need a coffee' but not 'i need help')"""
 
 
 _RULES: tuple[_Rule, ...] = (
@@ -187,7 +199,24 @@ _RULES: tuple[_Rule, ...] = (
     ),
     *(
         _Rule(COMMAND, (verb, obj), 5, True, True)
-        for verb in ("take", "bring", "lead", "guide", "escort", "accompany", "show")
+        for verb in (
+            "take",
+            "bring",
+            "lead",
+            "guide",
+            "escort",
+            "accompany",
+            "show",
+            "walk",
+            # 'would you mind taking me to ...'
+            "taking",
+            "bringing",
+            "leading",
+            "guiding",
+            "showing",
+            "walking",
+            "escorting",
+        )
         for obj in ("me", "us")
     ),
     # questions about where a place is
@@ -209,9 +238,31 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(FEEDBACK, ("thoughts",), 3, True),
     _Rule(FEEDBACK, ("feel", "about"), 3, True),
     _Rule(FEEDBACK, ("you", "like"), 3, True),
+    _Rule(FEEDBACK, ("reckon", "about"), 3, True, needs_place=True),
+    _Rule(FEEDBACK, ("reckon", "of"), 3, True, needs_place=True),
+    _Rule(FEEDBACK, ("how", "is"), 1, True, needs_place=True),
+    _Rule(FEEDBACK, ("any", "good"), 0, True, before=True, needs_place=True),
+    _Rule(INFORMATION, ("point", "me"), 3, True),
+    _Rule(INFORMATION, ("get", "to"), 3, True, needs_place=True),
 )
 
+_NEED_RULES: tuple[_Rule, ...] = tuple(
+    _Rule(INFORMATION, (word,), 8, False, needs_place=True)
+    for word in ("need", "want", "somewhere", "anywhere", "fancy")
+)
+"""A need that only a place's tags answer ('i need something to eat', 'is there somewhere
+i can sit'): the visitor is told where that place is. Not negated ('i do not want ...')."""
+
 _NEGATIONS = frozenset({"not", "never", "no"})
+_CORRECTIONS = _words(
+    "no not wait sorry mean actually rather instead scratch correction make change but"
+)
+"""Words between two places that make the second replace the first ('the cafeteria, no
+wait, the lift'; 'not the cafeteria but the lift')."""
+_CORRECTION_REACH = 6
+"""At most this many words between a place and the one that corrects it."""
+_BACK_REFERENCES = frozenset({"there", "it"})
+"""'... at reception, can you walk me there': the place named before the request."""
 _YES_PHRASES = (
     ("why", "not"),
     ("of", "course"),
@@ -293,6 +344,7 @@ class _Candidate:
     joined: str
     digits: tuple[str, ...]
     allowed: int
+    alias: bool = False
 
 
 @dataclass(frozen=True, slots=True)
@@ -311,13 +363,14 @@ def _candidates(places: Iterable[str | NamedPlace]) -> list[_Candidate]:
             canonical, names = place, (place,)
         else:
             canonical, names = place.name, (place.name, *place.aliases)
-        for name in names:
+        for i, name in enumerate(names):
             words = tuple(normalise(name))
             if not words:
                 continue
             joined = "".join(words)
             digits = tuple(w for w in words if w.isdigit())
-            out.append(_Candidate(canonical, words, joined, digits, _allowed_typos(joined)))
+            allowed = _allowed_typos(joined)
+            out.append(_Candidate(canonical, words, joined, digits, allowed, i > 0))
     return out
 
 
@@ -366,22 +419,79 @@ def _find_places(words: list[str], candidates: list[_Candidate]) -> list[_Match]
     return sorted(chosen, key=lambda m: m.start)
 
 
-def _rule_hits(words: list[str], rule: _Rule) -> list[int]:
-    """End positions (exclusive) of the rule's keyword in `words`."""
+def _rule_hits(words: list[str], rule: _Rule, matches: list[_Match]) -> list[int]:
+    """Where the rule's keyword is in `words`: its end (exclusive), or for a rule whose
+    place comes first, its start."""
     size = len(rule.words)
     hits = []
     for start in range(0, len(words) - size + 1):
         window = words[start : start + size]
         if all(k in ("*", w) for k, w in zip(rule.words, window, strict=True)):
-            if rule.intent == COMMAND and _negated(words, start):
+            if rule.intent == COMMAND and _negated(words, start, matches):
                 continue
-            hits.append(start + size)
+            hits.append(start if rule.before else start + size)
     return hits
 
 
-def _negated(words: list[str], start: int) -> bool:
-    """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'."""
-    return any(w in _NEGATIONS for w in words[max(0, start - 4) : start])
+def _negated(words: list[str], start: int, matches: list[_Match]) -> bool:
+    """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'; not
+    one that negates a place ('not the cafeteria, take me to the lift')."""
+    for at in range(max(0, start - 4), start):
+        if words[at] not in _NEGATIONS:
+            continue
+        nxt = at + 1
+        while nxt < start and words[nxt] in _FILLER:
+            nxt += 1
+        if not any(m.start == nxt for m in matches):
+            return True
+    return False
+
+
+def _stem(word: str) -> str:
+    """'eating' -> 'eat', 'floors' -> 'floor', 'sitting' -> 'sit': tags and words are
+    compared by this, so a tag need not list every form."""
+    for suffix in ("ing", "ed", "es", "s"):
+        if word.endswith(suffix) and len(word) - len(suffix) >= 3:
+            word = word[: -len(suffix)]
+            break
+    if len(word) >= 4 and word[-1] == word[-2]:
+        word = word[:-1]
+    return word
+
+
+@dataclass(frozen=True, slots=True)
+class _TagHit:
+    place: str
+    tag: str
+    start: int
+    end: int
+
+
+def _tag_hits(
+    words: list[str], places: Iterable[str | NamedPlace], taken: list[_Match]
+) -> list[_TagHit]:
+    """The places whose tags the sentence uses, most tags first (then the earliest hit;
+    then the order of the places): 'somewhere i can sit and wait' -> waiting area."""
+    stems = [_stem(w) for w in words]
+    named = {i for m in taken for i in range(m.start, m.end)}
+    found: list[tuple[int, int, int, _TagHit]] = []
+    for order, place in enumerate(places):
+        if isinstance(place, str):
+            continue
+        hits: list[_TagHit] = []
+        for tag in getattr(place, "tags", ()):
+            parts = [_stem(w) for w in normalise(tag)]
+            n = len(parts)
+            if not n or all(w in _STOP for w in parts):
+                continue
+            for at in range(len(stems) - n + 1):
+                if stems[at : at + n] == parts and not named & set(range(at, at + n)):
+                    hits.append(_TagHit(place.name, tag, at, at + n))
+                    break
+        if hits:
+            first = min(hits, key=lambda h: h.start)
+            found.append((-len(hits), first.start, order, first))
+    return [hit for *_, hit in sorted(found, key=lambda f: f[:3])]
 
 
 def _answer(words: list[str]) -> Answer | None:
@@ -403,23 +513,58 @@ def understand(
     text: str, places: Iterable[str | NamedPlace], expecting_answer: bool = False
 ) -> Understanding:
     """What `text` asks for. `places` are the known places (names or objects with
-    `name` and `aliases`); an answer is read only when `expecting_answer`."""
+    `name`, `aliases` and optionally `tags`); an answer is read only when
+    `expecting_answer`. A place may be named, named before the request and referred to
+    ('at reception, can you walk me there'), corrected ('the cafeteria, no wait, the
+    lift') or described by one of its tags ('where can I get a coffee')."""
+    places = list(places)
     words = normalise(text)[:MAX_WORDS]
     answer = _answer(words) if expecting_answer else None
-    matches = _find_places(words, _candidates(places))
+    candidates = _candidates(places)
+    matches = _find_places(words, candidates)
     found: tuple[int, _Rule, _Match | None] | None = None
+    best: tuple[int, int, int] | None = None
     for rule in _RULES:
-        for end in _rule_hits(words, rule):
-            place = _place_after(words, end, rule, matches)
-            key = (0 if place is not None else 1, end)
-            if found is None or key < (0 if found[2] is not None else 1, found[0]):
-                found = (end, rule, place)
+        for end in _rule_hits(words, rule, matches):
+            place = _place_near(words, end, rule, matches)
+            if place is None and rule.needs_place:
+                continue
+            # a known place first, then the earliest keyword, then the longest there
+            # ('walk me there' is 'walk me', which shows the way, not 'walk')
+            size = len(rule.words)
+            key = (0 if place is not None else 1, end if rule.before else end - size, -size)
+            if best is None or key < best:
+                found, best = (end, rule, place), key
+    tag = None
+    if found is None or found[2] is None:
+        described = _tag_hits(words, places, matches)
+        if described:
+            tag = described[0]
+        if found is None and tag is not None:
+            found = _needing_rule(words, matches)
     if found is None:
         return Understanding(None, None, answer)
     end, rule, match = found
+    if match is None and tag is not None:
+        return Understanding(
+            rule.intent,
+            tag.place,
+            answer,
+            rule.intent,
+            " ".join(words[tag.start : tag.end]),
+            rule.show_way,
+            0,
+            f"the {tag.place} is known for {tag.tag!r}",
+        )
     if match is None:
         rest = [w for w in words[end:] if w not in _STOP][:3]
         return Understanding(None, None, answer, rule.intent, " ".join(rest) or None, rule.show_way)
+    first = match
+    match = _corrected(words, match, matches)
+    reason = _why(match, words, candidates)
+    if match is not first:
+        earlier = " ".join(words[first.start : first.end])
+        reason = f"corrected from {earlier!r}; {reason}"
     return Understanding(
         rule.intent,
         match.place,
@@ -428,7 +573,68 @@ def understand(
         " ".join(words[match.start : match.end]),
         rule.show_way,
         match.typos,
+        reason,
     )
+
+
+def _needing_rule(words: list[str], matches: list[_Match]) -> tuple[int, _Rule, None] | None:
+    """The first need-like keyword rule that matched none of the places' names, for a
+    sentence whose place is only described."""
+    for rule in _NEED_RULES:
+        hits = [h for h in _rule_hits(words, rule, matches) if not _negated(words, h - 1, [])]
+        if hits:
+            return hits[0], rule, None
+    return None
+
+
+def _why(match: _Match, words: list[str], candidates: list[_Candidate]) -> str:
+    """How the words named the place: its name, an alias, or close to one of them."""
+    heard = " ".join(words[match.start : match.end])
+    own = [c for c in candidates if c.canonical == match.place]
+    exact = next((c for c in own if " ".join(c.words) == heard), None)
+    if exact is not None:
+        if exact.alias:
+            return f"{heard!r} is another name for the {match.place}"
+        return f"{heard!r} is the place's name"
+    return f"{heard!r} sounds like {match.place!r} ({match.typos} letter(s) off)"
+
+
+def _corrected(words: list[str], match: _Match, matches: list[_Match]) -> _Match:
+    """The last place meant: a place after `match` replaces it when a correction word
+    stands between them or a negation before it ('not the cafeteria, the lift')."""
+    current = match
+    while True:
+        later = next((m for m in matches if m.start >= current.end), None)
+        if later is None or later.start - current.end > _CORRECTION_REACH:
+            return current
+        between = words[current.end : later.start]
+        before = words[max(0, current.start - 2) : current.start]
+        if not (_CORRECTIONS & set(between) or _NEGATIONS & set(before)):
+            return current
+        current = later
+
+
+def _place_near(words: list[str], at: int, rule: _Rule, matches: list[_Match]) -> _Match | None:
+    """The place the keyword at `at` is about: after it (or before it, for a rule whose
+    place comes first), or named earlier and referred to by 'there' ('... reception,
+    can you walk me there')."""
+    if rule.before:
+        for match in reversed(matches):
+            if match.end > at:
+                continue
+            gap = words[match.end : at]
+            if len(gap) > rule.gap or any(w not in _FILLER for w in gap):
+                return None
+            return match
+        return None
+    place = _place_after(words, at, rule, matches)
+    if place is not None:
+        return place
+    if _BACK_REFERENCES & set(words[at : at + rule.gap + 1]):
+        earlier = [m for m in matches if m.end <= at]
+        if earlier:
+            return earlier[-1]
+    return None
 
 
 def _place_after(words: list[str], end: int, rule: _Rule, matches: list[_Match]) -> _Match | None:
@@ -438,7 +644,7 @@ def _place_after(words: list[str], end: int, rule: _Rule, matches: list[_Match])
         gap = words[end : match.start]
         if len(gap) > rule.gap:
             return None
-        if rule.filler_only and any(w not in _FILLER for w in gap):
+        if rule.filler_only and any(w not in _FILLER and w not in _NEGATIONS for w in gap):
             return None
         return match
     return None

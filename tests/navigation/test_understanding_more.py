@@ -1,0 +1,115 @@
+"""Understanding places by what they are for, corrections and more request forms.
+
+The sentences are the issue's, as visitors to a university building say them; the
+places are the default ones, with their default tags (a real database).
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.models import Location
+from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, understand
+
+CMD, INFO, FEED = COMMAND, INFORMATION, FEEDBACK
+
+
+@pytest.fixture
+def places(db: NavigationDatabase) -> list[Location]:
+    return db.locations()
+
+
+@pytest.mark.parametrize(
+    ("text", "event", "place", "tag"),
+    [
+        ("i need something to eat where can i go", INFO, "cafeteria", "eat"),
+        ("where can i get a coffee around here", INFO, "cafeteria", "coffee"),
+        ("how do i get upstairs", INFO, "elevator", "upstairs"),
+        ("can you bring me somewhere i can sit and wait", CMD, "waiting area", "sit"),
+        ("I want a cup of tea", INFO, "cafeteria", "tea"),
+        ("is there anywhere i can sit down", INFO, "waiting area", "sit"),
+        ("where do I go for lunch", INFO, "cafeteria", "lunch"),
+    ],
+)
+def test_a_place_described_by_what_it_is_for(
+    places: list[Location], text: str, event: str, place: str, tag: str
+) -> None:
+    heard = understand(text, places)
+    assert (heard.event, heard.place) == (event, place)
+    assert heard.reason is not None and repr(tag) in heard.reason and place in heard.reason
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "i am hungry",  # a feeling, not a request
+        "i do not want any coffee",
+        "what do you think of the weather",
+        "wait",
+        "i need help",
+    ],
+)
+def test_a_tag_alone_is_not_a_request(places: list[Location], text: str) -> None:
+    assert understand(text, places).event is None
+
+
+def test_a_place_the_user_added_tags_to_is_found_by_them(db: NavigationDatabase) -> None:
+    db.add_location("roof terrace", 1, 2, tags=["fresh air", "smoke"])
+    heard = understand("where can I get some fresh air", db.locations())
+    assert (heard.event, heard.place) == (INFO, "roof terrace")
+    assert heard.reason == "the roof terrace is known for 'fresh air'"
+
+
+def test_the_place_named_wins_over_a_described_one(places: list[Location]) -> None:
+    heard = understand("i could do with a coffee but first take me to el6", places)
+    assert (heard.event, heard.place) == (CMD, "el6")
+
+
+@pytest.mark.parametrize(
+    ("text", "event", "place"),
+    [
+        ("go to the cafeteria no wait the lift", CMD, "elevator"),
+        ("take me to the cafeteria, sorry, I mean el6", CMD, "el6"),
+        ("not the cafeteria, take me to the lift", CMD, "elevator"),
+        ("take me not to the cafeteria but to the entrance", CMD, "entrance"),
+        ("where is el5 actually el6", INFO, "el6"),
+        ("go to the cafeteria and then to the lift", CMD, "cafeteria"),  # no correction
+    ],
+)
+def test_a_correction_takes_the_last_place_meant(
+    places: list[Location], text: str, event: str, place: str
+) -> None:
+    heard = understand(text, places)
+    assert (heard.event, heard.place) == (event, place)
+
+
+def test_a_correction_says_so(places: list[Location]) -> None:
+    heard = understand("go to the cafeteria no wait the lift", places)
+    assert heard.reason == "corrected from 'cafeteria'; 'lift' is another name for the elevator"
+
+
+@pytest.mark.parametrize(
+    ("text", "event", "place", "show_way"),
+    [
+        ("would you mind taking me to el five", CMD, "el5", True),
+        ("could you walk me to the entrance", CMD, "entrance", True),
+        ("i have an appointment at reception can you walk me there", CMD, "information desk", True),
+        ("is the cafeteria any good", FEED, "cafeteria", False),
+        ("what do you reckon about the canteen", FEED, "cafeteria", False),
+        ("how is the cafeteria", FEED, "cafeteria", False),
+        ("can you point me to the lift", INFO, "elevator", False),
+        ("I need to get to el6", INFO, "el6", False),
+    ],
+)
+def test_more_request_forms(
+    places: list[Location], text: str, event: str, place: str, show_way: bool
+) -> None:
+    heard = understand(text, places)
+    assert (heard.event, heard.place, heard.show_way) == (event, place, show_way)
+
+
+@pytest.mark.parametrize("text", ["how is it going", "what do you reckon about the weather"])
+def test_new_forms_need_a_known_place(places: list[Location], text: str) -> None:
+    heard = understand(text, places)
+    assert (heard.event, heard.intent) == (None, None)
