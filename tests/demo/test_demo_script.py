@@ -51,12 +51,12 @@ def test_a_scripted_conversation_shows_in_the_log_and_the_view(
     assert heard == ["hello", "Where is the cafeteria?", "yes"]
     assert any("show you" in s for s in said)
     assert "At once." in said
-    assert said[-1] == "Here we are, this is cafeteria."
+    assert said[-1] == "Here we are, this is the cafeteria."
     for event in ("conversation_detected", "navigation_information", "navigation_command"):
         assert event in events
     assert records[-1]["kind"] in ("say", "state", "pose", "decision", "emotion")
     assert "Traceback" not in out
-    assert 'robot says: "Here we are, this is cafeteria."' in out
+    assert 'robot says: "Here we are, this is the cafeteria."' in out
     assert "demo ended after" in out.splitlines()[-1]
 
 

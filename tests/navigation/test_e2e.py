@@ -132,7 +132,7 @@ def test_where_is_the_cafeteria_then_yes_shows_the_way(world: World) -> None:
     assert world.state == "navigation_talking"
     world.say("yes")
     assert world.wait_said("At once.", 5)
-    assert world.wait_said("Here we are, this is cafeteria.", 300)
+    assert world.wait_said("Here we are, this is the cafeteria.", 300)
     assert world.distance_to("cafeteria") <= TOLERANCE
     assert world.wait_state("idle", 10)
     assert ("navigation_moving", "succeeded", "navigation_talking") in world.path()

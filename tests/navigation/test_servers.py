@@ -15,7 +15,7 @@ from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
 from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS
-from cyborg.navigation.speech import choose
+from cyborg.navigation.speech import choose, fill
 
 from .harness import Harness, distance
 
@@ -29,7 +29,7 @@ def h(tmp_path: Path) -> Iterator[Harness]:
 
 def opinions(emotion: str, place: str) -> set[str]:
     return {
-        t.replace("LOCATION", place) for t, p, e in SENTENCES if p == "opinion" and e == emotion
+        fill(t, place) for t, p, e in SENTENCES if p == "opinion" and e == emotion
     }
 
 
@@ -145,7 +145,7 @@ def test_arriving_to_show_the_way_names_the_place(h: Harness, outcome: str) -> N
     h.ctx.target, h.ctx.guiding = h.place("cafeteria"), True
     handle = h.goal("talking", outcome, "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["Here we are, this is cafeteria."]
+    assert h.rec.speech == ["Here we are, this is the cafeteria."]
     assert not h.ctx.guiding
 
 
@@ -162,7 +162,7 @@ def test_stuck_after_aborted(h: Harness) -> None:
     h.ctx.target = h.place("el6")
     handle = h.goal("talking", "aborted", "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["I am stuck, I cannot get to the el6."]
+    assert h.rec.speech == ["I am stuck, I cannot get to el6."]
 
 
 def test_feedback_gives_an_opinion_then_returns_to_the_conversation(h: Harness) -> None:
@@ -218,7 +218,7 @@ def test_a_command_is_refused_when_angry(h: Harness) -> None:
     h.ctx.commanded = h.place("el6")
     handle = h.goal("talking", "navigation_command", "idle")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["No. I do not feel like going to the el6."]
+    assert h.rec.speech == ["No. I do not feel like going to el6."]
     assert h.rec.events == []
 
 

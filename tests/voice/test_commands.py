@@ -86,7 +86,7 @@ def test_where_is_the_cafeteria_spoken_into_the_demo_gets_an_answer_about_it(
     said = [str(r["text"]) for r in records if r["kind"] == "say"]
     assert heard == ["where is the cafeteria", "yes"]
     assert "navigation_information" in events and "navigation_command" in events
-    assert said[-1] == "Here we are, this is cafeteria.", said
+    assert said[-1] == "Here we are, this is the cafeteria.", said
     assert 'you said: "where is the cafeteria"' in out
 
 

@@ -146,7 +146,7 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("I hate the LOCATION.", "opinion", "angry"),
     ("Do not talk to me about the LOCATION.", "opinion", "angry"),
     ("The LOCATION is boring.", "opinion", "bored"),
-    ("What is this place? A LOCATION you say?", "opinion", "curious"),
+    ("What is this place? The LOCATION, you say?", "opinion", "curious"),
     ("I wonder what is going on at the LOCATION today.", "opinion", "curious"),
     ("The LOCATION makes me a little sad.", "opinion", "inhibited"),
     ("The LOCATION? I am not sure what to think.", "opinion", "puzzled"),

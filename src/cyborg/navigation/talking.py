@@ -2,7 +2,7 @@
 
 By the event that led here and the emotion:
 - `succeeded` (arrived): names the place when it showed a user the way
-  ("Here we are, this is cafeteria"), else gives an opinion by emotion;
+  ("Here we are, this is the cafeteria"), else gives an opinion by emotion;
 - `aborted`: says it is stuck;
 - `navigation_feedback`: an opinion, then `navigation_feedback_completed`;
 - `navigation_information`: asks whether to show the way; "yes" (or a command

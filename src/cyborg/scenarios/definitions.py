@@ -373,7 +373,7 @@ SCENARIOS: dict[str, Scenario] = {
             Check("the robot wanders because of motivator events", wanders_by_motivator),
             Check("the map is visible: the robot moves on it", robot_moved),
             Check("it gives directions", said("would you like me to show you")),
-            Check("it shows known locations", said("this is cafeteria")),
+            Check("it shows known locations", said("this is the cafeteria")),
             Check(
                 "it obeys commands", transition("idle", "navigation_command", "navigation_planning")
             ),
