@@ -45,8 +45,8 @@ class FakeBase:
         node.serve("/rosarnl_node/stop", Empty, self._stop)
         self.put(0.0, 0.0)
 
-    def put(self, x: float, y: float) -> None:
-        pose = Pose.from_xy_yaw(x, y)
+    def put(self, x: float, y: float, yaw: float = 0.0) -> None:
+        pose = Pose.from_xy_yaw(x, y, yaw)
         self._pose.publish(
             PoseWithCovarianceStamped(Header(frame_id="map"), PoseWithCovariance(pose))
         )

@@ -128,7 +128,7 @@ def test_where_is_the_cafeteria_then_yes_shows_the_way(world: World) -> None:
     world.event("conversation_detected")  # the user said "hello"
     assert world.wait_state("conversation", 5)
     world.say("Where is the cafeteria?")
-    assert world.wait_said("would you like me to show you?", 10)
+    assert world.wait_said("metres away", 10)  # the way told, then the offer
     assert world.state == "navigation_talking"
     world.say("yes")
     assert world.wait_said("At once.", 5)
@@ -189,7 +189,7 @@ def test_a_trip_that_fails_on_the_way_says_so_once_after_the_confirmation(
     world.event("conversation_detected")
     assert world.wait_state("conversation", 5)
     world.say("Where is the cafeteria?")
-    assert world.wait_said("would you like me to show you?", 10)
+    assert world.wait_said("metres away", 10)  # the way told, then the offer
     world.say("yes")
     assert world.wait_state("navigation_moving", 10)
     world.system.run_for(2.0)

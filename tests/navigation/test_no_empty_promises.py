@@ -11,6 +11,7 @@ import pytest
 
 from cyborg.base.default_map import DEFAULT_MAP_PATH
 from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Location
 from cyborg.navigation.planning import plan
 from cyborg.navigation.reach import RouteCheck
@@ -18,6 +19,9 @@ from cyborg.navigation.reach import RouteCheck
 from .harness import Harness
 
 CANNOT = "I know where the roof garden is, but I cannot get there from here."
+
+OFFERS = tuple(t for t, p, _ in SENTENCES if p == "ask_show_way")
+"""The offers to lead: said after where the place is."""
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +52,8 @@ def test_the_offer_stands_for_a_place_with_a_route(h: Harness) -> None:
     h.ctx.topic = h.place("cafeteria")
     h.state("navigation_talking", "navigation_information", "conversation")
     h.goal("talking", "navigation_information", "conversation")
-    assert h.rec.speech == ["I think I know where that is, would you like me to show you?"]
+    (offer,) = h.rec.speech
+    assert "the cafeteria" in offer and offer.endswith(OFFERS), offer
 
 
 def test_an_answer_naming_a_place_without_a_route_is_not_confirmed(h: Harness) -> None:

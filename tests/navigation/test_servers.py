@@ -19,6 +19,9 @@ from cyborg.navigation.speech import choose, fill
 
 from .harness import Harness, distance
 
+OFFERS = tuple(t for t, p, _ in SENTENCES if p == "ask_show_way")
+"""The offers to lead: said after where the place is."""
+
 
 @pytest.fixture
 def h(tmp_path: Path) -> Iterator[Harness]:
@@ -28,9 +31,7 @@ def h(tmp_path: Path) -> Iterator[Harness]:
 
 
 def opinions(emotion: str, place: str) -> set[str]:
-    return {
-        fill(t, place) for t, p, e in SENTENCES if p == "opinion" and e == emotion
-    }
+    return {fill(t, place) for t, p, e in SENTENCES if p == "opinion" and e == emotion}
 
 
 # -- planning ------------------------------------------------------------------
@@ -177,7 +178,8 @@ def test_information_then_yes_shows_the_way(h: Harness) -> None:
     h.ctx.topic = h.place("cafeteria")
     h.state("navigation_talking", "navigation_information", "conversation")
     h.goal("talking", "navigation_information", "conversation")
-    assert h.rec.speech == ["I think I know where that is, would you like me to show you?"]
+    (offer,) = h.rec.speech
+    assert "the cafeteria" in offer and offer.endswith(OFFERS), offer
     h.say("yes please")
     assert h.wait_event("navigation_command")
     assert h.rec.speech[-1] == "At once."

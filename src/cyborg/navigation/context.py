@@ -26,6 +26,8 @@ class NavigationContext:
     state: str = "idle"
     position: tuple[float, float] | None = None
     """the robot's last known position (metres, map frame)"""
+    heading: float | None = None
+    """the robot's last known heading (radians, map frame): 'to my left' is told from it"""
     commanded: Location | None = None
     """the place of the last command (speech, or a 'yes' to 'show you the way?')"""
     scheduled: Location | None = None

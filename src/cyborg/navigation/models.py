@@ -23,7 +23,9 @@ EMOTIONS: tuple[str, ...] = (
 PURPOSES: dict[str, str] = {
     "opinion": "what the robot thinks of a place (chosen by emotion)",
     "show_way": "said on arrival after showing a user the way",
-    "ask_show_way": "asks whether to show the way after 'where is ...'",
+    "ask_show_way": "offers to show the way after 'where is ...' (said after the directions)",
+    "directions": "where a place is: WHERE becomes the distance, the side and the places passed",
+    "here": "the answer to 'where is ...' when the robot is at that place",
     "confirm": "accepts a command ('At once.')",
     "refuse": "refuses a command (when angry)",
     "declined": "answer to a 'no' after the show-the-way question",

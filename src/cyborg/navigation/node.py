@@ -28,6 +28,7 @@ from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import String
 from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.directions import Way, find_way
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.planning import PlanningServer
@@ -118,6 +119,7 @@ class NavigationModule:
             node.random,
             node.sleep,
             unreachable=self.unreachable,
+            way=self.way_to,
             answer_timeout=answer_timeout,
             handover_timeout=handover_timeout,
         )
@@ -173,6 +175,23 @@ class NavigationModule:
             self.log.info("no route to %s: %s", place.name, why)
         return why
 
+    def way_to(self, place: Location) -> Way | None:
+        """The way to `place` from where the robot is now (None: it does not know where it
+        is, having neither a map nor a pose)."""
+        check = self.route_check
+        here = self.ctx.position or (check.start if check is not None else None)
+        if here is None:
+            return None
+        heading = self.ctx.heading
+        if heading is None:
+            heading = check.start_heading if check is not None else 0.0
+        route = check.route(here, place.x, place.y) if check is not None else None
+        try:
+            places = self.places()
+        except CyborgError:
+            places = []
+        return find_way(place, here, heading, places, route)
+
     # -- inputs --------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
         if msg.to_emotional_state:
@@ -181,6 +200,7 @@ class NavigationModule:
     def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:
         position = msg.pose.pose.position
         self.ctx.position = (position.x, position.y)
+        self.ctx.heading = msg.pose.pose.orientation.yaw()
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.ctx.state = msg.to_system_state

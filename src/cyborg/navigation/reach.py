@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, OccupancyGrid
+from cyborg.base.planner import PlanningError, plan_route
 from cyborg.base.reachability import reach_problem
 
 
@@ -23,10 +24,22 @@ class RouteCheck:
     grid: OccupancyGrid
     start: tuple[float, float]
     """metres: where the robot is assumed to be before it reports a pose"""
+    start_heading: float = 0.0
+    """radians: which way it faces there"""
 
     def problem(self, here: tuple[float, float] | None, x: float, y: float) -> str | None:
         """Why the robot at `here` (None: at its start) cannot get to (x, y) m, or None."""
         return reach_problem(self.grid, here if here is not None else self.start, x, y)
+
+    def route(
+        self, here: tuple[float, float] | None, x: float, y: float
+    ) -> list[tuple[float, float]] | None:
+        """The planner's route (metres) from `here` (None: the start) to (x, y), as the base
+        would drive it, or None when there is none: what 'where is ...' is told from."""
+        try:
+            return plan_route(self.grid, here if here is not None else self.start, (x, y)).waypoints
+        except PlanningError:
+            return None
 
     @classmethod
     def from_map_file(
@@ -42,5 +55,5 @@ class RouteCheck:
         from cyborg.base.simulator import start_pose
 
         amap = load_map(path)
-        x, y, _ = start_pose(amap)
-        return cls(grid_from_map(amap, resolution, inflation), (x, y))
+        x, y, theta = start_pose(amap)
+        return cls(grid_from_map(amap, resolution, inflation), (x, y), theta)

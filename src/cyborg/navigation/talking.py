@@ -26,6 +26,7 @@ from typing import Any
 
 from cyborg.msgs.cyborg_controller import StateMachineResult
 from cyborg.navigation.context import NavigationContext, Outputs
+from cyborg.navigation.directions import WHERE, Way, where
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, Understanding
@@ -47,6 +48,7 @@ class TalkingServer:
         sleep: Callable[[float], Awaitable[None]],
         *,
         unreachable: Callable[[Location], str | None] = lambda place: None,
+        way: Callable[[Location], Way | None] = lambda place: None,
         answer_timeout: float = 30.0,
         handover_timeout: float = 10.0,
     ) -> None:
@@ -55,21 +57,41 @@ class TalkingServer:
         self._sentences = sentences
         self._find_place = find_place
         self._unreachable = unreachable
+        self._way = way
         self.rng = rng
         self._sleep = sleep
         self.answer_timeout = answer_timeout
         self.handover_timeout = handover_timeout
 
     def say(self, purpose: str, place: Location | None) -> str:
+        text = self.sentence(purpose, place)
+        if text:
+            self.out.say(text)
+        return text
+
+    def sentence(self, purpose: str, place: Location | None) -> str:
+        """One sentence of `purpose` about `place`, chosen by the emotion (not said)."""
         try:
             sentences = self._sentences()
         except Exception:
             sentences = []  # the built-in sentences stand in
-        chosen = choose(sentences, purpose, self.ctx.emotion, self.rng)
-        text = fill(chosen, place.name if place else None)
-        if text:
-            self.out.say(text)
-        return text
+        return fill(
+            choose(sentences, purpose, self.ctx.emotion, self.rng), place.name if place else None
+        )
+
+    def tell_way(self, place: Location | None) -> bool:
+        """Say where `place` is from here (distance, side, landmarks) and offer to lead, in
+        one utterance; False when the robot is there already (it says so, no offer)."""
+        way = self._way(place) if place is not None else None
+        if way is not None and way.here:
+            self.say("here", place)
+            return False
+        offer = self.sentence("ask_show_way", place)
+        if way is not None:
+            told = self.sentence("directions", place).replace(WHERE, where(way))
+            offer = f"{told} {offer}" if told else offer
+        self.out.say(offer)
+        return True
 
     def cannot_reach(self, place: Location | None) -> bool:
         """Whether there is no route to `place`; if so, says so."""
@@ -133,7 +155,10 @@ class TalkingServer:
                 return
             ctx.awaiting_answer = True
             try:
-                self.say("ask_show_way", place)
+                if not self.tell_way(place):  # it is there: nowhere to lead
+                    ctx.awaiting_answer = False
+                    await self._hand_over(goal, FEEDBACK_COMPLETED)
+                    return
                 answer = await self._answer()
             finally:
                 ctx.awaiting_answer = False

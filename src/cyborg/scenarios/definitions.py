@@ -372,7 +372,7 @@ SCENARIOS: dict[str, Scenario] = {
             *COMMON,
             Check("the robot wanders because of motivator events", wanders_by_motivator),
             Check("the map is visible: the robot moves on it", robot_moved),
-            Check("it gives directions", said("would you like me to show you")),
+            Check("it gives directions", said("metres away")),
             Check("it shows known locations", said("this is the cafeteria")),
             Check(
                 "it obeys commands", transition("idle", "navigation_command", "navigation_planning")

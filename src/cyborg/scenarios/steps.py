@@ -61,7 +61,7 @@ def wait_for(
 
 
 def follow_the_way(handle: ScenarioHandle, timeout: float = 400.0) -> bool:
-    """After 'would you like me to show you?': say yes, wait for the arrival and idle."""
+    """After the way and 'shall I show you the way?': say yes, wait for the arrival, idle."""
     since = len(handle.utterances)
     if not handle.wait_said("show you", 15, since=max(0, since - 3)):
         return False
