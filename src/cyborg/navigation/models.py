@@ -26,6 +26,8 @@ PURPOSES: dict[str, str] = {
     "ask_show_way": "offers to show the way after 'where is ...' (said after the directions)",
     "directions": "where a place is: WHERE becomes the distance, the side and the places passed",
     "here": "the answer to 'where is ...' when the robot is at that place",
+    "time": "the answer to 'what time is it?': TIME becomes the time ('3:05 in the afternoon')",
+    "date": "the answer to 'what day is it?': DATE becomes the day ('Monday, 14 December')",
     "confirm": "accepts a command ('At once.')",
     "refuse": "refuses a command (when angry)",
     "declined": "answer to a 'no' after the show-the-way question",

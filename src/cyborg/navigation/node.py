@@ -14,10 +14,12 @@ a polite answer in conversation and no event.
 from __future__ import annotations
 
 import logging
+from dataclasses import replace
 from typing import Any
 
 from cyborg.errors import CyborgError
 from cyborg.modules.stop import STOP_EVENT, is_stop
+from cyborg.modules.understanding import default_understander
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -26,6 +28,7 @@ from cyborg.msgs.cyborg_controller import (
 )
 from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import String
+from cyborg.navigation.clock import tell
 from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.directions import Way, find_way
@@ -39,9 +42,11 @@ from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
 from cyborg.navigation.understanding import (
+    CLOCK_INTENTS,
     COMMAND,
     FEEDBACK,
     INFORMATION,
+    TIME,
     Understanding,
     understand,
 )
@@ -54,6 +59,8 @@ SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
 TEXT_TOPIC = "/text_from_speech"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
+ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
+"""What the module answers in a conversation (kept for it when heard elsewhere)."""
 
 
 class _Outputs:
@@ -233,8 +240,12 @@ class NavigationModule:
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
+        if heard.intent is None:  # perhaps 'what time is it', as the robot's parser reads it
+            asked = default_understander().parse(msg.data).intent
+            if asked in CLOCK_INTENTS:
+                heard = replace(heard, intent=asked)
         if self.ctx.state not in LISTEN_STATES and not wandering:
-            if heard.intent in (INFORMATION, FEEDBACK, COMMAND) and not self.ctx.state.startswith(
+            if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"
             ):  # busy (a question of its own): answered when the conversation resumes
                 self._held_question = (self.node.now(), heard, self.busy_question_window)
@@ -253,12 +264,15 @@ class NavigationModule:
             self.ctx.show_way = heard.show_way
             self.out.emit(COMMAND)
             return
-        if state in ("idle", "music") and intent in (INFORMATION, FEEDBACK, COMMAND):
+        if state in ("idle", "music") and intent in ANSWERED:
             # the conversation module takes this text as its cue: pass it on there
             if intent != COMMAND:
                 self._held_question = (self.node.now(), heard, self.idle_question_window)
             return
         if state != "conversation":
+            return
+        if intent in CLOCK_INTENTS:
+            self._tell_clock("time" if intent == TIME else "date")
             return
         if place is not None and intent in (INFORMATION, FEEDBACK):
             self.ctx.topic = place
@@ -274,6 +288,15 @@ class NavigationModule:
         text = fill(choose(sentences, purpose, self.ctx.emotion, self.node.random), place)
         if text:
             self.out.say(text)
+
+    def _tell_clock(self, purpose: str) -> None:
+        """Say the time or the day from the node's clock (simulated in the embedded system)."""
+        try:
+            sentences: list[Sentence] = self.sentences()
+        except CyborgError:
+            sentences = []
+        chosen = choose(sentences, purpose, self.ctx.emotion, self.node.random)
+        self.out.say(tell(chosen, self.node.datetime()))
 
     # -- schedule ------------------------------------------------------------
     def check_schedule(self) -> None:

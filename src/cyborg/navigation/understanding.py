@@ -22,6 +22,11 @@ from cyborg.modules.intents import Intent
 COMMAND = "navigation_command"
 INFORMATION = "navigation_information"
 FEEDBACK = "navigation_feedback"
+TIME = "navigation_time"
+DATE = "navigation_date"
+CLOCK_INTENTS = (TIME, DATE)
+"""Questions the navigation module answers from the (simulated) clock: it keeps the
+calendar, so it is the module that knows the time."""
 
 INTENTS = (
     Intent(
@@ -45,8 +50,21 @@ INTENTS = (
         "tell you what I think of a place",
         ("place",),
     ),
+    Intent(
+        TIME,
+        None,
+        ("what time is it", "what is the time", "do you know the time", "have you got the time"),
+        cues=("what time", "the time$"),
+    ),
+    Intent(
+        DATE,
+        None,
+        ("what day is it", "what is the date", "what is today", "which day is it today"),
+        cues=("what day", "what date", "which day", "the date$", "is today$"),
+    ),
 )
-"""Navigation's intents: read by the keyword rules below, not by example phrases."""
+"""Navigation's intents: the place ones read by the keyword rules below, the clock ones
+by their example phrases (the robot's parser, `cyborg.modules.understanding`)."""
 
 Answer = Literal["yes", "no"]
 
