@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import pytest
 
+from cyborg.modules.understanding import Understander
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.models import Location
 from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, understand
@@ -113,3 +114,25 @@ def test_more_request_forms(
 def test_new_forms_need_a_known_place(places: list[Location], text: str) -> None:
     heard = understand(text, places)
     assert (heard.event, heard.intent) == (None, None)
+
+
+@pytest.mark.parametrize(
+    ("text", "intent"),
+    [
+        ("is the cafeteria any good", FEED),
+        ("what do you reckon about the canteen", FEED),
+        ("I want a cup of tea", INFO),
+        ("is there anywhere i can sit down", INFO),
+        ("can you bring me somewhere i can sit and wait", CMD),
+    ],
+)
+def test_the_robots_parser_leaves_these_to_navigation(text: str, intent: str) -> None:
+    """The conversation module parses without the places: it must still see a place
+    request (and leave the answer to navigation) instead of answering 'did not get that'."""
+    heard = Understander().parse(text)
+    assert (heard.intent, heard.event) == (intent, None)
+
+
+@pytest.mark.parametrize("text", ["how is it going", "how is the weather", "i need help"])
+def test_the_robots_parser_keeps_the_rest(text: str) -> None:
+    assert not (Understander().parse(text).intent or "").startswith("navigation")

@@ -18,6 +18,7 @@ from typing import Literal, Protocol
 from rapidfuzz.distance import OSA
 
 from cyborg.modules.intents import Intent
+from cyborg.navigation.defaults import PLACES as _DEFAULT_PLACES
 
 COMMAND = "navigation_command"
 INFORMATION = "navigation_information"
@@ -263,6 +264,9 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(INFORMATION, ("point", "me"), 3, True),
     _Rule(INFORMATION, ("get", "to"), 3, True, needs_place=True),
 )
+
+_DEFAULT_TAGGED = _DEFAULT_PLACES
+"""Whose tags tell a described need when the caller knows no places (the default ones)."""
 
 _NEED_RULES: tuple[_Rule, ...] = tuple(
     _Rule(INFORMATION, (word,), 8, False, needs_place=True)
@@ -542,10 +546,13 @@ def understand(
     matches = _find_places(words, candidates)
     found: tuple[int, _Rule, _Match | None] | None = None
     best: tuple[int, int, int] | None = None
+    blind = not places
+    """The caller knows no places (the robot's parser in the conversation module, which
+    leaves places to navigation): a request that would name one is still a request."""
     for rule in _RULES:
         for end in _rule_hits(words, rule, matches):
             place = _place_near(words, end, rule, matches)
-            if place is None and rule.needs_place:
+            if place is None and rule.needs_place and not (blind and _names_one(words, end, rule)):
                 continue
             # a known place first, then the earliest keyword, then the longest there
             # ('walk me there' is 'walk me', which shows the way, not 'walk')
@@ -555,7 +562,7 @@ def understand(
                 found, best = (end, rule, place), key
     tag = None
     if found is None or found[2] is None:
-        described = _tag_hits(words, places, matches)
+        described = _tag_hits(words, places or _DEFAULT_TAGGED, matches)
         if described:
             tag = described[0]
         if found is None and tag is not None:
@@ -563,6 +570,9 @@ def understand(
     if found is None:
         return Understanding(None, None, answer)
     end, rule, match = found
+    if match is None and tag is not None and blind:  # navigation will know which place
+        text_heard = " ".join(words[tag.start : tag.end])
+        return Understanding(None, None, answer, rule.intent, text_heard, rule.show_way)
     if match is None and tag is not None:
         return Understanding(
             rule.intent,
@@ -593,6 +603,14 @@ def understand(
         match.typos,
         reason,
     )
+
+
+def _names_one(words: list[str], at: int, rule: _Rule) -> bool:
+    """Whether the words by the keyword name a thing ('the ...'), for a rule that needs a
+    place when the places are not known: 'is the cafeteria any good', not 'how is it'."""
+    if rule.before:
+        return "the" in words[max(0, at - rule.gap - 3) : at - 1]
+    return words[at : at + 1] == ["the"] and len(words) > at + 1
 
 
 def _needing_rule(words: list[str], matches: list[_Match]) -> tuple[int, _Rule, None] | None:
