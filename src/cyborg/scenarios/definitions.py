@@ -26,6 +26,7 @@ from cyborg.scenarios.checks import (
 )
 from cyborg.scenarios.handle import ScenarioHandle
 from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
+from cyborg.scenarios.telling import WAY_CHECKS, WAY_EXPECTED, script_way
 
 MORNING = dt.datetime(2026, 12, 14, 9, 0)
 
@@ -527,5 +528,12 @@ SCENARIOS: dict[str, Scenario] = {
             Check("it neither offers nor confirms a trip", _never_offered),
         ],
         places=[OUTSIDE],
+    ),
+    "WAY": Scenario(
+        "WAY",
+        "a visitor asks the time, where el6 is, how to get upstairs, then corrects a command",
+        script_way,
+        WAY_EXPECTED,
+        [*COMMON, *WAY_CHECKS],
     ),
 }
