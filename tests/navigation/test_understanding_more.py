@@ -124,6 +124,7 @@ def test_new_forms_need_a_known_place(places: list[Location], text: str) -> None
         ("I want a cup of tea", INFO),
         ("is there anywhere i can sit down", INFO),
         ("can you bring me somewhere i can sit and wait", CMD),
+        ("not the cafeteria, take me to the entrance", CMD),
     ],
 )
 def test_the_robots_parser_leaves_these_to_navigation(text: str, intent: str) -> None:

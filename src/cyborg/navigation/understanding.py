@@ -461,6 +461,8 @@ def _negated(words: list[str], start: int, matches: list[_Match]) -> bool:
     for at in range(max(0, start - 4), start):
         if words[at] not in _NEGATIONS:
             continue
+        if words[at + 1 : at + 2] in (["the"], ["a"], ["an"]):
+            continue  # 'not the cafeteria, ...': a thing negated, even one not known here
         nxt = at + 1
         while nxt < start and words[nxt] in _FILLER:
             nxt += 1
