@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 from pathlib import Path
@@ -65,8 +66,12 @@ def test_snapshot_is_what_was_known_then(scenario_c: Path) -> None:
     early = tl.snapshot(tl.index_at(tl.start + 1.0))
     assert len(early["log"]) < len(last["log"])
     assert len(early["pad_history"]) <= len(last["pad_history"])
-    said = [u["text"] for u in last["utterances"] if u["kind"] != "heard"]
-    assert len(said) == len(set(said)), "an utterance said and then spoken is one entry"
+    spoken = [(u["t"], u["text"]) for u in last["utterances"] if u["kind"] != "heard"]
+    said = [text for _, text in spoken]
+    # an utterance said and then spoken is one entry: the same text twice is the robot
+    # saying it again later (a seeded opinion may repeat), never two entries of one saying
+    repeats = [(a, b) for a, b in itertools.combinations(spoken, 2) if a[1] == b[1]]
+    assert all(abs(a[0] - b[0]) > 5.0 for a, b in repeats), repeats
     assert any(u["status"] == "cut off" for u in last["utterances"])
     assert "this is el6" in " ".join(said)
     assert last["last_choice"] is not None and last["last_choice"]["chosen"]
