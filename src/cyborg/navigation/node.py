@@ -8,7 +8,9 @@ is passed on once the state is `conversation`; one heard while the robot is
 busy, asking its own question or playing music, is kept until the next state
 and passed on if that is `conversation`). While the talking state waits
 for a yes/no, text goes to it. A question about a place it does not know gets
-a polite answer in conversation and no event.
+a polite answer in conversation and no event; "what time is it?" and "what day
+is it?" are answered from the node's clock, in conversation (kept like a place
+question when heard in idle).
 """
 
 from __future__ import annotations
