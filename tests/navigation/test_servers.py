@@ -15,9 +15,12 @@ from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
 from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS
-from cyborg.navigation.speech import choose
+from cyborg.navigation.speech import choose, fill
 
 from .harness import Harness, distance
+
+OFFERS = tuple(t for t, p, _ in SENTENCES if p == "ask_show_way")
+"""The offers to lead: said after where the place is."""
 
 
 @pytest.fixture
@@ -28,9 +31,7 @@ def h(tmp_path: Path) -> Iterator[Harness]:
 
 
 def opinions(emotion: str, place: str) -> set[str]:
-    return {
-        t.replace("LOCATION", place) for t, p, e in SENTENCES if p == "opinion" and e == emotion
-    }
+    return {fill(t, place) for t, p, e in SENTENCES if p == "opinion" and e == emotion}
 
 
 # -- planning ------------------------------------------------------------------
@@ -145,7 +146,7 @@ def test_arriving_to_show_the_way_names_the_place(h: Harness, outcome: str) -> N
     h.ctx.target, h.ctx.guiding = h.place("cafeteria"), True
     handle = h.goal("talking", outcome, "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["Here we are, this is cafeteria."]
+    assert h.rec.speech == ["Here we are, this is the cafeteria."]
     assert not h.ctx.guiding
 
 
@@ -162,7 +163,7 @@ def test_stuck_after_aborted(h: Harness) -> None:
     h.ctx.target = h.place("el6")
     handle = h.goal("talking", "aborted", "navigation_moving")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["I am stuck, I cannot get to the el6."]
+    assert h.rec.speech == ["I am stuck, I cannot get to el6."]
 
 
 def test_feedback_gives_an_opinion_then_returns_to_the_conversation(h: Harness) -> None:
@@ -177,7 +178,8 @@ def test_information_then_yes_shows_the_way(h: Harness) -> None:
     h.ctx.topic = h.place("cafeteria")
     h.state("navigation_talking", "navigation_information", "conversation")
     h.goal("talking", "navigation_information", "conversation")
-    assert h.rec.speech == ["I think I know where that is, would you like me to show you?"]
+    (offer,) = h.rec.speech
+    assert "the cafeteria" in offer and offer.endswith(OFFERS), offer
     h.say("yes please")
     assert h.wait_event("navigation_command")
     assert h.rec.speech[-1] == "At once."
@@ -218,7 +220,7 @@ def test_a_command_is_refused_when_angry(h: Harness) -> None:
     h.ctx.commanded = h.place("el6")
     handle = h.goal("talking", "navigation_command", "idle")
     assert h.wait_done(handle) and handle.status is GoalStatus.SUCCEEDED
-    assert h.rec.speech == ["No. I do not feel like going to the el6."]
+    assert h.rec.speech == ["No. I do not feel like going to el6."]
     assert h.rec.events == []
 
 

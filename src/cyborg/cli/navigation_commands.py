@@ -58,10 +58,11 @@ def _places_list(args: argparse.Namespace) -> int:
                 "yes" if p.crowded else "no",
                 f"{p.pleasantness:+.2f}",
                 ", ".join(p.aliases),
+                ", ".join(p.tags),
             )
             for p in places
         ],
-        ("name", "x [m]", "y [m]", "heading", "crowded", "pleasant", "aliases"),
+        ("name", "x [m]", "y [m]", "heading", "crowded", "pleasant", "aliases", "tags"),
     )
     return 0
 
@@ -106,11 +107,13 @@ def _places_add(args: argparse.Namespace) -> int:
             args.pleasantness,
             args.alias or (),
             replace=args.replace,
+            tags=args.tag or (),
+            untag=args.untag or (),
         )
     print(
         f"place {place.name!r} at ({place.x:.2f}, {place.y:.2f}) m, heading "
         f"{place.heading:g}, crowded {'yes' if place.crowded else 'no'}, "
-        f"pleasantness {place.pleasantness:+.2f}"
+        f"pleasantness {place.pleasantness:+.2f}, tags {', '.join(place.tags) or 'none'}"
     )
     return 0
 
@@ -249,12 +252,15 @@ def _sentences_remove(args: argparse.Namespace) -> int:
 # -- understand ----------------------------------------------------------------
 def _understand(args: argparse.Namespace) -> int:
     from cyborg.modules.understanding import default_understander
+    from cyborg.navigation.understanding import understand
 
     with _db(args, read_only=True) as db:
         places = db.locations()
     heard = default_understander().parse(args.text, places)
+    # why that place (its name, an alias, a tag, a correction): navigation's parser knows
+    why = understand(args.text, places).reason if heard.place is not None else None
     if args.json:
-        _print_json({**heard.to_dict(), "show_way": heard.show_way})
+        _print_json({**heard.to_dict(), "show_way": heard.show_way, "place_reason": why})
         return 0
     unknown_place = heard.slots.get("place_text")
     if heard.intent is None:
@@ -268,6 +274,8 @@ def _understand(args: argparse.Namespace) -> int:
         print(heard.intent if heard.event else f"{heard.intent} (answered, no event)")
     runner = f", runner-up {heard.runner_up} {heard.runner_up_confidence:.2f}"
     print(f"confidence {heard.confidence:.2f}{runner if heard.runner_up else ''}")
+    if why:
+        print(f"place: {why}")
     if heard.answer is not None and (args.answer or heard.intent in ("yes", "no")):
         print(f"answer: {heard.answer}")
     return 0
@@ -302,6 +310,13 @@ def register(subparsers: Any) -> None:
     p.add_argument("--crowded", type=_bool, metavar="yes|no", help="(default no)")
     p.add_argument("--pleasantness", type=float, help="-1..1 (default 0)")
     p.add_argument("--alias", action="append", help="another name (repeatable)")
+    p.add_argument(
+        "--tag",
+        action="append",
+        help="what the place is for, a word or short phrase a visitor may use ('coffee',"
+        " 'upper floor'; repeatable)",
+    )
+    p.add_argument("--untag", action="append", help="remove this tag (with --replace; repeatable)")
     p.add_argument(
         "--replace",
         action="store_true",

@@ -23,7 +23,11 @@ EMOTIONS: tuple[str, ...] = (
 PURPOSES: dict[str, str] = {
     "opinion": "what the robot thinks of a place (chosen by emotion)",
     "show_way": "said on arrival after showing a user the way",
-    "ask_show_way": "asks whether to show the way after 'where is ...'",
+    "ask_show_way": "offers to show the way after 'where is ...' (said after the directions)",
+    "directions": "where a place is: WHERE becomes the distance, the side and the places passed",
+    "here": "the answer to 'where is ...' when the robot is at that place",
+    "time": "the answer to 'what time is it?': TIME becomes the time ('3:05 in the afternoon')",
+    "date": "the answer to 'what day is it?': DATE becomes the day ('Monday, 14 December')",
     "confirm": "accepts a command ('At once.')",
     "refuse": "refuses a command (when angry)",
     "declined": "answer to a 'no' after the show-the-way question",
@@ -72,12 +76,16 @@ class Location:
     pleasantness: float = 0.0
     """-1 (awful) .. 1 (lovely): the pleasure feedback while going there"""
     aliases: tuple[str, ...] = field(default_factory=tuple)
+    tags: tuple[str, ...] = field(default_factory=tuple)
+    """what the place is for, in a visitor's words ('food', 'coffee'): 'where can I get
+    a coffee' finds the cafeteria"""
 
     def to_dict(self) -> dict[str, object]:
         return {
             "id": self.id,
             "name": self.name,
             "aliases": list(self.aliases),
+            "tags": list(self.tags),
             "x": self.x,
             "y": self.y,
             "heading": self.heading,

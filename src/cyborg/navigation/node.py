@@ -8,16 +8,20 @@ is passed on once the state is `conversation`; one heard while the robot is
 busy, asking its own question or playing music, is kept until the next state
 and passed on if that is `conversation`). While the talking state waits
 for a yes/no, text goes to it. A question about a place it does not know gets
-a polite answer in conversation and no event.
+a polite answer in conversation and no event; "what time is it?" and "what day
+is it?" are answered from the node's clock, in conversation (kept like a place
+question when heard in idle).
 """
 
 from __future__ import annotations
 
 import logging
+from dataclasses import replace
 from typing import Any
 
 from cyborg.errors import CyborgError
 from cyborg.modules.stop import STOP_EVENT, is_stop
+from cyborg.modules.understanding import default_understander
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -26,8 +30,10 @@ from cyborg.msgs.cyborg_controller import (
 )
 from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import String
+from cyborg.navigation.clock import tell
 from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.directions import Way, find_way
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.planning import PlanningServer
@@ -38,9 +44,11 @@ from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
 from cyborg.navigation.understanding import (
+    CLOCK_INTENTS,
     COMMAND,
     FEEDBACK,
     INFORMATION,
+    TIME,
     Understanding,
     understand,
 )
@@ -53,6 +61,8 @@ SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
 TEXT_TOPIC = "/text_from_speech"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
+ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
+"""What the module answers in a conversation (kept for it when heard elsewhere)."""
 
 
 class _Outputs:
@@ -118,6 +128,7 @@ class NavigationModule:
             node.random,
             node.sleep,
             unreachable=self.unreachable,
+            way=self.way_to,
             answer_timeout=answer_timeout,
             handover_timeout=handover_timeout,
         )
@@ -173,6 +184,23 @@ class NavigationModule:
             self.log.info("no route to %s: %s", place.name, why)
         return why
 
+    def way_to(self, place: Location) -> Way | None:
+        """The way to `place` from where the robot is now (None: it does not know where it
+        is, having neither a map nor a pose)."""
+        check = self.route_check
+        here = self.ctx.position or (check.start if check is not None else None)
+        if here is None:
+            return None
+        heading = self.ctx.heading
+        if heading is None:
+            heading = check.start_heading if check is not None else 0.0
+        route = check.route(here, place.x, place.y) if check is not None else None
+        try:
+            places = self.places()
+        except CyborgError:
+            places = []
+        return find_way(place, here, heading, places, route)
+
     # -- inputs --------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
         if msg.to_emotional_state:
@@ -181,6 +209,7 @@ class NavigationModule:
     def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:
         position = msg.pose.pose.position
         self.ctx.position = (position.x, position.y)
+        self.ctx.heading = msg.pose.pose.orientation.yaw()
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.ctx.state = msg.to_system_state
@@ -213,8 +242,12 @@ class NavigationModule:
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
+        if heard.intent is None:  # perhaps 'what time is it', as the robot's parser reads it
+            asked = default_understander().parse(msg.data).intent
+            if asked in CLOCK_INTENTS:
+                heard = replace(heard, intent=asked)
         if self.ctx.state not in LISTEN_STATES and not wandering:
-            if heard.intent in (INFORMATION, FEEDBACK, COMMAND) and not self.ctx.state.startswith(
+            if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"
             ):  # busy (a question of its own): answered when the conversation resumes
                 self._held_question = (self.node.now(), heard, self.busy_question_window)
@@ -233,12 +266,15 @@ class NavigationModule:
             self.ctx.show_way = heard.show_way
             self.out.emit(COMMAND)
             return
-        if state in ("idle", "music") and intent in (INFORMATION, FEEDBACK, COMMAND):
+        if state in ("idle", "music") and intent in ANSWERED:
             # the conversation module takes this text as its cue: pass it on there
             if intent != COMMAND:
                 self._held_question = (self.node.now(), heard, self.idle_question_window)
             return
         if state != "conversation":
+            return
+        if intent in CLOCK_INTENTS:
+            self._tell_clock("time" if intent == TIME else "date")
             return
         if place is not None and intent in (INFORMATION, FEEDBACK):
             self.ctx.topic = place
@@ -254,6 +290,15 @@ class NavigationModule:
         text = fill(choose(sentences, purpose, self.ctx.emotion, self.node.random), place)
         if text:
             self.out.say(text)
+
+    def _tell_clock(self, purpose: str) -> None:
+        """Say the time or the day from the node's clock (simulated in the embedded system)."""
+        try:
+            sentences: list[Sentence] = self.sentences()
+        except CyborgError:
+            sentences = []
+        chosen = choose(sentences, purpose, self.ctx.emotion, self.node.random)
+        self.out.say(tell(chosen, self.node.datetime()))
 
     # -- schedule ------------------------------------------------------------
     def check_schedule(self) -> None:

@@ -26,6 +26,7 @@ from cyborg.scenarios.checks import (
 )
 from cyborg.scenarios.handle import ScenarioHandle
 from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
+from cyborg.scenarios.telling import WAY_CHECKS, WAY_EXPECTED, script_way
 
 MORNING = dt.datetime(2026, 12, 14, 9, 0)
 
@@ -372,8 +373,8 @@ SCENARIOS: dict[str, Scenario] = {
             *COMMON,
             Check("the robot wanders because of motivator events", wanders_by_motivator),
             Check("the map is visible: the robot moves on it", robot_moved),
-            Check("it gives directions", said("would you like me to show you")),
-            Check("it shows known locations", said("this is cafeteria")),
+            Check("it gives directions", said("metres away")),
+            Check("it shows known locations", said("this is the cafeteria")),
             Check(
                 "it obeys commands", transition("idle", "navigation_command", "navigation_planning")
             ),
@@ -527,5 +528,12 @@ SCENARIOS: dict[str, Scenario] = {
             Check("it neither offers nor confirms a trip", _never_offered),
         ],
         places=[OUTSIDE],
+    ),
+    "WAY": Scenario(
+        "WAY",
+        "a visitor asks the time, where el6 is, how to get upstairs, then corrects a command",
+        script_way,
+        WAY_EXPECTED,
+        [*COMMON, *WAY_CHECKS],
     ),
 }
