@@ -15,7 +15,7 @@ DATA = Path(__file__).parent.parent / "data"
 def test_check_default_behaviour_exits_0_with_a_summary(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["check"]) == 0
     out = capsys.readouterr().out.strip()
-    assert out == "default.yaml: valid: 12 states (11 leaves), 63 transitions, 1 include"
+    assert out == "default.yaml: valid: 12 states (11 leaves), 64 transitions, 1 include"
 
 
 def test_check_valid_file(capsys: pytest.CaptureFixture[str]) -> None:
@@ -34,7 +34,7 @@ def test_check_a_folder_checks_its_fragments_with_the_files_that_include_them(
     assert main(["check", str(folder)]) == 0
     out = capsys.readouterr().out.splitlines()
     assert out == [
-        f"{folder / 'default.yaml'}: valid: 12 states (11 leaves), 63 transitions, 1 include",
+        f"{folder / 'default.yaml'}: valid: 12 states (11 leaves), 64 transitions, 1 include",
         f"{folder / 'thesis.yaml'}: valid: 11 states, 40 transitions, 0 includes",
     ]
 

@@ -41,8 +41,9 @@ if TYPE_CHECKING:
     from cyborg.tools.dashboard import DashboardServer
 
 EOF_MARK = None
-LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
-"""States in which speech gets an answer (the behaviour graph of the thesis)."""
+LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking", "navigation_moving"})
+"""States in which speech gets an answer (on the way too: a new destination, "never
+mind" and questions about the trip)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
 CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
@@ -204,12 +205,11 @@ class DemoSession:
             action = apply_line(line, launcher, self.emotions)
             state = launcher.recorder.state
             spoken = line.strip() and not line.strip().startswith(("/", "#"))
-            wandering = launcher.system.params.get("/cyborg_navigation/wandering", False)
-            if spoken and state and state not in LISTENING and not wandering:
+            if spoken and state and state not in LISTENING:
                 await asyncio.sleep(0.01)  # after the "you said" line
                 self.view.print(
                     f"  (busy in {state}: the robot listens in idle, music, conversation "
-                    "and while it wanders; a place question is kept for the conversation)"
+                    "and on the way; a place question is kept for the conversation)"
                 )
             if self.view.tty and (action.wait or action.until_state):
                 what = f"until {action.until_state}" if action.until_state else ""

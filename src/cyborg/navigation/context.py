@@ -22,6 +22,9 @@ class Outputs(Protocol):
 
 @dataclass
 class NavigationContext:
+    """The navigation node's memory of the robot and the conversation, shared by the
+    three servers so that each state continues where the previous one left off."""
+
     emotion: str = "neutral"
     state: str = "idle"
     position: tuple[float, float] | None = None
@@ -39,5 +42,8 @@ class NavigationContext:
     wander: bool = False
     guiding: bool = False
     """the current trip shows a user the way"""
+    retargeting: bool = False
+    """a new destination was asked for on the way: the trip's base goal is left running
+    until the next trip's goal replaces it (no stop in between)"""
     awaiting_answer: bool = False
     answers: asyncio.Queue[Understanding] = field(default_factory=asyncio.Queue)

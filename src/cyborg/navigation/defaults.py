@@ -106,4 +106,13 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("How does a robot eat its dinner? In megabytes.", "joke", None),
     ("Why did the robot cross the road? It was programmed to.", "joke", None),
     ("What do you call a robot that takes the long way round? R2 detour.", "joke", None),
+    # on the way (cyborg.navigation.on_the_way)
+    ("All right, the LOCATION instead. It is DISTANCE from here.", "new_destination", None),
+    ("Of course, let us go to the LOCATION instead.", "new_destination", None),
+    ("We are already on our way to the LOCATION, DISTANCE to go.", "same_destination", None),
+    ("All right, I will stop here. Just ask if you need me.", "trip_cancelled", None),
+    ("Okay, no problem. I will wait here in case you need me.", "trip_cancelled", None),
+    ("We will be there in DURATION, DISTANCE left to the LOCATION.", "trip_how_long", None),
+    ("The LOCATION is DISTANCE from here, DURATION at my pace.", "trip_how_far", None),
+    ("We are going to the LOCATION, DISTANCE from here.", "trip_where_to", None),
 )

@@ -31,8 +31,16 @@ PURPOSES: dict[str, str] = {
     "unreachable": "the robot knows the place but has no route to it from where it is",
     "unknown_place": "a question about a place the robot does not know",
     "joke": "a joke the joke module tells (LOCATION is not replaced)",
+    "new_destination": "on the way, a new place replaces the current one (DISTANCE, DURATION)",
+    "same_destination": "on the way, a command for the place it is already going to",
+    "trip_cancelled": "on the way, the visitor said 'never mind': the robot stops and waits",
+    "trip_how_long": "on the way, 'how long?': DURATION and DISTANCE of the route left",
+    "trip_how_far": "on the way, 'how far is it?': DISTANCE and DURATION of the route left",
+    "trip_where_to": "on the way, 'where are we going?': LOCATION and the route left",
 }
-"""What a sentence is for; `LOCATION` in its text is replaced by the place's name."""
+"""What a sentence is for; `LOCATION` in its text is replaced by the place's name, and
+on the way `DISTANCE` and `DURATION` by what is left of the route ("about 15 metres",
+"about 20 seconds")."""
 
 RECURRENCES: tuple[str, ...] = ("daily", "weekdays", "weekly")
 

@@ -9,6 +9,13 @@ nearest known place) is fed back as pleasure.
 `halt()` stops the base at once, whatever the controller is doing: the node calls
 it when it hears "stop" (the words or the `stop` event), before the controller's
 transition preempts this state.
+
+A new destination on the way (`ctx.retargeting`, set by the node when it sends
+the command) is the one exception to "leaving leaves the base idle": the goal of
+the old trip is left running while planning decides, and the next trip's goal
+replaces it, so the robot does not stop in between. If the behaviour goes
+anywhere but on to the next trip, `stop_coasting()` (called by the node on the
+state change) stops the base.
 """
 
 from __future__ import annotations
@@ -71,16 +78,30 @@ class MovingServer:
         self._halted: asyncio.Event | None = None
         """Set by `halt()` while this state runs."""
         self.halts = 0
+        self.coasting: Any = None
+        """The old trip's goal, left running after a new destination was asked for."""
 
     def halt(self) -> None:
         """Stop the base now: cancel the trip's goal and call the base's stop service."""
         self.halts += 1
         if self._halted is not None:
             self._halted.set()
-        handle = self._handle
-        if handle is not None and not handle.done:
-            handle.cancel()
+        self.ctx.retargeting = False
+        for handle in (self._handle, self.coasting):
+            if handle is not None and not handle.done:
+                handle.cancel()
+        self.coasting = None
         self.node.spawn(self._stop(), name="navigation:halt")
+
+    def stop_coasting(self) -> None:
+        """The behaviour did not go on to a new trip after a change of destination:
+        the old trip's goal must not drive the base on alone."""
+        self.ctx.retargeting = False
+        handle, self.coasting = self.coasting, None
+        if handle is not None and not handle.done:
+            self.node.log.info("moving: no new trip after the change of destination: stop")
+            handle.cancel()
+            self.node.spawn(self._stop(), name="navigation:stop-coasting")
 
     async def _halted_result(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
         """After a halt: the controller's `stop` transition preempts this state soon;
@@ -123,8 +144,10 @@ class MovingServer:
                 Pose.from_xy_yaw(place.x, place.y, math.radians(place.heading)),
             )
         )
-        handle = self.client.send_goal(target)
+        handle = self.client.send_goal(target)  # replaces a goal left coasting
         self._handle = handle
+        self.coasting = None
+        self.ctx.retargeting = False
         timer = self.node.every(self.feedback_period, lambda: self._pleasure(place.pleasantness))
         try:
             await handle.wait_done()
@@ -132,7 +155,10 @@ class MovingServer:
             timer.cancel()
             self._handle = None
             if not handle.done:
-                handle.cancel()  # preempted: the base must not drive on
+                if self.ctx.retargeting:
+                    self.coasting = handle  # replaced by the next trip's goal
+                else:
+                    handle.cancel()  # preempted: the base must not drive on
         if handle.status is GoalStatus.SUCCEEDED:
             return StateMachineResult("succeeded", f"arrived at {place.name}")
         if self._was_halted():

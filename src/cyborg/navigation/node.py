@@ -8,7 +8,9 @@ is passed on once the state is `conversation`; one heard while the robot is
 busy, asking its own question or playing music, is kept until the next state
 and passed on if that is `conversation`). While the talking state waits
 for a yes/no, text goes to it. A question about a place it does not know gets
-a polite answer in conversation and no event.
+a polite answer in conversation and no event. On the way (`navigation_moving`)
+text goes first to `OnTheWay`: a new destination, "never mind", and questions
+about the trip.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
+from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
 from cyborg.navigation.planning import PlanningServer
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
@@ -53,6 +56,9 @@ SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
 TEXT_TOPIC = "/text_from_speech"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
+TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
+"""States a change of destination passes through: the old goal may keep the base
+moving only in these."""
 
 
 class _Outputs:
@@ -139,6 +145,16 @@ class NavigationModule:
             handover_timeout=handover_timeout,
             feedback_period=feedback_period,
         )
+        self.on_the_way = OnTheWay(
+            self.ctx,
+            self.out,
+            self.sentences,
+            self.find_place,
+            node.random,
+            halt=self.moving.halt,
+            unreachable=self.unreachable,
+            route=self.route_left,
+        )
         base = node.name.rstrip("/")
         self._servers = [
             node.action_server(
@@ -173,6 +189,10 @@ class NavigationModule:
             self.log.info("no route to %s: %s", place.name, why)
         return why
 
+    def route_left(self, place: Location) -> RouteLeft:
+        """What is left of a trip from where the robot is now to `place`."""
+        return route_left(self.route_check, self.ctx.position, place)
+
     # -- inputs --------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
         if msg.to_emotional_state:
@@ -184,6 +204,8 @@ class NavigationModule:
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.ctx.state = msg.to_system_state
+        if msg.to_system_state not in TRIP_STATES:
+            self.moving.stop_coasting()
         if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
         pending, self._held_question = self._held_question, None
@@ -213,6 +235,8 @@ class NavigationModule:
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
+        if self.ctx.state == "navigation_moving" and self.on_the_way.hear(msg.data, heard):
+            return
         if self.ctx.state not in LISTEN_STATES and not wandering:
             if heard.intent in (INFORMATION, FEEDBACK, COMMAND) and not self.ctx.state.startswith(
                 "navigation"

@@ -52,10 +52,15 @@ states:
           aborted: navigation_talking         # stuck: says so
           navigation_wandering_completed: idle
           # a user may interrupt wandering (the robot is only passing time): the
-          # conversation module and navigation send these only while wandering,
-          # never on the way somewhere
+          # conversation module sends this only while wandering, never on the way
           conversation_detected: conversation
+          # listening on the way (a trip or wandering): a new destination re-plans
+          # (the base keeps moving until the new goal replaces the old one); "never
+          # mind" stops the base and waits for the visitor in the conversation.
+          # Questions on the way ("how long?") are answered in this state: the
+          # speaker is navigation's here, so no transition is needed.
           navigation_command: navigation_planning
+          navigation_cancel: conversation
 
       navigation_talking:
         description: Names the place, gives an opinion or offers to show the way.
