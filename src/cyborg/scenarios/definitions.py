@@ -26,6 +26,22 @@ from cyborg.scenarios.checks import (
 )
 from cyborg.scenarios.handle import ScenarioHandle
 from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
+from cyborg.scenarios.trips import (
+    ANSWER_WITHIN,
+    WAITS_FOR,
+    _distance_is_right,
+    _kept_moving,
+    _never_at_the_old_place,
+    _no_stop_for_questions,
+    _no_trip_after,
+    _stays_where_it_stopped,
+    _time_is_right,
+    answered,
+    arrived_at,
+    script_change_of_mind,
+    script_never_mind,
+    script_on_the_way,
+)
 
 MORNING = dt.datetime(2026, 12, 14, 9, 0)
 
@@ -527,5 +543,62 @@ SCENARIOS: dict[str, Scenario] = {
             Check("it neither offers nor confirms a trip", _never_offered),
         ],
         places=[OUTSIDE],
+    ),
+    "CHANGE_OF_MIND": Scenario(
+        "CHANGE_OF_MIND",
+        "on the way to the cafeteria the visitor wants el6 instead: it says so and goes there",
+        script_change_of_mind,
+        [
+            ("idle", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "succeeded", "navigation_talking"),
+        ],
+        [
+            Check(
+                f"it answers the change within {ANSWER_WITHIN:g} s, naming el6",
+                answered("change", "el6", "instead"),
+            ),
+            Check("it arrives at el6", arrived_at("el6", "change")),
+            Check("the base keeps moving from the change to the arrival", _kept_moving),
+            Check("it never gets to the cafeteria", _never_at_the_old_place),
+        ],
+    ),
+    "NEVER_MIND": Scenario(
+        "NEVER_MIND",
+        "on the way to the elevator the visitor says never mind: it stops politely and waits",
+        script_never_mind,
+        [
+            ("idle", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "navigation_cancel", "conversation"),
+        ],
+        [
+            Check(f"it answers within {ANSWER_WITHIN:g} s", answered("never mind", "here")),
+            Check(
+                f"it stops and stays there for {WAITS_FOR:g} s, short of the elevator",
+                _stays_where_it_stopped,
+            ),
+            Check("it starts no other trip meanwhile", _no_trip_after("never mind")),
+        ],
+    ),
+    "ON_THE_WAY": Scenario(
+        "ON_THE_WAY",
+        "questions on the way to el6 (how long, how far, where to) answered without stopping",
+        script_on_the_way,
+        [
+            ("idle", "navigation_command", "navigation_planning"),
+            ("navigation_planning", "navigation_start_moving", "navigation_moving"),
+            ("navigation_moving", "succeeded", "navigation_talking"),
+        ],
+        [
+            Check(f"'how long' is answered within {ANSWER_WITHIN:g} s", answered("how long")),
+            Check(f"'how far' is answered within {ANSWER_WITHIN:g} s", answered("how far")),
+            Check("'where are we going' names el6", answered("where to", "el6")),
+            Check("the time it names is the time the rest of the trip takes", _time_is_right),
+            Check("the distance it names is the distance it then drives", _distance_is_right),
+            Check("it never leaves navigation_moving before arriving", _no_stop_for_questions),
+        ],
     ),
 }
