@@ -46,3 +46,13 @@ def test_the_conversation_scenarios_over_ros(name: str, ros_tmp: Path, tmp_path:
     result = _scenario(name, ros_tmp, tmp_path, 4.0)
     senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
     assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes
+
+
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(450)
+@pytest.mark.parametrize("name", ["CHANGE_OF_MIND", "NEVER_MIND", "ON_THE_WAY"])
+def test_listening_on_the_way_over_ros(name: str, ros_tmp: Path, tmp_path: Path) -> None:
+    # at 2x: a change of mind crosses four processes before the new goal reaches the base
+    result = _scenario(name, ros_tmp, tmp_path, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert "cyborg_navigation" in senders  # the trip's events came from another process
