@@ -191,14 +191,19 @@ def test_questions_on_the_way_are_answered_from_the_route(
     assert not trip.done  # type: ignore[attr-defined]
 
 
-def test_while_wandering_questions_are_left_to_the_conversation(h: Harness) -> None:
+def test_while_wandering_it_says_it_goes_nowhere_in_particular(h: Harness) -> None:
     h.emotion("bored")
     h.ctx.wander, h.ctx.target = True, None
     h.goal("moving", "navigation_start_wandering", "navigation_planning")
     h.state("navigation_moving", "navigation_start_wandering", "navigation_planning")
     h.say("where are we going")
     h.say("how long will it take")
-    assert h.rec.events == [] and h.rec.speech == []
+    assert h.rec.events == []
+    assert len(h.rec.speech) == 2 and all("Nowhere in particular" in t for t in h.rec.speech)
+    h.state("conversation", "conversation_detected", "navigation_moving")
+    h.system.run_for(5.0)
+    assert h.rec.speech[2:] == []  # not taken for a place called "going"
+    h.state("navigation_moving", "navigation_start_wandering", "navigation_planning")
     h.say("never mind")
     assert h.rec.events == ["navigation_cancel"]
     h.system.run_for(0.5)

@@ -115,4 +115,9 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("We will be there in DURATION, DISTANCE left to the LOCATION.", "trip_how_long", None),
     ("The LOCATION is DISTANCE from here, DURATION at my pace.", "trip_how_far", None),
     ("We are going to the LOCATION, DISTANCE from here.", "trip_where_to", None),
+    (
+        "Nowhere in particular, I am just looking around. Where would you like to go?",
+        "trip_wandering",
+        None,
+    ),
 )

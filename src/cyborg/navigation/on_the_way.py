@@ -12,12 +12,13 @@ walks with it and talks:
 - "how long", "how far", "where are we going" are answered at once, from the
   route the planner finds from where the robot is now to where it is going,
   without leaving the state (the speaker is navigation's in `navigation_moving`).
-While wandering, only "never mind" is navigation's (it stops and waits); a
-command goes on to planning as before, and other words start a conversation.
+While wandering, a command goes on to planning as before, "never mind" stops
+and waits, a question about the trip gets "nowhere in particular" (and, as any
+words said to a wandering robot, starts a conversation).
 
 What it says comes from the sentences database (purposes `new_destination`,
 `same_destination`, `trip_cancelled`, `trip_how_long`, `trip_how_far`,
-`trip_where_to`), with `LOCATION`, `DISTANCE` and `DURATION` filled in from the
+`trip_where_to`, `trip_wandering`), with `LOCATION`, `DISTANCE` and `DURATION` filled in from the
 map and the route.
 """
 
@@ -137,7 +138,10 @@ class OnTheWay:
             self.out.emit(CANCEL_EVENT)
             return True
         if self.ctx.wander:
-            return False  # questions while wandering are the conversation's
+            if talk in _ANSWERS:  # said so; the conversation module then takes the visitor
+                self.say("trip_wandering", None)
+                return True
+            return False  # other words while wandering are the conversation's
         target = self.ctx.target
         if talk in _ANSWERS and target is not None:
             self.say(_ANSWERS[talk], target, self._route(target))
