@@ -100,6 +100,16 @@ def test_the_scenarios_pass_over_ros2_with_every_module_its_own_process(
     _no_cyborg_process_left(netns)
 
 
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("name", ["CHANGE_OF_MIND", "NEVER_MIND", "ON_THE_WAY"])
+def test_listening_on_the_way_over_ros2(netns: Namespace, name: str) -> None:
+    result = _scenario(netns, name, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert "cyborg_navigation" in senders  # the trip's events came from another process
+    _no_cyborg_process_left(netns)
+
+
 @pytest.mark.timeout(300)
 def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Namespace) -> None:
     from cyborg.launch.catalog import MODULES
