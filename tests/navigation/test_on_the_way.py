@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.on_the_way import (
     ARRIVAL_S,
     SPEED_M_S,
@@ -215,3 +216,36 @@ def test_in_other_states_trip_words_are_not_navigations(h: Harness) -> None:
     h.say("never mind")
     h.say("how long will it take")
     assert h.rec.events == [] and h.rec.speech == []
+
+
+def test_where_is_another_place_on_the_way_says_how_far_it_is_from_here(h: Harness) -> None:
+    trip = _on_a_trip(h, "el6")
+    lift = h.place("elevator")
+    h.say("excuse me, where is the lift?")
+    assert h.rec.events == [] and len(h.rec.speech) == 1
+    answer = h.rec.speech[0]
+    assert answer.startswith("The elevator is ")
+    assert distance_words(math.dist((0.0, 0.0), (lift.x, lift.y))) in answer
+    assert "take me to the elevator" in answer
+    assert not trip.done  # type: ignore[attr-defined]
+
+
+def test_where_is_the_destination_on_the_way_says_we_are_going_there(h: Harness) -> None:
+    _on_a_trip(h, "el6")
+    h.say("where is el6")
+    assert h.rec.events == [] and len(h.rec.speech) == 1
+    assert h.rec.speech[0].startswith("We are going to the el6")
+
+
+def test_an_opinion_on_the_way_and_an_unknown_place(h: Harness) -> None:
+    trip = _on_a_trip(h, "el6")
+    h.say("what do you think of the cafeteria")
+    h.say("where is the moon")
+    assert h.rec.events == []
+    assert h.rec.speech[0] in {
+        t.replace("LOCATION", "cafeteria")
+        for t, p, e in SENTENCES
+        if p == "opinion" and e == "neutral"
+    }
+    assert h.rec.speech[1] == "Sorry, I do not know that place yet."
+    assert not trip.done  # type: ignore[attr-defined]

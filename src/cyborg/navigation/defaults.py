@@ -116,6 +116,11 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("The LOCATION is DISTANCE from here, DURATION at my pace.", "trip_how_far", None),
     ("We are going to the LOCATION, DISTANCE from here.", "trip_where_to", None),
     (
+        "The LOCATION is DISTANCE from here. Say take me to the LOCATION to go there instead.",
+        "trip_where_is",
+        None,
+    ),
+    (
         "Nowhere in particular, I am just looking around. Where would you like to go?",
         "trip_wandering",
         None,

@@ -37,6 +37,7 @@ PURPOSES: dict[str, str] = {
     "trip_how_long": "on the way, 'how long?': DURATION and DISTANCE of the route left",
     "trip_how_far": "on the way, 'how far is it?': DISTANCE and DURATION of the route left",
     "trip_where_to": "on the way, 'where are we going?': LOCATION and the route left",
+    "trip_where_is": "on the way, 'where is X?' for another place: DISTANCE from here",
     "trip_wandering": "while wandering, 'where are we going?' or 'how long?'",
 }
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name, and

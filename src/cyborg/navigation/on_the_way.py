@@ -18,8 +18,8 @@ words said to a wandering robot, starts a conversation).
 
 What it says comes from the sentences database (purposes `new_destination`,
 `same_destination`, `trip_cancelled`, `trip_how_long`, `trip_how_far`,
-`trip_where_to`, `trip_wandering`), with `LOCATION`, `DISTANCE` and `DURATION` filled in from the
-map and the route.
+`trip_where_to`, `trip_where_is`, `trip_wandering`), with `LOCATION`,
+`DISTANCE` and `DURATION` filled in from the map and the route.
 """
 
 from __future__ import annotations
@@ -36,7 +36,7 @@ from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.trip_talk import CANCEL, HOW_FAR, HOW_LONG, WHERE_TO, hear_trip_talk
-from cyborg.navigation.understanding import COMMAND, Understanding
+from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, Understanding
 
 CANCEL_EVENT = "navigation_cancel"
 """Sent when the visitor no longer wants the trip; the behaviour leads it to the
@@ -146,10 +146,28 @@ class OnTheWay:
         if talk in _ANSWERS and target is not None:
             self.say(_ANSWERS[talk], target, self._route(target))
             return True
-        if heard.intent == COMMAND and heard.place_text:
+        if heard.intent in (INFORMATION, FEEDBACK) and heard.place is not None:
+            return self._about_a_place(heard.intent, heard.place)
+        if heard.intent in (COMMAND, INFORMATION) and heard.place_text:
             self.say("unknown_place", None)  # "take me to the moon instead"
             return True
         return False
+
+    def _about_a_place(self, intent: str, name: str) -> bool:
+        """'Where is X?' / 'what do you think of X?' on the way: answered walking."""
+        place = self._find_place(name)
+        if place is None:
+            return False
+        target = self.ctx.target
+        if intent == FEEDBACK:
+            self.say("opinion", place)
+        elif target is not None and target.name == place.name:
+            self.say("trip_where_to", place, self._route(place))
+        elif self._unreachable(place) is not None:
+            self.say("unreachable", place)
+        else:
+            self.say("trip_where_is", place, self._route(place))
+        return True
 
     def _new_destination(self, place: Location, show_way: bool) -> bool:
         if self.ctx.wander:
