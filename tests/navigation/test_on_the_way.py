@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from cyborg.msgs.actionlib_msgs import GoalStatus
-from cyborg.navigation.defaults import SENTENCES
+from cyborg.navigation.defaults import PLACES, SENTENCES
 from cyborg.navigation.on_the_way import (
     ARRIVAL_S,
     SPEED_M_S,
@@ -20,6 +20,7 @@ from cyborg.navigation.on_the_way import (
     duration_words,
 )
 from cyborg.navigation.trip_talk import CANCEL, HOW_FAR, HOW_LONG, WHERE_TO, hear_trip_talk
+from cyborg.navigation.understanding import COMMAND, understand
 
 from .harness import Harness
 
@@ -249,3 +250,18 @@ def test_an_opinion_on_the_way_and_an_unknown_place(h: Harness) -> None:
     }
     assert h.rec.speech[1] == "Sorry, I do not know that place yet."
     assert not trip.done  # type: ignore[attr-defined]
+
+
+@pytest.mark.parametrize(
+    ("text", "place"),
+    [("no wait, take me to the cafeteria instead", "cafeteria"),
+     ("no, take me to the lift", "elevator"), ("oh no wait, go to el5", "el5")],
+)  # fmt: skip
+def test_a_change_of_mind_opening_with_no_is_a_command(text: str, place: str) -> None:
+    heard = understand(text, PLACES)
+    assert (heard.event, heard.place) == (COMMAND, place)
+
+
+@pytest.mark.parametrize("text", ["no do not go to the cafeteria", "never go to the cafeteria"])
+def test_a_no_that_negates_the_verb_still_does(text: str) -> None:
+    assert understand(text, PLACES).event is None

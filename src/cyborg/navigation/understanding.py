@@ -380,8 +380,15 @@ def _rule_hits(words: list[str], rule: _Rule) -> list[int]:
 
 
 def _negated(words: list[str], start: int) -> bool:
-    """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'."""
-    return any(w in _NEGATIONS for w in words[max(0, start - 4) : start])
+    """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'.
+    A 'no' opening the sentence or followed by 'wait' is a change of mind, not a
+    negation of the verb ('no wait, take me to the lift instead')."""
+    before = range(max(0, start - 4), start)
+    return any(
+        words[i] in _NEGATIONS
+        and not (words[i] == "no" and (i == 0 or words[i + 1] == "wait"))
+        for i in before
+    )
 
 
 def _answer(words: list[str]) -> Answer | None:
