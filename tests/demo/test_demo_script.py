@@ -173,3 +173,15 @@ def test_no_input_at_all_starts_and_ends_cleanly(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "--start--> idle" in done.stdout
     assert done.stderr == ""
+
+
+def test_on_the_way_the_robot_answers_and_is_not_called_busy(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "trip.txt"
+    script.write_text("/until idle 300\ntake me to el6\n/wait 5\nhow far is it\n/wait 3\n")
+    assert main(["demo", "--script", str(script), "--seed", "3"]) == 0
+    out = capsys.readouterr().out
+    assert 'you said: "how far is it"' in out
+    assert 'robot says: "The el6 is about' in out
+    assert "busy in navigation_moving" not in out
