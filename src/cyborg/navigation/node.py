@@ -10,7 +10,8 @@ and passed on if that is `conversation`). While the talking state waits
 for a yes/no, text goes to it. A question about a place it does not know gets
 a polite answer in conversation and no event; "what time is it?" and "what day
 is it?" are answered from the node's clock, in conversation (kept like a place
-question when heard in idle).
+question when heard in idle). On the way (`navigation_moving`) text goes first
+to `OnTheWay`: a new destination, "never mind", and questions about the trip.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.directions import Way, find_way
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
+from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
 from cyborg.navigation.planning import PlanningServer
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
@@ -63,6 +65,10 @@ LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
 ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
 """What the module answers in a conversation (kept for it when heard elsewhere)."""
+
+TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
+"""States a change of destination passes through: the old goal may keep the base
+moving only in these."""
 
 
 class _Outputs:
@@ -150,6 +156,16 @@ class NavigationModule:
             handover_timeout=handover_timeout,
             feedback_period=feedback_period,
         )
+        self.on_the_way = OnTheWay(
+            self.ctx,
+            self.out,
+            self.sentences,
+            self.find_place,
+            node.random,
+            halt=self.moving.halt,
+            unreachable=self.unreachable,
+            route=self.route_left,
+        )
         base = node.name.rstrip("/")
         self._servers = [
             node.action_server(
@@ -201,6 +217,10 @@ class NavigationModule:
             places = []
         return find_way(place, here, heading, places, route)
 
+    def route_left(self, place: Location) -> RouteLeft:
+        """What is left of a trip from where the robot is now to `place`."""
+        return route_left(self.route_check, self.ctx.position, place)
+
     # -- inputs --------------------------------------------------------------
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
         if msg.to_emotional_state:
@@ -213,6 +233,8 @@ class NavigationModule:
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         self.ctx.state = msg.to_system_state
+        if msg.to_system_state not in TRIP_STATES:
+            self.moving.stop_coasting()
         if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
         pending, self._held_question = self._held_question, None
@@ -246,6 +268,8 @@ class NavigationModule:
             asked = default_understander().parse(msg.data).intent
             if asked in CLOCK_INTENTS:
                 heard = replace(heard, intent=asked)
+        if self.ctx.state == "navigation_moving" and self.on_the_way.hear(msg.data, heard):
+            return
         if self.ctx.state not in LISTEN_STATES and not wandering:
             if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"

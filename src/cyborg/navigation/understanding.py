@@ -457,10 +457,13 @@ def _rule_hits(words: list[str], rule: _Rule, matches: list[_Match]) -> list[int
 
 def _negated(words: list[str], start: int, matches: list[_Match]) -> bool:
     """A negation shortly before the verb: 'do not go', 'I do not want to go to ...'; not
-    one that negates a place ('not the cafeteria, take me to the lift')."""
+    one that negates a place ('not the cafeteria, take me to the lift'); nor a 'no' that
+    opens the sentence or comes before 'wait' ('no wait, take me to the lift instead')."""
     for at in range(max(0, start - 4), start):
         if words[at] not in _NEGATIONS:
             continue
+        if words[at] == "no" and (at == 0 or words[at + 1 : at + 2] == ["wait"]):
+            continue  # 'no wait, take me to the lift instead': a change of mind
         if words[at + 1 : at + 2] in (["the"], ["a"], ["an"]):
             continue  # 'not the cafeteria, ...': a thing negated, even one not known here
         nxt = at + 1
