@@ -175,7 +175,7 @@ def test_never_mind_ends_the_trip_politely(h: Harness) -> None:
 @pytest.mark.parametrize(
     ("text", "expected"),
     [("how long will it take", "We will be there in"), ("how far is it", "from here"),
-     ("where are we going", "We are going to the el6")],
+     ("where are we going", "We are going to el6")],
 )  # fmt: skip
 def test_questions_on_the_way_are_answered_from_the_route(
     h: Harness, text: str, expected: str
@@ -235,7 +235,7 @@ def test_where_is_the_destination_on_the_way_says_we_are_going_there(h: Harness)
     _on_a_trip(h, "el6")
     h.say("where is el6")
     assert h.rec.events == [] and len(h.rec.speech) == 1
-    assert h.rec.speech[0].startswith("We are going to the el6")
+    assert h.rec.speech[0].startswith("We are going to el6")
 
 
 def test_an_opinion_on_the_way_and_an_unknown_place(h: Harness) -> None:
