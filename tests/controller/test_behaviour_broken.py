@@ -150,6 +150,47 @@ EXPECTED: dict[str, tuple[str, int, tuple[str, ...]]] = {
         5,
         ("unknown target 'musci'", "state 'idle'", "did you mean 'music'?"),
     ),
+    "group_unknown_state.yaml": (
+        "group_unknown_state.yaml",
+        4,
+        ("group 'free' names state 'musik'", "no file defines", "did you mean 'music'?"),
+    ),
+    "group_named_like_state.yaml": (
+        "group_named_like_state.yaml",
+        4,
+        ("group 'idle' has the name of a state", "group_named_like_state.yaml:6", "rename"),
+    ),
+    "group_empty.yaml": ("group_empty.yaml", 4, ("group 'free' is empty", "`free: [idle]`")),
+    "group_not_a_list.yaml": (
+        "group_not_a_list.yaml",
+        4,
+        ("group 'free' in the root file must be a list of states", "`free: [idle]`"),
+    ),
+    "group_member_not_a_name.yaml": (
+        "group_member_not_a_name.yaml",
+        4,
+        ("state 2 of group 'free'", "must be a state name, not the number 3"),
+    ),
+    "group_conflict.yaml": (
+        "fragments/waves_by_two_groups.yaml",
+        6,
+        (
+            "group 'quiet' gives state 'idle' 'wave: resting'",
+            "group 'free' gives it 'wave: waving'",
+            "waves_by_two_groups.yaml:4",
+            "one target per event",
+        ),
+    ),
+    "group_unknown_target.yaml": (
+        "fragments/waves_to_wavng.yaml",
+        4,
+        ("unknown target 'wavng' in group 'free'", "event 'wave'", "did you mean 'waving'?"),
+    ),
+    "group_unknown.yaml": (
+        "fragments/extends_fre_to_talk.yaml",
+        3,
+        ("'extend' names state 'fre_to_talk'", "nor a group", "did you mean 'free_to_talk'?"),
+    ),
 }
 
 

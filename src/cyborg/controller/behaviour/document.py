@@ -73,6 +73,23 @@ ExtensionsMapping = Annotated[
 ]
 """Validated entry by entry by the loader, like `states`, for precise messages."""
 
+GroupsMapping = Annotated[
+    dict[str, list[str]],
+    WithJsonSchema(
+        {
+            "type": "object",
+            "propertyNames": {"pattern": NAME_PATTERN},
+            "additionalProperties": {
+                "type": "array",
+                "items": {"type": "string", "pattern": NAME_PATTERN},
+            },
+            "description": "Group name -> the states in it. `extend:` may name a group: what "
+            "it adds goes to every state of the group. A group written in several files is "
+            "the union of their lists.",
+        }
+    ),
+]
+
 
 class _Strict(BaseModel):
     model_config = ConfigDict(extra="forbid", strict=True)
@@ -184,9 +201,14 @@ class FragmentDoc(_Strict):
     states: StatesMapping = Field(default_factory=dict)
     extend: ExtensionsMapping = Field(
         default_factory=dict,
-        description="State defined in another file -> transitions and resources added to it: "
-        "how a module's fragment plugs itself in.",
+        description="State defined in another file, or a group -> transitions and resources "
+        "added to it (to each state of a group): how a module's fragment plugs itself in.",
         json_schema_extra={"propertyNames": {"pattern": NAME_PATTERN}},
+    )
+    groups: GroupsMapping = Field(
+        default_factory=dict,
+        description="Named sets of states (`free_to_talk: [idle, conversation]`) that a "
+        "fragment's `extend:` can name instead of each state.",
     )
 
 

@@ -13,6 +13,11 @@ import re
 
 from cyborg.controller.behaviour.checks import check_resource_names, suggest_name
 from cyborg.controller.behaviour.document import NAME_PATTERN
+from cyborg.controller.behaviour.groups import (
+    apply_group_extension,
+    check_groups,
+    is_group_extension,
+)
 from cyborg.controller.behaviour.problems import Problem, did_you_mean
 from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
 
@@ -20,8 +25,14 @@ _NAME = re.compile(NAME_PATTERN)
 
 
 def apply_extensions(raw: RawBehaviour, problems: list[Problem]) -> None:
-    """Merge every `extend:` entry into its state; conflicts and misuse become problems."""
+    """Merge every `extend:` entry into its state, or each state of its group; conflicts and
+    misuse become problems. States named one by one first: their transitions win over a
+    group's (see `groups`)."""
+    check_groups(raw, problems)
+    by_group = [e for e in raw.extensions if is_group_extension(raw, e)]
     for extension in raw.extensions:
+        if is_group_extension(raw, extension):
+            continue
         state = raw.states.get(extension.state)
         if state is None:
             raw.shape_ok = False  # a transition may be missing: the graph checks would mislead
@@ -29,9 +40,10 @@ def apply_extensions(raw: RawBehaviour, problems: list[Problem]) -> None:
                 Problem(
                     extension.file,
                     extension.line(),
-                    f"'extend' names state '{extension.state}', which no file defines",
-                    did_you_mean(extension.state, raw.states)
-                    or "extend a state of an included or including file",
+                    f"'extend' names state '{extension.state}', which no file defines "
+                    "(nor a group of that name)",
+                    did_you_mean(extension.state, [*raw.states, *raw.groups])
+                    or "extend a state of an included or including file, or a group",
                 )
             )
             continue
@@ -50,6 +62,8 @@ def apply_extensions(raw: RawBehaviour, problems: list[Problem]) -> None:
         if not _add_transitions(state, extension, problems):
             raw.shape_ok = False  # the graph checks would report what follows from it
         _add_resources(state, extension, problems)
+    for extension in by_group:
+        apply_group_extension(raw, extension, problems)
 
 
 def _add_transitions(state: RawState, extension: RawExtension, problems: list[Problem]) -> bool:

@@ -31,7 +31,7 @@ from cyborg.controller.behaviour.document import (
 from cyborg.controller.behaviour.extensions import apply_extensions
 from cyborg.controller.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
 from cyborg.controller.behaviour.problems import BehaviourError, Problem
-from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
+from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawGroup, RawState
 from cyborg.controller.behaviour.shape_messages import shape_problems, yaml_kind
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_, read_yaml
 from cyborg.controller.gc_pause import paused_gc
@@ -229,6 +229,12 @@ class _Reader:
         extend = data.get("extend")
         if isinstance(extend, dict):
             self._read_extensions(file, document.lines, extend)
+        groups = data.get("groups")
+        if isinstance(groups, dict):  # shapes are checked above; read the well-formed ones
+            for name, members in groups.items():
+                if isinstance(members, list) and all(isinstance(m, str) for m in members):
+                    group = RawGroup(str(name), file, document.lines, list(members))
+                    self.raw.groups.setdefault(str(name), []).append(group)
         includes = data.get("include")
         if isinstance(includes, list):
             for index, include in enumerate(includes):
@@ -354,7 +360,13 @@ def build_model(raw: RawBehaviour) -> Behaviour:
             initial=doc.initial,
             source=SourceRef(state.file, state.line()),
         )
-    return Behaviour(initial=raw.initial, states=specs, source=raw.root, files=tuple(raw.files))
+    return Behaviour(
+        initial=raw.initial,
+        states=specs,
+        source=raw.root,
+        files=tuple(raw.files),
+        warnings=tuple(raw.warnings),
+    )
 
 
 def _apply_limits(base: Limits, doc: LimitsDoc | None) -> Limits:

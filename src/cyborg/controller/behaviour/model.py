@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
+from cyborg.controller.behaviour.problems import Problem
+
 StateKind = Literal["leaf", "compound", "parallel"]
 
 OUTCOME_EVENTS = ("succeeded", "aborted")
@@ -74,6 +76,8 @@ class Behaviour:
     source: Path | None = None
     files: tuple[Path, ...] = ()
     """Every file read, the root first, then includes in order."""
+    warnings: tuple[Problem, ...] = ()
+    """Valid but likely not meant; `cyborg check` prints them (the controller runs anyway)."""
     _ancestors: dict[str, tuple[str, ...]] = field(
         default_factory=dict, init=False, repr=False, compare=False
     )

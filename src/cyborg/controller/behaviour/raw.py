@@ -8,6 +8,7 @@ from typing import Any
 
 from cyborg.controller.behaviour.document import ExtensionDoc, LimitsDoc, StateDoc
 from cyborg.controller.behaviour.model import StateKind
+from cyborg.controller.behaviour.problems import Problem
 from cyborg.controller.behaviour.yaml_source import LineTable, Path_
 
 
@@ -26,6 +27,8 @@ class RawState:
     """Event -> (target, file, line) added by other files' `extend:`."""
     added_resources: dict[str, tuple[list[str], Path, int]] = field(default_factory=dict)
     """Resource -> (nodes, file, line) added by other files' `extend:`."""
+    group_of: dict[str, str] = field(default_factory=dict)
+    """Event -> the group through which `extend:` added it (absent: added to the state by name)."""
 
     @property
     def kind(self) -> StateKind:
@@ -86,6 +89,19 @@ class RawExtension:
 
 
 @dataclass(slots=True)
+class RawGroup:
+    """One file's list of a named group of states (`groups: {free_to_talk: [...]}`)."""
+
+    name: str
+    file: Path
+    lines: LineTable
+    members: list[str]
+
+    def line(self, *sub: Any) -> int:
+        return self.lines.line_of(("groups", self.name, *sub))
+
+
+@dataclass(slots=True)
 class RawBehaviour:
     """Everything read from a root file and its includes."""
 
@@ -95,6 +111,10 @@ class RawBehaviour:
     defaults: LimitsDoc | None
     states: dict[str, RawState] = field(default_factory=dict)
     extensions: list[RawExtension] = field(default_factory=list)
+    groups: dict[str, list[RawGroup]] = field(default_factory=dict)
+    """Group name -> its lists, one per file that writes it, in reading order."""
+    warnings: list[Problem] = field(default_factory=list)
+    """What is valid but likely not meant (a group's transition a state overrides)."""
     files: list[Path] = field(default_factory=list)
     shape_ok: bool = True
     """False when some YAML or type problem was found: the state graph may be incomplete."""

@@ -29,6 +29,7 @@ _EXPECTED = {
     "initial": "a state name",
     "include": "a list of file names",
     "extend": "a mapping of state name: what to add to it (transitions, resources)",
+    "groups": "a mapping of group name: list of states",
     "version": "1",
 }
 _NUMBER_BOUND = {
@@ -139,6 +140,20 @@ def _describe(
         )
     if key == "states" and len(loc) >= 2 and loc[-1] == "[key]":
         return f"a state name in {where} is {yaml_kind(value)}, not a name", _quote_hint(value)
+    if key == "groups" and len(loc) >= 2:
+        group = loc[1]
+        if loc[-1] == "[key]":
+            return f"a group name in {where} is {yaml_kind(value)}, not a name", _quote_hint(value)
+        if len(loc) == 2:
+            return (
+                f"group '{group}' in {where} must be a list of states, not {yaml_kind(value)}",
+                f"write `{group}: [{value}]`" if isinstance(value, str) else "",
+            )
+        return (
+            f"state {loc[2] + 1} of group '{group}' in {where} must be a state name, not "
+            + yaml_kind(value),
+            "",
+        )
     if key == "include" and len(loc) == 2:
         return f"include item {loc[1] + 1} in {where} must be a file name, not " + yaml_kind(
             value

@@ -30,6 +30,18 @@ x-requests: &requests
   simon_says_play: simon_says
   follower_follow: follower
 
+# Where a module's event may take the robot, for a fragment's `extend:` (it names the
+# group instead of each state). navigation.yaml adds its own states to them.
+groups:
+  # The robot is free to talk: nothing it does here is lost by a new topic. A module
+  # that starts a talk of its own (a greeter) extends this group, not idle alone: in
+  # the running system the robot is seldom idle for long (a greeting starts a
+  # conversation, the motivator keeps it busy).
+  free_to_talk: [idle, music, conversation]
+  # Everywhere but navigation (a trip, wandering, or talking about a place): for an
+  # event that may interrupt a question but must never stop the base.
+  not_navigating: [idle, music, conversation, joke, weather, selfie, simon_says, follower]
+
 defaults:
   server_timeout: 5.0     # the thesis waited 5 s for an action server
   preempt_timeout: 2.0    # a module gets 2 s to confirm a cancel

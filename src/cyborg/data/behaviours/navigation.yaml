@@ -27,6 +27,13 @@ extend:
       navigation_feedback: navigation_talking
       navigation_command: navigation_talking   # talking confirms ("At once.") or refuses
 
+# Wandering is passing time: the robot is free to talk there. navigation_moving is
+# also the state of a trip, which the statechart cannot tell apart from wandering: a
+# module that must not interrupt a trip sends its event only while the parameter
+# /cyborg_navigation/wandering is true (as the conversation module does).
+groups:
+  free_to_talk: [navigation_moving]
+
 states:
   navigation:
     description: Going somewhere and talking about places.
