@@ -6,13 +6,15 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from collections.abc import Sequence
 from typing import Any
 
 from cyborg.cli.output_files import guarded_output
 from cyborg.cli.plugin_options import add_fragment_option
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour, read_raw
 from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
+from cyborg.controller.behaviour.problems import BehaviourError, Problem
+from cyborg.controller.behaviour.reach import added_entries, entry_warnings
 from cyborg.controller.behaviour.schema import json_schema
 from cyborg.errors import CyborgError
 
@@ -81,6 +83,17 @@ def summary(behaviour: Behaviour, name: str | None = None) -> str:
     )
 
 
+def invalid_summary(problems: Sequence[Problem], root: Path, given: bool) -> str:
+    """'bad.yaml: invalid: 3 problems': named by the files that have the problems (a fragment
+    given with `--add` is to blame, not the behaviour it was added to)."""
+    files = list(dict.fromkeys(str(p.file) for p in problems))
+    count = len(problems)
+    text = f"{', '.join(files)}: invalid: {count} problem{'s' * (count != 1)}"
+    if str(root) not in files:
+        text += f" (checked with {root if given else 'the default behaviour'})"
+    return text
+
+
 def _expand(paths: list[Path]) -> list[Path]:
     if not paths:
         return [default_behaviour_path()]
@@ -119,12 +132,26 @@ def run_check(args: argparse.Namespace) -> int:
             if not args.json:
                 for problem in exc.problems:
                     print(problem, file=sys.stderr)
-                count = len(exc.problems)
-                print(f"{file}: invalid: {count} problem{'s' * (count != 1)}", file=sys.stderr)
+                print(invalid_summary(exc.problems, file, given=bool(args.files)), file=sys.stderr)
             continue
-        results.append({"file": str(file), "valid": True, "summary": summary(behaviour, name)})
+        entries = added_entries(behaviour, args.add)
+        results.append(
+            {
+                "file": str(file),
+                "valid": True,
+                "summary": summary(behaviour, name),
+                "reached_from": {e.state: list(e.sources) for e in entries},
+                "warnings": [
+                    str(w) for w in (*behaviour.warnings, *entry_warnings(entries, behaviour))
+                ],
+            }
+        )
         if not args.json:
             print(summary(behaviour, name))
+            for entry in entries:
+                print(entry)
+            for warning in (*behaviour.warnings, *entry_warnings(entries, behaviour)):
+                print(f"warning: {warning}", file=sys.stderr)
     if args.json:
         for result in results:
             if not result["valid"]:

@@ -29,6 +29,7 @@ from cyborg.controller.behaviour.document import (
     StateDoc,
 )
 from cyborg.controller.behaviour.extensions import apply_extensions
+from cyborg.controller.behaviour.groups import members
 from cyborg.controller.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
 from cyborg.controller.behaviour.problems import BehaviourError, Problem
 from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawGroup, RawState
@@ -365,6 +366,7 @@ def build_model(raw: RawBehaviour) -> Behaviour:
         states=specs,
         source=raw.root,
         files=tuple(raw.files),
+        groups={name: tuple(members(raw, name)) for name in raw.groups},
         warnings=tuple(raw.warnings),
     )
 

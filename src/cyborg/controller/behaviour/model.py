@@ -76,6 +76,8 @@ class Behaviour:
     source: Path | None = None
     files: tuple[Path, ...] = ()
     """Every file read, the root first, then includes in order."""
+    groups: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    """Named sets of states (`groups:`), for `extend:`; their transitions are in the states."""
     warnings: tuple[Problem, ...] = ()
     """Valid but likely not meant; `cyborg check` prints them (the controller runs anyway)."""
     _ancestors: dict[str, tuple[str, ...]] = field(
