@@ -232,9 +232,9 @@ class _Reader:
             self._read_extensions(file, document.lines, extend)
         groups = data.get("groups")
         if isinstance(groups, dict):  # shapes are checked above; read the well-formed ones
-            for name, members in groups.items():
-                if isinstance(members, list) and all(isinstance(m, str) for m in members):
-                    group = RawGroup(str(name), file, document.lines, list(members))
+            for name, listed in groups.items():
+                if isinstance(listed, list) and all(isinstance(m, str) for m in listed):
+                    group = RawGroup(str(name), file, document.lines, list(listed))
                     self.raw.groups.setdefault(str(name), []).append(group)
         includes = data.get("include")
         if isinstance(includes, list):
