@@ -38,3 +38,72 @@ def leave_greeter(process: Any, states: list[Any], event: Any) -> None:
     process.run_until(left, 20, poll=0.05)
     leaving = next((s for s in states if s.from_system_state == "greeter"), None)
     say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+
+
+def _wait(process: Any, predicate: Any, timeout: float) -> bool:
+    return bool(process.run_until(predicate, timeout, poll=0.05))
+
+
+def _greet_from(
+    process: Any,
+    states: list[Any],
+    said: list[tuple[str, str]],
+    spoken: list[str],
+    greet: Any,
+    key: str,
+) -> None:
+    """Greet once; report from where greeter was entered (KEY) and whether the greeter's own
+    line passed the speaker gatekeeper (KEY_SPOKEN); wait until it is left."""
+    seen, heard = len(states), len(said)
+    greet()
+    entered = lambda: any(s.to_system_state == "greeter" for s in states[seen:])  # noqa: E731
+    _wait(process, entered, 20)
+    first = next((s for s in states[seen:] if s.to_system_state == "greeter"), None)
+    say(key, f"{first.event} {first.from_system_state}" if first else "no")
+    own = lambda: [t for t, sender in said[heard:] if sender.strip("/") == "cyborg_greeter"]  # noqa: E731
+    _wait(process, lambda: any(t in spoken for t in own()), 20)
+    say(f"{key}_SPOKEN", any(t in spoken for t in own()))
+    left = lambda: any(s.from_system_state == "greeter" for s in states[seen:])  # noqa: E731
+    _wait(process, left, 30)
+    leaving = next((s for s in states[seen:] if s.from_system_state == "greeter"), None)
+    say(f"{key}_LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+
+
+def take_over_everywhere(
+    process: Any,
+    states: list[Any],
+    said: list[tuple[str, str]],
+    spoken: list[str],
+    greet_first: Any,
+    text: Any,
+    event: Any,
+    emotion: Any,
+    wandering: Any,
+) -> None:
+    """With the whole system running: greet the robot in idle (`greet_first`, the README's
+    command), then in the conversation the greeter leads to, then while it wanders (an
+    operator makes it bored and sends `navigation_emotional` in idle). Reports
+    FROM_IDLE, FROM_CONVERSATION and FROM_WANDERING, each with _SPOKEN and _LEFT."""
+    from cyborg.msgs.std_msgs import String
+
+    state = lambda: states[-1].to_system_state if states else ""  # noqa: E731
+    say("FIRST", "idle" if _wait(process, lambda: state() == "idle", 60) else state())
+    _greet_from(process, states, said, spoken, greet_first, "FROM_IDLE")
+    _wait(process, lambda: state() == "conversation", 20)
+    process.run_for(1.0)
+    good_morning = lambda: text.publish(String("Good morning"))  # noqa: E731
+    _greet_from(process, states, said, spoken, good_morning, "FROM_CONVERSATION")
+    deadline = time.monotonic() + 120
+    while not (state() == "navigation_moving" and wandering()):
+        if time.monotonic() > deadline:
+            say("FROM_WANDERING", f"never wandered ({state()})")
+            return
+        if state() == "conversation":
+            text.publish(String("Goodbye"))  # the conversation ends: idle
+        elif state() == "idle":
+            emotion.publish(String("bored"))
+            process.run_for(0.5)
+            event.publish(String("navigation_emotional"))  # a bored robot wanders
+        _wait(process, lambda: state() == "navigation_moving" and wandering(), 8)
+    process.run_for(1.0)
+    _greet_from(process, states, said, spoken, good_morning, "FROM_WANDERING")

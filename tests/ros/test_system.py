@@ -61,7 +61,8 @@ class Listener:
 
 
 def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any) -> None:
-    """The default behaviour, unedited, plus the greeter's fragment (`--add`)."""
+    """The default behaviour, unedited, plus the greeter's fragment (`--add`); the short
+    form (controller and idle only) of the whole-system test below."""
     peers.command(cyborg("ros", "node", "idle"))
     peers.command([sys.executable, str(GREETER / "greeter.py"), "_duration:=0.3"])
     peers.command(cyborg("ros", "node", "controller", "--add", str(GREETER / "greeter.yaml")))
@@ -77,9 +78,62 @@ def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any)
             ),
             10.0,
         ), states
-        assert states[-1].to_system_state == "idle"
+        assert states[-1].to_system_state == "conversation"  # the greeter talks on
         assert spoken and spoken[0][1].sender == "/cyborg_greeter"
         assert spoken[0][0] == "Hello, nice to meet you."
+
+
+@pytest.mark.slow  # the long form of the test above: 25 s to minutes of the whole system
+@pytest.mark.timeout(420)
+def test_the_plain_rospy_module_takes_the_whole_robot_as_its_readme_says(
+    ros_tmp: Path, tmp_path: Path
+) -> None:
+    """examples/plain_rospy_module/README.md: `cyborg ros up --add greeter.yaml` (every
+    module, motivator included), the greeter, and its `rostopic pub` line; the default
+    behaviour unedited. The greeter takes the robot from idle, from the conversation it
+    leads to, and from wandering, and speaks through the speaker gatekeeper each time."""
+    uri = f"http://localhost:{free_port()}"
+    env = ros_env(uri, ros_tmp)
+    env["CYBORG_HOME"] = str(tmp_path / "home")
+    started = []
+    try:
+        for argv, log in [
+            (cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"), "up"),
+            ([sys.executable, "examples/plain_rospy_module/greeter.py", "_duration:=2.0"],
+             "greeter"),
+        ]:  # fmt: skip
+            with (tmp_path / f"{log}.log").open("wb") as out:  # the child keeps its copy
+                started.append(
+                    subprocess.Popen(
+                        argv,
+                        cwd=REPO,
+                        env=env,
+                        stdout=out,
+                        stderr=subprocess.STDOUT,
+                        start_new_session=True,
+                    )
+                )
+        run = subprocess.run(
+            [sys.executable, str(Path(__file__).parent / "system_checks.py"), "greeter"],
+            cwd=REPO, env=env, capture_output=True, text=True, timeout=360, check=False,
+        )  # fmt: skip
+    finally:
+        for proc in reversed(started):
+            stop_group(proc)  # type: ignore[arg-type]
+    logs = run.stderr[-2000:] + "".join(
+        (tmp_path / f"{log}.log").read_text(errors="replace")[-2000:] for log in ("up", "greeter")
+    )
+    assert run.returncode == 0, logs
+    seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
+    assert seen.get("FIRST") == "idle", (run.stdout, logs)
+    for key, state in [
+        ("FROM_IDLE", "idle"),
+        ("FROM_CONVERSATION", "conversation"),
+        ("FROM_WANDERING", "navigation_moving"),
+    ]:
+        assert seen.get(key) == f"greeter_greet {state}", (run.stdout, logs)
+        assert seen.get(f"{key}_SPOKEN") == "True", (run.stdout, logs)  # through the gatekeeper
+        assert seen.get(f"{key}_LEFT") == "succeeded conversation", (run.stdout, logs)
 
 
 def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> None:
