@@ -9,7 +9,7 @@ import sys
 import time
 from typing import Any
 
-from tests.greeter_walk import enter_greeter, leave_greeter, say
+from tests.greeter_walk import enter_greeter, leave_greeter, say, take_over_everywhere
 
 
 def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
@@ -330,6 +330,61 @@ def greeter() -> None:
     process.shutdown()
 
 
+def full_greeter() -> None:
+    """Beside `cyborg ros2 up --add greeter.yaml` (every module, motivator included) and the
+    plain rclpy greeter: greet the robot in idle, in a conversation and while it wanders
+    (`take_over_everywhere`)."""
+    from cyborg.controller import topics
+    from cyborg.emotion.node import SET_STATE_TOPIC
+    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = _process("cyborg_user")
+    node = process.node
+    states: list[SystemState] = []
+    said: list[tuple[str, str]] = []
+    spoken: list[str] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
+    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    event = node.publisher(topics.REGISTER_EVENT, String)
+    emotion = node.publisher(SET_STATE_TOPIC, String)
+
+    def endpoints(topic: str, publishers: bool) -> set[str]:
+        rcl = node.rcl
+        infos = (rcl.get_publishers_info_by_topic if publishers
+                 else rcl.get_subscriptions_info_by_topic)(topic)  # fmt: skip
+        return {info.node_name for info in infos}
+
+    def connected() -> bool:  # the greeter and the modules found each other and us
+        return (
+            {"cyborg_greeter", "cyborg_conversation", "cyborg_navigation"}
+            <= endpoints(topics.TEXT_FROM_SPEECH, False)
+            and "cyborg_greeter" in endpoints(SAY_TOPIC, True)
+            and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
+            and "cyborg_gatekeeper_speaker" in endpoints(SPEAK_TOPIC, True)
+            and "cyborg_greeter" in endpoints(topics.REGISTER_EVENT, True)
+            and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
+            and "cyborg_emotion" in endpoints(SET_STATE_TOPIC, False)
+            and "cyborg_motivator" in endpoints(topics.STATE_CHANGE, False)
+        )
+
+    if not process.run_until(connected, 150, poll=0.1):
+        raise SystemExit("the system did not come up")
+    process.run_for(1.0)
+
+    def wandering() -> bool:
+        return bool(node.get_param("/cyborg_navigation/wandering", False))
+
+    def greet() -> None:
+        text.publish(String("good morning"))
+
+    take_over_everywhere(process, states, said, spoken, greet, text, event, emotion, wandering)
+    process.shutdown()
+
+
 if __name__ == "__main__":
     {
         "topics": topics,
@@ -341,4 +396,5 @@ if __name__ == "__main__":
         "parameters": parameters,
         "gatekeeper": gatekeeper,
         "greeter": greeter,
+        "full_greeter": full_greeter,
     }[sys.argv[1]]()
