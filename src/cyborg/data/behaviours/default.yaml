@@ -80,38 +80,38 @@ states:
       succeeded: idle
       aborted: idle
 
-  # The question states: each asks its question and succeeds; the
-  # conversation goes on (see the deviation above).
+  # The question states: each asks its question, acts on a yes, and succeeds;
+  # the conversation goes on (see the deviation above).
   joke:
-    description: Asks "Do you know any funny jokes?".
+    description: Asks "Would you like to hear a joke?" and acts on a yes (at once when asked for).
     action: cyborg_joke/joke
     resources: {speaker: cyborg_joke}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   weather:
-    description: Asks "What do you think of the weather?".
+    description: Asks "Shall I tell you what I think of the weather?" and acts on a yes (at once when asked for).
     action: cyborg_weather/weather
     resources: {speaker: cyborg_weather}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   selfie:
-    description: Asks "Do you want to take a selfie?".
+    description: Asks "Do you want to take a selfie with me?" and acts on a yes (at once when asked for).
     action: cyborg_selfie/selfie
     resources: {speaker: cyborg_selfie}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   simon_says:
-    description: Asks "Do you want to play Simon says?".
+    description: Asks "Do you want to play Simon says?" and acts on a yes (at once when asked for).
     action: cyborg_simon_says/simon_says
     resources: {speaker: cyborg_simon_says}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   follower:
-    description: Asks "Can I follow you?".
+    description: Asks "Shall I follow you?" and acts on a yes (at once when asked for).
     action: cyborg_follower/follower
     resources: {speaker: cyborg_follower}
     limits: {max_duration: 60}
