@@ -1,4 +1,7 @@
-"""The greeter round trip the ROS 1 and ROS 2 end-to-end checks walk through, as a user.
+"""The walks the ROS 1 and ROS 2 end-to-end checks take through an added module, as a user.
+
+`take_over_everywhere` asks an example module (the greeter, the waver) for its state with
+the whole system running: from idle, from the conversation and from wandering.
 
 The checks run as their own processes and report `KEY value` lines the tests read:
 `enter_greeter` greets the robot until the controller enters greeter (ENTERED),
@@ -8,6 +11,7 @@ The checks run as their own processes and report `KEY value` lines the tests rea
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any
 
 
@@ -40,32 +44,46 @@ def leave_greeter(process: Any, states: list[Any], event: Any) -> None:
     say("LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
 
 
+@dataclass(frozen=True)
+class AddedModule:
+    """An example module added with `--add`: its state, its node, what a user says to it."""
+
+    state: str
+    node: str
+    request: str
+
+
+GREETER = AddedModule("greeter", "cyborg_greeter", "Good morning")
+WAVER = AddedModule("waving", "cyborg_waver", "Can you wave?")
+
+
 def _wait(process: Any, predicate: Any, timeout: float) -> bool:
     return bool(process.run_until(predicate, timeout, poll=0.05))
 
 
-def _greet_from(
+def _enter_from(
     process: Any,
     states: list[Any],
     said: list[tuple[str, str]],
     spoken: list[str],
-    greet: Any,
+    ask: Any,
     key: str,
+    module: AddedModule,
 ) -> None:
-    """Greet once; report from where greeter was entered (KEY) and whether the greeter's own
-    line passed the speaker gatekeeper (KEY_SPOKEN); wait until it is left."""
+    """Ask once; report from where the module's state was entered (KEY) and whether the
+    module's own line passed the speaker gatekeeper (KEY_SPOKEN); wait until it is left."""
     seen, heard = len(states), len(said)
-    greet()
-    entered = lambda: any(s.to_system_state == "greeter" for s in states[seen:])  # noqa: E731
-    _wait(process, entered, 20)
-    first = next((s for s in states[seen:] if s.to_system_state == "greeter"), None)
+    ask()
+    into = lambda s: s.to_system_state == module.state  # noqa: E731
+    _wait(process, lambda: any(into(s) for s in states[seen:]), 20)
+    first = next((s for s in states[seen:] if into(s)), None)
     say(key, f"{first.event} {first.from_system_state}" if first else "no")
-    own = lambda: [t for t, sender in said[heard:] if sender.strip("/") == "cyborg_greeter"]  # noqa: E731
+    own = lambda: [t for t, sender in said[heard:] if sender.strip("/") == module.node]  # noqa: E731
     _wait(process, lambda: any(t in spoken for t in own()), 20)
     say(f"{key}_SPOKEN", any(t in spoken for t in own()))
-    left = lambda: any(s.from_system_state == "greeter" for s in states[seen:])  # noqa: E731
-    _wait(process, left, 30)
-    leaving = next((s for s in states[seen:] if s.from_system_state == "greeter"), None)
+    out_of = lambda s: s.from_system_state == module.state  # noqa: E731
+    _wait(process, lambda: any(out_of(s) for s in states[seen:]), 30)
+    leaving = next((s for s in states[seen:] if out_of(s)), None)
     say(f"{key}_LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
 
 
@@ -74,25 +92,26 @@ def take_over_everywhere(
     states: list[Any],
     said: list[tuple[str, str]],
     spoken: list[str],
-    greet_first: Any,
+    ask_first: Any,
     text: Any,
     event: Any,
     emotion: Any,
     wandering: Any,
+    module: AddedModule = GREETER,
 ) -> None:
-    """With the whole system running: greet the robot in idle (`greet_first`, the README's
-    command), then in the conversation the greeter leads to, then while it wanders (an
+    """With the whole system running: ask the robot in idle (`ask_first`, the README's
+    command), then in the conversation the module leads to, then while it wanders (an
     operator makes it bored and sends `navigation_emotional` in idle). Reports
     FROM_IDLE, FROM_CONVERSATION and FROM_WANDERING, each with _SPOKEN and _LEFT."""
     from cyborg.msgs.std_msgs import String
 
     state = lambda: states[-1].to_system_state if states else ""  # noqa: E731
     say("FIRST", "idle" if _wait(process, lambda: state() == "idle", 60) else state())
-    _greet_from(process, states, said, spoken, greet_first, "FROM_IDLE")
+    _enter_from(process, states, said, spoken, ask_first, "FROM_IDLE", module)
     _wait(process, lambda: state() == "conversation", 20)
     process.run_for(1.0)
-    good_morning = lambda: text.publish(String("Good morning"))  # noqa: E731
-    _greet_from(process, states, said, spoken, good_morning, "FROM_CONVERSATION")
+    ask = lambda: text.publish(String(module.request))  # noqa: E731
+    _enter_from(process, states, said, spoken, ask, "FROM_CONVERSATION", module)
     deadline = time.monotonic() + 120
     while not (state() == "navigation_moving" and wandering()):
         if time.monotonic() > deadline:
@@ -106,4 +125,4 @@ def take_over_everywhere(
             event.publish(String("navigation_emotional"))  # a bored robot wanders
         _wait(process, lambda: state() == "navigation_moving" and wandering(), 8)
     process.run_for(1.0)
-    _greet_from(process, states, said, spoken, good_morning, "FROM_WANDERING")
+    _enter_from(process, states, said, spoken, ask, "FROM_WANDERING", module)

@@ -1,9 +1,10 @@
-"""The whole system on ROS 1, as a user beside it: `system_checks.py greeter`.
+"""The whole system on ROS 1, as a user beside it: `system_checks.py greeter|waver`.
 
-Runs beside `cyborg ros up --add examples/plain_rospy_module/greeter.yaml` (every module,
-motivator included) and the plain rospy greeter, as the example's README says; greets the
-robot with the README's `rostopic pub` line in idle, then in a conversation and while it
-wanders (`tests.greeter_walk.take_over_everywhere`). One "KEY value" line per observation.
+Runs beside `cyborg ros up --add FRAGMENT` (every module, motivator included) and the
+example module, as its documentation says: the plain rospy greeter (greeted with its
+README's `rostopic pub` line in idle) or the node-API waver (`--plugin`). Asks the robot
+in idle, then in a conversation and while it wanders
+(`tests.greeter_walk.take_over_everywhere`). One "KEY value" line per observation.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ from __future__ import annotations
 import subprocess
 import sys
 
-from tests.greeter_walk import take_over_everywhere
+from tests.greeter_walk import GREETER, WAVER, AddedModule, take_over_everywhere
 
 README_GREETING = [
     "rostopic", "pub", "-1", "/text_from_speech", "std_msgs/String", "data: 'good morning'",
@@ -19,7 +20,7 @@ README_GREETING = [
 """The example README's line, as a user types it."""
 
 
-def greeter() -> None:
+def walk(module: AddedModule) -> None:
     import rosgraph
 
     from cyborg.controller import topics
@@ -46,8 +47,9 @@ def greeter() -> None:
         subscribers = master.getSystemState()[1]
         return {n for name, nodes in subscribers if name == topic for n in nodes}
 
-    wanted = {"/cyborg_greeter", "/cyborg_motivator", "/cyborg_conversation",
+    wanted = {f"/{module.node}", "/cyborg_motivator", "/cyborg_conversation",
               "/cyborg_navigation", "/cyborg_gatekeeper_speaker", "/cyborg_emotion"}  # fmt: skip
+
     def up() -> set[str]:
         heard = listening(topics.TEXT_FROM_SPEECH) | listening(topics.STATE_CHANGE)
         return heard | listening(SAY_TOPIC) | listening(SET_STATE_TOPIC)
@@ -57,21 +59,24 @@ def greeter() -> None:
 
     if not process.run_until(ready, 120, poll=0.2):
         raise SystemExit(f"the system did not come up: no {sorted(wanted - up())}")
-    process.run_until(lambda: "/cyborg_greeter" in listening(topics.TEXT_FROM_SPEECH), 30)
+    process.run_until(lambda: f"/{module.node}" in listening(topics.TEXT_FROM_SPEECH), 30)
     process.run_until(lambda: "/cyborg_controller" in listening(topics.REGISTER_EVENT), 30)
     process.run_for(1.0)
 
-    def readme_greeting() -> None:
-        subprocess.run(README_GREETING, check=True, timeout=60, capture_output=True)
+    def ask_first() -> None:
+        if module == GREETER:
+            subprocess.run(README_GREETING, check=True, timeout=60, capture_output=True)
+        else:
+            text.publish(String(module.request))
 
     def wandering() -> bool:
         return bool(node.get_param("/cyborg_navigation/wandering", False))
 
     take_over_everywhere(
-        process, states, said, spoken, readme_greeting, text, event, emotion, wandering
+        process, states, said, spoken, ask_first, text, event, emotion, wandering, module
     )
     process.shutdown()
 
 
 if __name__ == "__main__":
-    {"greeter": greeter}[sys.argv[1]]()
+    walk({"greeter": GREETER, "waver": WAVER}[sys.argv[1]])

@@ -83,26 +83,36 @@ def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any)
         assert spoken[0][0] == "Hello, nice to meet you."
 
 
-@pytest.mark.slow  # the long form of the test above: 25 s to minutes of the whole system
+WHOLE_SYSTEM = {
+    "greeter": [
+        cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"),
+        [sys.executable, "examples/plain_rospy_module/greeter.py", "_duration:=2.0"],
+    ],
+    "waver": [
+        cyborg("ros", "up", "--add", "examples/node_api_module/waver.yaml",
+               "--plugin", "cyborg_waver=examples/node_api_module/waver.py:start"),
+    ],
+}  # fmt: skip
+"""The commands of examples/plain_rospy_module/README.md and of docs/writing-a-module.md."""
+
+
+@pytest.mark.slow  # the long forms of the tests beside: 25 s to minutes of the whole system
 @pytest.mark.timeout(420)
-def test_the_plain_rospy_module_takes_the_whole_robot_as_its_readme_says(
-    ros_tmp: Path, tmp_path: Path
+@pytest.mark.parametrize("module", ["greeter", "waver"])
+def test_an_example_module_takes_the_whole_robot_as_its_documentation_says(
+    module: str, ros_tmp: Path, tmp_path: Path
 ) -> None:
-    """examples/plain_rospy_module/README.md: `cyborg ros up --add greeter.yaml` (every
-    module, motivator included), the greeter, and its `rostopic pub` line; the default
-    behaviour unedited. The greeter takes the robot from idle, from the conversation it
-    leads to, and from wandering, and speaks through the speaker gatekeeper each time."""
+    """`cyborg ros up --add FRAGMENT` (every module, motivator included) and the example
+    module, as documented; the default behaviour unedited. Its state takes the robot from
+    idle, from the conversation it leads to, and from wandering, and the module speaks
+    through the speaker gatekeeper each time."""
     uri = f"http://localhost:{free_port()}"
     env = ros_env(uri, ros_tmp)
     env["CYBORG_HOME"] = str(tmp_path / "home")
     started = []
     try:
-        for argv, log in [
-            (cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"), "up"),
-            ([sys.executable, "examples/plain_rospy_module/greeter.py", "_duration:=2.0"],
-             "greeter"),
-        ]:  # fmt: skip
-            with (tmp_path / f"{log}.log").open("wb") as out:  # the child keeps its copy
+        for index, argv in enumerate(WHOLE_SYSTEM[module]):
+            with (tmp_path / f"{index}.log").open("wb") as out:  # the child keeps its copy
                 started.append(
                     subprocess.Popen(
                         argv,
@@ -114,24 +124,25 @@ def test_the_plain_rospy_module_takes_the_whole_robot_as_its_readme_says(
                     )
                 )
         run = subprocess.run(
-            [sys.executable, str(Path(__file__).parent / "system_checks.py"), "greeter"],
+            [sys.executable, str(Path(__file__).parent / "system_checks.py"), module],
             cwd=REPO, env=env, capture_output=True, text=True, timeout=360, check=False,
         )  # fmt: skip
     finally:
         for proc in reversed(started):
             stop_group(proc)  # type: ignore[arg-type]
     logs = run.stderr[-2000:] + "".join(
-        (tmp_path / f"{log}.log").read_text(errors="replace")[-2000:] for log in ("up", "greeter")
+        (tmp_path / f"{i}.log").read_text(errors="replace")[-2000:] for i in range(len(started))
     )
     assert run.returncode == 0, logs
     seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
     assert seen.get("FIRST") == "idle", (run.stdout, logs)
-    for key, state in [
+    event = f"{'greeter_greet' if module == 'greeter' else 'waver_wave'}"
+    for key, source in [
         ("FROM_IDLE", "idle"),
         ("FROM_CONVERSATION", "conversation"),
         ("FROM_WANDERING", "navigation_moving"),
     ]:
-        assert seen.get(key) == f"greeter_greet {state}", (run.stdout, logs)
+        assert seen.get(key) == f"{event} {source}", (run.stdout, logs)
         assert seen.get(f"{key}_SPOKEN") == "True", (run.stdout, logs)  # through the gatekeeper
         assert seen.get(f"{key}_LEFT") == "succeeded conversation", (run.stdout, logs)
 
