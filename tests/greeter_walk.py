@@ -61,6 +61,10 @@ def _wait(process: Any, predicate: Any, timeout: float) -> bool:
     return bool(process.run_until(predicate, timeout, poll=0.05))
 
 
+FREE_TO_TALK = ("idle", "music", "conversation", "navigation_moving")
+"""The default behaviour's group the examples' fragments extend (navigation_moving: wandering)."""
+
+
 def _enter_from(
     process: Any,
     states: list[Any],
@@ -69,9 +73,10 @@ def _enter_from(
     ask: Any,
     key: str,
     module: AddedModule,
-) -> None:
+) -> str:
     """Ask once; report from where the module's state was entered (KEY) and whether the
-    module's own line passed the speaker gatekeeper (KEY_SPOKEN); wait until it is left."""
+    module's own line passed the speaker gatekeeper (KEY_SPOKEN); wait until it is left.
+    Returns the state it was entered from ('' if it was not)."""
     seen, heard = len(states), len(said)
     ask()
     into = lambda s: s.to_system_state == module.state  # noqa: E731
@@ -85,6 +90,7 @@ def _enter_from(
     _wait(process, lambda: any(out_of(s) for s in states[seen:]), 30)
     leaving = next((s for s in states[seen:] if out_of(s)), None)
     say(f"{key}_LEFT", f"{leaving.event} {leaving.to_system_state}" if leaving else "no")
+    return str(first.from_system_state) if first else ""
 
 
 def take_over_everywhere(
@@ -99,26 +105,42 @@ def take_over_everywhere(
     wandering: Any,
     module: AddedModule = GREETER,
 ) -> None:
-    """With the whole system running: ask the robot in idle (`ask_first`, the README's
-    command), then in the conversation the module leads to, then while it wanders (an
-    operator makes it bored and sends `navigation_emotional` in idle). Reports
-    FROM_IDLE, FROM_CONVERSATION and FROM_WANDERING, each with _SPOKEN and _LEFT."""
+    """With the whole system running, ask for the module's state: once with `ask_first`
+    (the README's command) wherever the robot is free to talk (FROM_README), then in the
+    conversation the module leads to (FROM_CONVERSATION), then in idle (FROM_IDLE: the
+    conversation ended by a goodbye; asked at once, since the motivator leaves idle within
+    seconds; retried as a person would when the robot moved on first), then while it
+    wanders (FROM_WANDERING: an operator makes it bored and sends `navigation_emotional`
+    in idle). Each key with _SPOKEN and _LEFT."""
     from cyborg.msgs.std_msgs import String
 
     state = lambda: states[-1].to_system_state if states else ""  # noqa: E731
-    say("FIRST", "idle" if _wait(process, lambda: state() == "idle", 60) else state())
-    _enter_from(process, states, said, spoken, ask_first, "FROM_IDLE", module)
+
+    def free() -> bool:
+        return state() in FREE_TO_TALK[:3] or (state() == "navigation_moving" and wandering())
+
+    say("FIRST", state() if _wait(process, lambda: bool(states), 60) else "nothing")
+    _wait(process, free, 60)
+    _enter_from(process, states, said, spoken, ask_first, "FROM_README", module)
     _wait(process, lambda: state() == "conversation", 20)
     process.run_for(1.0)
     ask = lambda: text.publish(String(module.request))  # noqa: E731
     _enter_from(process, states, said, spoken, ask, "FROM_CONVERSATION", module)
+    for _ in range(4):
+        _wait(process, lambda: state() == "conversation", 20)
+        text.publish(String("Goodbye"))  # the conversation ends: idle
+        if _wait(process, lambda: state() == "idle", 15):
+            if _enter_from(process, states, said, spoken, ask, "FROM_IDLE", module) == "idle":
+                break
+        elif state() == "navigation_moving":
+            event.publish(String("stop"))  # back to the conversation
     deadline = time.monotonic() + 120
     while not (state() == "navigation_moving" and wandering()):
         if time.monotonic() > deadline:
             say("FROM_WANDERING", f"never wandered ({state()})")
             return
         if state() == "conversation":
-            text.publish(String("Goodbye"))  # the conversation ends: idle
+            text.publish(String("Goodbye"))
         elif state() == "idle":
             emotion.publish(String("bored"))
             process.run_for(0.5)

@@ -14,6 +14,7 @@ import pytest
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
+from tests.greeter_walk import FREE_TO_TALK
 from tests.ros.conftest import REPO, free_port, ros_env, stop_group
 
 pytestmark = pytest.mark.ros
@@ -83,6 +84,15 @@ def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any)
         assert spoken[0][0] == "Hello, nice to meet you."
 
 
+def _wait_for_line(log: Path, words: str, proc: subprocess.Popen[bytes]) -> None:
+    """Until `words` appear in `log` (a rospy node started before the master is up fails:
+    its private parameters cannot be set)."""
+    deadline = time.monotonic() + 120
+    while words not in log.read_text(errors="replace"):
+        assert proc.poll() is None and time.monotonic() < deadline, log.read_text()[-3000:]
+        time.sleep(0.2)
+
+
 WHOLE_SYSTEM = {
     "greeter": [
         cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"),
@@ -112,6 +122,8 @@ def test_an_example_module_takes_the_whole_robot_as_its_documentation_says(
     started = []
     try:
         for index, argv in enumerate(WHOLE_SYSTEM[module]):
+            if index:  # as a user does: the next command once `ros up` said the nodes run
+                _wait_for_line(tmp_path / "0.log", "nodes on ", started[0])
             with (tmp_path / f"{index}.log").open("wb") as out:  # the child keeps its copy
                 started.append(
                     subprocess.Popen(
@@ -135,9 +147,11 @@ def test_an_example_module_takes_the_whole_robot_as_its_documentation_says(
     )
     assert run.returncode == 0, logs
     seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
-    assert seen.get("FIRST") == "idle", (run.stdout, logs)
     event = f"{'greeter_greet' if module == 'greeter' else 'waver_wave'}"
+    event_name, _, first = seen.get("FROM_README", "").partition(" ")
+    assert (event_name, first in FREE_TO_TALK) == (event, True), (run.stdout, logs)
     for key, source in [
+        ("FROM_README", first),
         ("FROM_IDLE", "idle"),
         ("FROM_CONVERSATION", "conversation"),
         ("FROM_WANDERING", "navigation_moving"),

@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from tests.greeter_walk import FREE_TO_TALK
 from tests.ros2.netns import Namespace, cyborg_argv, namespace, python_argv
 
 
@@ -90,8 +91,10 @@ def test_the_plain_rclpy_module_takes_the_whole_robot_as_its_readme_says(
     logs = run.stderr[-3000:] + netns.output("up.log")[-2000:] + netns.output("greeter.log")[-1500:]
     assert run.returncode == 0, logs
     seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
-    assert seen.get("FIRST") == "idle", (run.stdout, logs)
+    event, _, source = seen.get("FROM_README", "").partition(" ")
+    assert (event, source in FREE_TO_TALK) == ("greeter_greet", True), (run.stdout, logs)
     for key, state in [
+        ("FROM_README", source),
         ("FROM_IDLE", "idle"),
         ("FROM_CONVERSATION", "conversation"),
         ("FROM_WANDERING", "navigation_moving"),
