@@ -109,7 +109,7 @@ WHOLE_SYSTEM = {
 @pytest.mark.slow  # the long forms of the tests beside: 25 s to minutes of the whole system
 @pytest.mark.timeout(420)
 @pytest.mark.parametrize("module", ["greeter", "waver"])
-def test_an_example_module_takes_the_whole_robot_as_its_documentation_says(
+def test_an_example_module_takes_the_whole_robot_as_documented(
     module: str, ros_tmp: Path, tmp_path: Path
 ) -> None:
     """`cyborg ros up --add FRAGMENT` (every module, motivator included) and the example

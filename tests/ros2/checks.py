@@ -9,7 +9,15 @@ import sys
 import time
 from typing import Any
 
-from tests.greeter_walk import enter_greeter, leave_greeter, say, take_over_everywhere
+from tests.greeter_walk import (
+    GREETER,
+    WAVER,
+    AddedModule,
+    enter_greeter,
+    leave_greeter,
+    say,
+    take_over_everywhere,
+)
 
 
 def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
@@ -330,10 +338,10 @@ def greeter() -> None:
     process.shutdown()
 
 
-def full_greeter() -> None:
-    """Beside `cyborg ros2 up --add greeter.yaml` (every module, motivator included) and the
-    plain rclpy greeter: greet the robot in idle, in a conversation and while it wanders
-    (`take_over_everywhere`)."""
+def whole_system(module: AddedModule) -> None:
+    """Beside `cyborg ros2 up --add FRAGMENT` (every module, motivator included) and the
+    example module (the plain rclpy greeter, or the node-API waver as a plugin): ask for
+    its state wherever the robot is free to talk (`take_over_everywhere`)."""
     from cyborg.controller import topics
     from cyborg.emotion.node import SET_STATE_TOPIC
     from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
@@ -360,12 +368,12 @@ def full_greeter() -> None:
 
     def connected() -> bool:  # the greeter and the modules found each other and us
         return (
-            {"cyborg_greeter", "cyborg_conversation", "cyborg_navigation"}
+            {module.node, "cyborg_conversation", "cyborg_navigation"}
             <= endpoints(topics.TEXT_FROM_SPEECH, False)
-            and "cyborg_greeter" in endpoints(SAY_TOPIC, True)
+            and module.node in endpoints(SAY_TOPIC, True)
             and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
             and "cyborg_gatekeeper_speaker" in endpoints(SPEAK_TOPIC, True)
-            and "cyborg_greeter" in endpoints(topics.REGISTER_EVENT, True)
+            and module.node in endpoints(topics.REGISTER_EVENT, True)
             and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
             and "cyborg_emotion" in endpoints(SET_STATE_TOPIC, False)
             and "cyborg_motivator" in endpoints(topics.STATE_CHANGE, False)
@@ -378,10 +386,12 @@ def full_greeter() -> None:
     def wandering() -> bool:
         return bool(node.get_param("/cyborg_navigation/wandering", False))
 
-    def greet() -> None:
-        text.publish(String("good morning"))
+    def ask() -> None:
+        text.publish(String(module.request))
 
-    take_over_everywhere(process, states, said, spoken, greet, text, event, emotion, wandering)
+    take_over_everywhere(
+        process, states, said, spoken, ask, text, event, emotion, wandering, module
+    )
     process.shutdown()
 
 
@@ -396,5 +406,6 @@ if __name__ == "__main__":
         "parameters": parameters,
         "gatekeeper": gatekeeper,
         "greeter": greeter,
-        "full_greeter": full_greeter,
+        "whole_greeter": lambda: whole_system(GREETER),
+        "whole_waver": lambda: whole_system(WAVER),
     }[sys.argv[1]]()

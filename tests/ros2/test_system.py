@@ -67,39 +67,52 @@ def test_the_plain_rclpy_module_is_entered_preempted_and_sees_the_cancel(
     assert "CANCELED" in netns.output("greeter.log")  # and it saw the cancel
 
 
-@pytest.mark.slow  # the long form of the test above: the whole system, a minute or more
+@pytest.mark.slow  # the long forms of the test above: the whole system, a minute or more
 @pytest.mark.timeout(480)
-def test_the_plain_rclpy_module_takes_the_whole_robot_as_its_readme_says(
-    netns: Namespace,
+@pytest.mark.parametrize("module", ["greeter", "waver"])
+def test_an_example_module_takes_the_whole_robot_as_documented(
+    netns: Namespace, module: str
 ) -> None:
-    """examples/plain_rclpy_module/README.md: `cyborg ros2 up --add greeter.yaml` (every
-    module, motivator included) and the greeter; the default behaviour unedited. The
-    greeter takes the robot from idle, from the conversation it leads to, and from
-    wandering, and speaks through the speaker gatekeeper each time."""
+    """examples/plain_rclpy_module/README.md (`cyborg ros2 up --add greeter.yaml` and the
+    greeter) and docs/writing-a-module.md (the waver as a plugin), with every module,
+    motivator included; the default behaviour unedited. The module's state takes the robot
+    from idle, from the conversation it leads to, and from wandering, and the module
+    speaks through the speaker gatekeeper each time."""
     from tests.ros2.netns import REPO, require_ros2
 
-    netns.start(
-        cyborg_argv("ros2", "up", "--add", str(REPO / "examples/plain_rclpy_module/greeter.yaml")),
-        "up.log",
-    )
-    netns.start(
-        [require_ros2(), str(REPO / "examples/plain_rclpy_module/greeter.py"),
-         "--ros-args", "-p", "duration:=2.0"],
-        "greeter.log",
-    )  # fmt: skip
-    run = netns.run(python_argv("checks.py", "full_greeter"), timeout=420)
-    logs = run.stderr[-3000:] + netns.output("up.log")[-2000:] + netns.output("greeter.log")[-1500:]
+    examples = REPO / "examples"
+    if module == "greeter":
+        netns.start(
+            cyborg_argv("ros2", "up", "--add", str(examples / "plain_rclpy_module/greeter.yaml")),
+            "up.log",
+        )
+        netns.start(
+            [require_ros2(), str(examples / "plain_rclpy_module/greeter.py"),
+             "--ros-args", "-p", "duration:=2.0"],
+            "module.log",
+        )  # fmt: skip
+    else:
+        netns.start(
+            cyborg_argv("ros2", "up", "--add", str(examples / "node_api_module/waver.yaml"),
+                        "--plugin",
+                        f"cyborg_waver={examples / 'node_api_module/waver.py'}:start"),
+            "up.log",
+        )  # fmt: skip
+    run = netns.run(python_argv("checks.py", f"whole_{module}"), timeout=420)
+    logs = run.stderr[-3000:] + netns.output("up.log")[-2000:]
+    logs += netns.output("module.log")[-1500:] if module == "greeter" else ""
     assert run.returncode == 0, logs
     seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
-    event, _, source = seen.get("FROM_README", "").partition(" ")
-    assert (event, source in FREE_TO_TALK) == ("greeter_greet", True), (run.stdout, logs)
-    for key, state in [
-        ("FROM_README", source),
+    event = "greeter_greet" if module == "greeter" else "waver_wave"
+    name, _, first = seen.get("FROM_README", "").partition(" ")
+    assert (name, first in FREE_TO_TALK) == (event, True), (run.stdout, logs)
+    for key, source in [
+        ("FROM_README", first),
         ("FROM_IDLE", "idle"),
         ("FROM_CONVERSATION", "conversation"),
         ("FROM_WANDERING", "navigation_moving"),
     ]:
-        assert seen.get(key) == f"greeter_greet {state}", (run.stdout, logs)
+        assert seen.get(key) == f"{event} {source}", (run.stdout, logs)
         assert seen.get(f"{key}_SPOKEN") == "True", (run.stdout, logs)  # through the gatekeeper
         assert seen.get(f"{key}_LEFT") == "succeeded conversation", (run.stdout, logs)
 
