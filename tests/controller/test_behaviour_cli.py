@@ -149,3 +149,22 @@ def test_check_prints_the_warning_of_a_group_transition_a_state_overrides(
     assert main(["check", "--add", str(fragment)]) == 0
     err = capsys.readouterr().err
     assert f"warning: {fragment}:3: state 'idle' keeps its own 'music_play: music'" in err
+
+
+def test_check_add_counts_only_states_outside_the_fragment_as_entries(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    fragment = tmp_path / "two.yaml"
+    fragment.write_text(
+        "extend:\n  free_to_talk:\n    transitions: {wave: waving}\nstates:\n"
+        "  waving: {action: a/b, transitions: {aborted: idle, more: waving_more}}\n"
+        "  waving_more: {action: a/c, transitions: {aborted: idle}}\n"
+    )
+    assert main(["check", "--add", str(fragment)]) == 0
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].endswith(
+        "state 'waving' is reached from idle, music, conversation, navigation_moving (on wave)"
+    )
+    assert (
+        out[2] == f"{fragment}:6: state 'waving_more' is reached only through the fragment's states"
+    )

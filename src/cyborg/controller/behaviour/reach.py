@@ -28,9 +28,10 @@ class Entry:
 
     def __str__(self) -> str:
         where = f"{self.source}: " if self.source else ""
-        froms = ", ".join(self.sources) or "no other state"
+        if not self.sources:
+            return f"{where}state '{self.state}' is reached only through the fragment's states"
         events = f" (on {', '.join(self.events)})" if self.events else ""
-        return f"{where}state '{self.state}' is reached from {froms}{events}"
+        return f"{where}state '{self.state}' is reached from {', '.join(self.sources)}{events}"
 
 
 def _subtree(behaviour: Behaviour, name: str) -> set[str]:
