@@ -133,3 +133,12 @@ def test_the_examples_reach_their_state_wherever_the_robot_is_free_to_talk(
     assert {"idle", "music", "conversation", "navigation_moving"} <= sources
     assert not sources & {"navigation_planning", "navigation_talking", "joke"}
     assert not behaviour.warnings
+
+
+def test_the_default_behaviour_defines_the_documented_groups() -> None:
+    groups = load_behaviour(default_behaviour_path()).groups
+    # navigation.yaml adds wandering's state to the group default.yaml starts
+    assert groups["free_to_talk"] == ("idle", "music", "conversation", "navigation_moving")
+    assert set(groups["not_navigating"]) == {
+        "idle", "music", "conversation", "joke", "weather", "selfie", "simon_says", "follower",
+    }  # fmt: skip
