@@ -142,3 +142,15 @@ def test_the_default_behaviour_defines_the_documented_groups() -> None:
     assert set(groups["not_navigating"]) == {
         "idle", "music", "conversation", "joke", "weather", "selfie", "simon_says", "follower",
     }  # fmt: skip
+
+
+def test_a_behaviour_written_back_keeps_its_groups_and_merged_transitions(tmp_path: Path) -> None:
+    from cyborg.controller.behaviour.dump import behaviour_to_text
+    from cyborg.controller.behaviour.loader import load_behaviour_text
+
+    fragment = REPO / "examples" / "plain_rospy_module" / "greeter.yaml"
+    first = load_behaviour(default_behaviour_path(), [fragment])
+    second = load_behaviour_text(behaviour_to_text(first), tmp_path / "one.yaml")
+    assert second.groups == first.groups
+    assert second.states["music"].transitions == first.states["music"].transitions
+    assert second.states["music"].transitions["greeter_greet"] == "greeter"

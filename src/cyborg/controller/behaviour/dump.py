@@ -1,6 +1,7 @@
 """Write a behaviour back as one self-contained YAML file (includes inlined, limits explicit).
 
-Loading the text again gives the same model (apart from source lines): used by
+Loading the text again gives the same model (apart from source lines and the
+warnings about the original files): used by
 the round-trip tests and by tools that generate behaviours.
 """
 
@@ -17,8 +18,10 @@ def behaviour_to_text(behaviour: Behaviour) -> str:
     document: dict[str, Any] = {
         "version": 1,
         "initial": behaviour.initial,
-        "states": {s.name: _state(behaviour, s) for s in behaviour.top_level()},
     }
+    if behaviour.groups:  # their transitions are already in the states; kept for fragments
+        document["groups"] = {name: list(states) for name, states in behaviour.groups.items()}
+    document["states"] = {s.name: _state(behaviour, s) for s in behaviour.top_level()}
     return yaml.safe_dump(document, sort_keys=False, default_flow_style=False)
 
 
