@@ -14,6 +14,7 @@ import pytest
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
+from tests.greeter_walk import FREE_TO_TALK
 from tests.ros.conftest import REPO, free_port, ros_env, stop_group
 
 pytestmark = pytest.mark.ros
@@ -61,7 +62,8 @@ class Listener:
 
 
 def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any) -> None:
-    """The default behaviour, unedited, plus the greeter's fragment (`--add`)."""
+    """The default behaviour, unedited, plus the greeter's fragment (`--add`); the short
+    form (controller and idle only) of the whole-system test below."""
     peers.command(cyborg("ros", "node", "idle"))
     peers.command([sys.executable, str(GREETER / "greeter.py"), "_duration:=0.3"])
     peers.command(cyborg("ros", "node", "controller", "--add", str(GREETER / "greeter.yaml")))
@@ -77,9 +79,86 @@ def test_the_plain_rospy_module_plugs_in_with_its_fragment(ros: Any, peers: Any)
             ),
             10.0,
         ), states
-        assert states[-1].to_system_state == "idle"
+        assert states[-1].to_system_state == "conversation"  # the greeter talks on
         assert spoken and spoken[0][1].sender == "/cyborg_greeter"
         assert spoken[0][0] == "Hello, nice to meet you."
+
+
+def _wait_for_line(log: Path, words: str, proc: subprocess.Popen[bytes]) -> None:
+    """Until `words` appear in `log` (a rospy node started before the master is up fails:
+    its private parameters cannot be set)."""
+    deadline = time.monotonic() + 120
+    while words not in log.read_text(errors="replace"):
+        assert proc.poll() is None and time.monotonic() < deadline, log.read_text()[-3000:]
+        time.sleep(0.2)
+
+
+WHOLE_SYSTEM = {
+    "greeter": [
+        cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"),
+        [sys.executable, "examples/plain_rospy_module/greeter.py", "_duration:=2.0"],
+    ],
+    "waver": [
+        cyborg("ros", "up", "--add", "examples/node_api_module/waver.yaml",
+               "--plugin", "cyborg_waver=examples/node_api_module/waver.py:start"),
+    ],
+}  # fmt: skip
+"""The commands of examples/plain_rospy_module/README.md and of docs/writing-a-module.md."""
+
+
+@pytest.mark.slow  # the long forms of the tests beside: 25 s to minutes of the whole system
+@pytest.mark.timeout(420)
+@pytest.mark.parametrize("module", ["greeter", "waver"])
+def test_an_example_module_takes_the_whole_robot_as_documented(
+    module: str, ros_tmp: Path, tmp_path: Path
+) -> None:
+    """`cyborg ros up --add FRAGMENT` (every module, motivator included) and the example
+    module, as documented; the default behaviour unedited. Its state takes the robot from
+    idle, from the conversation it leads to, and from wandering, and the module speaks
+    through the speaker gatekeeper each time."""
+    uri = f"http://localhost:{free_port()}"
+    env = ros_env(uri, ros_tmp)
+    env["CYBORG_HOME"] = str(tmp_path / "home")
+    started = []
+    try:
+        for index, argv in enumerate(WHOLE_SYSTEM[module]):
+            if index:  # as a user does: the next command once `ros up` said the nodes run
+                _wait_for_line(tmp_path / "0.log", "nodes on ", started[0])
+            with (tmp_path / f"{index}.log").open("wb") as out:  # the child keeps its copy
+                started.append(
+                    subprocess.Popen(
+                        argv,
+                        cwd=REPO,
+                        env=env,
+                        stdout=out,
+                        stderr=subprocess.STDOUT,
+                        start_new_session=True,
+                    )
+                )
+        run = subprocess.run(
+            [sys.executable, str(Path(__file__).parent / "system_checks.py"), module],
+            cwd=REPO, env=env, capture_output=True, text=True, timeout=360, check=False,
+        )  # fmt: skip
+    finally:
+        for proc in reversed(started):
+            stop_group(proc)  # type: ignore[arg-type]
+    logs = run.stderr[-2000:] + "".join(
+        (tmp_path / f"{i}.log").read_text(errors="replace")[-2000:] for i in range(len(started))
+    )
+    assert run.returncode == 0, logs
+    seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
+    event = f"{'greeter_greet' if module == 'greeter' else 'waver_wave'}"
+    event_name, _, first = seen.get("FROM_README", "").partition(" ")
+    assert (event_name, first in FREE_TO_TALK) == (event, True), (run.stdout, logs)
+    for key, source in [
+        ("FROM_README", first),
+        ("FROM_IDLE", "idle"),
+        ("FROM_CONVERSATION", "conversation"),
+        ("FROM_WANDERING", "navigation_moving"),
+    ]:
+        assert seen.get(key) == f"{event} {source}", (run.stdout, logs)
+        assert seen.get(f"{key}_SPOKEN") == "True", (run.stdout, logs)  # through the gatekeeper
+        assert seen.get(f"{key}_LEFT") == "succeeded conversation", (run.stdout, logs)
 
 
 def test_a_node_api_plugin_runs_as_its_own_ros_node(ros: Any, peers: Any) -> None:

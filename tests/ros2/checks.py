@@ -9,7 +9,15 @@ import sys
 import time
 from typing import Any
 
-from tests.greeter_walk import enter_greeter, leave_greeter, say
+from tests.greeter_walk import (
+    GREETER,
+    WAVER,
+    AddedModule,
+    enter_greeter,
+    leave_greeter,
+    say,
+    take_over_everywhere,
+)
 
 
 def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
@@ -330,6 +338,63 @@ def greeter() -> None:
     process.shutdown()
 
 
+def whole_system(module: AddedModule) -> None:
+    """Beside `cyborg ros2 up --add FRAGMENT` (every module, motivator included) and the
+    example module (the plain rclpy greeter, or the node-API waver as a plugin): ask for
+    its state wherever the robot is free to talk (`take_over_everywhere`)."""
+    from cyborg.controller import topics
+    from cyborg.emotion.node import SET_STATE_TOPIC
+    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+
+    process = _process("cyborg_user")
+    node = process.node
+    states: list[SystemState] = []
+    said: list[tuple[str, str]] = []
+    spoken: list[str] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
+    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    event = node.publisher(topics.REGISTER_EVENT, String)
+    emotion = node.publisher(SET_STATE_TOPIC, String)
+
+    def endpoints(topic: str, publishers: bool) -> set[str]:
+        rcl = node.rcl
+        infos = (rcl.get_publishers_info_by_topic if publishers
+                 else rcl.get_subscriptions_info_by_topic)(topic)  # fmt: skip
+        return {info.node_name for info in infos}
+
+    def connected() -> bool:  # the greeter and the modules found each other and us
+        return (
+            {module.node, "cyborg_conversation", "cyborg_navigation"}
+            <= endpoints(topics.TEXT_FROM_SPEECH, False)
+            and module.node in endpoints(SAY_TOPIC, True)
+            and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
+            and "cyborg_gatekeeper_speaker" in endpoints(SPEAK_TOPIC, True)
+            and module.node in endpoints(topics.REGISTER_EVENT, True)
+            and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
+            and "cyborg_emotion" in endpoints(SET_STATE_TOPIC, False)
+            and "cyborg_motivator" in endpoints(topics.STATE_CHANGE, False)
+        )
+
+    if not process.run_until(connected, 150, poll=0.1):
+        raise SystemExit("the system did not come up")
+    process.run_for(1.0)
+
+    def wandering() -> bool:
+        return bool(node.get_param("/cyborg_navigation/wandering", False))
+
+    def ask() -> None:
+        text.publish(String(module.request))
+
+    take_over_everywhere(
+        process, states, said, spoken, ask, text, event, emotion, wandering, module
+    )
+    process.shutdown()
+
+
 if __name__ == "__main__":
     {
         "topics": topics,
@@ -341,4 +406,6 @@ if __name__ == "__main__":
         "parameters": parameters,
         "gatekeeper": gatekeeper,
         "greeter": greeter,
+        "whole_greeter": lambda: whole_system(GREETER),
+        "whole_waver": lambda: whole_system(WAVER),
     }[sys.argv[1]]()

@@ -11,6 +11,7 @@ from typing import Any
 
 import pytest
 
+from tests.greeter_walk import FREE_TO_TALK
 from tests.ros2.netns import Namespace, cyborg_argv, namespace, python_argv
 
 
@@ -64,6 +65,56 @@ def test_the_plain_rclpy_module_is_entered_preempted_and_sees_the_cancel(
     while "CANCELED" not in netns.output("greeter.log") and time.monotonic() < deadline:
         time.sleep(0.1)
     assert "CANCELED" in netns.output("greeter.log")  # and it saw the cancel
+
+
+@pytest.mark.slow  # the long forms of the test above: the whole system, a minute or more
+@pytest.mark.timeout(480)
+@pytest.mark.parametrize("module", ["greeter", "waver"])
+def test_an_example_module_takes_the_whole_robot_as_documented(
+    netns: Namespace, module: str
+) -> None:
+    """examples/plain_rclpy_module/README.md (`cyborg ros2 up --add greeter.yaml` and the
+    greeter) and docs/writing-a-module.md (the waver as a plugin), with every module,
+    motivator included; the default behaviour unedited. The module's state takes the robot
+    from idle, from the conversation it leads to, and from wandering, and the module
+    speaks through the speaker gatekeeper each time."""
+    from tests.ros2.netns import REPO, require_ros2
+
+    examples = REPO / "examples"
+    if module == "greeter":
+        netns.start(
+            cyborg_argv("ros2", "up", "--add", str(examples / "plain_rclpy_module/greeter.yaml")),
+            "up.log",
+        )
+        netns.start(
+            [require_ros2(), str(examples / "plain_rclpy_module/greeter.py"),
+             "--ros-args", "-p", "duration:=2.0"],
+            "module.log",
+        )  # fmt: skip
+    else:
+        netns.start(
+            cyborg_argv("ros2", "up", "--add", str(examples / "node_api_module/waver.yaml"),
+                        "--plugin",
+                        f"cyborg_waver={examples / 'node_api_module/waver.py'}:start"),
+            "up.log",
+        )  # fmt: skip
+    run = netns.run(python_argv("checks.py", f"whole_{module}"), timeout=420)
+    logs = run.stderr[-3000:] + netns.output("up.log")[-2000:]
+    logs += netns.output("module.log")[-1500:] if module == "greeter" else ""
+    assert run.returncode == 0, logs
+    seen = dict(line.partition(" ")[::2] for line in run.stdout.splitlines())
+    event = "greeter_greet" if module == "greeter" else "waver_wave"
+    name, _, first = seen.get("FROM_README", "").partition(" ")
+    assert (name, first in FREE_TO_TALK) == (event, True), (run.stdout, logs)
+    for key, source in [
+        ("FROM_README", first),
+        ("FROM_IDLE", "idle"),
+        ("FROM_CONVERSATION", "conversation"),
+        ("FROM_WANDERING", "navigation_moving"),
+    ]:
+        assert seen.get(key) == f"{event} {source}", (run.stdout, logs)
+        assert seen.get(f"{key}_SPOKEN") == "True", (run.stdout, logs)  # through the gatekeeper
+        assert seen.get(f"{key}_LEFT") == "succeeded conversation", (run.stdout, logs)
 
 
 def _scenario(ns: Namespace, name: str, speed: float) -> dict[str, Any]:

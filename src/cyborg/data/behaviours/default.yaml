@@ -30,6 +30,18 @@ x-requests: &requests
   simon_says_play: simon_says
   follower_follow: follower
 
+# Where a module's event may take the robot, for a fragment's `extend:` (it names the
+# group instead of each state). navigation.yaml adds its own states to them.
+groups:
+  # The robot is free to talk: nothing it does here is lost by a new topic. A module
+  # that starts a talk of its own (a greeter) extends this group, not idle alone: in
+  # the running system the robot is seldom idle for long (a greeting starts a
+  # conversation, the motivator keeps it busy).
+  free_to_talk: [idle, music, conversation]
+  # Everywhere but navigation (a trip, wandering, or talking about a place): for an
+  # event that may interrupt a question but must never stop the base.
+  not_navigating: [idle, music, conversation, joke, weather, selfie, simon_says, follower]
+
 defaults:
   server_timeout: 5.0     # the thesis waited 5 s for an action server
   preempt_timeout: 2.0    # a module gets 2 s to confirm a cancel
@@ -68,38 +80,38 @@ states:
       succeeded: idle
       aborted: idle
 
-  # The question states: each asks its question and succeeds; the
-  # conversation goes on (see the deviation above).
+  # The question states: each asks its question, acts on a yes, and succeeds;
+  # the conversation goes on (see the deviation above).
   joke:
-    description: Asks "Do you know any funny jokes?".
+    description: Asks "Would you like to hear a joke?" and acts on a yes (at once when asked for).
     action: cyborg_joke/joke
     resources: {speaker: cyborg_joke}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   weather:
-    description: Asks "What do you think of the weather?".
+    description: Asks "Shall I tell you what I think of the weather?" and acts on a yes (at once when asked for).
     action: cyborg_weather/weather
     resources: {speaker: cyborg_weather}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   selfie:
-    description: Asks "Do you want to take a selfie?".
+    description: Asks "Do you want to take a selfie with me?" and acts on a yes (at once when asked for).
     action: cyborg_selfie/selfie
     resources: {speaker: cyborg_selfie}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   simon_says:
-    description: Asks "Do you want to play Simon says?".
+    description: Asks "Do you want to play Simon says?" and acts on a yes (at once when asked for).
     action: cyborg_simon_says/simon_says
     resources: {speaker: cyborg_simon_says}
     limits: {max_duration: 60}
     transitions: {<<: *always, succeeded: conversation, aborted: idle}
 
   follower:
-    description: Asks "Can I follow you?".
+    description: Asks "Shall I follow you?" and acts on a yes (at once when asked for).
     action: cyborg_follower/follower
     resources: {speaker: cyborg_follower}
     limits: {max_duration: 60}
