@@ -183,5 +183,5 @@ def test_on_the_way_the_robot_answers_and_is_not_called_busy(
     assert main(["demo", "--script", str(script), "--seed", "3"]) == 0
     out = capsys.readouterr().out
     assert 'you said: "how far is it"' in out
-    assert 'robot says: "The el6 is about' in out
+    assert 'robot says: "El6 is about' in out  # no article before a room code
     assert "busy in navigation_moving" not in out
