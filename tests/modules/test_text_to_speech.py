@@ -111,3 +111,24 @@ def test_speaking_time_grows_with_the_words(words: list[str]) -> None:
     text = " ".join(words)
     assert speaking_time(text) > 0
     assert speaking_time(text + " more words") > speaking_time(text)
+
+
+def test_a_visitor_line_cuts_the_sentence_being_said_and_keeps_the_queue(
+    system: EmbeddedSystem, tmp_path: Path
+) -> None:
+    probe = Probe(system)
+    _rig = speech_rig(system, tmp_path)
+    _enter(system, "conversation_detected", ["cyborg_conversation"])
+    system.run_for(0.1)
+    talk = system.node("cyborg_conversation").publisher(SAY_TOPIC, String)
+    talk.publish(String("a long sentence the visitor does not want to hear out"))
+    talk.publish(String("the answer"))
+    system.run_for(0.5)
+    probe.text.publish(String("   "))  # nothing said: nothing cut
+    system.run_for(0.2)
+    assert probe.cut == []
+    probe.text.publish(String("how are you"))
+    system.run_for(0.1)
+    assert probe.cut == ["a long sentence the visitor does not want to hear out"]
+    system.run_for(5)
+    assert [text for _, text in probe.spoken] == ["the answer"]

@@ -19,6 +19,10 @@ announced on `.../cut`. A module that ends by itself (`succeeded`) is not cut:
 its last words are finished. A transition on `stop` (the user said "stop" or
 "be quiet") cuts everything, whoever owns it: the robot falls silent before it
 says that it stopped.
+
+Barge-in: a visitor who speaks over the robot (`.../barge_in` from the voice, or a
+line heard on `/text_from_speech`, typed or recognised) cuts the sentence being
+said; what is queued goes on. The visitor's line is answered by whoever listens.
 """
 
 from __future__ import annotations
@@ -89,6 +93,7 @@ class TextToSpeech:
         node.subscribe(SPEAK_TOPIC, String, self._on_speak, queue_size=1000)
         node.subscribe(topics.TRANSITION, Transition, self._on_transition)
         node.subscribe(BARGE_IN_TOPIC, String, self._on_barge_in)
+        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
         node.log.info("text to speech: %s", self.voice.description)
         self._worker = node.spawn(self._work(), name="tts")
 
@@ -146,6 +151,12 @@ class TextToSpeech:
                 task.cancel()
             self._cut(current, "cut off")
             self.current = None
+
+    def _on_heard(self, msg: String, info: MessageInfo) -> None:
+        """A visitor's line (typed, or recognised after they spoke over the robot) cuts
+        the sentence being said: the robot's answer to it must not wait behind old words."""
+        if msg.data.strip():
+            self._on_barge_in(msg, info)
 
     def _on_barge_in(self, msg: String, info: MessageInfo) -> None:
         """A user speaks over the robot: the current utterance stops (the queue goes on)."""
