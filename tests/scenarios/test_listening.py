@@ -8,6 +8,7 @@ import pytest
 
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.modules.self_talk import GREETINGS
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 from cyborg.scenarios.runner import run_scenario
 
@@ -105,7 +106,7 @@ def test_a_greeting_as_the_very_first_input_starts_a_conversation(tmp_path: Path
         handle = EmbeddedHandle(launcher)
         launcher.say("hello")  # before the controller's first state change
         assert handle.run_until(lambda: handle.state == "conversation", timeout=3)
-        assert handle.wait_said("nice to meet you", 5)
+        assert handle.run_until(lambda: any(u.text in GREETINGS for u in handle.utterances), 5)
 
 
 def test_a_greeting_heard_just_before_wandering_ends_is_not_lost(tmp_path: Path) -> None:

@@ -10,6 +10,7 @@ from cyborg.cli.demo_input import apply_line
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.modules.self_talk import GREETINGS
 from cyborg.modules.stop import is_stop
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 from cyborg.scenarios.runner import run_scenario
@@ -65,14 +66,15 @@ def test_be_quiet_cuts_the_robots_words_within_half_a_second(tmp_path: Path) -> 
         handle = EmbeddedHandle(launcher)
         assert handle.run_until(lambda: handle.state == "idle", timeout=10)
         handle.say("hello")
-        assert handle.wait_said("nice to meet you", 5)
+        assert handle.run_until(lambda: any(u.text in GREETINGS for u in handle.utterances), 5)
+        greeting = next(u.text for u in handle.utterances if u.text in GREETINGS)
         tts = launcher.modules["text_to_speech"]
         assert tts.current is not None and tts.cut_count == 0  # mid-sentence
         said = handle.now()
         handle.say("be quiet")
         assert handle.run_until(lambda: tts.cut_count > 0, timeout=0.5)
         assert handle.now() - said <= 0.5
-        assert launcher.recorder.cut == ["Hello, human! Nice to meet you."]
+        assert launcher.recorder.cut == [greeting]
         assert handle.wait_said("i have stopped", 2, since=len(handle.utterances) - 1)
         last = launcher.recorder.transitions[-1]
         assert (last.from_state, last.event, last.to_state) == (

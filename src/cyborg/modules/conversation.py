@@ -39,18 +39,31 @@ talk and fills the silences with questions (about 15 s into a silence).
 
 from __future__ import annotations
 
+import json
 import math
 import re
+from dataclasses import replace
 from typing import Any
 
 from cyborg.controller import topics
 from cyborg.modules.intents import Intent
+from cyborg.modules.questions import QUESTIONS, answer_to
+from cyborg.modules.self_talk import (
+    Situation,
+    age_line,
+    doing,
+    fallback,
+    feeling,
+    greeting_line,
+    name_line,
+)
 from cyborg.modules.sentiment import sentiment
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.modules.understanding import Heard, default_understander
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
+    EmotionalState,
     StateMachineAction,
     StateMachineResult,
     SystemState,
@@ -113,11 +126,44 @@ INTENTS = (
         ("what is your name", "who are you", "tell me about yourself"),
         cues=("name", "yourself"),
     ),
+    Intent(
+        "doing",
+        None,
+        (
+            "what are you doing",
+            "what are you doing right now",
+            "what are you up to",
+            "why are you doing that",
+            "why did you do that",
+        ),
+        cues=("what are you doing", "up to$", "why are you", "why did you"),
+    ),
+    Intent(
+        "feeling",
+        None,
+        (
+            "how are you",
+            "how are you feeling",
+            "how do you feel",
+            "are you happy",
+            "what is your mood",
+        ),
+        cues=("how are you", "feel$", "feeling", "mood", "happy$"),
+    ),
+    Intent(
+        "age",
+        None,
+        ("how old are you", "what is your age", "when were you born"),
+        cues=("how old", "age$", "born"),
+    ),
 )
 """What the conversation module answers by itself."""
 
 CLARIFY_WITH = ("navigation_information", "joke_tell", "music_play")
-"""The abilities a clarification names (the full list answers 'what can you do?')."""
+"""The abilities a clarification may name, one at a time (the full list answers 'what
+can you do?')."""
+DECISION_TOPIC = "/cyborg_motivator/decision"
+"""The motivator's decisions (JSON): the last chosen one answers 'why?'."""
 
 EARLY_WINDOW = 5.0
 """Seconds a sentence heard before the controller's first state is kept for it."""
@@ -136,7 +182,7 @@ class ConversationModule:
         silence: float = 30.0,
         give_up: float = 120.0,
         cue_delay: float = 0.2,
-        greeting: str = "Hello, human! Nice to meet you.",
+        greeting: str | None = None,
         stopped_line: str = "Okay, I have stopped. I am listening.",
         goodbye_line: str = "Goodbye! It was nice talking to you.",
         heard_feedback: tuple[float, float, float] = (0.02, 0.3, 0.0),
@@ -160,6 +206,9 @@ class ConversationModule:
         original's `conversation_interest`)."""
         self.navigation_cue_delay = max(cue_delay, 1.0)
         self.greeting = greeting
+        """A fixed greeting, or None for a varied one (`self_talk.greeting_line`)."""
+        self.situation = Situation(state="")
+        """What the robot knows of itself, for 'what are you doing?' and 'how are you?'."""
         self.stopped_line = stopped_line
         self.goodbye_line = goodbye_line
         self.stops = 0
@@ -167,6 +216,8 @@ class ConversationModule:
         self.answered: list[tuple[str | None, str]] = []
         """(intent, reply) of each sentence answered in a conversation."""
         self._said_goodbye = False
+        self._aside: list[tuple[str, str]] = []
+        """(question state, line) heard during a question: answered after it."""
         self._early: tuple[float, str] | None = None
         self.poll = 0.5
         self.state = ""
@@ -183,6 +234,8 @@ class ConversationModule:
         self._feedback = node.publisher(topics.EMOTIONAL_FEEDBACK, EmotionalFeedback)
         self._events = node.publisher(topics.REGISTER_EVENT, String)
         node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state)
+        node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion)
+        node.subscribe(DECISION_TOPIC, String, self._on_decision)
         node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_text)
         self._server = node.action_server(
             "/cyborg_conversation/conversation", StateMachineAction, self.execute
@@ -191,9 +244,38 @@ class ConversationModule:
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         first = not self.state
         self.state = msg.to_system_state
+        if msg.event in ("succeeded", "succeded") and msg.to_system_state == "conversation":
+            # back from a question: the conversation goes on, and so does its reason
+            self.situation = replace(self.situation, state=msg.to_system_state)
+        elif msg.to_system_state != msg.from_system_state or msg.event == STOP_EVENT:
+            self.situation = replace(
+                self.situation,
+                state=msg.to_system_state,
+                previous=msg.from_system_state,
+                cause=msg.event,
+            )
         early, self._early = self._early, None
         if first and early is not None and self.node.now() - early[0] <= EARLY_WINDOW:
             self._hear(early[1])  # said before the controller's first state: not lost
+
+    def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
+        pad = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
+        if all(math.isfinite(v) for v in pad):
+            self.situation = replace(
+                self.situation, pad=pad, emotion=msg.to_emotional_state or "neutral"
+            )
+
+    def _on_decision(self, msg: String, info: MessageInfo) -> None:
+        try:
+            decision = json.loads(msg.data)
+        except ValueError:
+            return  # not ours to judge: the motivator logs its own decisions
+        if isinstance(decision, dict) and isinstance(decision.get("chosen"), str):
+            self.situation = replace(
+                self.situation,
+                motive=decision["chosen"],
+                motive_emotion=str(decision.get("emotion") or "neutral"),
+            )
 
     def _detecting(self, state: str) -> bool:
         """Speech starts a conversation in idle, in music and while the robot wanders."""
@@ -225,6 +307,8 @@ class ConversationModule:
             self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
             return
         heard = self.understander.parse(text)
+        if self.state in QUESTIONS:
+            self._aside = [*self._aside[-4:], (self.state, text)]  # see _after_question
         if heard.event is not None and not heard.event.startswith("navigation"):
             self._events.publish(String(heard.event))  # a request, in any state
             return
@@ -270,20 +354,26 @@ class ConversationModule:
             return None  # navigation answers place questions, known places or not
         if intent in ("yes", "no"):
             return "Okay." if intent == "yes" else "Alright, no problem."
+        rng = self.node.random
         if intent == "greeting":
-            return "Hello! How can I help you?"
+            return greeting_line(rng)
         if intent == "goodbye":
             return self.goodbye_line
         if intent == "abilities":
             return f"I can {self._abilities()}. Just ask!"
         if intent == "thanks":
-            return "You are welcome!"
+            return rng.choice(("You are welcome!", "My pleasure.", "Any time!"))
         if intent == "name":
-            return "I am Cyborg, the guide robot here. I can show you the way around."
+            return name_line(rng)
+        if intent == "doing":
+            return doing(self.situation, rng)
+        if intent == "feeling":
+            return feeling(self.situation, rng)
+        if intent == "age":
+            return age_line(rng)
         if heard.event is not None:
             return None  # a request: its own state answers
-        few = self._abilities(CLARIFY_WITH)
-        return f"Sorry, I did not get that. I can {few}. Ask me what else I can do."
+        return fallback(self._abilities((rng.choice(CLARIFY_WITH),)), rng)
 
     def _respond(self, heard: Heard) -> None:
         text = self.reply(heard)
@@ -301,10 +391,13 @@ class ConversationModule:
         if event not in ("succeeded", "succeded") or not math.isfinite(self.episode_start):
             self.episode_start = entered  # back from a question: the same conversation
         self._said_goodbye = False
+        aside, self._aside = self._aside, []
+        if event in ("succeeded", "succeded"):
+            self._after_question(aside)
         if event == STOP_EVENT:
             self.node.spawn(self._say_stopped(), name="conversation-stopped")
         elif event == self.detected_event and GREETING.search(self.last_text):
-            self.speaker.say(self.greeting)
+            self.speaker.say(self.greeting or greeting_line(self.node.random))
         elif event == self.detected_event and self.node.now() - self.last_heard < 5.0:
             self._respond(self.understander.parse(self.last_text))  # what started it
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")
@@ -312,6 +405,19 @@ class ConversationModule:
             return await self._wait_for_silence(entered)
         finally:
             calm.cancel()
+
+    def _after_question(self, aside: list[tuple[str, str]]) -> None:
+        """Answer what the visitor said during a question that was not its answer
+        ('what is your name' during 'Do you want to play Simon says?'): a request is
+        sent again (the question's state could not take it), anything else is answered."""
+        for question, text in aside:
+            heard = self.understander.parse(text)
+            if answer_to(question, heard) is not None:
+                continue  # the question took it
+            if heard.event is not None and not heard.event.startswith("navigation"):
+                self._events.publish(String(heard.event))
+                return  # its state answers; the rest is for after it
+            self._respond(heard)
 
     async def _say_stopped(self) -> None:
         """Say that it stopped; once more if the words were cut or lost (over ROS the

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from itertools import pairwise
 
+from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS
 from cyborg.scenarios.checks import (
     Check,
     Step,
@@ -224,8 +225,9 @@ def script_listen(handle: ScenarioHandle) -> None:
     if not handle.wait_state("conversation", 60):
         return
     since = len(handle.utterances)
+    handle.mark("unknown")
     handle.say("I like turtles")
-    if not handle.wait_said("did not get that", 10, since=since):
+    if not handle.run_until(lambda: len(handle.utterances) > since, 10):
         return
     if not say_in(handle, "tell me a joke", ("conversation",), "joke_tell", react=5.0):
         return
@@ -245,6 +247,18 @@ def script_listen(handle: ScenarioHandle) -> None:
 def _joke_is_told(handle: ScenarioHandle) -> bool:
     told = [u for u in handle.utterances if u.state == "joke"]
     return bool(told) and not any(u.text.rstrip().endswith("?") for u in told)
+
+
+def _unknown_answered_briefly(handle: ScenarioHandle) -> bool:
+    """The reply to 'I like turtles' is short and names one thing the robot can do."""
+    asked = handle.marked("unknown")
+    reply = next((u for u in handle.utterances if asked is not None and u.stamp >= asked), None)
+    return (
+        reply is not None
+        and len(reply.text.split()) <= FALLBACK_WORDS
+        and any(f"{verb} {ability}" in reply.text for verb in ("can", "could") for ability in (
+            "tell you a joke", "play some music", "tell you where a place is"))
+    )  # fmt: skip
 
 
 def _no_question_after_bye(handle: ScenarioHandle) -> bool:
@@ -290,13 +304,13 @@ def script_wander_end(handle: ScenarioHandle) -> None:
         return
     handle.mark("hello")
     handle.say("Hello")
-    handle.wait_said("nice to meet you", 10)
+    handle.run_until(lambda: _greeted_after_wandering(handle), 10)
 
 
 def _greeted_after_wandering(handle: ScenarioHandle) -> bool:
     said_at = handle.marked("hello")
     return said_at is not None and any(
-        u.stamp >= said_at - 0.1 and "nice to meet you" in u.text.lower() for u in handle.utterances
+        u.stamp >= said_at - 0.1 and u.text in GREETINGS for u in handle.utterances
     )
 
 
@@ -464,7 +478,10 @@ SCENARIOS: dict[str, Scenario] = {
             ("conversation", "succeeded", "idle"),
         ],
         [
-            Check("an unknown sentence is answered", said("did not get that")),
+            Check(
+                "an unknown sentence gets a short answer naming something it can do",
+                _unknown_answered_briefly,
+            ),
             Check("'tell me a joke' tells a joke, not a question", _joke_is_told),
             Check("'bye' is answered politely", said("goodbye")),
             Check(

@@ -1,0 +1,198 @@
+"""What the robot says about itself: what it is doing and why, how it feels, who it is.
+
+Every answer is written from what the robot knows at that moment, the state it is
+in, the state it came from, the motivator's last choice and the PAD point, so two
+visitors asking at different moments hear different, true answers. The wording
+varies by a seeded choice (the conversation node's `random`) so a run under one
+seed repeats itself. A reply to a sentence it did not understand is at most
+`FALLBACK_WORDS` words and names one thing it can do: a long list read out to a
+visitor who said something odd takes seconds, and the visitor's next line would
+wait behind it.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import dataclass
+
+FALLBACK_WORDS = 8
+"""The longest reply to a sentence the robot did not understand, in words."""
+
+ACTIVITIES: dict[str, str] = {
+    "idle": "waiting for someone to talk to",
+    "music": "playing some music",
+    "conversation": "talking with you",
+    "joke": "telling jokes",
+    "weather": "chatting about the weather",
+    "selfie": "taking a selfie",
+    "simon_says": "playing Simon says",
+    "follower": "offering to follow you",
+    "navigation_planning": "planning a route",
+    "navigation_moving": "driving around",
+    "navigation_talking": "telling you about a place",
+}
+"""A state as a visitor would put it ('what are you doing?' -> 'I am ...')."""
+
+CAUSES: dict[str, str] = {
+    "conversation_detected": "you spoke to me",
+    "conversation_interest": "you spoke to me",
+    "stop": "you asked me to stop",
+    "succeeded": "I had just finished",
+    "navigation_feedback_completed": "I had just told you about a place",
+}
+"""Why the robot entered a state, by the event that took it there."""
+
+MOTIVES: dict[str, str] = {
+    "navigation_emotional": "wander around",
+    "music_play": "play some music",
+    "joke_tell": "offer you a joke",
+    "weather_tell": "talk about the weather",
+    "selfie_take": "offer a selfie",
+    "simon_says_play": "offer a game of Simon says",
+    "follower_follow": "offer to follow you",
+}
+"""What a motivational event meant to the robot, for 'why?'."""
+
+FEELINGS: dict[str, str] = {
+    "elated": "elated",
+    "loved": "loved",
+    "curious": "curious",
+    "dignified": "dignified",
+    "angry": "cross",
+    "bored": "bored",
+    "inhibited": "a little shy",
+    "puzzled": "puzzled",
+    "unconcerned": "relaxed",
+    "neutral": "fine",
+}
+"""The emotion system's labels as a robot would say them of itself."""
+
+
+@dataclass(frozen=True, slots=True)
+class Situation:
+    """What the robot knows of itself when asked: its state, where it came from, its mood."""
+
+    state: str
+    previous: str = ""
+    """The state before the current one ('' when it just started)."""
+    cause: str = ""
+    """The event that took it into the current state."""
+    motive: str | None = None
+    """The motivator's last chosen event, or None when it chose nothing yet."""
+    motive_emotion: str = ""
+    """The emotion the motivator's last choice was made in."""
+    pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    emotion: str = "neutral"
+
+
+def _degree(value: float, high: str, low: str, middle: str) -> str:
+    if value >= 0.35:
+        return f"very {high}"
+    if value >= 0.1:
+        return high
+    if value <= -0.35:
+        return f"very {low}"
+    if value <= -0.1:
+        return low
+    return middle
+
+
+def pad_in_words(pad: tuple[float, float, float]) -> str:
+    """The PAD point read out: pleasure, arousal and dominance in plain words."""
+    pleasure, arousal, dominance = pad
+    mood = _degree(pleasure, "cheerful", "gloomy", "content")
+    energy = _degree(arousal, "lively", "sleepy", "calm")
+    control = _degree(dominance, "sure of myself", "unsure of myself", "at ease")
+    return f"{mood}, {energy} and {control}"
+
+
+def feeling(situation: Situation, rng: random.Random) -> str:
+    """'How are you?': the emotion's name and what the PAD point feels like."""
+    name = FEELINGS.get(situation.emotion, situation.emotion)
+    words = pad_in_words(situation.pad)
+    frame = rng.choice(
+        (
+            "I feel {name}: {words}.",
+            "Right now I am {name}. I feel {words}.",
+            "Honestly? {name}, I would say: {words}.",
+        )
+    )
+    text = frame.format(name=name, words=words)
+    return text[0].upper() + text[1:]
+
+
+def doing(situation: Situation, rng: random.Random) -> str:
+    """'What are you doing?': the current activity, why it began, and the motivator's
+    last idea of its own with the mood it was chosen in (when there is one)."""
+    now = ACTIVITIES.get(situation.state, situation.state.replace("_", " "))
+    cause = CAUSES.get(situation.cause)
+    before = ACTIVITIES.get(situation.previous)
+    text = f"I am {now}"
+    if cause is not None and before is not None and situation.previous != situation.state:
+        text += f", because {cause} while I was {before}"
+    elif cause is not None:
+        text += f", because {cause}"
+    text += "."
+    motive = MOTIVES.get(situation.motive or "")
+    if motive is not None:
+        mood = FEELINGS.get(situation.motive_emotion, situation.motive_emotion)
+        text += rng.choice(
+            (
+                f" Earlier I felt {mood}, so I chose to {motive}.",
+                f" My last idea of my own was to {motive}: I felt {mood}.",
+            )
+        )
+    return text
+
+
+def name_line(rng: random.Random) -> str:
+    """'Who are you?'"""
+    return rng.choice(
+        (
+            "I am Cyborg, the guide robot here.",
+            "My name is Cyborg. I show people around.",
+            "Cyborg, the building's guide robot.",
+        )
+    )
+
+
+def age_line(rng: random.Random) -> str:
+    """'How old are you?': a robot has no birthday worth telling."""
+    return rng.choice(
+        (
+            "Old enough to know my way around.",
+            "Too young for birthdays, old enough to guide.",
+        )
+    )
+
+
+GREETINGS: tuple[str, ...] = (
+    "Hello! Nice to meet you.",
+    "Hi there! How can I help?",
+    "Hello! I am Cyborg, the guide here.",
+    "Good to see you! What can I do for you?",
+)
+"""The greetings a visitor's hello gets, one by a seeded choice."""
+
+
+def greeting_line(rng: random.Random) -> str:
+    """A visitor's hello answered (varied: the same words every time sound like a machine)."""
+    return rng.choice(GREETINGS)
+
+
+def fallback(ability: str, rng: random.Random) -> str:
+    """A short reply to a sentence not understood, naming `ability` (one thing it can do).
+
+    Frames that would make the reply longer than `FALLBACK_WORDS` words are left out;
+    with a very long ability the reply is only 'Sorry?'."""
+    frames = (
+        "Sorry? I can {a}.",
+        "Pardon? I could {a}.",
+        "Hmm, not sure. I can {a}.",
+        "I missed that. I can {a}.",
+        "Hm? I can {a}.",
+    )
+    fitting = [
+        f.format(a=ability) for f in frames if len(f.format(a=ability).split()) <= FALLBACK_WORDS
+    ]
+    return rng.choice(fitting) if fitting and ability else "Sorry?"

@@ -1,0 +1,49 @@
+"""The answers about itself, one piece at a time (pure functions of a situation)."""
+
+from __future__ import annotations
+
+import random
+
+from cyborg.modules.self_talk import (
+    FALLBACK_WORDS,
+    Situation,
+    doing,
+    fallback,
+    feeling,
+    pad_in_words,
+)
+
+
+def test_the_pad_point_is_read_out_in_words() -> None:
+    assert pad_in_words((0.5, -0.2, 0.0)) == "very cheerful, sleepy and at ease"
+    assert pad_in_words((-0.15, 0.0, -0.5)) == "gloomy, calm and very unsure of myself"
+
+
+def test_how_it_feels_names_its_emotion_and_mood() -> None:
+    line = feeling(
+        Situation("conversation", pad=(0.5, 0.4, 0.2), emotion="elated"), random.Random(1)
+    )
+    assert "elated" in line and "very cheerful" in line and "very lively" in line
+
+
+def test_what_it_is_doing_says_why_and_what_the_motivator_chose() -> None:
+    situation = Situation(
+        "conversation",
+        previous="navigation_moving",
+        cause="conversation_detected",
+        motive="navigation_emotional",
+        motive_emotion="unconcerned",
+    )
+    line = doing(situation, random.Random(0))
+    assert line.startswith("I am talking with you, because you spoke to me while I was driving")
+    assert "wander around" in line and "relaxed" in line
+
+
+def test_a_fallback_is_short_and_names_the_one_ability_it_is_given() -> None:
+    rng = random.Random(0)
+    lines = {fallback("tell you a joke", rng) for _ in range(200)}
+    assert len(lines) >= 3  # varied
+    for line in lines:
+        assert len(line.split()) <= FALLBACK_WORDS
+        assert "tell you a joke" in line
+    assert fallback("do " + "a very long thing " * 3, rng) == "Sorry?"

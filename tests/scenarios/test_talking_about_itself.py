@@ -1,0 +1,63 @@
+"""A visitor asks the robot about itself (issue 28), embedded, simulated time."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from cyborg.launch.config import SystemConfig
+from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.modules.self_talk import FALLBACK_WORDS
+from cyborg.scenarios.embedded_handle import EmbeddedHandle
+
+
+def _reply_to(handle: EmbeddedHandle, text: str, within: float = 2.0) -> str:
+    since = len(handle.utterances)
+    handle.say(text)
+    assert handle.run_until(lambda: len(handle.utterances) > since, timeout=within), text
+    return handle.utterances[since].text
+
+
+def test_what_it_is_doing_names_the_wandering_it_was_interrupted_in_and_why(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("navigation_moving", 10)  # the motivator sent it wandering
+        handle.run_for(2.0)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        line = _reply_to(handle, "what are you doing right now")
+        assert "talking with you" in line and "while I was driving around" in line, line
+        assert "wander around" in line, line  # the motivator's choice, from its decision
+
+
+def test_how_it_feels_follows_the_emotion_system(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        handle.set_emotion("angry")
+        handle.run_for(0.5)
+        assert "cross" in _reply_to(handle, "how are you feeling")
+        handle.set_emotion("elated")
+        handle.run_for(0.5)
+        assert "elated" in _reply_to(handle, "how are you")
+
+
+def test_an_unknown_line_gets_a_short_reply_and_the_next_line_its_answer(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        line = _reply_to(handle, "purple monkey dishwasher")
+        assert len(line.split()) <= FALLBACK_WORDS, line
+        assert any(a in line for a in ("joke", "music", "where a place is")), line
+        handle.run_for(0.5)
+        assert "Cyborg" in _reply_to(handle, "what is your name")
