@@ -2,10 +2,13 @@
 
 joke, weather, selfie, simon_says, follower (thesis 10.1). Chosen by the
 motivator, a module asks its question ("Would you like to hear a joke?") and
-listens on `/text_from_speech` for `answer_time` seconds: yes -> it does its
-thing, no -> a friendly "maybe later", anything else or silence -> it lets the
-conversation go on. Asked for by the user ("tell me a joke", heard within
-`request_window` seconds before the state began) it acts at once. Each answer
+listens on `/text_from_speech` for `answer_time` seconds: yes, or a request for
+its own offer ("tell me a joke" to the joke question) -> it does its thing, no ->
+a friendly "maybe later", anything else or silence -> it lets the conversation go
+on, and the conversation answers what was said (`answer_to`). A visitor who
+answers over the question cuts it (barge-in) and is heard all the same. Asked
+for by the user ("tell me a joke", heard within `request_window` seconds before
+the state began) it acts at once. Each answer
 gives emotional feedback (yes pleases, no disappoints a little).
 
 What each does: joke tells a joke from the sentences database (purpose `joke`)
@@ -26,6 +29,7 @@ from cyborg.controller import topics
 from cyborg.errors import CyborgError
 from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
+from cyborg.modules.understanding import Heard
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -136,6 +140,21 @@ NO_FEEDBACK = (-0.05, 0.0, 0.0)
 DAY = 24 * 3600.0
 
 
+def answer_to(question: str, heard: Heard) -> str | None:
+    """How a line answers the question module `question`: 'yes', 'no', or None when it
+    is about something else (the conversation answers it once the question is over).
+
+    A request that matches the module's own offer is a yes ('tell me a joke' to 'Would
+    you like to hear a joke?'); a request for another activity is not an answer."""
+    if heard.intent in ("yes", "no"):
+        return heard.intent
+    if (heard.intent or "").startswith(f"{question}_"):
+        return "yes"
+    if heard.answer is not None and heard.intent is None:
+        return heard.answer
+    return None
+
+
 class QuestionModule:
     def __init__(
         self,
@@ -218,12 +237,7 @@ class QuestionModule:
             while self.node.now() < deadline:
                 while heard:
                     _, text = heard.pop(0)
-                    result = parser.parse(text)
-                    if result.intent in ("yes", "no"):
-                        return result.intent
-                    if result.answer is not None and result.intent is None:
-                        return result.answer
-                    return "other"
+                    return answer_to(self.name, parser.parse(text)) or "other"
                 await self.node.sleep(min(0.2, max(0.01, deadline - self.node.now())))
             return "none"
         finally:
@@ -237,7 +251,7 @@ class QuestionModule:
             heard: list[tuple[float, str]] = []
             self._listening = heard  # a quick user answers before the question ends
             spoken = await self.speaker.say_and_wait(self.line)
-            if not spoken:
+            if not spoken and not heard:  # cut by a visitor who spoke over it: answered
                 self._listening = None
                 return StateMachineResult("succeeded", "the question was not confirmed spoken")
             answer = await self._answer(heard)
