@@ -19,7 +19,9 @@ from collections import deque
 from typing import Any
 
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.motivator.behaviour_check import transition_problem
+from cyborg.motivator.courtesy import Courtesy
 from cyborg.motivator.decision import LISTED, EventTable, decide
 from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEvent
 from cyborg.motivator.writes import GroupedWrites
@@ -88,6 +90,10 @@ class Motivator:
         self._last_heard = -math.inf
         self._started: str | None = None
         """The state the controller entered for the motivator's last event."""
+        self._offer: tuple[str, float | None] | None = None
+        """That event, and when its activity ended (None while it runs)."""
+        self.courtesy = Courtesy()
+        """What the visitor and the robot just did: cool-downs, stays, answered offers."""
         self._ended: tuple[str, float] | None = None
         """That activity, and when it ended (`succeeded`)."""
         self.store = store
@@ -113,6 +119,9 @@ class Motivator:
             node.subscribe(STATE_CHANGE_TOPIC, SystemState, self._on_state_change),
             node.subscribe(EMOTIONAL_STATE_TOPIC, EmotionalState, self._on_emotional_state),
             node.subscribe(TEXT_FROM_SPEECH_TOPIC, String, self._on_speech),
+            node.subscribe(SPEAKING_TOPIC, String, self._on_speaking),
+            node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
+            node.subscribe(CUT_TOPIC, String, self._on_spoken),
         ]
         self._timer: Timer = node.every(period, self.decide)
         node.spawn(self._flush_at_shutdown(), name=f"{node.name}:flush")
@@ -170,17 +179,36 @@ class Motivator:
     def decide(self) -> dict[str, Any]:
         """Make one decision now, act on it and return its explanation."""
         self._maybe_reload()
-        decision = decide(
-            self.table,
-            self.state,
-            self.pad,
-            emotion=self.emotion,
-            stamp=self.node.now(),
-            time=self.node.datetime().isoformat(timespec="seconds"),
-            listed=self.listed,
-            rng=self.node.random,
-        )
+        weights = self.courtesy.weights(self.node.now())
+        rewards = self.table.rewards
+        weighed = rewards.copy()
+        for index, name in enumerate(self.table.names):
+            if name in weights:
+                weighed[index] *= weights[name][0]
+        self.table.rewards = weighed  # what the visitor did weighs this decision only
+        try:
+            decision = decide(
+                self.table,
+                self.state,
+                self.pad,
+                emotion=self.emotion,
+                stamp=self.node.now(),
+                time=self.node.datetime().isoformat(timespec="seconds"),
+                listed=self.listed,
+                rng=self.node.random,
+            )
+        finally:
+            self.table.rewards = rewards
         explanation = decision.explanation
+        if weights:
+            explanation["visitor"] = {
+                name: {"factor": factor, "why": why} for name, (factor, why) in weights.items()
+            }
+            chosen = explanation.get("chosen")
+            if chosen in weights:
+                explanation["reason"] += (
+                    f"; its reward is x{weights[chosen][0]:g} because {weights[chosen][1]}"
+                )
         why_wait = self._why_wait()
         if decision.chosen is not None and why_wait is None:
             why_wait = self._why_leave_alone(self.table.names[decision.chosen])
@@ -200,7 +228,7 @@ class Motivator:
             return explanation  # no choice made: saturations stay as they are
         if decision.chosen is not None:
             name = self.table.names[decision.chosen]
-            reward = self.table.rewards[decision.chosen]
+            reward = rewards[decision.chosen]
             self._event_pub.publish(String(name))
             # the reward follows once the controller has taken the event: an event it
             # drops earns nothing, and the new mood cannot overtake the state change
@@ -245,7 +273,7 @@ class Motivator:
                 f"{self.answer_wait:g} s to answer",
                 "while the user may answer",
             )
-        return None
+        return self.courtesy.why_wait(self.state, now)
 
     def _why_leave_alone(self, event: str) -> tuple[str, str] | None:
         """After a goodbye: no conversation started, no question asked, for a while."""
@@ -295,10 +323,13 @@ class Motivator:
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self.state = msg.to_system_state or None
+        self.courtesy.state_changed(msg.from_system_state, msg.to_system_state, self.node.now())
         if self._started is not None and msg.from_system_state == self._started:
             if msg.event == "succeeded":
                 self._ended = (self._started, self.node.now())
             self._started = None
+            if self._offer is not None:
+                self._offer = (self._offer[0], self.node.now())
         pending = self._pending_reward
         if pending is None:
             return
@@ -306,6 +337,7 @@ class Motivator:
         if msg.event == name and self.node.now() <= deadline:
             self._pending_reward = None
             self._started = msg.to_system_state
+            self._offer = (name, None)
             self._feedback_pub.publish(feedback)
         elif self.node.now() > deadline:
             self._pending_reward = None
@@ -316,8 +348,17 @@ class Motivator:
             self._last_heard = self.node.now()
             from cyborg.modules.understanding import default_understander
 
-            if default_understander().parse(msg.data).intent == "goodbye":
+            intent = default_understander().parse(msg.data).intent
+            if intent == "goodbye":
                 self._goodbye_at = self._last_heard
+            offer, ended = self._offer if self._offer is not None else (None, None)
+            self.courtesy.heard(msg.data, intent, self._last_heard, offer, ended)
+
+    def _on_speaking(self, msg: String, info: MessageInfo) -> None:
+        self.courtesy.robot_speaking(msg.data, self.node.now())
+
+    def _on_spoken(self, msg: String, info: MessageInfo) -> None:
+        self.courtesy.robot_done(msg.data, self.node.now())
 
     def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
         values = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)

@@ -1,0 +1,136 @@
+"""What the motivator remembers of its visitor, so that it does not nag.
+
+The thesis's motivator knew only the mood and the saturations: it asked one question
+after another, asked again right after "no", and spoke over its own "I have stopped".
+`Courtesy` keeps what the visitor and the robot just did and says, for each
+decision, what must wait and how the visitor's answers weigh the rewards:
+
+- a declined offer ("no", or "stop" during it) scales that event's reward by
+  `DECLINED_FACTOR` for `MEMORY` seconds; an accepted or enjoyed one ("yes",
+  "haha, that was funny" during or just after it) by `LIKED_FACTOR`;
+- after "stop" or "no" nothing is started for `COOL_DOWN` seconds (after "bye" the
+  motivator's `LEAVE_ALONE` rule already keeps it from starting a conversation);
+- no question (an event of the conversation) within `AFTER_SPEAKING` seconds of
+  the robot's last sentence, nor while it speaks;
+- after a trip ends (navigation_talking -> idle) the robot stays `STAY` seconds for
+  its visitor before it does anything of its own.
+
+The numbers are our choice (docs/emotion-and-motivator.md says why each).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+from cyborg.modules.sentiment import sentiment
+from cyborg.modules.stop import is_stop
+
+COOL_DOWN = 30.0
+"""Seconds after "stop" or "no" in which the motivator starts nothing."""
+AFTER_SPEAKING = 4.0
+"""Seconds after the robot's last sentence before it asks a question (N of issue 28)."""
+STAY = 20.0
+"""Seconds the robot waits for its visitor after a trip before it acts on its own."""
+MEMORY = 300.0
+"""Seconds a declined or liked offer weighs its event's reward."""
+DECLINED_FACTOR = 0.3
+LIKED_FACTOR = 1.5
+LIKED_AFTER = 10.0
+"""Seconds after an activity ended in which praise still counts as liking it."""
+ARRIVAL = ("navigation_talking", "idle")
+"""The state change that ends a trip: the visitor is standing next to the robot."""
+QUESTION_STATE = "conversation"
+"""Events chosen in this state are questions to the visitor."""
+
+
+@dataclass(slots=True)
+class Courtesy:
+    """The visitor's last answers and the robot's last words, as the motivator saw them."""
+
+    cool_down: float = COOL_DOWN
+    after_speaking: float = AFTER_SPEAKING
+    stay: float = STAY
+    memory: float = MEMORY
+    _cooled: tuple[float, str] = (-math.inf, "")
+    _spoke_at: float = -math.inf
+    _speaking: str = ""
+    """The robot's sentence being said ('' when silent)."""
+    _arrived_at: float = -math.inf
+    _weights: dict[str, tuple[float, float, str]] = field(default_factory=dict)
+    """event -> (factor, when, why)."""
+
+    # -- what happened -----------------------------------------------------------
+    def heard(
+        self,
+        text: str,
+        intent: str | None,
+        now: float,
+        offer: str | None,
+        offer_ended: float | None,
+    ) -> None:
+        """A visitor's line; `offer` is the motivator's event whose activity is running
+        (or ended at `offer_ended`), whose reward the line may weigh."""
+        stopped = is_stop(text)
+        if stopped or intent == "no":  # 'bye': the motivator's own leave-alone rule
+            self._cooled = (now, "stop" if stopped else "no")
+        if offer is None:
+            return
+        running = offer_ended is None
+        if running and (stopped or intent == "no"):
+            self._weights[offer] = (DECLINED_FACTOR, now, f"the visitor declined it at {now:.0f} s")
+        elif (running and intent == "yes") or (
+            (running or now - (offer_ended or now) <= LIKED_AFTER) and sentiment(text).pleasure > 0
+        ):
+            self._weights[offer] = (LIKED_FACTOR, now, f"the visitor liked it at {now:.0f} s")
+
+    def robot_speaking(self, text: str, now: float) -> None:
+        self._speaking = text or " "
+        self._spoke_at = now
+
+    def robot_done(self, text: str, now: float) -> None:
+        """A sentence spoken or cut (a dropped queued one leaves the current one be)."""
+        if text == self._speaking:
+            self._speaking = ""
+            self._spoke_at = now
+
+    def state_changed(self, source: str, target: str, now: float) -> None:
+        if (source, target) == ARRIVAL:
+            self._arrived_at = now
+
+    # -- what it means for a decision --------------------------------------------
+    def weights(self, now: float) -> dict[str, tuple[float, str]]:
+        """event -> (reward factor, why) for the offers the visitor answered lately."""
+        return {
+            event: (factor, why)
+            for event, (factor, at, why) in self._weights.items()
+            if now - at < self.memory
+        }
+
+    def why_wait(self, state: str | None, now: float) -> tuple[str, str] | None:
+        """(reason, verdict) when nothing may be started in `state` now, else None."""
+        at, what = self._cooled
+        if now - at < self.cool_down:
+            return (
+                f"the visitor said {what!r} {now - at:.0f} s ago and the motivator cools "
+                f"down for {self.cool_down:g} s",
+                f"while cooling down after {what!r}",
+            )
+        if state == ARRIVAL[1] and now - self._arrived_at < self.stay:
+            return (
+                f"a trip ended {now - self._arrived_at:.0f} s ago and the robot stays "
+                f"{self.stay:g} s with its visitor",
+                "while the robot stays with its visitor",
+            )
+        if state == QUESTION_STATE and (
+            self._speaking or now - self._spoke_at < self.after_speaking
+        ):
+            since = "it is still speaking" if self._speaking else (
+                f"it spoke {now - self._spoke_at:.0f} s ago"
+            )  # fmt: skip
+            return (
+                f"{since} and a question waits {self.after_speaking:g} s after the robot's "
+                "last sentence",
+                "while the robot's words sink in",
+            )
+        return None

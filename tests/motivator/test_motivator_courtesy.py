@@ -1,0 +1,105 @@
+"""The motivator does not nag (issue 28): answered offers weigh rewards, cool-downs,
+no question over the robot's own words, a stay after a trip. The real node and
+emotion system on the embedded middleware, a fake controller."""
+
+from __future__ import annotations
+
+import pytest
+
+from cyborg.middleware.embedded.system import EmbeddedSystem
+from cyborg.modules.speech import SPEAKING_TOPIC, SPOKEN_TOPIC
+from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, STAY
+from cyborg.motivator.store import MotivatorStore
+from cyborg.msgs.cyborg_controller import SystemState
+from cyborg.msgs.std_msgs import String
+from tests.motivator.test_motivator_node import FakeController, start
+
+STATE_OF = {
+    "joke_tell": "joke",
+    "weather_tell": "weather",
+    "selfie_take": "selfie",
+    "simon_says_play": "simon_says",
+    "follower_follow": "follower",
+}
+
+
+def _say(system: EmbeddedSystem, text: str) -> None:
+    system.node("user").publisher("/text_from_speech", String).publish(String(text))
+
+
+def _offer_answered(
+    system: EmbeddedSystem, store: MotivatorStore, answer: str
+) -> tuple[FakeController, str]:
+    """A question chosen at 1 s and entered; the visitor answers; it ends at 3 s."""
+    controller, _, motivator = start(system, store, period=1.0, user_quiet=0.0, answer_wait=0.0)
+    motivator.courtesy.cool_down = 0.0
+    controller.takes_events = False
+    controller.enter("conversation")
+    system.run_for(1.05)
+    [question] = controller.events
+    controller.state_pub.publish(SystemState(question, "conversation", STATE_OF[question]))
+    system.run_for(1.0)
+    _say(system, answer)
+    system.run_for(0.9)
+    controller.state_pub.publish(SystemState("succeeded", STATE_OF[question], "conversation"))
+    system.run_for(1.2)
+    return controller, question
+
+
+def _r(decision: dict, event: str) -> float:
+    return next(c["R"] for c in decision["candidates"] if c["event"] == event)
+
+
+@pytest.mark.parametrize(("answer", "factor"), [("no thanks", 0.3), ("yes please", 1.5)])
+def test_an_answered_offer_weighs_its_reward_and_the_explanation_says_why(
+    system: EmbeddedSystem, store: MotivatorStore, answer: str, factor: float
+) -> None:
+    controller, question = _offer_answered(system, store, answer)
+    decision = controller.decisions[-1]
+    assert decision["visitor"][question]["factor"] == factor
+    assert "the visitor" in decision["visitor"][question]["why"]
+    other = next(c["event"] for c in decision["candidates"] if c["event"] != question)
+    assert _r(decision, question) == pytest.approx(factor * _r(decision, other), rel=0.02)
+
+
+def test_a_stop_cools_the_motivator_down_for_exactly_cool_down_seconds(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=0.0)
+    controller.enter("conversation")
+    _say(system, "stop")
+    system.run_for(COOL_DOWN - 0.95)
+    assert controller.events == []
+    assert "the visitor said 'stop'" in controller.decisions[-1]["reason"]
+    system.run_for(1.0)
+    assert len(controller.events) == 1
+
+
+def test_no_question_while_the_robot_speaks_nor_soon_after(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=0.0)
+    robot = system.node("cyborg_text_to_speech")
+    controller.enter("conversation")
+    robot.publisher(SPEAKING_TOPIC, String).publish(String("a long sentence"))
+    system.run_for(5.05)
+    assert controller.events == []
+    assert "still speaking" in controller.decisions[-1]["reason"]
+    robot.publisher(SPOKEN_TOPIC, String).publish(String("a long sentence"))
+    system.run_for(AFTER_SPEAKING - 0.1)  # the decision at 9 s: 3.95 s after
+    assert controller.events == []
+    system.run_for(1.1)  # at 10 s
+    assert len(controller.events) == 1
+
+
+def test_after_a_trip_the_robot_stays_with_its_visitor(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=0.0)
+    controller.state = "idle"
+    controller.state_pub.publish(SystemState("succeeded", "navigation_talking", "idle"))
+    system.run_for(STAY - 0.95)
+    assert controller.events == []
+    assert "stays 20 s with its visitor" in controller.decisions[-1]["reason"]
+    system.run_for(1.0)
+    assert len(controller.events) == 1
