@@ -8,7 +8,8 @@ import pytest
 
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.speech import SPEAKING_TOPIC, SPOKEN_TOPIC
-from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, STAY
+from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, IGNORED_FACTOR, STAY
+from cyborg.motivator.defaults import DEFAULT_EVENTS
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
@@ -46,11 +47,10 @@ def _offer_answered(
     return controller, question
 
 
-def _r(decision: dict, event: str) -> float:
-    return next(c["R"] for c in decision["candidates"] if c["event"] == event)
-
-
-@pytest.mark.parametrize(("answer", "factor"), [("no thanks", 0.3), ("yes please", 1.5)])
+@pytest.mark.parametrize(
+    ("answer", "factor"),
+    [("no thanks", 0.3), ("yes please", 1.5), ("what is your name", IGNORED_FACTOR)],
+)
 def test_an_answered_offer_weighs_its_reward_and_the_explanation_says_why(
     system: EmbeddedSystem, store: MotivatorStore, answer: str, factor: float
 ) -> None:
@@ -58,8 +58,9 @@ def test_an_answered_offer_weighs_its_reward_and_the_explanation_says_why(
     decision = controller.decisions[-1]
     assert decision["visitor"][question]["factor"] == factor
     assert "the visitor" in decision["visitor"][question]["why"]
-    other = next(c["event"] for c in decision["candidates"] if c["event"] != question)
-    assert _r(decision, question) == pytest.approx(factor * _r(decision, other), rel=0.02)
+    base = next(e.reward for e in DEFAULT_EVENTS if e.event == question)
+    weighed = next(c["reward"] for c in decision["candidates"] if c["event"] == question)
+    assert weighed == pytest.approx([factor * v for v in base], abs=1e-4)
 
 
 def test_a_stop_cools_the_motivator_down_for_exactly_cool_down_seconds(
@@ -103,3 +104,14 @@ def test_after_a_trip_the_robot_stays_with_its_visitor(
     assert "stays 20 s with its visitor" in controller.decisions[-1]["reason"]
     system.run_for(1.0)
     assert len(controller.events) == 1
+
+
+def test_the_default_questions_are_chosen_for_their_rewards_not_by_a_coin(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=0.0)
+    controller.enter("conversation")
+    system.run_for(1.05)
+    first = controller.decisions[-1]
+    assert first["chosen"] is not None
+    assert first["tie_break"] == "" and "tie" not in first["reason"]

@@ -47,7 +47,8 @@ def test_defaults_hold_the_thesis_events() -> None:
     }
     nav = next(e for e in DEFAULT_EVENTS if e.event == "navigation_emotional")
     assert nav.reward == (0.0, 0.05, -0.01)
-    assert len({e.reward for e in DEFAULT_EVENTS if e.state == "conversation"}) == 1
+    # each question a reward of its own: a choice between them is not a coin toss
+    assert len({e.reward for e in DEFAULT_EVENTS if e.state == "conversation"}) == 5
 
 
 def test_schema_version_and_reopen_keeps_data(db: Path) -> None:

@@ -7,7 +7,9 @@ decision, what must wait and how the visitor's answers weigh the rewards:
 
 - a declined offer ("no", or "stop" during it) scales that event's reward by
   `DECLINED_FACTOR` for `MEMORY` seconds; an accepted or enjoyed one ("yes",
-  "haha, that was funny" during or just after it) by `LIKED_FACTOR`;
+  "haha, that was funny" during or just after it) by `LIKED_FACTOR`; one the
+  visitor did not take up (silence, talk of something else) by `IGNORED_FACTOR`, so
+  the next question is another one;
 - after "stop" or "no" nothing is started for `COOL_DOWN` seconds (after "bye" the
   motivator's `LEAVE_ALONE` rule already keeps it from starting a conversation);
 - no question (an event of the conversation) within `AFTER_SPEAKING` seconds of
@@ -36,6 +38,8 @@ MEMORY = 300.0
 """Seconds a declined or liked offer weighs its event's reward."""
 DECLINED_FACTOR = 0.3
 LIKED_FACTOR = 1.5
+IGNORED_FACTOR = 0.6
+"""An offer met with silence or talk of something else: asked again later, not next."""
 LIKED_AFTER = 10.0
 """Seconds after an activity ended in which praise still counts as liking it."""
 ARRIVAL = ("navigation_talking", "idle")
@@ -58,7 +62,7 @@ class Courtesy:
     """The robot's sentence being said ('' when silent)."""
     _arrived_at: float = -math.inf
     _weights: dict[str, tuple[float, float, str]] = field(default_factory=dict)
-    """event -> (factor, when, why)."""
+    """event -> (factor, when, what the visitor did)."""
 
     # -- what happened -----------------------------------------------------------
     def heard(
@@ -78,11 +82,17 @@ class Courtesy:
             return
         running = offer_ended is None
         if running and (stopped or intent == "no"):
-            self._weights[offer] = (DECLINED_FACTOR, now, f"the visitor declined it at {now:.0f} s")
+            self._weights[offer] = (DECLINED_FACTOR, now, "declined it")
         elif (running and intent == "yes") or (
             (running or now - (offer_ended or now) <= LIKED_AFTER) and sentiment(text).pleasure > 0
         ):
-            self._weights[offer] = (LIKED_FACTOR, now, f"the visitor liked it at {now:.0f} s")
+            self._weights[offer] = (LIKED_FACTOR, now, "liked it")
+
+    def offer_ended(self, offer: str, started: float, now: float) -> None:
+        """The activity of `offer` (started at `started`) ended: unanswered, it was ignored."""
+        answered = self._weights.get(offer)
+        if answered is None or answered[1] < started:
+            self._weights[offer] = (IGNORED_FACTOR, now, "did not take it up")
 
     def robot_speaking(self, text: str, now: float) -> None:
         self._speaking = text or " "
@@ -102,8 +112,8 @@ class Courtesy:
     def weights(self, now: float) -> dict[str, tuple[float, str]]:
         """event -> (reward factor, why) for the offers the visitor answered lately."""
         return {
-            event: (factor, why)
-            for event, (factor, at, why) in self._weights.items()
+            event: (factor, f"the visitor {did} {now - at:.0f} s ago")
+            for event, (factor, at, did) in self._weights.items()
             if now - at < self.memory
         }
 

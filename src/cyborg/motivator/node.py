@@ -21,7 +21,7 @@ from typing import Any
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
 from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.motivator.behaviour_check import transition_problem
-from cyborg.motivator.courtesy import Courtesy
+from cyborg.motivator.courtesy import QUESTION_STATE, Courtesy
 from cyborg.motivator.decision import LISTED, EventTable, decide
 from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEvent
 from cyborg.motivator.writes import GroupedWrites
@@ -90,8 +90,8 @@ class Motivator:
         self._last_heard = -math.inf
         self._started: str | None = None
         """The state the controller entered for the motivator's last event."""
-        self._offer: tuple[str, float | None] | None = None
-        """That event, and when its activity ended (None while it runs)."""
+        self._offer: tuple[str, float, float | None] | None = None
+        """That event, when its activity began and when it ended (None while it runs)."""
         self.courtesy = Courtesy()
         """What the visitor and the robot just did: cool-downs, stays, answered offers."""
         self._ended: tuple[str, float] | None = None
@@ -329,7 +329,9 @@ class Motivator:
                 self._ended = (self._started, self.node.now())
             self._started = None
             if self._offer is not None:
-                self._offer = (self._offer[0], self.node.now())
+                offer, began, _ = self._offer
+                self._offer = (offer, began, self.node.now())
+                self.courtesy.offer_ended(offer, began, self.node.now())
         pending = self._pending_reward
         if pending is None:
             return
@@ -337,7 +339,9 @@ class Motivator:
         if msg.event == name and self.node.now() <= deadline:
             self._pending_reward = None
             self._started = msg.to_system_state
-            self._offer = (name, None)
+            if msg.from_system_state == QUESTION_STATE != msg.to_system_state:
+                # a question's state of its own: an offer the visitor may answer
+                self._offer = (name, self.node.now(), None)
             self._feedback_pub.publish(feedback)
         elif self.node.now() > deadline:
             self._pending_reward = None
@@ -351,7 +355,7 @@ class Motivator:
             intent = default_understander().parse(msg.data).intent
             if intent == "goodbye":
                 self._goodbye_at = self._last_heard
-            offer, ended = self._offer if self._offer is not None else (None, None)
+            offer, _, ended = self._offer if self._offer is not None else (None, 0.0, None)
             self.courtesy.heard(msg.data, intent, self._last_heard, offer, ended)
 
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
