@@ -6,7 +6,9 @@ from pathlib import Path
 
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
-from cyborg.modules.self_talk import FALLBACK_WORDS
+from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.defaults import SENTENCES
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 
 
@@ -61,3 +63,26 @@ def test_an_unknown_line_gets_a_short_reply_and_the_next_line_its_answer(
         assert any(a in line for a in ("joke", "music", "where a place is")), line
         handle.run_for(0.5)
         assert "Cyborg" in _reply_to(handle, "what is your name")
+
+
+def test_an_operator_edits_the_greeting_and_the_fallback_in_the_sentences_database(
+    tmp_path: Path,
+) -> None:
+    with NavigationDatabase(tmp_path / "navigation.db") as db:
+        for purpose in ("welcome", "fallback"):
+            for sentence in db.sentences(purpose):
+                db.remove_sentence(sentence.id)
+        db.add_sentence("Ahoy, welcome aboard!", "welcome")
+        db.add_sentence("Eh? Let me ABILITY.", "fallback")
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_said("ahoy, welcome aboard!", 3)
+        handle.run_for(3.0)
+        assert _reply_to(handle, "purple monkey dishwasher").startswith("Eh? Let me ")
+
+
+def test_a_new_sentences_database_holds_the_conversations_lines() -> None:
+    assert {"welcome", "fallback", "name", "age", "thanks"} <= {p for _, p, _ in SENTENCES}
+    assert set(GREETINGS) <= {t for t, p, _ in SENTENCES if p == "welcome"}

@@ -114,7 +114,9 @@ def start_music(node: Node, config: SystemConfig) -> Any:
 def start_conversation(node: Node, config: SystemConfig) -> Any:
     from cyborg.modules.conversation import ConversationModule
 
-    return ConversationModule(node, **config.module_options("conversation"))
+    options = config.module_options("conversation")
+    options.setdefault("home", config.home)
+    return ConversationModule(node, **options)
 
 
 def _question_starter(name: str) -> StartFn:

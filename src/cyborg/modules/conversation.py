@@ -43,20 +43,14 @@ import json
 import math
 import re
 from dataclasses import replace
+from pathlib import Path
 from typing import Any
 
 from cyborg.controller import topics
+from cyborg.errors import CyborgError
 from cyborg.modules.intents import Intent
 from cyborg.modules.questions import QUESTIONS, answer_to
-from cyborg.modules.self_talk import (
-    Situation,
-    age_line,
-    doing,
-    fallback,
-    feeling,
-    greeting_line,
-    name_line,
-)
+from cyborg.modules.self_talk import ANSWERS, Situation, doing, fallback, feeling, line
 from cyborg.modules.sentiment import sentiment
 from cyborg.modules.speech import Speaker
 from cyborg.modules.stop import STOP_EVENT, is_stop
@@ -179,6 +173,7 @@ class ConversationModule:
         self,
         node: Node,
         *,
+        home: Path | None = None,
         silence: float = 30.0,
         give_up: float = 120.0,
         cue_delay: float = 0.2,
@@ -196,6 +191,8 @@ class ConversationModule:
         if not (math.isfinite(give_up) and give_up > 0):
             raise ValueError(f"conversation give_up must be positive, got {give_up!r}")
         self.node = node
+        self.home = home
+        """The data folder whose sentences database holds the lines (None: the defaults)."""
         self.silence = silence
         self.give_up = give_up
         self.episode_start = -math.inf
@@ -347,6 +344,20 @@ class ConversationModule:
             return "".join(abilities)
         return ", ".join(abilities[:-1]) + " or " + abilities[-1]
 
+    def stored(self, purpose: str) -> list[str]:
+        """The sentences the operator keeps for `purpose` (none without a database: the
+        defaults are used). Read at each use, so an edit counts at once."""
+        if self.home is None:
+            return []
+        from cyborg.navigation.database import NavigationDatabase
+
+        try:
+            with NavigationDatabase(self.home / "navigation.db", timeout=1.0) as db:
+                return [s.text for s in db.sentences(purpose)]
+        except CyborgError as exc:
+            self.node.log.warning("no %s sentences from the database: %s", purpose, exc)
+            return []
+
     def reply(self, heard: Heard) -> str | None:
         """What the conversation says to `heard`; None when another module answers it."""
         intent = heard.intent
@@ -355,25 +366,20 @@ class ConversationModule:
         if intent in ("yes", "no"):
             return "Okay." if intent == "yes" else "Alright, no problem."
         rng = self.node.random
-        if intent == "greeting":
-            return greeting_line(rng)
+        if intent in ANSWERS:
+            return line(ANSWERS[intent], rng, self.stored(ANSWERS[intent]))
         if intent == "goodbye":
             return self.goodbye_line
         if intent == "abilities":
             return f"I can {self._abilities()}. Just ask!"
-        if intent == "thanks":
-            return rng.choice(("You are welcome!", "My pleasure.", "Any time!"))
-        if intent == "name":
-            return name_line(rng)
         if intent == "doing":
             return doing(self.situation, rng)
         if intent == "feeling":
             return feeling(self.situation, rng)
-        if intent == "age":
-            return age_line(rng)
         if heard.event is not None:
             return None  # a request: its own state answers
-        return fallback(self._abilities((rng.choice(CLARIFY_WITH),)), rng)
+        ability = self._abilities((rng.choice(CLARIFY_WITH),))
+        return fallback(ability, rng, self.stored("fallback"))
 
     def _respond(self, heard: Heard) -> None:
         text = self.reply(heard)
@@ -397,7 +403,8 @@ class ConversationModule:
         if event == STOP_EVENT:
             self.node.spawn(self._say_stopped(), name="conversation-stopped")
         elif event == self.detected_event and GREETING.search(self.last_text):
-            self.speaker.say(self.greeting or greeting_line(self.node.random))
+            greeting = self.greeting or line("welcome", self.node.random, self.stored("welcome"))
+            self.speaker.say(greeting)
         elif event == self.detected_event and self.node.now() - self.last_heard < 5.0:
             self._respond(self.understander.parse(self.last_text))  # what started it
         calm = self.node.spawn(self._calm_down(), name="conversation-quiet")

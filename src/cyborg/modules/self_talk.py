@@ -13,6 +13,7 @@ wait behind it.
 from __future__ import annotations
 
 import random
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 FALLBACK_WORDS = 8
@@ -145,54 +146,71 @@ def doing(situation: Situation, rng: random.Random) -> str:
     return text
 
 
-def name_line(rng: random.Random) -> str:
-    """'Who are you?'"""
-    return rng.choice(
-        (
-            "I am Cyborg, the guide robot here.",
-            "My name is Cyborg. I show people around.",
-            "Cyborg, the building's guide robot.",
-        )
-    )
+LINES: dict[str, tuple[str, ...]] = {
+    "welcome": (
+        "Hello! Nice to meet you.",
+        "Hi there! How can I help?",
+        "Hello! I am Cyborg, the guide here.",
+        "Good to see you! What can I do for you?",
+    ),
+    "name": (
+        "I am Cyborg, the guide robot here.",
+        "My name is Cyborg. I show people around.",
+        "Cyborg, the building's guide robot.",
+    ),
+    "age": (
+        "Old enough to know my way around.",
+        "Too young for birthdays, old enough to guide.",
+    ),
+    "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
+    "fallback": (
+        "Sorry? I can ABILITY.",
+        "Pardon? I could ABILITY.",
+        "Hmm, not sure. I can ABILITY.",
+        "I missed that. I can ABILITY.",
+        "Hm? I can ABILITY.",
+    ),
+}
+"""The conversation's own lines by purpose: a new sentences database starts with them
+(an operator edits them with `cyborg sentences`), and they are used when it has none."""
 
+PURPOSES: dict[str, str] = {
+    "welcome": "the conversation's answer to a visitor's hello",
+    "name": "the answer to 'what is your name?'",
+    "age": "the answer to 'how old are you?'",
+    "thanks": "the answer to a visitor's thanks",
+    "fallback": f"a reply to a sentence not understood (at most {FALLBACK_WORDS} words with "
+    "ABILITY, which is replaced by one thing the robot can do)",
+}
+"""The sentence purposes of the conversation (added to the sentences database's)."""
 
-def age_line(rng: random.Random) -> str:
-    """'How old are you?': a robot has no birthday worth telling."""
-    return rng.choice(
-        (
-            "Old enough to know my way around.",
-            "Too young for birthdays, old enough to guide.",
-        )
-    )
+ANSWERS: dict[str, str] = {"greeting": "welcome", "name": "name", "age": "age", "thanks": "thanks"}
+"""Intent -> the purpose of the sentences that answer it."""
 
-
-GREETINGS: tuple[str, ...] = (
-    "Hello! Nice to meet you.",
-    "Hi there! How can I help?",
-    "Hello! I am Cyborg, the guide here.",
-    "Good to see you! What can I do for you?",
+SENTENCES: tuple[tuple[str, str, None], ...] = tuple(
+    (text, purpose, None) for purpose, texts in LINES.items() for text in texts
 )
-"""The greetings a visitor's hello gets, one by a seeded choice."""
+"""(text, purpose, emotion) rows for a new sentences database."""
+
+GREETINGS = LINES["welcome"]
+"""The default greetings (a test recognises the greeting by them)."""
 
 
-def greeting_line(rng: random.Random) -> str:
-    """A visitor's hello answered (varied: the same words every time sound like a machine)."""
-    return rng.choice(GREETINGS)
+def line(purpose: str, rng: random.Random, stored: Sequence[str] = ()) -> str:
+    """One of the sentences stored for `purpose` (else the default ones), by a seeded choice."""
+    return rng.choice(list(stored) or list(LINES[purpose]))
 
 
-def fallback(ability: str, rng: random.Random) -> str:
+def fallback(ability: str, rng: random.Random, stored: Sequence[str] = ()) -> str:
     """A short reply to a sentence not understood, naming `ability` (one thing it can do).
 
-    Frames that would make the reply longer than `FALLBACK_WORDS` words are left out;
-    with a very long ability the reply is only 'Sorry?'."""
-    frames = (
-        "Sorry? I can {a}.",
-        "Pardon? I could {a}.",
-        "Hmm, not sure. I can {a}.",
-        "I missed that. I can {a}.",
-        "Hm? I can {a}.",
-    )
+    Frames (stored ones, else `LINES['fallback']`) that would make the reply longer
+    than `FALLBACK_WORDS` words, or that do not name the ability, are left out; when
+    none is left the reply is only 'Sorry?'."""
+    frames = list(stored) or list(LINES["fallback"])
     fitting = [
-        f.format(a=ability) for f in frames if len(f.format(a=ability).split()) <= FALLBACK_WORDS
+        text
+        for f in frames
+        if "ABILITY" in f and len(text := f.replace("ABILITY", ability).split()) <= FALLBACK_WORDS
     ]
-    return rng.choice(fitting) if fitting and ability else "Sorry?"
+    return " ".join(rng.choice(fitting)) if fitting and ability else "Sorry?"

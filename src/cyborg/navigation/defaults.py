@@ -10,6 +10,7 @@ import logging
 from dataclasses import dataclass, replace
 
 from cyborg.errors import CyborgError
+from cyborg.modules.self_talk import SENTENCES as CONVERSATION_SENTENCES
 from cyborg.navigation.map_places import DEFAULT_MAP, name_key, read_goals
 
 log = logging.getLogger("cyborg.navigation")
@@ -106,4 +107,5 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("How does a robot eat its dinner? In megabytes.", "joke", None),
     ("Why did the robot cross the road? It was programmed to.", "joke", None),
     ("What do you call a robot that takes the long way round? R2 detour.", "joke", None),
+    *CONVERSATION_SENTENCES,
 )

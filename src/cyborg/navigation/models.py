@@ -7,6 +7,8 @@ import math
 import unicodedata
 from dataclasses import dataclass, field
 
+from cyborg.modules.self_talk import PURPOSES as CONVERSATION_PURPOSES
+
 EMOTIONS: tuple[str, ...] = (
     "neutral",
     "angry",
@@ -31,6 +33,7 @@ PURPOSES: dict[str, str] = {
     "unreachable": "the robot knows the place but has no route to it from where it is",
     "unknown_place": "a question about a place the robot does not know",
     "joke": "a joke the joke module tells (LOCATION is not replaced)",
+    **CONVERSATION_PURPOSES,
 }
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name."""
 
