@@ -8,6 +8,7 @@ from pathlib import Path
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.modules.questions import QUESTIONS
+from cyborg.modules.self_talk import LINES
 from cyborg.modules.speech import speaking_time
 from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, STAY
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
@@ -77,3 +78,22 @@ def test_after_arriving_it_stays_with_its_visitor_before_it_wanders(tmp_path: Pa
         assert handle.run_until(lambda: handle.state != "idle", 60)
         left = next(t for t in handle.transitions if t.stamp > arrived)
         assert left.stamp - arrived >= STAY
+
+
+def test_it_says_goodbye_when_it_leaves_a_conversation_that_fell_silent(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.say("stop")  # no questions for a while: the conversation falls silent
+        assert handle.run_until(
+            lambda: any(t.from_state == "conversation" and t.to_state == "idle"
+                        for t in handle.transitions), 60)  # fmt: skip
+        handle.run_for(5.0)
+        leaving = set(LINES["leaving"])
+        said = [u.text for u in handle.utterances if u.text in leaving]
+        assert len(said) == 1
+        assert said[0] in launcher.modules["text_to_speech"].spoken  # finished, not cut

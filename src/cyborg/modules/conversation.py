@@ -426,6 +426,13 @@ class ConversationModule:
                 return  # its state answers; the rest is for after it
             self._respond(heard)
 
+    def _say_leaving(self) -> None:
+        """Say goodbye when leaving a conversation that fell silent: a robot that turns
+        away without a word looks broken to a visitor still standing there. Said as the
+        state ends by itself, so it is finished in the next one (text to speech cuts
+        only the words of a module that was preempted)."""
+        self.speaker.say(line("leaving", self.node.random, self.stored("leaving")))
+
     async def _say_stopped(self) -> None:
         """Say that it stopped; once more if the words were cut or lost (over ROS the
         line may reach text to speech before the stop that cuts what came before it)."""
@@ -447,10 +454,12 @@ class ConversationModule:
             now = self.node.now()
             left = max(entered, self.last_heard) + self.silence - now
             unanswered = max(self.episode_start, self.last_heard) + self.give_up - now
-            if left <= 0:
-                return StateMachineResult("succeeded", f"{self.silence:g} s of silence")
-            if unanswered <= 0:
-                return StateMachineResult(
-                    "succeeded", f"no answer for {self.give_up:g} s: the user has gone"
+            if left <= 0 or unanswered <= 0:
+                self._say_leaving()
+                why = (
+                    f"{self.silence:g} s of silence"
+                    if left <= 0
+                    else f"no answer for {self.give_up:g} s: the user has gone"
                 )
+                return StateMachineResult("succeeded", why)
             await self.node.sleep(min(left, unanswered, self.poll))

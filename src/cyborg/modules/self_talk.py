@@ -163,6 +163,11 @@ LINES: dict[str, tuple[str, ...]] = {
         "Too young for birthdays, old enough to guide.",
     ),
     "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
+    "leaving": (
+        "I will be around if you need me. Bye!",
+        "Goodbye for now, just call me if you need me.",
+        "I will leave you to it. See you!",
+    ),
     "fallback": (
         "Sorry? I can ABILITY.",
         "Pardon? I could ABILITY.",
@@ -179,6 +184,7 @@ PURPOSES: dict[str, str] = {
     "name": "the answer to 'what is your name?'",
     "age": "the answer to 'how old are you?'",
     "thanks": "the answer to a visitor's thanks",
+    "leaving": "said when the robot leaves a conversation that fell silent",
     "fallback": f"a reply to a sentence not understood (at most {FALLBACK_WORDS} words with "
     "ABILITY, which is replaced by one thing the robot can do)",
 }
