@@ -39,11 +39,13 @@ def test_what_it_is_doing_says_why_and_what_the_motivator_chose() -> None:
     assert "wander around" in line and "relaxed" in line
 
 
-def test_a_fallback_is_short_and_names_the_one_ability_it_is_given() -> None:
+def test_a_fallback_is_short_and_names_one_ability_that_fits() -> None:
     rng = random.Random(0)
-    lines = {fallback("tell you a joke", rng) for _ in range(200)}
-    assert len(lines) >= 3  # varied
+    abilities = ("tell you where a place is", "tell you a joke", "play some music")
+    lines = {fallback(abilities, rng) for _ in range(300)}
+    assert len(lines) >= 8  # varied
     for line in lines:
         assert len(line.split()) <= FALLBACK_WORDS
-        assert "tell you a joke" in line
-    assert fallback("do " + "a very long thing " * 3, rng) == "Sorry?"
+        assert sum(a in line for a in abilities) == 1
+    assert "I can tell you where a place is." in lines  # the guide's own, where it fits
+    assert fallback(("do " + "a very long thing " * 3,), rng) == "Sorry?"

@@ -378,8 +378,8 @@ class ConversationModule:
             return feeling(self.situation, rng)
         if heard.event is not None:
             return None  # a request: its own state answers
-        ability = self._abilities((rng.choice(CLARIFY_WITH),))
-        return fallback(ability, rng, self.stored("fallback"))
+        abilities = [self._abilities((name,)) for name in CLARIFY_WITH]
+        return fallback(abilities, rng, self.stored("fallback"))
 
     def _respond(self, heard: Heard) -> None:
         text = self.reply(heard)

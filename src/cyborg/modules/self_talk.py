@@ -174,6 +174,7 @@ LINES: dict[str, tuple[str, ...]] = {
         "Hmm, not sure. I can ABILITY.",
         "I missed that. I can ABILITY.",
         "Hm? I can ABILITY.",
+        "I can ABILITY.",
     ),
 }
 """The conversation's own lines by purpose: a new sentences database starts with them
@@ -207,16 +208,19 @@ def line(purpose: str, rng: random.Random, stored: Sequence[str] = ()) -> str:
     return rng.choice(list(stored) or list(LINES[purpose]))
 
 
-def fallback(ability: str, rng: random.Random, stored: Sequence[str] = ()) -> str:
-    """A short reply to a sentence not understood, naming `ability` (one thing it can do).
+def fallback(abilities: Sequence[str], rng: random.Random, stored: Sequence[str] = ()) -> str:
+    """A short reply to a sentence not understood, naming one of `abilities`.
 
-    Frames (stored ones, else `LINES['fallback']`) that would make the reply longer
-    than `FALLBACK_WORDS` words, or that do not name the ability, are left out; when
-    none is left the reply is only 'Sorry?'."""
+    Of the frames (stored ones, else `LINES['fallback']`) and abilities, only the
+    pairs that name the ability within `FALLBACK_WORDS` words are used; when none is
+    left the reply is only 'Sorry?'."""
     frames = list(stored) or list(LINES["fallback"])
     fitting = [
         text
+        for ability in abilities
         for f in frames
-        if "ABILITY" in f and len(text := f.replace("ABILITY", ability).split()) <= FALLBACK_WORDS
+        if ability
+        and "ABILITY" in f
+        and len((text := f.replace("ABILITY", ability)).split()) <= FALLBACK_WORDS
     ]
-    return " ".join(rng.choice(fitting)) if fitting and ability else "Sorry?"
+    return rng.choice(fitting) if fitting else "Sorry?"
