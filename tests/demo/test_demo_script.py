@@ -173,3 +173,18 @@ def test_no_input_at_all_starts_and_ends_cleanly(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "--start--> idle" in done.stdout
     assert done.stderr == ""
+
+
+def test_a_line_said_during_a_question_gets_no_busy_hint_and_is_answered(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    script = tmp_path / "talk.txt"
+    script.write_text(
+        "/until idle 300\nhello\n/wait 3\n/event simon_says_play\n/wait 1\n"
+        "what is your name\n/wait 5\n"
+    )
+    assert main(["demo", "--script", str(script), "--seed", "3"]) == 0
+    out = capsys.readouterr().out
+    assert "busy in simon_says" not in out
+    after = out.split('you said: "what is your name"', 1)[1]
+    assert "robot says:" in after and "Cyborg" in after.split("robot says:", 1)[1]

@@ -36,13 +36,17 @@ from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
+from cyborg.modules.questions import QUESTIONS
 
 if TYPE_CHECKING:
     from cyborg.tools.dashboard import DashboardServer
 
 EOF_MARK = None
-LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
-"""States in which speech gets an answer (the behaviour graph of the thesis)."""
+LISTENING = frozenset(
+    {"idle", "music", "conversation", "navigation_talking", *QUESTIONS}
+)
+"""States in which speech gets an answer (a question's state takes its answer and
+leaves anything else to the conversation, which answers it once the question ends)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
 CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
