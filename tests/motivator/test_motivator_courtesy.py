@@ -115,3 +115,16 @@ def test_the_default_questions_are_chosen_for_their_rewards_not_by_a_coin(
     first = controller.decisions[-1]
     assert first["chosen"] is not None
     assert first["tie_break"] == "" and "tie" not in first["reason"]
+
+
+def test_a_question_the_visitor_asked_for_saturates_as_if_chosen(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, motivator = start(system, store, period=1.0, user_quiet=0.0)
+    controller.takes_events = False
+    controller.enter("conversation")
+    controller.state_pub.publish(SystemState("joke_tell", "conversation", "joke"))  # asked for
+    system.run_for(0.5)
+    saturation = dict(zip(motivator.table.names, motivator.table.saturations, strict=True))
+    assert saturation["joke_tell"] == pytest.approx(0.33)
+    assert saturation["weather_tell"] == 0.0

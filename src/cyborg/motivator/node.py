@@ -324,6 +324,7 @@ class Motivator:
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self.state = msg.to_system_state or None
         self.courtesy.state_changed(msg.from_system_state, msg.to_system_state, self.node.now())
+        self._saturate_requested(msg)
         if self._started is not None and msg.from_system_state == self._started:
             if msg.event == "succeeded":
                 self._ended = (self._started, self.node.now())
@@ -346,6 +347,23 @@ class Motivator:
         elif self.node.now() > deadline:
             self._pending_reward = None
             self.node.log.info("%s was not taken by the controller: no reward", name)
+
+    def _saturate_requested(self, msg: SystemState) -> None:
+        """A question the visitor asked for ('tell me a joke') saturates as if the
+        motivator had chosen it: offering a joke right after one is nagging, whoever
+        started the first."""
+        pending = self._pending_reward
+        if (
+            msg.from_system_state != QUESTION_STATE
+            or msg.to_system_state == QUESTION_STATE
+            or (pending is not None and pending[0] == msg.event)
+        ):
+            return
+        for index in self.table.of_state(QUESTION_STATE):
+            if self.table.names[int(index)] == msg.event:
+                self.table.apply(int(index), self.node.now())
+                self.node.log.info("%s was asked for: saturated as if chosen", msg.event)
+                return
 
     def _on_speech(self, msg: String, info: MessageInfo) -> None:
         if msg.data.strip():
