@@ -21,8 +21,15 @@ request heard in any state ("tell me a joke", "play some music") is sent at
 once as its event (`joke_tell`, `music_play`): the behaviour file decides where
 it is valid. In a conversation every sentence gets an answer: a greeting, a
 goodbye (the conversation then ends), "what can you do?" (the abilities the
-modules declare), thanks, "who are you?"; place questions are navigation's;
-anything else gets a short clarification that says what the robot can do.
+modules declare), thanks, "who are you?", "what are you doing?" and "how are
+you?" (from the state, the motivator's last choice and the PAD point:
+`cyborg.modules.self_talk`), "how old are you?"; place questions are
+navigation's; anything else gets a reply of at most 8 words naming one thing the
+robot can do. Its lines are sentences of the navigation database (purposes
+`welcome`, `name`, `age`, `thanks`, `fallback`, `leaving`), chosen by the node's
+seeded `random`. A line heard during a question that was not its answer is
+answered once the conversation is back (`_after_question`); a conversation that
+falls silent ends with a goodbye (`leaving`).
 
 Stop: "stop", "wait", "be quiet" (see `cyborg.modules.stop`) heard in any state
 is sent at once as the event `stop`; the behaviour file leads it back to the
