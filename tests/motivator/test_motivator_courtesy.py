@@ -8,7 +8,15 @@ import pytest
 
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.speech import SPEAKING_TOPIC, SPOKEN_TOPIC
-from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, IGNORED_FACTOR, STAY
+from cyborg.motivator.courtesy import (
+    AFTER_SPEAKING,
+    COOL_DOWN,
+    IGNORED_FACTOR,
+    JUST_ASKED,
+    MEMORY,
+    STAY,
+    Courtesy,
+)
 from cyborg.motivator.defaults import DEFAULT_EVENTS
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import SystemState
@@ -56,11 +64,13 @@ def test_an_answered_offer_weighs_its_reward_and_the_explanation_says_why(
 ) -> None:
     controller, question = _offer_answered(system, store, answer)
     decision = controller.decisions[-1]
-    assert decision["visitor"][question]["factor"] == factor
+    factor *= JUST_ASKED  # it is also the last question asked
+    assert decision["visitor"][question]["factor"] == pytest.approx(factor, abs=0.01)
+    assert "the last question asked" in decision["visitor"][question]["why"]
     assert "the visitor" in decision["visitor"][question]["why"]
     base = next(e.reward for e in DEFAULT_EVENTS if e.event == question)
     weighed = next(c["reward"] for c in decision["candidates"] if c["event"] == question)
-    assert weighed == pytest.approx([factor * v for v in base], abs=1e-4)
+    assert weighed == pytest.approx([factor * v for v in base], abs=2e-4)
 
 
 def test_a_stop_cools_the_motivator_down_for_exactly_cool_down_seconds(
@@ -83,13 +93,14 @@ def test_no_question_while_the_robot_speaks_nor_soon_after(
     robot = system.node("cyborg_text_to_speech")
     controller.enter("conversation")
     robot.publisher(SPEAKING_TOPIC, String).publish(String("a long sentence"))
-    system.run_for(5.05)
+    system.run_for(5.5)
     assert controller.events == []
     assert "still speaking" in controller.decisions[-1]["reason"]
-    robot.publisher(SPOKEN_TOPIC, String).publish(String("a long sentence"))
-    system.run_for(AFTER_SPEAKING - 0.1)  # the decision at 9 s: 3.95 s after
+    robot.publisher(SPOKEN_TOPIC, String).publish(String("a long sentence"))  # at 5.5 s
+    system.run_for(AFTER_SPEAKING - 0.05)  # the last decision N - 0.5 s after it
     assert controller.events == []
-    system.run_for(1.1)  # at 10 s
+    assert "a question waits 8 s after" in controller.decisions[-1]["reason"]
+    system.run_for(1.0)  # N + 0.5 s after it
     assert len(controller.events) == 1
 
 
@@ -128,3 +139,17 @@ def test_a_question_the_visitor_asked_for_saturates_as_if_chosen(
     saturation = dict(zip(motivator.table.names, motivator.table.saturations, strict=True))
     assert saturation["joke_tell"] == pytest.approx(0.33)
     assert saturation["weather_tell"] == 0.0
+
+
+def test_a_weight_fades_back_to_one_so_the_offer_ignored_longest_ago_comes_first() -> None:
+    courtesy = Courtesy()
+    courtesy.offer_ended("joke_tell", started=0.0, now=10.0)
+    courtesy.offer_ended("weather_tell", started=20.0, now=40.0)
+    weights = courtesy.weights(100.0)
+    assert weights["joke_tell"][0] == pytest.approx(
+        IGNORED_FACTOR + (1 - IGNORED_FACTOR) * 90 / MEMORY, abs=1e-4
+    )
+    assert weights["weather_tell"][0] == pytest.approx(  # and it was asked last
+        (IGNORED_FACTOR + (1 - IGNORED_FACTOR) * 60 / MEMORY) * JUST_ASKED, abs=1e-4
+    )
+    assert "joke_tell" not in courtesy.weights(10.0 + MEMORY)

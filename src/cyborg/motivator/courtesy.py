@@ -9,7 +9,8 @@ decision, what must wait and how the visitor's answers weigh the rewards:
   `DECLINED_FACTOR` for `MEMORY` seconds; an accepted or enjoyed one ("yes",
   "haha, that was funny" during or just after it) by `LIKED_FACTOR`; one the
   visitor did not take up (silence, talk of something else) by `IGNORED_FACTOR`, so
-  the next question is another one;
+  the next question is another one; the last offer asked is weighed by
+  `JUST_ASKED` besides, so it is not asked next;
 - after "stop" or "no" nothing is started for `COOL_DOWN` seconds (after "bye" the
   motivator's `LEAVE_ALONE` rule already keeps it from starting a conversation);
 - no question (an event of the conversation) within `AFTER_SPEAKING` seconds of
@@ -30,16 +31,20 @@ from cyborg.modules.stop import is_stop
 
 COOL_DOWN = 30.0
 """Seconds after "stop" or "no" in which the motivator starts nothing."""
-AFTER_SPEAKING = 4.0
-"""Seconds after the robot's last sentence before it asks a question (N of issue 28)."""
+AFTER_SPEAKING = 8.0
+"""Seconds after the robot's last sentence before it asks a question (N of issue 28):
+the time a question module gives a visitor to answer it, given to every sentence."""
 STAY = 20.0
 """Seconds the robot waits for its visitor after a trip before it acts on its own."""
 MEMORY = 300.0
-"""Seconds a declined or liked offer weighs its event's reward."""
+"""Seconds over which a declined, liked or ignored offer's weight fades back to 1."""
 DECLINED_FACTOR = 0.3
 LIKED_FACTOR = 1.5
 IGNORED_FACTOR = 0.6
 """An offer met with silence or talk of something else: asked again later, not next."""
+JUST_ASKED = 0.5
+"""The last offer's weight is multiplied by this: a liked joke is offered again later,
+not next."""
 LIKED_AFTER = 10.0
 """Seconds after an activity ended in which praise still counts as liking it."""
 ARRIVAL = ("navigation_talking", "idle")
@@ -61,6 +66,7 @@ class Courtesy:
     _speaking: str = ""
     """The robot's sentence being said ('' when silent)."""
     _arrived_at: float = -math.inf
+    _last_offer: str = ""
     _weights: dict[str, tuple[float, float, str]] = field(default_factory=dict)
     """event -> (factor, when, what the visitor did)."""
 
@@ -90,6 +96,7 @@ class Courtesy:
 
     def offer_ended(self, offer: str, started: float, now: float) -> None:
         """The activity of `offer` (started at `started`) ended: unanswered, it was ignored."""
+        self._last_offer = offer
         answered = self._weights.get(offer)
         if answered is None or answered[1] < started:
             self._weights[offer] = (IGNORED_FACTOR, now, "did not take it up")
@@ -110,12 +117,24 @@ class Courtesy:
 
     # -- what it means for a decision --------------------------------------------
     def weights(self, now: float) -> dict[str, tuple[float, str]]:
-        """event -> (reward factor, why) for the offers the visitor answered lately."""
-        return {
-            event: (factor, f"the visitor {did} {now - at:.0f} s ago")
-            for event, (factor, at, did) in self._weights.items()
-            if now - at < self.memory
-        }
+        """event -> (reward factor, why) for the offers the visitor answered lately.
+
+        A weight fades back to 1 over `memory` seconds, so of two offers ignored the
+        one ignored longer ago is asked first: the questions take turns."""
+        out: dict[str, tuple[float, str]] = {}
+        for event, (factor, at, did) in self._weights.items():
+            age = now - at
+            if age < self.memory:
+                weight = factor + (1.0 - factor) * max(0.0, age) / self.memory
+                out[event] = (round(weight, 4), f"the visitor {did} {age:.0f} s ago")
+        if self._last_offer:
+            weight, why = out.get(self._last_offer, (1.0, ""))
+            last = "it was the last question asked"
+            out[self._last_offer] = (
+                round(weight * JUST_ASKED, 4),
+                f"{why} and {last}" if why else last,
+            )
+        return out
 
     def why_wait(self, state: str | None, now: float) -> tuple[str, str] | None:
         """(reason, verdict) when nothing may be started in `state` now, else None."""

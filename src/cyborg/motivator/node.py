@@ -41,9 +41,10 @@ USER_QUIET = 10.0
 the robot's attention, and the motivator is for when nobody does (digest section 2)."""
 
 
-ANSWER_WAIT = 6.0
+ANSWER_WAIT = 20.0
 """Seconds the motivator waits after an activity it started ended (a question asked),
-so the user has time to answer before the next one."""
+so the user has time to answer before the next one. 6 s until issue 28: a silent
+visitor then heard three questions a minute; with 20 s it is one every half minute."""
 
 LEAVE_ALONE = 120.0
 """Seconds after a user said goodbye in which the motivator starts no conversation and
