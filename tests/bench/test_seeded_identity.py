@@ -37,4 +37,4 @@ def test_seeded_hour_matches_reference() -> None:
         d for kind in reference if (d := first_difference(kind, ours[kind], reference[kind]))
     ]
     assert differences == []
-    assert len(reference["transitions"]) > 300  # the hour was busy
+    assert len(reference["transitions"]) > 200  # the hour was busy (223 since issue 28)
