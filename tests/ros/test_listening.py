@@ -46,3 +46,14 @@ def test_the_conversation_scenarios_over_ros(name: str, ros_tmp: Path, tmp_path:
     result = _scenario(name, ros_tmp, tmp_path, 4.0)
     senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
     assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes
+
+
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(450)
+@pytest.mark.parametrize("name", ["ABOUT_ITSELF", "OFFER_REQUEST", "COOL_DOWN", "STAY"])
+def test_issue_28s_conversation_scenarios_over_ros(
+    name: str, ros_tmp: Path, tmp_path: Path
+) -> None:
+    result = _scenario(name, ros_tmp, tmp_path, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes

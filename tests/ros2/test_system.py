@@ -100,6 +100,17 @@ def test_the_scenarios_pass_over_ros2_with_every_module_its_own_process(
     _no_cyborg_process_left(netns)
 
 
+# issue 28's conversation scenarios (cyborg.scenarios.conversation_scenarios)
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("name", ["ABOUT_ITSELF", "OFFER_REQUEST", "COOL_DOWN", "STAY"])
+def test_issue_28s_conversation_scenarios_over_ros2(netns: Namespace, name: str) -> None:
+    result = _scenario(netns, name, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes
+    _no_cyborg_process_left(netns)
+
+
 @pytest.mark.timeout(300)
 def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Namespace) -> None:
     from cyborg.launch.catalog import MODULES

@@ -25,6 +25,7 @@ from cyborg.scenarios.checks import (
     transition,
     wanders_by_motivator,
 )
+from cyborg.scenarios.conversation_scenarios import conversation_scenarios
 from cyborg.scenarios.handle import ScenarioHandle
 from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
 
@@ -546,3 +547,5 @@ SCENARIOS: dict[str, Scenario] = {
         places=[OUTSIDE],
     ),
 }
+
+SCENARIOS.update(conversation_scenarios())  # issue 28's, in a file of their own
