@@ -6,7 +6,7 @@ from pathlib import Path
 
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
-from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS
+from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS, LINES
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
@@ -86,3 +86,15 @@ def test_an_operator_edits_the_greeting_and_the_fallback_in_the_sentences_databa
 def test_a_new_sentences_database_holds_the_conversations_lines() -> None:
     assert {"welcome", "fallback", "name", "age", "thanks"} <= {p for _, p, _ in SENTENCES}
     assert set(GREETINGS) <= {t for t, p, _ in SENTENCES if p == "welcome"}
+
+
+def test_a_laugh_and_an_insult_get_a_feeling_not_a_fallback(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        assert _reply_to(handle, "haha") in LINES["pleased"]
+        handle.run_for(0.5)
+        assert _reply_to(handle, "you are useless") in LINES["hurt"]

@@ -385,6 +385,10 @@ class ConversationModule:
             return feeling(self.situation, rng)
         if heard.event is not None:
             return None  # a request: its own state answers
+        felt = sentiment(heard.text).pleasure
+        if felt != 0.0:  # 'haha', 'great', 'you are useless': a feeling, not a request
+            mood = "pleased" if felt > 0 else "hurt"
+            return line(mood, rng, self.stored(mood))
         abilities = [self._abilities((name,)) for name in CLARIFY_WITH]
         return fallback(abilities, rng, self.stored("fallback"))
 

@@ -163,6 +163,8 @@ LINES: dict[str, tuple[str, ...]] = {
         "Too young for birthdays, old enough to guide.",
     ),
     "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
+    "pleased": ("Glad to hear it!", "Ha, thank you!", "That makes me happy."),
+    "hurt": ("Oh. Sorry, I am still learning.", "I will try to do better."),
     "leaving": (
         "I will be around if you need me. Bye!",
         "Goodbye for now, just call me if you need me.",
@@ -185,6 +187,8 @@ PURPOSES: dict[str, str] = {
     "name": "the answer to 'what is your name?'",
     "age": "the answer to 'how old are you?'",
     "thanks": "the answer to a visitor's thanks",
+    "pleased": "the answer to a kind word or a laugh it did not otherwise understand",
+    "hurt": "the answer to an unkind word it did not otherwise understand",
     "leaving": "said when the robot leaves a conversation that fell silent",
     "fallback": f"a reply to a sentence not understood (at most {FALLBACK_WORDS} words with "
     "ABILITY, which is replaced by one thing the robot can do)",

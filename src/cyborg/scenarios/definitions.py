@@ -227,7 +227,7 @@ def script_listen(handle: ScenarioHandle) -> None:
         return
     since = len(handle.utterances)
     handle.mark("unknown")
-    handle.say("I like turtles")
+    handle.say("purple monkey dishwasher")
     if not handle.run_until(lambda: len(handle.utterances) > since, 10):
         return
     if not say_in(handle, "tell me a joke", ("conversation",), "joke_tell", react=5.0):
@@ -251,7 +251,7 @@ def _joke_is_told(handle: ScenarioHandle) -> bool:
 
 
 def _unknown_answered_briefly(handle: ScenarioHandle) -> bool:
-    """The reply to 'I like turtles' is short and names one thing the robot can do."""
+    """The reply to 'purple monkey dishwasher' is short and names one thing it can do."""
     asked = handle.marked("unknown")
     reply = next((u for u in handle.utterances if asked is not None and u.stamp >= asked), None)
     return (
