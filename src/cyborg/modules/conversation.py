@@ -25,8 +25,9 @@ modules declare), thanks, "who are you?", "what are you doing?" and "how are
 you?" (from the state, the motivator's last choice and the PAD point:
 `cyborg.modules.self_talk`), "how old are you?"; place questions are
 navigation's; anything else gets a reply of at most 8 words naming one thing the
-robot can do. Its lines are sentences of the navigation database (purposes
-`welcome`, `name`, `age`, `thanks`, `fallback`, `leaving`), chosen by the node's
+robot can do (or, when it carries a feeling, a `pleased` or `hurt` line). Its lines
+are sentences of the navigation database (purposes `welcome`, `name`, `age`,
+`thanks`, `pleased`, `hurt`, `fallback`, `leaving`), chosen by the node's
 seeded `random`. A line heard during a question that was not its answer is
 answered once the conversation is back (`_after_question`); a conversation that
 falls silent ends with a goodbye (`leaving`).
