@@ -139,6 +139,8 @@ def test_a_question_the_visitor_asked_for_saturates_as_if_chosen(
     saturation = dict(zip(motivator.table.names, motivator.table.saturations, strict=True))
     assert saturation["joke_tell"] == pytest.approx(0.33)
     assert saturation["weather_tell"] == 0.0
+    on_disk = {e.event: e.saturation for e in store.events("conversation")}
+    assert on_disk["joke_tell"] == pytest.approx(0.33)  # saved, not only in memory
 
 
 def test_a_weight_fades_back_to_one_so_the_offer_ignored_longest_ago_comes_first() -> None:

@@ -27,8 +27,10 @@ def test_the_log_has_what_a_replay_needs(scenario_c: Path) -> None:
     # the kinds the recorder always wrote, and those added for replay
     assert {"state", "emotion", "say", "heard", "decision", "pose"} <= kinds
     assert {"pad", "spoken", "goal", "path_state"} <= kinds
-    chosen = [r for r in read_log(scenario_c) if r["kind"] == "decision" and r["chosen"]]
-    assert chosen and chosen[0]["candidates"], "a decision keeps its candidates"
+    # since issue 28 the motivator holds back in C (the robot stays after each trip):
+    # a decision held back has its candidates as a chosen one does
+    weighed = [r for r in read_log(scenario_c) if r["kind"] == "decision" and r["state"] == "idle"]
+    assert weighed and weighed[0]["candidates"], "a decision keeps its candidates"
 
 
 def test_stepping_to_the_arrival_shows_navigation_talking_at_the_cafeteria(
@@ -66,10 +68,20 @@ def test_snapshot_is_what_was_known_then(scenario_c: Path) -> None:
     assert len(early["log"]) < len(last["log"])
     assert len(early["pad_history"]) <= len(last["pad_history"])
     said = [u["text"] for u in last["utterances"] if u["kind"] != "heard"]
-    assert len(said) == len(set(said)), "an utterance said and then spoken is one entry"
+    says = [r for r in read_log(scenario_c) if r["kind"] == "say"]
+    # one entry per utterance said (its 'spoken' folded in), a text said twice twice
+    assert len(said) == len(says), "an utterance said and then spoken is one entry"
     assert any(u["status"] == "cut off" for u in last["utterances"])
     assert "this is el6" in " ".join(said)
-    assert last["last_choice"] is not None and last["last_choice"]["chosen"]
+
+
+def test_the_last_choice_is_the_motivators_last_chosen_event(tmp_path: Path) -> None:
+    log = record_scenario(tmp_path / "stay.jsonl", "STAY")  # it wanders after the stay
+    last = load_replay(log).timeline
+    snap = last.snapshot(len(last.records) - 1)
+    chosen = [r for r in read_log(log) if r["kind"] == "decision" and r["chosen"]]
+    assert chosen and snap["last_choice"] is not None
+    assert snap["last_choice"]["chosen"] == chosen[-1]["chosen"]
 
 
 def test_seek_resyncs_and_other_commands_are_refused(scenario_c: Path) -> None:

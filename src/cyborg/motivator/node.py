@@ -226,6 +226,7 @@ class Motivator:
                     candidate["verdict"] = f"would win, held back {why_wait[1]}"
             self.decisions.append(explanation)
             self._decision_pub.publish(String(json.dumps(explanation)))
+            self._save()  # what a locked file kept back is written all the same
             return explanation  # no choice made: saturations stay as they are
         if decision.chosen is not None:
             name = self.table.names[decision.chosen]
@@ -291,6 +292,13 @@ class Motivator:
                 "while the user is left alone",
             )
         return None
+
+    def _save(self, changed: list[tuple[int, float]] | None = None) -> None:
+        """Saturations to the database (with those a locked file kept back), no record."""
+        try:
+            self._writes.add(changed or ())
+        except MotivatorStoreError as exc:
+            self._rl.log(logging.WARNING, "record", "saturations kept in memory for now: %s", exc)
 
     def _record(self, changed: list[tuple[int, float]], explanation: Any, text: str) -> None:
         """Saturations and the decision to the database (grouped in a fast simulation).
@@ -362,7 +370,8 @@ class Motivator:
             return
         for index in self.table.of_state(QUESTION_STATE):
             if self.table.names[int(index)] == msg.event:
-                self.table.apply(int(index), self.node.now())
+                before = self.table.apply(int(index), self.node.now())
+                self._save(self.table.changed_since(before))
                 self.node.log.info("%s was asked for: saturated as if chosen", msg.event)
                 return
 
