@@ -12,6 +12,7 @@ from cyborg.modules.self_talk import (
     feeling,
     pad_in_words,
 )
+from cyborg.modules.understanding import Understander
 
 
 def test_the_pad_point_is_read_out_in_words() -> None:
@@ -49,3 +50,17 @@ def test_a_fallback_is_short_and_names_one_ability_that_fits() -> None:
         assert sum(a in line for a in abilities) == 1
     assert "I can tell you where a place is." in lines  # the guide's own, where it fits
     assert fallback(("do " + "a very long thing " * 3,), rng) == "Sorry?"
+
+
+def test_questions_about_the_robot_are_told_from_questions_about_other_things() -> None:
+    parser = Understander()
+    asked = {
+        "what are you doing right now": "doing",
+        "how are you feeling": "feeling",
+        "how old are you": "age",
+        "when were you born": "age",
+    }
+    for text, intent in asked.items():
+        assert parser.parse(text).intent == intent, text
+    for text in ("how old is the universe", "purple monkey dishwasher"):
+        assert parser.parse(text).intent is None, text

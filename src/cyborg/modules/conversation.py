@@ -156,7 +156,7 @@ INTENTS = (
         "age",
         None,
         ("how old are you", "what is your age", "when were you born"),
-        cues=("how old", "age$", "born"),
+        cues=("how old are you", "your age", "you born"),
     ),
 )
 """What the conversation module answers by itself."""
