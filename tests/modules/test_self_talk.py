@@ -36,7 +36,7 @@ def test_what_it_is_doing_says_why_and_what_the_motivator_chose() -> None:
         motive_emotion="unconcerned",
     )
     line = doing(situation, random.Random(0))
-    assert line.startswith("I am talking with you, because you spoke to me while I was driving")
+    assert line.startswith("I am talking with you, because you spoke to me while I was wandering")
     assert "wander around" in line and "relaxed" in line
 
 

@@ -30,7 +30,7 @@ def test_what_it_is_doing_names_the_wandering_it_was_interrupted_in_and_why(
         assert handle.wait_state("conversation", 5)
         handle.run_for(3.0)
         line = _reply_to(handle, "what are you doing right now")
-        assert "talking with you" in line and "while I was driving around" in line, line
+        assert "talking with you" in line and "while I was wandering around" in line, line
         assert "wander around" in line, line  # the motivator's choice, from its decision
 
 

@@ -128,6 +128,8 @@ def doing(situation: Situation, rng: random.Random) -> str:
     now = ACTIVITIES.get(situation.state, situation.state.replace("_", " "))
     cause = CAUSES.get(situation.cause)
     before = ACTIVITIES.get(situation.previous)
+    if situation.previous == "navigation_moving" and situation.cause in CAUSES:
+        before = "wandering around"  # a trip is never interrupted by talk: only wandering
     text = f"I am {now}"
     if cause is not None and before is not None and situation.previous != situation.state:
         text += f", because {cause} while I was {before}"
