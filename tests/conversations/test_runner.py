@@ -42,21 +42,23 @@ def test_a_conversation_the_robot_can_hold_passes() -> None:
     assert "robot says" in result.transcript
 
 
-def test_a_change_of_mind_on_the_way_fails_on_todays_robot_for_the_right_reasons() -> None:
+def test_a_change_of_mind_on_the_way_is_answered_and_followed() -> None:
+    # on the landed main before issue 28 this failed: silence, and the robot drove on to
+    # the cafeteria; the judge's failures are checked on hand-made records elsewhere
     result = run(by_id("mind-01"), route_length=route_lengths(SystemConfig().map_path))
-    failed = {c.what for c in result.verdict.checks if not c.passed}
+    passed = {c.what for c in result.verdict.checks if c.passed}
     line = '"no wait, I want to go to el6 instead"'
-    assert f"{line} answered within 2 s" in failed  # it drives on in silence
-    assert {"reaches el6", "never reaches cafeteria"} <= failed
-    assert '"can you take me to the cafeteria please" answered within 2 s' not in failed
+    assert f"{line} answered within 2 s" in passed
+    assert {"reaches el6", "never reaches cafeteria"} <= passed
+    assert result.verdict.passed, result.verdict.failures()
 
 
-def test_where_is_without_a_direction_fails_and_counts_in_the_figures() -> None:
+def test_where_is_with_a_direction_counts_in_the_figures() -> None:
     result = run(by_id("where-01"), route_length=route_lengths(SystemConfig().map_path))
     turn = result.verdict.turns[1]
-    assert turn.answered and turn.direction_correct is False and turn.distance_correct is False
+    assert turn.answered and turn.direction_correct is True and turn.distance_correct is True
     figures = {f.name: f.value for f in figures_of([result], "", 1.0)}
-    assert figures["conversation.direction_correct_percent"] == 0.0
+    assert figures["conversation.direction_correct_percent"] == 100.0
     assert figures["conversation.turns_answered_percent"] == 100.0
 
 

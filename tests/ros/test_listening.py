@@ -56,3 +56,12 @@ def test_listening_on_the_way_over_ros(name: str, ros_tmp: Path, tmp_path: Path)
     result = _scenario(name, ros_tmp, tmp_path, 2.0)
     senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
     assert "cyborg_navigation" in senders  # the trip's events came from another process
+
+
+@pytest.mark.parametrize("name", ["ABOUT_ITSELF", "OFFER_REQUEST", "COOL_DOWN", "STAY"])
+def test_issue_28s_conversation_scenarios_over_ros(
+    name: str, ros_tmp: Path, tmp_path: Path
+) -> None:
+    result = _scenario(name, ros_tmp, tmp_path, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes

@@ -158,6 +158,16 @@ def test_listening_on_the_way_over_ros2(netns: Namespace, name: str) -> None:
     result = _scenario(netns, name, 2.0)
     senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
     assert "cyborg_navigation" in senders  # the trip's events came from another process
+
+
+# issue 28's conversation scenarios (cyborg.scenarios.conversation_scenarios)
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(600)
+@pytest.mark.parametrize("name", ["ABOUT_ITSELF", "OFFER_REQUEST", "COOL_DOWN", "STAY"])
+def test_issue_28s_conversation_scenarios_over_ros2(netns: Namespace, name: str) -> None:
+    result = _scenario(netns, name, 2.0)
+    senders = {r.get("sender") for r in result["trace"] if r["kind"] == "state"}
+    assert {"cyborg_conversation", "cyborg_navigation"} & senders  # other processes
     _no_cyborg_process_left(netns)
 
 

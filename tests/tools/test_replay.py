@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import itertools
 import json
 import math
 from pathlib import Path
@@ -28,8 +27,10 @@ def test_the_log_has_what_a_replay_needs(scenario_c: Path) -> None:
     # the kinds the recorder always wrote, and those added for replay
     assert {"state", "emotion", "say", "heard", "decision", "pose"} <= kinds
     assert {"pad", "spoken", "goal", "path_state"} <= kinds
-    chosen = [r for r in read_log(scenario_c) if r["kind"] == "decision" and r["chosen"]]
-    assert chosen and chosen[0]["candidates"], "a decision keeps its candidates"
+    # since issue 28 the motivator holds back in C (the robot stays after each trip):
+    # a decision held back has its candidates as a chosen one does
+    weighed = [r for r in read_log(scenario_c) if r["kind"] == "decision" and r["state"] == "idle"]
+    assert weighed and weighed[0]["candidates"], "a decision keeps its candidates"
 
 
 def test_stepping_to_the_arrival_shows_navigation_talking_at_the_cafeteria(
@@ -66,15 +67,21 @@ def test_snapshot_is_what_was_known_then(scenario_c: Path) -> None:
     early = tl.snapshot(tl.index_at(tl.start + 1.0))
     assert len(early["log"]) < len(last["log"])
     assert len(early["pad_history"]) <= len(last["pad_history"])
-    spoken = [(u["t"], u["text"]) for u in last["utterances"] if u["kind"] != "heard"]
-    said = [text for _, text in spoken]
-    # an utterance said and then spoken is one entry: the same text twice is the robot
-    # saying it again later (a seeded opinion may repeat), never two entries of one saying
-    repeats = [(a, b) for a, b in itertools.combinations(spoken, 2) if a[1] == b[1]]
-    assert all(abs(a[0] - b[0]) > 5.0 for a, b in repeats), repeats
+    said = [u["text"] for u in last["utterances"] if u["kind"] != "heard"]
+    says = [r for r in read_log(scenario_c) if r["kind"] == "say"]
+    # one entry per utterance said (its 'spoken' folded in), a text said twice twice
+    assert len(said) == len(says), "an utterance said and then spoken is one entry"
     assert any(u["status"] == "cut off" for u in last["utterances"])
     assert "this is el6" in " ".join(said)
-    assert last["last_choice"] is not None and last["last_choice"]["chosen"]
+
+
+def test_the_last_choice_is_the_motivators_last_chosen_event(tmp_path: Path) -> None:
+    log = record_scenario(tmp_path / "stay.jsonl", "STAY")  # it wanders after the stay
+    last = load_replay(log).timeline
+    snap = last.snapshot(len(last.records) - 1)
+    chosen = [r for r in read_log(log) if r["kind"] == "decision" and r["chosen"]]
+    assert chosen and snap["last_choice"] is not None
+    assert snap["last_choice"]["chosen"] == chosen[-1]["chosen"]
 
 
 def test_seek_resyncs_and_other_commands_are_refused(scenario_c: Path) -> None:

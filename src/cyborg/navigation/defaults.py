@@ -10,6 +10,7 @@ import logging
 from dataclasses import dataclass, replace
 
 from cyborg.errors import CyborgError
+from cyborg.modules.self_talk import SENTENCES as CONVERSATION_SENTENCES
 from cyborg.navigation.map_places import DEFAULT_MAP, name_key, read_goals
 
 log = logging.getLogger("cyborg.navigation")
@@ -194,4 +195,5 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
         "trip_wandering",
         None,
     ),
+    *CONVERSATION_SENTENCES,
 )

@@ -7,6 +7,8 @@ import math
 import unicodedata
 from dataclasses import dataclass, field
 
+from cyborg.modules.self_talk import PURPOSES as CONVERSATION_PURPOSES
+
 EMOTIONS: tuple[str, ...] = (
     "neutral",
     "angry",
@@ -43,6 +45,7 @@ PURPOSES: dict[str, str] = {
     "trip_where_to": "on the way, 'where are we going?': LOCATION and the route left",
     "trip_where_is": "on the way, 'where is X?' for another place: DISTANCE from here",
     "trip_wandering": "while wandering, 'where are we going?' or 'how long?'",
+    **CONVERSATION_PURPOSES,
 }
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name, and
 on the way `DISTANCE` and `DURATION` by what is left of the route ("about 15 metres",

@@ -1,0 +1,100 @@
+"""A visitor asks the robot about itself (issue 28), embedded, simulated time."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from cyborg.launch.config import SystemConfig
+from cyborg.launch.embedded import EmbeddedLauncher
+from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS, LINES
+from cyborg.navigation.database import NavigationDatabase
+from cyborg.navigation.defaults import SENTENCES
+from cyborg.scenarios.embedded_handle import EmbeddedHandle
+
+
+def _reply_to(handle: EmbeddedHandle, text: str, within: float = 2.0) -> str:
+    since = len(handle.utterances)
+    handle.say(text)
+    assert handle.run_until(lambda: len(handle.utterances) > since, timeout=within), text
+    return handle.utterances[since].text
+
+
+def test_what_it_is_doing_names_the_wandering_it_was_interrupted_in_and_why(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("navigation_moving", 10)  # the motivator sent it wandering
+        handle.run_for(2.0)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        line = _reply_to(handle, "what are you doing right now")
+        assert "talking with you" in line and "while I was wandering around" in line, line
+        assert "wander around" in line, line  # the motivator's choice, from its decision
+
+
+def test_how_it_feels_follows_the_emotion_system(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        handle.set_emotion("angry")
+        handle.run_for(0.5)
+        assert "cross" in _reply_to(handle, "how are you feeling")
+        handle.set_emotion("elated")
+        handle.run_for(0.5)
+        assert "elated" in _reply_to(handle, "how are you")
+
+
+def test_an_unknown_line_gets_a_short_reply_and_the_next_line_its_answer(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        line = _reply_to(handle, "purple monkey dishwasher")
+        assert len(line.split()) <= FALLBACK_WORDS, line
+        assert any(a in line for a in ("joke", "music", "where a place is")), line
+        handle.run_for(0.5)
+        assert "Cyborg" in _reply_to(handle, "what is your name")
+
+
+def test_an_operator_edits_the_greeting_and_the_fallback_in_the_sentences_database(
+    tmp_path: Path,
+) -> None:
+    with NavigationDatabase(tmp_path / "navigation.db") as db:
+        for purpose in ("welcome", "fallback"):
+            for sentence in db.sentences(purpose):
+                db.remove_sentence(sentence.id)
+        db.add_sentence("Ahoy, welcome aboard!", "welcome")
+        db.add_sentence("Eh? Let me ABILITY.", "fallback")
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_said("ahoy, welcome aboard!", 3)
+        handle.run_for(3.0)
+        assert _reply_to(handle, "purple monkey dishwasher").startswith("Eh? Let me ")
+
+
+def test_a_new_sentences_database_holds_the_conversations_lines() -> None:
+    assert {"welcome", "fallback", "name", "age", "thanks"} <= {p for _, p, _ in SENTENCES}
+    assert set(GREETINGS) <= {t for t, p, _ in SENTENCES if p == "welcome"}
+
+
+def test_a_laugh_and_an_insult_get_a_feeling_not_a_fallback(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        assert _reply_to(handle, "haha") in LINES["pleased"]
+        handle.run_for(0.5)
+        assert _reply_to(handle, "you are useless") in LINES["hurt"]
