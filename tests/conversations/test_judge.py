@@ -10,6 +10,7 @@ import pytest
 from cyborg.bench.conversation_judge import Judge, first_direction, is_fallback, sector
 from cyborg.bench.conversation_set import Conversation, Line
 from cyborg.errors import CyborgError
+from cyborg.modules.self_talk import LINES
 from cyborg.navigation.models import Location
 
 PLACES = [
@@ -159,6 +160,13 @@ def test_the_fallback_is_recognised_and_fails_a_line_that_expects_better() -> No
     result = judge(c, recs)
     assert not result['"how old are you" not the fallback']
     assert '"purple monkey" not the fallback' not in result
+
+
+def test_every_short_fallback_frame_is_recognised_and_the_abilities_answer_is_not() -> None:
+    for frame in LINES["fallback"]:
+        assert is_fallback(frame.replace("ABILITY", "play some music")), frame
+    assert not is_fallback("I can tell you where a place is or play some music. Just ask!")
+    assert not is_fallback("I can show you the way to el6, it is about 30 metres away.")
 
 
 def test_reaching_staying_and_never_reaching() -> None:

@@ -29,6 +29,7 @@ from typing import Any
 
 from cyborg.bench.conversation_set import Conversation, Line
 from cyborg.errors import CyborgError
+from cyborg.modules.self_talk import FALLBACK_WORDS, LINES
 from cyborg.navigation.models import Location
 
 REPLY_S = 2.0
@@ -50,7 +51,15 @@ FALLBACK = re.compile(
     r"|i do not understand|i don't understand|sorry, what",
     re.I,
 )
-"""The wording of the robot's reply to a line it did not understand."""
+"""The wording of the robot's older, long reply to a line it did not understand."""
+SHORT_FALLBACK = re.compile(
+    "|".join(
+        "^" + re.escape(frame).replace("ABILITY", "[^.?!]+") + "$" for frame in LINES["fallback"]
+    ),
+    re.I,
+)
+"""The conversation's short fallback frames, each as a whole reply of at most
+`FALLBACK_WORDS` words (longer, it is an answer that happens to start alike)."""
 HOUR_WORDS = (
     "twelve", "one", "two", "three", "four", "five",
     "six", "seven", "eight", "nine", "ten", "eleven",
@@ -115,7 +124,9 @@ class Verdict:
 
 def is_fallback(text: str) -> bool:
     """Whether `text` is the robot's reply to a line it did not understand."""
-    return FALLBACK.search(text) is not None
+    if FALLBACK.search(text) is not None:
+        return True
+    return len(text.split()) <= FALLBACK_WORDS and SHORT_FALLBACK.match(text.strip()) is not None
 
 
 def place_pattern(place: Location) -> re.Pattern[str]:
