@@ -3,7 +3,7 @@
 - `ros up [--master URI] [--sim-time]`: every module as its own node, a master if none runs.
 - `ros node MODULE`: one module of the catalog as a node (what `up` and roslaunch start).
 - `ros genmsgs [--check]`: regenerate the cyborg_controller Python types (CI: --check).
-- `ros env`: the ROS_PACKAGE_PATH that lets rosmsg/roslaunch find the packages.
+- `ros env`: ROS_PACKAGE_PATH and PYTHONPATH for Debian's rostopic/rosmsg/roslaunch.
 - `ros scenario A|B|C|D`: a thesis scenario with every module its own process.
 - `ros clock`: the simulated clock `up --sim-time` runs.
 """
@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import argparse
+import shlex
 import time
 from typing import Any
 
@@ -64,7 +65,11 @@ def register(subparsers: Any) -> None:
     gen.add_argument("--check", action="store_true", help="fail if the committed files are stale")
     gen.set_defaults(func=_genmsgs)
 
-    env = sub.add_parser("env", help="print the ROS_PACKAGE_PATH export for rosmsg/roslaunch")
+    env = sub.add_parser(
+        "env",
+        help="print the exports with which rostopic, rosservice, rosmsg and roslaunch find "
+        "the project's packages and types (eval \"$(cyborg ros env)\")",
+    )
     env.set_defaults(func=_env)
 
     scen = sub.add_parser(
@@ -126,9 +131,11 @@ def _genmsgs(args: argparse.Namespace) -> int:
 
 def _env(args: argparse.Namespace) -> int:
     from cyborg.launch.ros1 import overlay_dir
-    from cyborg.ros1build.overlay import build_overlay, package_path
+    from cyborg.ros1build.overlay import build_overlay, package_path, python_path
 
-    print(f"export ROS_PACKAGE_PATH={package_path(build_overlay(overlay_dir()))}")
+    overlay = build_overlay(overlay_dir())
+    print(f"export ROS_PACKAGE_PATH={shlex.quote(package_path(overlay))}")
+    print(f"export PYTHONPATH={shlex.quote(python_path(overlay))}")
     return 0
 
 

@@ -8,11 +8,18 @@ with no `package.xml`, so `rosmsg`/`roslaunch` cannot find them as packages.
   `launch/` of `ros/cyborg_controller`, and the executable `cyborg_node`
   (runs one catalog module: what the launch file's `<node type="cyborg_node">`
   starts) and `cyborg_clock` (the simulated clock);
-- a `package.xml` plus a `msg`/`srv` link for each Debian message package found.
+- a `package.xml` plus a `msg`/`srv` link for each Debian message package found;
+- `python/cyborg_controller`, a link to the generated message package this
+  install imports, for `PYTHONPATH`: Debian's `rostopic`, `rosservice` and
+  `rosmsg` run under `/usr/bin/python3`, which does not see the venv, and find a
+  type's class by importing `<package>.msg` (roslib's `get_message_class`).
+  Only that one package is put on their path, not the venv's site-packages, so
+  the tools see no other copy of anything.
 """
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import shlex
 import sys
@@ -86,7 +93,25 @@ def build_overlay(dest: Path, root: Path | None = None, python: str | None = Non
         for sub in ("msg", "srv"):
             if (share / sub).is_dir():
                 _link(share / sub, folder / sub)
+    python = dest / "python"
+    python.mkdir(exist_ok=True)
+    _link(message_package(), python / PACKAGE)
     return dest
+
+
+def message_package() -> Path:
+    """The folder of the `cyborg_controller` Python package this install imports."""
+    spec = importlib.util.find_spec(PACKAGE)
+    if spec is None or not spec.submodule_search_locations:
+        raise FileNotFoundError(f"the {PACKAGE} Python package is not installed with cyborg")
+    return Path(next(iter(spec.submodule_search_locations))).resolve()
+
+
+def python_path(overlay: Path) -> str:
+    """PYTHONPATH with the overlay's `python/` first (existing entries kept)."""
+    folder = str(overlay / "python")
+    existing = [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]
+    return os.pathsep.join([folder, *(p for p in existing if p != folder)])
 
 
 def package_path(overlay: Path) -> str:
