@@ -65,7 +65,6 @@ def test_rosmsg_finds_the_types_through_the_overlay(tmp_path: Path) -> None:
     assert "actionlib_msgs/GoalID goal_id" in show.stdout, show.stderr
 
 
-
 def test_debian_tools_find_the_classes_after_ros_env(tmp_path: Path) -> None:
     """`eval "$(cyborg ros env)"` is the one step the README gives before Debian's own
     rostopic/rosservice: they run under /usr/bin/python3 (not the venv) and load a type's
@@ -75,7 +74,8 @@ def test_debian_tools_find_the_classes_after_ros_env(tmp_path: Path) -> None:
         "print(m.get_message_class('cyborg_controller/SystemState')._md5sum); "
         "print(m.get_service_class('cyborg_controller/EmotionalStateService')._md5sum)"
     )
-    script = f'eval "$({sys.executable} -m cyborg.cli.main ros env)" && exec /usr/bin/python3 -c "{lookup}"'
+    ros_env = f"{sys.executable} -m cyborg.cli.main ros env"
+    script = f'eval "$({ros_env})" && exec /usr/bin/python3 -c "{lookup}"'
     env = {"PATH": "/usr/bin:/bin", "HOME": str(tmp_path), "CYBORG_HOME": str(tmp_path / "home")}
     out = subprocess.run(
         ["sh", "-c", script], capture_output=True, text=True, env=env, cwd=tmp_path, timeout=60

@@ -68,7 +68,7 @@ def register(subparsers: Any) -> None:
     env = sub.add_parser(
         "env",
         help="print the exports with which rostopic, rosservice, rosmsg and roslaunch find "
-        "the project's packages and types (eval \"$(cyborg ros env)\")",
+        'the project\'s packages and types (eval "$(cyborg ros env)")',
     )
     env.set_defaults(func=_env)
 
