@@ -26,7 +26,7 @@ from cyborg.tools.console.app import fetch_secret
 REPO = Path(__file__).resolve().parents[2]
 
 try:
-    import rosgraph  # noqa: F401
+    import rosgraph
     import rospy  # noqa: F401
 except ImportError:
     pytest.skip("needs ROS 1 (rospy, rosmaster); see docs/ros.md", allow_module_level=True)
@@ -145,3 +145,48 @@ def test_dashboard_follows_and_commands_the_controller_on_ros(ros_system: Any) -
                     state = data["current"]
                     if state == "music":
                         assert data["previous"] == "idle"
+
+
+def test_dashboard_and_console_find_the_system_ros_up_runs(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """No ROS_MASTER_URI anywhere: `cyborg dashboard` attaches to the system `cyborg ros up`
+    announced (and says so), and `cyborg console` finds that dashboard by its run file."""
+    from cyborg.cli.tools_commands import _running_dashboard
+
+    uri, dash_port = f"http://localhost:{free_port()}", free_port()
+    env = ros_env(tmp_path, uri)
+    del env["ROS_MASTER_URI"]
+    cyborg = [sys.executable, "-m", "cyborg.cli.main"]
+    procs: list[subprocess.Popen[bytes]] = []
+    start = starter(env, procs)
+    try:
+        up = start([*cyborg, "ros", "up", "--master", uri, "--modules", "emotion,idle,controller"])
+        assert up.stdout is not None
+        while "nodes on" not in (line := up.stdout.readline().decode()):
+            assert line, "ros up ended before its nodes started"
+        dash = start([*cyborg, "dashboard", "--port", str(dash_port)])
+        assert dash.stdout is not None
+        found = dash.stdout.readline().decode()
+        assert f"cyborg: attaching to the ROS 1 system at {uri} (from " in found, found
+        served = dash.stdout.readline().decode()
+        assert served.startswith(f"dashboard: http://127.0.0.1:{dash_port}/"), served
+        monkeypatch.setenv("CYBORG_HOME", env["CYBORG_HOME"])
+        ws_url, token = _running_dashboard(None)
+        assert (ws_url, token) == (f"ws://127.0.0.1:{dash_port}/ws", None)
+        assert "attaching to the dashboard at" in capsys.readouterr().out
+        headers = {"Authorization": f"Bearer {fetch_secret(ws_url)}"}
+        with websockets.sync.client.connect(ws_url, additional_headers=headers) as ws:
+            assert json.loads(ws.recv(timeout=10))["type"] == "snapshot"
+            deadline = time.monotonic() + 20
+            nodes: set[str] = set()
+            while "/cyborg_dashboard" not in nodes:  # the bridge is a node of that master
+                assert time.monotonic() < deadline, f"nodes of {uri}: {nodes}"
+                time.sleep(0.2)
+                publishers = rosgraph.Master("/probe", master_uri=uri).getSystemState()[0]
+                nodes = {n for _, names in publishers for n in names}
+        stop(dash)
+        assert _running_dashboard(None) == ("ws://127.0.0.1:8765/ws", None)  # gone: default
+    finally:
+        for proc in reversed(procs):
+            stop(proc)

@@ -342,6 +342,9 @@ def _start_dashboard(
             view.print(f"cyborg demo: the dashboard could not start: {exc}")
             return
         view.print(f"dashboard: {server.url}")  # with its token when not on loopback
+        from cyborg.launch import run_file  # `cyborg console` finds the dashboard by it
+
+        run_file.write(run_file.DASHBOARD, {"ws_url": server.ws_url, "token": server.token})
 
     launcher.system.loop.create_task(announce())
     return server
@@ -383,6 +386,9 @@ def stop_dashboard(launcher: Any, server: DashboardServer | None) -> None:
     the shutdown cancels instead would end in uvicorn's 'Exception in ASGI application'."""
     if server is None or not server.started:
         return
+    from cyborg.launch import run_file
+
+    run_file.remove(run_file.DASHBOARD)
     with contextlib.suppress(Exception, KeyboardInterrupt):
         launcher.system.run(server.aclose())
 

@@ -89,11 +89,16 @@ def run_up(
         node_args=node_args(args),
         plugins=args.plugin,
     )
+    from cyborg.launch import run_file
+
     try:
         launcher.start()
-        print(f"cyborg: {len(launcher.children)} nodes on {launcher.address}; Ctrl-C stops them")
-        sys.stdout.flush()
-        launcher.wait()
+        with run_file.announced(run_file.SYSTEM, launcher.middleware.run_info) as path:
+            nodes = len(launcher.children)
+            print(f"cyborg: {nodes} nodes on {launcher.address}; Ctrl-C stops them")
+            print(f"cyborg: record, dashboard and console find this system through {path}")
+            sys.stdout.flush()
+            launcher.wait()
     finally:
         launcher.stop()
     return 0

@@ -2,7 +2,8 @@
 
 The recorder the embedded demo and the scenarios use (`cyborg.launch.recorder`),
 run as its own node `cyborg_record` next to a system started with `cyborg ros up`
-(ROS_MASTER_URI set) or `cyborg ros2 up` (`--ros2`), writing the same JSON lines as
+or `cyborg ros2 up` on this machine (found by its run file), or the one that
+ROS_MASTER_URI or `--ros2` names, writing the same JSON lines as
 `--log` does, so `cyborg replay FILE` reads it. Ctrl+C stops it; every record is
 on disk as it is written.
 """
@@ -11,9 +12,10 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
+import sys
 from typing import Any
 
+from cyborg.cli.attach_target import Target, find_target
 from cyborg.errors import CyborgError
 
 RECORD_NODE = "cyborg_record"
@@ -24,8 +26,9 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "record",
         help="write a running ROS system's records (as --log does) for cyborg replay",
-        description="Record a running ROS 1 system (ROS_MASTER_URI set) or, with --ros2, a "
-        "ROS 2 one, into JSON lines that `cyborg replay` reads.",
+        description="Record a running ROS system into JSON lines that `cyborg replay` reads: "
+        "the one `cyborg ros up` or `cyborg ros2 up` runs on this machine, else the ROS 1 "
+        "system ROS_MASTER_URI names, or with --ros2 a ROS 2 one.",
     )
     parser.add_argument("--log", metavar="FILE", required=True, help="the JSON-lines file")
     parser.add_argument(
@@ -42,13 +45,14 @@ def run_record(args: argparse.Namespace) -> int:
 
     if args.domain_id is not None and not args.ros2:
         raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
-    if not args.ros2 and not os.environ.get("ROS_MASTER_URI"):
+    target = find_target(args.ros2, args.domain_id)
+    if target.middleware is None:
         raise CyborgError(
-            "cyborg record attaches to a running ROS system: set ROS_MASTER_URI (as `cyborg "
-            "ros up` prints) or give --ros2; an embedded run records with `cyborg demo --log` "
-            "or `cyborg scenario X --log`"
+            "cyborg record attaches to a running ROS system, and none runs here: start one "
+            "with `cyborg ros up` or `cyborg ros2 up` (or set ROS_MASTER_URI, or give --ros2); "
+            "an embedded run records with `cyborg demo --log` or `cyborg scenario X --log`"
         )
-    process = _process(args)
+    process = _process(target)
     log = None
     try:
         log = open_log(args.log, force=args.force, protected=in_use(home_dir(create=False)))
@@ -73,22 +77,30 @@ def run_record(args: argparse.Namespace) -> int:
     return 0
 
 
-def _process(args: argparse.Namespace) -> Any:
-    if args.ros2:
+def _process(target: Target) -> Any:
+    if target.middleware == "ros2":
         from cyborg.cli.ros2_system_commands import in_ros2_env
 
-        if args.domain_id is not None and not 0 <= args.domain_id <= 232:
-            raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
+        if target.domain_id is not None and not 0 <= target.domain_id <= 232:
+            raise CyborgError(f"--domain-id must be 0-232, got {target.domain_id}")
         in_ros2_env()
+        _say(target)
         from cyborg.middleware.ros2.node import Ros2Process, Ros2Unavailable
 
         try:
-            return Ros2Process(RECORD_NODE, domain_id=args.domain_id)
+            return Ros2Process(RECORD_NODE, domain_id=target.domain_id)
         except Ros2Unavailable as exc:
             raise CyborgError(f"--ros2: {exc}") from exc
+    _say(target)
     from cyborg.middleware.ros.node import RosProcess, RosUnavailable
 
     try:
         return RosProcess(RECORD_NODE)
     except RosUnavailable as exc:
         raise CyborgError(f"ROS_MASTER_URI is set, but: {exc}") from exc
+
+
+def _say(target: Target) -> None:
+    """How the system was found, once (a ROS 2 command says it after its re-run)."""
+    if target.found:
+        print(f"cyborg: {target.found}", file=sys.stderr, flush=True)

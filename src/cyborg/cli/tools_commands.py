@@ -2,11 +2,12 @@
 
 `cyborg dashboard` serves the web dashboard. With `--ros2` it runs the bridge as
 the ROS 2 node `cyborg_dashboard` (see docs/ros2-machines.md); with `ROS_MASTER_URI`
-set, as the ROS node `cyborg_dashboard`; without, it starts the embedded
-demo system in-process, paced at `--speed` simulated seconds per wall second,
-and serves it. `cyborg console`
-attaches to a running dashboard's websocket (`cyborg demo --dashboard`,
-`cyborg dashboard`).
+set, as the ROS node `cyborg_dashboard`; with neither, on the system `cyborg ros up`
+or `ros2 up` runs on this machine (its run file, `cyborg.cli.attach_target`);
+without one, it starts the embedded demo system in-process, paced at `--speed`
+simulated seconds per wall second, and serves it. `cyborg console` attaches to a
+running dashboard's websocket (`cyborg demo --dashboard`, `cyborg dashboard`): the
+one that announced itself in its run file, unless `--url` names one.
 """
 
 from __future__ import annotations
@@ -14,11 +15,12 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
-import os
 import signal
+import sys
 from pathlib import Path
 
 from cyborg.errors import CyborgError
+from cyborg.launch import run_file
 from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT, DashboardServer
 
 DEFAULT_URL = f"ws://{DEFAULT_HOST}:{DEFAULT_PORT}/ws"
@@ -28,7 +30,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     dash = subparsers.add_parser(
         "dashboard",
         help="serve the live web dashboard",
-        description="Serve the live web dashboard: on ROS when ROS_MASTER_URI is set, "
+        description="Serve the live web dashboard: on the ROS system `cyborg ros up` or "
+        "`cyborg ros2 up` runs on this machine (or the one ROS_MASTER_URI or --ros2 names), "
         "else on the embedded demo system run in this process.",
     )
     dash.add_argument(
@@ -72,7 +75,11 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         description="The command tool: states, emotion, event log and controls, attached "
         "to a running system through the dashboard's websocket.",
     )
-    console.add_argument("--url", default=DEFAULT_URL, help=f"websocket (default {DEFAULT_URL})")
+    console.add_argument(
+        "--url",
+        help="websocket (default: the dashboard running on this machine, as its run file "
+        f"says, else {DEFAULT_URL})",
+    )
     console.add_argument("--token", help="the dashboard's token, if it has one")
     console.set_defaults(func=run_console)
 
@@ -80,10 +87,24 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def run_console(args: argparse.Namespace) -> int:
     from cyborg.tools.console.app import ConsoleApp
 
-    if not str(args.url).startswith(("ws://", "wss://")):
-        raise CyborgError(f"--url must be a ws:// or wss:// address, got '{args.url}'")
-    ConsoleApp(args.url, args.token).run()
+    url, token = args.url, args.token
+    if url is None:
+        url, token = _running_dashboard(token)
+    if not str(url).startswith(("ws://", "wss://")):
+        raise CyborgError(f"--url must be a ws:// or wss:// address, got '{url}'")
+    ConsoleApp(url, token).run()
     return 0
+
+
+def _running_dashboard(token: str | None) -> tuple[str, str | None]:
+    """(websocket, token) of the dashboard that announced itself on this machine, saying so;
+    else the default address."""
+    entry = run_file.read(run_file.DASHBOARD)
+    url = entry.get_str("ws_url") if entry is not None else None
+    if entry is None or url is None:
+        return DEFAULT_URL, token
+    print(f"cyborg: attaching to the dashboard at {url} (from {entry.path}, pid {entry.pid})")
+    return url, token if token is not None else entry.get_str("token")
 
 
 def run_dashboard(args: argparse.Namespace) -> int:
@@ -95,10 +116,14 @@ def run_dashboard(args: argparse.Namespace) -> int:
         raise CyborgError(f"no behaviour file at '{args.behaviour}'")
     if args.domain_id is not None and not args.ros2:
         raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
-    if args.ros2:
-        return _dashboard_on_ros2(args)
-    if os.environ.get("ROS_MASTER_URI"):
-        return _dashboard_on_ros(args)
+    from cyborg.cli.attach_target import find_target
+
+    target = find_target(args.ros2, args.domain_id)
+    if target.middleware == "ros2":
+        args.domain_id = target.domain_id
+        return _dashboard_on_ros2(args, target.found)
+    if target.middleware == "ros1":
+        return _dashboard_on_ros(args, target.found)
     from cyborg.launch.config import SystemConfig
     from cyborg.launch.embedded import EmbeddedLauncher
     from cyborg.tools.dashboard import serve_embedded
@@ -113,12 +138,14 @@ def run_dashboard(args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         return 0
     finally:
+        run_file.remove(run_file.DASHBOARD)
         launcher.shutdown()
     return 0
 
 
-def _dashboard_on_ros(args: argparse.Namespace) -> int:
+def _dashboard_on_ros(args: argparse.Namespace, found: str) -> int:
     """The bridge as its own ROS node `cyborg_dashboard`, serving on that node's loop."""
+    _say(found)
     from cyborg.middleware.ros.node import RosProcess, RosUnavailable
     from cyborg.tools.attach import BRIDGE_NODE, make_bridge
     from cyborg.tools.dashboard import DashboardServer
@@ -136,11 +163,12 @@ def _dashboard_on_ros(args: argparse.Namespace) -> int:
         process.run(_announce(server))
         process.run_forever()
     finally:
+        run_file.remove(run_file.DASHBOARD)
         process.shutdown()
     return 0
 
 
-def _dashboard_on_ros2(args: argparse.Namespace) -> int:
+def _dashboard_on_ros2(args: argparse.Namespace, found: str) -> int:
     """The bridge as its own ROS 2 node `cyborg_dashboard`, serving on that node's loop;
     re-run with the ROS 2 env's interpreter when this one has no rclpy."""
     from cyborg.cli.ros2_system_commands import in_ros2_env
@@ -148,6 +176,7 @@ def _dashboard_on_ros2(args: argparse.Namespace) -> int:
     if args.domain_id is not None and not 0 <= args.domain_id <= 232:
         raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
     in_ros2_env()
+    _say(found)
     from cyborg.middleware.ros2.node import Ros2Process, Ros2Unavailable
     from cyborg.tools.attach import BRIDGE_NODE, make_bridge
     from cyborg.tools.dashboard import DashboardServer
@@ -165,12 +194,22 @@ def _dashboard_on_ros2(args: argparse.Namespace) -> int:
         process.run(_announce(server))
         process.run_forever()
     finally:
+        run_file.remove(run_file.DASHBOARD)
         process.shutdown()
     return 0
 
 
+def _say(found: str) -> None:
+    """How the system was found (see cyborg.cli.attach_target), when it was not named."""
+    if found:
+        print(f"cyborg: {found}", file=sys.stderr, flush=True)
+
+
 async def _announce(server: DashboardServer) -> None:
+    """Print the page's address and the console's command, and write the dashboard's run
+    file, from which `cyborg console` finds it (the caller removes it at the end)."""
     await server.wait_started()
+    run_file.write(run_file.DASHBOARD, {"ws_url": server.ws_url, "token": server.token})
     console = f"cyborg console --url {server.ws_url}"
     if server.token:
         console += f" --token {server.token}"

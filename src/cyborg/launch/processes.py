@@ -101,6 +101,10 @@ class ProcessMiddleware(Protocol):
     def address(self) -> str:
         """Where the system runs, for the user (a master URI, a domain id)."""
 
+    @property
+    def run_info(self) -> dict[str, Any]:
+        """How another process attaches to it (`cyborg.launch.run_file`'s system entry)."""
+
     def check(self) -> None:
         """Raise CyborgError (one line) when the middleware is not usable here."""
 

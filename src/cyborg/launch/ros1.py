@@ -42,7 +42,11 @@ class Ros1Middleware:
 
     @property
     def address(self) -> str:
-        return self.uri
+        return f"ROS 1, master {self.uri}"
+
+    @property
+    def run_info(self) -> dict[str, Any]:
+        return {"middleware": "ros1", "master_uri": self.uri}
 
     def check(self) -> None:
         from cyborg.middleware.ros.node import ros_installed

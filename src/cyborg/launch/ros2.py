@@ -57,6 +57,11 @@ class Ros2Middleware:
         domain = self.domain_id if self.domain_id is not None else os.environ.get("ROS_DOMAIN_ID")
         return f"ROS 2 domain {domain or 0}"
 
+    @property
+    def run_info(self) -> dict[str, Any]:
+        domain = self.domain_id if self.domain_id is not None else os.environ.get("ROS_DOMAIN_ID")
+        return {"middleware": "ros2", "domain_id": int(domain or 0)}
+
     def check(self) -> None:
         if self.python == sys.executable and rclpy_here():
             return

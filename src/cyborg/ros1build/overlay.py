@@ -93,9 +93,9 @@ def build_overlay(dest: Path, root: Path | None = None, python: str | None = Non
         for sub in ("msg", "srv"):
             if (share / sub).is_dir():
                 _link(share / sub, folder / sub)
-    python = dest / "python"
-    python.mkdir(exist_ok=True)
-    _link(message_package(), python / PACKAGE)
+    python_dir = dest / "python"
+    python_dir.mkdir(exist_ok=True)
+    _link(message_package(), python_dir / PACKAGE)
     return dest
 
 
