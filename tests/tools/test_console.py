@@ -98,6 +98,24 @@ def test_every_field_updates_and_every_control_publishes(live_system: Any) -> No
     asyncio.run(scenario())
 
 
+
+def test_a_dropped_event_is_answered_with_its_reason_once(live_system: Any) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+
+    async def scenario() -> None:
+        app = ConsoleApp(system.bare_ws_url)
+        async with app.run_test(size=(140, 45)) as pilot:
+            await until(lambda: field(app, "current") == "idle")
+            await submit(app, pilot, "#event", "navigation_start_moving")
+            reason = "dropped: navigation_start_moving is not valid in idle"
+            await until(lambda: str(app.query_one("#reply").content) == reason)
+            await until(lambda: reason in log_text(app, "#event-log"))
+            assert "dropped: dropped:" not in log_text(app, "#event-log")
+            assert field(app, "current") == "idle"
+
+    asyncio.run(scenario())
+
+
 def test_console_reconnects_when_the_system_comes_later(live_system: Any) -> None:
     async def scenario() -> None:
         app = ConsoleApp("ws://127.0.0.1:9/ws")  # nothing listens there

@@ -98,6 +98,30 @@ def test_event_sent_from_the_page_changes_the_active_state(live_system: Any, pag
     shot(page, "event")
 
 
+
+def test_a_dropped_event_shows_as_dropped_with_its_reason_in_the_reply_box(
+    live_system: Any, page: Any
+) -> None:
+    """Not "sent event X": the controller dropped it, and the reply box says why."""
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    page.fill("#event-input", "navigation_start_moving")
+    page.click("#event-form button")
+    reason = "dropped: navigation_start_moving is not valid in idle"
+    wait_for(lambda: page.text_content("#reply") == reason)
+    assert "bad" in (page.get_attribute("#reply", "class") or "")
+    wait_for(lambda: reason in page.text_content("#event-log"))
+    assert active_states(page) == ["idle"]
+    # a taken event after it answers as before
+    page.fill("#event-input", "music_play")
+    page.click("#event-form button")
+    wait_for(lambda: active_states(page) == ["music"])
+    assert page.text_content("#reply") == "sent event music_play"
+    shot(page, "dropped")
+
+
 def test_pad_plot_grows_and_the_emotion_follows(live_system: Any, page: Any) -> None:
     # no module gives emotional feedback here, so the PAD is exactly what the page sets
     system = live_system(modules=["emotion", "base"])

@@ -346,9 +346,12 @@ class Bridge:
         return sorted(valid - OUTCOMES)
 
     def _on_dropped(self, msg: Transition, info: MessageInfo) -> None:
-        """The controller dropped an event: the reason, in the log every viewer shows."""
+        """The controller dropped an event: the reason, in the log every viewer shows, and a
+        `drop` item saying whether this bridge sent it (the reply to that command)."""
         text = f"dropped: {msg.note[:200]}  (from {msg.sender})"
-        self._emit(self._log("dropped", text, msg.sender, "warning"))
+        own = msg.sender.lstrip("/") == self.node.name.lstrip("/")
+        drop = {"event": msg.event, "reason": msg.note[:200], "sender": msg.sender, "own": own}
+        self._emit(self._log("dropped", text, msg.sender, "warning"), ("drop", drop))
 
     def _on_event(self, msg: String, info: MessageInfo) -> None:
         self._emit(self._log("event", f"{msg.data[:80]}  from {info.sender}", info.sender))

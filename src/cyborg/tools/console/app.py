@@ -60,7 +60,12 @@ def _clock(t: Any) -> str:
 
 
 def _line(entry: dict[str, Any]) -> str:
-    return safe(f"{_clock(entry.get('t'))} {entry.get('kind', '')}: {entry.get('text', '')}")
+    """`TIME KIND: TEXT`; a text that already begins with its kind (the bridge's `dropped:
+    REASON`, as the page shows it) is not prefixed twice."""
+    kind, text = str(entry.get("kind", "")), str(entry.get("text", ""))
+    if not text.startswith(f"{kind}:"):
+        text = f"{kind}: {text}"
+    return safe(f"{_clock(entry.get('t'))} {text}")
 
 
 class ConsoleApp(App[None]):
@@ -165,7 +170,12 @@ class ConsoleApp(App[None]):
 
     def _receive(self, message: dict[str, Any]) -> None:
         if message.get("type") == "reply":
-            text = message.get("done") if message.get("ok") else f"refused: {message.get('error')}"
+            if message.get("ok"):
+                text = message.get("done")
+            elif message.get("dropped"):  # sent, and the controller dropped it: its reason
+                text = message.get("error")
+            else:
+                text = f"refused: {message.get('error')}"
             self.query_one("#reply", Static).update(safe(text))
             return
         changes = self.model.apply(message)

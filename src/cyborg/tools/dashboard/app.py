@@ -22,6 +22,7 @@ from starlette.staticfiles import StaticFiles
 from starlette.websockets import WebSocket, WebSocketDisconnect
 
 from cyborg.tools.commands import CommandError
+from cyborg.tools.dashboard.drops import DropReplies
 from cyborg.tools.dashboard.guard import (
     TOKEN_COOKIE,
     Addresses,
@@ -157,7 +158,8 @@ def create_app(
         await websocket.accept()
         if given is None and not await _first_message_auth(websocket, secret, refusals):
             return
-        session = hub.open(websocket.send_text)
+        drops = DropReplies(websocket.send_text)
+        session = hub.open(websocket.send_text, drops.on_items)
         sender = asyncio.ensure_future(session.run())
         try:
             while True:
@@ -170,8 +172,10 @@ def create_app(
                     await websocket.close(code=1003, reason="messages must be JSON text")
                     break
                 reply = _handle(bridge, text, refusals)
+                drops.expect(text, reply)
                 if reply is not None:
-                    await websocket.send_text(to_json(reply))
+                    async with drops.lock:
+                        await websocket.send_text(to_json(reply))
         except (WebSocketDisconnect, RuntimeError):
             pass
         except asyncio.CancelledError:
@@ -180,6 +184,7 @@ def create_app(
             pass
         finally:
             hub.close(session)
+            drops.close()
             sender.cancel()
             with contextlib.suppress(asyncio.CancelledError, Exception):
                 await sender

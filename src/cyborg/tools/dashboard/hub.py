@@ -44,9 +44,16 @@ def _finite(value: Any) -> Any:
 
 
 class ClientSession:
-    def __init__(self, hub: Hub, send: Callable[[str], Awaitable[None]]) -> None:
+    def __init__(
+        self,
+        hub: Hub,
+        send: Callable[[str], Awaitable[None]],
+        watch: Callable[[list[Item]], None] | None = None,
+    ) -> None:
         self.hub = hub
         self._send = send
+        self._watch = watch
+        """Also sees every change as it comes (the connection's drop replies)."""
         self._pending: list[Item] = []
         self._latest: dict[str, int] = {}
         self._resync = True
@@ -55,6 +62,8 @@ class ClientSession:
         self.seq = 0
 
     def push(self, items: list[Item]) -> None:
+        if self._watch is not None:
+            self._watch(items)
         for kind, data in items:
             if kind == "resync":  # the source changed as a whole (a replay's seek)
                 self._resync = True
@@ -106,8 +115,12 @@ class Hub:
         for session in list(self.sessions):
             session.push(items)
 
-    def open(self, send: Callable[[str], Awaitable[None]]) -> ClientSession:
-        session = ClientSession(self, send)
+    def open(
+        self,
+        send: Callable[[str], Awaitable[None]],
+        watch: Callable[[list[Item]], None] | None = None,
+    ) -> ClientSession:
+        session = ClientSession(self, send, watch)
         self.sessions.add(session)
         return session
 
