@@ -173,3 +173,44 @@ def test_no_input_at_all_starts_and_ends_cleanly(tmp_path: Path) -> None:
     assert done.returncode == 0, done.stderr
     assert "--start--> idle" in done.stdout
     assert done.stderr == ""
+
+
+BUSY_LINES = """\
+/until idle 300
+/event joke_tell
+/until joke 30
+/wait 1
+yes
+/until conversation 120
+/event stop
+/until conversation 30
+/wait 6
+Where is the cafeteria?
+/wait 6
+yes
+/until navigation_moving 60
+/wait 3
+the sky is blue today
+/wait 10
+stop
+/until conversation 30
+/wait 6
+"""
+
+
+def test_the_busy_hint_comes_only_for_a_line_nothing_came_of(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """"yes" to the joke's question tells the joke, "stop" while moving stops: no hint for
+    them; a remark while the robot drives is not taken up, and the hint says so."""
+    script = tmp_path / "busy.txt"
+    script.write_text(BUSY_LINES)
+    log = tmp_path / "run.jsonl"
+    assert main(["demo", "--script", str(script), "--log", str(log), "--seed", "3"]) == 0
+    out = capsys.readouterr().out
+    events = [r["event"] for r in _records(log) if r["kind"] == "state"]
+    assert "joke_tell" in events and "navigation_start_moving" in events, events
+    assert events[-1] == "stop"  # the "stop" was acted on
+    hints = [line for line in out.splitlines() if "(busy in" in line]
+    assert len(hints) == 1, out
+    assert "busy in navigation_moving, nothing came of 'the sky is blue today'" in hints[0]

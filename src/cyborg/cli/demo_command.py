@@ -43,6 +43,11 @@ if TYPE_CHECKING:
 EOF_MARK = None
 LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
 """States in which speech gets an answer (the behaviour graph of the thesis)."""
+HINT_WINDOW_S = 5.0
+"""Simulated seconds in which a line said in a busy state must lead to something (a
+transition, a spoken answer) for the demo not to say that the robot did not listen."""
+REACTIONS = frozenset({"state", "say"})
+"""Records that show a line was acted on (a dropped event is not)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
 CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
@@ -179,6 +184,34 @@ class DemoSession:
             self.places = navigation.places() if navigation is not None else []
         except CyborgError:
             self.places = []
+        self.reactions = 0
+        """Transitions and spoken lines so far: whether a line was acted on."""
+        self._hints: set[asyncio.Task[None]] = set()
+        launcher.recorder.listen(self._count_reaction)
+
+    def _count_reaction(self, record: dict[str, Any]) -> None:
+        if record.get("kind") in REACTIONS:
+            self.reactions += 1
+
+    def _hint_unless_acted_on(self, state: str, line: str) -> None:
+        """After a line said in a busy state: the hint that the robot does not listen there,
+        only if nothing came of the line (the joke's "yes", the follower's "stop" do)."""
+        mark = self.reactions
+
+        async def hint() -> None:
+            acted = await self.launcher.user.wait_until(
+                lambda: self.reactions > mark, HINT_WINDOW_S, 0.1
+            )
+            if not acted:
+                self.view.print(
+                    f"  (busy in {state}, nothing came of {line!r}: the robot listens in idle, "
+                    "music, conversation and while it wanders; a place question is kept for "
+                    "the conversation)"
+                )
+
+        task = asyncio.ensure_future(hint())
+        self._hints.add(task)
+        task.add_done_callback(self._hints.discard)
 
     def status(self) -> str:
         rec = self.launcher.recorder
@@ -201,16 +234,12 @@ class DemoSession:
                 return
             if line.strip().startswith("/") and not self.view.tty:
                 self.view.print(f"> {line.strip()}")
-            action = apply_line(line, launcher, self.emotions)
             state = launcher.recorder.state
             spoken = line.strip() and not line.strip().startswith(("/", "#"))
             wandering = launcher.system.params.get("/cyborg_navigation/wandering", False)
             if spoken and state and state not in LISTENING and not wandering:
-                await asyncio.sleep(0.01)  # after the "you said" line
-                self.view.print(
-                    f"  (busy in {state}: the robot listens in idle, music, conversation "
-                    "and while it wanders; a place question is kept for the conversation)"
-                )
+                self._hint_unless_acted_on(state, line.strip())
+            action = apply_line(line, launcher, self.emotions)
             if self.view.tty and (action.wait or action.until_state):
                 what = f"until {action.until_state}" if action.until_state else ""
                 self.view.print(
