@@ -19,6 +19,7 @@ from typing import Any
 from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
 from cyborg.middleware.ros.clock import follow_clock
+from cyborg.middleware.ros.log_noise import quiet_closed_before_header
 from cyborg.middleware.ros.services import RosServiceServer, call_service
 from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
 from cyborg.middleware.sim_loop import SimTimeLoop
@@ -145,6 +146,7 @@ class RosProcess(LoopProcess):
         if sim_time:
             rosgraph.Master("/cyborg_setup", master_uri=uri).setParam("/use_sim_time", True)
         rospy.init_node(node_name, disable_signals=True)
+        quiet_closed_before_header()
         _PROCESS = self
         self.node_name = rospy.get_name()
         simulated = bool(rospy.get_param("/use_sim_time", False)) if sim_time is None else sim_time
