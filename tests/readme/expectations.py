@@ -2,13 +2,17 @@
 
 A command missing here fails `test_every_documented_command_is_known`: a README cannot
 gain a command nobody tests. An entry that no README has any more fails it too.
+
+The two greeters' blocks pass here: their "good morning" reaches a robot still in idle,
+where the examples' fragments add `greeter_greet`. Until the state-group fragments
+(issue 29, first half) a line that starts a conversation first would drop it instead;
+`xfail` (strict) with "needs the state-group fragments" is for that case.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-GREETER_XFAIL = "needs the state-group fragments (issue 29 first half)"
 
 
 @dataclass(frozen=True)
@@ -105,13 +109,13 @@ EXPECT: dict[str, Expect] = {
     "cyborg ros up --add examples/plain_rospy_module/greeter.yaml": Expect(ready="nodes on ROS 1"),
     "python examples/plain_rospy_module/greeter.py _duration:=2.0": Expect(ready="greeter ready"),
     "rostopic pub -1 /text_from_speech std_msgs/String \"data: 'good morning'\"": Expect(
-        watch="greeter_ros1", xfail=GREETER_XFAIL
+        watch="greeter_ros1"
     ),
     # examples/plain_rclpy_module/README.md
     "cyborg ros2 up --add examples/plain_rclpy_module/greeter.yaml": Expect(
         ready="nodes on ROS 2", timeout=300
     ),
     "cyborg ros2 run examples/plain_rclpy_module/greeter.py --ros-args -p duration:=2.0": (
-        Expect(ready="READY", watch="greeter_ros2", xfail=GREETER_XFAIL)
+        Expect(ready="READY", watch="greeter_ros2")
     ),
 }
