@@ -60,7 +60,8 @@ def test_record_writes_a_log_that_replays(tmp_path: Path) -> None:
     assert snapshot["highlight"]["nodes"] == ["idle"]
 
 
-def test_record_without_ros_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+def test_record_without_ros_is_one_line(home: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # `home`: a system this user runs (its run file) must not be found instead
     from cyborg.cli.main import main
 
     old = os.environ.pop("ROS_MASTER_URI", None)
