@@ -102,6 +102,9 @@ def script_for(block: Block, logs: Path, activate: bool) -> str:
     parts = [PRELUDE]
     if activate:
         parts.append(". .venv/bin/activate  # README: once per shell, before every cyborg line")
+    unknown = [cmd.key for cmd in block.commands if cmd.key not in EXPECT]
+    if unknown:
+        raise AssertionError(f"{block.where}: commands with no expectation: {unknown}")
     for i, cmd in enumerate(block.commands):
         e = EXPECT[cmd.key]
         if e.stdin is not None:

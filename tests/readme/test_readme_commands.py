@@ -157,7 +157,9 @@ def _cases() -> list[object]:
     for block in _blocks():
         if [c.key for c in block.commands] == [QUICK_START]:
             continue  # the fixture's
-        xfail = next((EXPECT[c.key].xfail for c in block.commands if EXPECT[c.key].xfail), "")
+        # a command the table does not know: the test above says so; this block runs and fails
+        known = [EXPECT[c.key] for c in block.commands if c.key in EXPECT]
+        xfail = next((e.xfail for e in known if e.xfail), "")
         marks = [pytest.mark.xfail(reason=xfail, strict=True)] if xfail else []
         cases.append(pytest.param(block, id=block.where, marks=marks))
     return cases
