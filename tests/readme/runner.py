@@ -21,13 +21,16 @@ from tests.readme.expectations import EXPECT, Expect
 
 HERE = Path(__file__).resolve().parent
 
-PRELUDE = r"""set -u
-set -m
+PRELUDE = r"""set -m
 cd "$CLONE"
-_wait() {  # FILE TEXT SECONDS: until FILE holds TEXT
+_wait() {  # FILE TEXT SECONDS [PID]: until FILE holds TEXT (no longer once PID has ended)
   local end=$((SECONDS + $3))
   while ! grep -qF -- "$2" "$1" 2>/dev/null; do
     [ "$SECONDS" -ge "$end" ] && return 1
+    if [ -n "${4:-}" ] && ! kill -0 "$4" 2>/dev/null; then
+      grep -qF -- "$2" "$1" 2>/dev/null
+      return
+    fi
     sleep 0.2
   done
 }
@@ -71,11 +74,11 @@ def _command(i: int, cmd: Command, e: Expect) -> str:
             f"{cmd.text} > {out} 2>&1 < {source} &",
             "_p=$!",
             'echo "$_p" >> "$LOGS/pids"' if cmd.background else ":",
-            f"if _wait {out} {shlex.quote(marker or '')} {int(e.timeout)}; then",
+            f'if _wait {out} {shlex.quote(marker or "")} {int(e.timeout)} "$_p"; then',
             f"  sleep {e.hold}",
             f"  {watch or ':'}",
             "else",
-            f'  echo "never showed: {marker}" > "$LOGS/{i}.timeout"',
+            f'  echo "never showed (or ended first): {marker}" > "$LOGS/{i}.timeout"',
             "fi",
         ]
         if not cmd.background:

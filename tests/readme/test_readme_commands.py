@@ -172,6 +172,9 @@ def test_a_readme_block_does_what_it_says(block: Block, machine: dict[str, objec
     from tests.netns_hosts import Host, holder, require_namespaces
     from tests.readme.runner import check, script_for
 
+    reasons = [EXPECT[c.key].skip for c in block.commands if c.key in EXPECT]
+    if reasons and all(reasons):
+        pytest.skip("; ".join(reasons))
     require_namespaces()
     code, out = machine["quick"]  # type: ignore[misc]
     assert code == 0, f"the quick start failed:\n{out[-2000:]}"
