@@ -10,7 +10,9 @@ install), then every other block in one bash shell per block, inside a private n
 namespace with only loopback (so the default ports, 11311 and 8765, and DDS traffic
 are the test's alone). The environment is the machine's, plus a fresh CYBORG_HOME,
 ROS_HOME and ROS_LOG_DIR, ROS_HOSTNAME=localhost, and a copy of the ROS 2 env
-(CYBORG_ROS2_ENV), so `cyborg ros2 setup` does not point the shared one at this copy.
+(CYBORG_ROS2_ENV), so `cyborg ros2 setup` does not point the shared one at this copy
+(the copy's compiled interfaces still load their libraries from the original, by their
+RUNPATH: the original stays where `cyborg ros2 setup` made it).
 """
 
 from __future__ import annotations
