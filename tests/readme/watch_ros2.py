@@ -1,5 +1,6 @@
 """The ROS 2 greeter's watcher (run as `cyborg ros2 run watch_ros2.py`): says "good morning"
-as a user would, every 3 s, until the controller enters the greeter's state (exit 0)."""
+as a user would, every 3 s, until the controller has entered the greeter's state and left
+it again, the greeting done (exit 0)."""
 
 from __future__ import annotations
 
@@ -32,10 +33,11 @@ def main(timeout: float = 60.0) -> int:
         while time.monotonic() < deadline:
             rclpy.spin_once(node, timeout_sec=0.2)
             entered = [s for s in seen if s.endswith("->greeter")]
-            if entered:
-                print("ENTERED", entered[0], flush=True)
+            left = [s for s in seen if " greeter->" in s]
+            if entered and left:  # the greeting done: the README's flow is complete
+                print("ENTERED", entered[0], "LEFT", left[0], flush=True)
                 return 0
-            if time.monotonic() >= next_say:
+            if time.monotonic() >= next_say and not entered:
                 say.publish(String(data="good morning"))
                 next_say = time.monotonic() + 3.0
         print("NOT ENTERED; state changes seen:", seen, flush=True)

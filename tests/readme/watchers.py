@@ -3,6 +3,7 @@
 
     python watchers.py dashboard_drop   # the dashboard answers a dropped event with its reason
     python watchers.py greeter_ros1     # ROS 1: the controller enters the greeter's state
+                                        # and leaves it, the greeting done
 
 `watch_ros2.py` is the ROS 2 greeter's (it runs under `cyborg ros2 run`).
 """
@@ -60,8 +61,10 @@ def greeter_ros1(timeout: float = 40.0) -> int:
     print("LISTENING", flush=True)
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
-        if any(s.endswith("->greeter") for s in seen):
-            print("ENTERED", next(s for s in seen if s.endswith("->greeter")), flush=True)
+        entered = [s for s in seen if s.endswith("->greeter")]
+        left = [s for s in seen if " greeter->" in s]
+        if entered and left:  # the greeting done: the README's flow is complete
+            print("ENTERED", entered[0], "LEFT", left[0], flush=True)
             return 0
         time.sleep(0.2)
     print("NOT ENTERED; state changes seen:", seen, flush=True)
