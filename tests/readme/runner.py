@@ -44,6 +44,7 @@ _stop() {  # PID: SIGINT to its group (Ctrl-C), SIGKILL after 30 s
   wait "$1" 2>/dev/null
 }
 : > "$LOGS/pids"
+trap 'for _p in $(cat "$LOGS/pids"); do _stop "$_p"; done' EXIT
 """
 
 
@@ -69,7 +70,7 @@ def _command(i: int, cmd: Command, e: Expect) -> str:
         watch = f'{watcher_line(e.watch)} > "$LOGS/{i}.watch" 2>&1; echo $? > "$LOGS/{i}.watchrc"'
     if cmd.background or e.until:
         marker = e.ready if cmd.background else e.until
-        source = stdin if e.stdin is not None else "<(sleep 100000)"
+        source = stdin if e.stdin is not None else "<(exec sleep 100000 2>/dev/null)"
         lines += [
             f"{cmd.text} > {out} 2>&1 < {source} &",
             "_p=$!",
@@ -113,8 +114,7 @@ def script_for(block: Block, logs: Path, activate: bool) -> str:
         if e.stdin is not None:
             (logs / f"{i}.in").write_text(e.stdin)
         parts.append(_command(i, cmd, e))
-    parts.append('for _p in $(cat "$LOGS/pids"); do _stop "$_p"; done')
-    return "\n".join(parts) + "\n"
+    return "\n".join(parts) + "\n"  # the EXIT trap stops the background lines
 
 
 def _read(path: Path) -> str:
@@ -152,3 +152,24 @@ def check(block: Block, logs: Path, clone: Path) -> list[str]:
             if "state" not in kinds:
                 problems.append(f"{say}: {e.records} has no state record ({len(kinds)} records)")
     return problems
+
+
+def kill_namespace(holder_pid: int) -> None:
+    """SIGKILL every process left in the namespace of `holder_pid` but the holder: all of
+    them are the block's (a script that died early leaves its background jobs, which job
+    control put in process groups of their own)."""
+    import os
+    import signal
+
+    try:
+        ours = os.readlink(f"/proc/{holder_pid}/ns/net")
+    except OSError:
+        return
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == holder_pid:
+            continue
+        try:
+            if os.readlink(entry / "ns" / "net") == ours:
+                os.kill(int(entry.name), signal.SIGKILL)
+        except (OSError, ProcessLookupError):
+            continue

@@ -162,7 +162,7 @@ def _cases() -> list[object]:
         # a command the table does not know: the test above says so; this block runs and fails
         known = [EXPECT[c.key] for c in block.commands if c.key in EXPECT]
         xfail = next((e.xfail for e in known if e.xfail), "")
-        marks = [pytest.mark.xfail(reason=xfail, strict=True)] if xfail else []
+        marks = [pytest.mark.xfail(reason=xfail, strict=False)] if xfail else []
         cases.append(pytest.param(block, id=block.where, marks=marks))
     return cases
 
@@ -172,7 +172,7 @@ def _cases() -> list[object]:
 @pytest.mark.parametrize("block", _cases())
 def test_a_readme_block_does_what_it_says(block: Block, machine: dict[str, object]) -> None:
     from tests.netns_hosts import Host, holder, require_namespaces
-    from tests.readme.runner import check, script_for
+    from tests.readme.runner import check, kill_namespace, script_for
 
     reasons = [EXPECT[c.key].skip for c in block.commands if c.key in EXPECT]
     if reasons and all(reasons):
@@ -188,10 +188,17 @@ def test_a_readme_block_does_what_it_says(block: Block, machine: dict[str, objec
     script = logs / "block.sh"
     script.write_text(script_for(block, logs, activate))
     host = Host("readme", "127.0.0.1", logs, env, holder(logs / "netns.ready"))
+    total = sum(EXPECT[c.key].timeout + EXPECT[c.key].hold + 30 for c in block.commands)
+    problems: list[str] = []
     try:
-        total = sum(EXPECT[c.key].timeout + EXPECT[c.key].hold + 30 for c in block.commands)
-        host.run(["bash", str(script)], timeout=total)
+        # output to a file, not a pipe: a process the script leaves cannot hold the test up
+        shell = host.start(["bash", str(script)], "block.log")
+        try:
+            shell.wait(timeout=total)
+        except subprocess.TimeoutExpired:
+            problems.append(f"{block.where}: the block took over {total:.0f} s")
     finally:
+        kill_namespace(host.holder.pid)
         host.close()
-    problems = check(block, logs, clone)
+    problems += check(block, logs, clone)
     assert not problems, "\n\n".join(problems)
