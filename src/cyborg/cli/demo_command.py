@@ -36,18 +36,20 @@ from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
-from cyborg.modules.questions import QUESTIONS
 
 if TYPE_CHECKING:
     from cyborg.tools.dashboard import DashboardServer
 
 EOF_MARK = None
-LISTENING = frozenset(
-    {"idle", "music", "conversation", "navigation_talking", "navigation_moving", *QUESTIONS}
-)
-"""States in which speech gets an answer: on the way too (a new destination, "never
-mind" and questions about the trip), and in a question's state (it takes its answer and
-leaves anything else to the conversation, which answers it once the question ends)."""
+LISTENING = frozenset({"idle", "music", "conversation", "navigation_talking"})
+"""States in which any speech gets an answer. Elsewhere some lines are taken (a new place
+or a question about the trip on the way, an answer during a question) and some are not:
+the hint waits to see whether anything came of the line."""
+HINT_WINDOW_S = 5.0
+"""Simulated seconds in which a line said in a busy state must lead to something (a
+transition, a spoken answer) for the demo not to say that the robot did not listen."""
+REACTIONS = frozenset({"state", "say"})
+"""Records that show a line was acted on (a dropped event is not)."""
 SCRIPT_GAP = 0.5
 """Simulated seconds between two script lines (a person does not type instantly)."""
 CONTROLLER_LOGGER = "cyborg.node.cyborg_controller"
@@ -184,6 +186,35 @@ class DemoSession:
             self.places = navigation.places() if navigation is not None else []
         except CyborgError:
             self.places = []
+        self.reactions = 0
+        """Transitions and spoken lines so far: whether a line was acted on."""
+        self._hints: set[asyncio.Task[None]] = set()
+        launcher.recorder.listen(self._count_reaction)
+
+    def _count_reaction(self, record: dict[str, Any]) -> None:
+        if record.get("kind") in REACTIONS:
+            self.reactions += 1
+
+    def _hint_unless_acted_on(self, state: str, line: str) -> None:
+        """After a line said in a busy state: the hint that the robot does not listen there,
+        only if nothing came of the line (the joke's "yes", the follower's "stop" do)."""
+        mark = self.reactions
+
+        async def hint() -> None:
+            acted = await self.launcher.user.wait_until(
+                lambda: self.reactions > mark, HINT_WINDOW_S, 0.1
+            )
+            if not acted:
+                self.view.print(
+                    f"  (busy in {state}, nothing came of {line!r}: the robot answers anything "
+                    "in idle, music and conversation; on the way it takes a new place, 'never "
+                    "mind' and questions about the trip; a place question is kept for the "
+                    "conversation)"
+                )
+
+        task = asyncio.ensure_future(hint())
+        self._hints.add(task)
+        task.add_done_callback(self._hints.discard)
 
     def status(self) -> str:
         rec = self.launcher.recorder
@@ -206,15 +237,12 @@ class DemoSession:
                 return
             if line.strip().startswith("/") and not self.view.tty:
                 self.view.print(f"> {line.strip()}")
-            action = apply_line(line, launcher, self.emotions)
             state = launcher.recorder.state
             spoken = line.strip() and not line.strip().startswith(("/", "#"))
-            if spoken and state and state not in LISTENING:
-                await asyncio.sleep(0.01)  # after the "you said" line
-                self.view.print(
-                    f"  (busy in {state}: the robot listens in idle, music, conversation "
-                    "and on the way; a place question is kept for the conversation)"
-                )
+            wandering = launcher.system.params.get("/cyborg_navigation/wandering", False)
+            if spoken and state and state not in LISTENING and not wandering:
+                self._hint_unless_acted_on(state, line.strip())
+            action = apply_line(line, launcher, self.emotions)
             if self.view.tty and (action.wait or action.until_state):
                 what = f"until {action.until_state}" if action.until_state else ""
                 self.view.print(
@@ -347,6 +375,9 @@ def _start_dashboard(
             view.print(f"cyborg demo: the dashboard could not start: {exc}")
             return
         view.print(f"dashboard: {server.url}")  # with its token when not on loopback
+        from cyborg.launch import run_file  # `cyborg console` finds the dashboard by it
+
+        run_file.write(run_file.DASHBOARD, {"ws_url": server.ws_url, "token": server.token})
 
     launcher.system.loop.create_task(announce())
     return server
@@ -388,6 +419,9 @@ def stop_dashboard(launcher: Any, server: DashboardServer | None) -> None:
     the shutdown cancels instead would end in uvicorn's 'Exception in ASGI application'."""
     if server is None or not server.started:
         return
+    from cyborg.launch import run_file
+
+    run_file.remove(run_file.DASHBOARD)
     with contextlib.suppress(Exception, KeyboardInterrupt):
         launcher.system.run(server.aclose())
 
