@@ -58,6 +58,8 @@ def test_listening_on_the_way_over_ros(name: str, ros_tmp: Path, tmp_path: Path)
     assert "cyborg_navigation" in senders  # the trip's events came from another process
 
 
+@pytest.mark.slow  # minutes of multi-process wall time: CI's long step
+@pytest.mark.timeout(450)
 @pytest.mark.parametrize("name", ["ABOUT_ITSELF", "OFFER_REQUEST", "COOL_DOWN", "STAY"])
 def test_issue_28s_conversation_scenarios_over_ros(
     name: str, ros_tmp: Path, tmp_path: Path
