@@ -11,10 +11,11 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.modules.self_talk import LINES
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
-from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS
+from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS, GOODBYE_WINDOW
 from cyborg.navigation.speech import choose, fill
 
 from .harness import Harness, distance
@@ -45,6 +46,74 @@ def test_planning_a_command_hands_over_and_waits_to_be_preempted(h: Harness) -> 
     assert not handle.done  # the controller preempts it when it takes the event
     handle.cancel()
     assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+
+
+@pytest.mark.parametrize("previous", ["idle", "music"])
+def test_planning_confirms_a_command_no_one_else_answered(h: Harness, previous: str) -> None:
+    """'take me to el6' said in idle goes straight to planning: without this the visitor
+    heard nothing until the robot arrived (talking and the way confirm their own)."""
+    h.ctx.commanded = h.place("el6")
+    h.goal("planning", "navigation_command", previous)
+    assert h.wait_event("navigation_start_moving")
+    assert h.rec.speech == ["At once."]
+
+
+@pytest.mark.parametrize("previous", ["navigation_talking", "navigation_moving"])
+def test_planning_does_not_confirm_twice(h: Harness, previous: str) -> None:
+    h.ctx.commanded = h.place("el6")
+    h.goal("planning", "navigation_command", previous)
+    assert h.wait_event("navigation_start_moving")
+    assert h.rec.speech == []
+
+
+LEAVING = set(LINES["leaving"])
+
+
+@pytest.mark.parametrize("event", ["navigation_emotional", "navigation_scheduler"])
+def test_leaving_a_visitor_says_goodbye_once(h: Harness, event: str) -> None:
+    """Issue 28: it says goodbye when it leaves its visitor (a trip or wander of its own
+    soon after it heard them); one goodbye, not one per trip."""
+    h.emotion("bored")
+    h.ctx.scheduled = h.place("cafeteria")
+    h.state("idle")
+    h.say("thank you")
+    h.system.run_for(25.0)
+    h.goal("planning", event)
+    assert h.system.run_until(lambda: len(h.rec.events) >= 1, 5.0)
+    assert len(h.rec.speech) == 1 and h.rec.speech[0] in LEAVING
+    h.goal("planning", event)
+    h.system.run_for(0.5)
+    assert len(h.rec.speech) == 1
+
+
+def test_a_guided_arrival_counts_as_a_visitor(h: Harness) -> None:
+    h.emotion("bored")
+    h.ctx.target, h.ctx.guiding = h.place("el6"), True
+    h.goal("talking", "succeeded", "navigation_moving")
+    h.system.run_for(30.0)
+    h.goal("planning", "navigation_emotional")
+    h.system.run_for(0.5)
+    assert h.rec.speech[-1] in LEAVING
+
+
+def test_no_second_goodbye_after_the_conversation_said_one(h: Harness) -> None:
+    """A conversation that ends says its own goodbye ('leaving'): not twice."""
+    h.emotion("bored")
+    h.state("conversation", "conversation_detected")
+    h.say("hello")
+    h.state("idle", "succeeded", "conversation")
+    h.goal("planning", "navigation_emotional")
+    assert h.wait_event("navigation_start_wandering")
+    assert h.rec.speech == []
+
+
+def test_no_goodbye_when_no_visitor_was_there_lately(h: Harness) -> None:
+    h.emotion("bored")
+    h.say("thank you")
+    h.system.run_for(GOODBYE_WINDOW + 5.0)
+    h.goal("planning", "navigation_emotional")
+    assert h.wait_event("navigation_start_wandering")
+    assert h.rec.speech == []
 
 
 def test_planning_by_emotion_wanders_when_bored(h: Harness) -> None:

@@ -191,7 +191,8 @@ PURPOSES: dict[str, str] = {
     "thanks": "the answer to a visitor's thanks",
     "pleased": "the answer to a kind word or a laugh it did not otherwise understand",
     "hurt": "the answer to an unkind word it did not otherwise understand",
-    "leaving": "said when the robot leaves a conversation that fell silent",
+    "leaving": "said when the robot leaves its visitor: a conversation that fell silent, "
+    "or a trip or wander of its own shortly after it served them (navigation says it)",
     "fallback": f"a reply to a sentence not understood (at most {FALLBACK_WORDS} words with "
     "ABILITY, which is replaced by one thing the robot can do)",
 }

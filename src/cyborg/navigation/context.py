@@ -47,5 +47,8 @@ class NavigationContext:
     retargeting: bool = False
     """a new destination was asked for on the way: the trip's base goal is left running
     until the next trip's goal replaces it (no stop in between)"""
+    visitor_at: float | None = None
+    """node time the robot last dealt with a visitor (a line heard, a guided arrival);
+    None once it said goodbye: a trip of its own soon after starts with a goodbye"""
     awaiting_answer: bool = False
     answers: asyncio.Queue[Understanding] = field(default_factory=asyncio.Queue)

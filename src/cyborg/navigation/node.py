@@ -135,6 +135,7 @@ class NavigationModule:
             node.sleep,
             unreachable=self.unreachable,
             way=self.way_to,
+            clock=node.now,
             answer_timeout=answer_timeout,
             handover_timeout=handover_timeout,
         )
@@ -147,6 +148,7 @@ class NavigationModule:
             handover_timeout,
             unreachable=self.unreachable,
             say=self.talking.say,
+            clock=node.now,
         )
         self.moving = MovingServer(
             node,
@@ -237,6 +239,8 @@ class NavigationModule:
             self.moving.stop_coasting()
         if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
+        if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
+            self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
         pending, self._held_question = self._held_question, None
         if (
             pending is not None
@@ -250,6 +254,7 @@ class NavigationModule:
             self.moving.halt()
 
     def _on_text(self, msg: String, info: MessageInfo) -> None:
+        self.ctx.visitor_at = self.node.now()  # someone is there: a goodbye if it leaves
         if is_stop(msg.data):
             self.log.info("heard a stop: the base stops")
             self.moving.halt()

@@ -42,6 +42,18 @@ ALONE_EMOTIONS = frozenset({"angry", "puzzled", "inhibited"})
 WANDER_EMOTIONS = frozenset({"bored", "curious", "unconcerned"})
 COMPANY_EMOTIONS = frozenset({"loved", "dignified", "neutral", "elated"})
 
+CONFIRMED_ELSEWHERE = frozenset({"navigation_talking", "navigation_moving"})
+"""States whose command was already answered: talking says "At once.", the way says
+"the cafeteria instead"; a command from any other state (idle, music) is confirmed
+by planning, or the visitor who said "take me to el6" hears nothing at all."""
+LEAVING = "leaving"
+"""The sentences' purpose of the goodbye (the conversation's own: 'I will be around if
+you need me. Bye!'), editable with `cyborg sentences` like the rest."""
+GOODBYE_WINDOW = 60.0
+"""Seconds after the robot last dealt with a visitor (a line heard, a guided trip's
+arrival) in which a trip or wander of its own starts with a goodbye: the visitor may
+still be standing there. Later, nobody is left to say goodbye to."""
+
 HERE_RADIUS = 1.0
 """metres: a place this close is where the robot already is"""
 
@@ -141,12 +153,16 @@ class PlanningServer:
         *,
         unreachable: Callable[[Location], str | None] = lambda place: None,
         say: Callable[[str, Location | None], object] = lambda purpose, place: None,
+        clock: Callable[[], float] = lambda: 0.0,
+        goodbye_window: float = GOODBYE_WINDOW,
     ) -> None:
         self.ctx = ctx
         self.out = out
         self._places = places
         self._unreachable = unreachable
         self._say = say
+        self._clock = clock
+        self.goodbye_window = goodbye_window
         self.rng = rng
         self._sleep = sleep
         self.handover_timeout = handover_timeout
@@ -154,6 +170,7 @@ class PlanningServer:
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
         event = str(getattr(goal.goal, "event", ""))
+        previous = str(getattr(goal.goal, "previous_state", ""))
         ctx = self.ctx
         try:
             places = self._places()
@@ -179,6 +196,7 @@ class PlanningServer:
             goal.abort(StateMachineResult("aborted", reason), reason)
             return None
         self.last_plan = decision
+        self._speak(event, previous, decision)
         self.out.feedback(0.0, 0.0, decision.dominance)
         ctx.target = decision.place
         ctx.wander = decision.wander
@@ -189,3 +207,18 @@ class PlanningServer:
         why = "the controller did not take the plan"
         goal.abort(StateMachineResult("aborted", why), why)
         return None
+
+    def _speak(self, event: str, previous: str, decision: Plan) -> None:
+        """What the robot says as a trip starts: planning holds the speaker.
+
+        A visitor's command from idle or music is confirmed ("At once."); a trip or a
+        wander of the robot's own (the motivator's or the schedule's) shortly after it
+        dealt with a visitor starts with a goodbye, said once: it is leaving them."""
+        if event == COMMAND:
+            if previous not in CONFIRMED_ELSEWHERE:
+                self._say("confirm", decision.place)
+            return
+        visitor_at = self.ctx.visitor_at
+        if visitor_at is not None and self._clock() - visitor_at <= self.goodbye_window:
+            self.ctx.visitor_at = None
+            self._say(LEAVING, None)

@@ -49,6 +49,7 @@ class TalkingServer:
         *,
         unreachable: Callable[[Location], str | None] = lambda place: None,
         way: Callable[[Location], Way | None] = lambda place: None,
+        clock: Callable[[], float] = lambda: 0.0,
         answer_timeout: float = 30.0,
         handover_timeout: float = 10.0,
     ) -> None:
@@ -58,6 +59,7 @@ class TalkingServer:
         self._find_place = find_place
         self._unreachable = unreachable
         self._way = way
+        self._clock = clock
         self.rng = rng
         self._sleep = sleep
         self.answer_timeout = answer_timeout
@@ -113,6 +115,8 @@ class TalkingServer:
         ctx = self.ctx
         if event in ("succeeded", "succeded"):  # the original controller's spelling too
             guiding, ctx.guiding = ctx.guiding, False
+            if guiding:  # the visitor it led stands next to it: a goodbye if it leaves
+                ctx.visitor_at = self._clock()
             said = self.say("show_way" if guiding else "opinion", ctx.target)
             return StateMachineResult("succeeded", said)
         if event == "aborted":
