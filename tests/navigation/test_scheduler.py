@@ -127,6 +127,20 @@ def test_once_per_event_then_again_when_pulled_away() -> None:
     assert sim.run(60 * 60) == []  # ends at 15:59
 
 
+def test_the_schedule_waits_for_the_stay_after_a_trip() -> None:
+    """Scenario C's way back waited 0.6 s after "Here we are": the stay holds for the
+    schedule too (issue 28: it stays with its visitor)."""
+    sim = Sim(ONCE)
+    sim.run(10 * 60)
+    sim.scheduler.taken()
+    sim.position = (10.0, 0.0)  # at the cafeteria
+    sim.run(60)
+    sim.position = (30.0, 0.0)  # a visitor took it to el6, it arrived just now
+    sim.scheduler.arrived(sim.seconds)
+    assert sim.run(15) == []  # staying with the visitor
+    assert sim.run(10) == ["cafeteria"]  # then back to the calendar's place
+
+
 def test_not_taken_is_retried() -> None:
     sim = Sim(ONCE)
     sim.when = at("15:00")

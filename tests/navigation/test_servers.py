@@ -12,6 +12,7 @@ from pathlib import Path
 import pytest
 
 from cyborg.modules.self_talk import LINES
+from cyborg.motivator.courtesy import STAY
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
@@ -383,6 +384,20 @@ def test_the_scheduler_sends_the_robot(tmp_path: Path) -> None:
         harness.state("idle")
         assert harness.wait_event("navigation_scheduler")
         assert harness.ctx.scheduled == harness.place("cafeteria")
+    finally:
+        harness.close()
+
+
+def test_the_scheduler_stays_with_the_visitor_after_a_trip(tmp_path: Path) -> None:
+    """Scenario C set off 0.6 s after "Here we are": a trip's end starts the stay."""
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    harness = Harness(tmp_path, start=start, check_period=1.0)
+    try:
+        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
+        harness.state("idle", "succeeded", "navigation_talking")
+        arrived = harness.test.now()
+        assert harness.wait_event("navigation_scheduler", STAY + 5.0)
+        assert harness.test.now() - arrived >= STAY
     finally:
         harness.close()
 

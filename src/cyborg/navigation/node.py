@@ -23,6 +23,7 @@ from typing import Any
 from cyborg.errors import CyborgError
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.modules.understanding import default_understander
+from cyborg.motivator.courtesy import ARRIVAL
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -239,6 +240,8 @@ class NavigationModule:
             self.moving.stop_coasting()
         if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
+        if (msg.from_system_state, msg.to_system_state) == ARRIVAL:
+            self.scheduler.arrived(self.node.now())
         if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
             self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
         pending, self._held_question = self._held_question, None

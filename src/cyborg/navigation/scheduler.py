@@ -7,7 +7,11 @@ whose place the robot is not at gives one emission; another one only after the
 robot was at the place and got pulled away (scenario C), or when the last one
 was not taken by the controller (no state change with that event) within
 `retry_after` seconds. Emissions happen only in `ready_states` (idle), where
-the event is a valid transition.
+the event is a valid transition, and not within `stay` seconds of the end of a
+trip (`arrived`): the robot stays with the visitor it just brought, as the
+motivator's courtesy makes it stay for its own ideas (issue 28). The calendar does
+not override the stay: an event lasts minutes, so going 20 s later costs little,
+while leaving 0.6 s after "Here we are" walks away from the visitor's "thank you".
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 
+from cyborg.motivator.courtesy import STAY
 from cyborg.navigation.models import CalendarEvent, Location
 
 EVENT = "navigation_scheduler"
@@ -88,6 +93,9 @@ class Scheduler:
     """metres: closer than this to a place counts as being there"""
     retry_after: float = 30.0
     ready_states: frozenset[str] = frozenset({"idle"})
+    stay: float = STAY
+    """seconds after a trip ended in which nothing is emitted (the courtesy's stay)"""
+    _arrived_at: float = -math.inf
     _tracks: dict[tuple[int, str], _Track] = field(default_factory=dict)
     _last: tuple[int, str] | None = None
 
@@ -122,13 +130,18 @@ class Scheduler:
                 reason = "not taken, retrying"
             else:
                 continue
-            if due is None and state in self.ready_states:
+            staying = now - self._arrived_at < self.stay
+            if due is None and state in self.ready_states and not staying:
                 due = Emission(occ, place, reason)
         if due is not None:
             track = self._tracks[due.occurrence.key]
             track.emitted_at, track.taken, track.was_there = now, False, False
             self._last = due.occurrence.key
         return due
+
+    def arrived(self, now: float) -> None:
+        """A trip ended (navigation_talking -> idle) at node time `now`: the stay begins."""
+        self._arrived_at = now
 
     def taken(self) -> None:
         """The controller changed state on the last emission."""
