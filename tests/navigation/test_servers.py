@@ -352,6 +352,16 @@ def test_a_question_heard_in_idle_is_passed_on_in_the_conversation(h: Harness) -
     assert h.ctx.topic == h.place("cafeteria")
 
 
+def test_a_held_question_survives_a_repeated_state(h: Harness) -> None:
+    """The visitor's first line ('where is the cafeteria') came with the start's `-> idle`
+    notification, which dropped the held question: the robot never answered it."""
+    h.state("idle")
+    h.say("where is the cafeteria")
+    h.state("idle", "start", "(start)")
+    h.state("conversation", "conversation_detected")
+    assert h.rec.events == ["navigation_information"]
+
+
 def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> None:
     h.state("conversation", "conversation_detected")
     h.say("where is the library")

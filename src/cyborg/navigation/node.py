@@ -235,6 +235,7 @@ class NavigationModule:
         self.ctx.heading = msg.pose.pose.orientation.yaw()
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        unchanged = msg.to_system_state == self.ctx.state
         self.ctx.state = msg.to_system_state
         if msg.to_system_state not in TRIP_STATES:
             self.moving.stop_coasting()
@@ -244,6 +245,8 @@ class NavigationModule:
             self.scheduler.arrived(self.node.now())
         if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
             self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
+        if unchanged:  # e.g. the start's `-> idle` after the first line, heard in idle
+            return  # a question held for the coming conversation stays held
         pending, self._held_question = self._held_question, None
         if (
             pending is not None
