@@ -121,6 +121,13 @@ def test_unknown_place_keeps_the_intent(
         ("never mind", "no"),
         ("hmm", None),
         ("the weather is nice", None),
+        # issue 28's labelled answers to 'shall I show you the way?'
+        ("can you take me", "yes"),
+        ("could you walk me there", "yes"),
+        ("thanks, I'll go myself", "no"),
+        ("just curious, thanks", "no"),
+        ("I will find it myself", "no"),
+        ("do not take me", "no"),
     ],
 )
 def test_answers(places: list[Location], text: str, answer: str | None) -> None:

@@ -303,6 +303,26 @@ _NO_PHRASES = (
     ("no", "need"),
     ("do", "not"),
 )
+_DECLINE_PHRASES = (
+    ("go", "myself"),
+    ("find", "it", "myself"),
+    ("by", "myself"),
+    ("on", "my", "own"),
+    ("just", "curious"),
+    ("just", "asking"),
+    ("just", "wondering"),
+)
+"""Answers to 'shall I show you the way?' that decline without a 'no': 'thanks, I will go
+myself', 'just curious, thanks' (issue 28's labelled conversations: said after a 'where is')."""
+_LEAD_PHRASES = (
+    ("take", "me"),
+    ("walk", "me"),
+    ("bring", "me"),
+    ("lead", "me"),
+    ("guide", "me"),
+)
+"""Answers that accept the offer to lead by asking for it ('can you take me'); read only
+after the no's, so 'do not take me' stays a no."""
 _YES = _words(
     "yes yeah yea yep yup sure ok okay alright please certainly absolutely "
     "definitely affirmative indeed gladly correct right"
@@ -529,8 +549,10 @@ def _answer(words: list[str]) -> Answer | None:
     squeezed = [re.sub(r"(.)\1+", r"\1", w) for w in words]  # 'yesss' -> 'yes', 'noo' -> 'no'
     if any(has(p) for p in _YES_PHRASES):
         return "yes"
-    if any(has(p) for p in _NO_PHRASES) or any(w in _NO for w in squeezed):
+    if any(has(p) for p in (*_NO_PHRASES, *_DECLINE_PHRASES)) or any(w in _NO for w in squeezed):
         return "no"
+    if any(has(p) for p in _LEAD_PHRASES):
+        return "yes"
     if any(w in _YES or s in _YES for w, s in zip(words, squeezed, strict=True)):
         return "yes"
     return None
