@@ -55,15 +55,19 @@ def test_tell_me_a_joke_in_idle_tells_one_at_once(tmp_path: Path) -> None:
         assert told and not told[0].endswith("?")  # a joke, not a question
 
 
-def test_what_can_you_do_lists_the_declared_abilities(tmp_path: Path) -> None:
+def test_what_can_you_do_names_a_few_declared_abilities(tmp_path: Path) -> None:
     launcher, handle = _talking(tmp_path)
     with launcher:
         since = len(handle.utterances)
         handle.say("what can you do?")
         assert handle.wait_said("i can", 20, since=since)
         line = next(u.text for u in handle.utterances[since:] if "I can" in u.text)
-        for ability in ("tell you a joke", "play some music", "take a selfie"):
-            assert ability in line
+        # short (issue 28: not a 45-word list): the guide's two abilities and one other
+        assert "take you to a place" in line and "tell you where a place is" in line
+        others = ("tell you a joke", "play some music", "take a selfie", "play Simon says",
+                  "chat about the weather", "follow you", "what I think of a place")  # fmt: skip
+        assert sum(a in line for a in others) == 1
+        assert len(line.split()) <= 25
 
 
 def test_the_joke_module_does_not_repeat_a_joke_within_a_day(tmp_path: Path) -> None:

@@ -50,6 +50,7 @@ from __future__ import annotations
 
 import json
 import math
+import random
 import re
 from dataclasses import replace
 from pathlib import Path
@@ -165,6 +166,9 @@ INTENTS = (
 CLARIFY_WITH = ("navigation_information", "joke_tell", "music_play")
 """The abilities a clarification may name, one at a time (the full list answers 'what
 can you do?')."""
+GUIDE_ABILITIES = 2
+"""'What can you do?' always names the first this many abilities (taking and telling the
+way: the guide's work), then one other."""
 DECISION_TOPIC = "/cyborg_motivator/decision"
 """The motivator's decisions (JSON): the last chosen one answers 'why?'."""
 
@@ -368,6 +372,17 @@ class ConversationModule:
             return "".join(abilities)
         return ", ".join(abilities[:-1]) + " or " + abilities[-1]
 
+    def _some_abilities(self, rng: random.Random) -> str:
+        """The answer to 'what can you do?': the guide's first GUIDE_ABILITIES abilities and
+        one other by a seeded choice. The full list of nine was 45 words (about 15 s of
+        speech, the kind of speech issue 28 asks to end); each asking names another one."""
+        intents = [i for i in self.understander.intents if i.ability and i.name != "stop"]
+        core = [i.ability for i in intents[:GUIDE_ABILITIES]]
+        others = [i.ability for i in intents[GUIDE_ABILITIES:]]
+        named = [*core, rng.choice(others)] if others else core
+        listed = named[0] if len(named) < 2 else ", ".join(named[:-1]) + " or " + named[-1]
+        return f"I can {listed}, and more. Just ask!"
+
     def stored(self, purpose: str) -> list[str]:
         """The sentences the operator keeps for `purpose` (none without a database: the
         defaults are used). Read at each use, so an edit counts at once."""
@@ -395,7 +410,7 @@ class ConversationModule:
         if intent == "goodbye":
             return self.goodbye_line
         if intent == "abilities":
-            return f"I can {self._abilities()}. Just ask!"
+            return self._some_abilities(rng)
         if intent == "doing":
             return doing(self.situation, rng)
         if intent == "feeling":
