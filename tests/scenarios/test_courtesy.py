@@ -11,6 +11,7 @@ from cyborg.modules.questions import QUESTIONS
 from cyborg.modules.self_talk import LINES
 from cyborg.modules.speech import speaking_time
 from cyborg.motivator.courtesy import AFTER_SPEAKING, COOL_DOWN, STAY
+from cyborg.navigation.database import NavigationDatabase
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 
 
@@ -40,6 +41,13 @@ def test_after_stop_no_question_for_the_cool_down_and_its_words_are_not_cut(
         assert not any("stopped" in text for text in launcher.recorder.cut)
 
 
+LONG_THANKS = (
+    "You are very welcome, it is always a pleasure to help a visitor find the way "
+    "around this building, and I hope you enjoy the rest of your day here with us."
+)
+"""A sentence longer than the user's quiet ('what can you do?' was one, till it got short)."""
+
+
 def test_no_question_within_n_seconds_of_the_robots_last_sentence(tmp_path: Path) -> None:
     with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
         handle = EmbeddedHandle(launcher)
@@ -47,12 +55,16 @@ def test_no_question_within_n_seconds_of_the_robots_last_sentence(tmp_path: Path
         handle.say("hello")
         assert handle.wait_state("conversation", 5)
         handle.run_for(2.0)
+        with NavigationDatabase(tmp_path / "navigation.db") as db:  # an operator's long line
+            for sentence in db.sentences("thanks"):
+                db.remove_sentence(sentence.id)
+            db.add_sentence(LONG_THANKS, "thanks")
         since = len(handle.utterances)
-        handle.say("what can you do")  # a long answer: it ends after the user's quiet
-        assert handle.wait_said("i can", 2, since=since)
+        handle.say("thank you")  # a long answer: it ends after the user's quiet
+        assert handle.wait_said("you are very welcome", 2, since=since)
         handle.set_emotion("bored")  # calm: the questions pay off at once
         handle.run_for(60.0)
-        answer = next(u for u in handle.utterances[since:] if u.text.startswith("I can"))
+        answer = next(u for u in handle.utterances[since:] if u.text == LONG_THANKS)
         assert speaking_time(answer.text) > 10.0  # longer than the user's quiet
         assert answer.text not in launcher.recorder.cut
         asked = _questions_after(handle, answer.stamp)
