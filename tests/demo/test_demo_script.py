@@ -50,7 +50,7 @@ def test_a_scripted_conversation_shows_in_the_log_and_the_view(
     events = [r["event"] for r in records if r["kind"] == "state"]
     assert heard == ["hello", "Where is the cafeteria?", "yes"]
     assert any("show you" in s for s in said)
-    assert "At once." in said
+    assert any(s.startswith("At once.") and "the cafeteria" in s for s in said)
     assert said[-1] == "Here we are, this is the cafeteria."
     for event in ("conversation_detected", "navigation_information", "navigation_command"):
         assert event in events

@@ -56,7 +56,7 @@ def test_planning_confirms_a_command_no_one_else_answered(h: Harness, previous: 
     h.ctx.commanded = h.place("el6")
     h.goal("planning", "navigation_command", previous)
     assert h.wait_event("navigation_start_moving")
-    assert h.rec.speech == ["At once."]
+    assert h.rec.speech in CONFIRMS_EL6
 
 
 @pytest.mark.parametrize("previous", ["navigation_talking", "navigation_moving"])
@@ -68,6 +68,8 @@ def test_planning_does_not_confirm_twice(h: Harness, previous: str) -> None:
 
 
 LEAVING = set(LINES["leaving"])
+CONFIRMS_EL6 = [[fill(t, "el6")] for t, p, _ in SENTENCES if p == "confirm"]
+"""A command's confirmation names the place (issue 28: which place it understood)."""
 
 
 @pytest.mark.parametrize("event", ["navigation_emotional", "navigation_scheduler"])
@@ -252,7 +254,7 @@ def test_information_then_yes_shows_the_way(h: Harness) -> None:
     assert "the cafeteria" in offer and offer.endswith(OFFERS), offer
     h.say("yes please")
     assert h.wait_event("navigation_command")
-    assert h.rec.speech[-1] == "At once."
+    assert h.rec.speech[-1].startswith("At once.") and "the cafeteria" in h.rec.speech[-1]
     assert h.ctx.commanded == h.place("cafeteria") and h.ctx.show_way
     # and planning then takes it as a guided trip
     h.goal("planning", "navigation_command", "navigation_talking")
@@ -306,7 +308,7 @@ def test_a_command_is_confirmed_otherwise(h: Harness) -> None:
     h.ctx.commanded = h.place("el6")
     h.goal("talking", "navigation_command", "conversation")
     assert h.wait_event("navigation_command")
-    assert h.rec.speech == ["At once."]
+    assert h.rec.speech in CONFIRMS_EL6
 
 
 def test_talking_after_an_unexpected_event_aborts(h: Harness) -> None:
