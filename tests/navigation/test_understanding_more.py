@@ -76,6 +76,9 @@ def test_the_place_named_wins_over_a_described_one(places: list[Location]) -> No
         ("take me not to the cafeteria but to the entrance", CMD, "entrance"),
         ("where is el5 actually el6", INFO, "el6"),
         ("go to the cafeteria and then to the lift", CMD, "cafeteria"),  # no correction
+        # the later place refused: the first stays (issue 28's labelled correct-10)
+        ("take me to the elevator, not the cafeteria", CMD, "elevator"),
+        ("where is el6 and not el5", INFO, "el6"),
     ],
 )
 def test_a_correction_takes_the_last_place_meant(

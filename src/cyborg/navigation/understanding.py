@@ -281,6 +281,7 @@ _CORRECTIONS = _words(
 )
 """Words between two places that make the second replace the first ('the cafeteria, no
 wait, the lift'; 'not the cafeteria but the lift')."""
+_ARTICLES = frozenset({"the", "a", "an"})
 _CORRECTION_REACH = 6
 """At most this many words between a place and the one that corrects it."""
 _BACK_REFERENCES = frozenset({"there", "it"})
@@ -664,7 +665,8 @@ def _why(match: _Match, words: list[str], candidates: list[_Candidate]) -> str:
 
 def _corrected(words: list[str], match: _Match, matches: list[_Match]) -> _Match:
     """The last place meant: a place after `match` replaces it when a correction word
-    stands between them or a negation before it ('not the cafeteria, the lift')."""
+    stands between them or a negation before it ('not the cafeteria, the lift'), unless
+    the later place is itself negated ('the elevator, not the cafeteria': the first)."""
     current = match
     while True:
         later = next((m for m in matches if m.start >= current.end), None)
@@ -672,6 +674,8 @@ def _corrected(words: list[str], match: _Match, matches: list[_Match]) -> _Match
             return current
         between = words[current.end : later.start]
         before = words[max(0, current.start - 2) : current.start]
+        if [w for w in between if w not in _ARTICLES][-1:] in (["not"], ["never"]):
+            return current  # 'the elevator, not the cafeteria': the later place is refused
         if not (_CORRECTIONS & set(between) or _NEGATIONS & set(before)):
             return current
         current = later
