@@ -123,6 +123,35 @@ def test_a_new_destination_replaces_the_trip_without_stopping_the_base(h: Harnes
     assert not h.ctx.retargeting and h.module.moving.coasting is None
 
 
+@pytest.mark.parametrize(
+    ("text", "place"),
+    [
+        ("no no, I meant the front door", "entrance"),
+        ("no sorry, el6 after all", "el6"),
+        ("change of plan, I need the information desk", "information desk"),
+    ],
+)
+def test_a_bare_place_with_a_change_of_mind_is_a_new_destination(
+    h: Harness, text: str, place: str
+) -> None:
+    """Issue 28's labelled changes of mind name the place without 'take me to': the
+    robot drove on in silence to where it was going."""
+    _on_a_trip(h)
+    h.say(text)
+    assert h.rec.events == ["navigation_command"]
+    assert h.ctx.commanded is not None and h.ctx.commanded.name == place
+    assert len(h.rec.speech) == 1 and "instead" in h.rec.speech[0]
+
+
+@pytest.mark.parametrize(
+    "text", ["the cafeteria is nice", "el6 is where I work", "not the cafeteria, sorry"]
+)
+def test_a_bare_place_without_a_change_of_mind_changes_nothing(h: Harness, text: str) -> None:
+    _on_a_trip(h, "el5")
+    h.say(text)
+    assert "navigation_command" not in h.rec.events
+
+
 def test_a_change_that_leads_to_no_new_trip_stops_the_base(h: Harness) -> None:
     trip = _on_a_trip(h)
     h.say("take me to el5 instead")

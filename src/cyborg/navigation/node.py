@@ -53,6 +53,7 @@ from cyborg.navigation.understanding import (
     INFORMATION,
     TIME,
     Understanding,
+    changed_mind,
     understand,
 )
 from cyborg.node.api import MessageInfo, Node
@@ -279,8 +280,10 @@ class NavigationModule:
             asked = default_understander().parse(msg.data).intent
             if asked in CLOCK_INTENTS:
                 heard = replace(heard, intent=asked)
-        if self.ctx.state == "navigation_moving" and self.on_the_way.hear(msg.data, heard):
-            return
+        if self.ctx.state == "navigation_moving":
+            changed_to = changed_mind(msg.data, places) if heard.intent is None else None
+            if self.on_the_way.hear(msg.data, heard, changed_to):
+                return
         if self.ctx.state not in LISTEN_STATES and not wandering:
             if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"

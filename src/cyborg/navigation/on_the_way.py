@@ -2,7 +2,8 @@
 
 While the robot drives somewhere (`navigation_moving`, not wandering) a visitor
 walks with it and talks:
-- a new destination ("no wait, I want to go to el6 instead") replaces the
+- a new destination ("no wait, I want to go to el6 instead", or a bare place with a
+  change of mind: "no no, I meant the front door", "el6 after all") replaces the
   current one: the robot says so and sends `navigation_command`; the behaviour
   re-plans (`navigation_moving -> navigation_planning -> navigation_moving`)
   and the base is not stopped in between (the moving server leaves the old goal
@@ -124,13 +125,18 @@ class OnTheWay:
         self._unreachable = unreachable
         self._route = route
 
-    def hear(self, text: str, heard: Understanding) -> bool:
-        """Acts on `text` (read by the place parser as `heard`); False when the words
-        are not about the trip (the node then treats them as usual)."""
+    def hear(self, text: str, heard: Understanding, changed_to: str | None = None) -> bool:
+        """Acts on `text` (read by the place parser as `heard`; `changed_to` is a place
+        it names as a change of mind without a request verb, 'I meant el6'); False when
+        the words are not about the trip (the node then treats them as usual)."""
         if heard.intent == COMMAND and heard.place is not None:
             place = self._find_place(heard.place)
             if place is not None:
                 return self._new_destination(place, heard.show_way)
+        if heard.intent is None and changed_to is not None and not self.ctx.wander:
+            place = self._find_place(changed_to)
+            if place is not None:
+                return self._new_destination(place, False)
         talk = hear_trip_talk(text)
         if talk == CANCEL:
             self.say("trip_cancelled", self.ctx.target)

@@ -633,6 +633,29 @@ def understand(
     )
 
 
+_CHANGE_OF_MIND = _CORRECTIONS | _words("meant after plan need prefer")
+"""Words that make a bare place said on the way a new destination: 'no no, I meant the
+front door', 'el6 after all', 'change of plan, I need the information desk'."""
+
+
+def changed_mind(text: str, places: Iterable[str | NamedPlace]) -> str | None:
+    """The place a visitor on a trip now wants, said without a request verb ('no sorry,
+    el6 after all'), or None. Only for the way: elsewhere a bare place is no request.
+    Corrections apply as in `understand` ('el6, not the cafeteria' is el6)."""
+    places = list(places)
+    words = normalise(text)[:MAX_WORDS]
+    if not _CHANGE_OF_MIND & set(words):
+        return None
+    matches = _find_places(words, _candidates(places))
+    if not matches:
+        return None
+    meant = _corrected(words, matches[0], matches)
+    before = [w for w in words[max(0, meant.start - 2) : meant.start] if w not in _ARTICLES]
+    if before[-1:] in (["not"], ["never"]):
+        return None  # 'not the cafeteria': no place wanted ('no, el6' is a correction)
+    return meant.place
+
+
 def _names_one(words: list[str], at: int, rule: _Rule) -> bool:
     """Whether the words by the keyword name a thing ('the ...'), for a rule that needs a
     place when the places are not known: 'is the cafeteria any good', not 'how is it'."""
