@@ -152,6 +152,31 @@ def test_a_bare_place_without_a_change_of_mind_changes_nothing(h: Harness, text:
     assert "navigation_command" not in h.rec.events
 
 
+def test_what_time_is_it_on_the_way_is_answered_and_the_trip_goes_on(h: Harness) -> None:
+    """Issue 28: 'what time is it' answered from the clock; on a trip it got silence."""
+    _on_a_trip(h)
+    h.say("what time is it by the way")
+    assert h.rec.events == []
+    assert len(h.rec.speech) == 1 and h.rec.speech[0].startswith("It is")
+    assert h.base.cancelled == 0 and "stop" not in h.base.calls
+
+
+def test_how_far_during_the_offer_to_lead_is_answered_and_the_offer_waits(
+    h: Harness,
+) -> None:
+    """'Where is el6? ... Shall I show you the way?' 'How far is that?' got silence: the
+    offer took only yes, no or a place."""
+    h.ctx.topic = h.place("el6")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    h.say("how far is that")
+    assert len(h.rec.speech) == 2 and "el6 is" in h.rec.speech[1].lower()
+    assert "metres" in h.rec.speech[1] or "metre" in h.rec.speech[1]
+    h.say("yes please")
+    assert h.wait_event("navigation_command")
+    assert h.ctx.commanded == h.place("el6")
+
+
 def test_a_change_that_leads_to_no_new_trip_stops_the_base(h: Harness) -> None:
     trip = _on_a_trip(h)
     h.say("take me to el5 instead")

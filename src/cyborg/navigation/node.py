@@ -46,6 +46,7 @@ from cyborg.navigation.scheduler import EVENTS as SCHEDULER_EVENTS
 from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
+from cyborg.navigation.trip_talk import HOW_FAR, HOW_LONG, hear_trip_talk
 from cyborg.navigation.understanding import (
     CLOCK_INTENTS,
     COMMAND,
@@ -272,6 +273,8 @@ class NavigationModule:
             self.log.error("cannot read the places: %s", exc)
             return
         if self.ctx.awaiting_answer:
+            if self._distance_asked(msg.data):
+                return  # answered: the offer still waits for its yes or no
             self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
@@ -280,6 +283,13 @@ class NavigationModule:
             asked = default_understander().parse(msg.data).intent
             if asked in CLOCK_INTENTS:
                 heard = replace(heard, intent=asked)
+        if (
+            self.ctx.state == "navigation_moving"
+            and not wandering
+            and heard.intent in CLOCK_INTENTS
+        ):
+            self._tell_clock("time" if heard.intent == TIME else "date")  # on the way
+            return
         if self.ctx.state == "navigation_moving":
             changed_to = changed_mind(msg.data, places) if heard.intent is None else None
             if self.on_the_way.hear(msg.data, heard, changed_to):
@@ -293,6 +303,16 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    def _distance_asked(self, text: str) -> bool:
+        """'How far is that?' asked while the robot waits for a yes to its offer to lead:
+        the distance and time to the place offered, from the route from here, said
+        at once (the visitor weighs the offer by it); False for anything else."""
+        topic = self.ctx.topic
+        if topic is None or hear_trip_talk(text) not in (HOW_FAR, HOW_LONG):
+            return False
+        self.on_the_way.say("trip_how_far", topic, self.route_left(topic))
+        return True
 
     def _act(self, heard: Understanding, state: str) -> None:
         intent = heard.intent
