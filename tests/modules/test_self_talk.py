@@ -35,9 +35,11 @@ def test_what_it_is_doing_says_why_and_what_the_motivator_chose() -> None:
         motive="navigation_emotional",
         motive_emotion="unconcerned",
     )
-    line = doing(situation, random.Random(0))
-    assert line.startswith("I am talking with you, because you spoke to me while I was wandering")
-    assert "wander around" in line and "relaxed" in line
+    for seed in range(20):  # each wording
+        line = doing(situation, random.Random(seed))
+        assert line.startswith("I am talking with you, because you spoke to me while I was")
+        assert "wander around" in line and "relaxed" in line
+        assert len(line.split()) <= 25  # short (issue 28; the labelled self-11 allows 25)
 
 
 def test_a_fallback_is_short_and_names_one_ability_that_fits() -> None:

@@ -142,7 +142,7 @@ def doing(situation: Situation, rng: random.Random) -> str:
         text += rng.choice(
             (
                 f" Earlier I felt {mood}, so I chose to {motive}.",
-                f" My last idea of my own was to {motive}: I felt {mood}.",
+                f" Before that I chose to {motive}: I felt {mood}.",
             )
         )
     return text
