@@ -13,6 +13,8 @@ from cyborg.modules.conversation import ConversationModule
 from cyborg.modules.idle import IdleModule
 from cyborg.modules.music import MusicModule, write_clip
 from cyborg.modules.questions import QUESTIONS, QuestionModule
+from cyborg.modules.self_talk import LINES
+from cyborg.modules.speech import SAY_TOPIC
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -69,6 +71,17 @@ def test_music_plays_its_duration_then_succeeds(system: EmbeddedSystem, tmp_path
     system.run_for(0.2)
     assert goal.status is GoalStatus.SUCCEEDED
     assert len(seen) == 2  # cheered up at 5 s and 10 s
+
+
+def test_music_says_a_short_line_as_it_starts(system: EmbeddedSystem, tmp_path: Path) -> None:
+    """'play some music' got no reply: the music state holds the speaker, so it says one
+    of its `music` lines (the sentences database's, else the defaults) as it starts."""
+    said: list[str] = []
+    system.node("ear").subscribe(SAY_TOPIC, String, lambda m, i: said.append(m.data))
+    MusicModule(system.node("cyborg_music"), tmp_path, duration=5.0)
+    _goal(system, "/cyborg_music/music")
+    system.run_for(0.5)
+    assert len(said) == 1 and said[0] in LINES["music"]
 
 
 def test_music_stops_at_once_when_preempted(system: EmbeddedSystem, tmp_path: Path) -> None:

@@ -20,7 +20,10 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cyborg.errors import CyborgError
 from cyborg.modules.intents import Intent
+from cyborg.modules.self_talk import line
+from cyborg.modules.speech import Speaker
 from cyborg.modules.voices import has_sound_device
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, StateMachineAction, StateMachineResult
 from cyborg.node.actions import ServerGoal
@@ -102,10 +105,15 @@ class MusicModule:
         self.plays = 0
         self.stopped = 0
         self._feedback_pub = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+        self.home = home
+        self.speaker = Speaker(node)
         self._server = node.action_server("/cyborg_music/music", StateMachineAction, self.execute)
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult:
         self.plays += 1
+        # a short line first: 'play some music' got no reply at all (the music state holds
+        # the speaker, and a visitor hears the clip only once the player starts)
+        self.speaker.say(line("music", self.node.random, self._stored()))
         cheer = self.node.spawn(self._cheer(), name="music-feedback") if self.feedback else None
         try:
             if self.audio:
@@ -119,6 +127,16 @@ class MusicModule:
             if cheer is not None:
                 cheer.cancel()
         return StateMachineResult("succeeded", "played")
+
+    def _stored(self) -> list[str]:
+        """The operator's `music` sentences (none: the defaults), read at each start."""
+        from cyborg.navigation.database import NavigationDatabase
+
+        try:
+            with NavigationDatabase(self.home / "navigation.db", timeout=1.0) as db:
+                return [s.text for s in db.sentences("music")]
+        except CyborgError:
+            return []
 
     async def _cheer(self) -> None:
         assert self.feedback is not None

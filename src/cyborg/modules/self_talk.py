@@ -172,6 +172,7 @@ LINES: dict[str, tuple[str, ...]] = {
         "Goodbye for now, just call me if you need me.",
         "I will leave you to it. See you!",
     ),
+    "music": ("Here is some music for you.", "Some music, coming up!", "Let us have some music."),
     "fallback": (
         "Sorry? I can ABILITY.",
         "Pardon? I could ABILITY.",
@@ -193,6 +194,7 @@ PURPOSES: dict[str, str] = {
     "hurt": "the answer to an unkind word it did not otherwise understand",
     "leaving": "said when the robot leaves its visitor: a conversation that fell silent, "
     "or a trip or wander of its own shortly after it served them (navigation says it)",
+    "music": "said by the music module as it starts to play (the reply to 'play some music')",
     "fallback": f"a reply to a sentence not understood (at most {FALLBACK_WORDS} words with "
     "ABILITY, which is replaced by one thing the robot can do)",
 }
