@@ -128,6 +128,7 @@ def test_unknown_place_keeps_the_intent(
         ("just curious, thanks", "no"),
         ("I will find it myself", "no"),
         ("do not take me", "no"),
+        ("ok, I see it", "no"),  # it needs no leading: not the 'ok' of a yes
     ],
 )
 def test_answers(places: list[Location], text: str, answer: str | None) -> None:

@@ -104,6 +104,9 @@ def test_a_correction_says_so(places: list[Location]) -> None:
         ("how is the cafeteria", FEED, "cafeteria", False),
         ("can you point me to the lift", INFO, "elevator", False),
         ("I need to get to el6", INFO, "el6", False),
+        ("in which direction is the waiting room", INFO, "waiting area", False),
+        ("is this the lift", INFO, "elevator", False),
+        ("what about the cafeteria", FEED, "cafeteria", False),
     ],
 )
 def test_more_request_forms(
@@ -113,7 +116,15 @@ def test_more_request_forms(
     assert (heard.event, heard.place, heard.show_way) == (event, place, show_way)
 
 
-@pytest.mark.parametrize("text", ["how is it going", "what do you reckon about the weather"])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "how is it going",
+        "what do you reckon about the weather",
+        "what about it",
+        "is this the way",
+    ],
+)
 def test_new_forms_need_a_known_place(places: list[Location], text: str) -> None:
     heard = understand(text, places)
     assert (heard.event, heard.intent) == (None, None)

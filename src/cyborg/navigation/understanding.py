@@ -263,6 +263,13 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(FEEDBACK, ("any", "good"), 0, True, before=True, needs_place=True),
     _Rule(INFORMATION, ("point", "me"), 3, True),
     _Rule(INFORMATION, ("get", "to"), 3, True, needs_place=True),
+    # issue 28's labelled forms: 'in which direction is the waiting room', 'is this the
+    # lift' (said on arriving: told it is right here), 'what about the cafeteria' (after
+    # an opinion of another place: an opinion of this one)
+    _Rule(INFORMATION, ("which", "direction"), 3, True),
+    _Rule(INFORMATION, ("what", "direction"), 3, True),
+    _Rule(INFORMATION, ("is", "this"), 1, True, needs_place=True),
+    _Rule(FEEDBACK, ("what", "about"), 1, True, needs_place=True),
 )
 
 _DEFAULT_TAGGED = _DEFAULT_PLACES
@@ -312,6 +319,8 @@ _DECLINE_PHRASES = (
     ("just", "curious"),
     ("just", "asking"),
     ("just", "wondering"),
+    ("i", "see", "it"),
+    ("i", "can", "see", "it"),
 )
 """Answers to 'shall I show you the way?' that decline without a 'no': 'thanks, I will go
 myself', 'just curious, thanks' (issue 28's labelled conversations: said after a 'where is')."""
