@@ -177,6 +177,18 @@ def test_how_far_during_the_offer_to_lead_is_answered_and_the_offer_waits(
     assert h.ctx.commanded == h.place("el6")
 
 
+def test_no_i_mean_another_place_during_the_offer_tells_the_way_there(h: Harness) -> None:
+    """'Where is el6? ... Shall I show you the way?' 'No, I mean el5': it took the 'no'
+    and dropped el5."""
+    h.ctx.topic = h.place("el6")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    h.say("no, I mean el5")
+    h.system.run_for(0.5)
+    assert len(h.rec.speech) == 2 and "el5" in h.rec.speech[1].lower()
+    assert h.ctx.topic == h.place("el5") and h.rec.events == []
+
+
 def test_a_change_that_leads_to_no_new_trip_stops_the_base(h: Harness) -> None:
     trip = _on_a_trip(h)
     h.say("take me to el5 instead")

@@ -275,7 +275,11 @@ class NavigationModule:
         if self.ctx.awaiting_answer:
             if self._distance_asked(msg.data):
                 return  # answered: the offer still waits for its yes or no
-            self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
+            answer = understand(msg.data, places, expecting_answer=True)
+            meant = changed_mind(msg.data, places) if answer.event is None else None
+            if meant is not None:  # 'no, I mean el5': asked about el5 instead
+                answer = replace(answer, event=INFORMATION, place=meant, intent=INFORMATION)
+            self.ctx.answers.put_nowait(answer)
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
