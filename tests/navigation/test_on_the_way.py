@@ -123,6 +123,72 @@ def test_a_new_destination_replaces_the_trip_without_stopping_the_base(h: Harnes
     assert not h.ctx.retargeting and h.module.moving.coasting is None
 
 
+@pytest.mark.parametrize(
+    ("text", "place"),
+    [
+        ("no no, I meant the front door", "entrance"),
+        ("no sorry, el6 after all", "el6"),
+        ("change of plan, I need the information desk", "information desk"),
+    ],
+)
+def test_a_bare_place_with_a_change_of_mind_is_a_new_destination(
+    h: Harness, text: str, place: str
+) -> None:
+    """Issue 28's labelled changes of mind name the place without 'take me to': the
+    robot drove on in silence to where it was going."""
+    _on_a_trip(h)
+    h.say(text)
+    assert h.rec.events == ["navigation_command"]
+    assert h.ctx.commanded is not None and h.ctx.commanded.name == place
+    assert len(h.rec.speech) == 1 and "instead" in h.rec.speech[0]
+
+
+@pytest.mark.parametrize(
+    "text", ["the cafeteria is nice", "el6 is where I work", "not the cafeteria, sorry"]
+)
+def test_a_bare_place_without_a_change_of_mind_changes_nothing(h: Harness, text: str) -> None:
+    _on_a_trip(h, "el5")
+    h.say(text)
+    assert "navigation_command" not in h.rec.events
+
+
+def test_what_time_is_it_on_the_way_is_answered_and_the_trip_goes_on(h: Harness) -> None:
+    """Issue 28: 'what time is it' answered from the clock; on a trip it got silence."""
+    _on_a_trip(h)
+    h.say("what time is it by the way")
+    assert h.rec.events == []
+    assert len(h.rec.speech) == 1 and h.rec.speech[0].startswith("It is")
+    assert h.base.cancelled == 0 and "stop" not in h.base.calls
+
+
+def test_how_far_during_the_offer_to_lead_is_answered_and_the_offer_waits(
+    h: Harness,
+) -> None:
+    """'Where is el6? ... Shall I show you the way?' 'How far is that?' got silence: the
+    offer took only yes, no or a place."""
+    h.ctx.topic = h.place("el6")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    h.say("how far is that")
+    assert len(h.rec.speech) == 2 and "el6 is" in h.rec.speech[1].lower()
+    assert "metres" in h.rec.speech[1] or "metre" in h.rec.speech[1]
+    h.say("yes please")
+    assert h.wait_event("navigation_command")
+    assert h.ctx.commanded == h.place("el6")
+
+
+def test_no_i_mean_another_place_during_the_offer_tells_the_way_there(h: Harness) -> None:
+    """'Where is el6? ... Shall I show you the way?' 'No, I mean el5': it took the 'no'
+    and dropped el5."""
+    h.ctx.topic = h.place("el6")
+    h.state("navigation_talking", "navigation_information", "conversation")
+    h.goal("talking", "navigation_information", "conversation")
+    h.say("no, I mean el5")
+    h.system.run_for(0.5)
+    assert len(h.rec.speech) == 2 and "el5" in h.rec.speech[1].lower()
+    assert h.ctx.topic == h.place("el5") and h.rec.events == []
+
+
 def test_a_change_that_leads_to_no_new_trip_stops_the_base(h: Harness) -> None:
     trip = _on_a_trip(h)
     h.say("take me to el5 instead")

@@ -11,10 +11,12 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.modules.self_talk import LINES
+from cyborg.motivator.courtesy import STAY
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
-from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS
+from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS, GOODBYE_WINDOW
 from cyborg.navigation.speech import choose, fill
 
 from .harness import Harness, distance
@@ -45,6 +47,76 @@ def test_planning_a_command_hands_over_and_waits_to_be_preempted(h: Harness) -> 
     assert not handle.done  # the controller preempts it when it takes the event
     handle.cancel()
     assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+
+
+@pytest.mark.parametrize("previous", ["idle", "music"])
+def test_planning_confirms_a_command_no_one_else_answered(h: Harness, previous: str) -> None:
+    """'take me to el6' said in idle goes straight to planning: without this the visitor
+    heard nothing until the robot arrived (talking and the way confirm their own)."""
+    h.ctx.commanded = h.place("el6")
+    h.goal("planning", "navigation_command", previous)
+    assert h.wait_event("navigation_start_moving")
+    assert h.rec.speech in CONFIRMS_EL6
+
+
+@pytest.mark.parametrize("previous", ["navigation_talking", "navigation_moving"])
+def test_planning_does_not_confirm_twice(h: Harness, previous: str) -> None:
+    h.ctx.commanded = h.place("el6")
+    h.goal("planning", "navigation_command", previous)
+    assert h.wait_event("navigation_start_moving")
+    assert h.rec.speech == []
+
+
+LEAVING = set(LINES["leaving"])
+CONFIRMS_EL6 = [[fill(t, "el6")] for t, p, _ in SENTENCES if p == "confirm"]
+"""A command's confirmation names the place (issue 28: which place it understood)."""
+
+
+@pytest.mark.parametrize("event", ["navigation_emotional", "navigation_scheduler"])
+def test_leaving_a_visitor_says_goodbye_once(h: Harness, event: str) -> None:
+    """Issue 28: it says goodbye when it leaves its visitor (a trip or wander of its own
+    soon after it heard them); one goodbye, not one per trip."""
+    h.emotion("bored")
+    h.ctx.scheduled = h.place("cafeteria")
+    h.state("idle")
+    h.say("thank you")
+    h.system.run_for(25.0)
+    h.goal("planning", event)
+    assert h.system.run_until(lambda: len(h.rec.events) >= 1, 5.0)
+    assert len(h.rec.speech) == 1 and h.rec.speech[0] in LEAVING
+    h.goal("planning", event)
+    h.system.run_for(0.5)
+    assert len(h.rec.speech) == 1
+
+
+def test_a_guided_arrival_counts_as_a_visitor(h: Harness) -> None:
+    h.emotion("bored")
+    h.ctx.target, h.ctx.guiding = h.place("el6"), True
+    h.goal("talking", "succeeded", "navigation_moving")
+    h.system.run_for(30.0)
+    h.goal("planning", "navigation_emotional")
+    h.system.run_for(0.5)
+    assert h.rec.speech[-1] in LEAVING
+
+
+def test_no_second_goodbye_after_the_conversation_said_one(h: Harness) -> None:
+    """A conversation that ends says its own goodbye ('leaving'): not twice."""
+    h.emotion("bored")
+    h.state("conversation", "conversation_detected")
+    h.say("hello")
+    h.state("idle", "succeeded", "conversation")
+    h.goal("planning", "navigation_emotional")
+    assert h.wait_event("navigation_start_wandering")
+    assert h.rec.speech == []
+
+
+def test_no_goodbye_when_no_visitor_was_there_lately(h: Harness) -> None:
+    h.emotion("bored")
+    h.say("thank you")
+    h.system.run_for(GOODBYE_WINDOW + 5.0)
+    h.goal("planning", "navigation_emotional")
+    assert h.wait_event("navigation_start_wandering")
+    assert h.rec.speech == []
 
 
 def test_planning_by_emotion_wanders_when_bored(h: Harness) -> None:
@@ -182,7 +254,7 @@ def test_information_then_yes_shows_the_way(h: Harness) -> None:
     assert "the cafeteria" in offer and offer.endswith(OFFERS), offer
     h.say("yes please")
     assert h.wait_event("navigation_command")
-    assert h.rec.speech[-1] == "At once."
+    assert h.rec.speech[-1].startswith("At once.") and "the cafeteria" in h.rec.speech[-1]
     assert h.ctx.commanded == h.place("cafeteria") and h.ctx.show_way
     # and planning then takes it as a guided trip
     h.goal("planning", "navigation_command", "navigation_talking")
@@ -236,7 +308,7 @@ def test_a_command_is_confirmed_otherwise(h: Harness) -> None:
     h.ctx.commanded = h.place("el6")
     h.goal("talking", "navigation_command", "conversation")
     assert h.wait_event("navigation_command")
-    assert h.rec.speech == ["At once."]
+    assert h.rec.speech in CONFIRMS_EL6
 
 
 def test_talking_after_an_unexpected_event_aborts(h: Harness) -> None:
@@ -282,6 +354,16 @@ def test_a_question_heard_in_idle_is_passed_on_in_the_conversation(h: Harness) -
     assert h.ctx.topic == h.place("cafeteria")
 
 
+def test_a_held_question_survives_a_repeated_state(h: Harness) -> None:
+    """The visitor's first line ('where is the cafeteria') came with the start's `-> idle`
+    notification, which dropped the held question: the robot never answered it."""
+    h.state("idle")
+    h.say("where is the cafeteria")
+    h.state("idle", "start", "(start)")
+    h.state("conversation", "conversation_detected")
+    assert h.rec.events == ["navigation_information"]
+
+
 def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> None:
     h.state("conversation", "conversation_detected")
     h.say("where is the library")
@@ -314,6 +396,20 @@ def test_the_scheduler_sends_the_robot(tmp_path: Path) -> None:
         harness.state("idle")
         assert harness.wait_event("navigation_scheduler")
         assert harness.ctx.scheduled == harness.place("cafeteria")
+    finally:
+        harness.close()
+
+
+def test_the_scheduler_stays_with_the_visitor_after_a_trip(tmp_path: Path) -> None:
+    """Scenario C set off 0.6 s after "Here we are": a trip's end starts the stay."""
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    harness = Harness(tmp_path, start=start, check_period=1.0)
+    try:
+        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
+        harness.state("idle", "succeeded", "navigation_talking")
+        arrived = harness.test.now()
+        assert harness.wait_event("navigation_scheduler", STAY + 5.0)
+        assert harness.test.now() - arrived >= STAY
     finally:
         harness.close()
 

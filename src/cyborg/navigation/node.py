@@ -23,6 +23,7 @@ from typing import Any
 from cyborg.errors import CyborgError
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.modules.understanding import default_understander
+from cyborg.motivator.courtesy import ARRIVAL
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
     EmotionalState,
@@ -45,6 +46,7 @@ from cyborg.navigation.scheduler import EVENTS as SCHEDULER_EVENTS
 from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
+from cyborg.navigation.trip_talk import HOW_FAR, HOW_LONG, hear_trip_talk
 from cyborg.navigation.understanding import (
     CLOCK_INTENTS,
     COMMAND,
@@ -52,6 +54,7 @@ from cyborg.navigation.understanding import (
     INFORMATION,
     TIME,
     Understanding,
+    changed_mind,
     understand,
 )
 from cyborg.node.api import MessageInfo, Node
@@ -135,6 +138,7 @@ class NavigationModule:
             node.sleep,
             unreachable=self.unreachable,
             way=self.way_to,
+            clock=node.now,
             answer_timeout=answer_timeout,
             handover_timeout=handover_timeout,
         )
@@ -147,6 +151,7 @@ class NavigationModule:
             handover_timeout,
             unreachable=self.unreachable,
             say=self.talking.say,
+            clock=node.now,
         )
         self.moving = MovingServer(
             node,
@@ -232,11 +237,18 @@ class NavigationModule:
         self.ctx.heading = msg.pose.pose.orientation.yaw()
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
+        unchanged = msg.to_system_state == self.ctx.state
         self.ctx.state = msg.to_system_state
         if msg.to_system_state not in TRIP_STATES:
             self.moving.stop_coasting()
         if msg.event in SCHEDULER_EVENTS:
             self.scheduler.taken()
+        if (msg.from_system_state, msg.to_system_state) == ARRIVAL:
+            self.scheduler.arrived(self.node.now())
+        if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
+            self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
+        if unchanged:  # e.g. the start's `-> idle` after the first line, heard in idle
+            return  # a question held for the coming conversation stays held
         pending, self._held_question = self._held_question, None
         if (
             pending is not None
@@ -250,6 +262,7 @@ class NavigationModule:
             self.moving.halt()
 
     def _on_text(self, msg: String, info: MessageInfo) -> None:
+        self.ctx.visitor_at = self.node.now()  # someone is there: a goodbye if it leaves
         if is_stop(msg.data):
             self.log.info("heard a stop: the base stops")
             self.moving.halt()
@@ -260,7 +273,13 @@ class NavigationModule:
             self.log.error("cannot read the places: %s", exc)
             return
         if self.ctx.awaiting_answer:
-            self.ctx.answers.put_nowait(understand(msg.data, places, expecting_answer=True))
+            if self._distance_asked(msg.data):
+                return  # answered: the offer still waits for its yes or no
+            answer = understand(msg.data, places, expecting_answer=True)
+            meant = changed_mind(msg.data, places) if answer.event is None else None
+            if meant is not None:  # 'no, I mean el5': asked about el5 instead
+                answer = replace(answer, event=INFORMATION, place=meant, intent=INFORMATION)
+            self.ctx.answers.put_nowait(answer)
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
         heard = understand(msg.data, places)
@@ -268,8 +287,17 @@ class NavigationModule:
             asked = default_understander().parse(msg.data).intent
             if asked in CLOCK_INTENTS:
                 heard = replace(heard, intent=asked)
-        if self.ctx.state == "navigation_moving" and self.on_the_way.hear(msg.data, heard):
+        if (
+            self.ctx.state == "navigation_moving"
+            and not wandering
+            and heard.intent in CLOCK_INTENTS
+        ):
+            self._tell_clock("time" if heard.intent == TIME else "date")  # on the way
             return
+        if self.ctx.state == "navigation_moving":
+            changed_to = changed_mind(msg.data, places) if heard.intent is None else None
+            if self.on_the_way.hear(msg.data, heard, changed_to):
+                return
         if self.ctx.state not in LISTEN_STATES and not wandering:
             if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"
@@ -279,6 +307,16 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    def _distance_asked(self, text: str) -> bool:
+        """'How far is that?' asked while the robot waits for a yes to its offer to lead:
+        the distance and time to the place offered, from the route from here, said
+        at once (the visitor weighs the offer by it); False for anything else."""
+        topic = self.ctx.topic
+        if topic is None or hear_trip_talk(text) not in (HOW_FAR, HOW_LONG):
+            return False
+        self.on_the_way.say("trip_how_far", topic, self.route_left(topic))
+        return True
 
     def _act(self, heard: Understanding, state: str) -> None:
         intent = heard.intent

@@ -263,6 +263,13 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(FEEDBACK, ("any", "good"), 0, True, before=True, needs_place=True),
     _Rule(INFORMATION, ("point", "me"), 3, True),
     _Rule(INFORMATION, ("get", "to"), 3, True, needs_place=True),
+    # issue 28's labelled forms: 'in which direction is the waiting room', 'is this the
+    # lift' (said on arriving: told it is right here), 'what about the cafeteria' (after
+    # an opinion of another place: an opinion of this one)
+    _Rule(INFORMATION, ("which", "direction"), 3, True),
+    _Rule(INFORMATION, ("what", "direction"), 3, True),
+    _Rule(INFORMATION, ("is", "this"), 1, True, needs_place=True),
+    _Rule(FEEDBACK, ("what", "about"), 1, True, needs_place=True),
 )
 
 _DEFAULT_TAGGED = _DEFAULT_PLACES
@@ -281,6 +288,7 @@ _CORRECTIONS = _words(
 )
 """Words between two places that make the second replace the first ('the cafeteria, no
 wait, the lift'; 'not the cafeteria but the lift')."""
+_ARTICLES = frozenset({"the", "a", "an"})
 _CORRECTION_REACH = 6
 """At most this many words between a place and the one that corrects it."""
 _BACK_REFERENCES = frozenset({"there", "it"})
@@ -303,6 +311,28 @@ _NO_PHRASES = (
     ("no", "need"),
     ("do", "not"),
 )
+_DECLINE_PHRASES = (
+    ("go", "myself"),
+    ("find", "it", "myself"),
+    ("by", "myself"),
+    ("on", "my", "own"),
+    ("just", "curious"),
+    ("just", "asking"),
+    ("just", "wondering"),
+    ("i", "see", "it"),
+    ("i", "can", "see", "it"),
+)
+"""Answers to 'shall I show you the way?' that decline without a 'no': 'thanks, I will go
+myself', 'just curious, thanks' (issue 28's labelled conversations: said after a 'where is')."""
+_LEAD_PHRASES = (
+    ("take", "me"),
+    ("walk", "me"),
+    ("bring", "me"),
+    ("lead", "me"),
+    ("guide", "me"),
+)
+"""Answers that accept the offer to lead by asking for it ('can you take me'); read only
+after the no's, so 'do not take me' stays a no."""
 _YES = _words(
     "yes yeah yea yep yup sure ok okay alright please certainly absolutely "
     "definitely affirmative indeed gladly correct right"
@@ -529,8 +559,10 @@ def _answer(words: list[str]) -> Answer | None:
     squeezed = [re.sub(r"(.)\1+", r"\1", w) for w in words]  # 'yesss' -> 'yes', 'noo' -> 'no'
     if any(has(p) for p in _YES_PHRASES):
         return "yes"
-    if any(has(p) for p in _NO_PHRASES) or any(w in _NO for w in squeezed):
+    if any(has(p) for p in (*_NO_PHRASES, *_DECLINE_PHRASES)) or any(w in _NO for w in squeezed):
         return "no"
+    if any(has(p) for p in _LEAD_PHRASES):
+        return "yes"
     if any(w in _YES or s in _YES for w, s in zip(words, squeezed, strict=True)):
         return "yes"
     return None
@@ -610,6 +642,29 @@ def understand(
     )
 
 
+_CHANGE_OF_MIND = _CORRECTIONS | _words("meant after plan need prefer")
+"""Words that make a bare place said on the way a new destination: 'no no, I meant the
+front door', 'el6 after all', 'change of plan, I need the information desk'."""
+
+
+def changed_mind(text: str, places: Iterable[str | NamedPlace]) -> str | None:
+    """The place a visitor on a trip now wants, said without a request verb ('no sorry,
+    el6 after all'), or None. Only for the way: elsewhere a bare place is no request.
+    Corrections apply as in `understand` ('el6, not the cafeteria' is el6)."""
+    places = list(places)
+    words = normalise(text)[:MAX_WORDS]
+    if not _CHANGE_OF_MIND & set(words):
+        return None
+    matches = _find_places(words, _candidates(places))
+    if not matches:
+        return None
+    meant = _corrected(words, matches[0], matches)
+    before = [w for w in words[max(0, meant.start - 2) : meant.start] if w not in _ARTICLES]
+    if before[-1:] in (["not"], ["never"]):
+        return None  # 'not the cafeteria': no place wanted ('no, el6' is a correction)
+    return meant.place
+
+
 def _names_one(words: list[str], at: int, rule: _Rule) -> bool:
     """Whether the words by the keyword name a thing ('the ...'), for a rule that needs a
     place when the places are not known: 'is the cafeteria any good', not 'how is it'."""
@@ -642,7 +697,8 @@ def _why(match: _Match, words: list[str], candidates: list[_Candidate]) -> str:
 
 def _corrected(words: list[str], match: _Match, matches: list[_Match]) -> _Match:
     """The last place meant: a place after `match` replaces it when a correction word
-    stands between them or a negation before it ('not the cafeteria, the lift')."""
+    stands between them or a negation before it ('not the cafeteria, the lift'), unless
+    the later place is itself negated ('the elevator, not the cafeteria': the first)."""
     current = match
     while True:
         later = next((m for m in matches if m.start >= current.end), None)
@@ -650,6 +706,8 @@ def _corrected(words: list[str], match: _Match, matches: list[_Match]) -> _Match
             return current
         between = words[current.end : later.start]
         before = words[max(0, current.start - 2) : current.start]
+        if [w for w in between if w not in _ARTICLES][-1:] in (["not"], ["never"]):
+            return current  # 'the elevator, not the cafeteria': the later place is refused
         if not (_CORRECTIONS & set(between) or _NEGATIONS & set(before)):
             return current
         current = later
