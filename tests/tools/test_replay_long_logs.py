@@ -56,6 +56,8 @@ def test_any_seek_folds_at_most_one_interval_and_shows_the_same_page(
     expected = {i: _page(plain.snapshot(i)) for i in range(-1, last + 1, 29)}
 
     monkeypatch.setattr(timeline_module, "CHECKPOINT_EVERY", EVERY, raising=False)
+    # as many checkpoints as the interval needs, however long scenario C's log grows
+    monkeypatch.setattr(timeline_module, "MAX_CHECKPOINTS", last // EVERY + 1, raising=False)
     kept = load_replay(long_log).timeline
     assert kept.checkpoint_every == EVERY
     applied = 0
