@@ -42,6 +42,15 @@ def test_what_it_is_doing_says_why_and_what_the_motivator_chose() -> None:
         assert len(line.split()) <= 25  # short (issue 28; the labelled self-11 allows 25)
 
 
+def test_after_a_finished_activity_it_names_that_activity_once() -> None:
+    for cause, previous, finished in (
+        ("navigation_feedback_completed", "navigation_talking", "telling you about a place"),
+        ("succeeded", "joke", "telling jokes"),
+    ):
+        line = doing(Situation("conversation", previous=previous, cause=cause), random.Random(0))
+        assert line == f"I am talking with you: I have just finished {finished}."
+
+
 def test_a_fallback_is_short_and_names_one_ability_that_fits() -> None:
     rng = random.Random(0)
     abilities = ("tell you where a place is", "tell you a joke", "play some music")

@@ -141,6 +141,9 @@ def test_a_question_the_visitor_asked_for_saturates_as_if_chosen(
     assert saturation["weather_tell"] == 0.0
     on_disk = {e.event: e.saturation for e in store.events("conversation")}
     assert on_disk["joke_tell"] == pytest.approx(0.33)  # saved, not only in memory
+    # and it is the last question asked: its reward is halved, so it is not offered next
+    factor, why = motivator.courtesy.weights(system.clock.now())["joke_tell"]
+    assert factor == pytest.approx(JUST_ASKED) and "last question asked" in why
 
 
 def test_a_weight_fades_back_to_one_so_the_offer_ignored_longest_ago_comes_first() -> None:

@@ -43,6 +43,10 @@ CAUSES: dict[str, str] = {
 }
 """Why the robot entered a state, by the event that took it there."""
 
+FINISHED = frozenset({"succeeded", "navigation_feedback_completed"})
+"""Events that end the previous activity: 'because I had just finished while I was
+telling a joke' says it twice, so these name the finished activity instead."""
+
 MOTIVES: dict[str, str] = {
     "navigation_emotional": "wander around",
     "music_play": "play some music",
@@ -131,7 +135,9 @@ def doing(situation: Situation, rng: random.Random) -> str:
     if situation.previous == "navigation_moving" and situation.cause in CAUSES:
         before = "wandering around"  # a trip is never interrupted by talk: only wandering
     text = f"I am {now}"
-    if cause is not None and before is not None and situation.previous != situation.state:
+    if situation.cause in FINISHED and before is not None and situation.previous != situation.state:
+        text += f": I have just finished {before}"
+    elif cause is not None and before is not None and situation.previous != situation.state:
         text += f", because {cause} while I was {before}"
     elif cause is not None:
         text += f", because {cause}"

@@ -101,6 +101,11 @@ class Courtesy:
         if answered is None or answered[1] < started:
             self._weights[offer] = (IGNORED_FACTOR, now, "did not take it up")
 
+    def asked_for(self, offer: str) -> None:
+        """The visitor asked for `offer` themselves ('tell me a joke'): it is the last
+        question asked, so the motivator does not offer it straight after."""
+        self._last_offer = offer
+
     def robot_speaking(self, text: str, now: float) -> None:
         self._speaking = text or " "
         self._spoke_at = now

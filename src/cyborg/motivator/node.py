@@ -372,6 +372,7 @@ class Motivator:
             if self.table.names[int(index)] == msg.event:
                 before = self.table.apply(int(index), self.node.now())
                 self._save(self.table.changed_since(before))
+                self.courtesy.asked_for(msg.event)
                 self.node.log.info("%s was asked for: saturated as if chosen", msg.event)
                 return
 
