@@ -70,6 +70,9 @@ def environment(home: Path) -> dict[str, str]:
         CYBORG_ROS2_PYTHON=require_ros2(),
     )
     env.pop("ROS_DOMAIN_ID", None)
+    # an earlier ROS 1 test in this process may have set it (a rospy node does): a tool
+    # started here would attach to that master instead of the namespace's ROS 2 system
+    env.pop("ROS_MASTER_URI", None)
     return env
 
 

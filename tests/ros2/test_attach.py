@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -18,10 +18,10 @@ def netns(tmp_path: Path) -> Iterator[Namespace]:
     yield from namespace(tmp_path)
 
 
-def _until(predicate: object, what: str, timeout: float) -> None:
+def _until(predicate: object, what: str | Callable[[], str], timeout: float) -> None:
     deadline = time.monotonic() + timeout
     while not predicate():  # type: ignore[operator]
-        assert time.monotonic() < deadline, what
+        assert time.monotonic() < deadline, what() if callable(what) else what
         time.sleep(0.2)
 
 
@@ -36,5 +36,5 @@ def test_record_attaches_to_ros2_up_without_being_told(netns: Namespace, tmp_pat
         lines = log.read_text().splitlines() if log.exists() else []
         return [r for r in map(json.loads, lines) if r["kind"] == "state"]
 
-    _until(lambda: states(), "no state record: " + netns.output("record.log")[-2000:], 60)
+    _until(lambda: states(), lambda: "no state record: " + netns.output("record.log")[-2000:], 60)
     assert "attaching to the ROS 2 system in domain 0 (from " in netns.output("record.log")

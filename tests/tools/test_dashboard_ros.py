@@ -103,6 +103,9 @@ def ros_system(tmp_path: Path) -> Iterator[dict[str, Any]]:
         dash = start([*cyborg, "dashboard", "--port", str(dash_port)])
         assert dash.stdout is not None
         line = dash.stdout.readline().decode()
+        found = f"cyborg: attaching to the ROS 1 system at {uri} (from ROS_MASTER_URI)"
+        assert line.startswith(found), line  # it says how it found the master
+        line = dash.stdout.readline().decode()
         assert line.startswith("dashboard: http://127.0.0.1:"), line
         yield {"ws": f"ws://127.0.0.1:{dash_port}/ws"}
     finally:

@@ -37,6 +37,9 @@ def test_record_writes_a_log_that_replays(tmp_path: Path) -> None:
         record = start([*cyborg, "record", "--log", str(log)])
         assert record.stdout is not None
         line = record.stdout.readline().decode()
+        found = f"cyborg: attaching to the ROS 1 system at {uri} (from ROS_MASTER_URI)"
+        assert line.startswith(found), line  # it says how it found the master
+        line = record.stdout.readline().decode()
         assert line.startswith("recording as /cyborg_record to "), line
         start([*cyborg, "ros", "node", "controller"])
 

@@ -32,7 +32,8 @@ def find_target(ros2: bool, domain_id: int | None) -> Target:
     if ros2:
         return Target("ros2", domain_id)
     if os.environ.get("ROS_MASTER_URI"):
-        return Target("ros1")
+        uri = os.environ["ROS_MASTER_URI"]
+        return Target("ros1", found=f"attaching to the ROS 1 system at {uri} (from ROS_MASTER_URI)")
     entry = run_file.read(run_file.SYSTEM)
     if entry is None:
         return Target(None)
