@@ -10,6 +10,7 @@
 
 from __future__ import annotations
 
+import re
 import sys
 import time
 
@@ -19,7 +20,7 @@ UNTAKEN = "navigation_start_moving"
 
 
 def dashboard_drop() -> int:
-    from playwright.sync_api import sync_playwright
+    from playwright.sync_api import expect, sync_playwright
 
     from tests.tools.conftest import CHROMIUM
 
@@ -29,14 +30,14 @@ def dashboard_drop() -> int:
         )
         page = browser.new_page()
         page.goto(DASHBOARD)
-        page.wait_for_function("document.getElementById('status').textContent === 'live'")
-        page.wait_for_function("document.getElementById('current-state').textContent !== ''")
+        # locators, not wait_for_function: the page's CSP forbids evaluating strings
+        expect(page.locator("#status")).to_have_text("live", timeout=30_000)
+        expect(page.locator("#current-state")).not_to_have_text("", timeout=30_000)
         page.fill("#event-input", UNTAKEN)
         page.click("#event-form button")
         wanted = f"dropped: {UNTAKEN} is not valid in "
-        page.wait_for_function(
-            f"document.getElementById('reply').textContent.startsWith({wanted!r})",
-            timeout=20_000,
+        expect(page.locator("#reply")).to_have_text(
+            re.compile("^" + re.escape(wanted)), timeout=20_000
         )
         print("REPLY", page.text_content("#reply"), flush=True)
         browser.close()

@@ -1,4 +1,4 @@
-"""How the robot does in the labelled conversations (tests/data/conversations).
+"""How the robot does in the labelled conversations (src/cyborg/data/conversations).
 
 Each conversation runs over the embedded demo on simulated time (a fresh data folder,
 seed 0) and is judged from its records (`cyborg.bench.conversation_judge`). The test half

@@ -1,4 +1,4 @@
-"""The labelled conversations (tests/data/conversations): reading, checking, the split.
+"""The labelled conversations (src/cyborg/data/conversations): reading, checking, the split.
 
 A conversation is what a visitor says to the robot, as a `cyborg demo --script`
 (spoken lines and `/wait`, `/until`, `/event` stage directions), with what each line
@@ -36,7 +36,7 @@ import yaml
 
 from cyborg.errors import CyborgError
 
-CONVERSATIONS = Path(__file__).resolve().parents[3] / "tests" / "data" / "conversations"
+CONVERSATIONS = Path(__file__).resolve().parents[1] / "data" / "conversations"
 """Where a source checkout keeps the labelled set (an installed package has none)."""
 SPLIT_FILE = "split.tsv"
 HALVES = ("dev", "test")

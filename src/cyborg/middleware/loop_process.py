@@ -25,6 +25,8 @@ class LoopProcess(ABC):
 
     loop: asyncio.AbstractEventLoop
     node: Node
+    shutting_down: bool = False
+    """Set once `run_forever` has begun to shut down: a second signal then changes nothing."""
 
     @abstractmethod
     def shutdown(self) -> None: ...
@@ -50,9 +52,15 @@ class LoopProcess(ABC):
         try:
             self.loop.run_forever()
         finally:
+            self.shutting_down = True
             self.shutdown()
 
     def stop(self) -> None:
+        """Stop the loop; ignored once the shutdown runs (a second Ctrl-C, or SIGTERM after
+        SIGINT, would stop the loop under the tasks' clean-up: 'Event loop stopped before
+        Future completed')."""
+        if self.shutting_down:
+            return
         self.loop.call_soon_threadsafe(self.loop.stop)
 
     def _cancel_tasks(
