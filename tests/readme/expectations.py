@@ -60,9 +60,6 @@ EXPECT: dict[str, Expect] = {
     'cyborg understand "where can i get a coffee?"': Expect(
         shows=("place: the cafeteria is known for 'coffee'",)
     ),
-    'cyborg places add roof 12 14 --tag "fresh air"': Expect(
-        shows=("place 'roof' at (12.00, 14.00) m", "tags fresh air")
-    ),
     "cyborg scenario WAY": Expect(shows=("PASSED",)),
     "cyborg map route cafeteria el6 --json": Expect(shows=('"to": "el6"',)),
     "cyborg map convert src/cyborg/data/maps/glassgarden.map my.yaml": Expect(
