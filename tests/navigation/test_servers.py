@@ -16,6 +16,7 @@ from cyborg.motivator.courtesy import STAY
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.models import Sentence
+from cyborg.navigation.moving import MIN_WANDER
 from cyborg.navigation.planning import D_MINUS_MINUS, D_PLUS, GOODBYE_WINDOW
 from cyborg.navigation.speech import choose, fill
 
@@ -199,6 +200,23 @@ def test_wandering_ends_when_the_emotion_leaves_the_wandering_moods(h: Harness) 
     assert h.base.calls == ["wander", "stop"] and not h.base.wandering
     handle.cancel()
     assert h.wait_done(handle) and handle.status is GoalStatus.PREEMPTED
+
+
+def test_a_wander_lasts_its_minimum_even_when_the_mood_lifts_at_once(h: Harness) -> None:
+    """The reward of choosing to wander can lift the mood out of the wandering moods
+    within a second; the robot must not set off and stop again at once."""
+    h.emotion("unconcerned")
+    h.ctx.wander, h.ctx.target = True, None
+    began = h.system.clock.now()
+    handle = h.goal("moving", "navigation_start_wandering", "navigation_planning")
+    h.system.run_for(1.0)
+    h.emotion("neutral")
+    h.system.run_for(MIN_WANDER - 3.0)
+    assert "navigation_wandering_completed" not in h.rec.events and h.base.wandering
+    assert h.wait_event("navigation_wandering_completed")
+    assert h.system.clock.now() - began >= MIN_WANDER
+    handle.cancel()
+    assert h.wait_done(handle)
 
 
 def test_wandering_preempted_stops_the_base(h: Harness) -> None:

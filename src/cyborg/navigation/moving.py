@@ -4,7 +4,8 @@ The base is reached only through the rosarnl interface: action `move_base`,
 services `wander` and `stop`. Leaving the state in any way (arrival, failure,
 preemption) leaves the base idle: the goal is cancelled, wandering stopped.
 While moving, the pleasantness of the place (the target, or when wandering the
-nearest known place) is fed back as pleasure.
+nearest known place) is fed back as pleasure. A wander lasts at least `MIN_WANDER`
+seconds, then as long as the emotion is bored, curious or unconcerned.
 
 `halt()` stops the base at once, whatever the controller is doing: the node calls
 it when it hears "stop" (the words or the `stop` event), before the controller's
@@ -41,6 +42,11 @@ WANDERING_PARAM = "/cyborg_navigation/wandering"
 """True while the robot wanders: it is only passing time, so a user may interrupt it
 (the conversation module reads this before it reports `conversation_detected`)."""
 BASE = "/rosarnl_node"
+MIN_WANDER = 15.0
+"""Seconds a wander lasts at least, whatever the emotion does meanwhile. The reward of
+choosing to wander often lifts the mood out of bored / unconcerned at once; without a
+floor the robot set off and stopped within two seconds (and whether it did depended on
+which message came first between processes)."""
 
 
 class MovingServer:
@@ -60,6 +66,7 @@ class MovingServer:
         pleasure_gain: float = 0.03,
         nearby: float = 5.0,
         poll: float = 0.5,
+        min_wander: float = MIN_WANDER,
     ) -> None:
         self.node = node
         self.ctx = ctx
@@ -73,6 +80,7 @@ class MovingServer:
         self.pleasure_gain = pleasure_gain
         self.nearby = nearby
         self.poll = poll
+        self.min_wander = min_wander
         self._handle: Any = None
         """The move_base goal of the current trip, while it runs."""
         self._halted: asyncio.Event | None = None
@@ -175,8 +183,11 @@ class MovingServer:
         stopped = False
         self.node.set_param(WANDERING_PARAM, True)
         try:
-            last_feedback = self.node.now()
-            while self.ctx.emotion in WANDER_EMOTIONS:
+            last_feedback = began = self.node.now()
+            while (
+                self.ctx.emotion in WANDER_EMOTIONS
+                or self.node.now() - began < self.min_wander
+            ):
                 if self._was_halted():
                     stopped = True  # halt() stopped the base
                     return await self._halted_result(goal)
