@@ -218,13 +218,16 @@ def test_undecodable_bytes_are_named_by_line_and_the_codec_used() -> None:
 
     assert decode_map_bytes(b"\xef\xbb\xbf2D-Map\n") == ("2D-Map\n", None)  # UTF-8, BOM dropped
     assert decode_map_bytes(b"\n\xd8") == (
-        "\n\u00d8", "not valid UTF-8 (byte 0xd8 on line 2): read as Windows-1252"
+        "\n\u00d8",
+        "not valid UTF-8 (byte 0xd8 on line 2): read as Windows-1252",
     )
     assert decode_map_bytes(b"\xd8\n") == (
-        "\u00d8\n", "not valid UTF-8 (byte 0xd8 on line 1): read as Windows-1252"
+        "\u00d8\n",
+        "not valid UTF-8 (byte 0xd8 on line 1): read as Windows-1252",
     )
     assert decode_map_bytes(b"2D-Map\n\x81x") == (
-        "2D-Map\n\x81x", "not valid UTF-8 (byte 0x81 on line 2): read as Latin-1"
+        "2D-Map\n\x81x",
+        "not valid UTF-8 (byte 0x81 on line 2): read as Latin-1",
     )
 
 

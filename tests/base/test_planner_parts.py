@@ -41,9 +41,7 @@ def free_grid(rows: int, cols: int, origin: tuple[float, float] = (0.0, 0.0)) ->
 
 
 def test_path_length_counts_diagonal_steps_sqrt2_and_straight_ones_1() -> None:
-    assert cells_length([(0, 0), (1, 1), (1, 2), (2, 2), (3, 1)]) == pytest.approx(
-        2 * SQRT2 + 2
-    )
+    assert cells_length([(0, 0), (1, 1), (1, 2), (2, 2), (3, 1)]) == pytest.approx(2 * SQRT2 + 2)
     assert cells_length([(5, 5)]) == 0
     assert cells_length([(0, 1), (0, 2)]) == 1  # along a row, off the diagonal
     assert octile(3, -1) == pytest.approx(3 - 1 + SQRT2)

@@ -68,8 +68,14 @@ def test_no_warning_when_every_server_is_there(
     system: EmbeddedSystem, caplog: pytest.LogCaptureFixture
 ) -> None:
     caplog.set_level(logging.WARNING)
-    rig = Rig(system, SPEC, _only=Script("run"), idle=Script("run"), music=Script("run"),
-              conversation=Script("run"))  # fmt: skip (song shares the music's server)
+    rig = Rig(
+        system,
+        SPEC,
+        _only=Script("run"),
+        idle=Script("run"),
+        music=Script("run"),
+        conversation=Script("run"),
+    )  # fmt: skip (song shares the music's server)
     rig.run(10.0)
     assert _warnings(caplog) == []
     assert rig.state == ("idle",)

@@ -34,7 +34,8 @@ def test_each_instant_holds_exactly_the_spin_limit_and_the_pause_is_said(
     # the first at an instant and SPIN_LIMIT more, then time passes (the last is cut short)
     assert [per_instant[s] for s in stamps[:-1]] == [SPIN_LIMIT + 1] * 3
     assert [b - a for a, b in itertools.pairwise(stamps)] == pytest.approx(
-        [SPIN_PAUSE] * 3, abs=1e-6  # stamps are epoch seconds: float resolution
+        [SPIN_PAUSE] * 3,
+        abs=1e-6,  # stamps are epoch seconds: float resolution
     )
     said = [r.getMessage() for r in caplog.records if "without time passing" in r.getMessage()]
     assert per_instant[stamps[-1]] <= SPIN_LIMIT + 1

@@ -228,7 +228,7 @@ stop
 def test_the_busy_hint_comes_only_for_a_line_nothing_came_of(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    """"yes" to the joke's question tells the joke, "stop" while moving stops: no hint for
+    """ "yes" to the joke's question tells the joke, "stop" while moving stops: no hint for
     them; a remark while the robot drives is not taken up, and the hint says so."""
     script = tmp_path / "busy.txt"
     script.write_text(BUSY_LINES)

@@ -75,9 +75,7 @@ def test_a_mood_changes_which_activity_wins() -> None:
     assert "mood fit +1.00" in moody["reason"]
     # a gloomy robot at (-0.4, 0, 0): the drives favour cheering up, the mood does not
     gloomy = decide(table, "lobby", (-0.4, 0.0, 0.0)).explanation
-    assert decide(table, "lobby", (-0.4, 0.0, 0.0), mood_weight=0.0).explanation[
-        "chosen"
-    ] == "e1"
+    assert decide(table, "lobby", (-0.4, 0.0, 0.0), mood_weight=0.0).explanation["chosen"] == "e1"
     assert gloomy["chosen"] == "e0"
 
 

@@ -71,7 +71,6 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
         stop_group(core)
 
 
-
 def test_controller_launch_passes_the_thesis_profile_to_the_nodes(tmp_path: Path) -> None:
     from cyborg.ros1build.overlay import build_overlay
 

@@ -98,7 +98,6 @@ def test_every_field_updates_and_every_control_publishes(live_system: Any) -> No
     asyncio.run(scenario())
 
 
-
 def test_a_dropped_event_is_answered_with_its_reason_once(live_system: Any) -> None:
     system = live_system(speed=1.0, modules=NO_MOTIVATOR)
 

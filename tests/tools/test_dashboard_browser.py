@@ -104,7 +104,6 @@ def test_event_sent_from_the_page_changes_the_active_state(live_system: Any, pag
     shot(page, "event")
 
 
-
 def test_a_dropped_event_shows_as_dropped_with_its_reason_in_the_reply_box(
     live_system: Any, page: Any
 ) -> None:

@@ -228,8 +228,7 @@ def test_with_a_token_http_needs_it_and_says_how_to_get_it() -> None:
     assert not Run(token="sesame")(scope()).passed
 
 
-def test_a_websocket_with_a_wrong_token_is_closed_and_one_without_goes_on_to_its_first_message(
-) -> None:
+def test_a_wrong_token_is_closed_and_none_goes_on_to_its_first_message() -> None:
     run = Run(token="sesame")(scope("websocket", query=b"token=wrong"))
     assert run.sent == [{"type": "websocket.close", "code": 1008, "reason": ""}]
     assert run.reason == "a websocket with a wrong token"

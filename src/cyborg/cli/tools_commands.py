@@ -167,7 +167,11 @@ def _dashboard_on_ros(args: argparse.Namespace, found: str) -> int:
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
-            bridge, process.loop, args.host, args.port, given_token(args.token),
+            bridge,
+            process.loop,
+            args.host,
+            args.port,
+            given_token(args.token),
             tuple(args.allow_origin),
         )
         server.start()
@@ -199,7 +203,11 @@ def _dashboard_on_ros2(args: argparse.Namespace, found: str) -> int:
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
-            bridge, process.loop, args.host, args.port, given_token(args.token),
+            bridge,
+            process.loop,
+            args.host,
+            args.port,
+            given_token(args.token),
             tuple(args.allow_origin),
         )
         server.start()

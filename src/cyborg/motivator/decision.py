@@ -107,9 +107,7 @@ def _verdict(ev: Evaluation, row: int, winner: int | None) -> str:
     return "same score as the winner, lost the tie break"
 
 
-def _reason(
-    ev: Evaluation, names: _Names, winner: int | None, eligible: int, tie: str = ""
-) -> str:
+def _reason(ev: Evaluation, names: _Names, winner: int | None, eligible: int, tie: str = "") -> str:
     if winner is not None:
         return (
             f"{names[winner]} has the largest score {ev.score[winner]:.4f} "

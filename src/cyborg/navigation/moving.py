@@ -184,10 +184,7 @@ class MovingServer:
         self.node.set_param(WANDERING_PARAM, True)
         try:
             last_feedback = began = self.node.now()
-            while (
-                self.ctx.emotion in WANDER_EMOTIONS
-                or self.node.now() - began < self.min_wander
-            ):
+            while self.ctx.emotion in WANDER_EMOTIONS or self.node.now() - began < self.min_wander:
                 if self._was_halted():
                     stopped = True  # halt() stopped the base
                     return await self._halted_result(goal)
