@@ -495,6 +495,34 @@ def test_cancel_all_is_stamped_and_spares_later_goals(ros: Any) -> None:
         server.close()
 
 
+def test_a_goal_after_a_cancel_all_on_a_held_clock_is_not_canceled(
+    ros: Any, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A simulated clock held at its start (as `scenario --ros` starts it): the goal sent
+    after a cancel-all has the cancel's very time; it must not be taken as covered by it."""
+    import rospy
+    from actionlib_msgs.msg import GoalID
+
+    server = ros.node.action_server("/wire_held_clock", StateMachineAction, sleepy)
+    heard: list[Any] = []
+    listener = rospy.Subscriber("/wire_held_clock/cancel", GoalID, heard.append)
+    client = ros.node.action_client("/wire_held_clock", StateMachineAction)
+    try:
+        assert ros.run(client.wait_for_server(10.0))
+        assert ros.run_until(lambda: listener.get_num_connections() > 0, 10.0)
+        held = rospy.Time(1797238800, 0)
+        monkeypatch.setattr(rospy, "get_rostime", lambda: held)
+        monkeypatch.setattr(rospy.Time, "now", staticmethod(lambda: held))
+        client.cancel_all()
+        assert ros.run_until(lambda: bool(heard), 5.0) and heard[0].stamp == held
+        goal = client.send_goal(StateMachineGoal("a", "0.1", "b"))
+        assert ros.run(goal.wait_done(10.0)) and goal.status is S.SUCCEEDED, goal.status_text
+    finally:
+        listener.unregister()
+        client.close()
+        server.close()
+
+
 def test_a_status_from_the_server_keeps_its_goals_acknowledged(ros: Any) -> None:
     with started_goal(ros, "/wire_acknowledged") as (client, goal):
         seen = client._acknowledged.get(goal.goal_id)

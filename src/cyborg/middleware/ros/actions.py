@@ -310,6 +310,8 @@ class RosActionClient(GoalClient):
         """When each open goal was sent (wall, monotonic)."""
         self._pending_cancel_all: Any = None
         """The stamp of a cancel-all not yet delivered (no server connected then)."""
+        self._cancel_floor: Any = None
+        """The stamp of the last cancel-all: goals sent after it are stamped later."""
 
     # -- availability ---------------------------------------------------------------
     @property
@@ -336,10 +338,16 @@ class RosActionClient(GoalClient):
         )
         if not reachable:
             return handle
-        self._flush_cancel_all()  # its stamp is older than this goal's: it stays
+        self._flush_cancel_all()
         self._sent = {k: v for k, v in self._sent.items() if k in self.goals}
         self._sent[handle.goal_id] = time.monotonic()
         stamp = rospy.get_rostime()
+        if self._cancel_floor is not None and stamp <= self._cancel_floor:
+            # the cancel-all covers goals stamped at or before its stamp; on a held simulated
+            # clock every goal had that very stamp, was canceled on arrival and resent, a
+            # hundred times over, until the clock moved (1 µs: servers compare float seconds,
+            # which at today's epoch resolve about 0.24 µs)
+            stamp = self._cancel_floor + rospy.Duration(0, 1000)
         self._goal_pub.publish(
             self._goal_cls(
                 header=Header(stamp=stamp),
@@ -366,7 +374,7 @@ class RosActionClient(GoalClient):
         import rospy
 
         if not self._closed:
-            self._pending_cancel_all = rospy.Time.now()
+            self._pending_cancel_all = self._cancel_floor = rospy.Time.now()
             self._flush_cancel_all()
 
     def _flush_cancel_all(self) -> None:
