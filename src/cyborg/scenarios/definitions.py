@@ -128,7 +128,9 @@ def _hello_interrupts_music(handle: ScenarioHandle) -> bool:
 def script_b(handle: ScenarioHandle) -> None:
     if not wait_for(handle, "navigation_wandering_completed", "idle", 600):
         return
-    if not wait_for(handle, "succeeded", "idle", 600):  # music played to its end
+    # music played to its end (over ROS the mood after the first wander may send the
+    # robot to a place first: its arrival's succeeded is not the music's)
+    if not wait_for(handle, "succeeded", "idle", 900, from_state="music"):
         return
     if not wait_for(handle, "navigation_start_wandering", "navigation_moving", 600):
         return

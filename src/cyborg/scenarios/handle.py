@@ -123,15 +123,22 @@ class ScenarioHandle(ABC):
         return self.run_until(lambda: self.state == state, timeout)
 
     def wait_transition(
-        self, event: str, to_state: str | None, timeout: float, since: int | None = None
+        self,
+        event: str,
+        to_state: str | None,
+        timeout: float,
+        since: int | None = None,
+        from_state: str | None = None,
     ) -> bool:
-        """Run until a transition on `event` (into `to_state`, if given) after now, or
-        after the `since`-th transition of the run (0: from its start)."""
+        """Run until a transition on `event` (out of `from_state` and into `to_state`, when
+        given) after now, or after the `since`-th transition of the run (0: from its start)."""
         seen = len(self.transitions) if since is None else since
 
         def happened() -> bool:
             return any(
-                t.event == event and (to_state is None or t.to_state == to_state)
+                t.event == event
+                and (to_state is None or t.to_state == to_state)
+                and (from_state is None or t.from_state == from_state)
                 for t in self.transitions[seen:]
             )
 

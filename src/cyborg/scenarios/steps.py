@@ -56,8 +56,9 @@ def wait_for(
     to_state: str | None,
     timeout: float,
     since: int | None = None,
+    from_state: str | None = None,
 ) -> bool:
-    return handle.wait_transition(event, to_state, timeout, since)
+    return handle.wait_transition(event, to_state, timeout, since, from_state)
 
 
 def follow_the_way(handle: ScenarioHandle, timeout: float = 400.0) -> bool:
