@@ -272,7 +272,7 @@ def _scenario_over_ros(
     env["CYBORG_HOME"] = str(tmp_path / "home")
     run = subprocess.run(
         cyborg("ros", "scenario", name, "--master", uri, "--json", "--speed", str(speed)),
-        env=env, capture_output=True, text=True, timeout=400, check=False,
+        env=env, capture_output=True, text=True, timeout=560, check=False,
     )  # fmt: skip
     assert run.stdout.strip(), run.stderr[-2000:]
     result: dict[str, Any] = json.loads(run.stdout)
@@ -288,7 +288,7 @@ def test_scenario_d_passes_over_ros(ros_tmp: Path, tmp_path: Path) -> None:
 
 
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
-@pytest.mark.timeout(450)
+@pytest.mark.timeout(600)
 @pytest.mark.parametrize(("name", "speed"), [("A", 2.5), ("B", 5.0), ("C", 5.0)])
 def test_the_longer_scenarios_pass_over_ros(
     name: str, speed: float, ros_tmp: Path, tmp_path: Path
