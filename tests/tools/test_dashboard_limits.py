@@ -45,11 +45,14 @@ def test_a_thousand_idle_connections_do_not_shut_out_a_request(demo: dict[str, A
         deadline = time.monotonic() + 30
         while time.monotonic() < deadline and len(poller.poll(200)) < 700:
             pass
+        # shut out, the request would wait for the idle ones' 10 s header deadline (or be
+        # refused); answered well before it, it was not (a bound on behaviour, not speed:
+        # on a loaded machine this took 2.6 s)
         started = time.monotonic()
-        with urllib.request.urlopen(demo["url"].rstrip("/") + "/api/snapshot", timeout=1) as r:
+        with urllib.request.urlopen(demo["url"].rstrip("/") + "/api/snapshot", timeout=5) as r:
             assert r.status == 200 and json.loads(r.read())["state"]
         answered = time.monotonic() - started
-        assert answered < 1.0, answered
+        assert answered < 5.0, answered
     finally:
         for sock in idle:
             sock.close()
