@@ -6,6 +6,12 @@ user who says something every minute, so the peak resident memory measured is
 the system's alone, not that of the benchmark runner and its other figures.
 Run it alone: `python -m cyborg.bench.system_bench --seconds 3600`. (The demo's
 `demo.simulated_per_wall_second` is the same system without a user, for a minute.)
+
+The wall figure is the best of `RUNS` runs (issue 32), with the load average beside
+it: on a shared machine the best run is the one least disturbed by the other jobs.
+Two counts do not depend on the load: the loop's own iterations per simulated second
+(deterministic) and, where valgrind is installed, the instructions executed per
+simulated second (`cyborg.bench.instructions`).
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ import argparse
 import gc
 import json
 import logging
+import os
 import resource
 import subprocess
 import sys
@@ -40,11 +47,13 @@ def run_system(seconds: float, seed: int = 0) -> dict[str, float]:
         wall = time.perf_counter() - run_start
         cpu = time.process_time() - cpu_start
         transitions = len(launcher.recorder.transitions)
+        turns = getattr(launcher.system.loop, "turns", 0)
     return {
         "simulated_s": seconds,
         "wall_s": wall,
         "cpu_s": cpu,
         "transitions": float(transitions),
+        "loop_turns": float(turns),
         "peak_rss_mb": peak_rss_mb(),
     }
 
@@ -101,7 +110,17 @@ def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
+RUNS = 5
+"""Runs of the seeded hour in the full form; the wall figure is the best of them."""
+
+
+def load_average() -> str:
+    """The 1, 5 and 15 minute load averages, as the figures' notes print them."""
+    return ", ".join(f"{v:.2f}" for v in os.getloadavg())
+
+
 def run_in_child(seconds: float, *, soak_hours: float | None = None) -> dict[str, float]:
+    """One run in a fresh interpreter (its memory is the system's alone); its figures."""
     args = ["--seconds", str(seconds)]
     if soak_hours is not None:
         args = ["--soak-hours", str(soak_hours)]
@@ -119,26 +138,48 @@ def run_in_child(seconds: float, *, soak_hours: float | None = None) -> dict[str
 @benchmark("system")
 def whole_system(quick: bool) -> list[Figure]:
     seconds = 300.0 if quick else 3600.0
-    run = run_in_child(seconds)
+    load_before = load_average()
+    runs = [run_in_child(seconds) for _ in range(1 if quick else RUNS)]
+    best = min(runs, key=lambda r: r["wall_s"])
     note = (
         f"every module, {seconds:g} simulated s, a line of user speech a minute, "
-        f"{run['transitions']:.0f} transitions"
+        f"{best['transitions']:.0f} transitions"
     )
-    return [
+    best_of = f"best of {len(runs)} runs, load average {load_before} before, {load_average()} after"
+    figures = [
         Figure(
             "system.sim_seconds_per_wall_second",
-            run["simulated_s"] / run["wall_s"],
+            best["simulated_s"] / best["wall_s"],
             "s/s",
-            note + "",
+            f"{note}; {best_of}",
         ),
         Figure(
             "system.sim_seconds_per_cpu_second",
-            run["simulated_s"] / run["cpu_s"],
+            best["simulated_s"] / min(r["cpu_s"] for r in runs),
             "s/s",
-            "the same run over its CPU time: less dependent on the machine's other load",
+            "the same runs over their CPU time (best): less dependent on the machine's load",
         ),
-        Figure("system.peak_rss_mb", run["peak_rss_mb"], "MB", "peak resident memory, " + note),
+        Figure(
+            "system.loop_turns_per_simulated_second",
+            best["loop_turns"] / seconds,
+            "1/s",
+            "iterations of the virtual-time loop: deterministic, independent of the machine",
+        ),
+        Figure("system.peak_rss_mb", best["peak_rss_mb"], "MB", "peak resident memory, " + note),
     ]
+    from cyborg.bench.instructions import instructions_per_simulated_second, valgrind_available
+
+    if valgrind_available():
+        figures.append(
+            Figure(
+                "system.instructions_per_simulated_second",
+                instructions_per_simulated_second(seconds),
+                "1/s",
+                f"valgrind cachegrind Ir of the seeded {seconds:g} s run minus a 0 s run, "
+                "over the simulated seconds: independent of the machine's load",
+            )
+        )
+    return figures
 
 
 @benchmark("system")
@@ -146,6 +187,13 @@ def soak_memory(quick: bool) -> list[Figure]:
     hours = 3.0 if quick else 24.0
     run = run_in_child(0.0, soak_hours=hours)
     return [
+        Figure(
+            f"system.soak_{hours:g}h_wall_s",
+            run["wall_s"],
+            "s",
+            f"wall time of {hours:g} simulated hours, every module, a line of user speech a "
+            f"minute (load average {load_average()} after)",
+        ),
         Figure(
             "system.soak_rss_growth_percent",
             run["growth_percent"],

@@ -55,6 +55,7 @@ class _VirtualSelector(selectors.BaseSelector):
 
     def select(self, timeout: float | None = None) -> list[tuple[selectors.SelectorKey, int]]:
         loop = self._loop
+        loop.turns += 1
         if timeout is not None and timeout <= 0:
             return self._poll_now()
         if loop.paused:
@@ -98,6 +99,9 @@ class VirtualTimeLoop(asyncio.SelectorEventLoop):
         """Held by an operator (the dashboard's pause): time stands still but I/O is served."""
         self.step_left = 0.0
         """While paused: simulated seconds still to run (the dashboard's step)."""
+        self.turns = 0
+        """Loop iterations so far (one select each): a cost count that does not depend on
+        the machine or its load, for judging a speed-up on a noisy computer."""
         super().__init__(_VirtualSelector(self))
 
     def time(self) -> float:
