@@ -1,12 +1,13 @@
-"""A seeded simulated hour of the whole system does exactly what it did before the
-speed-ups of issue 19: the same transitions (time, event, states, sender), utterances
-and emotion changes as the reference recorded from the code before them.
+"""A seeded simulated hour of the whole system is deterministic: the same seed twice gives
+the same transitions (time, event, states, sender), utterances and emotion changes, and
+they are those of the stored reference.
 
-The reference (`tests/data/reference/seeded_hour_seed0.json`) was written by
-`python -m cyborg.bench.system_run tests/data/reference/seeded_hour_seed0.json`
-at commit "reference trace before optimising". A change meant to alter what the
-system does (a new default behaviour, other jokes) writes it again in the same
-commit, saying so; an optimisation never does.
+The reference (`tests/data/reference/seeded_hour_seed0.json`) is written by
+`python -m cyborg.bench.system_run tests/data/reference/seeded_hour_seed0.json`.
+A change meant to alter what the system does (a new default behaviour, other jokes)
+writes it again in the same commit, saying so. Since issue 32 a speed-up may too
+(what must hold is determinism, not one particular trace), in a commit of its own that
+says why the trace changed.
 """
 
 from __future__ import annotations
@@ -27,6 +28,10 @@ def first_difference(kind: str, ours: list[Any], reference: list[Any]) -> str | 
     if len(ours) != len(reference):
         return f"{kind}: {len(ours)} rows, reference {len(reference)}"
     return None
+
+
+def test_the_same_seed_twice_gives_the_same_hour() -> None:
+    assert seeded_trace(3600.0, seed=0) == seeded_trace(3600.0, seed=0)
 
 
 def test_seeded_hour_matches_reference() -> None:

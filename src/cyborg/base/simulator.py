@@ -13,7 +13,10 @@ Everything lives under `/rosarnl_node/` (the node should be named `rosarnl_node`
   publishes it: the map's walls and obstacles (100) and free cells (0) on the
   planner's grid, once at start.
 
-The robot moves by unicycle kinematics with the Pioneer LX limits at 10 Hz. A step
+The robot moves by unicycle kinematics with the Pioneer LX limits at 10 Hz. Standing
+still with nothing to do it is not ticked at 10 Hz but every `KEEPALIVE_S` seconds
+(`cyborg.base.ticks`): its pose is published when it changes and at that keep-alive
+rate, its battery as before, every 10 s. A step
 that would make the footprint overlap an obstacle is refused (the robot stops and
 replans; it is "stuck" after a few seconds of that), so collisions cannot happen;
 refused steps are counted in `blocked_steps`.
@@ -41,6 +44,7 @@ from cyborg.base.kinematics import (
 )
 from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
 from cyborg.base.planner import PlanningError, Route, plan_route, segment_clear
+from cyborg.base.ticks import ControlTicks
 from cyborg.base.wander import Wander
 from cyborg.msgs.base import MessageError
 from cyborg.msgs.geometry_msgs import (
@@ -65,6 +69,8 @@ ABORTED_PATHPLAN = "ABORTED_PATHPLAN"
 
 STUCK_AFTER = 3.0
 """Seconds of refused steps (with replanning) before a goal fails as stuck."""
+KEEPALIVE_S = 10.0
+"""Seconds between two ticks of a base at rest: its pose and battery are published then."""
 _COVARIANCE = tuple(0.0025 if i in (0, 7) else 0.0007 if i == 35 else 0.0 for i in range(36))
 
 
@@ -118,6 +124,7 @@ class BaseSimulator:
         inflation: float = DEFAULT_INFLATION,
         limits: BaseLimits | None = None,
         record_trace: bool = False,
+        keepalive_s: float = KEEPALIVE_S,
     ) -> None:
         self.node = node
         self.map = arnl_map
@@ -137,6 +144,8 @@ class BaseSimulator:
         self.mode = "idle"
         """'idle', 'goal' or 'wander'."""
         self._pose_msg: tuple[Pose2D, PoseWithCovariance] | None = None
+        self._published: Pose2D | None = None
+        """The pose last published on amcl_pose."""
         self.path_state = ""
         self.stats = BaseStats()
         self.record_trace = record_trace
@@ -154,7 +163,7 @@ class BaseSimulator:
         node.serve(f"{ns}/stop", Empty, self._on_stop)
         self._server = node.action_server(f"{ns}/move_base", MoveBaseAction, self._execute)
         self._tick_count = 0
-        self._timer = node.every(self.dt, self._tick, delay=0.0)
+        self._ticks = ControlTicks(node, self.dt, self._tick, max(1, round(keepalive_s / self.dt)))
         self._publish_battery()
         self._map_pub = self._publish_map()
 
@@ -200,6 +209,7 @@ class BaseSimulator:
 
     def _publish_pose(self) -> None:
         self._seq += 1
+        self._published = self.pose
         msg = PoseWithCovarianceStamped(
             Header(self._seq, self.node.now(), "map"), self._pose_with_covariance()
         )
@@ -281,6 +291,7 @@ class BaseSimulator:
         else:
             goal.follower = PathFollower(goal.route.waypoints, self.limits)
             self._set_path_state(MOVING_TO_GOAL)
+            self._ticks.wake()
         try:
             return await asyncio.shield(goal.done)
         except asyncio.CancelledError:
@@ -336,6 +347,7 @@ class BaseSimulator:
     def _on_wander(self, _req: Any) -> EmptyResponse:
         self._end_goal(False, "interrupted by wander")
         self.mode = "wander"
+        self._ticks.wake()
         return EmptyResponse()
 
     def _on_stop(self, _req: Any) -> EmptyResponse:
@@ -344,7 +356,13 @@ class BaseSimulator:
         return EmptyResponse()
 
     # -- the control loop --------------------------------------------------------
-    def _tick(self) -> None:
+    @property
+    def resting(self) -> bool:
+        """Standing still with nothing to do: a tick would change nothing but the battery."""
+        return self.mode == "idle" and self._goal is None and self.v == 0.0 and self.w == 0.0
+
+    def _tick(self, index: int) -> bool:
+        """One control step (`index` on the 10 Hz grid); True when the base is at rest."""
         dt = self.dt
         v_cmd, w_cmd = 0.0, 0.0
         goal = self._goal
@@ -364,15 +382,17 @@ class BaseSimulator:
             self.v, self.w = 0.0, 0.0
             if self._goal is goal and goal is not None:
                 self._on_blocked(goal)
-        self._tick_count += 1
+        self._tick_count = index
         if self.record_trace:
             self.stats.trace.append(self.pose)
-        if self._tick_count % 2 == 0 or self.mode == "goal":
+        resting = self.resting
+        if index % 2 == 0 or self.mode == "goal" or (resting and self.pose != self._published):
             self._publish_pose()
-        if self._tick_count % round(10 / dt) == 0:
+        if index % round(10 / dt) == 0:
             moving = 1.0 if (self.v or self.w) else 0.2
             self.battery = max(0.0, self.battery - moving * 10.0 / 360.0)
             self._publish_battery()
+        return resting
 
     def _step_allowed(self, candidate: Pose2D) -> bool:
         if candidate == self.pose:

@@ -201,7 +201,7 @@ def soak_memory(quick: bool) -> list[Figure]:
             f"resident memory after {hours:g} simulated hours against after the first "
             f"({run['rss_warm_mb']:.1f} -> {run['rss_end_mb']:.1f} MB; every module, a line "
             f"of user speech a minute, {run['wall_s']:.0f} s of wall time)",
-        )
+        ),
     ]
 
 
