@@ -277,5 +277,5 @@ def test_after_its_question_it_gives_the_user_time_to_answer(
     held = controller.decisions[-1]
     assert held["reason"].startswith(f"held back: {entered} ended")
     assert "to answer" in held["reason"]
-    system.run_for(1.5)
+    system.run_for(1.0)  # to 6.5 s: a decision due as a run ends is made in it (issue 32)
     assert len(controller.events) == asked + 1  # six seconds on: the next question

@@ -133,10 +133,10 @@ class Timer:
     """A periodic callback on the node clock; callbacks never overlap.
 
     Driven by loop callbacks, not a task: a tick costs no task step and no sleep
-    future. The loop sees the same callbacks in the same order as a task sleeping
-    between ticks would make (a timer, then the callback one turn later; the first
-    turn when the loop starts), so a seeded run is the same as with such a task. A
-    tick whose callback returns an awaitable goes on in a task that awaits it."""
+    future, and (since issue 32) no extra loop turn either: the loop's timer calls the
+    callback itself, where a task sleeping between ticks woke one turn before it ran.
+    The first tick runs on the loop's first turn. A tick whose callback returns an
+    awaitable goes on in a task that awaits it."""
 
     def __init__(self, node: Node, period: float, callback: Callable[[], Any], first: float):
         self._node = node
@@ -169,14 +169,11 @@ class Timer:
         if self._cancelled or self._node.closed:
             return
         loop = self._node.loop
-        delay = self._start + self._count * self._period - loop.time()
-        if delay <= 0:  # as asyncio.sleep(0): one turn of the loop
+        when = self._start + self._count * self._period  # on the grid: no drift
+        if when <= loop.time():  # late (a slow callback): the next turn of the loop
             self._handle = loop.call_soon(self._tick)
         else:
-            self._handle = loop.call_later(delay, self._wake)
-
-    def _wake(self) -> None:
-        self._handle = self._node.loop.call_soon(self._tick)
+            self._handle = loop.call_at(when, self._tick)
 
     def _tick(self) -> None:
         self._handle = None
