@@ -7,7 +7,8 @@ A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
 a list (the scenario checks read them) and handed to every listener as a plain
 dict (the demo's live view and its JSON-lines log). Poses are sampled: one
 record when the robot moved 0.25 m or turned 15 degrees since the last one,
-at most one per second, so a 10 Hz pose topic does not flood the log; PAD
+at most one per second (one held back by that is recorded when the second is
+up), so a 10 Hz pose topic does not flood the log; PAD
 values likewise, one record when a value moved 0.01 since the last one, at
 most one per second. Record kinds are only ever added, never renamed: logs
 are read back (`cyborg replay`).
@@ -112,6 +113,8 @@ class Recorder:
         self.emotion = "neutral"
         self.pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
         self.pose: tuple[float, float, float] | None = None
+        self._pose_due = False
+        """A pose held back by the once-a-second limit waits for a call_later."""
         self._pad_logged: tuple[float, tuple[float, float, float]] | None = None
         self._listeners: list[Listener] = []
         self._t0 = node.loop.time()
@@ -266,12 +269,31 @@ class Recorder:
         if not all(math.isfinite(v) for v in (x, y, yaw)):
             return
         self.pose = (x, y, yaw)
+        self._sample_pose()
+
+    def _second_up(self) -> None:
+        self._pose_due = False
+        self._sample_pose()
+
+    def _sample_pose(self) -> None:
+        """Record the latest pose if it moved or turned enough since the last record; one
+        that came within a second of it is recorded when the second is up. The base
+        publishes a resting pose once (then every 10 s), so a pose held back here is
+        not followed by another one soon, as at 10 Hz."""
+        if self.pose is None:
+            return
+        x, y, yaw = self.pose
         now = self.node.now()
         if self.poses:
             last = self.poses[-1]
             turned = abs(math.remainder(yaw - last.yaw, math.tau))
             moved = math.hypot(x - last.x, y - last.y)
-            if now - last.stamp < 1.0 or (moved < self.pose_distance and turned < self.pose_angle):
+            if moved < self.pose_distance and turned < self.pose_angle:
+                return
+            if now - last.stamp < 1.0:
+                if not self._pose_due:
+                    self._pose_due = True
+                    self.node.call_later(last.stamp + 1.0 - now, self._second_up)
                 return
         self._keep("poses", PoseRecord(now, self._time(), x, y, yaw))
         self._emit("pose", x=round(x, 3), y=round(y, 3), yaw=round(math.degrees(yaw), 1))
