@@ -101,13 +101,29 @@ def test_chooses_in_idle_publishes_event_reward_and_breakdown(
 
 def test_decides_on_the_node_clock(system: EmbeddedSystem, store: MotivatorStore) -> None:
     controller, _, _ = start(system, store, period=2.0)
-    controller.enter("navigation_moving")
+    controller.enter("idle")  # events to choose from, saturations moving: each period decides
     system.run_for(10.05)
     assert len(controller.decisions) == 5
     assert [d["stamp"] for d in controller.decisions] == pytest.approx(
         [controller.decisions[0]["stamp"] + 2.0 * i for i in range(5)]
     )
-    assert all("no motivational events" in d["reason"] for d in controller.decisions)
+    assert all(d["candidates_total"] > 0 for d in controller.decisions)
+
+
+def test_in_a_state_without_events_it_decides_once_until_the_state_changes(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, motivator = start(system, store, period=2.0)
+    controller.enter("navigation_moving")
+    system.run_for(10.05)
+    [decision] = controller.decisions  # the next four would only have repeated it
+    assert "no motivational events" in decision["reason"]
+    assert motivator.skipped == 4
+    controller.enter("joke")
+    system.run_for(2.0)
+    assert len(controller.decisions) == 2  # the next period after the change decides
+    assert controller.decisions[-1]["state"] == "joke"
+    assert controller.decisions[-1]["stamp"] - decision["stamp"] == pytest.approx(10.0)
 
 
 QUESTIONS = ("joke_tell", "weather_tell", "selfie_take", "simon_says_play", "follower_follow")

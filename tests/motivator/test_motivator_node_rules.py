@@ -184,7 +184,7 @@ def test_it_keeps_fifty_decisions_in_memory_by_default(
     system: EmbeddedSystem, store: MotivatorStore
 ) -> None:
     controller, _, motivator = start(system, store, period=1.0)
-    controller.enter("navigation_moving")
+    controller.enter("idle")  # the controller takes every event: a choice each second
     system.run_for(60.5)
     assert len(controller.decisions) == 60 and len(motivator.decisions) == 50
     assert list(motivator.decisions) == controller.decisions[-50:]
@@ -234,11 +234,11 @@ def test_a_talking_user_is_named_in_the_reason_and_the_winners_verdict(
     controller.enter("conversation")
     user.publish(String("hello there"))
     system.run_for(9.05)
-    held = controller.decisions[-1]
+    [held] = controller.decisions  # at 1 s; until the quiet lapses it would only repeat
     winner = held["held_back"]
     assert winner in QUESTIONS
     assert held["reason"] == (
-        "held back: a user spoke 9 s ago and the motivator waits for 10 s of quiet; "
+        "held back: a user spoke 1 s ago and the motivator waits for 10 s of quiet; "
         f"{winner} would have been chosen"
     )
     verdicts = held_verdicts(held)
@@ -259,6 +259,24 @@ def test_the_user_is_quiet_long_enough_at_exactly_user_quiet_seconds(
     first, last = controller.decisions[0], controller.decisions[-1]
     assert last["stamp"] - first["stamp"] == 9.0  # at 10 s (the first decision is at 1 s)
     assert controller.decisions[-1]["chosen"] == controller.events[0]
+
+
+def test_speech_during_a_wait_is_decided_on_at_the_next_period_and_extends_it(
+    system: EmbeddedSystem, store: MotivatorStore
+) -> None:
+    controller, _, _ = start(system, store, period=1.0, user_quiet=10.0)
+    user = system.node("user").publisher("/text_from_speech", String)
+    controller.enter("conversation")
+    user.publish(String("hello there"))  # at 0 s
+    system.run_for(5.5)
+    assert len(controller.decisions) == 1  # at 1 s, held back until 10 s
+    user.publish(String("and another thing"))  # at 5.5 s
+    system.run_for(10.0)  # to 15.5 s
+    held = controller.decisions[-1]
+    assert len(controller.decisions) == 2 and held["stamp"] - controller.decisions[0]["stamp"] == 5
+    assert held["reason"].startswith("held back: a user spoke") and controller.events == []
+    system.run_for(0.5)  # 16 s: the first period 10 s after the second line
+    assert len(controller.events) == 1
 
 
 def test_blank_speech_is_not_a_user_talking(system: EmbeddedSystem, store: MotivatorStore) -> None:
@@ -290,11 +308,13 @@ def test_the_answer_time_is_named_in_the_reason_and_ends_at_exactly_answer_wait(
     system: EmbeddedSystem, store: MotivatorStore
 ) -> None:
     controller, _, entered = answered_question_rig(system, store)
-    system.run_for(5.05)  # decisions at 5..9 s: 1..5 s after it ended
+    decided = len(controller.decisions)
+    system.run_for(5.05)  # a decision at 5 s, 1 s after it ended; 6..9 s would repeat it
+    assert len(controller.decisions) == decided + 1
     held = controller.decisions[-1]
     winner = held["held_back"]
     assert held["reason"] == (
-        f"held back: {entered} ended 5 s ago and the motivator gives the user 6 s to answer; "
+        f"held back: {entered} ended 1 s ago and the motivator gives the user 6 s to answer; "
         f"{winner} would have been chosen"
     )
     assert held_verdicts(held).count("would win, held back while the user may answer") == 1

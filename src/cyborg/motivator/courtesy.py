@@ -141,6 +141,16 @@ class Courtesy:
             )
         return out
 
+    def wait_lapses(self, state: str | None) -> float:
+        """When every reason `why_wait` has in `state` will have lapsed, if nothing else
+        happens (inf while the robot speaks: its last word ends that wait)."""
+        ends = [self._cooled[0] + self.cool_down]
+        if state == ARRIVAL[1]:
+            ends.append(self._arrived_at + self.stay)
+        if state == QUESTION_STATE:
+            ends.append(math.inf if self._speaking else self._spoke_at + self.after_speaking)
+        return max(ends)
+
     def why_wait(self, state: str | None, now: float) -> tuple[str, str] | None:
         """(reason, verdict) when nothing may be started in `state` now, else None."""
         at, what = self._cooled

@@ -7,6 +7,15 @@ goes to `/cyborg_controller/register_event`, its PAD reward to
 `/cyborg_controller/emotional_feedback`. Every decision, chosen or not, goes
 with its breakdown to `/cyborg_motivator/decision` (std_msgs/String holding the
 JSON of `cyborg.motivator.decision`), to the log, to memory and to the database.
+
+It decides at its period only when the decision could come out otherwise than the
+last (issue 32): after a decision in a state without motivational events, not again
+until the state changes; after one held back by a wait (a user who spoke, an answer
+awaited, the visitor's courtesy rules), not again before every reason to wait has
+lapsed. An input that may change either (a state change, speech, the robot speaking
+or done speaking, another program's change to the database) makes the next period
+decide. Such decisions would only repeat the last, move no saturation and choose
+nothing; in the seeded hour they were 1,700 of 1,800.
 """
 
 from __future__ import annotations
@@ -124,7 +133,12 @@ class Motivator:
             node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
             node.subscribe(CUT_TOPIC, String, self._on_spoken),
         ]
-        self._timer: Timer = node.every(period, self.decide)
+        self._quiet_until = -math.inf
+        """Node time before which a decision would only repeat the last (inf: until an
+        input); -inf: the next period decides."""
+        self.skipped = 0
+        """Periods that made no decision because it would have repeated the last."""
+        self._timer: Timer = node.every(period, self._on_period)
         node.spawn(self._flush_at_shutdown(), name=f"{node.name}:flush")
 
     # -- events ------------------------------------------------------------------
@@ -177,6 +191,32 @@ class Motivator:
             self._rl.log(logging.WARNING, "check", "cannot check the motivator database: %s", exc)
 
     # -- deciding ----------------------------------------------------------------
+    def _on_period(self) -> None:
+        """A period: decide, unless nothing the decision depends on has changed."""
+        if self.node.now() < self._quiet_until and not self._store_changed():
+            self.skipped += 1
+            return
+        self.decide()
+
+    def _store_changed(self) -> bool:
+        """Whether another program changed the database (a failing check counts)."""
+        try:
+            return self.store.data_version() != self._data_version
+        except MotivatorStoreError:
+            return True
+
+    def _inputs_changed(self) -> None:
+        self._quiet_until = -math.inf
+
+    def _wait_lapses(self) -> float:
+        """When every reason `_why_wait` has to hold back now will have lapsed, unless an
+        input comes first (inf: only an input can end it, e.g. the robot speaking)."""
+        ends = [self._last_heard + self.user_quiet]
+        if self._ended is not None:
+            ends.append(self._ended[1] + self.answer_wait)
+        ends.append(self.courtesy.wait_lapses(self.state))
+        return max(ends)
+
     def decide(self) -> dict[str, Any]:
         """Make one decision now, act on it and return its explanation."""
         self._maybe_reload()
@@ -211,6 +251,9 @@ class Motivator:
                     f"; its reward is x{weights[chosen][0]:g} because {weights[chosen][1]}"
                 )
         why_wait = self._why_wait()
+        # held back by a wait, the outcome is the same until it lapses; by leaving the
+        # user alone it depends on the winner, which mood and weights move: decide again
+        self._quiet_until = -math.inf if why_wait is None else self._wait_lapses()
         if decision.chosen is not None and why_wait is None:
             why_wait = self._why_leave_alone(self.table.names[decision.chosen])
         if decision.chosen is not None and why_wait is not None:
@@ -247,6 +290,8 @@ class Motivator:
             self.node.log.info(
                 "motivator in %s chose nothing: %s", self.state, explanation["reason"]
             )
+        if not explanation["candidates_total"]:
+            self._quiet_until = math.inf  # nothing to choose from until the state changes
         changed: list[tuple[int, float]] = []
         if explanation["candidates_total"]:
             # saturations move only in decisions that had something to choose from:
@@ -331,6 +376,7 @@ class Motivator:
 
     # -- inputs ------------------------------------------------------------------
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
+        self._inputs_changed()
         self.state = msg.to_system_state or None
         self.courtesy.state_changed(msg.from_system_state, msg.to_system_state, self.node.now())
         self._saturate_requested(msg)
@@ -377,6 +423,7 @@ class Motivator:
                 return
 
     def _on_speech(self, msg: String, info: MessageInfo) -> None:
+        self._inputs_changed()
         if msg.data.strip():
             self._last_heard = self.node.now()
             from cyborg.modules.understanding import default_understander
@@ -388,9 +435,11 @@ class Motivator:
             self.courtesy.heard(msg.data, intent, self._last_heard, offer, ended)
 
     def _on_speaking(self, msg: String, info: MessageInfo) -> None:
+        self._inputs_changed()
         self.courtesy.robot_speaking(msg.data, self.node.now())
 
     def _on_spoken(self, msg: String, info: MessageInfo) -> None:
+        self._inputs_changed()
         self.courtesy.robot_done(msg.data, self.node.now())
 
     def _on_emotional_state(self, msg: EmotionalState, info: MessageInfo) -> None:
