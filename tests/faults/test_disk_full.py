@@ -30,7 +30,9 @@ from tests.faults.cli_process import limited, run_cyborg
 
 LIMIT = 320_000
 """Bytes the log may reach: the home's databases stay below (about 240 KB together)."""
-SCRIPT = "hello\n/wait 1800\n/quit\n"
+SCRIPT = "hello\n/wait 3600\n/quit\n"
+"""An hour: long enough for the log to pass `LIMIT` (half an hour did until issue 32, when
+the motivator stopped recording decisions that only repeated the last)."""
 
 
 @contextlib.contextmanager
@@ -66,11 +68,11 @@ def _assert_the_log_stopped_and_the_run_went_on(
     stopped = [line for line in output.splitlines() if "logging stopped" in line]
     assert len(stopped) == 1, stopped
     assert f"cannot write {log}" in stopped[0]
-    assert "demo ended after 1801 s of simulated time" in done.stdout  # the run went on
+    assert "demo ended after 3601 s of simulated time" in done.stdout  # the run went on
     text = log.read_text()
     assert text.endswith("\n")
     records = [json.loads(line) for line in text.splitlines()]
-    assert len(records) > 100 and records[-1]["t"] < 1800
+    assert len(records) > 100 and records[-1]["t"] < 3600
     assert f"(stopped after {len(records)} records" in done.stdout
 
 
