@@ -1,7 +1,8 @@
 """The embedded middleware: topics, services, parameters and actions in one process.
 
 Semantics follow ROS 1 where a module could tell the difference: delivery is
-asynchronous (a publish never runs a subscriber inline), each subscription has
+asynchronous (a publish never runs a subscriber inline; deliveries run in the order
+they were published, in batches where nothing else came between), each subscription has
 a bounded queue that drops its oldest message, latched topics replay their last
 message, parameters are copied in and out, and action goals go through the
 actionlib states of `cyborg.node.actions`. When a node dies its action clients'
@@ -18,6 +19,7 @@ import inspect
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
 
+from cyborg.middleware.embedded.deliveries import Deliveries
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
 from cyborg.middleware.goal_client import GoalClient
 from cyborg.middleware.loop_queue import DropOldest
@@ -102,7 +104,6 @@ class _EmbeddedSubscription(Subscription):
             topic.name, queue_size, node.log
         )
         self._queue = self._bounded.items
-        self._scheduled = False
         self._closed = False
 
     @property
@@ -111,17 +112,14 @@ class _EmbeddedSubscription(Subscription):
 
     def enqueue(self, msg: Message, info: MessageInfo) -> None:
         self._bounded.append((msg, info))
-        if not self._scheduled:
-            self._scheduled = True
-            self._node.loop.call_soon(self._drain)
+        self._node.system.deliveries.push(self)
 
-    def _drain(self) -> None:
-        self._scheduled = False
-        for _ in range(len(self._queue)):
-            if self._closed or not self._queue:
-                return
-            msg, info = self._queue.popleft()
-            self._node.run_callback(self._callback, msg, info)
+    def deliver_one(self) -> None:
+        """The oldest queued message to the callback (none: dropped, or closed)."""
+        if self._closed or not self._queue:
+            return
+        msg, info = self._queue.popleft()
+        self._node.run_callback(self._callback, msg, info)
 
     def close(self) -> None:
         if not self._closed:
@@ -446,6 +444,8 @@ class EmbeddedSystem:
         else:
             self.loop = asyncio.new_event_loop()
             self.clock = WallClock(self.loop, None if start is None else start.timestamp())
+        self.deliveries = Deliveries(self.loop)
+        """Every subscription's deliveries, in publish order, batched (deliveries.py)."""
         self.topics: dict[str, _Topic] = {}
         self.services: dict[str, _EmbeddedService] = {}
         self.action_servers: dict[str, _EmbeddedActionServer] = {}
