@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -138,3 +139,24 @@ def test_only_the_first_characters_are_scored_for_sentiment() -> None:
     padding = "x" * (MAX_CHARS - len("you are wonderful") - 1)
     assert sentiment(f"{padding} you are wonderful").pleasure > 0
     assert sentiment(f"{padding}xx you are wonderful").pleasure == 0
+
+
+def test_a_sentence_heard_by_several_modules_is_parsed_once_and_each_gets_its_own_slots(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    parser = Understander()
+    parsed: list[str] = []
+    real = parser._parse
+
+    def counted(text: str, places: Any) -> Any:
+        parsed.append(text)
+        return real(text, places)
+
+    monkeypatch.setattr(parser, "_parse", counted)
+    first = parser.parse("where is the cafeteria?")
+    first.slots["place"] = "changed by one module"
+    second = parser.parse("where is the cafeteria?")
+    assert parsed == ["where is the cafeteria?"]
+    assert second == real("where is the cafeteria?", ())
+    parser.parse("where is the cafeteria?", ["cafeteria"])  # with places: parsed again
+    assert len(parsed) == 2

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 from rapidfuzz import fuzz
@@ -106,6 +106,10 @@ FILLERS = _word_set(
 NEGATIONS = frozenset({"not", "no", "never", "without"})
 NEGATION_REACH = 4
 """A negation this many words before a cue negates it."""
+
+
+RECENT = 32
+"""Sentences whose parse (without places) an `Understander` keeps."""
 
 
 @dataclass(frozen=True, slots=True)
@@ -214,6 +218,8 @@ class Understander:
             stems = frozenset(_stem(w) for w in vocabulary)
             self._phrase.append(_Compiled(intent, intent.cues, stems, examples))
 
+        self._recent: dict[str, Heard] = {}
+        """The last `RECENT` parses without places, oldest first."""
         greeting = next((i for i in self.intents if i.name == "greeting"), None)
         self._social = frozenset(greeting.cues if greeting is not None else ())
         """Greeting words: 'hey, follow me' is a request, whatever the greeting."""
@@ -223,6 +229,20 @@ class Understander:
         return [i.ability for i in self.intents if i.ability]
 
     def parse(self, text: str, places: Iterable[str | NamedPlace] = ()) -> Heard:
+        """What `text` means. Every line heard is parsed by the conversation, navigation
+        and the motivator alike: without `places` the parse depends on the text alone,
+        so the last `RECENT` results are kept and handed out again (a copy of the one
+        mutable part, `slots`): a third of the parsing of a seeded hour (issue 32)."""
+        if not (isinstance(places, tuple) and not places):
+            return self._parse(text, places)
+        kept = self._recent.get(text)
+        if kept is None:
+            kept = self._recent[text] = self._parse(text, ())
+            if len(self._recent) > RECENT:
+                del self._recent[next(iter(self._recent))]
+        return replace(kept, slots=dict(kept.slots))
+
+    def _parse(self, text: str, places: Iterable[str | NamedPlace]) -> Heard:
         text = text[:1000]
         words = normalise(text)[:200]
         if is_stop(text):
