@@ -170,10 +170,17 @@ class OccupancyGrid:
         return self.footprint.circumscribed_radius + self.resolution / 2
 
     def clearance_at(self, x: float, y: float) -> float:
-        row, col = self.cell_of(x, y)
-        if not self.inside(row, col):
-            return 0.0
-        return float(self.clearance[row, col])
+        """Clearance (m) of the cell holding (x, y); 0 outside the grid. Called some
+        160,000 times an hour by wander's probes: the cell is computed inline and read
+        with `item` (a Python float), the same value as `cell_of` and indexing give."""
+        clearance = self.clearance
+        row = math.floor((y - self.origin[1]) / self.resolution)
+        col = math.floor((x - self.origin[0]) / self.resolution)
+        rows, cols = clearance.shape
+        if 0 <= row < rows and 0 <= col < cols:
+            value: float = clearance.item(row, col)
+            return value
+        return 0.0
 
     def occupied_at(self, x: float, y: float) -> bool:
         """Whether (x, y) lies in a physical obstacle cell (outside the grid counts)."""
