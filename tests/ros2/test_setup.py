@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from cyborg import ros2env
+from cyborg.ros2env.distro import ENV_VAR as DISTRO_VAR
 from tests.ros2.conftest import Ros2Env
 
 PROBE = "cyborg_probe_msgs"
@@ -76,11 +77,40 @@ def _cyborg(*args: str, env: dict[str, str]) -> subprocess.CompletedProcess[str]
     )
 
 
+def _without_distro(**more: str) -> dict[str, str]:
+    env = {k: v for k, v in os.environ.items() if k != DISTRO_VAR}
+    return {**env, **more}
+
+
 def test_check_says_what_is_missing_and_exits_1(tmp_path: Path) -> None:
-    env = {**os.environ, "CYBORG_ROS2_ENV": str(tmp_path / "none")}
+    env = _without_distro(CYBORG_ROS2_ENV=str(tmp_path / "none"))
     done = _cyborg("ros2", "setup", "--check", env=env)
     assert done.returncode == 1
-    assert done.stdout.strip() == f"no ROS 2 env at {tmp_path / 'none'} (run: cyborg ros2 setup)"
+    assert done.stdout.strip() == (
+        f"no ROS 2 Jazzy env at {tmp_path / 'none'} (run: cyborg ros2 setup --distro jazzy)"
+    )
+    done = _cyborg("ros2", "setup", "--check", "--distro", "kilted", env=env)
+    assert done.stdout.strip() == (
+        f"no ROS 2 Kilted env at {tmp_path / 'none'} (run: cyborg ros2 setup --distro kilted)"
+    )
+
+
+def test_the_default_env_is_one_per_distribution(tmp_path: Path) -> None:
+    env = _without_distro(XDG_CACHE_HOME=str(tmp_path))
+    env.pop("CYBORG_ROS2_ENV", None)
+    for distro in ("jazzy", "kilted"):
+        done = _cyborg("ros2", "setup", "--check", "--distro", distro, env=env)
+        assert str(tmp_path / "cyborg" / f"ros2-{distro}") in done.stdout
+    done = _cyborg("ros2", "setup", "--check", env=env)
+    assert str(tmp_path / "cyborg" / "ros2-jazzy") in done.stdout
+
+
+def test_an_env_keeps_the_distribution_it_was_made_of(tmp_path: Path) -> None:
+    env_dir = tmp_path / "env"
+    env_dir.mkdir()
+    (env_dir / ".cyborg-distro").write_text("kilted\n")
+    done = _cyborg("ros2", "setup", "--check", env=_without_distro(CYBORG_ROS2_ENV=str(env_dir)))
+    assert "ROS 2 Kilted" in done.stdout and "--distro kilted" in done.stdout
 
 
 def test_no_compiler_is_one_line_each_and_nothing_is_made(tmp_path: Path) -> None:
@@ -99,20 +129,19 @@ def test_no_compiler_is_one_line_each_and_nothing_is_made(tmp_path: Path) -> Non
 def test_no_wheels_in_reach_is_one_line(tmp_path: Path) -> None:
     # pip sees no index and an empty wheel folder: as with no registry in reach
     (tmp_path / "wheels").mkdir()
-    env = {
-        **os.environ,
-        "CYBORG_ROS2_ENV": str(tmp_path / "env"),
-        "PIP_NO_INDEX": "1",
-        "PIP_FIND_LINKS": str(tmp_path / "wheels"),
-    }
+    env = _without_distro(
+        CYBORG_ROS2_ENV=str(tmp_path / "env"),
+        PIP_NO_INDEX="1",
+        PIP_FIND_LINKS=str(tmp_path / "wheels"),
+    )
     done = _cyborg("ros2", "setup", env=env)
     assert done.returncode == 1, done.stderr
     errors = [line for line in done.stderr.splitlines() if line.startswith("cyborg: error:")]
     assert len(errors) == 1, done.stderr
     assert errors[0].startswith(
-        "cyborg: error: cannot install the ROS 2 wheels from the package index: "
+        "cyborg: error: cannot install the ROS 2 Jazzy wheels from the package index: "
     )
-    assert "ros-kilted-rclpy" in errors[0]
+    assert "ros-jazzy-rclpy" in errors[0]
     assert "Traceback" not in done.stderr
 
 

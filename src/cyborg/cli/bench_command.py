@@ -9,6 +9,7 @@ import sys
 from typing import Any
 
 from cyborg.bench.registry import load_all
+from cyborg.cli.ros2_distro import add_distro_option
 from cyborg.errors import CyborgError
 
 
@@ -20,6 +21,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument("--json", action="store_true", help="one JSON object per line")
     parser.add_argument("--quick", action="store_true", help="the short form (CI)")
     parser.add_argument("--list", action="store_true", help="list the areas and benchmarks")
+    add_distro_option(parser)
     parser.set_defaults(func=run)
 
 

@@ -120,6 +120,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     )
     if args.home:
         os.environ["CYBORG_HOME"] = os.path.abspath(args.home)
+    if getattr(args, "distro", None):
+        from cyborg.ros2env.distro import choose
+
+        choose(args.distro)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2

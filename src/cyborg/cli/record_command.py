@@ -15,6 +15,7 @@ import sys
 from typing import Any
 
 from cyborg.cli.attach_target import Target, find_target
+from cyborg.cli.ros2_distro import add_distro_option
 from cyborg.errors import CyborgError
 
 RECORD_NODE = "cyborg_record"
@@ -34,6 +35,7 @@ def register(subparsers: Any) -> None:
         "--force", action="store_true", help="replace a file that is not an earlier log"
     )
     parser.add_argument("--ros2", action="store_true", help="record a ROS 2 system")
+    add_distro_option(parser)
     parser.add_argument("--domain-id", type=int, help="ROS 2 domain (with --ros2)")
     parser.set_defaults(func=run_record)
 

@@ -13,6 +13,7 @@ import sys
 from typing import TYPE_CHECKING, Any
 
 from cyborg.cli.demo_view import format_record
+from cyborg.cli.ros2_distro import add_distro_option
 from cyborg.errors import CyborgError
 from cyborg.scenarios.definitions import SCENARIOS
 
@@ -38,6 +39,7 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--ros2", action="store_true", help="over ROS 2: every module its own process"
     )
+    add_distro_option(parser)
     parser.add_argument(
         "--speed",
         type=float,

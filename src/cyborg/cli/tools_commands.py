@@ -19,6 +19,7 @@ import signal
 import sys
 from pathlib import Path
 
+from cyborg.cli.ros2_distro import add_distro_option
 from cyborg.errors import CyborgError
 from cyborg.launch import run_file
 from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT, DashboardServer
@@ -72,6 +73,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         metavar="N",
         help="with --ros2: ROS_DOMAIN_ID (default: the environment's)",
     )
+    add_distro_option(dash)
     dash.set_defaults(func=run_dashboard)
 
     console = subparsers.add_parser(

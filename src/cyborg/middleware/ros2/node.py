@@ -337,8 +337,9 @@ class Ros2Process(LoopProcess):
         import rclpy
         from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
         from rclpy.context import Context
-        from rclpy.executors import SingleThreadedExecutor
         from rclpy.parameter import Parameter
+
+        from cyborg.middleware.ros2.writer_info import executor_class
 
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
@@ -366,7 +367,7 @@ class Ros2Process(LoopProcess):
             self._follow_clock(loop)
         else:
             self.loop = asyncio.new_event_loop()
-        self.executor = SingleThreadedExecutor(context=self.context)
+        self.executor = executor_class()(context=self.context)
         self.executor.add_node(self.rcl)
         self._spinner = threading.Thread(target=self._spin, name="rclpy executor", daemon=True)
         self._spinner.start()

@@ -19,6 +19,7 @@ from cyborg.middleware.loop_queue import LoopQueue
 from cyborg.middleware.publish_check import check_publish
 from cyborg.middleware.ros2.convert import from_ros2, ros2_class, to_ros2
 from cyborg.middleware.ros2.qos import topic_qos
+from cyborg.middleware.ros2.writer_info import want_writer
 from cyborg.msgs.base import Message, MessageError
 from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
 
@@ -156,6 +157,7 @@ class Ros2Subscription(Subscription):
             qos,
             callback_group=node.process.in_order,
         )
+        want_writer(self._sub)  # the sender is the writer's node (Jazzy: writer_info)
 
     @property
     def dropped(self) -> int:
