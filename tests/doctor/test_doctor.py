@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import sys
-import types
 from pathlib import Path
 
 import pytest
@@ -11,10 +10,22 @@ import pytest
 from cyborg.doctor import checks
 from tests.cli import run_cli
 
-PARTS = ("ROS 1", "ROS 2", "graphviz", "espeak-ng", "audio device", "hearing", "Chromium")
+PARTS = (
+    "ROS 1",
+    "ROS 2 Jazzy",
+    "ROS 2 Kilted",
+    "graphviz",
+    "espeak-ng",
+    "audio device",
+    "hearing",
+    "Chromium",
+)
 
 
-def test_one_line_per_part_and_exit_0(capsys: pytest.CaptureFixture[str]) -> None:
+def test_one_line_per_part_and_exit_0(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.delenv("CYBORG_ROS2_ENV", raising=False)  # one line per distribution
     code, out, _ = run_cli(capsys, "doctor")
     assert code == 0
     lines = out.splitlines()
@@ -71,32 +82,53 @@ def test_ros2_without_its_module_or_venv_says_run_setup(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
     monkeypatch.setitem(sys.modules, "cyborg.ros2env", None)  # the module is absent
-    absent = checks.check_ros2()
+    [absent] = checks.check_ros2()
     assert (absent.ok, absent.detail, absent.fix) == (False, "not set up", "cyborg ros2 setup")
-    fake = types.ModuleType("cyborg.ros2env")
-    fake.venv_dir = lambda: tmp_path / "ros2"  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "cyborg.ros2env", fake)
-    no_venv = checks.check_ros2()
-    assert not no_venv.ok and no_venv.fix == "cyborg ros2 setup"
-    assert str(tmp_path / "ros2") in no_venv.detail
+    monkeypatch.delitem(sys.modules, "cyborg.ros2env")
+    monkeypatch.delenv("CYBORG_ROS2_ENV", raising=False)
+    monkeypatch.delenv("CYBORG_ROS2_DISTRO", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    jazzy, kilted = checks.check_ros2()
+    assert jazzy.part == "ROS 2 Jazzy (chosen)" and kilted.part == "ROS 2 Kilted"
+    assert not jazzy.ok and jazzy.fix == "cyborg ros2 setup --distro jazzy"
+    assert str(tmp_path / "cyborg" / "ros2-jazzy") in jazzy.detail
+    assert not kilted.ok and kilted.fix == "cyborg ros2 setup --distro kilted"
+
+
+def _stand_in_env(venv: Path) -> None:
+    (venv / "bin").mkdir(parents=True)
+    (venv / "bin" / "python").symlink_to(sys.executable)
+    (venv / "rclpy.py").write_text("")  # what `import rclpy` finds in this stand-in venv
 
 
 def test_ros2_ready_when_rclpy_imports_in_its_venv(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    venv = tmp_path / "ros2"
-    (venv / "bin").mkdir(parents=True)
-    (venv / "bin" / "python").symlink_to(sys.executable)
-    (venv / "rclpy.py").write_text("")  # what `import rclpy` finds in this stand-in venv
-    fake = types.ModuleType("cyborg.ros2env")
-    fake.venv_dir = lambda: venv  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "cyborg.ros2env", fake)
-    monkeypatch.setenv("PYTHONPATH", str(venv))
-    ready = checks.check_ros2()
-    assert ready.ok and ready.fix == ""
-    (venv / "rclpy.py").write_text("raise ImportError('no rclpy')")
-    broken = checks.check_ros2()
-    assert not broken.ok and broken.fix == "cyborg ros2 setup"
+    kilted = tmp_path / "cyborg" / "ros2-kilted"
+    _stand_in_env(kilted)
+    monkeypatch.delenv("CYBORG_ROS2_ENV", raising=False)
+    monkeypatch.setenv("CYBORG_ROS2_DISTRO", "kilted")
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    monkeypatch.setenv("PYTHONPATH", str(kilted))
+    jazzy_check, kilted_check = checks.check_ros2()
+    assert kilted_check.ok and kilted_check.fix == "" and "chosen" in kilted_check.part
+    assert "2026-12-31" in kilted_check.detail
+    assert not jazzy_check.ok
+    (kilted / "rclpy.py").write_text("raise ImportError('no rclpy')")
+    broken = checks.check_ros2()[1]
+    assert not broken.ok and broken.fix == "cyborg ros2 setup --distro kilted"
+
+
+def test_ros2_with_an_env_named_checks_that_one_only(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    _stand_in_env(tmp_path / "mine")
+    (tmp_path / "mine" / ".cyborg-distro").write_text("kilted\n")
+    monkeypatch.delenv("CYBORG_ROS2_DISTRO", raising=False)
+    monkeypatch.setenv("CYBORG_ROS2_ENV", str(tmp_path / "mine"))
+    monkeypatch.setenv("PYTHONPATH", str(tmp_path / "mine"))
+    [only] = checks.check_ros2()
+    assert only.ok and only.part == "ROS 2 Kilted (chosen)"
 
 
 def test_a_check_that_breaks_is_a_line_not_a_traceback(monkeypatch: pytest.MonkeyPatch) -> None:

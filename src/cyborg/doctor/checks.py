@@ -16,6 +16,7 @@ import sys
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 ROS1_PACKAGES = (
     "python3-rospy python3-actionlib python3-rosmaster python3-genpy python3-genmsg "
@@ -94,15 +95,28 @@ def check_ros1() -> Check:
     )
 
 
-def check_ros2() -> Check:
-    part = "ROS 2"
-    fix = "cyborg ros2 setup"
+def check_ros2() -> list[Check]:
+    """One line per ROS 2 distribution: whether its env is set up (rclpy imports there)."""
     try:  # imported here: the ROS 2 environment's module is optional
         ros2env = importlib.import_module("cyborg.ros2env")
+        distros = importlib.import_module("cyborg.ros2env.distro")
     except ImportError:
-        return Check(part, False, "not set up", fix)
+        return [Check("ROS 2", False, "not set up", "cyborg ros2 setup")]
+    checks = []
+    explicit = os.environ.get("CYBORG_ROS2_ENV")
+    chosen = distros.selected()
+    for distro in distros.DISTROS.values():
+        if explicit and distro is not chosen:
+            continue  # $CYBORG_ROS2_ENV is one env, of one distribution
+        checks.append(_check_ros2_env(ros2env, distro, distro is chosen))
+    return checks
+
+
+def _check_ros2_env(ros2env: Any, distro: Any, chosen: bool) -> Check:
+    part = f"ROS 2 {distro.title}" + (" (chosen)" if chosen else "")
+    fix = f"cyborg ros2 setup --distro {distro.name}"
     try:
-        where = Path(ros2env.venv_dir())
+        where = Path(ros2env.venv_dir(distro))
     except Exception as exc:  # a bad $CYBORG_ROS2_ENV must not stop the doctor
         return Check(part, False, f"not set up ({exc})", fix)
     python = where / "bin" / "python"
@@ -110,7 +124,7 @@ def check_ros2() -> Check:
         return Check(part, False, f"not set up (no venv at {where})", fix)
     if not _imports_in(str(python), "rclpy"):
         return Check(part, False, f"not set up (rclpy does not import in {where})", fix)
-    return Check(part, True, f"rclpy imports in {where}")
+    return Check(part, True, f"rclpy imports in {where} (supported until {distro.end_of_life})")
 
 
 def check_graphviz() -> Check:
@@ -190,7 +204,7 @@ def check_chromium() -> Check:
     )
 
 
-CHECKS: tuple[Callable[[], Check], ...] = (
+CHECKS: tuple[Callable[[], Check | list[Check]], ...] = (
     check_ros1,
     check_ros2,
     check_graphviz,
@@ -205,7 +219,8 @@ def run_all() -> list[Check]:
     results = []
     for check in CHECKS:
         try:
-            results.append(check())
+            found = check()
+            results.extend(found if isinstance(found, list) else [found])
         except Exception as exc:  # a check that breaks is one line, not a traceback
             name = check.__name__.removeprefix("check_")
             results.append(Check(name, False, f"could not be checked: {exc}"))

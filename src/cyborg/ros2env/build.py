@@ -62,14 +62,16 @@ class SetupReport:
 # --- where things are ---------------------------------------------------------------------
 
 
-def venv_dir() -> Path:
+def venv_dir(distro: Distro | None = None) -> Path:
     """The ROS 2 env: `$CYBORG_ROS2_ENV`, else `$XDG_CACHE_HOME/cyborg/ros2-<distro>`, else
-    `~/.cache/cyborg/ros2-<distro>`: one cached env per distribution."""
+    `~/.cache/cyborg/ros2-<distro>`: one cached env per distribution (`distro`, default the
+    selected one)."""
     explicit = os.environ.get("CYBORG_ROS2_ENV")
     if explicit:
         return Path(explicit).expanduser().absolute()
     cache = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(cache).expanduser().absolute() / "cyborg" / f"ros2-{selected().name}"
+    name = (distro or selected()).name
+    return Path(cache).expanduser().absolute() / "cyborg" / f"ros2-{name}"
 
 
 def python(env: Path | None = None) -> Path:
