@@ -16,6 +16,7 @@ missing any of them is a skip, a failure with CI=true.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import shutil
 import signal
@@ -110,7 +111,13 @@ class Host:
 
     def members(self) -> list[str]:
         """Command lines of the processes in this host's namespace, but its holder."""
-        ours = os.readlink(self.netns)
+        return [cmdline for _, cmdline in self._member_pids()]
+
+    def _member_pids(self) -> list[tuple[int, str]]:
+        try:
+            ours = os.readlink(self.netns)
+        except OSError:
+            return []  # the holder is gone: so is its namespace's identity
         found = []
         for entry in Path("/proc").iterdir():
             if not entry.name.isdigit() or int(entry.name) == self.holder.pid:
@@ -118,14 +125,20 @@ class Host:
             try:
                 if os.readlink(entry / "ns" / "net") != ours:
                     continue
-                found.append((entry / "cmdline").read_bytes().replace(b"\0", b" ").decode())
+                cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
             except OSError:
                 continue
+            found.append((int(entry.name), cmdline))
         return found
 
     def close(self) -> None:
         for proc in reversed(self.procs):
             stop(proc)
+        # a launcher killed before it stopped its children (`ros2 up` on a loaded machine)
+        # leaves them in their own sessions: the namespace still knows them
+        for pid, _ in self._member_pids():
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
         stop(self.holder)
 
 
