@@ -106,7 +106,7 @@ EXPECT: dict[str, Expect] = {
         "the dashboard `ros up`'s system runs"
     ),
     # README.md: ROS 2
-    "cyborg ros2 setup": Expect(shows=("ROS 2 env ready",), timeout=900),
+    "cyborg ros2 setup": Expect(shows=("ROS 2 Jazzy env ready",), timeout=900),
     "cyborg scenario B --ros2": Expect(shows=("PASSED",), timeout=900),
     "cyborg ros2 up": Expect(ready="nodes on ROS 2 domain 0", timeout=300),
     "cyborg ros2 list": Expect(shows=("/cyborg_controller",)),
