@@ -119,28 +119,57 @@ def _run_variant(
         space.stop_all()
 
 
+def _other_distributions() -> list[tuple[str, str]]:
+    """(name, interpreter) of every other ROS 2 distribution whose env is set up here
+    (none when `$CYBORG_ROS2_ENV` names the one env to use)."""
+    from cyborg import ros2env
+    from cyborg.ros2env.distro import DISTROS, selected
+
+    if os.environ.get("CYBORG_ROS2_ENV"):
+        return []
+    chosen = selected()
+    found = []
+    for distro in DISTROS.values():
+        python = ros2env.python(ros2env.venv_dir(distro))
+        if distro is not chosen and python.is_file():
+            found.append((distro.name, str(python)))
+    return found
+
+
 @benchmark("ros2")
 def event_to_active(quick: bool) -> list[Figure]:
+    """Ours against stock rclpy.action on the chosen distribution (`ros2.event_to_active_*`)
+    and, in the same run, on every other distribution set up here (`ros2.DISTRO.*`)."""
+    from cyborg.ros2env.distro import selected
+
     python = _usable()
     if python is None:
         return []
     count = 40 if quick else 400
+    figures = _event_to_active_on(python, count, "ros2", selected().name)
+    for name, other in _other_distributions():
+        figures += _event_to_active_on(other, count, f"ros2.{name}", name)
+    return figures
+
+
+def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list[Figure]:
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
         home = Path(tmp)
         env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
         env.pop("PYTHONPATH", None)  # src/'s ROS 1 cyborg_controller must not shadow ROS 2's
         env.pop("ROS_DOMAIN_ID", None)
+        env.update(CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
         space = _Namespace(home, env)
         try:
             runs = {v: _run_variant(space, python, v, count, home) for v in ("ours", "stock")}
         finally:
             space.close()
-    note = f"{count} switches, separate processes, private netns (loopback)"
+    note = f"{count} switches, separate processes, private netns (loopback), {distro}"
     figures: list[Figure] = []
     p99: dict[str, float] = {}
     for prefix, (values, missed) in (
-        ("ros2.event_to_active", runs["ours"]),
-        ("ros2.stock_rclpy_event_to_active", runs["stock"]),
+        (f"{area}.event_to_active", runs["ours"]),
+        (f"{area}.stock_rclpy_event_to_active", runs["stock"]),
     ):
         if values:
             p99[prefix] = _percentile(values, 99)
@@ -152,10 +181,10 @@ def event_to_active(quick: bool) -> list[Figure]:
         figures.append(
             Figure(f"{prefix}_missed", float(missed), "count", "no EXECUTING within 2 s")
         )
-    ours, stock = p99.get("ros2.event_to_active"), p99.get("ros2.stock_rclpy_event_to_active")
+    ours, stock = p99.get(f"{area}.event_to_active"), p99.get(f"{area}.stock_rclpy_event_to_active")
     if ours is not None and stock:
         figures.append(
-            Figure("ros2.event_to_active_p99_vs_stock", round(ours / stock, 3), "ratio",
-                   "ours p99 / stock rclpy.action p99, same run; target <= 0.7")
+            Figure(f"{area}.event_to_active_p99_vs_stock", round(ours / stock, 3), "ratio",
+                   f"ours p99 / stock rclpy.action p99, same run, {distro}; target <= 0.5")
         )  # fmt: skip
     return figures
