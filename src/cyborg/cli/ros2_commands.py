@@ -69,6 +69,14 @@ def _setup(args: argparse.Namespace) -> int:
         raise CyborgError(f"ROS 2 setup: {exc}") from exc
     built = ", ".join(report.built) or "nothing (all current)"
     title = report.distro.capitalize()
+    if report.sourced:
+        has = f"; the workspace has {', '.join(report.provided)}" if report.provided else ""
+        print(
+            f"ROS 2 {title} (sourced) ready, no venv made: cyborg's interfaces in "
+            f"{report.venv}: built {built}{has} in {report.seconds:.1f} s"
+        )
+        print(f"python: {sys.executable}")
+        return 0
     print(f"ROS 2 {title} env ready at {report.venv}: built {built} in {report.seconds:.1f} s")
     print(f"python: {ros2env.python(report.venv)}")
     return 0

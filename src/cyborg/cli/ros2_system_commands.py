@@ -79,9 +79,19 @@ def register_into(sub: Any) -> None:
 def in_ros2_env() -> None:
     """Re-run this command with the ROS 2 env's interpreter unless rclpy is here."""
     from cyborg.launch.ros2 import rclpy_here, ros2_python
+    from cyborg.ros2env.sourced import needs_reexec, sourced
 
     if rclpy_here():
-        return
+        install = sourced()
+        if install is None or not needs_reexec(install):
+            return
+        # a sourced ROS 2: start again with cyborg's interface overlay on the path
+        from cyborg import ros2env
+
+        sys.stdout.flush()
+        sys.stderr.flush()
+        argv = [sys.executable, "-m", "cyborg.cli.main", *sys.argv[1:]]
+        os.execve(sys.executable, argv, ros2env.process_env())
     python = ros2_python()
     if python == sys.executable or not Path(python).is_file():
         raise CyborgError("ROS 2 (rclpy) is not installed: run `cyborg ros2 setup` first")

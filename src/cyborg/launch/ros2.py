@@ -84,8 +84,13 @@ class Ros2Middleware:
             raise CyborgError(f"the ROS 2 environment is not usable ({last}): `cyborg ros2 setup`")
 
     def prepare(self, env: dict[str, str]) -> None:
-        for name in ("PYTHONPATH", "PYTHONHOME"):  # another tree (ROS 1's) would shadow ROS 2
-            env.pop(name, None)
+        from cyborg import ros2env
+
+        # without PYTHONPATH (another tree, ROS 1's, would shadow ROS 2); on a sourced
+        # install its paths with cyborg's interface overlay first
+        prepared = ros2env.process_env(env)
+        env.clear()
+        env.update(prepared)
         if self.domain_id is not None:
             env["ROS_DOMAIN_ID"] = str(self.domain_id)
         self._dir = Path(tempfile.mkdtemp(prefix="cyborg-ros2-launch-"))

@@ -41,6 +41,8 @@ from cyborg.ros2env.common import (
 )
 from cyborg.ros2env.distro import DISTRO_FILE, Distro, selected
 from cyborg.ros2env.interfaces import _remove_package, build_package
+from cyborg.ros2env.sourced import Install, overlay_dir, provided, sourced
+from cyborg.ros2env.sourced import process_env as sourced_process_env
 
 INTERFACE_PACKAGES: tuple[str, ...] = ("cyborg_controller", "nav2_msgs")
 MAIN_ENV_PTH = "zzz_cyborg_main_env.pth"
@@ -51,7 +53,12 @@ class SetupReport:
     """What `ensure()` did: venv made, wheels installed, packages built or current."""
 
     venv: Path
+    """The env made, or on a sourced install the overlay the interfaces went to."""
     distro: str = ""
+    sourced: bool = False
+    """True: the user's sourced ROS 2 install was used, no venv made."""
+    provided: list[str] = field(default_factory=list)
+    """Interface packages the sourced install or workspace already has (not built)."""
     created: bool = False
     installed: bool = False
     built: list[str] = field(default_factory=list)
@@ -75,15 +82,22 @@ def venv_dir(distro: Distro | None = None) -> Path:
 
 
 def python(env: Path | None = None) -> Path:
-    """The ROS 2 env's interpreter (start a process of the system on ROS 2 with it)."""
+    """The ROS 2 env's interpreter (start a process of the system on ROS 2 with it); on a
+    sourced install, the interpreter cyborg runs with."""
+    if env is None and sourced() is not None:
+        return Path(sys.executable)
     return (env or venv_dir()) / "bin" / "python"
 
 
 def process_env(base: Mapping[str, str] | None = None) -> dict[str, str]:
     """The environment for a process started with `python()`: `base` (default: this
     process's) without PYTHONPATH and PYTHONHOME, which would put another Python tree (a
-    ROS 1 install's, typically) ahead of the ROS 2 packages."""
+    ROS 1 install's, typically) ahead of the ROS 2 packages. On a sourced install: the
+    user's environment, the overlay first (`sourced.process_env`)."""
     env = dict(os.environ if base is None else base)
+    install = sourced()
+    if install is not None:
+        return sourced_process_env(install, env)
     for name in ("PYTHONPATH", "PYTHONHOME"):
         env.pop(name, None)
     return env
@@ -102,10 +116,10 @@ def _base_python() -> str:
 # --- checks -------------------------------------------------------------------------------
 
 
-def _toolchain_problems(distro: Distro) -> list[str]:
+def _toolchain_problems(distro: Distro | None) -> list[str]:
     problems: list[str] = []
-    low, high = distro.python_range
-    if not low <= sys.version_info[:2] <= high:
+    low, high = distro.python_range if distro is not None else ((0, 0), (99, 99))
+    if distro is not None and not low <= sys.version_info[:2] <= high:
         problems.append(
             f"Python {sys.version_info.major}.{sys.version_info.minor} has no ROS 2 "
             f"{distro.title} wheels (they exist for {low[0]}.{low[1]}-{high[0]}.{high[1]})"
@@ -125,18 +139,23 @@ def _packages(interfaces: Path) -> list[Path]:
     return sorted(p for p in interfaces.iterdir() if p.is_dir() and _interface_files(p))
 
 
-def _generator_versions(env: Path) -> list[str]:
-    return sorted(p.name for p in _site_packages(env).glob("ros_*.dist-info"))
+def _generator_versions(prefix: Path) -> list[str]:
+    sp = _site_packages(prefix)
+    found = [*sp.glob("ros_*.dist-info"), *sp.glob("rosidl*-info")]
+    return sorted(p.name for p in found)
 
 
-def package_key(package_dir: Path, env: Path) -> str:
-    """The cache key of one package: its definition files, the generators, this builder."""
+def package_key(package_dir: Path, env: Path, base: Path | None = None) -> str:
+    """The cache key of one package: its definition files, the generators (those of `base`,
+    the ROS 2 it is built against; default the env), this builder."""
     digest = hashlib.sha256()
     digest.update(f"python {sys.version_info[:2]}\n".encode())
     # a change of the build steps rebuilds
     digest.update(Path(_interfaces_module.__file__).read_bytes())
     digest.update(_interfaces_module.GENERATE.read_bytes())
-    for name in _generator_versions(env):
+    if base is not None:
+        digest.update(f"base {base}\n".encode())
+    for name in _generator_versions(base or env):
         digest.update(f"wheel {name}\n".encode())
     for path in sorted(p for p in package_dir.rglob("*") if p.is_file()):
         digest.update(f"file {path.relative_to(package_dir).as_posix()}\n".encode())
@@ -144,11 +163,11 @@ def package_key(package_dir: Path, env: Path) -> str:
     return digest.hexdigest()
 
 
-def _package_current(env: Path, package_dir: Path) -> bool:
+def _package_current(env: Path, package_dir: Path, base: Path | None = None) -> bool:
     stamp = _read_stamp(env, package_dir.name)
     return (
         stamp is not None
-        and stamp.get("key") == package_key(package_dir, env)
+        and stamp.get("key") == package_key(package_dir, env, base)
         and _extension(env, package_dir.name).is_file()
     )
 
@@ -166,8 +185,11 @@ def _wheels_installed(env: Path, distro: Distro) -> bool:
 
 def status(env: Path | None = None, interfaces: Path | None = None) -> tuple[bool, str]:
     """Whether the ROS 2 env is ready (venv, wheels, current interfaces), changing nothing."""
-    env = env or venv_dir()
     interfaces = interfaces or interfaces_dir()
+    install = sourced() if env is None else None
+    if install is not None:
+        return _sourced_status(install, interfaces)
+    env = env or venv_dir()
     distro = selected()
     setup = f"cyborg ros2 setup --distro {distro.name}"
     if not python(env).is_file():
@@ -289,9 +311,12 @@ def ensure(
 ) -> SetupReport:
     """Make the ROS 2 env and build the interfaces that are not current (cached)."""
     started = time.monotonic()
-    env = env or venv_dir()
     interfaces = interfaces or interfaces_dir()
     say = progress or (lambda _msg: None)
+    install = sourced() if env is None else None
+    if install is not None:
+        return _ensure_overlay(install, interfaces, say, started)
+    env = env or venv_dir()
     distro = selected()
     problems = _toolchain_problems(distro)
     if not interfaces.is_dir():
@@ -314,5 +339,65 @@ def ensure(
             say(f"building the {package_dir.name} interfaces")
             build_package(env, package_dir, package_key(package_dir, env))
             report.built.append(package_dir.name)
+    report.seconds = time.monotonic() - started
+    return report
+
+
+# --- a sourced install (a robot's own ROS 2) -------------------------------------------------
+
+
+def _sourced_status(install: Install, interfaces: Path) -> tuple[bool, str]:
+    overlay = overlay_dir(install.distro)
+    stale = [
+        p.name
+        for p in _packages(interfaces)
+        if provided(install, p.name) is None and not _package_current(overlay, p, install.base)
+    ]
+    if stale:
+        return False, (
+            f"sourced ROS 2 {install.distro.capitalize()} at {install.base}: interfaces to "
+            f"build into {overlay}: {', '.join(stale)} (run: cyborg ros2 setup)"
+        )
+    return True, (
+        f"ROS 2 {install.distro.capitalize()} (sourced, {install.base}) ready, "
+        f"cyborg's interfaces in {overlay} (python {sys.executable})"
+    )
+
+
+def _ensure_overlay(
+    install: Install, interfaces: Path, say: Callable[[str], None], started: float
+) -> SetupReport:
+    """Build the interfaces the sourced install lacks into the overlay; make no venv."""
+    overlay = overlay_dir(install.distro)
+    report = SetupReport(venv=overlay, distro=install.distro, sourced=True)
+    problems = [p for p in _toolchain_problems(None) if "wheels" not in p]
+    if problems:
+        raise Ros2SetupError(problems)
+    run_env = sourced_process_env(install, dict(os.environ))
+    wanted = []
+    for package_dir in _packages(interfaces):
+        if provided(install, package_dir.name) is not None:
+            report.provided.append(package_dir.name)
+        else:
+            wanted.append(package_dir)
+    if not wanted:  # the workspace has them all: nothing to write anywhere
+        report.seconds = time.monotonic() - started
+        return report
+    with _locked(overlay, say):
+        for package_dir in wanted:
+            name = package_dir.name
+            if _package_current(overlay, package_dir, install.base):
+                report.current.append(name)
+                continue
+            say(f"building the {name} interfaces against {install.base} into {overlay}")
+            build_package(
+                overlay,
+                package_dir,
+                package_key(package_dir, overlay, install.base),
+                base=install.base,
+                python=Path(sys.executable),
+                run_env=run_env,
+            )
+            report.built.append(name)
     report.seconds = time.monotonic() - started
     return report

@@ -42,8 +42,9 @@ def _idl_dependencies(idl_files: Iterable[Path]) -> set[str]:
     return deps
 
 
-def _dependency_closure(env: Path, name: str, direct: set[str]) -> list[str]:
-    """Interface packages the generated code refers to, directly or through nested types."""
+def _dependency_closure(prefixes: Sequence[Path], name: str, direct: set[str]) -> list[str]:
+    """Interface packages the generated code refers to, directly or through nested types
+    (their definitions looked up in `prefixes`, first found wins)."""
     seen: set[str] = set()
     todo = list(direct)
     while todo:
@@ -51,8 +52,23 @@ def _dependency_closure(env: Path, name: str, direct: set[str]) -> list[str]:
         if dep in seen or dep == name:
             continue
         seen.add(dep)
-        todo.extend(_idl_dependencies((env / "share" / dep).rglob("*.idl")))
+        share = next((p / "share" / dep for p in prefixes if (p / "share" / dep).is_dir()), None)
+        if share is not None:
+            todo.extend(_idl_dependencies(share.rglob("*.idl")))
     return sorted(seen)
+
+
+def _numpy_include(python: Path, site_dirs: Sequence[Path]) -> str:
+    """numpy's C headers (the Python extension needs them): beside the ROS 2 packages, else
+    wherever the interpreter that builds finds numpy."""
+    for sp in site_dirs:
+        for found in (sp / "numpy" / "_core" / "include", sp / "numpy" / "core" / "include"):
+            if found.is_dir():
+                return str(found)
+    done = _run([str(python), "-c", "import numpy; print(numpy.get_include())"])
+    if done.returncode != 0:
+        raise Ros2SetupError(["numpy is not importable: the interfaces' Python part needs it"])
+    return done.stdout.strip()
 
 
 def _compile_all(jobs: list[list[str]]) -> None:
@@ -94,10 +110,22 @@ def _copy_tree(src: Path, dst: Path, suffixes: tuple[str, ...]) -> None:
             shutil.copy2(path, target)
 
 
-def build_package(env: Path, package_dir: Path, key: str) -> None:
-    """Generate, compile and install one interface package into the env; `key` goes into
-    its stamp (see `build.package_key`)."""
+def build_package(
+    env: Path,
+    package_dir: Path,
+    key: str,
+    *,
+    base: Path | None = None,
+    python: Path | None = None,
+    run_env: dict[str, str] | None = None,
+) -> None:
+    """Generate, compile and install one interface package into `env`; `key` goes into
+    its stamp (see `build.package_key`). The ROS 2 it builds against is `base` (default:
+    the env itself, a venv with the wheels; a sourced install for an overlay), whose
+    generators run with `python` in `run_env`."""
     name = package_dir.name
+    base = base or env
+    python = python or env / "bin" / "python"
     sp = _site_packages(env)
     if (sp / name).exists() and _read_stamp(env, name) is None:
         raise Ros2SetupError(
@@ -107,11 +135,12 @@ def build_package(env: Path, package_dir: Path, key: str) -> None:
     shutil.rmtree(build, ignore_errors=True)
     gen = build / "gen"
     files = [p.relative_to(package_dir).as_posix() for p in _interface_files(package_dir)]
-    ros_env = {**os.environ, "AMENT_PREFIX_PATH": str(env)}
-    ros_env.pop("PYTHONPATH", None)
+    if run_env is None:
+        run_env = {**os.environ, "AMENT_PREFIX_PATH": str(env)}
+        run_env.pop("PYTHONPATH", None)
     done = _run(
-        [str(env / "bin" / "python"), str(GENERATE), str(gen), str(env / "share"), name, *files],
-        env=ros_env,
+        [str(python), str(GENERATE), str(gen), str(base / "share"), name, *files],
+        env=run_env,
         cwd=package_dir,
     )
     if done.returncode != 0 or not (gen / "py").is_dir():
@@ -141,17 +170,25 @@ def build_package(env: Path, package_dir: Path, key: str) -> None:
         "\n".join(p.relative_to(gen / "py" / "tmp").as_posix() for p in idls) + "\n"
     )
 
-    deps = _dependency_closure(env, name, _idl_dependencies(idls) | _implicit_deps(files))
+    prefixes = list(dict.fromkeys((env, base)))
+    deps = _dependency_closure(prefixes, name, _idl_dependencies(idls) | _implicit_deps(files))
     lib = env / "lib"
-    includes = (
-        [f"-I{env / 'include' / name}"]
-        + [f"-I{p}" for p in sorted((env / "include").iterdir()) if p.is_dir() and p.name != name]
-        + [f"-I{env / 'include'}"]
-    )  # fastcdr and fastdds lay their headers out flat
+    lib.mkdir(parents=True, exist_ok=True)
+    includes = [f"-I{env / 'include' / name}"]
+    for prefix in prefixes:
+        headers = prefix / "include"
+        if headers.is_dir():
+            includes += [
+                f"-I{p}" for p in sorted(headers.iterdir()) if p.is_dir() and p.name != name
+            ]
+            includes.append(f"-I{headers}")  # fastcdr and fastdds lay their headers out flat
     py_include = sysconfig.get_paths()["include"]
-    numpy_include = next(iter(sp.glob("numpy/_core/include")), sp / "numpy" / "core" / "include")
+    numpy_include = _numpy_include(python, [_site_packages(p) for p in prefixes])
     common = ["-fPIC", "-O1", "-w", *includes]
-    link_common = ["-shared", f"-L{lib}", f"-Wl,-rpath,{lib}"]
+    link_common = ["-shared"]
+    for prefix in prefixes:
+        link_common += [f"-L{prefix / 'lib'}", f"-Wl,-rpath,{prefix / 'lib'}"]
+    libs_in = [p / "lib" for p in prefixes]
     obj = build / "obj"
 
     def objects(
@@ -192,7 +229,11 @@ def build_package(env: Path, package_dir: Path, key: str) -> None:
         return f"-l{pkg}__rosidl_{kind}"
 
     def dep_libs(kind: str) -> list[str]:
-        return [libname(kind, d) for d in deps if (lib / f"lib{d}__rosidl_{kind}.so").is_file()]
+        return [
+            libname(kind, d)
+            for d in deps
+            if any((where / f"lib{d}__rosidl_{kind}.so").is_file() for where in libs_in)
+        ]
 
     strict = ["-Wl,--no-undefined"]
     links: list[tuple[str, str, list[str]]] = [
