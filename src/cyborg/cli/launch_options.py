@@ -29,10 +29,25 @@ def add_node_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0, help="seed of the nodes' random generators")
 
 
-def add_module_argument(node: argparse.ArgumentParser) -> None:
-    """The `node` command's MODULE."""
+def add_module_argument(node: argparse.ArgumentParser, *, groups: bool = False) -> None:
+    """The `node` command's MODULE (on ROS 2 also a group, `a,b`: one process, a node each)."""
+    more = "; several as A,B: one process, a node each" if groups else ""
     node.add_argument(
-        "module", help="module name, e.g. controller, idle, base; or your own as NODE=TARGET"
+        "module",
+        help=f"module name, e.g. controller, idle, base; or your own as NODE=TARGET{more}",
+    )
+
+
+def add_compose_option(parser: argparse.ArgumentParser) -> None:
+    """`--compose [GROUPS]`: the modules as nodes in few processes (ROS 2)."""
+    parser.add_argument(
+        "--compose",
+        nargs="?",
+        const="",
+        metavar="GROUPS",
+        help="run the modules as nodes in few processes: alone, all in one; or name "
+        "processes, ',' between processes, '+' joining modules (controller,emotion+motivator"
+        "+speech); the modules not named share one more process",
     )
 
 
@@ -88,14 +103,20 @@ def run_up(
         modules=modules,
         node_args=node_args(args),
         plugins=args.plugin,
+        compose=getattr(args, "compose", None),
+        report_ready=True,
     )
     from cyborg.launch import run_file
 
     try:
         launcher.start()
         with run_file.announced(run_file.SYSTEM, launcher.middleware.run_info) as path:
-            nodes = len(launcher.children)
-            print(f"cyborg: {nodes} nodes on {launcher.address}; Ctrl-C stops them")
+            nodes, processes = len(launcher.node_names), len(launcher.children)
+            if launcher.groups is None:
+                print(f"cyborg: {nodes} nodes on {launcher.address}; Ctrl-C stops them")
+            else:
+                where = f"{processes} process{'es' if processes != 1 else ''}"
+                print(f"cyborg: {nodes} nodes in {where} on {launcher.address}; Ctrl-C stops them")
             print(f"cyborg: record, dashboard and console find this system through {path}")
             sys.stdout.flush()
             launcher.wait()

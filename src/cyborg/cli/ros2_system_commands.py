@@ -1,8 +1,11 @@
 """`cyborg ros2 up|node|clock|list|echo`: the system on ROS 2 (see docs/ros2.md).
 
-- `ros2 up`: every module as its own ROS 2 node, one process each, started from
-  this venv with the ROS 2 env's interpreter (`cyborg ros2 setup` makes it).
-- `ros2 node MODULE`: one module of the catalog (or NODE=TARGET) as a ROS 2 node.
+- `ros2 up`: every module as its own ROS 2 node, one process each (`--compose`: the
+  nodes in one process or in named groups), started from this venv with the ROS 2
+  env's interpreter (`cyborg ros2 setup` makes it); it reports when every action
+  server is reachable (the `ros2 ready` probe, `cyborg.launch.ros2_ready`).
+- `ros2 node MODULE[,MODULE...]`: one module of the catalog (or NODE=TARGET) as a ROS
+  2 node; several: one process with a node each.
 - `ros2 clock`: the simulated `/clock` that `up --sim-time` runs.
 - `ros2 list`: nodes, topics, services and actions with their types (there is
   no ros2cli on PyPI).
@@ -23,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.cli.launch_options import (
+    add_compose_option,
     add_module_argument,
     add_node_options,
     add_up_options,
@@ -42,16 +46,24 @@ def register_into(sub: Any) -> None:
     up = sub.add_parser("up", help="start every module as its own ROS 2 node; Ctrl-C stops all")
     _domain_option(up)
     up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
+    add_compose_option(up)
     add_up_options(up)
     add_node_options(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
-    add_module_argument(node)
+    add_module_argument(node, groups=True)
     _domain_option(node)
     node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
     add_node_options(node)
     node.set_defaults(func=_node)
+
+    ready = sub.add_parser("ready")  # the probe `up` starts: no help line, not for users
+    ready.add_argument("--nodes", required=True)
+    ready.add_argument("--since", type=float, required=True)
+    ready.add_argument("--timeout", type=float, default=120.0)
+    add_node_options(ready)
+    ready.set_defaults(func=_ready)
 
     clock = sub.add_parser("clock", help="publish a simulated /clock")
     clock.add_argument("--speed", type=float, default=1.0, help="0: held until set_speed")
@@ -116,16 +128,30 @@ def _up(args: argparse.Namespace) -> int:
 def _node(args: argparse.Namespace) -> int:
     from cyborg.launch.module_runner import make_config, module_spec, run_module
 
-    module_spec(args.module)  # an unknown module is a one-line error before any re-run
+    names = [n.strip() for n in args.module.split(",") if n.strip()]
+    for name in names:
+        module_spec(name)  # an unknown module is a one-line error before any re-run
     _apply_domain(args)
     in_ros2_env()
     from cyborg.launch.ros2 import process_opener
 
-    return run_module(
-        args.module,
-        make_config(args.behaviour, args.map, args.seed, args.add),
-        process_opener(True if args.sim_time else None),
-    )
+    config = make_config(args.behaviour, args.map, args.seed, args.add)
+    opener = process_opener(True if args.sim_time else None)
+    if len(names) == 1:
+        return run_module(names[0], config, opener)
+    from cyborg.launch.composition import run_group
+
+    return run_group(names, config, opener)
+
+
+def _ready(args: argparse.Namespace) -> int:
+    from cyborg.launch.module_runner import make_config
+
+    in_ros2_env()
+    from cyborg.launch.ros2_ready import wait_ready
+
+    config = make_config(args.behaviour, args.map, args.seed, args.add)
+    return wait_ready(config, args.nodes.split(","), args.since, args.timeout)
 
 
 def _clock(args: argparse.Namespace) -> int:

@@ -39,6 +39,14 @@ def register(subparsers: Any) -> None:
         "--ros2", action="store_true", help="over ROS 2: every module its own process"
     )
     parser.add_argument(
+        "--compose",
+        nargs="?",
+        const="",
+        metavar="GROUPS",
+        help="with --ros2: the modules as nodes in one process, or in the processes named "
+        "as for `cyborg ros2 up --compose`",
+    )
+    parser.add_argument(
         "--speed",
         type=float,
         help="with --ros/--ros2: simulated seconds per wall second (default 10)",
@@ -60,6 +68,8 @@ def run_scenario_command(args: argparse.Namespace) -> int:
         raise CyborgError("--ros and --ros2 exclude each other: choose one middleware")
     if args.speed is not None and not (args.ros or args.ros2):
         raise CyborgError("--speed is for --ros/--ros2 (the embedded run paces itself)")
+    if args.compose is not None and not args.ros2:
+        raise CyborgError("--compose is for --ros2 (rospy runs one node per process)")
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
     speed = 10.0 if args.speed is None else args.speed
@@ -76,13 +86,17 @@ def run_scenario_command(args: argparse.Namespace) -> int:
             from cyborg.scenarios.processes import run_scenario_ros2
 
             in_ros2_env()
-            result = run_scenario_ros2(spec.name, seed=args.seed, speed=speed, record=record)
+            result = run_scenario_ros2(
+                spec.name, seed=args.seed, speed=speed, record=record, compose=args.compose
+            )
         else:
             result = run_scenario(spec.name, seed=args.seed, record=record)
     finally:
         if log is not None:
             log.close()
     where = " over ROS" if args.ros else " over ROS 2" if args.ros2 else ""
+    if args.compose is not None:
+        where += " (composed)"
     return report(result, args.json, where)
 
 

@@ -6,7 +6,8 @@ command that runs one module, how to see that `/clock` runs) is a
 `ProcessMiddleware` passed in (`cyborg.launch.ros1.Ros1Middleware`, ...).
 
 Optionally the simulated clock starts first, then every catalog module as its
-own process, in the embedded launcher's order (outputs first, the controller
+own process (or, `compose`, in groups of nodes sharing a process: ROS 2 only),
+in the embedded launcher's order (outputs first, the controller
 last). Children get their own process group and die with the launcher (Linux
 `PR_SET_PDEATHSIG`), so even a SIGKILL of the launcher leaves no orphans; on
 SIGTERM/SIGINT the launcher stops them in reverse order (SIGTERM to each group,
@@ -30,6 +31,7 @@ from typing import Any, Protocol, TypeVar
 
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
+from cyborg.launch.catalog import MODULES
 from cyborg.launch.plugins import parse_plugins
 from cyborg.node.api import Node, Publisher
 
@@ -96,6 +98,8 @@ class ProcessMiddleware(Protocol):
     """For messages: 'ROS 1', 'ROS 2'."""
     python: str
     """The interpreter the children run with."""
+    composes: bool
+    """Whether one process can hold several nodes (ROS 2: yes; rospy: one node per process)."""
 
     @property
     def address(self) -> str:
@@ -128,6 +132,12 @@ class ProcessMiddleware(Protocol):
     def clock_running(self) -> bool:
         """True once the clock publisher publishes `/clock`."""
 
+    def ready_argv(
+        self, node_names: Sequence[str], node_args: Sequence[str], since: float
+    ) -> list[str] | None:
+        """The command of a probe that prints one line once every state server of
+        `node_names` is reachable (seconds since `since`, a monotonic time), or None."""
+
     def open_process(self, node_name: str, *, sim_time: bool | None, seed: int) -> NodeProcess:
         """This process as a node (CyborgError when that is impossible)."""
 
@@ -155,9 +165,17 @@ class ProcessLauncher:
     """Extra arguments for every module's node (--behaviour, --add, --map, --seed)."""
     plugins: Sequence[str] = ()
     """A user's modules, `NODE=TARGET` (see cyborg.launch.plugins), each its own node."""
+    compose: str | None = None
+    """`--compose` groups (cyborg.launch.composition): the catalog's modules as nodes in
+    few processes; None: one process per module. A user's module keeps its own process."""
     home: Path | None = None
     """CYBORG_HOME of the nodes (default: this process's home folder)."""
+    report_ready: bool = False
+    """Also start the middleware's readiness probe (`ros2 up`: the line 'ready in N s')."""
     children: list[Child] = field(default_factory=list)
+    probe: subprocess.Popen[bytes] | None = None
+    node_names: list[str] = field(default_factory=list)
+    """The nodes the children run (one per module, composed or not)."""
 
     def __post_init__(self) -> None:
         if not self.speed >= 0:
@@ -165,6 +183,7 @@ class ProcessLauncher:
         self.middleware.check()
         # a mistake in a plugin is found here, before anything starts
         self._plugin_specs = dict(zip(parse_plugins(self.plugins), self.plugins, strict=True))
+        self.groups = self._groups()  # a wrong --compose too
         self.env = dict(os.environ)
         if self.home is not None:
             self.env["CYBORG_HOME"] = str(self.home)
@@ -180,6 +199,7 @@ class ProcessLauncher:
         return child
 
     def start(self) -> None:
+        started = time.monotonic()
         self.middleware.start_infrastructure(self.env)
         self.middleware.set_sim_time(bool(self.sim_time), self.env)
         if self.sim_time:
@@ -191,9 +211,32 @@ class ProcessLauncher:
         # here, not at the top: a module process imports this file, not the embedded system
         from cyborg.launch.embedded import ordered_modules, with_plugins
 
-        for spec in with_plugins(ordered_modules(self.modules), plugins):
+        specs = ordered_modules(self.modules) if self.groups is None else []
+        for spec in with_plugins(specs, plugins):  # composed: a user's module first, alone
             argv = self.middleware.module_argv(plugins.get(spec, spec.name), self.node_args)
             self._spawn(spec.name, argv)
+            self.node_names.append(spec.node_name)
+        for group in self.groups or ():  # the controller's group last, as its process
+            argv = self.middleware.module_argv(",".join(group), self.node_args)
+            self._spawn("+".join(group), argv)
+            self.node_names += [MODULES[name].node_name for name in group]
+        argv_ready = self.middleware.ready_argv(self.node_names, self.node_args, started)
+        if self.report_ready and argv_ready is not None:
+            self.probe = spawn(argv_ready, self.env)
+
+    def _groups(self) -> list[list[str]] | None:
+        """The processes `compose` asks for (module names each), or None."""
+        if self.compose is None:
+            return None
+        if not self.middleware.composes:
+            raise CyborgError(
+                f"{self.middleware.label} runs one node per process: --compose is for ROS 2"
+            )
+        from cyborg.launch.composition import parse_groups
+        from cyborg.launch.embedded import ordered_modules
+
+        groups = parse_groups(self.compose, [s.name for s in ordered_modules(self.modules)])
+        return sorted(groups, key=lambda g: "controller" in g)  # its first goals find servers
 
     def _wait_clock(self, timeout: float = 30.0) -> None:
         """Modules start only once /clock runs: a node whose first tick came late would
@@ -242,6 +285,9 @@ class ProcessLauncher:
                 signal.signal(sig, handler)
 
     def stop(self) -> None:
+        if self.probe is not None:
+            stop_group(self.probe)
+            self.probe = None
         for child in reversed(self.children):
             with contextlib.suppress(ProcessLookupError):
                 if child.proc.poll() is None:

@@ -34,6 +34,7 @@ def overlay_dir() -> Path:
 
 class Ros1Middleware:
     label = "ROS 1"
+    composes = False
 
     def __init__(self, master_uri: str | None = None, python: str = sys.executable) -> None:
         self.uri = master_uri or os.environ.get("ROS_MASTER_URI") or DEFAULT_MASTER
@@ -106,6 +107,9 @@ class Ros1Middleware:
     def clock_running(self) -> bool:
         publishers = dict(self._master().getSystemState()[0])
         return "/cyborg_clock" in publishers.get("/clock", [])
+
+    def ready_argv(self, node_names: Sequence[str], node_args: Sequence[str], since: float) -> None:
+        return None  # `ros up` says when its nodes are registered; no probe
 
     def open_process(self, node_name: str, *, sim_time: bool | None, seed: int) -> NodeProcess:
         from cyborg.middleware.ros.node import RosProcess, RosUnavailable

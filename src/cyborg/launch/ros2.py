@@ -45,6 +45,7 @@ def rclpy_here() -> bool:
 
 class Ros2Middleware:
     label = "ROS 2"
+    composes = True
 
     def __init__(self, domain_id: int | None = None, python: str | None = None) -> None:
         self.domain_id = domain_id
@@ -102,6 +103,7 @@ class Ros2Middleware:
         self.sim_time = on
 
     def module_argv(self, module: str, node_args: Sequence[str]) -> list[str]:
+        """`module` may be a group, `a,b,c`: one process with a node per module."""
         flags = ["--sim-time"] if self.sim_time else []
         return [self.python, "-m", "cyborg.cli.main", "ros2", "node", module, *flags, *node_args]
 
@@ -118,6 +120,12 @@ class Ros2Middleware:
 
     def clock_running(self) -> bool:
         return self._ready_file.is_file()
+
+    def ready_argv(
+        self, node_names: Sequence[str], node_args: Sequence[str], since: float
+    ) -> list[str]:
+        return [self.python, "-m", "cyborg.cli.main", "ros2", "ready",
+                "--nodes", ",".join(node_names), "--since", repr(since), *node_args]  # fmt: skip
 
     def open_process(self, node_name: str, *, sim_time: bool | None, seed: int) -> NodeProcess:
         return process_opener(sim_time, self.domain_id)(node_name, seed)

@@ -157,8 +157,10 @@ def run_scenario_processes(
     seed: int = 0,
     speed: float = DEFAULT_SPEED,
     record: Callable[[dict[str, Any]], None] | None = None,
+    compose: str | None = None,
 ) -> Any:
-    """Run scenario `name` with every module in its own process; a ScenarioResult."""
+    """Run scenario `name` with every module in its own process (or, `compose`, in the
+    groups `cyborg.launch.composition` makes); a ScenarioResult."""
     from cyborg.launch.embedded import ordered_modules
     from cyborg.scenarios.runner import keep_for_trace, play, prepare_home, scenario
 
@@ -178,6 +180,7 @@ def run_scenario_processes(
             start_time=start,
             node_args=["--seed", str(seed)],
             home=home,
+            compose=compose,
         )
         trace: list[dict[str, Any]] = []
         try:
@@ -213,8 +216,10 @@ def run_scenario_ros2(
     seed: int = 0,
     speed: float = DEFAULT_SPEED,
     record: Callable[[dict[str, Any]], None] | None = None,
+    compose: str | None = None,
 ) -> Any:
-    """Scenario `name` over ROS 2 (`cyborg scenario X --ros2`); run in the ROS 2 env."""
+    """Scenario `name` over ROS 2 (`cyborg scenario X --ros2 [--compose]`); run in the ROS 2
+    env."""
     from cyborg.launch.ros2 import Ros2Middleware
 
-    return run_scenario_processes(name, Ros2Middleware(), seed, speed, record)
+    return run_scenario_processes(name, Ros2Middleware(), seed, speed, record, compose)

@@ -1,10 +1,12 @@
-"""The node API on ROS 2: one process, one rclpy node, one asyncio loop.
+"""The node API on ROS 2: one process, one rclpy context, executor and asyncio loop.
 
 `Ros2Process` creates the rclpy context and node once per process and spins a
-`SingleThreadedExecutor` on one background thread. Everything rclpy delivers
-(messages, service requests, action traffic, `/clock`) is handed to the loop
-with `call_soon_threadsafe`, so module code runs exactly as on the embedded
-middleware and on ROS 1.
+`SingleThreadedExecutor` on one background thread. A composed process (`cyborg
+ros2 up --compose`) adds more nodes to it (`add_node`): each its own rclpy node
+in the graph, all on the one context (one DDS participant), executor and loop.
+Everything rclpy delivers (messages, service requests, action traffic, `/clock`)
+is handed to the loop with `call_soon_threadsafe`, so module code runs exactly as
+on the embedded middleware and on ROS 1.
 
 No executor callback blocks: one that needs the loop's answer (a service
 request, an action goal's outcome) is a coroutine awaiting an rclpy future that
@@ -73,7 +75,8 @@ def split_name(name: str) -> tuple[str, str]:
 
 
 class Ros2Node(ThreadedNode):
-    """The one node of a ROS 2 process."""
+    """A node of a ROS 2 process: its own rclpy node on the process's context, executor and
+    loop (a process has one; a composed process one per module, `Ros2Process.add_node`)."""
 
     publisher_class = Ros2Publisher
     subscription_class = Ros2Subscription
@@ -82,8 +85,8 @@ class Ros2Node(ThreadedNode):
     action_client_class = Ros2ActionClient
     _call_service = staticmethod(call_service)
 
-    def __init__(self, process: Ros2Process, seed: int) -> None:
-        rcl = process.rcl
+    def __init__(self, process: Ros2Process, seed: int, rcl: Any = None) -> None:
+        rcl = process.rcl if rcl is None else rcl
         super().__init__(process, rcl.get_fully_qualified_name(), rcl.get_namespace(), seed)
         self.process: Ros2Process = process
         self.rcl = rcl
@@ -163,7 +166,11 @@ class Ros2Node(ThreadedNode):
             with self._params_lock:
                 origin = self._origins.get(resolved)
         if origin is not None and origin != self.name:
-            fresh = self._fetch(origin, resolved)
+            neighbour = self.process.node_named(origin)
+            if neighbour is None:
+                fresh = self._fetch(origin, resolved)
+            else:
+                fresh = neighbour.own_param(resolved)
 
             if fresh is not _MISSING:
                 with self._params_lock:
@@ -196,6 +203,14 @@ class Ros2Node(ThreadedNode):
             self.rcl.undeclare_parameter(_local_name(resolved))
         text = json.dumps({"name": resolved, "deleted": True, "origin": self.name})
         self._publish_param(text)
+
+    def own_param(self, resolved: str) -> Any:
+        """A value this node set (a neighbour in a composed process reads it without a round
+        trip: the setter's own value, as `_fetch` would get it), or _MISSING."""
+        with self._params_lock:
+            if self._origins.get(resolved) != self.name:
+                return _MISSING
+            return copy.deepcopy(self._params.get(resolved, _MISSING))
 
     def _fetch(self, origin: str, resolved: str) -> Any:
         """The value as its setter has it now (its ROS 2 parameter), or _MISSING.
@@ -338,23 +353,17 @@ class Ros2Process(LoopProcess):
         from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
-        from rclpy.parameter import Parameter
 
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
-        namespace, base = split_name(node_name)
         simulated = bool(sim_time)
+        self._sim_time = simulated
+        self._rcl_nodes: list[Any] = []
         try:
-            self.rcl = rclpy.create_node(
-                base,
-                namespace=namespace,
-                context=self.context,
-                parameter_overrides=[Parameter("use_sim_time", Parameter.Type.BOOL, simulated)],
-                start_parameter_services=True,
-            )
-        except Exception as exc:
+            self.rcl = self._create_rcl(node_name)
+        except Ros2Unavailable:
             self.context.try_shutdown()
-            raise Ros2Unavailable(f"cannot create the ROS 2 node {node_name!r}: {exc}") from exc
+            raise
         self.node_name = self.rcl.get_fully_qualified_name()
         self.action_servers: list[Ros2ActionServer] = []
         self.in_order = MutuallyExclusiveCallbackGroup()
@@ -379,7 +388,43 @@ class Ros2Process(LoopProcess):
                 f"{clock_timeout:.0f} s (start `cyborg ros2 clock` or a simulator)"
             )
         self.node: Ros2Node = Ros2Node(self, seed)
+        self.nodes: list[Ros2Node] = [self.node]
+        """Every node of this process, the first one `node` (more: `add_node`)."""
         self._stopping = False
+
+    def _create_rcl(self, node_name: str) -> Any:
+        """An rclpy node on this process's context, with the parameters and services every
+        node of the system has (`use_sim_time`, the parameter services)."""
+        import rclpy
+        from rclpy.parameter import Parameter
+
+        namespace, base = split_name(node_name)
+        sim_time = Parameter("use_sim_time", Parameter.Type.BOOL, self._sim_time)
+        try:
+            rcl = rclpy.create_node(
+                base,
+                namespace=namespace,
+                context=self.context,
+                parameter_overrides=[sim_time],
+                start_parameter_services=True,
+            )
+        except Exception as exc:
+            raise Ros2Unavailable(f"cannot create the ROS 2 node {node_name!r}: {exc}") from exc
+        self._rcl_nodes.append(rcl)
+        return rcl
+
+    def add_node(self, node_name: str, seed: int = 0) -> Ros2Node:
+        """Another node in this process (composition): its own name, topics, services,
+        actions and parameters in the graph, on this process's context, executor and loop."""
+        rcl = self._create_rcl(node_name)
+        self.executor.add_node(rcl)
+        node = Ros2Node(self, seed, rcl)
+        self.nodes.append(node)
+        return node
+
+    def node_named(self, name: str) -> Ros2Node | None:
+        """The node of this process with the fully qualified `name`, if there is one."""
+        return next((n for n in self.nodes if n.name == name), None)
 
     def _follow_clock(self, loop: SimTimeLoop) -> None:
         from rosgraph_msgs.msg import Clock as ClockMsg
@@ -426,8 +471,9 @@ class Ros2Process(LoopProcess):
     def _stop_rclpy(self) -> None:
         with contextlib.suppress(Exception):
             self.executor.shutdown(timeout_sec=2.0)
-        with contextlib.suppress(Exception):
-            self.rcl.destroy_node()
+        for rcl in reversed(self._rcl_nodes):
+            with contextlib.suppress(Exception):
+                rcl.destroy_node()
         with contextlib.suppress(Exception):
             self.context.try_shutdown()
         self._spinner.join(timeout=2.0)
@@ -441,7 +487,8 @@ class Ros2Process(LoopProcess):
             with contextlib.suppress(NotImplementedError, RuntimeError, ValueError):  # clean-up
                 self.loop.remove_signal_handler(sig)
                 signal.signal(sig, signal.SIG_IGN)
-        self.node.shutdown()
+        for node in reversed(self.nodes):
+            node.shutdown()
         # wall-bounded: under a stopped /clock the loop's own timeouts never end
         self._cancel_tasks(_settle, RuntimeError)
         for server in self.action_servers:
