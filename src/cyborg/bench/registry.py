@@ -27,6 +27,7 @@ BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.ros_bench",
     "cyborg.bench.ros_memory_bench",
     "cyborg.bench.ros2_bench",
+    "cyborg.bench.ros2_up_bench",
     "cyborg.bench.system_bench",
 )
 

@@ -3,7 +3,8 @@
 Both systems run as separate processes with the ROS 2 env's interpreter inside a private
 network namespace made for the run (`unshare -n`, loopback up: DDS traffic never leaves
 the machine; needs root). Ours is the real controller node on the ROS 2 adapter with two
-adapter action servers; stock is a minimal `rclpy.action.ActionClient` controller with two
+adapter action servers (separate processes, and composed: the three nodes in one
+process); stock is a minimal `rclpy.action.ActionClient` controller with two
 `rclpy.action.ActionServer`s (see `cyborg.bench.ros2_nodes`). The same plain rclpy driver
 times both in the same run. Without ROS 2 (or root) it yields no figures and logs why.
 """
@@ -25,6 +26,10 @@ from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros2")
 NODES = "cyborg.bench.ros2_nodes"
+COMPOSED_NOTE = (
+    "{} switches, the controller and the two servers composed in one process (the driver "
+    "apart), private netns (loopback)"
+)
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -106,8 +111,12 @@ def _run_variant(
 
             behaviour = home / "bench.yaml"
             behaviour.write_text(BEHAVIOUR)
-            space.start([python, "-m", NODES, "our_servers"])
-            space.start([python, "-m", "cyborg.cli.main", "ros2", "node", "controller",
+            module = "controller"
+            if variant == "composed":  # the servers' node in the controller's process
+                module = f"cyborg_bench_servers={NODES}:start_servers,controller"
+            else:
+                space.start([python, "-m", NODES, "our_servers"])
+            space.start([python, "-m", "cyborg.cli.main", "ros2", "node", module,
                          "--behaviour", str(behaviour)])  # fmt: skip
         driver = space.start([python, "-m", NODES, "driver", str(count)], stdout=subprocess.PIPE)
         out, _ = driver.communicate(timeout=90 + count * 2 * 2.0)
@@ -132,16 +141,21 @@ def event_to_active(quick: bool) -> list[Figure]:
         env.pop("ROS_DOMAIN_ID", None)
         space = _Namespace(home, env)
         try:
-            runs = {v: _run_variant(space, python, v, count, home) for v in ("ours", "stock")}
+            runs = {
+                v: _run_variant(space, python, v, count, home)
+                for v in ("ours", "stock", "composed")
+            }
         finally:
             space.close()
-    note = f"{count} switches, separate processes, private netns (loopback)"
+    separate = f"{count} switches, separate processes, private netns (loopback)"
     figures: list[Figure] = []
     p99: dict[str, float] = {}
     for prefix, (values, missed) in (
         ("ros2.event_to_active", runs["ours"]),
         ("ros2.stock_rclpy_event_to_active", runs["stock"]),
+        ("ros2.composed_event_to_active", runs["composed"]),
     ):
+        note = COMPOSED_NOTE.format(count) if prefix.startswith("ros2.composed") else separate
         if values:
             p99[prefix] = _percentile(values, 99)
             figures += [

@@ -7,7 +7,8 @@ driver (plain rclpy, the same for both systems) publishes the event and times, o
 monotonic clock, until the other server's status shows a new goal EXECUTING.
 
 - `our_servers`: the two servers on the node API's ROS 2 adapter (the real controller
-  node runs beside them: `cyborg ros2 node controller --behaviour bench.yaml`).
+  node runs beside them: `cyborg ros2 node controller --behaviour bench.yaml`); composed,
+  `start_servers` is a plugin in the controller's process.
 - `stock_servers`: the two servers with plain `rclpy.action.ActionServer`.
 - `stock_controller`: a minimal controller on `rclpy.action.ActionClient` doing what the
   thesis's controller did per transition: cancel, wait for the result, publish the state
@@ -31,17 +32,25 @@ __all__ = ["BEHAVIOUR"]
 _EXECUTING = 2
 
 
-def our_servers() -> None:
-    from cyborg.middleware.ros2.node import Ros2Process
+def start_servers(node: Any) -> list[Any]:
+    """The two states' servers on `node` (a plugin's start function: the composed variant
+    runs them beside the controller, `ros2 node cyborg_bench_servers=...,controller`)."""
     from cyborg.msgs.cyborg_controller import StateMachineAction
-
-    process = Ros2Process("cyborg_bench_servers", sim_time=False)
 
     async def run_until_canceled(goal: Any) -> None:
         await asyncio.Event().wait()
 
-    for state in STATES:
-        process.node.action_server(action_name(state), StateMachineAction, run_until_canceled)
+    return [
+        node.action_server(action_name(state), StateMachineAction, run_until_canceled)
+        for state in STATES
+    ]
+
+
+def our_servers() -> None:
+    from cyborg.middleware.ros2.node import Ros2Process
+
+    process = Ros2Process("cyborg_bench_servers", sim_time=False)
+    start_servers(process.node)
     process.run_forever()
 
 

@@ -275,14 +275,19 @@ class ProcessLauncher:
                 for child in self.dead():
                     if child.name not in reported:
                         reported.add(child.name)
-                        print(
-                            f"cyborg: module {child.name} exited ({child.proc.returncode})",
-                            file=sys.stderr,
-                        )
+                        print(self._exit_line(child), file=sys.stderr)
                 time.sleep(0.1)
         finally:
             for sig, handler in previous.items():
                 signal.signal(sig, handler)
+
+    def _exit_line(self, child: Child) -> str:
+        """What the user is told when a child ends: the modules a composed process took."""
+        code = child.proc.returncode
+        if self.groups is None or child.name not in {"+".join(g) for g in self.groups}:
+            return f"cyborg: module {child.name} exited ({code})"
+        gone = child.name.replace("+", ", ")
+        return f"cyborg: process {child.name} exited ({code}); its modules are gone: {gone}"
 
     def stop(self) -> None:
         if self.probe is not None:

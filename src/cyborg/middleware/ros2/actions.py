@@ -253,6 +253,13 @@ class _Client:
                 forward: Callable[[Any], None]
                 on_result: dict[int, tuple[Any, Callable[[Any], None]]]
 
+                def __init__(self, *args: Any, **kwargs: Any) -> None:
+                    # rclpy makes its lock after adding the client to the node: an executor
+                    # thread already spinning (a composed process's, busy with the other
+                    # nodes) took its data first and failed ("no attribute '_lock'")
+                    self._lock = threading.Lock()
+                    super().__init__(*args, **kwargs)
+
                 async def execute(self, taken_data: Any) -> None:
                     if isinstance(taken_data, dict):
                         status = taken_data.get("status")
