@@ -4,6 +4,8 @@
 - `graph`: the whole graph as one JSON line: per node its publishers, subscriptions,
   services, clients (names and types), the QoS of each of its topic endpoints, and the
   names and types of its parameters. The test compares it between the two forms.
+- `imports A,B,...`: what `cyborg ros2 node A,B,...` imports: the command line, then the
+  modules started as nodes of one process (as `run_group` does); one JSON line.
 - `crash PID`: with the music module in its own process beside the rest, play music, kill
   that process (SIGKILL) while it plays, and say how the rest of the robot reacts.
 """
@@ -137,5 +139,30 @@ def crash(music_pid: str) -> None:
     process.shutdown()
 
 
+HEAVY = ("scipy", "skimage", "matplotlib", "starlette", "uvicorn", "textual")
+"""What a process should import only when one of its modules uses it (numpy is rclpy's)."""
+
+
+def imports(modules: str) -> None:
+    from cyborg.cli.main import build_parser, command_word
+
+    argv = ["ros2", "node", modules]
+    build_parser(command_word(argv)).parse_args(argv)
+    from cyborg.launch.module_runner import make_config, module_spec  # what `ros2 node` runs
+    from cyborg.launch.ros2 import process_opener
+
+    names = modules.split(",")
+    config = make_config(None, None, 0)
+    process = process_opener()(module_spec(names[0]).node_name, 0)
+    kept = []
+    for index, name in enumerate(names):
+        spec = module_spec(name)
+        node = process.node if index == 0 else process.add_node(spec.node_name, 0)
+        kept.append(spec.start_on(node, config))
+    process.run_for(2.0)
+    print(json.dumps({"heavy": sorted(m for m in HEAVY if m in sys.modules)}), flush=True)
+    process.shutdown()
+
+
 if __name__ == "__main__":
-    {"graph": graph, "crash": crash}[sys.argv[1]](*sys.argv[2:])
+    {"graph": graph, "crash": crash, "imports": imports}[sys.argv[1]](*sys.argv[2:])

@@ -88,6 +88,25 @@ def test_the_plain_rclpy_module_works_against_a_composed_system(netns: Namespace
     assert "CANCELED" in netns.output("greeter.log")
 
 
+def _heavy(ns: Namespace, modules: str) -> list[str]:
+    run = ns.run(python_argv("compose_checks.py", "imports", modules), timeout=120)
+    assert run.returncode == 0, run.stderr[-3000:]
+    heavy: list[str] = json.loads(run.stdout.strip().splitlines()[-1])["heavy"]
+    return heavy
+
+
+@pytest.mark.timeout(240)
+def test_a_composed_process_imports_only_what_its_modules_use(netns: Namespace) -> None:
+    """No planner (scipy, scikit-image), plots or web stack in a process of modules that
+    do not plan; the planner, and still no plots or web stack, in one that holds them all."""
+    light = "emotion,text_to_speech,gatekeeper_speaker,idle,music,conversation,joke,controller"
+    assert _heavy(netns, light) == []
+    from cyborg.launch.embedded import ordered_modules
+
+    everything = ",".join(spec.name for spec in ordered_modules())
+    assert _heavy(netns, everything) == ["scipy", "skimage"]
+
+
 def _graph(ns: Namespace, args: list[str]) -> dict[str, Any]:
     from cyborg.launch.catalog import MODULES
 

@@ -21,3 +21,14 @@ def test_speed_without_a_process_middleware_is_refused(capsys: pytest.CaptureFix
     assert err.strip() == (
         "cyborg: error: --speed is for --ros/--ros2 (the embedded run paces itself)"
     )
+
+
+@pytest.mark.parametrize("middleware", [[], ["--ros"]])
+def test_compose_without_ros2_is_refused(
+    capsys: pytest.CaptureFixture[str], middleware: list[str]
+) -> None:
+    code, _, err = run_cli(capsys, "scenario", "A", *middleware, "--compose")
+    assert code != 0
+    assert err.strip() == (
+        "cyborg: error: --compose is for --ros2 (rospy runs one node per process)"
+    )
