@@ -45,6 +45,8 @@ TARGETS: list[tuple[str, str, float, str]] = [
     ("ros.event_to_active_p50_vs_stock", "<=", 0.8, "issue 19"),
     ("ros2.event_to_active_p99_ms", "<", 5.0, "issue 13"),
     ("ros2.event_to_active_p99_vs_stock", "<=", 0.7, "issue 13"),
+    ("ros2.composed_up_total_rss_mb", "<=", 300.0, "issue 35"),
+    ("ros2.composed_up_ready_s", "<", 5.0, "issue 35"),
 ]
 RATIOS = [
     # derived name, figure, baseline measured in the same run

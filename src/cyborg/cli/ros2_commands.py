@@ -15,7 +15,9 @@ from cyborg.errors import CyborgError
 
 
 def register(subparsers: Any) -> None:
-    ros2 = subparsers.add_parser("ros2", help="run the system on ROS 2 (one process per module)")
+    ros2 = subparsers.add_parser(
+        "ros2", help="run the system on ROS 2 (one process per module, or composed)"
+    )
     sub = ros2.add_subparsers(dest="ros2_command", metavar="ROS2_COMMAND", required=True)
 
     setup = sub.add_parser(

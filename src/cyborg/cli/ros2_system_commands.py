@@ -6,6 +6,8 @@
   server is reachable (the `ros2 ready` probe, `cyborg.launch.ros2_ready`).
 - `ros2 node MODULE[,MODULE...]`: one module of the catalog (or NODE=TARGET) as a ROS
   2 node; several: one process with a node each.
+- `ros2 ready`: wait until every state's action server is reachable (what `up` runs
+  to say when it is ready).
 - `ros2 clock`: the simulated `/clock` that `up --sim-time` runs.
 - `ros2 list`: nodes, topics, services and actions with their types (there is
   no ros2cli on PyPI).
@@ -43,7 +45,9 @@ def _domain_option(parser: argparse.ArgumentParser) -> None:
 
 
 def register_into(sub: Any) -> None:
-    up = sub.add_parser("up", help="start every module as its own ROS 2 node; Ctrl-C stops all")
+    up = sub.add_parser(
+        "up", help="start every module as its own ROS 2 node (or composed); Ctrl-C stops all"
+    )
     _domain_option(up)
     up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
     add_compose_option(up)
@@ -58,10 +62,17 @@ def register_into(sub: Any) -> None:
     add_node_options(node)
     node.set_defaults(func=_node)
 
-    ready = sub.add_parser("ready")  # the probe `up` starts: no help line, not for users
-    ready.add_argument("--nodes", required=True)
-    ready.add_argument("--since", type=float, required=True)
-    ready.add_argument("--timeout", type=float, default=120.0)
+    ready = sub.add_parser(
+        "ready", help="wait until every action server of the behaviour's states is reachable"
+    )
+    _domain_option(ready)
+    ready.add_argument(
+        "--nodes", metavar="A,B", help="only the states these nodes serve (default: the catalog's)"
+    )
+    ready.add_argument("--since", type=float, help=argparse.SUPPRESS)  # `up`'s start
+    ready.add_argument(
+        "--timeout", type=float, default=120.0, help="give up after S seconds (default 120)"
+    )
     add_node_options(ready)
     ready.set_defaults(func=_ready)
 
@@ -145,13 +156,17 @@ def _node(args: argparse.Namespace) -> int:
 
 
 def _ready(args: argparse.Namespace) -> int:
+    from cyborg.launch.catalog import MODULES
     from cyborg.launch.module_runner import make_config
 
+    since = time.monotonic() if args.since is None else args.since
+    _apply_domain(args)
     in_ros2_env()
     from cyborg.launch.ros2_ready import wait_ready
 
     config = make_config(args.behaviour, args.map, args.seed, args.add)
-    return wait_ready(config, args.nodes.split(","), args.since, args.timeout)
+    nodes = args.nodes.split(",") if args.nodes else [s.node_name for s in MODULES.values()]
+    return wait_ready(config, nodes, since, args.timeout)
 
 
 def _clock(args: argparse.Namespace) -> int:
