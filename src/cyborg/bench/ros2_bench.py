@@ -3,7 +3,8 @@
 Both systems run as separate processes with the ROS 2 env's interpreter inside a private
 network namespace made for the run (`unshare -n`, loopback up: DDS traffic never leaves
 the machine; needs root). Ours is the real controller node on the ROS 2 adapter with two
-adapter action servers; stock is a minimal `rclpy.action.ActionClient` controller with two
+adapter action servers (separate processes, and composed: the three nodes in one
+process); stock is a minimal `rclpy.action.ActionClient` controller with two
 `rclpy.action.ActionServer`s (see `cyborg.bench.ros2_nodes`). The same plain rclpy driver
 times both in the same run. Without ROS 2 (or root) it yields no figures and logs why.
 """
@@ -25,6 +26,10 @@ from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros2")
 NODES = "cyborg.bench.ros2_nodes"
+COMPOSED_NOTE = (
+    "{} switches, the controller and the two servers composed in one process (the driver "
+    "apart), private netns (loopback)"
+)
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -106,8 +111,12 @@ def _run_variant(
 
             behaviour = home / "bench.yaml"
             behaviour.write_text(BEHAVIOUR)
-            space.start([python, "-m", NODES, "our_servers"])
-            space.start([python, "-m", "cyborg.cli.main", "ros2", "node", "controller",
+            module = "controller"
+            if variant == "composed":  # the servers' node in the controller's process
+                module = f"cyborg_bench_servers={NODES}:start_servers,controller"
+            else:
+                space.start([python, "-m", NODES, "our_servers"])
+            space.start([python, "-m", "cyborg.cli.main", "ros2", "node", module,
                          "--behaviour", str(behaviour)])  # fmt: skip
         driver = space.start([python, "-m", NODES, "driver", str(count)], stdout=subprocess.PIPE)
         out, _ = driver.communicate(timeout=90 + count * 2 * 2.0)
@@ -161,16 +170,22 @@ def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list
         env.update(CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
         space = _Namespace(home, env)
         try:
-            runs = {v: _run_variant(space, python, v, count, home) for v in ("ours", "stock")}
+            runs = {
+                v: _run_variant(space, python, v, count, home)
+                for v in ("ours", "stock", "composed")
+            }
         finally:
             space.close()
-    note = f"{count} switches, separate processes, private netns (loopback), {distro}"
+    separate = f"{count} switches, separate processes, private netns (loopback), {distro}"
     figures: list[Figure] = []
     p99: dict[str, float] = {}
     for prefix, (values, missed) in (
         (f"{area}.event_to_active", runs["ours"]),
         (f"{area}.stock_rclpy_event_to_active", runs["stock"]),
+        (f"{area}.composed_event_to_active", runs["composed"]),
     ):
+        composed = prefix.startswith(f"{area}.composed")
+        note = f"{COMPOSED_NOTE.format(count)}, {distro}" if composed else separate
         if values:
             p99[prefix] = _percentile(values, 99)
             figures += [
