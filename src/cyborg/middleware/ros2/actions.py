@@ -29,7 +29,6 @@ accepted before this stamp" request (an empty goal id with a stamp).
 
 from __future__ import annotations
 
-import contextlib
 import threading
 import time
 import uuid
@@ -294,10 +293,9 @@ class _Client:
                     from rclpy.task import Future
 
                     future: Any = Future()
-                    # as rclpy's own cancel, under its lock where it has one (Kilted's;
-                    # Jazzy's rclpy has none and registers the answer the same way unlocked)
-                    lock = getattr(self, "_lock", None) or contextlib.nullcontext()
-                    with lock:
+                    # as rclpy's own cancel, under the lock (made in __init__: Jazzy's
+                    # rclpy has none of its own, Kilted's is made too late)
+                    with self._lock:
                         sequence = self._client_handle.send_cancel_request(request)
                         self._pending_cancel_requests[sequence] = future
                         future.add_done_callback(self._remove_pending_cancel_request)
