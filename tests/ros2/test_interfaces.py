@@ -31,6 +31,9 @@ ROS2_SPELLING = {
 # RIHS01 type hashes of Nav2's own definition: `rosidl hash` (rosidl_generator_type_description
 # 4.9.5 from the Kilted wheels) run on nav2_msgs/action/NavigateToPose.action of
 # ros-navigation/navigation2, branch kilted at 71a1d84f49dc48e226c96619188ee12054824ff3.
+# Jazzy's file (branch jazzy at f4108e5b1c2bce804a1aa0c7be6673a8eb4a1501, which the
+# project ships) lacks Kilted's four error-code constants and hashes the same: a type hash
+# covers fields, not constants, so a Jazzy Nav2 and a Kilted cyborg meet on one type.
 NAV2_HASHES = {
     f"nav2_msgs/action/NavigateToPose{suffix}": value
     for suffix, value in {
@@ -109,7 +112,10 @@ assert de(ser(nav), NavigateToPose.Goal) == nav
 fb = NavigateToPose.Feedback(number_of_recoveries=2, distance_remaining=0.5)
 fb.navigation_time.sec = 3
 assert de(ser(fb), NavigateToPose.Feedback) == fb
-assert NavigateToPose.Result.TIMEOUT == 9003
+result = NavigateToPose.Result(error_code=105, error_msg="Failed to create a plan")
+assert de(ser(result), NavigateToPose.Result) == result
+# Jazzy's definition: Kilted added the codes 9000-9003 (names only, the same wire)
+assert NavigateToPose.Result.NONE == 0 and not hasattr(NavigateToPose.Result, "TIMEOUT")
 print(StateMachine.Impl.SendGoalService.__name__, NavigateToPose.Impl.GetResultService.__name__)
 """
 
