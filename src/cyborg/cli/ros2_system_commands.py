@@ -38,12 +38,24 @@ def _domain_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _base_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--base",
+        choices=("rosarnl", "nav2"),
+        default="rosarnl",
+        help="the base navigation drives: rosarnl (the simulated Pioneer, started by up) "
+        "or nav2 (a running Nav2: /navigate_to_pose, /map, /amcl_pose; up leaves the "
+        "simulated base out)",
+    )
+
+
 def register_into(sub: Any) -> None:
     up = sub.add_parser("up", help="start every module as its own ROS 2 node; Ctrl-C stops all")
     _domain_option(up)
     up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
     add_up_options(up)
     add_node_options(up)
+    _base_option(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
@@ -51,6 +63,7 @@ def register_into(sub: Any) -> None:
     _domain_option(node)
     node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
     add_node_options(node)
+    _base_option(node)
     node.set_defaults(func=_node)
 
     clock = sub.add_parser("clock", help="publish a simulated /clock")
@@ -103,13 +116,30 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     out = ["--seed", str(args.seed)]
     if args.behaviour:
         out += ["--behaviour", str(Path(args.behaviour).resolve())]
+    if args.base != "rosarnl":
+        out += ["--base", args.base]
     return out + map_and_fragment_args(args)
+
+
+def up_modules(base: str, modules: str | None) -> str | None:
+    """`--modules` for `up --base`: with Nav2 the simulated base is left out (Nav2 is the
+    base); naming it anyway is an error, as two bases would answer the robot."""
+    if base == "rosarnl":
+        return modules
+    if modules is None:
+        from cyborg.launch.embedded import ordered_modules
+
+        return ",".join(s.name for s in ordered_modules() if s.name != "base")
+    if "base" in [m.strip() for m in modules.split(",")]:
+        raise CyborgError(f"--base {base}: leave the simulated base (module base) out")
+    return modules
 
 
 def _up(args: argparse.Namespace) -> int:
     from cyborg.launch.ros2 import Ros2Middleware
 
     _apply_domain(args)
+    args.modules = up_modules(args.base, args.modules)
     return run_up(args, lambda: Ros2Middleware(args.domain_id), _node_args)
 
 
@@ -121,11 +151,9 @@ def _node(args: argparse.Namespace) -> int:
     in_ros2_env()
     from cyborg.launch.ros2 import process_opener
 
-    return run_module(
-        args.module,
-        make_config(args.behaviour, args.map, args.seed, args.add),
-        process_opener(True if args.sim_time else None),
-    )
+    config = make_config(args.behaviour, args.map, args.seed, args.add)
+    config.options.setdefault("navigation", {})["base"] = args.base
+    return run_module(args.module, config, process_opener(True if args.sim_time else None))
 
 
 def _clock(args: argparse.Namespace) -> int:

@@ -1,9 +1,13 @@
 """The moving state: drive the base to the planned place, or wander (thesis fig. 7.3).
 
-The base is reached only through the rosarnl interface: action `move_base`,
-services `wander` and `stop`. Leaving the state in any way (arrival, failure,
-preemption) leaves the base idle: the goal is cancelled, wandering stopped.
-While moving, the pleasantness of the place (the target, or when wandering the
+The base is reached only through its interface (`base_interface.py`): the
+simulated base's rosarnl one (action `move_base`, services `wander` and `stop`) or
+a real Nav2's (action `/navigate_to_pose`; it stops by the goal's cancel and cannot
+wander). A trip Nav2 gives up on aborts the state with Nav2's error code and message;
+Nav2 not running aborts it at once, naming the action server it did not find.
+Leaving the state in any way (arrival, failure, preemption) leaves the base idle:
+the goal is cancelled, wandering stopped. While moving, the pleasantness of the place
+(the target, or when wandering the
 nearest known place) is fed back as pleasure. A wander lasts at least `MIN_WANDER`
 seconds, then as long as the emotion is bored, curious or unconcerned.
 
@@ -29,8 +33,8 @@ from typing import Any
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import StateMachineResult
 from cyborg.msgs.geometry_msgs import Pose, PoseStamped
-from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseGoal
 from cyborg.msgs.std_msgs import Empty, EmptyRequest, Header
+from cyborg.navigation.base_interface import ROSARNL, BaseInterface
 from cyborg.navigation.context import NavigationContext, Outputs
 from cyborg.navigation.models import Location
 from cyborg.navigation.planning import WANDER_EMOTIONS
@@ -41,7 +45,6 @@ WANDERING_COMPLETED = "navigation_wandering_completed"
 WANDERING_PARAM = "/cyborg_navigation/wandering"
 """True while the robot wanders: it is only passing time, so a user may interrupt it
 (the conversation module reads this before it reports `conversation_detected`)."""
-BASE = "/rosarnl_node"
 MIN_WANDER = 15.0
 """Seconds a wander lasts at least, whatever the emotion does meanwhile. The reward of
 choosing to wander often lifts the mood out of bored / unconcerned at once; without a
@@ -59,7 +62,7 @@ class MovingServer:
         out: Outputs,
         places: Callable[[], Sequence[Location]],
         *,
-        base: str = BASE,
+        base: BaseInterface = ROSARNL,
         server_timeout: float = 5.0,
         handover_timeout: float = 10.0,
         feedback_period: float = 5.0,
@@ -73,7 +76,7 @@ class MovingServer:
         self.out = out
         self._places = places
         self.base = base
-        self.client = node.action_client(f"{base}/move_base", MoveBaseAction)
+        self.client = node.action_client(base.move_action, base.action_type)
         self.server_timeout = server_timeout
         self.handover_timeout = handover_timeout
         self.feedback_period = feedback_period
@@ -82,7 +85,9 @@ class MovingServer:
         self.poll = poll
         self.min_wander = min_wander
         self._handle: Any = None
-        """The move_base goal of the current trip, while it runs."""
+        """The base's goal of the current trip, while it runs."""
+        self.progress: Any = None
+        """The base's latest feedback of the current trip (Nav2's distance and time left)."""
         self._halted: asyncio.Event | None = None
         """Set by `halt()` while this state runs."""
         self.halts = 0
@@ -144,15 +149,20 @@ class MovingServer:
     async def _drive(
         self, goal: ServerGoal[Any, Any, Any], place: Location
     ) -> StateMachineResult | None:
+        base = self.base
         if not await self.client.wait_for_server(self.server_timeout):
-            return self._abort(goal, f"the base ({self.base}/move_base) is not available")
-        target = MoveBaseGoal(
+            return self._abort(
+                goal, f"{base.label} is not running: no action server {base.move_action}"
+            )
+        target = base.goal(
             PoseStamped(
                 Header(stamp=self.node.now(), frame_id="map"),
                 Pose.from_xy_yaw(place.x, place.y, math.radians(place.heading)),
             )
         )
-        handle = self.client.send_goal(target)  # replaces a goal left coasting
+        self.progress = None
+        # replaces a goal left coasting
+        handle = self.client.send_goal(target, on_feedback=self._on_progress)
         self._handle = handle
         self.coasting = None
         self.ctx.retargeting = False
@@ -162,6 +172,7 @@ class MovingServer:
         finally:
             timer.cancel()
             self._handle = None
+            self.progress = None
             if not handle.done:
                 if self.ctx.retargeting:
                     self.coasting = handle  # replaced by the next trip's goal
@@ -171,13 +182,20 @@ class MovingServer:
             return StateMachineResult("succeeded", f"arrived at {place.name}")
         if self._was_halted():
             return await self._halted_result(goal)
-        why = handle.status_text or handle.status.name.lower()
+        why = base.failure(handle.result) or handle.status_text or handle.status.name.lower()
         return self._abort(goal, f"could not reach {place.name}: {why}")
+
+    def _on_progress(self, handle: Any, feedback: Any) -> None:
+        if handle is self._handle:
+            self.progress = feedback
 
     # -- wandering -------------------------------------------------------------
     async def _wander(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
+        service = self.base.wander_service
+        if service is None:
+            return self._abort(goal, f"{self.base.label} cannot wander")
         try:
-            await self.node.call(f"{self.base}/wander", Empty, EmptyRequest(), self.server_timeout)
+            await self.node.call(service, Empty, EmptyRequest(), self.server_timeout)
         except ServiceError as exc:
             return self._abort(goal, f"the base cannot wander: {exc}")
         stopped = False
@@ -203,8 +221,11 @@ class MovingServer:
                 self.node.spawn(self._stop(), name="navigation:stop-wander")
 
     async def _stop(self) -> None:
+        service = self.base.stop_service
+        if service is None:
+            return  # the goal's cancel stops it
         try:
-            await self.node.call(f"{self.base}/stop", Empty, EmptyRequest(), self.server_timeout)
+            await self.node.call(service, Empty, EmptyRequest(), self.server_timeout)
         except ServiceError as exc:
             self.node.log.warning("moving: could not stop the base: %r", exc)
 

@@ -31,11 +31,14 @@ from cyborg.msgs.cyborg_controller import (
     SystemState,
 )
 from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
+from cyborg.msgs.nav_msgs import OccupancyGrid
 from cyborg.msgs.std_msgs import String
+from cyborg.navigation.base_interface import ROSARNL, BaseInterface, base_interface
 from cyborg.navigation.clock import tell
 from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.directions import Way, find_way
+from cyborg.navigation.map_topic import route_check_from_message
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
@@ -111,6 +114,7 @@ class NavigationModule:
         planning_action: str = "planning",
         scheduler_event: str = SCHEDULER_EVENT,
         route_check: RouteCheck | None = None,
+        base: BaseInterface = ROSARNL,
     ) -> None:
         self.node = node
         self.db = db
@@ -153,11 +157,13 @@ class NavigationModule:
             say=self.talking.say,
             clock=node.now,
         )
+        self.base = base
         self.moving = MovingServer(
             node,
             self.ctx,
             self.out,
             self.places,
+            base=base,
             handover_timeout=handover_timeout,
             feedback_period=feedback_period,
         )
@@ -171,19 +177,21 @@ class NavigationModule:
             unreachable=self.unreachable,
             route=self.route_left,
         )
-        base = node.name.rstrip("/")
+        prefix = node.name.rstrip("/")
         self._servers = [
             node.action_server(
-                f"{base}/{planning_action}", StateMachineAction, self.planning.execute
+                f"{prefix}/{planning_action}", StateMachineAction, self.planning.execute
             ),
-            node.action_server(f"{base}/moving", StateMachineAction, self.moving.execute),
-            node.action_server(f"{base}/talking", StateMachineAction, self.talking.execute),
+            node.action_server(f"{prefix}/moving", StateMachineAction, self.moving.execute),
+            node.action_server(f"{prefix}/talking", StateMachineAction, self.talking.execute),
         ]
         node.subscribe(TEXT_TOPIC, String, self._on_text)
         node.subscribe(EVENTS_TOPIC, String, self._on_event)
         node.subscribe("/cyborg_controller/emotional_state", EmotionalState, self._on_emotion)
         node.subscribe("/cyborg_controller/state_change", SystemState, self._on_state)
-        node.subscribe("/rosarnl_node/amcl_pose", PoseWithCovarianceStamped, self._on_pose)
+        node.subscribe(base.pose_topic, PoseWithCovarianceStamped, self._on_pose)
+        if base.map_topic is not None:
+            node.subscribe(base.map_topic, OccupancyGrid, self._on_map)
         self.timer = node.every(check_period, self.check_schedule, delay=0.5)
 
     # -- data ----------------------------------------------------------------
@@ -223,7 +231,15 @@ class NavigationModule:
         return find_way(place, here, heading, places, route)
 
     def route_left(self, place: Location) -> RouteLeft:
-        """What is left of a trip from where the robot is now to `place`."""
+        """What is left of a trip from where the robot is now to `place`: as Nav2 reports
+        it on the way, else planned on the map."""
+        progress = self.moving.progress
+        if progress is not None and hasattr(progress, "distance_remaining"):
+            return RouteLeft(
+                float(progress.distance_remaining),
+                planned=True,
+                eta=float(progress.estimated_time_remaining) or None,
+            )
         return route_left(self.route_check, self.ctx.position, place)
 
     # -- inputs --------------------------------------------------------------
@@ -235,6 +251,14 @@ class NavigationModule:
         position = msg.pose.pose.position
         self.ctx.position = (position.x, position.y)
         self.ctx.heading = msg.pose.pose.orientation.yaw()
+
+    def _on_map(self, msg: OccupancyGrid, info: MessageInfo) -> None:
+        try:
+            self.route_check = route_check_from_message(msg)
+        except CyborgError as exc:
+            self.log.warning("map on %s not used: %s", self.base.map_topic, exc)
+            return
+        self.log.info("planning on the map from %s", self.base.map_topic)
 
     def _on_state(self, msg: SystemState, info: MessageInfo) -> None:
         unchanged = msg.to_system_state == self.ctx.state
@@ -393,16 +417,24 @@ def start(
     db_timeout: float = 2.0,
     map_path: Any = None,
     map_options: dict[str, Any] | None = None,
+    base: str = ROSARNL.name,
     **options: Any,
 ) -> NavigationModule:
     """The navigation module on `node` with the database at `db_path` (default: CYBORG_HOME).
 
     `db_timeout` bounds how long one query waits for a lock held by another program.
     `map_path` is the map the robot drives on (with the base's `resolution` and
-    `inflation` in `map_options`): places without a route on it are not promised."""
+    `inflation` in `map_options`): places without a route on it are not promised.
+    `base` names the base it drives (`base_interface.BASES`): with `nav2` the map is the
+    one Nav2's map_server publishes and `map_path` is not used."""
+    interface = base_interface(base)
     check = None
-    if map_path is not None:
+    if map_path is not None and interface.map_topic is None:
         check = RouteCheck.from_map_file(map_path, **(map_options or {}))
     return NavigationModule(
-        node, NavigationDatabase(db_path, timeout=db_timeout), route_check=check, **options
+        node,
+        NavigationDatabase(db_path, timeout=db_timeout),
+        route_check=check,
+        base=interface,
+        **options,
     )

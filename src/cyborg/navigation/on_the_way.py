@@ -60,9 +60,13 @@ class RouteLeft:
 
     metres: float
     planned: bool
+    eta: float | None = None
+    """Seconds left as the base estimates them (Nav2's feedback); None: from the distance."""
 
     @property
     def seconds(self) -> float:
+        if self.eta is not None:
+            return self.eta
         return self.metres / SPEED_M_S + ARRIVAL_S
 
 
