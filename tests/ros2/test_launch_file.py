@@ -10,9 +10,12 @@ import ast
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from cyborg import ros2env
 from cyborg.cli.main import build_parser
 from cyborg.cli.ros2_system_commands import up_modules
+from cyborg.errors import CyborgError
 from cyborg.launch.embedded import ordered_modules, with_plugins
 
 LAUNCH = ros2env.interfaces_dir() / "cyborg_controller" / "launch" / "cyborg.launch.py"
@@ -70,3 +73,10 @@ def test_the_launch_arguments_are_ros2_ups_options_with_its_defaults() -> None:
         assert default == expected, name
     # the options every node is given, and the clock's, are all there
     assert {"sim_time", "speed", "behaviour", "map", "seed", "base"} <= set(arguments)
+
+
+def test_up_with_nav2_refuses_the_simulated_base_as_a_second_base() -> None:
+    with pytest.raises(CyborgError, match="leave the simulated base"):
+        up_modules("nav2", "navigation, base")
+    assert up_modules("nav2", "navigation,controller") == "navigation,controller"
+    assert up_modules("rosarnl", None) is None  # up's own default: every module
