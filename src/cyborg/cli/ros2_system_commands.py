@@ -116,8 +116,9 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     out = ["--seed", str(args.seed)]
     if args.behaviour:
         out += ["--behaviour", str(Path(args.behaviour).resolve())]
-    if args.base != "rosarnl":
-        out += ["--base", args.base]
+    base = getattr(args, "base", "rosarnl")  # commands without --base drive the simulated one
+    if base != "rosarnl":
+        out += ["--base", base]
     return out + map_and_fragment_args(args)
 
 
