@@ -50,6 +50,12 @@ class BaseInterface:
     map_topic: str | None
     """None: the module plans on the map file the system was started with."""
 
+    def absent(self) -> str:
+        """Why a trip cannot start when the base's action server is not there."""
+        if self.name == "nav2":
+            return f"Nav2 is not running: no action server {self.move_action}"
+        return f"the base ({self.move_action}) is not available"
+
     def failure(self, result: Any) -> str:
         """Why the base gave up, from its result (Nav2's error code and message)."""
         code = getattr(result, "error_code", 0)

@@ -151,9 +151,7 @@ class MovingServer:
     ) -> StateMachineResult | None:
         base = self.base
         if not await self.client.wait_for_server(self.server_timeout):
-            return self._abort(
-                goal, f"{base.label} is not running: no action server {base.move_action}"
-            )
+            return self._abort(goal, base.absent())
         target = base.goal(
             PoseStamped(
                 Header(stamp=self.node.now(), frame_id="map"),
