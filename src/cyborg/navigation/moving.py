@@ -86,8 +86,6 @@ class MovingServer:
         self.min_wander = min_wander
         self._handle: Any = None
         """The base's goal of the current trip, while it runs."""
-        self.progress: Any = None
-        """The base's latest feedback of the current trip (Nav2's distance and time left)."""
         self._halted: asyncio.Event | None = None
         """Set by `halt()` while this state runs."""
         self.halts = 0
@@ -158,9 +156,7 @@ class MovingServer:
                 Pose.from_xy_yaw(place.x, place.y, math.radians(place.heading)),
             )
         )
-        self.progress = None
-        # replaces a goal left coasting
-        handle = self.client.send_goal(target, on_feedback=self._on_progress)
+        handle = self.client.send_goal(target)  # replaces a goal left coasting
         self._handle = handle
         self.coasting = None
         self.ctx.retargeting = False
@@ -170,7 +166,6 @@ class MovingServer:
         finally:
             timer.cancel()
             self._handle = None
-            self.progress = None
             if not handle.done:
                 if self.ctx.retargeting:
                     self.coasting = handle  # replaced by the next trip's goal
@@ -183,9 +178,12 @@ class MovingServer:
         why = base.failure(handle.result) or handle.status_text or handle.status.name.lower()
         return self._abort(goal, f"could not reach {place.name}: {why}")
 
-    def _on_progress(self, handle: Any, feedback: Any) -> None:
-        if handle is self._handle:
-            self.progress = feedback
+    @property
+    def progress(self) -> Any:
+        """The base's latest feedback of the trip under way (Nav2's distance and time
+        left), or None."""
+        handle = self._handle
+        return None if handle is None else handle.feedback
 
     # -- wandering -------------------------------------------------------------
     async def _wander(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:
