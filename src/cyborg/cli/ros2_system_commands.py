@@ -44,6 +44,17 @@ def _domain_option(parser: argparse.ArgumentParser) -> None:
     )
 
 
+def _base_option(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--base",
+        choices=("rosarnl", "nav2"),
+        default="rosarnl",
+        help="the base navigation drives: rosarnl (the simulated Pioneer, started by up) "
+        "or nav2 (a running Nav2: /navigate_to_pose, /map, /amcl_pose; up leaves the "
+        "simulated base out)",
+    )
+
+
 def register_into(sub: Any) -> None:
     up = sub.add_parser(
         "up", help="start every module as its own ROS 2 node (or composed); Ctrl-C stops all"
@@ -53,6 +64,7 @@ def register_into(sub: Any) -> None:
     add_compose_option(up)
     add_up_options(up)
     add_node_options(up)
+    _base_option(up)
     up.set_defaults(func=_up)
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
@@ -60,6 +72,7 @@ def register_into(sub: Any) -> None:
     _domain_option(node)
     node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
     add_node_options(node)
+    _base_option(node)
     node.set_defaults(func=_node)
 
     ready = sub.add_parser(
@@ -136,13 +149,31 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     out = ["--seed", str(args.seed)]
     if args.behaviour:
         out += ["--behaviour", str(Path(args.behaviour).resolve())]
+    base = getattr(args, "base", "rosarnl")  # commands without --base drive the simulated one
+    if base != "rosarnl":
+        out += ["--base", base]
     return out + map_and_fragment_args(args)
+
+
+def up_modules(base: str, modules: str | None) -> str | None:
+    """`--modules` for `up --base`: with Nav2 the simulated base is left out (Nav2 is the
+    base); naming it anyway is an error, as two bases would answer the robot."""
+    if base == "rosarnl":
+        return modules
+    if modules is None:
+        from cyborg.launch.embedded import ordered_modules
+
+        return ",".join(s.name for s in ordered_modules() if s.name != "base")
+    if "base" in [m.strip() for m in modules.split(",")]:
+        raise CyborgError(f"--base {base}: leave the simulated base (module base) out")
+    return modules
 
 
 def _up(args: argparse.Namespace) -> int:
     from cyborg.launch.ros2 import Ros2Middleware
 
     _apply_domain(args)
+    args.modules = up_modules(args.base, args.modules)
     return run_up(args, lambda: Ros2Middleware(args.domain_id), _node_args)
 
 
@@ -157,6 +188,7 @@ def _node(args: argparse.Namespace) -> int:
     from cyborg.launch.ros2 import process_opener
 
     config = make_config(args.behaviour, args.map, args.seed, args.add)
+    config.options.setdefault("navigation", {})["base"] = args.base
     opener = process_opener(True if args.sim_time else None)
     if len(names) == 1:
         return run_module(names[0], config, opener)
