@@ -291,17 +291,20 @@ def _echo(args: argparse.Namespace) -> int:
     node = _graph_node("cyborg_echo")
     deadline = time.monotonic() + args.timeout if args.timeout > 0 else None
     try:
-        types: list[str] = []
-        while not types:  # the topic's type, from its publishers
-            types = dict(node.get_topic_names_and_types()).get(topic, [])
-            if not types:
+        # the topic's type and durability from its publishers: a subscriber alone (the
+        # dashboard's, started first) names the type too, but then a latched topic was
+        # read as volatile and its last value, and anything sent before the match, lost
+        publishers: list[Any] = []
+        while not publishers:
+            publishers = node.get_publishers_info_by_topic(topic)
+            if not publishers:
                 if deadline is not None and time.monotonic() > deadline:
                     raise CyborgError(f"no publisher on {topic} within {args.timeout:g} s")
                 time.sleep(0.1)
+        types = [publishers[0].topic_type]
         cls = _message_class(types[0])
         latched = any(
-            info.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL
-            for info in node.get_publishers_info_by_topic(topic)
+            info.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for info in publishers
         )
         qos = QoSProfile(
             depth=100,
