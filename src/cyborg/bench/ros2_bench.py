@@ -161,41 +161,72 @@ def event_to_active(quick: bool) -> list[Figure]:
     return figures
 
 
+BLOCKS = ("ours", "composed", "composed", "ours")
+"""The order separate and composed runs alternate in (ABBA): the machine's speed drifts over
+minutes here (the same run took 6 ms one minute and 10 ms a few later), so the two forms are
+compared over the same stretch of time, each run in a fresh network namespace (DDS's memory of
+the last run's participants stays in a namespace for their lease)."""
+
+
+def _in_fresh_namespace(
+    home: Path, env: dict[str, str], python: str, variant: str, count: int
+) -> tuple[list[float], int]:
+    run = Path(tempfile.mkdtemp(prefix=f"{variant}-", dir=home))
+    space = _Namespace(run, env)
+    try:
+        return _run_variant(space, python, variant, count, run)
+    finally:
+        space.close()
+
+
 def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list[Figure]:
+    rounds = 1 if count < 100 else 2  # ABBA once (quick) or twice
+    per_block = count // (len(BLOCKS) // 2 * rounds)
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
         home = Path(tmp)
         env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
         env.pop("PYTHONPATH", None)  # src/'s ROS 1 cyborg_controller must not shadow ROS 2's
         env.pop("ROS_DOMAIN_ID", None)
         env.update(CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
-        space = _Namespace(home, env)
-        try:
-            runs = {
-                v: _run_variant(space, python, v, count, home)
-                for v in ("ours", "stock", "composed")
-            }
-        finally:
-            space.close()
+        runs: dict[str, tuple[list[float], int]] = {"ours": ([], 0), "composed": ([], 0)}
+        for variant in BLOCKS * rounds:
+            values, missed = _in_fresh_namespace(home, env, python, variant, per_block)
+            runs[variant] = (runs[variant][0] + values, runs[variant][1] + missed)
+        runs["stock"] = _in_fresh_namespace(home, env, python, "stock", count)
     separate = f"{count} switches, separate processes, private netns (loopback), {distro}"
+    composed_note = f"{COMPOSED_NOTE.format(count)}, {distro}"
     figures: list[Figure] = []
+    p50: dict[str, float] = {}
     p99: dict[str, float] = {}
     for prefix, (values, missed) in (
         (f"{area}.event_to_active", runs["ours"]),
         (f"{area}.stock_rclpy_event_to_active", runs["stock"]),
         (f"{area}.composed_event_to_active", runs["composed"]),
     ):
-        composed = prefix.startswith(f"{area}.composed")
-        note = f"{COMPOSED_NOTE.format(count)}, {distro}" if composed else separate
+        note = composed_note if prefix.startswith(f"{area}.composed") else separate
         if values:
+            p50[prefix] = statistics.median(values)
             p99[prefix] = _percentile(values, 99)
             figures += [
-                Figure(f"{prefix}_p50_ms", round(statistics.median(values), 3), "ms", note),
+                Figure(f"{prefix}_p50_ms", round(p50[prefix], 3), "ms", note),
                 Figure(f"{prefix}_p99_ms", round(p99[prefix], 3), "ms", note),
                 Figure(f"{prefix}_max_ms", round(max(values), 3), "ms", note),
             ]
         figures.append(
             Figure(f"{prefix}_missed", float(missed), "count", "no EXECUTING within 2 s")
         )
+    for name, table in (("p50", p50), ("p99", p99)):
+        ours, composed = (
+            table.get(f"{area}.event_to_active"),
+            table.get(f"{area}.composed_event_to_active"),
+        )
+        if ours and composed is not None:
+            figures.append(
+                Figure(f"{area}.composed_event_to_active_{name}_vs_separate",
+                       round(composed / ours, 3), "ratio",
+                       f"composed {name} / separate {name}, runs alternating (ABBA) in the same "
+                       f"run, {distro}; target <= 1")
+            )  # fmt: skip
     ours, stock = p99.get(f"{area}.event_to_active"), p99.get(f"{area}.stock_rclpy_event_to_active")
     if ours is not None and stock:
         figures.append(
