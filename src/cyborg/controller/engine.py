@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from statemachine.io import create_machine_class_from_definition
+from statemachine.orderedset import OrderedSet
 
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour, StateSpec
 from cyborg.controller.gc_pause import paused_gc
@@ -118,6 +119,18 @@ class StatechartEngine:
         self._recorder = _Recorder()
         with paused_gc():
             self._machine = self._machine_class(listeners=[self._recorder])
+        self._recorder.entered.clear()
+        return self.active_leaves()
+
+    def start_at(self, states: list[str]) -> tuple[str, ...]:
+        """Take `states` as the active configuration without entering them (a live change
+        of behaviour keeps the running states); returns the active leaves."""
+        self._recorder = _Recorder()
+        with paused_gc():
+            machine = self._machine_class(listeners=[self._recorder])
+        by_id = machine.states_map
+        machine.configuration = OrderedSet(by_id[_STATE_PREFIX + name] for name in states)
+        self._machine = machine
         self._recorder.entered.clear()
         return self.active_leaves()
 

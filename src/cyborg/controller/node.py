@@ -25,9 +25,21 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from cyborg.controller import topics
+from cyborg.controller.behaviour.diff import diff_behaviours
+from cyborg.controller.behaviour.dump import behaviour_to_text
+from cyborg.controller.behaviour.loader import load_behaviour_text
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.controller.behaviour.problems import BehaviourError
+from cyborg.controller.change_request import (
+    UNDO,
+    BadRequest,
+    ChangeRequest,
+    ChangeResult,
+    parse_request,
+)
 from cyborg.controller.engine import StatechartEngine, Step
 from cyborg.controller.runner import LeafRunner, Outcome, state_machine_client
+from cyborg.controller.swap import SwapRefused, entry_configuration, kept_configuration
 from cyborg.msgs.cyborg_controller import StateMachineGoal, SystemState, Transition
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import ActionClient, MessageInfo, Node
@@ -39,6 +51,8 @@ SPIN_LIMIT = 1000
 """Transitions at one instant of the clock before the controller lets time pass."""
 SPIN_PAUSE = 0.001
 """How long it then waits (seconds of the node's clock)."""
+UNDO_DEPTH = 20
+"""Live changes remembered for undo."""
 
 
 @dataclass(slots=True)
@@ -47,6 +61,7 @@ class _Pending:
     sender: str
     received_at: float
     outcome: Outcome | None = None
+    change: ChangeRequest | None = None
 
 
 @dataclass(slots=True)
@@ -100,6 +115,14 @@ class ControllerNode:
         self._sub = node.subscribe(
             topics.REGISTER_EVENT, String, self._on_event, queue_size=queue_limit
         )
+        self._behaviour_pub = node.publisher(topics.BEHAVIOUR, String, latch=True)
+        self._changed_pub = node.publisher(topics.BEHAVIOUR_CHANGED, String, latch=True)
+        self._change_sub = node.subscribe(topics.CHANGE_BEHAVIOUR, String, self._on_change)
+        self._undo: list[Behaviour] = []
+        self.revision = 0
+        """How many live changes (undo included) the running behaviour is from the start."""
+        self.changes: list[ChangeResult] = []
+        """Every change request's answer, in order (in-process tools and tests)."""
         self._task: asyncio.Task[None] | None = None
         self._current: tuple[str, ...] = ()
         self._transitioning = False
@@ -170,6 +193,21 @@ class ControllerNode:
             return
         self._enqueue(_Pending(event, info.sender, self.node.now()))
 
+    def _on_change(self, msg: String, info: MessageInfo) -> None:
+        try:
+            request = parse_request(msg.data)
+        except BadRequest as exc:
+            self._rl.log(logging.WARNING, "bad-change", "refused a behaviour change from %s: %s",
+                         info.sender, exc)  # fmt: skip
+            ident = _request_id(msg.data)
+            self._answer(ChangeResult(ident, "", False, f"malformed request: {exc}"), info.sender)
+            return
+        self._enqueue(_Pending("", info.sender, self.node.now(), change=request))
+
+    def request_change(self, request: ChangeRequest, sender: str = "") -> None:
+        """Queue a live change as if it arrived on change_behaviour (in-process callers)."""
+        self._enqueue(_Pending("", sender or self.node.name, self.node.now(), change=request))
+
     def _post_outcome(self, outcome: Outcome) -> None:
         self._enqueue(_Pending(outcome.event, self.node.name, self.node.now(), outcome=outcome))
 
@@ -208,13 +246,15 @@ class ControllerNode:
             )
         )
 
-    async def _check_servers(self) -> None:
-        """Warn, once at start, about every state whose module's action server is not there:
-        entering such a state would abort after its server_timeout, and without this warning
-        nobody would know why until it happened."""
+    async def _check_servers(self, only: set[str] | None = None) -> None:
+        """Warn, once at start (and for the states a live change adds), about every state
+        whose module's action server is not there: entering such a state would abort after
+        its server_timeout, and without this warning nobody would know why until it
+        happened."""
         by_action: dict[str, list[str]] = {}
         for state, action in sorted(self.behaviour.action_servers().items()):
-            by_action.setdefault(action, []).append(state)
+            if only is None or state in only:
+                by_action.setdefault(action, []).append(state)
 
         async def check(action: str, states: list[str]) -> None:
             client = self._client(action)
@@ -237,6 +277,7 @@ class ControllerNode:
         self._cancel_leftover_goals()
         self.node.spawn(self._check_servers(), name="controller:check-servers")
         await asyncio.sleep(0)
+        self._publish_behaviour()
         leaves = self.engine.start()
         self._enter(Step("", (), leaves, (), leaves), previous=(), pending=None, preempt=0.0)
         self.ready.set()
@@ -271,6 +312,9 @@ class ControllerNode:
         await self.node.sleep(SPIN_PAUSE)
 
     async def _process(self, pending: _Pending) -> None:
+        if pending.change is not None:
+            await self._change(pending.change, pending.sender)
+            return
         outcome = pending.outcome
         origin = None
         if outcome is not None:
@@ -392,6 +436,104 @@ class ControllerNode:
                     bucket.extend(base_name(n) for n in nodes if base_name(n) not in bucket)
         return merged
 
+    # -- live changes ------------------------------------------------------------
+    def _publish_behaviour(self) -> None:
+        text = behaviour_to_text(self.behaviour)
+        self._behaviour_pub.publish(String(json.dumps({"revision": self.revision, "text": text})))
+
+    def _answer(self, result: ChangeResult, sender: str) -> None:
+        self.changes.append(result)
+        self._changed_pub.publish(String(result.to_json()))
+
+    async def _change(self, request: ChangeRequest, sender: str) -> None:
+        """Swap the behaviour between two transitions (never during a preemption: this runs
+        from the event queue), keeping the active states and their goals when the new one
+        has them, else entering `request.go_to`, else refusing with the reason."""
+        old, leaves = self.behaviour, self._current
+        stamp = self.node.now()
+
+        def refuse(reason: str, problems: list[str] | None = None) -> None:
+            self.node.log.warning("behaviour change from %s refused: %s", sender, reason)
+            result = ChangeResult(request.id, request.op, False, reason, problems or [],
+                                  active=list(leaves), revision=self.revision, stamp=stamp,
+                                  sender=sender)  # fmt: skip
+            self._answer(result, sender)
+
+        if request.op == UNDO:
+            if not self._undo:
+                refuse("nothing to undo: the behaviour is the one the controller started with")
+                return
+            new = self._undo[-1]
+        else:
+            try:
+                new = load_behaviour_text(request.text, request.name)
+            except BehaviourError as exc:
+                problems = [str(p) for p in exc.problems]
+                refuse(f"the new behaviour has {len(problems)} problem(s); nothing changed",
+                       problems)  # fmt: skip
+                return
+        go_to = None
+        try:
+            states = kept_configuration(old, new, leaves)
+        except SwapRefused as exc:
+            if request.go_to is None:
+                refuse(f"{exc}; name a state to go to instead to change anyway")
+                return
+            try:
+                states = entry_configuration(new, request.go_to)
+            except SwapRefused as missing:
+                refuse(str(missing))
+                return
+            go_to = request.go_to
+        engine = StatechartEngine(new)
+        if go_to is None:
+            engine.start_at(states)
+            self.behaviour, self.engine = new, engine
+            resources = state_resources(self._resources(leaves))
+            if resources != self._resources_written:
+                self.node.set_param(topics.STATE_RESOURCES, resources)
+                self._resources_written = resources
+                self._resources_pub.publish(String(json.dumps(resources)))
+        else:
+            out = Step("", tuple(old.ancestors(leaves[0])) if leaves else (), (), leaves, ())
+            self._transitioning = True
+            try:
+                preempt = await self._exit(out, None)
+            finally:
+                self._transitioning = False
+            engine.start_at(states)
+            self.behaviour, self.engine = new, engine
+            entered = engine.active_leaves()
+            self._enter(Step("", leaves, tuple(states), leaves, entered), previous=leaves,
+                        pending=_Pending("", sender, stamp), preempt=preempt)  # fmt: skip
+        if request.op == UNDO:
+            self._undo.pop()
+        else:
+            self._undo = [*self._undo[-(UNDO_DEPTH - 1) :], old]
+        self.revision += 1
+        diff = diff_behaviours(old, new)
+        self._publish_behaviour()
+        self.node.log.info("behaviour changed by %s (revision %d)%s", sender, self.revision,
+                           "".join(f"\n  {line}" for line in diff.lines()))  # fmt: skip
+        self._answer(
+            ChangeResult(
+                request.id,
+                request.op,
+                True,
+                f"entered {go_to}" if go_to else "",
+                changes=diff.as_dict(),
+                lines=diff.lines(),
+                active=list(self._current),
+                revision=self.revision,
+                stamp=stamp,
+                sender=sender,
+            ),
+            sender,
+        )
+        if diff.added_states:
+            self.node.spawn(self._check_servers(set(diff.added_states)),
+                            name="controller:check-new-servers")  # fmt: skip
+
     def shutdown(self) -> None:
         for runner in self._runners.values():
             runner.stopping = True
@@ -400,3 +542,13 @@ class ControllerNode:
         self._runners.clear()
         if self._task is not None:
             self._task.cancel()
+
+
+def _request_id(text: str) -> str:
+    """The id of a request that could not be read, when it has one (so its sender hears)."""
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return ""
+    ident = data.get("id") if isinstance(data, dict) else None
+    return ident[:200] if isinstance(ident, str) else ""

@@ -19,3 +19,10 @@ entered, published before the state change: over ROS 2 each carries when it was 
 gatekeeper knows which list was in force when a message was sent."""
 TEXT_FROM_SPEECH = "/text_from_speech"
 TEXT_TO_SPEECH = "/cyborg_text_to_speech/text_to_speech"
+BEHAVIOUR = "/cyborg_controller/behaviour"
+"""The behaviour the controller runs, latched, as JSON {"revision", "text"} (self-contained
+YAML): republished after every live change so tools and the motivator follow it."""
+CHANGE_BEHAVIOUR = "/cyborg_controller/change_behaviour"
+"""Requests to change the running behaviour, JSON (`cyborg.controller.change_request`)."""
+BEHAVIOUR_CHANGED = "/cyborg_controller/behaviour_changed"
+"""The answer to each request, JSON with the request's id: applied or refused, and why."""
