@@ -64,6 +64,9 @@ def test_a_state_added_live_takes_the_next_matching_event(launcher: EmbeddedLaun
     assert len(recorder.transitions) == seen
     assert _conversation_goal(launcher) is goal
     assert controller.revision == 1
+    launcher.run_for(0.5)
+    motivator = launcher.modules["motivator"].behaviour
+    assert motivator is not None and "waving" in motivator.states  # it follows the change
     launcher.say("Can you wave?")
     assert launcher.run_until(lambda: recorder.state == "waving", 10.0), recorder.transitions[seen:]
     assert launcher.run_until(lambda: recorder.state == "conversation", 30.0)
@@ -105,7 +108,8 @@ def test_a_behaviour_without_the_active_state_is_refused_unless_told_where_to_go
     small = tmp_path / "small.yaml"
     small.write_text(
         "version: 1\ninitial: idle\nstates:\n"
-        "  idle:\n    action: cyborg_idle/idle\n    transitions: {conversation_detected: chat, aborted: idle}\n"
+        "  idle:\n    action: cyborg_idle/idle\n"
+        "    transitions: {conversation_detected: chat, aborted: idle}\n"
         "  chat:\n    action: cyborg_conversation/conversation\n"
         "    transitions: {succeeded: idle, aborted: idle}\n"
     )

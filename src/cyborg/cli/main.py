@@ -21,6 +21,7 @@ from cyborg.terminal import safe, undecodable
 # One line per command module; each defines `register(subparsers) -> None`.
 COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.behaviour_commands",
+    "cyborg.cli.behaviour_change_commands",
     "cyborg.cli.bench_command",
     "cyborg.cli.demo_command",
     "cyborg.cli.listen_command",
@@ -37,6 +38,7 @@ COMMAND_MODULES: tuple[str, ...] = (
 )
 
 COMMAND_MODULE_OF: dict[str, str] = {
+    "behaviour": "cyborg.cli.behaviour_change_commands",
     "check": "cyborg.cli.behaviour_commands",
     "graph": "cyborg.cli.behaviour_commands",
     "schema": "cyborg.cli.behaviour_commands",

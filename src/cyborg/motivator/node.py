@@ -28,6 +28,7 @@ from collections import deque
 from typing import Any
 
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.controller.topics import BEHAVIOUR as BEHAVIOUR_TOPIC
 from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.courtesy import QUESTION_STATE, Courtesy
@@ -132,6 +133,7 @@ class Motivator:
             node.subscribe(SPEAKING_TOPIC, String, self._on_speaking),
             node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
             node.subscribe(CUT_TOPIC, String, self._on_spoken),
+            node.subscribe(BEHAVIOUR_TOPIC, String, self._on_behaviour),
         ]
         self._quiet_until = -math.inf
         """Node time before which a decision would only repeat the last (inf: until an
@@ -160,6 +162,26 @@ class Motivator:
         self.table = EventTable(events)
         # the file is the truth now: saturations held for it would undo the other program's
         self._writes.forget_saturations()
+
+    def _on_behaviour(self, msg: String, _info: MessageInfo) -> None:
+        """Follow a live change of the controller's behaviour: the events it can act on
+        are judged against the new one (revision 0 is the one this motivator was given)."""
+        if self.behaviour is None:
+            return
+        from cyborg.controller.behaviour.loader import load_behaviour_text
+        from cyborg.controller.behaviour.problems import BehaviourError
+
+        try:
+            data = json.loads(msg.data)
+            if not data.get("revision"):
+                return
+            behaviour = load_behaviour_text(str(data["text"]), "<the controller's behaviour>")
+        except (ValueError, KeyError, TypeError, AttributeError, BehaviourError) as exc:
+            self._rl.log(logging.WARNING, "behaviour", "ignored an unreadable behaviour: %s", exc)
+            return
+        self.behaviour = behaviour
+        self.reload()
+        self.node.log.info("following the controller's behaviour, revision %s", data["revision"])
 
     def _without_outcomes(self, events: list[StoredEvent]) -> list[StoredEvent]:
         kept: list[StoredEvent] = []
