@@ -338,6 +338,54 @@ def greeter() -> None:
     process.shutdown()
 
 
+def live_change() -> None:
+    """Beside the controller, idle and the waver as separate nodes (the waver's state not in
+    the behaviour): add the waver's state with `cyborg behaviour apply --ros2`, see idle's
+    goal carry on, the waver's event take the new transition, and undo refused in it."""
+    import subprocess
+
+    from cyborg.controller import topics
+    from cyborg.msgs.cyborg_controller import SystemState
+    from cyborg.msgs.std_msgs import String
+    from tests.ros2.netns import REPO
+
+    process = _process("cyborg_user")
+    node = process.node
+    states: list[SystemState] = []
+    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    event = node.publisher(topics.REGISTER_EVENT, String)
+    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    wanted = {"cyborg_controller", "cyborg_idle", "cyborg_waver"}
+    if not process.run_until(lambda: wanted <= names(), 90, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - names()}")
+    if not process.run_until(lambda: any(s.to_system_state == "idle" for s in states), 60):
+        raise SystemExit("the controller did not enter idle")
+    process.run_for(1.0)
+    seen = len(states)
+
+    def cli(*args: str) -> subprocess.CompletedProcess[str]:
+        argv = [sys.executable, "-m", "cyborg.cli.main", "behaviour", *args, "--ros2"]
+        return subprocess.run(argv, capture_output=True, text=True, timeout=60, check=False)
+
+    default = REPO / "src" / "cyborg" / "data" / "behaviours" / "default.yaml"
+    applied = cli("apply", str(default), "--add", str(REPO / "examples" / "node_api_module" / "waver.yaml"))
+    say("APPLY_RC", applied.returncode)
+    say("APPLY_OUT", applied.stdout.replace("\n", " | ") + applied.stderr[-500:])
+    process.run_for(1.0)
+    say("KEPT", len(states) == seen)
+    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
+    event.publish(String("waver_wave"))
+    process.run_until(lambda: any(s.to_system_state == "waving" for s in states), 15)
+    entered = [s for s in states if s.to_system_state == "waving"]
+    say("ENTERED", f"{entered[0].event} {entered[0].from_system_state}" if entered else "no")
+    refused = cli("undo")  # the waver waits ~5 s for its line: no text-to-speech here
+    say("REFUSED", f"{refused.returncode} {refused.stderr.strip()[-200:]}")
+    process.run_until(lambda: states[-1].to_system_state != "waving", 30)
+    undone = cli("undo")
+    say("UNDO", f"{undone.returncode} {undone.stdout.replace(chr(10), ' | ')}")
+    process.shutdown()
+
+
 def whole_system(module: AddedModule) -> None:
     """Beside `cyborg ros2 up --add FRAGMENT` (every module, motivator included) and the
     example module (the plain rclpy greeter, or the node-API waver as a plugin): ask for
@@ -406,6 +454,7 @@ if __name__ == "__main__":
         "parameters": parameters,
         "gatekeeper": gatekeeper,
         "greeter": greeter,
+        "live_change": live_change,
         "whole_greeter": lambda: whole_system(GREETER),
         "whole_waver": lambda: whole_system(WAVER),
     }[sys.argv[1]]()
