@@ -79,6 +79,30 @@ def test_a_state_added_live_takes_the_next_matching_event(launcher: EmbeddedLaun
     launcher.run_for(5.0)
     assert "waving" not in [t.to_state for t in recorder.transitions[seen:]]
     assert controller.revision == 2
+    # both changes are in the record (the demo's --log, the dashboard, replay)
+    changes = recorder.behaviour_changes
+    assert [(c["op"], c["applied"]) for c in changes] == [("apply", True), ("undo", True)]
+    assert "+ state waving" in changes[0]["changes"]
+    assert changes[0]["sender"] == "cyborg_operator"
+
+
+def test_a_change_is_in_the_log_and_its_replay(launcher: EmbeddedLauncher, tmp_path: Path) -> None:
+    import json
+
+    from cyborg.tools.replay.server import load_replay
+
+    records: list[dict[str, object]] = []
+    launcher.recorder.listen(records.append)  # what the demo's --log writes, line by line
+    _send(launcher, apply_request(default_behaviour_path(), [WAVER / "waver.yaml"]))
+    _send(launcher, ChangeRequest("bad", "apply", "version: 1\nstates: {}\n", "empty.yaml"))
+    launcher.run_for(1.0)
+    log = tmp_path / "run.jsonl"
+    log.write_text("".join(json.dumps(r) + "\n" for r in records))
+    timeline = load_replay(log).timeline
+    texts = [e["text"] for e in timeline.snapshot(len(timeline.records) - 1)["log"]]
+    applied = [t for t in texts if t.startswith("behaviour apply (revision 1)")]
+    assert applied and "+ state waving" in applied[0], texts
+    assert any(t.startswith("behaviour change refused: the new behaviour has") for t in texts)
 
 
 def test_a_fragment_with_an_error_changes_nothing_and_names_its_line(

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 # One line per module that registers benchmarks.
 BENCH_MODULES: tuple[str, ...] = (
     "cyborg.bench.controller_bench",
+    "cyborg.bench.behaviour_change_bench",
     "cyborg.bench.base_bench",
     "cyborg.bench.emotion_bench",
     "cyborg.bench.behaviour_bench",

@@ -1,7 +1,8 @@
 """Records what the running system does: state changes, events the controller dropped (with
 the reason), emotion changes, utterances, speech heard, motivator decisions and base poses;
 for `cyborg replay` also the PAD as it drifts (`pad`), lines finished (`spoken`), the base's
-goals (`goal`) and path states (`path_state`).
+goals (`goal`) and path states (`path_state`), and every live behaviour change, applied or
+refused, with what it changed (`behaviour_change`).
 
 A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
 a list (the scenario checks read them) and handed to every listener as a plain
@@ -109,6 +110,8 @@ class Recorder:
         self.decisions: list[dict[str, Any]] = []
         self.heard: list[str] = []
         self.cut: list[str] = []
+        self.behaviour_changes: list[dict[str, Any]] = []
+        """Every answer to a live behaviour change, applied or refused (`behaviour_change`)."""
         self.state = ""
         self.emotion = "neutral"
         self.pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
@@ -129,6 +132,7 @@ class Recorder:
         node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
         node.subscribe(DECISION_TOPIC, String, self._on_decision)
         node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
+        node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
 
     def _keep(self, name: str, record: Any, limit: int | None = None) -> None:
         """Append `record` to the list `name`, within the count and time bounds."""
@@ -177,6 +181,26 @@ class Recorder:
             sender=record.sender,
             note=msg.note,
         )
+
+    def _on_behaviour_changed(self, msg: String, info: MessageInfo) -> None:
+        try:
+            answer = json.loads(msg.data)
+        except ValueError:
+            return
+        if not isinstance(answer, dict):
+            return
+        fields = {
+            "applied": bool(answer.get("applied")),
+            "op": str(answer.get("op", "")),
+            "sender": base_name(str(answer.get("sender", ""))),
+            "reason": str(answer.get("reason", "")),
+            "changes": [str(line) for line in answer.get("lines") or []],
+            "problems": [str(p) for p in answer.get("problems") or []],
+            "revision": answer.get("revision", 0),
+            "active": "+".join(str(s) for s in answer.get("active") or []),
+        }
+        self._keep("behaviour_changes", fields, 1000)
+        self._emit("behaviour_change", **fields)
 
     def _on_dropped(self, msg: Transition, info: MessageInfo) -> None:
         self._emit(

@@ -214,6 +214,17 @@ class _Fold:
                 valid.update(self.b.transitions_of(leaf))
         return sorted(valid - OUTCOMES)
 
+    def _on_behaviour_change(self, r: dict[str, Any], t: float) -> None:
+        sender = "/" + str(r.get("sender") or "")
+        changes = r.get("changes") if isinstance(r.get("changes"), list) else []
+        if r.get("applied"):
+            what = "; ".join(str(c) for c in changes[:20]) or "no change to states or transitions"
+            text = f"behaviour {r.get('op') or 'apply'} (revision {r.get('revision')}): {what}"
+            self._log(t, "behaviour", text[:2000], sender)
+        else:
+            text = f"behaviour change refused: {str(r.get('reason') or '')[:300]}"
+            self._log(t, "behaviour", text, sender, "warning")
+
     def _on_dropped(self, r: dict[str, Any], t: float) -> None:
         sender = "/" + str(r.get("sender") or "")
         text = f"dropped: {str(r.get('reason') or '')[:200]}  (from {sender})"
