@@ -95,6 +95,9 @@ EXPECT: dict[str, Expect] = {
         records="live.jsonl",
         shows=("attaching to the ROS 1 system at http://localhost:11311",),
     ),
+    "cyborg behaviour apply --add examples/node_api_module/waver.yaml": Expect(
+        shows=("attaching to the ROS 1 system", "cyborg: applied: revision 1", "+ state waving")
+    ),
     "cyborg dashboard": Expect(
         until="dashboard: http://127.0.0.1:8765/",
         watch="dashboard_drop",

@@ -368,7 +368,9 @@ def live_change() -> None:
         return subprocess.run(argv, capture_output=True, text=True, timeout=60, check=False)
 
     default = REPO / "src" / "cyborg" / "data" / "behaviours" / "default.yaml"
-    applied = cli("apply", str(default), "--add", str(REPO / "examples" / "node_api_module" / "waver.yaml"))
+    applied = cli(
+        "apply", str(default), "--add", str(REPO / "examples" / "node_api_module" / "waver.yaml")
+    )
     say("APPLY_RC", applied.returncode)
     say("APPLY_OUT", applied.stdout.replace("\n", " | ") + applied.stderr[-500:])
     process.run_for(1.0)

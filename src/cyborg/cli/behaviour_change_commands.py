@@ -32,7 +32,13 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
     )
     sub = parser.add_subparsers(dest="behaviour_command", required=True, metavar="COMMAND")
     apply = sub.add_parser("apply", help="switch the running robot to a behaviour file")
-    apply.add_argument("file", type=Path, metavar="FILE", help="the new behaviour")
+    apply.add_argument(
+        "file",
+        nargs="?",
+        type=Path,
+        metavar="FILE",
+        help="the new behaviour (default: the default)",
+    )
     add_fragment_option(apply)
     apply.add_argument(
         "--go-to", metavar="STATE", help="when the active state is not in FILE: enter STATE"
@@ -71,8 +77,11 @@ def run_diff(args: argparse.Namespace) -> int:
 
 
 def run_apply(args: argparse.Namespace) -> int:
+    from cyborg.controller.behaviour.loader import default_behaviour_path
     from cyborg.tools.behaviour_change import apply_request
 
+    if args.file is None:
+        args.file = default_behaviour_path()
     for path in (args.file, *args.add):
         if not Path(path).is_file():
             raise CyborgError(f"no behaviour file at '{path}'")
