@@ -411,3 +411,26 @@ def test_messages_are_held_again_when_the_parameter_goes_away(system: EmbeddedSy
     assert gate.blocked == {"cyborg_music": 1}  # held, not judged
     system.run_for(HOLD_SECONDS)
     assert gate.blocked == {"cyborg_music": 2}
+
+
+def test_gatekeeper_follows_a_live_change_of_the_active_states_resources(
+    system: EmbeddedSystem,
+) -> None:
+    from cyborg.controller.behaviour.dump import behaviour_to_text
+    from cyborg.controller.change_request import ChangeRequest
+
+    ScriptedModule(system.node("cyborg_idle"), "/cyborg_idle/idle", Script("run"))
+    controller = ControllerNode(system.node("cyborg_controller"), build(SPEC, "idle"))
+    gate = Gatekeeper(
+        system.node("cyborg_gatekeeper_speaker"), "speaker", "/speaker/in", "/speaker/out", String
+    )
+    controller.start()
+    system.run_for(0.1)
+    assert "cyborg_idle" not in gate.allowed
+    granted = {**SPEC, "idle": {**SPEC["idle"], "resources": {"speaker": "cyborg_idle"}}}
+    text = behaviour_to_text(build(granted, "idle"))
+    controller.request_change(ChangeRequest("grant", "apply", text, "granted.yaml"))
+    system.run_for(0.1)
+    assert controller.changes[-1].applied
+    assert controller.active_leaves() == ("idle",)  # no state change: the change alone
+    assert gate.allowed == frozenset({"cyborg_idle"})

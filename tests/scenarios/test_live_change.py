@@ -86,6 +86,31 @@ def test_a_state_added_live_takes_the_next_matching_event(launcher: EmbeddedLaun
     assert changes[0]["sender"] == "cyborg_operator"
 
 
+def test_the_speaker_gatekeeper_follows_a_change_of_the_active_states_resources(
+    launcher: EmbeddedLauncher, tmp_path: Path
+) -> None:
+    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg.msgs.std_msgs import String
+
+    grant = tmp_path / "grant.yaml"
+    grant.write_text(
+        "version: 1\nextend:\n  conversation:\n    resources: {speaker: cyborg_tester}\n"
+    )
+    tester = launcher.system.node("cyborg_tester")
+    spoken: list[str] = []
+    tester.subscribe(SPEAK_TOPIC, String, lambda m, _i: spoken.append(m.data))
+    say = tester.publisher(SAY_TOPIC, String)
+    say.publish(String("before the change"))
+    launcher.run_for(1.0)
+    assert "before the change" not in spoken  # the conversation's speaker is not ours
+    result = _send(launcher, apply_request(default_behaviour_path(), [grant]))
+    assert result.applied and "~ state conversation" in result.lines, result
+    say.publish(String("after the change"))
+    launcher.run_for(1.0)
+    assert "after the change" in spoken  # no state change in between: the change did it
+    assert launcher.recorder.state == "conversation"
+
+
 def test_a_change_is_in_the_log_and_its_replay(launcher: EmbeddedLauncher, tmp_path: Path) -> None:
     import json
 

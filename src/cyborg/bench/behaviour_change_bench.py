@@ -91,9 +91,9 @@ def measure(changes: int, events: int) -> tuple[list[float], float]:
                 if every and i % every == every // 2:
                     op = APPLY if len(took) % 2 == 0 else UNDO
                     start = time.perf_counter()
-                    answers = len(controller.changes)
-                    controller.request_change(ChangeRequest(uuid.uuid4().hex, op, text, "b.yaml"))
-                    while len(controller.changes) == answers:
+                    request = ChangeRequest(uuid.uuid4().hex, op, text, "b.yaml")
+                    controller.request_change(request)
+                    while not controller.changes or controller.changes[-1].id != request.id:
                         await asyncio.sleep(0.0001)  # simulated: lets the clock move
                     took.append(time.perf_counter() - start)
                     assert controller.changes[-1].applied, controller.changes[-1].reason

@@ -103,6 +103,7 @@ class Gatekeeper:
         self._reload()
         node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change)
         node.subscribe(topics.STATE_RESOURCES_TOPIC, String, self._on_resources, queue_size=50)
+        node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
         node.subscribe(input_topic, msg_type, self._on_message, queue_size=1000)
 
     def _reload(self) -> None:
@@ -114,6 +115,16 @@ class Gatekeeper:
 
     def _on_state_change(self, msg: SystemState, info: MessageInfo) -> None:
         self._reload()
+
+    def _on_behaviour_changed(self, msg: String, info: MessageInfo) -> None:
+        """A live change can give the active state other resources without a state change:
+        the controller wrote them before answering, so read them again now."""
+        try:
+            applied = bool(json.loads(msg.data).get("applied"))
+        except (ValueError, AttributeError):
+            return
+        if applied:
+            self._reload()
 
     def _on_resources(self, msg: String, info: MessageInfo) -> None:
         if info.sent is None:

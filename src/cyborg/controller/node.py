@@ -121,8 +121,8 @@ class ControllerNode:
         self._undo: list[Behaviour] = []
         self.revision = 0
         """How many live changes (undo included) the running behaviour is from the start."""
-        self.changes: list[ChangeResult] = []
-        """Every change request's answer, in order (in-process tools and tests)."""
+        self.changes: deque[ChangeResult] = deque(maxlen=100)
+        """The last answers to change requests, in order (in-process tools and tests)."""
         self._task: asyncio.Task[None] | None = None
         self._current: tuple[str, ...] = ()
         self._transitioning = False
@@ -495,7 +495,7 @@ class ControllerNode:
                 self._resources_written = resources
                 self._resources_pub.publish(String(json.dumps(resources)))
         else:
-            out = Step("", tuple(old.ancestors(leaves[0])) if leaves else (), (), leaves, ())
+            out = Step("", leaves, (), leaves, ())
             self._transitioning = True
             try:
                 preempt = await self._exit(out, None)
