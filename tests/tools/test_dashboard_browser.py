@@ -5,6 +5,7 @@ Screenshots go to `artifacts/` at the repository root.
 
 from __future__ import annotations
 
+import asyncio
 import os
 from collections.abc import Iterator
 from pathlib import Path
@@ -241,3 +242,32 @@ def test_motivator_decisions_show_their_breakdown(live_system: Any, page: Any) -
     assert row[-1] == "chosen"
     assert "chose " + event in page.text_content("#decisions")
     shot(page, "decisions")
+
+
+def test_a_live_behaviour_change_redraws_the_graph_and_is_logged(
+    live_system: Any, page: Any, tmp_path: Path
+) -> None:
+    from cyborg.controller.behaviour.loader import default_behaviour_path
+    from cyborg.tools.behaviour_change import apply_request, send_change
+
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    titles = "#graph g.node title"
+    assert "waving" not in page.eval_on_selector_all(titles, "ts => ts.map(t => t.textContent)")
+    fragment = tmp_path / "waving.yaml"
+    fragment.write_text(
+        "version: 1\nextend:\n  idle:\n    transitions: {waver_wave: waving}\nstates:\n"
+        "  waving:\n    action: cyborg_waver/wave\n"
+        "    transitions: {succeeded: idle, aborted: idle, stop: conversation}\n"
+    )
+    request = apply_request(default_behaviour_path(), [fragment])
+    operator = system.call(lambda: system.launcher.system.node("cyborg_operator"))
+    answer = asyncio.run_coroutine_threadsafe(send_change(operator, request), system.loop)
+    assert answer.result(20).applied
+    shown = lambda: page.eval_on_selector_all(titles, "ts => ts.map(t => t.textContent)")  # noqa: E731
+    wait_for(lambda: "waving" in shown())
+    wait_for(lambda: active_states(page) == ["idle"])  # still there, still highlighted
+    wait_for(lambda: "+ state waving" in page.text_content("#event-log"))
+    wait_for(lambda: "waver_wave" in page.text_content("#valid-events"))  # valid in idle now

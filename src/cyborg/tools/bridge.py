@@ -31,6 +31,7 @@ from cyborg.msgs.cyborg_controller import (
 from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import Bool, Float64, String
 from cyborg.node.api import MessageInfo, Node, Publisher
+from cyborg.node.names import base_name
 from cyborg.tools import graph_view
 from cyborg.tools.clock_control import ClockControl
 from cyborg.tools.commands import (
@@ -118,14 +119,7 @@ class Bridge:
         self.route: list[list[float]] = []
         self.trail: deque[list[float]] = deque(maxlen=trail_size)
         self._routes = RouteTracker(route_provider, arnl_map)
-        self.graph: dict[str, Any] = {"svg": "", "error": behaviour_error}
-        if behaviour is not None and not behaviour_error:
-            try:
-                self.graph["svg"] = graph_view.render_svg(
-                    graph_view.behaviour_to_dot(behaviour, compact=True)
-                )
-            except graph_view.GraphUnavailable as exc:
-                self.graph["error"] = str(exc)
+        self.graph: dict[str, Any] = self._draw(behaviour, behaviour_error)
         self._pubs: dict[str, Publisher[Any]] = {
             "event": node.publisher(topics.REGISTER_EVENT, String),
             "speech": node.publisher(topics.TEXT_FROM_SPEECH, String),
@@ -148,8 +142,64 @@ class Bridge:
             node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose),
             node.subscribe(GOAL_TOPIC, Pose, self._on_goal),
             node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state),
+            node.subscribe(topics.BEHAVIOUR, String, self._on_behaviour),
+            node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed),
         ]
         self._clock_timer = node.every(1.0, self._tick)
+
+    @staticmethod
+    def _draw(behaviour: Behaviour | None, error: str = "") -> dict[str, Any]:
+        """The page's graph of `behaviour`: its SVG, or why there is none."""
+        graph: dict[str, Any] = {"svg": "", "error": error}
+        if behaviour is not None and not error:
+            try:
+                graph["svg"] = graph_view.render_svg(
+                    graph_view.behaviour_to_dot(behaviour, compact=True)
+                )
+            except graph_view.GraphUnavailable as exc:
+                graph["error"] = str(exc)
+        return graph
+
+    def _on_behaviour(self, msg: String, _info: MessageInfo) -> None:
+        """A live change: draw, describe and judge by the behaviour the controller now runs
+        (revision 0 is the one it started with, which this bridge was given)."""
+        from cyborg.controller.behaviour.loader import load_behaviour_text
+        from cyborg.controller.behaviour.problems import BehaviourError
+
+        try:
+            data = json.loads(msg.data)
+            if not isinstance(data, dict) or not data.get("revision"):
+                return
+            behaviour = load_behaviour_text(str(data["text"]), "<the controller's behaviour>")
+        except (ValueError, KeyError, BehaviourError) as exc:
+            self.node.log.warning("ignored an unreadable behaviour from the controller: %s", exc)
+            return
+        self.behaviour = behaviour
+        self.stats.behaviour = behaviour
+        self.states_info = describe(behaviour)
+        self.graph = self._draw(behaviour)
+        self.state = {**self.state, "valid": self._valid_events(self.state.get("active", []))}
+        self._emit(
+            ("behaviour", {"graph": self.graph, "states": self.states_info}),
+            ("state", self.state),
+            ("highlight", self._highlight()),
+        )
+
+    def _on_behaviour_changed(self, msg: String, info: MessageInfo) -> None:
+        try:
+            answer = json.loads(msg.data)
+            applied, lines = bool(answer["applied"]), [str(x) for x in answer.get("lines") or []]
+            sender = "/" + base_name(str(answer.get("sender") or info.sender))
+        except (ValueError, KeyError, TypeError, AttributeError):
+            return
+        if applied:
+            what = "; ".join(lines[:20]) or "no change to states or transitions"
+            op, revision = answer.get("op") or "apply", answer.get("revision")
+            text = f"behaviour {op} (revision {revision}): {what}"
+            self._emit(self._log("behaviour", text[:2000], sender))
+        else:
+            text = f"behaviour change refused: {str(answer.get('reason') or '')[:300]}"
+            self._emit(self._log("behaviour", text, sender, "warning"))
 
     @staticmethod
     def _speed_publisher(node: Node) -> Callable[[float], None] | None:

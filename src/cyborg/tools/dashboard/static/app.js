@@ -129,6 +129,7 @@ function apply(kind, data, seq) {
     case "state": S.state = data; dirty.add("header"); dirty.add("controls");
       if (ACK) pendingAcks.push({ seq: seq, state: data.current }); break;
     case "highlight": S.highlight = data; dirty.add("highlight"); break;
+    case "behaviour": S.graph = data.graph; S.states = data.states; dirty.add("graph"); dirty.add("controls"); break;
     case "transition": push(S.transitions, data, MAX_LOG); break;
     case "state_stats": S.state_stats = Object.assign(S.state_stats || {}, data); dirty.add("stats"); break;
     case "log": push(S.log, data, MAX_LOG); dirty.add("log"); break;
