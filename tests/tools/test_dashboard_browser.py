@@ -271,3 +271,46 @@ def test_a_live_behaviour_change_redraws_the_graph_and_is_logged(
     wait_for(lambda: active_states(page) == ["idle"])  # still there, still highlighted
     wait_for(lambda: "+ state waving" in page.text_content("#event-log"))
     wait_for(lambda: "waver_wave" in page.text_content("#valid-events"))  # valid in idle now
+
+
+WAVING = (
+    "version: 1\nextend:\n  idle:\n    transitions: {waver_wave: waving}\nstates:\n"
+    "  waving:\n    action: cyborg_waver/wave\n"
+    "    transitions: {succeeded: idle, aborted: idle, stop: conversation}\n"
+)
+
+
+def test_a_fragment_is_checked_applied_and_undone_from_the_page(
+    live_system: Any, page: Any
+) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    shown = lambda: page.eval_on_selector_all(  # noqa: E731
+        "#graph g.node title", "ts => ts.map(t => t.textContent)"
+    )
+    reply = lambda: page.text_content("#behaviour-reply") or ""  # noqa: E731
+    page.fill("#fragment-name", "waving.yaml")
+    page.fill("#fragment-text", WAVING.replace("succeeded: idle", "succeeded: nowhere"))
+    page.click("#behaviour-check")
+    wait_for(lambda: "nothing changed" in reply())
+    assert "waving.yaml:8: unknown target 'nowhere'" in reply(), reply()
+    page.click("#behaviour-apply")  # refused here, before anything is sent
+    wait_for(
+        lambda: "nothing changed" in reply() and "apply" not in page.text_content("#event-log")
+    )
+    assert "waving" not in shown()
+
+    page.fill("#fragment-text", WAVING)
+    page.click("#behaviour-check")
+    wait_for(lambda: "applying it would change" in reply())
+    assert "+ state waving" in reply() and "waving" not in shown()
+    page.click("#behaviour-apply")
+    wait_for(lambda: "waving" in shown())
+    wait_for(lambda: "behaviour apply (revision 1)" in page.text_content("#event-log"))
+    assert active_states(page) == ["idle"]  # the robot stayed where it was
+    page.click("#behaviour-undo")
+    wait_for(lambda: "waving" not in shown())
+    wait_for(lambda: "behaviour undo (revision 2)" in page.text_content("#event-log"))
+    shot(page, "behaviour")

@@ -11,13 +11,17 @@ again before it changes anything.
 from __future__ import annotations
 
 import asyncio
+import tempfile
 import uuid
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 from cyborg.controller import topics
 from cyborg.controller.behaviour.dump import behaviour_to_text
 from cyborg.controller.behaviour.loader import load_behaviour
+from cyborg.controller.behaviour.model import Behaviour
+from cyborg.controller.behaviour.problems import BehaviourError
 from cyborg.controller.change_request import APPLY, UNDO, ChangeRequest, ChangeResult
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node
@@ -40,6 +44,22 @@ def apply_request(
 def undo_request() -> ChangeRequest:
     """A request to go back to the behaviour before the last change."""
     return ChangeRequest(uuid.uuid4().hex, UNDO)
+
+
+def with_fragment(behaviour: Behaviour, text: str, name: str) -> Behaviour:
+    """`behaviour` with the fragment `text` (called `name`) added, as `--add` adds one;
+    raises BehaviourError whose problems name `name` and its lines (and "the running
+    behaviour" for a problem in the other file)."""
+    with tempfile.TemporaryDirectory(prefix="cyborg-fragment-") as tmp:
+        root, fragment = Path(tmp) / "running.yaml", Path(tmp) / Path(name).name
+        root.write_text(behaviour_to_text(behaviour))
+        fragment.write_text(text)
+        try:
+            return load_behaviour(root, [fragment])
+        except BehaviourError as exc:
+            shown = {fragment: Path(name), root: Path("the running behaviour")}
+            problems = [replace(p, file=shown.get(p.file, p.file)) for p in exc.problems]
+            raise BehaviourError(problems) from None
 
 
 class NoAnswer(TimeoutError):

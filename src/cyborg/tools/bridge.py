@@ -14,6 +14,7 @@ import json
 import logging
 import math
 import time
+import uuid
 from collections import deque
 from collections.abc import Callable
 from typing import Any
@@ -35,6 +36,7 @@ from cyborg.node.names import base_name
 from cyborg.tools import graph_view
 from cyborg.tools.clock_control import ClockControl
 from cyborg.tools.commands import (
+    ChangeBehaviour,
     Command,
     CommandError,
     SendEvent,
@@ -293,9 +295,50 @@ class Bridge:
             self._emit(self._log("command", done, self.node.name), self._clock_item())
             return done
         done = self._execute(cmd)
+        if isinstance(cmd, ChangeBehaviour) and cmd.action == "check":
+            return done  # a question, not a command: nothing to log
         self.node.log.info("operator: %s", done)
         self._emit(self._log("command", done, self.node.name))
         return done
+
+    def _change_behaviour(self, cmd: ChangeBehaviour) -> str:
+        """Check a fragment against the running behaviour (problems with the fragment's
+        name and line), or send the change or an undo to the controller; its answer comes
+        back on behaviour_changed and into the log."""
+        from cyborg.controller.behaviour.diff import diff_behaviours
+        from cyborg.controller.behaviour.dump import behaviour_to_text
+        from cyborg.controller.behaviour.problems import BehaviourError
+        from cyborg.controller.change_request import APPLY, ChangeRequest
+        from cyborg.tools.behaviour_change import undo_request, with_fragment
+
+        if cmd.action == "undo":
+            request = undo_request()
+        else:
+            if self.behaviour is None:
+                raise CommandError("no running behaviour is known here to add the fragment to")
+            try:
+                new = with_fragment(self.behaviour, cmd.text, cmd.name)
+            except BehaviourError as exc:
+                raise CommandError(
+                    f"{cmd.name} is not valid here; nothing changed:\n{exc}"
+                ) from None
+            lines = diff_behaviours(self.behaviour, new).lines()
+            summary = "\n".join(lines) or "no change to states or transitions"
+            if cmd.action == "check":
+                return f"{cmd.name} is valid here; applying it would change:\n{summary}"
+            text = behaviour_to_text(new)
+            request = ChangeRequest(uuid.uuid4().hex, APPLY, text, cmd.name, cmd.go_to)
+        self.node.spawn(self._send_change(request), name="dashboard:behaviour-change")
+        what = "undo the last change" if cmd.action == "undo" else f"apply {cmd.name}"
+        return f"asked the controller to {what}"
+
+    async def _send_change(self, request: Any) -> None:
+        from cyborg.tools.behaviour_change import NoAnswer, send_change
+
+        try:
+            await send_change(self.node, request)  # the answer is logged as it arrives
+        except NoAnswer as exc:
+            self._emit(self._log("behaviour", f"behaviour change: {exc}", self.node.name, "error"))
 
     def _steer(self, cmd: SteerClock) -> str:
         if cmd.action == "pause":
@@ -317,6 +360,8 @@ class Bridge:
             self._emit(self._clock_item())
 
     def _execute(self, cmd: Command) -> str:
+        if isinstance(cmd, ChangeBehaviour):
+            return self._change_behaviour(cmd)
         if isinstance(cmd, SendEvent):
             self._pubs["event"].publish(String(cmd.name))
             return f"sent event {cmd.name}"

@@ -57,7 +57,23 @@ class SteerClock:
     value: float | None = None
 
 
-Command = SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions | SteerClock
+@dataclass(frozen=True, slots=True)
+class ChangeBehaviour:
+    """`check` (what adding `text`, a fragment, to the running behaviour would change),
+    `apply` it, or `undo` the last change; `go_to`: where to go when the active state
+    would be gone."""
+
+    action: str
+    text: str = ""
+    name: str = "fragment.yaml"
+    go_to: str | None = None
+
+
+Command = (
+    SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions | SteerClock | ChangeBehaviour
+)
+MAX_FRAGMENT_CHARS = 60_000
+FRAGMENT_NAME = re.compile(r"^[A-Za-z0-9_.-]{1,64}$")
 MAX_STEP_S = 3600.0
 MAX_SPEED = 1000.0
 
@@ -105,6 +121,26 @@ def _text(data: dict[str, Any], key: str) -> str:
     return value.strip()
 
 
+def _behaviour(data: dict[str, Any]) -> ChangeBehaviour:
+    action = data.get("action")
+    if action == "undo":
+        return ChangeBehaviour("undo")
+    if action not in ("check", "apply"):
+        raise CommandError(f"unknown behaviour action {action!r:.30}; use check, apply or undo")
+    text = data.get("text")
+    if not isinstance(text, str) or not text.strip():
+        raise CommandError("'text' must be the fragment's YAML")
+    if len(text) > MAX_FRAGMENT_CHARS:
+        raise CommandError(f"a fragment is limited to {MAX_FRAGMENT_CHARS} characters")
+    name = data.get("name") or "fragment.yaml"
+    if not isinstance(name, str) or not FRAGMENT_NAME.match(name):
+        raise CommandError("'name' must be a file name (letters, digits, . _ -; at most 64)")
+    go_to = data.get("go_to") or None
+    if go_to is not None and (not isinstance(go_to, str) or not EVENT_NAME.match(go_to)):
+        raise CommandError("'go_to' must be a state name")
+    return ChangeBehaviour(str(action), text, name, go_to)
+
+
 def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
     """Check one command; `emotions` (if given) are the names `emotion` accepts."""
     if not isinstance(data, dict):
@@ -135,6 +171,8 @@ def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
         return SetPad(_unit(data, "pleasure"), _unit(data, "arousal"), _unit(data, "dominance"))
     if kind == "clock":
         return _clock(data)
+    if kind == "behaviour":
+        return _behaviour(data)
     if kind == "emotions":
         on = data.get("on")
         if not isinstance(on, bool):

@@ -216,7 +216,8 @@ class _Fold:
 
     def _on_behaviour_change(self, r: dict[str, Any], t: float) -> None:
         sender = "/" + str(r.get("sender") or "")
-        changes = r.get("changes") if isinstance(r.get("changes"), list) else []
+        listed = r.get("changes")
+        changes: list[Any] = listed if isinstance(listed, list) else []
         if r.get("applied"):
             what = "; ".join(str(c) for c in changes[:20]) or "no change to states or transitions"
             text = f"behaviour {r.get('op') or 'apply'} (revision {r.get('revision')}): {what}"

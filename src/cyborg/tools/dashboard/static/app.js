@@ -117,6 +117,11 @@ function onMessage(msg) {
     for (const [kind, data] of msg.items) apply(kind, data, msg.seq);
   } else if (msg.type === "reply") {
     if (msg.ok === false || !replaying()) showReply(msg.ok, msg.ok ? msg.done : msg.error);
+    if (behaviourRequests.delete(msg.id)) {
+      const r = $("behaviour-reply");
+      r.className = "reply" + (msg.ok ? "" : " bad");
+      r.textContent = msg.ok ? msg.done : msg.error;
+    }
     return;
   }
   schedule();
@@ -251,6 +256,38 @@ function renderControls() {
   syncControls();
 }
 
+const behaviourRequests = new Set();  // ids of behaviour commands: their replies go to the panel
+
+function sendBehaviour(action) {
+  const cmd = { cmd: "behaviour", action: action };
+  if (action !== "undo") {
+    cmd.text = $("fragment-text").value;
+    cmd.name = $("fragment-name").value.trim() || "fragment.yaml";
+    const goTo = $("fragment-go-to").value.trim();
+    if (goTo) cmd.go_to = goTo;
+  }
+  send(cmd);
+  if (cmd.id) behaviourRequests.add(cmd.id);
+}
+
+function wireBehaviour() {
+  $("behaviour-check").onclick = () => sendBehaviour("check");
+  $("behaviour-apply").onclick = () => sendBehaviour("apply");
+  $("behaviour-undo").onclick = () => sendBehaviour("undo");
+  $("fragment-file").onchange = async () => {
+    const file = $("fragment-file").files[0];
+    if (!file) return;
+    $("fragment-text").value = await file.text();
+    $("fragment-name").value = file.name;
+  };
+  $("fragment-download").onclick = () => {  // the edit is a file the operator keeps
+    const link = $("fragment-download");
+    const name = $("fragment-name").value.trim() || "fragment.yaml";
+    link.download = name;
+    link.href = URL.createObjectURL(new Blob([$("fragment-text").value], { type: "text/yaml" }));
+  };
+}
+
 function wireControls() {
   $("event-form").onsubmit = (ev) => { ev.preventDefault(); send({ cmd: "event", name: $("event-input").value.trim() }); };
   $("speech-form").onsubmit = (ev) => { ev.preventDefault(); send({ cmd: "speech", text: $("speech-input").value }); $("speech-input").value = ""; };
@@ -272,6 +309,7 @@ function wireControls() {
   $("log-node").onchange = () => { logFilter.node = $("log-node").value; renderEventLog(); };
   $("log-level").onchange = () => { logFilter.level = $("log-level").value; renderEventLog(); };
   wireGraph();
+  wireBehaviour();
   wireReplay();
   wireMap();
   $("pad-plot").addEventListener("mousemove", padHover);
