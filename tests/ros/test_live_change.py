@@ -1,9 +1,9 @@
 """Changing the running behaviour on ROS 1 with `cyborg behaviour apply|undo`, as a user.
 
 The waver runs as its own node but its state is not in the controller's behaviour; the
-operator adds it while the robot is in idle. Idle's goal carries on (no state change),
-the waver's event then takes the new transition; undo is refused while the robot is in
-the state it would remove, and applied once it has left.
+operator adds it while the robot is in a conversation. The conversation's goal carries on
+(no state change), "can you wave?" then takes the new transition; undo is refused while
+the robot is in the state it would remove, and applied once it has left.
 """
 
 from __future__ import annotations
@@ -36,6 +36,7 @@ def test_a_state_added_with_behaviour_apply_takes_the_next_event(
     ros: Any, peers: Any, master: str, ros_tmp: Any
 ) -> None:
     peers.command([sys.executable, "-m", "cyborg.cli.main", "ros", "node", "idle"])
+    peers.command([sys.executable, "-m", "cyborg.cli.main", "ros", "node", "conversation"])
     peers.command([sys.executable, "-m", "cyborg.cli.main", "ros", "node",
                    f"cyborg_waver={WAVER / 'waver.py'}:start"])  # fmt: skip
     controller = peers.command([sys.executable, "-m", "cyborg.cli.main", "ros", "node",
@@ -43,8 +44,12 @@ def test_a_state_added_with_behaviour_apply_takes_the_next_event(
     states: list[SystemState] = []
     node = ros.node
     node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, _i: states.append(m))
-    events = node.publisher(topics.REGISTER_EVENT, String)
+    speech = node.publisher(topics.TEXT_FROM_SPEECH, String)
     assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 60.0)
+    assert ros.run_until(lambda: speech.subscriber_count() >= 2, 10.0)  # conversation, waver
+    ros.run_for(1.0)
+    speech.publish(String("Hello"))
+    assert ros.run_until(lambda: states[-1].to_system_state == "conversation", 20.0), states
     ros.run_for(1.0)
     seen = len(states)
 
@@ -56,15 +61,14 @@ def test_a_state_added_with_behaviour_apply_takes_the_next_event(
 
     run = _cyborg(master, ros_tmp, "apply", str(DEFAULT), "--add", str(WAVER / "waver.yaml"))
     assert run.returncode == 0, run.stdout + run.stderr + controller.output()[-2000:]
-    assert "+ state waving" in run.stdout and "active idle" in run.stdout, run.stdout
+    assert "+ state waving" in run.stdout and "active conversation" in run.stdout, run.stdout
     ros.run_for(1.0)
-    assert len(states) == seen  # idle's goal carried on through the change
+    assert len(states) == seen  # the conversation's goal carried on through the change
 
-    assert ros.run_until(lambda: events.subscriber_count() > 0, 10.0)
-    events.publish(String("waver_wave"))
+    speech.publish(String("Can you wave?"))
     assert ros.run_until(lambda: any(s.to_system_state == "waving" for s in states), 10.0)
     entered = next(s for s in states if s.to_system_state == "waving")
-    assert (entered.event, entered.from_system_state) == ("waver_wave", "idle")
+    assert (entered.event, entered.from_system_state) == ("waver_wave", "conversation")
 
     # the waver waits about 5 s for its line to be spoken (no text-to-speech here)
     refused = _cyborg(master, ros_tmp, "undo")

@@ -339,10 +339,13 @@ def greeter() -> None:
 
 
 def live_change() -> None:
-    """Beside the controller, idle and the waver as separate nodes (the waver's state not in
-    the behaviour): add the waver's state with `cyborg behaviour apply --ros2`, see idle's
-    goal carry on, the waver's event take the new transition, and undo refused in it."""
+    """Beside the controller, idle, the conversation and the waver as separate nodes (the
+    waver's state not in the behaviour): in a conversation, a broken fragment sends nothing;
+    the waver's state added with `cyborg behaviour apply --ros2` leaves the conversation's
+    goal running, "can you wave?" takes the new transition, undo is refused in it."""
     import subprocess
+    import tempfile
+    from pathlib import Path
 
     from cyborg.controller import topics
     from cyborg.msgs.cyborg_controller import SystemState
@@ -353,13 +356,18 @@ def live_change() -> None:
     node = process.node
     states: list[SystemState] = []
     node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
-    event = node.publisher(topics.REGISTER_EVENT, String)
+    speech = node.publisher(topics.TEXT_FROM_SPEECH, String)
     names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
-    wanted = {"cyborg_controller", "cyborg_idle", "cyborg_waver"}
+    wanted = {"cyborg_controller", "cyborg_idle", "cyborg_waver", "cyborg_conversation"}
     if not process.run_until(lambda: wanted <= names(), 90, poll=0.05):
         raise SystemExit(f"missing nodes: {wanted - names()}")
     if not process.run_until(lambda: any(s.to_system_state == "idle" for s in states), 60):
         raise SystemExit("the controller did not enter idle")
+    process.run_until(lambda: speech.subscriber_count() >= 2, 20, poll=0.05)
+    process.run_for(1.0)
+    speech.publish(String("Hello"))
+    if not process.run_until(lambda: states[-1].to_system_state == "conversation", 30):
+        raise SystemExit(f"no conversation: {states}")
     process.run_for(1.0)
     seen = len(states)
 
@@ -368,6 +376,11 @@ def live_change() -> None:
         return subprocess.run(argv, capture_output=True, text=True, timeout=60, check=False)
 
     default = REPO / "src" / "cyborg" / "data" / "behaviours" / "default.yaml"
+    with tempfile.TemporaryDirectory() as tmp:
+        broken = Path(tmp) / "broken.yaml"
+        broken.write_text("version: 1\nstates:\n  waving: {action: cyborg_waver/wave}\n")
+        failed = cli("apply", str(default), "--add", str(broken))
+        say("BROKEN", f"{failed.returncode} {f'{broken}:3' in failed.stderr}")
     applied = cli(
         "apply", str(default), "--add", str(REPO / "examples" / "node_api_module" / "waver.yaml")
     )
@@ -375,8 +388,7 @@ def live_change() -> None:
     say("APPLY_OUT", applied.stdout.replace("\n", " | ") + applied.stderr[-500:])
     process.run_for(1.0)
     say("KEPT", len(states) == seen)
-    process.run_until(lambda: event.subscriber_count() > 0, 10, poll=0.05)
-    event.publish(String("waver_wave"))
+    speech.publish(String("Can you wave?"))
     process.run_until(lambda: any(s.to_system_state == "waving" for s in states), 15)
     entered = [s for s in states if s.to_system_state == "waving"]
     say("ENTERED", f"{entered[0].event} {entered[0].from_system_state}" if entered else "no")
