@@ -314,3 +314,41 @@ def test_a_fragment_is_checked_applied_and_undone_from_the_page(
     wait_for(lambda: "waving" not in shown())
     wait_for(lambda: "behaviour undo (revision 2)" in page.text_content("#event-log"))
     shot(page, "behaviour")
+
+
+def test_a_state_and_transitions_picked_in_the_page_are_applied_and_one_removed(
+    live_system: Any, page: Any
+) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    reply = lambda: page.text_content("#behaviour-reply") or ""  # noqa: E731
+    page.click("#behaviour-editor summary")
+    page.fill("#edit-state-name", "waving")
+    page.fill("#edit-state-action", "cyborg_waver/wave")
+    page.fill("#edit-state-speaker", "cyborg_waver")
+    page.click("#edit-add-state")
+    page.select_option("#edit-from", "idle")
+    page.fill("#edit-event", "waver_wave")
+    page.select_option("#edit-to", "waving")
+    page.click("#edit-add-transition")
+    text = page.input_value("#fragment-text")
+    assert "extend:\n  idle:\n    transitions: {waver_wave: waving}" in text, text
+    assert "    resources: {speaker: cyborg_waver}" in text, text
+    page.click("#behaviour-check")
+    wait_for(lambda: "applying it would change" in reply())
+    page.click("#behaviour-apply")
+    controller = system.launcher.modules["controller"]
+    wait_for(lambda: "waving" in controller.behaviour.states)
+    assert controller.behaviour.states["idle"].transitions["waver_wave"] == "waving"
+    assert controller.behaviour.states["waving"].resources == {"speaker": ("cyborg_waver",)}
+
+    page.on("dialog", lambda dialog: dialog.accept())
+    page.select_option("#edit-from", "conversation")
+    page.fill("#edit-event", "music_play")
+    page.click("#edit-remove-transition")
+    wait_for(lambda: "music_play" not in controller.behaviour.states["conversation"].transitions)
+    assert "waving" in controller.behaviour.states  # the rest of the behaviour kept
+    downloaded = page.evaluate("fetch('behaviour.yaml').then(r => r.text())")
+    assert "waver_wave: waving" in downloaded  # the running behaviour, to keep as a file

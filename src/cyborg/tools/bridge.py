@@ -313,6 +313,8 @@ class Bridge:
 
         if cmd.action == "undo":
             request = undo_request()
+        elif cmd.action == "remove":
+            request = self._removal(cmd.state, cmd.event)
         else:
             if self.behaviour is None:
                 raise CommandError("no running behaviour is known here to add the fragment to")
@@ -329,8 +331,37 @@ class Bridge:
             text = behaviour_to_text(new)
             request = ChangeRequest(uuid.uuid4().hex, APPLY, text, cmd.name, cmd.go_to)
         self.node.spawn(self._send_change(request), name="dashboard:behaviour-change")
-        what = "undo the last change" if cmd.action == "undo" else f"apply {cmd.name}"
+        what = f"apply {cmd.name}"
+        if cmd.action != "apply":
+            what = (
+                "undo the last change"
+                if cmd.action == "undo"
+                else f"remove {cmd.state} --{cmd.event}-->"
+            )
         return f"asked the controller to {what}"
+
+    def _removal(self, state: str, event: str) -> Any:
+        """A request for the running behaviour without `state`'s transition `event`, checked
+        here first (removing `aborted` from a module's state, say, is refused with why)."""
+        import dataclasses
+
+        from cyborg.controller.behaviour.dump import behaviour_to_text
+        from cyborg.controller.behaviour.loader import load_behaviour_text
+        from cyborg.controller.behaviour.problems import BehaviourError
+        from cyborg.controller.change_request import APPLY, ChangeRequest
+
+        spec = self.behaviour.states.get(state) if self.behaviour is not None else None
+        if self.behaviour is None or spec is None or event not in spec.transitions:
+            raise CommandError(f"{state} has no transition {event} of its own to remove")
+        kept = {e: t for e, t in spec.transitions.items() if e != event}
+        states = {**self.behaviour.states, state: dataclasses.replace(spec, transitions=kept)}
+        text = behaviour_to_text(dataclasses.replace(self.behaviour, states=states))
+        name = f"the running behaviour without {state} --{event}-->"
+        try:
+            load_behaviour_text(text, "behaviour.yaml")
+        except BehaviourError as exc:
+            raise CommandError(f"{name} is not valid; nothing changed:\n{exc}") from None
+        return ChangeRequest(uuid.uuid4().hex, APPLY, text, name)
 
     async def _send_change(self, request: Any) -> None:
         from cyborg.tools.behaviour_change import NoAnswer, send_change

@@ -67,6 +67,9 @@ class ChangeBehaviour:
     text: str = ""
     name: str = "fragment.yaml"
     go_to: str | None = None
+    state: str = ""
+    event: str = ""
+    """`remove`: the transition `event` of `state` (a fragment can only add)."""
 
 
 Command = (
@@ -125,8 +128,15 @@ def _behaviour(data: dict[str, Any]) -> ChangeBehaviour:
     action = data.get("action")
     if action == "undo":
         return ChangeBehaviour("undo")
+    if action == "remove":
+        state, event = _text(data, "state"), _text(data, "event")
+        if not EVENT_NAME.match(state) or not EVENT_NAME.match(event):
+            raise CommandError("'state' and 'event' must be names (lower case letters, digits, _)")
+        return ChangeBehaviour("remove", state=state, event=event)
     if action not in ("check", "apply"):
-        raise CommandError(f"unknown behaviour action {action!r:.30}; use check, apply or undo")
+        raise CommandError(
+            f"unknown behaviour action {action!r:.30}; use check, apply, remove or undo"
+        )
     text = data.get("text")
     if not isinstance(text, str) or not text.strip():
         raise CommandError("'text' must be the fragment's YAML")

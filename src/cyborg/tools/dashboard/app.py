@@ -115,6 +115,19 @@ def create_app(
             headers={"Content-Disposition": 'attachment; filename="behaviour.svg"'},
         )
 
+    async def behaviour_yaml(request: Request) -> Response:
+        """The behaviour the robot runs now, as one self-contained file to keep."""
+        from cyborg.controller.behaviour.dump import behaviour_to_text
+
+        behaviour = getattr(bridge, "behaviour", None)
+        if behaviour is None:
+            return PlainTextResponse("no behaviour loaded", 503)
+        return Response(
+            behaviour_to_text(behaviour),
+            media_type="text/yaml",
+            headers={"Content-Disposition": 'attachment; filename="behaviour.yaml"'},
+        )
+
     async def graph_view(request: Request) -> Response:
         """The page's graph with some compound states collapsed (`?collapse=a,b`)."""
         names = [n for n in request.query_params.get("collapse", "").split(",") if n]
@@ -213,6 +226,7 @@ def create_app(
             Route("/", index),
             Route("/graph.svg", graph_svg),
             Route("/graph/view.svg", graph_view),
+            Route("/behaviour.yaml", behaviour_yaml),
             Route("/api/snapshot", snapshot),
             Route("/api/session", session),
             Route("/api/command", command, methods=["POST"]),

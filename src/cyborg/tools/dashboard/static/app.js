@@ -134,7 +134,7 @@ function apply(kind, data, seq) {
     case "state": S.state = data; dirty.add("header"); dirty.add("controls");
       if (ACK) pendingAcks.push({ seq: seq, state: data.current }); break;
     case "highlight": S.highlight = data; dirty.add("highlight"); break;
-    case "behaviour": S.graph = data.graph; S.states = data.states; dirty.add("graph"); dirty.add("controls"); break;
+    case "behaviour": S.graph = data.graph; S.states = data.states; fillStatePickers(); dirty.add("graph"); dirty.add("controls"); break;
     case "transition": push(S.transitions, data, MAX_LOG); break;
     case "state_stats": S.state_stats = Object.assign(S.state_stats || {}, data); dirty.add("stats"); break;
     case "log": push(S.log, data, MAX_LOG); dirty.add("log"); break;
@@ -270,7 +270,85 @@ function sendBehaviour(action) {
   if (cmd.id) behaviourRequests.add(cmd.id);
 }
 
+// The picking editor keeps its fragment as a model and writes it, as YAML, into the text box.
+const fragmentModel = { extend: {}, states: {} };
+const NAME = /^[a-z][a-z0-9_]{0,127}$/;
+
+function fragmentYaml() {
+  const flow = (o) => "{" + Object.entries(o).map(([k, v]) => k + ": " + v).join(", ") + "}";
+  const lines = ["version: 1"];
+  if (Object.keys(fragmentModel.extend).length) {
+    lines.push("extend:");
+    for (const [state, ext] of Object.entries(fragmentModel.extend)) lines.push("  " + state + ":", "    transitions: " + flow(ext));
+  }
+  if (Object.keys(fragmentModel.states).length) {
+    lines.push("states:");
+    for (const [name, st] of Object.entries(fragmentModel.states)) {
+      lines.push("  " + name + ":");
+      if (st.action) lines.push("    action: " + st.action);
+      if (st.speaker) lines.push("    resources: {speaker: " + st.speaker + "}");
+      lines.push("    transitions: " + flow(st.transitions));
+    }
+  }
+  return lines.join("\n") + "\n";
+}
+
+function stateNames() {
+  const names = Object.keys((S && S.states) || {});
+  return names.concat(Object.keys(fragmentModel.states).filter((n) => !names.includes(n)));
+}
+
+function fillStatePickers() {
+  for (const id of ["edit-from", "edit-to"]) {
+    const sel = $(id), keep = sel.value;
+    sel.replaceChildren(...stateNames().map((n) => { const o = document.createElement("option"); o.value = o.textContent = n; return o; }));
+    if (stateNames().includes(keep)) sel.value = keep;
+  }
+}
+
+function editorReply(ok, text) {
+  const r = $("behaviour-reply");
+  r.className = "reply" + (ok ? "" : " bad");
+  r.textContent = text;
+}
+
+function wireEditor() {
+  $("behaviour-editor").addEventListener("toggle", fillStatePickers);
+  $("edit-add-transition").onclick = () => {
+    const from = $("edit-from").value, to = $("edit-to").value, ev = $("edit-event").value.trim();
+    if (!NAME.test(ev)) { editorReply(false, "the event must be a name: lower case letters, digits and _"); return; }
+    if (fragmentModel.states[from]) fragmentModel.states[from].transitions[ev] = to;
+    else (fragmentModel.extend[from] = fragmentModel.extend[from] || {})[ev] = to;
+    $("fragment-text").value = fragmentYaml();
+    editorReply(true, "added " + from + " --" + ev + "--> " + to + " to the fragment: Check, then Apply");
+  };
+  $("edit-remove-transition").onclick = () => {
+    const from = $("edit-from").value, ev = $("edit-event").value.trim();
+    if (!confirm("Remove " + from + " --" + ev + "--> from the running behaviour?")) return;
+    const cmd = { cmd: "behaviour", action: "remove", state: from, event: ev };
+    send(cmd);
+    if (cmd.id) behaviourRequests.add(cmd.id);
+  };
+  $("edit-add-state").onclick = () => {
+    const name = $("edit-state-name").value.trim();
+    if (!NAME.test(name)) { editorReply(false, "the state's name must be lower case letters, digits and _"); return; }
+    const transitions = {};
+    for (const part of $("edit-state-transitions").value.split(",")) {
+      const [ev, to] = part.split(":").map((x) => x.trim());
+      if (ev && to) transitions[ev] = to;
+    }
+    fragmentModel.states[name] = {
+      action: $("edit-state-action").value.trim(), speaker: $("edit-state-speaker").value.trim(), transitions: transitions,
+    };
+    $("fragment-text").value = fragmentYaml();
+    fillStatePickers();
+    editorReply(true, "added the state " + name + " to the fragment: add a transition into it, Check, then Apply");
+  };
+  $("behaviour-download").href = "behaviour.yaml" + (TOKEN ? "?token=" + encodeURIComponent(TOKEN) : "");
+}
+
 function wireBehaviour() {
+  wireEditor();
   $("behaviour-check").onclick = () => sendBehaviour("check");
   $("behaviour-apply").onclick = () => sendBehaviour("apply");
   $("behaviour-undo").onclick = () => sendBehaviour("undo");
