@@ -21,6 +21,18 @@ def edges(dot: str) -> list[str]:
     return [line.strip() for line in dot.splitlines() if "->" in line]
 
 
+def labels(edge: str) -> list[str]:
+    """The events an edge line is labelled with: one, or each line of a merged edge's
+    HTML label (`<a<br/><font color="...">b</font>>`)."""
+    match = re.search(r"label=(<.*>|\"[^\"]*\"|\S+?)(?=[ \]])", edge)
+    if match is None:
+        return []
+    text = match.group(1)
+    if text.startswith("<"):
+        return [re.sub(r"<[^>]+>", "", line) for line in text[1:-1].split("<br/>")]
+    return [text.strip('"')]
+
+
 def node_line(dot: str, state: str) -> str:
     return next(line for line in dot.splitlines() if line.strip().startswith(f"{state} ["))
 
@@ -51,7 +63,7 @@ def test_clusters_nodes_and_labels() -> None:
 
 def test_parent_transitions_start_at_the_cluster_and_compound_targets_end_at_it() -> None:
     dot = behaviour_to_dot(load_behaviour(HIERARCHY))
-    stop = [e for e in edges(dot) if "label=stop" in e]
+    stop = [e for e in edges(dot) if "stop" in labels(e)]
     assert any("ltail=cluster_navigation" in e for e in stop)
     assert any("ltail=cluster_both" in e for e in stop)
     go = next(e for e in edges(dot) if "label=go" in e)
@@ -130,3 +142,33 @@ def test_cyborg_graph_command(tmp_path: Path) -> None:
     assert "cluster_both" in (tmp_path / "h.dot").read_text()
     assert main(["graph", str(HIERARCHY.parent.parent / "broken" / "empty.yaml"), "-o",
                  str(tmp_path / "x.svg")]) == 1  # fmt: skip
+
+
+def test_parallel_transitions_are_one_edge_listing_every_event() -> None:
+    """The default behaviour's conversation -> navigation_talking transitions (and every
+    other parallel set) are one edge whose label lists each event: no knot of arrows."""
+    b = load_behaviour(default_behaviour_path())
+    dot = behaviour_to_dot(b, compact=True)
+    lines = edges(dot)
+    ends = [e.split(" [", 1)[0] + (" ltail" if "ltail=" in e else "") for e in lines]
+    assert len(ends) == len(set(ends)), "two edges between the same two nodes"
+    (talk,) = [e for e in lines if e.startswith("conversation -> navigation_talking")]
+    wanted = [
+        event
+        for event, target in b.states["conversation"].transitions.items()
+        if target == "navigation_talking"
+    ]
+    assert len(wanted) >= 3 and labels(talk) == wanted
+    # every transition's event is still written on some edge
+    shown = {event for e in lines for event in labels(e)}
+    assert b.events() <= shown
+
+
+def test_a_merged_edge_is_red_when_any_of_its_events_was_the_last() -> None:
+    b = load_behaviour(default_behaviour_path())
+    last = ("conversation", "navigation_feedback", "navigation_talking")
+    dot = behaviour_to_dot(b, last_transition=last)
+    (red,) = [e for e in edges(dot) if LAST_TRANSITION_COLOR in e]
+    assert red.startswith("conversation -> navigation_talking")
+    assert f'<font color="{LAST_TRANSITION_COLOR}">navigation_feedback</font>' in red
+    assert "navigation_information" in labels(red)

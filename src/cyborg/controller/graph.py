@@ -10,6 +10,7 @@ text (quoting handled); rendering to .svg/.png runs graphviz's `dot` program.
 from __future__ import annotations
 
 from collections.abc import Set
+from html import escape
 from pathlib import Path
 
 import graphviz
@@ -38,7 +39,13 @@ def behaviour_to_dot(
     writes edge labels larger, so the whole graph stays readable on one screen: the page
     shows a state's action server and resources when it is clicked. `collapsed` compound
     or parallel states are drawn as one node (named by the state): edges from and to
-    their children end at it, edges inside it are left out."""
+    their children end at it, edges inside it are left out.
+
+    Transitions between the same two nodes (and the same cluster ends) are drawn as one
+    edge whose label lists every event, one per line in its own colour: five parallel
+    arrows between `conversation` and `navigation_talking` were a knot nobody could read,
+    and each line is still its own `<text>` in the SVG, so a viewer can mark the one that
+    fired."""
     return _DotBuilder(behaviour, active, last_transition, compact, collapsed).build()
 
 
@@ -58,6 +65,8 @@ class _DotBuilder:
         self.b = behaviour
         self.collapsed = {c for c in collapsed if c in behaviour.states}
         self._drawn: set[tuple[str, str, str]] = set()
+        self._groups: dict[tuple[str, str, str, str], list[tuple[str, dict[str, str]]]] = {}
+        """Edges by (tail, head, ltail, lhead), in drawing order: each group is one edge."""
         self.active = active
         self.last = last_transition
         self.compact = compact
@@ -79,6 +88,10 @@ class _DotBuilder:
         for state in self.b.states.values():
             for event, target in state.transitions.items():
                 self._transition(state, event, target)
+        for (tail, head, ltail, lhead), members in self._groups.items():
+            ends = {k: v for k, v in (("ltail", ltail), ("lhead", lhead)) if v}
+            label, attrs = _merged(members)
+            self.graph.edge(tail, head, label=label, **attrs, **ends)
         return self.graph.source
 
     # -- states ------------------------------------------------------------
@@ -173,7 +186,9 @@ class _DotBuilder:
         if (tail, head, label) in self._drawn:
             return  # several hidden children's edges become one
         self._drawn.add((tail, head, label))
-        self.graph.edge(tail, head, label=label, **attrs)
+        style = {k: v for k, v in attrs.items() if k not in ("ltail", "lhead")}
+        key = (tail, head, attrs.get("ltail", ""), attrs.get("lhead", ""))
+        self._groups.setdefault(key, []).append((label, style))
 
     def _transition(self, state: StateSpec, event: str, target: str) -> None:
         attrs: dict[str, str] = {}
@@ -206,6 +221,29 @@ class _DotBuilder:
             if event in self.b.states[state].transitions:
                 return state == defined_in
         return False
+
+
+def _merged(members: list[tuple[str, dict[str, str]]]) -> tuple[str, dict[str, str]]:
+    """One edge for parallel transitions: the label and the edge's own attributes.
+
+    A single transition keeps its plain label. Several get an HTML label, one event per
+    line in that event's colour; the edge is red if the last transition is among them, else
+    styled as its members when they all agree, else plain."""
+    if len(members) == 1:
+        return members[0]
+    lines = []
+    for label, attrs in members:
+        text = escape(label)
+        colour = attrs.get("fontcolor")
+        lines.append(f'<font color="{colour}">{text}</font>' if colour else text)
+    last = next((a for _, a in members if a.get("color") == LAST_TRANSITION_COLOR), None)
+    if last is not None:
+        attrs = {k: v for k, v in last.items() if k != "fontcolor"}
+    elif all(a == members[0][1] for _, a in members):
+        attrs = {k: v for k, v in members[0][1].items() if k != "fontcolor"}
+    else:
+        attrs = {}
+    return "<" + "<br/>".join(lines) + ">", attrs
 
 
 def render(dot: str, out_path: str | Path) -> Path:

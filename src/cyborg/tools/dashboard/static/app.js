@@ -445,10 +445,17 @@ function renderHighlight() {
     }
   });
   root.querySelectorAll("g.cluster").forEach((g) => g.classList.toggle("active", clusters.has(titleOf(g))));
+  // parallel transitions are one edge with a line of text per event: the edge is the last
+  // one when any of its lines is the event that fired, and that line is marked `fired`
   root.querySelectorAll("g.edge").forEach((g) => {
-    const hit = h.edge && titleOf(g) === h.edge.title &&
-      Array.from(g.querySelectorAll("text")).some((t) => t.textContent === h.edge.label);
-    g.classList.toggle("last", !!hit);
+    const same = !!h.edge && titleOf(g) === h.edge.title;
+    let hit = false;
+    g.querySelectorAll("text").forEach((t) => {
+      const fired = same && t.textContent === h.edge.label;
+      t.classList.toggle("fired", fired);
+      hit = hit || fired;
+    });
+    g.classList.toggle("last", hit);
   });
   root.dataset.active = h.nodes.join(",");
 }
