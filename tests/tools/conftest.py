@@ -44,8 +44,11 @@ class LiveSystem:
         host: str = "127.0.0.1",
         token: str | None = None,
         limits: Any = None,
+        simulated: bool = True,
     ) -> None:
         self.home = home
+        self.simulated = simulated
+        """False: the embedded system on the wall clock (as ROS without simulated time)."""
         self.limits = limits
         self.speed = speed
         self.modules = modules
@@ -77,7 +80,9 @@ class LiveSystem:
         try:
             self.home.mkdir(parents=True, exist_ok=True)
             config = SystemConfig(home=self.home)
-            self.launcher = EmbeddedLauncher(config, speed=self.speed, modules=self.modules)
+            self.launcher = EmbeddedLauncher(
+                config, speed=self.speed, modules=self.modules, simulated=self.simulated
+            )
             system = self.launcher.system
             self.loop = system.loop
             probe = system.node("test_probe")

@@ -141,7 +141,7 @@ def test_a_paused_loop_holds_time_but_serves_io_and_steps_exactly() -> None:
         a.close()
         b.close()
         loop.close()
-    assert clock.status(1.0)["controllable"]
+    assert clock.status(1.0)["controllable"] and clock.status(1.0)["simulated"]
 
 
 def test_the_clock_of_a_wall_time_loop_cannot_be_steered() -> None:
@@ -153,6 +153,7 @@ def test_the_clock_of_a_wall_time_loop_cannot_be_steered() -> None:
             "controllable": False,
             "paused": False,
             "speed": 1.0,
+            "simulated": False,  # the page labels it "wall clock", not "sim clock"
         }
         with pytest.raises(ValueError, match="cannot be steered"):
             clock.pause()
@@ -168,6 +169,7 @@ def test_on_ros_simulated_time_pause_and_speed_go_to_the_clock_process() -> None
     try:
         clock = ClockControl(loop, sent.append)
         assert clock.controllable and clock.status(0.0)["kind"] == "ros"
+        assert clock.status(0.0)["simulated"]  # ROS /clock: simulated time
         clock.set_speed(5.0)
         clock.pause()
         assert clock.status(0.0)["paused"]

@@ -49,3 +49,16 @@ def test_parallel_transitions_are_one_edge_that_shows_every_label_and_the_one_fi
     (edge,) = page.evaluate(EDGE_TEXTS, "idle->conversation")
     assert edge["fired"] == [fired]
     assert page.locator("#graph g.edge.last").count() == 1
+
+
+def test_the_clock_is_labelled_wall_clock_off_simulated_time(live_system: Any, page: Any) -> None:
+    """On ROS without /clock (here: the embedded system on the wall clock, the same
+    `ClockControl` case) the header said "SIM CLOCK" over wall time."""
+    wall = live_system(speed=None, simulated=False, modules=["emotion", "base"])
+    page.goto(wall.url)
+    wait_for(lambda: page.text_content("#status") == "live")
+    wait_for(lambda: page.text_content("#clock-label") == "wall clock")
+    assert page.is_hidden("#clock-controls")
+    sim = live_system(speed=1.0, modules=["emotion", "base"])
+    page.goto(sim.url)
+    wait_for(lambda: page.text_content("#clock-label") == "sim clock")

@@ -128,3 +128,24 @@ def test_the_cli_says_what_is_wrong(tmp_path: Path, capsys: pytest.CaptureFixtur
     bad.write_text(json.dumps({"t": 0, "kind": "state"}) + "\n")
     assert main(["replay", str(bad), "--port", "70000"]) != 0
     assert "--port must be in 0..65535" in capsys.readouterr().err
+
+
+def test_the_emotions_switch_is_recorded_and_replayed(scenario_c: Path, tmp_path: Path) -> None:
+    """The replay showed "EMOTIONS ?": the switch was not in the log. The recorder writes it
+    (the emotion module's latched status), and a replay shows it as it was at each moment."""
+    switches = [r for r in read_log(scenario_c) if r["kind"] == "emotions_enabled"]
+    assert switches and switches[0]["on"] is True
+    tl = load_replay(scenario_c).timeline
+    assert tl.snapshot(len(tl.records) - 1)["emotions_enabled"] is True
+
+    log = tmp_path / "switch.jsonl"
+    records = [
+        {"t": 0.0, "time": "2026-01-01T10:00:00", "kind": "state", "event": "",
+         "from_state": "", "to_state": "idle", "sender": "cyborg_controller"},
+        {"t": 1.0, "kind": "emotions_enabled", "on": True},
+        {"t": 2.0, "kind": "emotions_enabled", "on": False},
+        {"t": 3.0, "kind": "emotions_enabled", "on": "maybe"},  # malformed: kept as it was
+    ]  # fmt: skip
+    log.write_text("".join(json.dumps(r) + "\n" for r in records))
+    tl = load_replay(log).timeline
+    assert [tl.snapshot(i)["emotions_enabled"] for i in range(4)] == [None, True, False, False]

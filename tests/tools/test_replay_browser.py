@@ -106,3 +106,11 @@ def test_replay_refuses_commands(replay: ReplayThread, page: Any) -> None:
     )
     assert reply["ok"] is False and "cannot be steered" in reply["error"]
     assert Path(replay.source.path).exists()
+
+
+def test_replay_shows_the_recorded_emotions_switch(replay: ReplayThread, page: Any) -> None:
+    """Not "EMOTIONS ?": the recorded switch (on in scenario C), and the recorded clock."""
+    page.goto(replay.url)
+    page.wait_for_selector("#replay-bar:not([hidden])")
+    wait_for(lambda: page.text_content("#emotions-enabled") == "on")
+    assert page.text_content("#clock-label") == "recorded clock"

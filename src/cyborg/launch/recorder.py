@@ -1,7 +1,8 @@
 """Records what the running system does: state changes, events the controller dropped (with
 the reason), emotion changes, utterances, speech heard, motivator decisions and base poses;
 for `cyborg replay` also the PAD as it drifts (`pad`), lines finished (`spoken`), the base's
-goals (`goal`) and path states (`path_state`).
+goals (`goal`), path states (`path_state`) and whether emotions are switched on
+(`emotions_enabled`, each time the emotion module reports it: the replay shows it).
 
 A node of its own (`cyborg_recorder`) that only listens. Each record is kept in
 a list (the scenario checks read them) and handed to every listener as a plain
@@ -32,7 +33,7 @@ from cyborg.controller import topics
 from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.msgs.cyborg_controller import EmotionalState, Transition
 from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
-from cyborg.msgs.std_msgs import String
+from cyborg.msgs.std_msgs import Bool, String
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 from cyborg.scenarios.handle import EmotionRecord, PoseRecord, TransitionRecord, UtteranceRecord
@@ -129,6 +130,7 @@ class Recorder:
         node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
         node.subscribe(DECISION_TOPIC, String, self._on_decision)
         node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
+        node.subscribe(topics.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_emotions_enabled)
 
     def _keep(self, name: str, record: Any, limit: int | None = None) -> None:
         """Append `record` to the list `name`, within the count and time bounds."""
@@ -234,6 +236,9 @@ class Recorder:
 
     def _on_path_state(self, msg: String, info: MessageInfo) -> None:
         self._emit("path_state", path_state=msg.data, sender=base_name(info.sender))
+
+    def _on_emotions_enabled(self, msg: Bool, info: MessageInfo) -> None:
+        self._emit("emotions_enabled", on=bool(msg.data))
 
     def _on_cut(self, msg: String, info: MessageInfo) -> None:
         self._keep("cut", msg.data)

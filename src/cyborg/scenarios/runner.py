@@ -66,7 +66,9 @@ def judge(spec: Scenario, handle: ScenarioHandle) -> tuple[bool, int, list[Check
     return ok and all(c.passed for c in checks), found, checks
 
 
-UNTRACED = frozenset({"pose", "decision", "pad", "spoken", "goal", "path_state"})
+UNTRACED = frozenset(
+    {"pose", "decision", "pad", "spoken", "goal", "path_state", "emotions_enabled"}
+)
 """Record kinds a scenario's trace leaves out (the --log file has them all)."""
 
 

@@ -7,7 +7,8 @@ loop's `rate` (None: as fast as the CPU allows). On ROS simulated time (a
 `SimTimeLoop` following `/clock`) pause and speed go to the clock process as
 `/cyborg_clock/set_speed` (0 holds it), and the speed shown is measured from
 the clock's progress; a step needs the embedded loop. On wall time the clock is
-shown but cannot be steered.
+shown but cannot be steered, and `status()` says so (`simulated`: False), so the page
+labels it "wall clock", not "sim clock".
 """
 
 from __future__ import annotations
@@ -52,8 +53,17 @@ class ClockControl:
             self._mark = (wall, sim)
         return self._measured
 
+    @property
+    def simulated(self) -> bool:
+        """Whether the clock shown is simulated time (the embedded virtual loop, or ROS
+        `/clock`), not the wall clock (ROS without `use_sim_time`, an embedded wall run)."""
+        return isinstance(self.loop, VirtualTimeLoop | SimTimeLoop)
+
     def status(self, now: float) -> dict[str, Any]:
-        """What the page shows: the simulated time, held or not, the speed."""
+        """What the page shows: the time, whether it is simulated, held or not, the speed."""
+        return {**self._status(now), "simulated": self.simulated}
+
+    def _status(self, now: float) -> dict[str, Any]:
         loop = self.loop
         if self.publish_speed is not None:
             measured = self._measure()

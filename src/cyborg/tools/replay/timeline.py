@@ -163,6 +163,8 @@ class _Fold:
         self.pose: dict[str, float] | None = None
         self.goal: dict[str, float] | None = None
         self.path_state = ""
+        self.emotions_enabled: bool | None = None
+        """As recorded (`emotions_enabled` records); None in a log from before they were."""
         self.trail: deque[list[float]] = deque(maxlen=TRAIL_SIZE)
         self.stats = StateStats(self.b)
         self._ids = 0
@@ -213,6 +215,11 @@ class _Fold:
             if leaf in self.b.states:
                 valid.update(self.b.transitions_of(leaf))
         return sorted(valid - OUTCOMES)
+
+    def _on_emotions_enabled(self, r: dict[str, Any], t: float) -> None:
+        on = r.get("on")
+        if isinstance(on, bool):
+            self.emotions_enabled = on
 
     def _on_dropped(self, r: dict[str, Any], t: float) -> None:
         sender = "/" + str(r.get("sender") or "")
@@ -322,7 +329,7 @@ class _Fold:
             "state_stats": self.stats.snapshot(),
             "last_choice": self.last_choice,
             "emotion": self.emotion,
-            "emotions_enabled": None,
+            "emotions_enabled": self.emotions_enabled,
             "emotion_names": ["neutral", *self.tl.emotions],
             "events": sorted(b.events() - OUTCOMES) if b is not None else [],
             "emotion_table": {k: list(v) for k, v in self.tl.emotions.items()},

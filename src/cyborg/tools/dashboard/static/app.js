@@ -198,7 +198,9 @@ function renderHeader() {
   $("current-emotion").textContent = S.emotion.current || "–";
   const pad = S.emotion.pad || [0, 0, 0];
   $("current-pad").textContent = `(${fmt(pad[0])}, ${fmt(pad[1])}, ${fmt(pad[2])})`;
-  $("emotions-enabled").textContent = S.emotions_enabled == null ? "?" : (S.emotions_enabled ? "on" : "off");
+  // a replay shows the recorded switch; a log from before it was recorded cannot know it
+  const unknown = replaying() ? "not recorded" : "?";
+  $("emotions-enabled").textContent = S.emotions_enabled == null ? unknown : (S.emotions_enabled ? "on" : "off");
   $("path-state").textContent = S.path_state || "";
 }
 
@@ -210,6 +212,10 @@ function renderClock() {
     text += c.paused ? (c.step_left > 0 ? "  stepping" : "  paused") : "  " + (c.speed == null ? "max" : c.speed + "x");
   }
   $("sim-clock").textContent = text;
+  // simulated time (embedded, or ROS /clock) or the wall clock (ROS without sim time); a
+  // replay shows the recorded run's clock
+  $("clock-label").textContent = replaying() ? "recorded clock" :
+    c.simulated === false ? "wall clock" : c.simulated ? "sim clock" : "clock";
   const box = $("clock-controls");
   box.hidden = replaying() || !c.controllable;
   if (!box.hidden) {
