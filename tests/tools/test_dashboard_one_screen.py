@@ -7,8 +7,9 @@ from __future__ import annotations
 from typing import Any
 
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-from tests.tools.conftest import wait_for
+from tests.tools.conftest import ARTIFACTS, wait_for
 from tests.tools.test_dashboard_browser import NO_MOTIVATOR, active_states, browser, page
+from tests.tools.test_dashboard_cockpit import OVERFLOWS, STATES_IN_VIEW
 
 __all__ = ["browser", "page"]  # the fixtures, shared with the other browser tests
 
@@ -62,3 +63,58 @@ def test_the_clock_is_labelled_wall_clock_off_simulated_time(live_system: Any, p
     sim = live_system(speed=1.0, modules=["emotion", "base"])
     page.goto(sim.url)
     wait_for(lambda: page.text_content("#clock-label") == "sim clock")
+
+
+BOXES = """(ids) => ids.map(id => {
+  const r = document.getElementById(id).getBoundingClientRect();
+  return {id, top: r.top, bottom: r.bottom, height: r.height};
+})"""
+FIRST_SCREEN = ["controls-panel", "map", "map-panel", "event-log", "log-panel"]
+
+
+def test_at_1400x900_the_controls_the_map_and_the_log_are_on_the_first_screen(
+    live_system: Any, page: Any
+) -> None:
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: page.text_content("#status") == "live")
+    page.fill("#speech-input", "hello")  # some log lines, as in use
+    page.click("#speech-form button")
+    wait_for(lambda: page.locator("#event-log li").count() >= 3)
+    boxes = page.evaluate(BOXES, FIRST_SCREEN)
+    off = [b for b in boxes if not (b["height"] > 50 and b["top"] >= 0 and b["bottom"] <= 900)]
+    assert not off, off
+    assert page.evaluate("scrollY") == 0
+    # and the graph still reads: every state inside its box, its name at least 10 px
+    leaves = {s.name for s in BEHAVIOUR.leaves()}
+    seen = {s["name"]: s for s in page.evaluate(STATES_IN_VIEW) if s["name"] in leaves}
+    assert set(seen) == leaves and all(s["inside"] for s in seen.values())
+    assert min(s["px"] for s in seen.values()) >= 10.0
+    assert page.evaluate(OVERFLOWS) == []
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "cockpit-1400x900.png"))
+
+
+def test_the_graph_folds_away_and_its_height_is_kept(live_system: Any, page: Any) -> None:
+    system = live_system(speed=1.0, modules=["emotion", "base"])
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    map_top = page.evaluate(BOXES, ["map-panel"])[0]["top"]
+    page.click("#graph-hide")
+    assert page.is_hidden("#graph")
+    assert page.evaluate(BOXES, ["map-panel"])[0]["top"] < map_top - 200
+    page.reload()  # the fold is kept in this browser
+    page.wait_for_selector("#graph svg g.node", state="attached")
+    assert page.is_hidden("#graph") and page.text_content("#graph-hide") == "show"
+    page.click("#graph-hide")
+    page.wait_for_selector("#graph svg g.node")
+    # a height set by dragging the corner is kept too
+    page.evaluate("document.querySelector('.graph-body').style.height = '250px'")
+    wait_for(lambda: "250" in page.evaluate("localStorage.getItem('cyborg.graph')"))
+    page.reload()
+    page.wait_for_selector("#graph svg g.node")
+    assert page.evaluate(BOXES, ["graph"])[0]["height"] == 250
+    page.evaluate("localStorage.removeItem('cyborg.graph')")  # the next test's page: default

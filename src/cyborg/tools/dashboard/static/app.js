@@ -288,6 +288,7 @@ function wireControls() {
     document.documentElement.style.setProperty("--top", (h + (bar.hidden ? 0 : bar.offsetHeight)) + "px");
   };
   window.addEventListener("resize", sizes);
+  window.addEventListener("resize", fitHeight);
   new ResizeObserver(sizes).observe(document.querySelector("header"));
   new ResizeObserver(sizes).observe($("replay-bar"));
   sizes();
@@ -325,9 +326,10 @@ function zoom(factor, cx, cy) {
 function wireGraph() {
   const box = $("graph");
   $("graph-fit").onclick = fit;
+  wireGraphSize();
   $("graph-zoom-in").onclick = () => zoom(1 / 1.25);
   $("graph-zoom-out").onclick = () => zoom(1.25);
-  $("details-close").onclick = () => { selected = ""; $("state-details").hidden = true; renderHighlight(); };
+  $("details-close").onclick = () => { selected = ""; showDetails(false); renderHighlight(); };
   box.addEventListener("wheel", (ev) => { ev.preventDefault(); zoom(Math.exp(ev.deltaY * 0.0015), ev.clientX, ev.clientY); }, { passive: false });
   box.addEventListener("pointerdown", (ev) => {
     if (!view || ev.button !== 0) return;
@@ -349,18 +351,63 @@ function wireGraph() {
     const d = drag; drag = null;
     box.classList.remove("dragging");
     if (!d.moved && ev.type === "pointerup") {
-      const g = d.target.closest && d.target.closest("g.node, g.cluster");
+      const g = stateAt(d.target);
       const name = g ? titleOf(g).replace(/^cluster_/, "") : "";
-      if (name && S && S.states && S.states[name]) openDetails(name);
+      // opened a moment later: the details narrow the graph, and the second click of a
+      // double-click (collapse) must land where the first did
+      clearTimeout(detailsTimer);
+      if (name && S && S.states && S.states[name]) detailsTimer = setTimeout(() => openDetails(name), DBLCLICK_MS);
     }
   };
   box.addEventListener("pointerup", end);
   box.addEventListener("dblclick", (ev) => {
-    const g = ev.target.closest && ev.target.closest("g.node, g.cluster");
+    clearTimeout(detailsTimer);
+    const g = stateAt(ev.target);
     if (!g || !S) return;
     toggleCollapse(titleOf(g).replace(/^cluster_/, ""));
   });
   box.addEventListener("pointercancel", end);
+}
+
+const GRAPH_SIZE_KEY = "cyborg.graph";
+
+function wireGraphSize() {
+  // the operator's graph height (dragged) and fold, kept across reloads in this browser
+  const panel = $("graph-panel"), body = panel.querySelector(".graph-body"), hide = $("graph-hide");
+  let kept = {};
+  try { kept = JSON.parse(localStorage.getItem(GRAPH_SIZE_KEY) || "{}") || {}; } catch (e) { kept = {}; }
+  const save = () => { try { localStorage.setItem(GRAPH_SIZE_KEY, JSON.stringify(kept)); } catch (e) { /* private mode */ } };
+  const fold = (on) => {
+    panel.classList.toggle("folded", on);
+    hide.textContent = on ? "show" : "hide";
+    kept.folded = on;
+  };
+  if (typeof kept.height === "number" && kept.height >= 120) body.style.height = kept.height + "px";
+  fold(!!kept.folded);
+  hide.onclick = () => { fold(!panel.classList.contains("folded")); save(); if (!kept.folded) fit(); };
+  let last = body.offsetHeight;
+  new ResizeObserver(() => {
+    const h = body.offsetHeight;
+    if (!h || h === last) return;
+    last = h;
+    if (body.style.height) { kept.height = h; save(); }  // dragged, not the window
+  }).observe(body);
+}
+
+const DBLCLICK_MS = 280;
+let detailsTimer = null;
+
+function stateAt(target) {
+  return (target.closest && target.closest("g.node, g.cluster")) || null;
+}
+
+function fitHeight() {
+  // no taller than the graph needs at the panel's width (a tall screen's rest goes to the
+  // panels below); the operator's dragged height wins over this
+  const box = $("graph-panel").querySelector(".graph-body");
+  if (!base || !box.clientWidth) return;
+  const need = Math.ceil((box.clientWidth * base.h) / base.w) + 8;
+  document.documentElement.style.setProperty("--graph-fit", need + "px");
 }
 
 function renderGraph() {
@@ -389,6 +436,7 @@ function loadSvg(text, key) {
   $("graph").replaceChildren(document.importNode(svg, true));
   const vb = svgOf().viewBox.baseVal;
   base = { x: vb.x, y: vb.y, w: vb.width, h: vb.height };
+  fitHeight();
   fit();
   viewLoaded = key;
   $("graph").dataset.collapsed = key;
@@ -466,16 +514,22 @@ function renderHighlight() {
   root.dataset.active = h.nodes.join(",");
 }
 
+function showDetails(on) {
+  // the details sit beside the graph, which narrows and refits: they never cover a state
+  $("state-details").hidden = !on;
+  $("graph-panel").querySelector(".graph-body").classList.toggle("details-open", on);
+}
+
 function openDetails(name) {
   selected = name;
-  $("state-details").hidden = false;
+  showDetails(true);
   renderDetails();
   renderHighlight();
 }
 
 function renderDetails() {
   const info = (S.states || {})[selected];
-  if (!info) { $("state-details").hidden = true; return; }
+  if (!info) { showDetails(false); return; }
   const st = (S.state_stats || {})[selected] || { entered: 0, since: null, total: 0, outcome: "", goal: null };
   const active = new Set((S.highlight || {}).nodes || []);
   $("details-name").textContent = selected;
