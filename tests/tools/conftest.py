@@ -20,6 +20,7 @@ from cyborg.controller import topics
 from cyborg.launch.config import SystemConfig
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import String
+from cyborg.navigation.operator import GO_TO_TOPIC
 from tests.tools.demo_process import demo  # noqa: F401 (the fixture, for every module here)
 
 COMMAND_TOPICS: tuple[tuple[str, type[Any]], ...] = (
@@ -28,6 +29,7 @@ COMMAND_TOPICS: tuple[tuple[str, type[Any]], ...] = (
     (topics.SET_EMOTIONAL_STATE, String),
     (topics.SET_EMOTIONAL_VALUES, EmotionalFeedback),
     (topics.EMOTIONAL_CONTROLLER, String),
+    (GO_TO_TOPIC, String),
 )
 ARTIFACTS = Path(__file__).resolve().parents[2] / "artifacts"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"

@@ -202,3 +202,28 @@ def test_a_slow_client_gets_only_the_newest_pose(system: EmbeddedSystem) -> None
     message = json.loads(sent[0])
     assert message["items"] == [["pose", {"x": 2}], ["log", {"text": "a"}], ["log", {}]]
     assert to_json({"v": math.nan}) == '{"v":null}'
+
+
+def test_go_to_a_place_is_refused_where_the_behaviour_takes_no_navigation_command(
+    system: EmbeddedSystem,
+) -> None:
+    """The map's "go there" is the controller's navigation_command: in a state that does not
+    take it (telling a joke) the operator is told so at once, and nothing is sent."""
+    from cyborg.navigation.operator import GO_TO_TOPIC
+
+    bridge = make_bridge(system, geometry={"goals": [{"name": "cafeteria"}], "bounds": None})
+    sent: list[str] = []
+    system.node("probe").subscribe(GO_TO_TOPIC, String, lambda m, _i: sent.append(m.data))
+    ctl = system.node("cyborg_controller")
+    state_pub = ctl.publisher(topics.STATE_CHANGE, SystemState, latch=True)
+    state_pub.publish(SystemState("joke_tell", "idle", "joke"))
+    system.run_for(0.1)
+    with pytest.raises(CommandError, match="navigation_command is not taken in joke"):
+        bridge.command({"cmd": "go", "place": "cafeteria"})
+    with pytest.raises(CommandError, match="no place 'moon' on the map; known: cafeteria"):
+        bridge.command({"cmd": "go", "place": "moon"})
+    state_pub.publish(SystemState("succeeded", "joke", "idle"))
+    system.run_for(0.1)
+    assert bridge.command({"cmd": "go", "place": "cafeteria"}).startswith("asked navigation")
+    system.run_for(0.1)
+    assert sent == ["cafeteria"]

@@ -22,6 +22,7 @@ import pytest
 import websockets.sync.client
 from websockets.exceptions import ConnectionClosed
 
+from cyborg.navigation.operator import GO_TO_TOPIC
 from cyborg.tools import graph_view
 from cyborg.tools.dashboard import server as server_module
 from cyborg.tools.dashboard.graph_cache import GRAPH_INTERVAL
@@ -470,3 +471,48 @@ def test_wrong_websocket_secrets_are_throttled_too(live_system: Any) -> None:
     with websockets.sync.client.connect(system.bare_ws_url) as ws:
         ws.send(json.dumps({"cmd": "auth", "token": system.server.secret}))
         assert json.loads(ws.recv(timeout=10))["type"]  # still gets in, after its turn
+
+
+@pytest.mark.parametrize(
+    ("command", "message"),
+    [
+        ({"cmd": "go"}, "'place' must be a non-empty text"),
+        ({"cmd": "go", "place": 5}, "'place' must be a non-empty text"),
+        ({"cmd": "go", "place": "x" * 101}, "limited to 100 characters"),
+        ({"cmd": "go", "place": "the moon"}, "no place 'the moon' on the map"),
+        ({"cmd": "base_goal", "x": 1.0}, "'y' must be a number of metres"),
+        ({"cmd": "base_goal", "x": "1", "y": 2}, "'x' must be a number of metres"),
+        ({"cmd": "base_goal", "x": True, "y": 2}, "'x' must be a number of metres"),
+        ({"cmd": "base_goal", "x": 1e300, "y": 2}, "finite number of metres"),
+        ({"cmd": "base_goal", "x": 500.0, "y": 2.0}, "outside the map"),
+    ],
+)
+def test_the_maps_commands_refuse_malformed_input_with_a_400(
+    live_system: Any, command: dict[str, Any], message: str
+) -> None:
+    """The map's click and the stop-the-base button are commands on the existing
+    /api/command (and the websocket): the same guard, body limit and JSON limits, and
+    input the robot must not act on is a 400 that says why, with nothing sent."""
+    system = live_system(speed=1.0, modules=["emotion", "base"])
+    status, body = request(
+        system,
+        "POST",
+        "/api/command",
+        headers={"Content-Type": "application/json"},
+        body=json.dumps(command).encode(),
+    )
+    assert status == 400, body
+    answer = json.loads(body)
+    assert answer["ok"] is False and message in answer["error"], answer
+    base = system.launcher.modules["base"]
+    assert system.call(lambda: base.mode) == "idle"
+    assert system.published(GO_TO_TOPIC) == []
+    # the guard is in front of them as of every command: another site's page is refused
+    status, _ = request(
+        system,
+        "POST",
+        "/api/command",
+        headers={"Content-Type": "application/json", "Origin": "http://evil.example"},
+        body=json.dumps({"cmd": "base_stop"}).encode(),
+    )
+    assert status == 403

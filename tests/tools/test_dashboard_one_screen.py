@@ -7,9 +7,10 @@ from __future__ import annotations
 from typing import Any
 
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.navigation.operator import GO_TO_TOPIC
 from tests.tools.conftest import ARTIFACTS, wait_for
 from tests.tools.test_dashboard_browser import NO_MOTIVATOR, active_states, browser, page
-from tests.tools.test_dashboard_cockpit import OVERFLOWS, STATES_IN_VIEW
+from tests.tools.test_dashboard_cockpit import OVERFLOWS, STATES_IN_VIEW, _click_state, details
 
 __all__ = ["browser", "page"]  # the fixtures, shared with the other browser tests
 
@@ -118,3 +119,98 @@ def test_the_graph_folds_away_and_its_height_is_kept(live_system: Any, page: Any
     page.wait_for_selector("#graph svg g.node")
     assert page.evaluate(BOXES, ["graph"])[0]["height"] == 250
     page.evaluate("localStorage.removeItem('cyborg.graph')")  # the next test's page: default
+
+
+TO_SCREEN = """([x, y]) => {
+  const m = document.getElementById('map').getScreenCTM();
+  const p = new DOMPoint(x, -y).matrixTransform(m);
+  return [p.x, p.y];
+}"""
+
+
+def robot_at(page: Any) -> tuple[float, float]:
+    return float(page.get_attribute("#map", "data-x")), float(page.get_attribute("#map", "data-y"))
+
+
+def click_map(page: Any, x: float, y: float) -> None:
+    sx, sy = page.evaluate(TO_SCREEN, [x, y])
+    page.mouse.click(sx, sy)
+
+
+def test_a_click_on_the_map_confirmed_drives_the_base_there_and_stop_base_stops_it(
+    live_system: Any, page: Any
+) -> None:
+    # the base alone: nothing else steers it
+    system = live_system(speed=10.0, modules=["emotion", "base"])
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto(system.url)
+    page.wait_for_selector("#map g#robot[visibility=visible]")
+    wait_for(lambda: page.text_content("#status") == "live")
+    start = robot_at(page)
+    target = (start[0] + 6.0, start[1])  # along the hall, free floor
+    page.select_option("#map-mode", "base")
+    click_map(page, *target)
+    page.wait_for_selector("#map-confirm:not([hidden])")
+    assert "bypasses the controller" in page.text_content("#map-confirm-text")
+    assert page.get_attribute("#pending-marker", "visibility") == "visible"
+    base = system.launcher.modules["base"]
+    assert system.call(lambda: base.mode) == "idle"  # nothing sent before the confirm
+    page.click("#map-go")
+    wait_for(lambda: page.text_content("#reply").startswith("sent the base to"))
+
+    def gap() -> float:
+        x, y = robot_at(page)
+        return ((x - target[0]) ** 2 + (y - target[1]) ** 2) ** 0.5
+
+    first = gap()
+    wait_for(lambda: gap() < first - 2.0, timeout=20)  # closer over simulated time
+    assert page.is_visible("#base-feedback")
+    assert "left" in page.text_content("#base-feedback")
+    assert page.evaluate(OVERFLOWS) == []  # the map's own controls and overlays fit too
+    page.click("#base-stop")
+    wait_for(lambda: system.call(lambda: base.mode == "idle" and base.v == 0.0), timeout=20)
+    wait_for(lambda: "preempted" in page.text_content("#base-feedback")
+             or "aborted" in page.text_content("#base-feedback"))  # fmt: skip
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "cockpit-map-goal.png"))
+
+
+def test_a_click_on_a_place_sends_the_robot_there_through_the_controller(
+    live_system: Any, page: Any
+) -> None:
+    system = live_system(speed=5.0, modules=NO_MOTIVATOR)
+    page.set_viewport_size({"width": 1400, "height": 900})
+    page.goto(system.url)
+    wait_for(lambda: active_states(page) == ["idle"])
+    cafeteria = page.evaluate("S.map.goals.find(g => g.name === 'cafeteria')")
+    assert page.input_value("#map-mode") == "place"  # the default: through the controller
+    click_map(page, cafeteria["x"] + 0.3, cafeteria["y"] - 0.2)  # near its dot is enough
+    page.wait_for_selector("#map-confirm:not([hidden])")
+    assert "cafeteria" in page.text_content("#map-confirm-text")
+    page.click("#map-go")
+    wait_for(lambda: active_states(page) == ["navigation_moving"], timeout=20)
+    assert [m.data for m in system.published(GO_TO_TOPIC)] == ["cafeteria"]
+    sent = [(m.data, s) for t, m, s in system.received if t.endswith("register_event")]
+    assert ("navigation_command", "/cyborg_navigation") in sent  # the controller's event
+    _click_state(page, "navigation_moving")
+    page.wait_for_selector("#state-details:not([hidden])")
+
+    def left() -> float:
+        text = details(page).get("distance left", "")
+        return float(text.split()[0]) if text.endswith(" m") else -1.0
+
+    wait_for(lambda: left() > 0)
+    first = left()
+    wait_for(lambda: 0 < left() < first - 1.0, timeout=20)
+    assert details(page)["base state"] == "MOVING_TO_GOAL"
+    # on the way, another place is a change of destination (as "no, take me to el5")
+    el5 = page.evaluate("S.map.goals.find(g => g.name === 'el5')")
+    click_map(page, el5["x"], el5["y"])
+    page.wait_for_selector("#map-confirm:not([hidden])")
+    page.click("#map-go")
+    wait_for(lambda: page.evaluate("S.goal && [S.goal.x, S.goal.y]") == [el5["x"], el5["y"]])
+    # a click on empty floor in this mode names no place: nothing is proposed
+    page.click("#details-close")
+    click_map(page, cafeteria["x"] + 5.0, cafeteria["y"] + 3.0)
+    wait_for(lambda: page.text_content("#reply").startswith("no place there"))
+    assert page.is_hidden("#map-confirm")

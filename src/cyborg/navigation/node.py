@@ -42,6 +42,7 @@ from cyborg.navigation.map_topic import route_check_from_message
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
+from cyborg.navigation.operator import GO_TO_TOPIC
 from cyborg.navigation.planning import PlanningServer
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
@@ -186,6 +187,7 @@ class NavigationModule:
             node.action_server(f"{prefix}/talking", StateMachineAction, self.talking.execute),
         ]
         node.subscribe(TEXT_TOPIC, String, self._on_text)
+        node.subscribe(GO_TO_TOPIC, String, self._on_go_to)
         node.subscribe(EVENTS_TOPIC, String, self._on_event)
         node.subscribe("/cyborg_controller/emotional_state", EmotionalState, self._on_emotion)
         node.subscribe("/cyborg_controller/state_change", SystemState, self._on_state)
@@ -331,6 +333,27 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    def _on_go_to(self, msg: String, info: MessageInfo) -> None:
+        """An operator's "go there" (the dashboard's map): taken as a spoken command to
+        the place would be: at once in idle, conversation and music (and while wandering),
+        as a change of destination on a trip; elsewhere logged and left."""
+        place = self.find_place(msg.data)
+        if place is None:
+            self.log.warning("go to %r from %s: no such place", msg.data[:80], info.sender)
+            return
+        moving = self.ctx.state == "navigation_moving"
+        if moving and self.on_the_way.new_destination(place):
+            return
+        if self.ctx.state not in LISTEN_STATES and not moving:
+            self.log.warning(
+                "go to %s from %s ignored in %s", place.name, info.sender, self.ctx.state
+            )
+            return
+        self.log.info("go to %s (from %s)", place.name, info.sender)
+        self.ctx.commanded = place
+        self.ctx.show_way = False
+        self.out.emit(COMMAND)
 
     def _distance_asked(self, text: str) -> bool:
         """'How far is that?' asked while the robot waits for a yes to its offer to lead:

@@ -179,6 +179,11 @@ class OnTheWay:
             self.say("trip_where_is", place, self._route(place))
         return True
 
+    def new_destination(self, place: Location) -> bool:
+        """Another destination on the way, not from speech (the dashboard's map): as "no,
+        take me to X" is taken. False while wandering (then it is a plain command)."""
+        return self._new_destination(place, False)
+
     def _new_destination(self, place: Location, show_way: bool) -> bool:
         if self.ctx.wander:
             return False  # the node sends the command as before: wandering is idle time

@@ -28,19 +28,26 @@ from cyborg.msgs.cyborg_controller import (
     SystemState,
     Transition,
 )
-from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
-from cyborg.msgs.std_msgs import Bool, Float64, String
-from cyborg.node.api import MessageInfo, Node, Publisher
+from cyborg.msgs.geometry_msgs import Pose, PoseStamped, PoseWithCovarianceStamped
+from cyborg.msgs.std_msgs import Bool, Empty, EmptyRequest, Float64, Header, String
+from cyborg.navigation.base_interface import ROSARNL
+from cyborg.navigation.operator import GO_TO_TOPIC
+from cyborg.navigation.understanding import COMMAND as NAVIGATION_COMMAND
+from cyborg.node.actions import ClientGoal
+from cyborg.node.api import ActionClient, MessageInfo, Node, Publisher, ServiceError
 from cyborg.tools import graph_view
 from cyborg.tools.clock_control import ClockControl
 from cyborg.tools.commands import (
+    BaseGoal,
     Command,
     CommandError,
+    GoToPlace,
     SendEvent,
     SendSpeech,
     SetEmotion,
     SetPad,
     SteerClock,
+    StopBase,
     SwitchEmotions,
     parse_command,
 )
@@ -132,7 +139,14 @@ class Bridge:
             "emotion": node.publisher(topics.SET_EMOTIONAL_STATE, String),
             "pad": node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback),
             "switch": node.publisher(topics.EMOTIONAL_CONTROLLER, String),
+            "go": node.publisher(GO_TO_TOPIC, String),
         }
+        self.base = ROSARNL
+        """The base the map's direct goals and its stop button drive (the names: one place)."""
+        self._base_client: ActionClient | None = None
+        self._base_goal: ClientGoal[Any, Any, Any] | None = None
+        self.base_goal: dict[str, Any] | None = None
+        """The operator's direct goal and how it stands (the page shows it under the map)."""
         self._subs = [
             node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change),
             node.subscribe(topics.TRANSITION, Transition, self._on_transition),
@@ -197,6 +211,7 @@ class Bridge:
             "path_state": self.path_state,
             "route": self.route,
             "trail": list(self.trail),
+            "base_goal": self.base_goal,
         }
 
     def download_svg(self) -> str:
@@ -279,9 +294,104 @@ class Bridge:
         if isinstance(cmd, SetPad):
             self._pubs["pad"].publish(EmotionalFeedback(cmd.pleasure, cmd.arousal, cmd.dominance))
             return f"set PAD ({cmd.pleasure:+.2f}, {cmd.arousal:+.2f}, {cmd.dominance:+.2f})"
+        if isinstance(cmd, GoToPlace):
+            return self._go_to(cmd.place)
+        if isinstance(cmd, BaseGoal):
+            return self._drive_base(cmd.x, cmd.y)
+        if isinstance(cmd, StopBase):
+            return self._stop_base()
         assert isinstance(cmd, SwitchEmotions)
         self._pubs["switch"].publish(String("on" if cmd.on else "off"))
         return f"switched emotions {'on' if cmd.on else 'off'}"
+
+    # -- the map as a control --------------------------------------------------
+    def _place_names(self) -> list[str]:
+        goals = (self.geometry or {}).get("goals") or []
+        return [str(g.get("name")) for g in goals if g.get("name")]
+
+    def _go_to(self, place: str) -> str:
+        """Through the controller: the navigation module gets the place and sends
+        `navigation_command`; refused here when the map has no such place or the
+        behaviour would not take the command in the current state."""
+        names = self._place_names()
+        if names and place not in names:
+            raise CommandError(f"no place '{place[:40]}' on the map; known: {', '.join(names)}")
+        valid = self.state["valid"]
+        if self.behaviour is not None and self.state["current"] and NAVIGATION_COMMAND not in valid:
+            raise CommandError(
+                f"{NAVIGATION_COMMAND} is not taken in {self.state['current']}: stop first, "
+                "or send a direct base goal"
+            )
+        self._pubs["go"].publish(String(place))
+        return f"asked navigation to go to {place} ({NAVIGATION_COMMAND})"
+
+    def _drive_base(self, x: float, y: float) -> str:
+        """Past the controller: a goal straight to the base's action server (a trip the
+        navigation module runs is replaced, and its state aborts)."""
+        bounds = (self.geometry or {}).get("bounds")
+        if bounds is not None:
+            x0, y0, x1, y1 = bounds
+            if not (x0 <= x <= x1 and y0 <= y <= y1):
+                raise CommandError(
+                    f"({x:.2f}, {y:.2f}) is outside the map ({x0:g}..{x1:g} x {y0:g}..{y1:g} m)"
+                )
+        if self._base_client is None:
+            self._base_client = self.node.action_client(
+                self.base.move_action, self.base.action_type
+            )
+        if not self._base_client.server_available:
+            raise CommandError(self.base.absent())
+        target = PoseStamped(
+            Header(stamp=self.node.now(), frame_id="map"), Pose.from_xy_yaw(x, y, 0.0)
+        )
+        previous = self._base_goal
+        self._base_goal = self._base_client.send_goal(
+            self.base.goal(target), on_status=self._on_base_status
+        )
+        if previous is not None and not previous.done:
+            previous.cancel()
+        self.base_goal = {"x": x, "y": y, "status": "sent", "text": ""}
+        self._emit(("base_goal", self.base_goal))
+        return f"sent the base to ({x:.2f}, {y:.2f})"
+
+    def _on_base_status(self, handle: ClientGoal[Any, Any, Any]) -> None:
+        if handle is not self._base_goal or self.base_goal is None:
+            return
+        status = handle.status.name.lower()
+        self.base_goal = {**self.base_goal, "status": status, "text": handle.status_text}
+        items: list[Item] = [("base_goal", self.base_goal)]
+        if handle.done:
+            x, y = self.base_goal["x"], self.base_goal["y"]
+            text = f"base goal ({x:.2f}, {y:.2f}): {status}"
+            if handle.status_text:
+                text += f" ({handle.status_text[:120]})"
+            items.append(self._log("base", text, self.node.name))
+        self._emit(*items)
+
+    def _stop_base(self) -> str:
+        """The base stops: its stop service (the simulated Pioneer's, ARNL's), and the
+        operator's own goal cancelled; with no stop service, every goal is cancelled."""
+        if self._base_goal is not None and not self._base_goal.done:
+            self._base_goal.cancel()
+        service = self.base.stop_service
+        if service is None:
+            if self._base_client is None:
+                self._base_client = self.node.action_client(
+                    self.base.move_action, self.base.action_type
+                )
+            self._base_client.cancel_all()
+            return f"cancelled every goal of {self.base.label}"
+        self.node.spawn(self._call_stop(service), name="dashboard:stop-base")
+        return f"stopping {self.base.label} ({service})"
+
+    async def _call_stop(self, service: str) -> None:
+        try:
+            await self.node.call(service, Empty, EmptyRequest(), 5.0)
+        except ServiceError as exc:
+            self.node.log.warning("could not stop the base: %s", exc)
+            self._emit(
+                self._log("base", f"could not stop the base: {exc}", self.node.name, "error")
+            )
 
     # -- controller ----------------------------------------------------------
     def _on_state_change(self, msg: SystemState, _info: MessageInfo) -> None:
@@ -469,6 +579,8 @@ class Bridge:
             sub.close()
         for pub in self._pubs.values():
             pub.close()
+        if self._base_client is not None:
+            self._base_client.close()
         self._listeners.clear()
 
 

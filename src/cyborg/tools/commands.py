@@ -57,7 +57,41 @@ class SteerClock:
     value: float | None = None
 
 
-Command = SendEvent | SendSpeech | SetEmotion | SetPad | SwitchEmotions | SteerClock
+@dataclass(frozen=True, slots=True)
+class GoToPlace:
+    """The map's click on a place: the navigation module takes the robot there through
+    the controller (its `navigation_command`), as a spoken command would."""
+
+    place: str
+
+
+@dataclass(frozen=True, slots=True)
+class BaseGoal:
+    """The map's click on a point, confirmed, in the direct mode: a goal straight to the
+    base (metres, map frame), past the controller."""
+
+    x: float
+    y: float
+
+
+@dataclass(frozen=True, slots=True)
+class StopBase:
+    """The base stops now (whoever's goal it was driving to)."""
+
+
+Command = (
+    SendEvent
+    | SendSpeech
+    | SetEmotion
+    | SetPad
+    | SwitchEmotions
+    | SteerClock
+    | GoToPlace
+    | BaseGoal
+    | StopBase
+)
+MAX_PLACE_CHARS = 100
+MAX_COORDINATE_M = 10_000.0
 MAX_STEP_S = 3600.0
 MAX_SPEED = 1000.0
 
@@ -83,6 +117,19 @@ def _clock(data: dict[str, Any]) -> SteerClock:
             return SteerClock("speed", None)
         return SteerClock("speed", _positive(data, "speed", MAX_SPEED))
     raise CommandError(f"unknown clock action {action!r:.30}; use pause, resume, step or speed")
+
+
+def _coordinate(data: dict[str, Any], key: str) -> float:
+    value = data.get(key)
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise CommandError(f"'{key}' must be a number of metres")
+    number = float(value)
+    if not math.isfinite(number) or abs(number) > MAX_COORDINATE_M:
+        raise CommandError(
+            f"'{key}' must be a finite number of metres (at most {MAX_COORDINATE_M:g}), "
+            f"got {value!r:.30}"
+        )
+    return number
 
 
 def _unit(data: dict[str, Any], key: str) -> float:
@@ -135,11 +182,21 @@ def parse_command(data: Any, emotions: tuple[str, ...] = ()) -> Command:
         return SetPad(_unit(data, "pleasure"), _unit(data, "arousal"), _unit(data, "dominance"))
     if kind == "clock":
         return _clock(data)
+    if kind == "go":
+        place = _text(data, "place")
+        if len(place) > MAX_PLACE_CHARS:
+            raise CommandError(f"a place name is limited to {MAX_PLACE_CHARS} characters")
+        return GoToPlace(place)
+    if kind == "base_goal":
+        return BaseGoal(_coordinate(data, "x"), _coordinate(data, "y"))
+    if kind == "base_stop":
+        return StopBase()
     if kind == "emotions":
         on = data.get("on")
         if not isinstance(on, bool):
             raise CommandError("'on' must be true or false")
         return SwitchEmotions(on)
     raise CommandError(
-        f"unknown command {kind!r:.40}; use event, stop, speech, emotion, pad, emotions or clock"
+        f"unknown command {kind!r:.40}; use event, stop, speech, emotion, pad, emotions, "
+        "clock, go, base_goal or base_stop"
     )

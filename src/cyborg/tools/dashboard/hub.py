@@ -17,7 +17,9 @@ from typing import Any
 
 from cyborg.tools.dashboard.source import Item, Source
 
-LATEST_ONLY = frozenset({"pose", "route", "state", "highlight", "emotion", "path_state", "clock"})
+LATEST_ONLY = frozenset(
+    {"pose", "route", "state", "highlight", "emotion", "path_state", "clock", "base_goal"}
+)
 MAX_BATCH = 2000
 """Past this many pending items a client is sent a fresh snapshot instead."""
 

@@ -149,7 +149,8 @@ function apply(kind, data, seq) {
     case "trail": push(S.trail, data, 2000); dirty.add("trail"); break;
     case "route": S.route = data; dirty.add("route"); break;
     case "goal": S.goal = data; dirty.add("route"); break;
-    case "path_state": S.path_state = data; dirty.add("header"); break;
+    case "path_state": S.path_state = data; dirty.add("header"); dirty.add("route"); break;
+    case "base_goal": S.base_goal = data; dirty.add("route"); break;
   }
 }
 
@@ -169,7 +170,7 @@ function render() {
     if (d.has("replay")) renderReplay();
     if (d.has("graph")) renderGraph();
     if (d.has("graph") || d.has("highlight") || d.has("stats")) renderHighlight();
-    if (selected && (d.has("graph") || d.has("stats") || d.has("clock") || d.has("highlight"))) renderDetails();
+    if (selected && (d.has("graph") || d.has("stats") || d.has("clock") || d.has("highlight") || d.has("route") || d.has("robot"))) renderDetails();
     if (d.has("controls")) renderControls();
     if (d.has("pad")) renderPadPlot();
     if (d.has("space")) renderPadSpace();
@@ -177,6 +178,7 @@ function render() {
     if (d.has("map") || d.has("trail")) renderTrail();
     if (d.has("map") || d.has("route") || d.has("trail")) renderRoute();
     if (d.has("map") || d.has("robot")) renderRobot();
+    if (d.has("map") || d.has("robot") || d.has("route")) renderBaseFeedback();
     if (d.has("decisions")) renderDecisions();
     if (d.has("log")) renderEventLog();
     if (d.has("utterances")) renderUtterances();
@@ -552,6 +554,13 @@ function renderDetails() {
     rows.push(["last outcome", st.outcome || "–"]);
     const g = st.goal;
     rows.push(["last goal", g ? `StateMachineGoal(previous_state=${g.previous_state || "''"}, event=${g.event || "''"}, current_state=${g.current_state}, EXECUTE)` : "none sent yet"]);
+    if ((info.resources || {}).base) {
+      // a state that drives the base: how its goal stands (the base's own report)
+      const p = baseProgress();
+      rows.push(["base goal", p ? `(${p.goal.x.toFixed(2)}, ${p.goal.y.toFixed(2)})` : "none under way"]);
+      rows.push(["distance left", p && p.left != null ? p.left.toFixed(1) + " m" : "–"]);
+      rows.push(["base state", S.path_state || "–"]);
+    }
     const tr = Object.entries(info.transitions || {}).map(([e, t]) => `${e} → ${t}`);
     rows.push(["transitions", tr.join(", ") || "none"]);
   }
@@ -724,6 +733,7 @@ function renderMap() {
   parts.push(el("polyline", { id: "trail", fill: "none", stroke: "#9ca3af", "stroke-width": 0.08 }));
   parts.push(el("polyline", { id: "route", fill: "none", stroke: "#2563eb", "stroke-width": 0.12, "stroke-dasharray": "0.4 0.2" }));
   parts.push(el("circle", { id: "goal-marker", r: 0.35, fill: "none", stroke: "#2563eb", "stroke-width": 0.1, visibility: "hidden" }));
+  parts.push(el("circle", { id: "pending-marker", r: 0.45, fill: "rgba(245,158,11,0.25)", stroke: "#f59e0b", "stroke-width": 0.1, "stroke-dasharray": "0.2 0.15", visibility: "hidden" }));
   const robot = el("g", { id: "robot", visibility: "hidden" });
   robot.append(el("rect", { x: -0.35, y: -0.25, width: 0.7, height: 0.5, rx: 0.1, fill: "#f59e0b", stroke: "#92400e", "stroke-width": 0.05 }));
   robot.append(el("polygon", { points: "0.1,-0.18 0.45,0 0.1,0.18", fill: "#92400e" }));
@@ -731,6 +741,7 @@ function renderMap() {
   parts.push(el("g", { id: "scale-bar" }));
   svg.replaceChildren(...parts);
   renderScaleBar();
+  renderPending();
 }
 
 let mapBase = null, mapView = null;
@@ -773,20 +784,124 @@ function wireMap() {
     const k = w / mapView.w;
     setMapView({ x: q.x - (q.x - mapView.x) * k, y: q.y - (q.y - mapView.y) * k, w: mapView.w * k, h: mapView.h * k });
   }, { passive: false });
-  svg.addEventListener("dblclick", () => { if (mapBase) setMapView({ ...mapBase }); });
+  let clickTimer = null;
+  svg.addEventListener("dblclick", () => { clearTimeout(clickTimer); if (mapBase) setMapView({ ...mapBase }); });
   let drag = null;
   svg.addEventListener("pointerdown", (ev) => {
-    if (!mapView) return;
+    if (!mapView || ev.button !== 0) return;
     const m = svg.getScreenCTM();
-    drag = { x: ev.clientX, y: ev.clientY, view: { ...mapView }, scale: m ? m.a : 1 };
+    drag = { x: ev.clientX, y: ev.clientY, view: { ...mapView }, scale: m ? m.a : 1, moved: false };
     svg.setPointerCapture(ev.pointerId);
   });
   svg.addEventListener("pointermove", (ev) => {
     if (!drag) return;
-    setMapView({ ...drag.view, x: drag.view.x - (ev.clientX - drag.x) / drag.scale, y: drag.view.y - (ev.clientY - drag.y) / drag.scale });
+    if (Math.abs(ev.clientX - drag.x) + Math.abs(ev.clientY - drag.y) > 4) drag.moved = true;
+    if (drag.moved) setMapView({ ...drag.view, x: drag.view.x - (ev.clientX - drag.x) / drag.scale, y: drag.view.y - (ev.clientY - drag.y) / drag.scale });
   });
-  svg.addEventListener("pointerup", () => { drag = null; });
+  svg.addEventListener("pointerup", (ev) => {
+    const d = drag; drag = null;
+    if (!d || d.moved) return;
+    // a click, not a drag: handled once it is clear it is not half of a double-click
+    const at = { x: ev.clientX, y: ev.clientY };
+    clearTimeout(clickTimer);
+    clickTimer = setTimeout(() => mapClick(at), DBLCLICK_MS);
+  });
+  $("map-go").onclick = confirmMapGoal;
+  $("map-cancel").onclick = () => { pendingGoal = null; renderPending(); };
+  $("map-mode").onchange = () => { pendingGoal = null; renderPending(); };
+  $("base-stop").onclick = () => send({ cmd: "base_stop" });
   window.addEventListener("resize", renderScaleBar);
+}
+
+// -- the map as a control: a click proposes a goal, Go sends it ---------------------
+let pendingGoal = null;  // {kind: "place", name, x, y} or {kind: "base", x, y}
+const PLACE_PICK_M = 1.5, PLACE_PICK_PX = 14;
+
+function mapPoint(at) {
+  const m = $("map").getScreenCTM();
+  if (!m) return null;
+  const q = new DOMPoint(at.x, at.y).matrixTransform(m.inverse());
+  return { x: q.x, y: -q.y, perPx: 1 / m.a };  // the map's y runs up, the SVG's down
+}
+
+function mapClick(at) {
+  if (!S || !S.map || replaying() || document.body.classList.contains("offline")) return;
+  const p = mapPoint(at);
+  if (!p) return;
+  if ($("map-mode").value === "base") {
+    pendingGoal = { kind: "base", x: p.x, y: p.y };
+  } else {
+    // the place whose dot is nearest, within a metre and a half or a finger's width
+    const reach = Math.max(PLACE_PICK_M, PLACE_PICK_PX * p.perPx);
+    let best = null, bestD = Infinity;
+    for (const g of S.map.goals) {
+      const d = Math.hypot(g.x - p.x, g.y - p.y);
+      if (d < bestD) { best = g; bestD = d; }
+    }
+    if (!best || bestD > reach) {
+      pendingGoal = null;
+      showReply(false, "no place there: click a place's dot, or choose \"click: base goal\"");
+    } else {
+      pendingGoal = { kind: "place", name: best.name, x: best.x, y: best.y };
+    }
+  }
+  renderPending();
+}
+
+function renderPending() {
+  const box = $("map-confirm"), g = pendingGoal;
+  box.hidden = !g;
+  const marker = $("pending-marker");
+  if (marker) {
+    marker.setAttribute("visibility", g ? "visible" : "hidden");
+    if (g) { marker.setAttribute("cx", g.x); marker.setAttribute("cy", -g.y); }
+  }
+  if (!g) return;
+  $("map-confirm-text").textContent = g.kind === "place"
+    ? `Send the robot to ${g.name}? (through the controller: navigation_command)`
+    : `Drive the base straight to (${g.x.toFixed(2)}, ${g.y.toFixed(2)})? It bypasses the controller.`;
+  syncControls();
+}
+
+function confirmMapGoal() {
+  const g = pendingGoal;
+  if (!g) return;
+  if (g.kind === "place") send({ cmd: "go", place: g.name });
+  else send({ cmd: "base_goal", x: Number(g.x.toFixed(3)), y: Number(g.y.toFixed(3)) });
+  pendingGoal = null;
+  renderPending();
+}
+
+const DONE_PATH_STATES = new Set(["REACHED_GOAL", "FAILED_PLAN", "FAILED_MOVE", "ABORTED_PATHPLAN", ""]);
+
+function baseProgress() {
+  // the goal under way, as far as the page knows: the base's goal, the distance left
+  // (along the route when there is one) and the base's path state
+  if (!S || !S.goal || DONE_PATH_STATES.has(S.path_state || "")) return null;
+  let left = null;
+  const route = S.route || [];
+  if (route.length >= 2) {
+    left = 0;
+    for (let i = 1; i < route.length; i++) left += Math.hypot(route[i][0] - route[i - 1][0], route[i][1] - route[i - 1][1]);
+  } else if (S.pose) {
+    left = Math.hypot(S.goal.x - S.pose.x, S.goal.y - S.pose.y);
+  }
+  return { goal: S.goal, left, state: S.path_state };
+}
+
+function progressText(p) {
+  return `to (${p.goal.x.toFixed(1)}, ${p.goal.y.toFixed(1)}): ${p.left == null ? "?" : p.left.toFixed(1) + " m"} left · ${p.state}`;
+}
+
+function renderBaseFeedback() {
+  const box = $("base-feedback");
+  const p = baseProgress();
+  const own = S.base_goal;
+  let text = p ? progressText(p) : "";
+  if (own) text = (text ? text + " · " : "") + `last operator goal: ${own.status}`;
+  box.hidden = !text;
+  box.textContent = text;
+  box.dataset.left = p && p.left != null ? p.left.toFixed(2) : "";
 }
 
 function renderTrail() {
