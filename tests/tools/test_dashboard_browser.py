@@ -244,18 +244,30 @@ def test_motivator_decisions_show_their_breakdown(live_system: Any, page: Any) -
     shot(page, "decisions")
 
 
+def _in_idle(live_system: Any, page: Any) -> Any:
+    """A live system without the motivator, its page open and showing idle."""
+    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
+    page.goto(system.url)
+    page.wait_for_selector("#graph svg g.node")
+    wait_for(lambda: active_states(page) == ["idle"])
+    return system
+
+
+def node_titles(page: Any) -> list[str]:
+    """The states the page's graph draws."""
+    return list(
+        page.eval_on_selector_all("#graph g.node title", "ts => ts.map(t => t.textContent)")
+    )
+
+
 def test_a_live_behaviour_change_redraws_the_graph_and_is_logged(
     live_system: Any, page: Any, tmp_path: Path
 ) -> None:
     from cyborg.controller.behaviour.loader import default_behaviour_path
     from cyborg.tools.behaviour_change import apply_request, send_change
 
-    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
-    page.goto(system.url)
-    page.wait_for_selector("#graph svg g.node")
-    wait_for(lambda: active_states(page) == ["idle"])
-    titles = "#graph g.node title"
-    assert "waving" not in page.eval_on_selector_all(titles, "ts => ts.map(t => t.textContent)")
+    system = _in_idle(live_system, page)
+    assert "waving" not in node_titles(page)
     fragment = tmp_path / "waving.yaml"
     fragment.write_text(
         "version: 1\nextend:\n  idle:\n    transitions: {waver_wave: waving}\nstates:\n"
@@ -266,8 +278,7 @@ def test_a_live_behaviour_change_redraws_the_graph_and_is_logged(
     operator = system.call(lambda: system.launcher.system.node("cyborg_operator"))
     answer = asyncio.run_coroutine_threadsafe(send_change(operator, request), system.loop)
     assert answer.result(20).applied
-    shown = lambda: page.eval_on_selector_all(titles, "ts => ts.map(t => t.textContent)")  # noqa: E731
-    wait_for(lambda: "waving" in shown())
+    wait_for(lambda: "waving" in node_titles(page))
     wait_for(lambda: active_states(page) == ["idle"])  # still there, still highlighted
     wait_for(lambda: "+ state waving" in page.text_content("#event-log"))
     wait_for(lambda: "waver_wave" in page.text_content("#valid-events"))  # valid in idle now
@@ -283,13 +294,7 @@ WAVING = (
 def test_a_fragment_is_checked_applied_and_undone_from_the_page(
     live_system: Any, page: Any
 ) -> None:
-    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
-    page.goto(system.url)
-    page.wait_for_selector("#graph svg g.node")
-    wait_for(lambda: active_states(page) == ["idle"])
-    shown = lambda: page.eval_on_selector_all(  # noqa: E731
-        "#graph g.node title", "ts => ts.map(t => t.textContent)"
-    )
+    _in_idle(live_system, page)
     reply = lambda: page.text_content("#behaviour-reply") or ""  # noqa: E731
     page.fill("#fragment-name", "waving.yaml")
     page.fill("#fragment-text", WAVING.replace("succeeded: idle", "succeeded: nowhere"))
@@ -300,18 +305,18 @@ def test_a_fragment_is_checked_applied_and_undone_from_the_page(
     wait_for(
         lambda: "nothing changed" in reply() and "apply" not in page.text_content("#event-log")
     )
-    assert "waving" not in shown()
+    assert "waving" not in node_titles(page)
 
     page.fill("#fragment-text", WAVING)
     page.click("#behaviour-check")
     wait_for(lambda: "applying it would change" in reply())
-    assert "+ state waving" in reply() and "waving" not in shown()
+    assert "+ state waving" in reply() and "waving" not in node_titles(page)
     page.click("#behaviour-apply")
-    wait_for(lambda: "waving" in shown())
+    wait_for(lambda: "waving" in node_titles(page))
     wait_for(lambda: "behaviour apply (revision 1)" in page.text_content("#event-log"))
     assert active_states(page) == ["idle"]  # the robot stayed where it was
     page.click("#behaviour-undo")
-    wait_for(lambda: "waving" not in shown())
+    wait_for(lambda: "waving" not in node_titles(page))
     wait_for(lambda: "behaviour undo (revision 2)" in page.text_content("#event-log"))
     shot(page, "behaviour")
 
@@ -319,10 +324,7 @@ def test_a_fragment_is_checked_applied_and_undone_from_the_page(
 def test_a_state_and_transitions_picked_in_the_page_are_applied_and_one_removed(
     live_system: Any, page: Any
 ) -> None:
-    system = live_system(speed=1.0, modules=NO_MOTIVATOR)
-    page.goto(system.url)
-    page.wait_for_selector("#graph svg g.node")
-    wait_for(lambda: active_states(page) == ["idle"])
+    system = _in_idle(live_system, page)
     reply = lambda: page.text_content("#behaviour-reply") or ""  # noqa: E731
     page.click("#behaviour-editor summary")
     page.fill("#edit-state-name", "waving")

@@ -14,7 +14,12 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 
+from cyborg.errors import CyborgError
 from cyborg.launch import run_file
+
+START_ONE = (
+    "start one with `cyborg ros up` or `cyborg ros2 up` (or set ROS_MASTER_URI, or give --ros2)"
+)
 
 
 @dataclass(frozen=True)
@@ -47,3 +52,14 @@ def find_target(ros2: bool, domain_id: int | None) -> Target:
         os.environ["ROS_DOMAIN_ID"] = str(domain)
         return Target("ros2", domain, f"attaching to the ROS 2 system in domain {domain} {how}")
     return Target(None)
+
+
+def require_target(ros2: bool, domain_id: int | None, none_found: str) -> Target:
+    """The running system to attach to; raises CyborgError(`none_found`) when there is none
+    (and for `--domain-id` without `--ros2`)."""
+    if domain_id is not None and not ros2:
+        raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
+    target = find_target(ros2, domain_id)
+    if target.middleware is None:
+        raise CyborgError(none_found)
+    return target

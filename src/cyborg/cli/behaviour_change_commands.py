@@ -101,17 +101,15 @@ def run_undo(args: argparse.Namespace) -> int:
 
 
 def _send(args: argparse.Namespace, request: ChangeRequest) -> int:
-    from cyborg.cli.attach_target import find_target
+    from cyborg.cli.attach_target import START_ONE, require_target
 
-    if args.domain_id is not None and not args.ros2:
-        raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
-    target = find_target(args.ros2, args.domain_id)
-    if target.middleware is None:
-        raise CyborgError(
-            "no running robot found: start one with `cyborg ros up` or `cyborg ros2 up` (or "
-            "set ROS_MASTER_URI, or give --ros2); an embedded robot runs in one process and "
-            "is changed from inside it"
-        )
+    target = require_target(
+        args.ros2,
+        args.domain_id,
+        f"no running robot found: {START_ONE}; an embedded robot runs in one process: change "
+        "it from its dashboard (`cyborg demo --dashboard`, the Behaviour panel)",
+    )
+    assert target.middleware is not None
     if target.found:
         print(f"cyborg: {target.found}")
     process = _process(target.middleware, target.domain_id)

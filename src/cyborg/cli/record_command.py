@@ -14,7 +14,7 @@ import argparse
 import sys
 from typing import Any
 
-from cyborg.cli.attach_target import Target, find_target
+from cyborg.cli.attach_target import START_ONE, Target, require_target
 from cyborg.cli.ros2_distro import add_distro_option
 from cyborg.errors import CyborgError
 
@@ -44,15 +44,12 @@ def run_record(args: argparse.Namespace) -> int:
     from cyborg.cli.output_files import in_use, open_log
     from cyborg.home import home_dir
 
-    if args.domain_id is not None and not args.ros2:
-        raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
-    target = find_target(args.ros2, args.domain_id)
-    if target.middleware is None:
-        raise CyborgError(
-            "cyborg record attaches to a running ROS system, and none runs here: start one "
-            "with `cyborg ros up` or `cyborg ros2 up` (or set ROS_MASTER_URI, or give --ros2); "
-            "an embedded run records with `cyborg demo --log` or `cyborg scenario X --log`"
-        )
+    target = require_target(
+        args.ros2,
+        args.domain_id,
+        f"cyborg record attaches to a running ROS system, and none runs here: {START_ONE}; "
+        "an embedded run records with `cyborg demo --log` or `cyborg scenario X --log`",
+    )
     process = _process(target)
     log = None
     try:
