@@ -107,6 +107,9 @@ def test_a_composed_process_imports_only_what_its_modules_use(netns: Namespace) 
     assert _heavy(netns, everything) == ["scipy", "skimage"]
 
 
+NAVIGATION_PARAMETERS = "/cyborg_navigation/get_parameters ['rcl_interfaces/srv/GetParameters']"
+
+
 def _graph(ns: Namespace, args: list[str]) -> dict[str, Any]:
     from cyborg.launch.catalog import MODULES
 
@@ -132,6 +135,13 @@ def test_composed_or_not_the_graph_is_the_same(netns: Namespace) -> None:
     separate = _graph(netns, [])
     composed = _graph(netns, ["--compose"])
     assert separate.keys() == composed.keys()
+    for graph in (separate, composed):
+        for seen in graph.values():
+            # a node makes its GetParameters client to another when that one's first
+            # parameter message arrives; navigation's (`wandering`) comes when it first
+            # wanders, and whether that falls before the snapshot is the robot's doing, not
+            # the form's (the controller's `/state_resources` comes at start, in both)
+            seen["clients"] = [c for c in seen["clients"] if c != NAVIGATION_PARAMETERS]
     for node, seen in separate.items():
         assert composed[node] == seen, node
     assert any(k.startswith("pub ") for k in separate["/cyborg_controller"]["topics"])
