@@ -97,3 +97,26 @@ def parse_request(text: str) -> ChangeRequest:
     if op == APPLY and not body.strip():
         raise BadRequest("'apply' needs the behaviour's text")
     return ChangeRequest(ident, op, body, name, go_to or None)
+
+
+def running_behaviour(text: str) -> Any:
+    """The Behaviour in a message of `topics.BEHAVIOUR`, or None for revision 0 (the one a
+    follower was started with); raises ValueError (or BehaviourError) when unreadable."""
+    from cyborg.controller.behaviour.loader import load_behaviour_text
+
+    data = json.loads(text)
+    if not isinstance(data, dict):
+        raise ValueError("not a JSON object")
+    if not data.get("revision"):
+        return None
+    return load_behaviour_text(str(data["text"]), "<the controller's behaviour>")
+
+
+def change_log_line(
+    op: str, applied: bool, revision: Any, reason: str, lines: list[str]
+) -> tuple[str, str]:
+    """(text, level) of one answer in an event log: the dashboard's and replay's."""
+    if applied:
+        what = "; ".join(str(line) for line in lines[:20]) or "no change to states or transitions"
+        return f"behaviour {op or 'apply'} (revision {revision}): {what}"[:2000], "info"
+    return f"behaviour change refused: {reason[:300]}", "warning"

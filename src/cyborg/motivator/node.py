@@ -168,20 +168,19 @@ class Motivator:
         are judged against the new one (revision 0 is the one this motivator was given)."""
         if self.behaviour is None:
             return
-        from cyborg.controller.behaviour.loader import load_behaviour_text
         from cyborg.controller.behaviour.problems import BehaviourError
+        from cyborg.controller.change_request import running_behaviour
 
         try:
-            data = json.loads(msg.data)
-            if not data.get("revision"):
-                return
-            behaviour = load_behaviour_text(str(data["text"]), "<the controller's behaviour>")
-        except (ValueError, KeyError, TypeError, AttributeError, BehaviourError) as exc:
+            behaviour = running_behaviour(msg.data)
+        except (ValueError, KeyError, TypeError, BehaviourError) as exc:
             self._rl.log(logging.WARNING, "behaviour", "ignored an unreadable behaviour: %s", exc)
+            return
+        if behaviour is None:
             return
         self.behaviour = behaviour
         self.reload()
-        self.node.log.info("following the controller's behaviour, revision %s", data["revision"])
+        self.node.log.info("following the controller's changed behaviour")
 
     def _without_outcomes(self, events: list[StoredEvent]) -> list[StoredEvent]:
         kept: list[StoredEvent] = []

@@ -21,6 +21,7 @@ from typing import Any
 
 from cyborg.controller import topics
 from cyborg.controller.behaviour.model import Behaviour
+from cyborg.controller.change_request import change_log_line
 from cyborg.launch.sim_clock import SET_SPEED_TOPIC
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.msgs.cyborg_controller import (
@@ -179,16 +180,15 @@ class Bridge:
     def _on_behaviour(self, msg: String, _info: MessageInfo) -> None:
         """A live change: draw, describe and judge by the behaviour the controller now runs
         (revision 0 is the one it started with, which this bridge was given)."""
-        from cyborg.controller.behaviour.loader import load_behaviour_text
         from cyborg.controller.behaviour.problems import BehaviourError
+        from cyborg.controller.change_request import running_behaviour
 
         try:
-            data = json.loads(msg.data)
-            if not isinstance(data, dict) or not data.get("revision"):
-                return
-            behaviour = load_behaviour_text(str(data["text"]), "<the controller's behaviour>")
+            behaviour = running_behaviour(msg.data)
         except (ValueError, KeyError, BehaviourError) as exc:
             self.node.log.warning("ignored an unreadable behaviour from the controller: %s", exc)
+            return
+        if behaviour is None:
             return
         self.behaviour = behaviour
         self.stats.behaviour = behaviour
@@ -208,14 +208,11 @@ class Bridge:
             sender = "/" + base_name(str(answer.get("sender") or info.sender))
         except (ValueError, KeyError, TypeError, AttributeError):
             return
-        if applied:
-            what = "; ".join(lines[:20]) or "no change to states or transitions"
-            op, revision = answer.get("op") or "apply", answer.get("revision")
-            text = f"behaviour {op} (revision {revision}): {what}"
-            self._emit(self._log("behaviour", text[:2000], sender))
-        else:
-            text = f"behaviour change refused: {str(answer.get('reason') or '')[:300]}"
-            self._emit(self._log("behaviour", text, sender, "warning"))
+        text, level = change_log_line(
+            str(answer.get("op") or ""), applied, answer.get("revision"),
+            str(answer.get("reason") or ""), lines,
+        )  # fmt: skip
+        self._emit(self._log("behaviour", text, sender, level))
 
     @staticmethod
     def _speed_publisher(node: Node) -> Callable[[float], None] | None:

@@ -18,6 +18,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from cyborg.controller.behaviour.model import Behaviour
+from cyborg.controller.change_request import change_log_line
 from cyborg.tools import graph_view
 from cyborg.tools.bridge import empty_emotion, empty_state
 from cyborg.tools.replay.log_file import LogRecords
@@ -217,16 +218,12 @@ class _Fold:
         return sorted(valid - OUTCOMES)
 
     def _on_behaviour_change(self, r: dict[str, Any], t: float) -> None:
-        sender = "/" + str(r.get("sender") or "")
         listed = r.get("changes")
-        changes: list[Any] = listed if isinstance(listed, list) else []
-        if r.get("applied"):
-            what = "; ".join(str(c) for c in changes[:20]) or "no change to states or transitions"
-            text = f"behaviour {r.get('op') or 'apply'} (revision {r.get('revision')}): {what}"
-            self._log(t, "behaviour", text[:2000], sender)
-        else:
-            text = f"behaviour change refused: {str(r.get('reason') or '')[:300]}"
-            self._log(t, "behaviour", text, sender, "warning")
+        text, level = change_log_line(
+            str(r.get("op") or ""), bool(r.get("applied")), r.get("revision"),
+            str(r.get("reason") or ""), listed if isinstance(listed, list) else [],
+        )  # fmt: skip
+        self._log(t, "behaviour", text, "/" + str(r.get("sender") or ""), level)
 
     def _on_emotions_enabled(self, r: dict[str, Any], t: float) -> None:
         on = r.get("on")
