@@ -194,6 +194,47 @@ def actions() -> None:
     process.shutdown()
 
 
+def slow_requests() -> None:
+    """Goals, cancels and results whose request takes 50 ms to leave rclpy's send call (a
+    thread switch at the wrong moment, made certain): the executor thread has the server's
+    answer before rclpy has noted the request's sequence number, and nothing is lost."""
+    from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineGoal
+
+    process = _process()
+    _wait_peer(process)
+    client = process.node.action_client("/peer/act", StateMachineAction)
+    process.run(client.wait_for_server(20))
+    rcl_client = client._client
+    rcl_client._client_handle = _SlowSends(rcl_client._client_handle)
+    goal = lambda seconds: StateMachineGoal("", str(seconds), "s", "EXECUTE")  # noqa: E731
+    quick = client.send_goal(goal(0.2))
+    say("QUICK", process.run(quick.wait_done(10)) and quick.status.name)
+    long = client.send_goal(goal(60))
+    say("ACTIVE", process.run(long.wait_active(10)))
+    long.cancel()
+    say("CANCELED", process.run(long.wait_done(10)) and long.status.name)
+    process.shutdown()
+
+
+class _SlowSends:
+    """An rcl action client whose requests return 50 ms after they went out."""
+
+    def __init__(self, handle: Any) -> None:
+        self._handle = handle
+
+    def __getattr__(self, name: str) -> Any:
+        attribute = getattr(self._handle, name)
+        if not name.startswith("send_"):
+            return attribute
+
+        def slow(*args: Any) -> Any:
+            sequence = attribute(*args)
+            time.sleep(0.05)
+            return sequence
+
+        return slow
+
+
 def _goals_listed_later(process: Any, client: Any, goal: Any) -> int:
     """How many goals the server's status lists once its finished ones are past keeping."""
     from action_msgs.msg import GoalStatus, GoalStatusArray
@@ -461,6 +502,7 @@ if __name__ == "__main__":
     {
         "topics": topics,
         "callback_fails": callback_fails,
+        "slow_requests": slow_requests,
         "services": services,
         "busy": busy,
         "actions": actions,

@@ -73,6 +73,15 @@ def test_actions_succeed_are_preempted_and_canceled(netns: Namespace) -> None:
     assert seen["KEPT"] == "1"
 
 
+def test_a_server_answering_before_rclpy_noted_the_request_loses_nothing(
+    netns: Namespace,
+) -> None:
+    # Jazzy's rclpy dropped such an answer ("Ignoring unexpected goal response"): the goal
+    # was never accepted, and a state's cancel timed out on a loaded machine
+    seen = _observed(netns, "slow_requests")
+    assert seen == {"QUICK": "SUCCEEDED", "ACTIVE": "True", "CANCELED": "PREEMPTED"}
+
+
 def test_nodes_follow_the_simulated_clock(netns: Namespace) -> None:
     from tests.ros2.netns import cyborg_argv
 

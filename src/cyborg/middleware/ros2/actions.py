@@ -257,8 +257,39 @@ class _Client:
                     # rclpy makes its lock after adding the client to the node: an executor
                     # thread already spinning (a composed process's, busy with the other
                     # nodes) took its data first and failed ("no attribute '_lock'")
-                    self._lock = threading.Lock()
+                    ours = self._lock = threading.Lock()
+                    self._guard = False
                     super().__init__(*args, **kwargs)
+                    # Kilted's rclpy replaces it with its own, taken around every send and
+                    # take; Jazzy's has none, and there an executor thread could take a
+                    # server's answer between the request going out and rclpy noting its
+                    # sequence number: the answer was dropped ("Ignoring unexpected goal
+                    # response") and the goal never accepted. Then ours guards both sides.
+                    self._guard = self._lock is ours
+
+                def take_data(self) -> Any:
+                    if not self._guard:
+                        return super().take_data()
+                    with self._lock:
+                        return super().take_data()
+
+                def send_goal_async(self, *args: Any, **kwargs: Any) -> Any:
+                    if not self._guard:
+                        return super().send_goal_async(*args, **kwargs)
+                    with self._lock:
+                        return super().send_goal_async(*args, **kwargs)
+
+                def _cancel_goal_async(self, goal_handle: Any) -> Any:
+                    if not self._guard:
+                        return super()._cancel_goal_async(goal_handle)
+                    with self._lock:
+                        return super()._cancel_goal_async(goal_handle)
+
+                def _get_result_async(self, goal_handle: Any) -> Any:
+                    if not self._guard:
+                        return super()._get_result_async(goal_handle)
+                    with self._lock:
+                        return super()._get_result_async(goal_handle)
 
                 async def execute(self, taken_data: Any) -> None:
                     if isinstance(taken_data, dict):
