@@ -17,6 +17,7 @@ from __future__ import annotations
 import re
 from typing import Any
 
+from cyborg import names
 from cyborg.modules.speech import Speaker
 from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineResult
 from cyborg.msgs.std_msgs import String
@@ -30,11 +31,9 @@ class Waver:
         self.node = node
         self.speaker = Speaker(node)
         self.waves = 0
-        self._events = node.publisher("/cyborg_controller/register_event", String)
-        node.subscribe("/text_from_speech", String, self._on_speech)
-        self._server = node.action_server(
-            "/cyborg_waver/wave", StateMachineAction, self.execute
-        )
+        self._events = node.publisher(names.REGISTER_EVENT, String)
+        node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_speech)
+        self._server = node.action_server("/cyborg_waver/wave", StateMachineAction, self.execute)
 
     def _on_speech(self, msg: String, info: MessageInfo) -> None:
         if ASKED_TO_WAVE.search(msg.data):

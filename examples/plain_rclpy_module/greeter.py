@@ -21,6 +21,7 @@ import threading
 import time
 
 import rclpy
+from cyborg_controller.action import StateMachine
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import MultiThreadedExecutor
@@ -28,7 +29,6 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
 from std_msgs.msg import String
 
-from cyborg_controller.action import StateMachine
 from cyborg_controller.msg import EmotionalFeedback, EmotionalState
 
 GREETINGS = ("good morning", "good evening", "greetings")
@@ -53,9 +53,7 @@ class GreeterModule(Node):
         self.feedback_pub = self.create_publisher(
             EmotionalFeedback, "/cyborg_controller/emotional_feedback", 10
         )
-        self.speech_pub = self.create_publisher(
-            String, "/cyborg_text_to_speech/text_to_speech", 10
-        )
+        self.speech_pub = self.create_publisher(String, "/cyborg_text_to_speech/text_to_speech", 10)
         self.create_subscription(
             EmotionalState, "/cyborg_controller/emotional_state", self.on_emotion, LATCHED
         )

@@ -6,9 +6,10 @@ from __future__ import annotations
 import numpy as np
 
 from cyborg.base.default_map import load_default_map
-from cyborg.base.simulator import MAP_TOPIC, BaseSimulator
+from cyborg.base.simulator import BaseSimulator
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.nav_msgs import OCCUPIED, OccupancyGrid
+from cyborg.names import MAP
 from cyborg.node.api import MessageInfo
 
 
@@ -26,7 +27,7 @@ def test_a_late_subscriber_gets_the_map_with_its_walls() -> None:
         def on_map(msg: OccupancyGrid, info: MessageInfo) -> None:
             got.append(msg)
 
-        late.subscribe(MAP_TOPIC, OccupancyGrid, on_map)
+        late.subscribe(MAP, OccupancyGrid, on_map)
         assert system.run_until(lambda: bool(got), 2.0)
         msg = got[0]
         assert msg.header.frame_id == "map"

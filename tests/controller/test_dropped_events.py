@@ -7,7 +7,7 @@ import logging
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import Transition
 from tests.controller.scripted import Script
@@ -21,7 +21,7 @@ def _warnings(caplog: pytest.LogCaptureFixture) -> list[str]:
 
 def _reports(system: EmbeddedSystem) -> list[Transition]:
     seen: list[Transition] = []
-    system.node("listener").subscribe(topics.DROPPED_EVENT, Transition, lambda m, i: seen.append(m))
+    system.node("listener").subscribe(names.DROPPED_EVENT, Transition, lambda m, i: seen.append(m))
     return seen
 
 

@@ -7,7 +7,7 @@ import logging
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, LIST_WAIT, Gatekeeper
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
@@ -186,7 +186,7 @@ class _Lists:
         self.controller = system.node("cyborg_controller")
 
     def published(self, resources: dict[str, str], sent: float) -> None:
-        info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, sent)
+        info = MessageInfo("/cyborg_controller", names.STATE_RESOURCES_TOPIC, 10.0, sent)
         self.gate._on_resources(String(json.dumps(resources)), info)
 
     def words(self, text: str, sent: float | None, sender: str = "/cyborg_navigation") -> None:
@@ -374,7 +374,7 @@ def test_a_malformed_published_list_is_logged_and_changes_nothing(
 ) -> None:
     lists = _Lists(system)
     lists.published({"speaker": "cyborg_navigation"}, 1000.0)
-    info = MessageInfo("/cyborg_controller", topics.STATE_RESOURCES_TOPIC, 10.0, 1001.0)
+    info = MessageInfo("/cyborg_controller", names.STATE_RESOURCES_TOPIC, 10.0, 1001.0)
     with caplog.at_level(logging.WARNING):
         lists.gate._on_resources(String("{not json"), info)
     assert "speaker: ignored a malformed resource list" in caplog.messages

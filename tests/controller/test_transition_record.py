@@ -9,7 +9,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import Transition
 from cyborg.msgs.std_msgs import String
@@ -23,7 +23,7 @@ def test_a_transition_is_recorded_published_and_logged_as_it_happened(
     caplog.set_level(logging.INFO)
     resources: list[Any] = []
     system.node("listener").subscribe(
-        topics.STATE_RESOURCES_TOPIC, String, lambda m, i: resources.append(json.loads(m.data))
+        names.STATE_RESOURCES_TOPIC, String, lambda m, i: resources.append(json.loads(m.data))
     )
     rig = Rig(system)
     rig.run(0.5)
@@ -91,9 +91,9 @@ def test_a_late_subscriber_gets_the_last_state_resources_and_transition_at_once(
     rig.run(0.5)
     late = system.node("late")
     seen: dict[str, Any] = {}
-    late.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: seen.update(state=m))
-    late.subscribe(topics.STATE_RESOURCES_TOPIC, String, lambda m, i: seen.update(res=m.data))
-    late.subscribe(topics.TRANSITION, Transition, lambda m, i: seen.update(transition=m))
+    late.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: seen.update(state=m))
+    late.subscribe(names.STATE_RESOURCES_TOPIC, String, lambda m, i: seen.update(res=m.data))
+    late.subscribe(names.TRANSITION, Transition, lambda m, i: seen.update(transition=m))
     system.run_for(0.01)  # latched: nothing new is published meanwhile
     assert seen["state"] == rig.state_changes[-1]
     assert json.loads(seen["res"]) == {"speaker": "cyborg_music"}

@@ -9,8 +9,8 @@ from typing import Any
 
 import pytest
 
+from cyborg import names
 from cyborg.cli.main import main
-from cyborg.controller import topics
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.msgs.cyborg_controller import Transition
@@ -49,7 +49,7 @@ def test_a_dropped_event_comes_back_with_its_reason(tmp_path: Path) -> None:
         launcher.recorder.listen(records.append)
         watcher = launcher.system.node("watcher")
         drops: list[Transition] = []
-        watcher.subscribe(topics.DROPPED_EVENT, Transition, lambda m, _i: drops.append(m))
+        watcher.subscribe(names.DROPPED_EVENT, Transition, lambda m, _i: drops.append(m))
         launcher.run_for(0.5)
         state = launcher.recorder.state
         launcher.send_event("navigation_start_moving")  # valid in navigation_planning only

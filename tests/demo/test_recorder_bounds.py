@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.launch.recorder import Recorder
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.std_msgs import String
@@ -18,7 +18,7 @@ def test_records_older_than_the_window_are_dropped_and_listeners_see_all() -> No
         seen: list[dict[str, Any]] = []
         recorder.listen(seen.append)
         shared = recorder.heard
-        say = system.node("user").publisher(topics.TEXT_FROM_SPEECH, String)
+        say = system.node("user").publisher(names.TEXT_FROM_SPEECH, String)
         for i in range(300):  # one line a second for 300 s
             say.publish(String(f"line {i}"))
             system.run_for(1.0)
@@ -33,7 +33,7 @@ def test_records_older_than_the_window_are_dropped_and_listeners_see_all() -> No
 def test_a_list_emptied_from_outside_keeps_its_window_right() -> None:
     with EmbeddedSystem(seed=0) as system:
         recorder = Recorder(system.node("cyborg_recorder"), keep_s=100.0)
-        say = system.node("user").publisher(topics.TEXT_FROM_SPEECH, String)
+        say = system.node("user").publisher(names.TEXT_FROM_SPEECH, String)
         for i in range(150):
             if i == 50:
                 recorder.heard.clear()  # as the soak's log does after writing them

@@ -3,10 +3,11 @@ the last one: a resting base publishes its final pose once, then only every 10 s
 
 from __future__ import annotations
 
-from cyborg.launch.recorder import POSE_TOPIC, Recorder
+from cyborg.launch.recorder import Recorder
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.geometry_msgs import Pose, PoseWithCovariance, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import Header
+from cyborg.names import BASE_POSE
 
 
 def pose(x: float) -> PoseWithCovarianceStamped:
@@ -18,7 +19,7 @@ def pose(x: float) -> PoseWithCovarianceStamped:
 def test_a_pose_within_a_second_of_the_last_record_is_recorded_when_the_second_is_up() -> None:
     with EmbeddedSystem(seed=0) as system:
         recorder = Recorder(system.node("cyborg_recorder"))
-        base = system.node("rosarnl_node").publisher(POSE_TOPIC, PoseWithCovarianceStamped)
+        base = system.node("rosarnl_node").publisher(BASE_POSE, PoseWithCovarianceStamped)
         base.publish(pose(0.0))
         system.run_for(0.4)
         base.publish(pose(0.5))  # moved enough, but 0.4 s after the first record
@@ -33,7 +34,7 @@ def test_a_pose_within_a_second_of_the_last_record_is_recorded_when_the_second_i
 def test_a_pose_that_did_not_move_enough_is_not_recorded_later_either() -> None:
     with EmbeddedSystem(seed=0) as system:
         recorder = Recorder(system.node("cyborg_recorder"))
-        base = system.node("rosarnl_node").publisher(POSE_TOPIC, PoseWithCovarianceStamped)
+        base = system.node("rosarnl_node").publisher(BASE_POSE, PoseWithCovarianceStamped)
         base.publish(pose(0.0))
         system.run_for(0.4)
         base.publish(pose(0.1))

@@ -9,16 +9,7 @@ from dataclasses import replace
 
 import pytest
 
-from cyborg.emotion.node import (
-    FEEDBACK_TOPIC,
-    GET_STATE_SERVICE,
-    SET_STATE_TOPIC,
-    SET_VALUES_TOPIC,
-    STATE_TOPIC,
-    STATUS_TOPIC,
-    SWITCH_TOPIC,
-    EmotionSystem,
-)
+from cyborg.emotion.node import EmotionSystem
 from cyborg.emotion.table import default_config
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import (
@@ -28,6 +19,15 @@ from cyborg.msgs.cyborg_controller import (
     EmotionalStateServiceRequest,
 )
 from cyborg.msgs.std_msgs import Bool, String
+from cyborg.names import (
+    EMOTIONAL_CONTROLLER,
+    EMOTIONAL_CONTROLLER_STATUS,
+    EMOTIONAL_FEEDBACK,
+    EMOTIONAL_STATE,
+    GET_EMOTIONAL_STATE,
+    SET_EMOTIONAL_STATE,
+    SET_EMOTIONAL_VALUES,
+)
 from cyborg.node.api import MessageInfo
 
 
@@ -44,12 +44,12 @@ class Probe:
         self.node = system.node("probe")
         self.states: list[EmotionalState] = []
         self.status: list[bool] = []
-        self.node.subscribe(STATE_TOPIC, EmotionalState, self._on_state)
-        self.node.subscribe(STATUS_TOPIC, Bool, self._on_status)
-        self.feedback = self.node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
-        self.set_state = self.node.publisher(SET_STATE_TOPIC, String)
-        self.set_values = self.node.publisher(SET_VALUES_TOPIC, EmotionalFeedback)
-        self.switch = self.node.publisher(SWITCH_TOPIC, String)
+        self.node.subscribe(EMOTIONAL_STATE, EmotionalState, self._on_state)
+        self.node.subscribe(EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_status)
+        self.feedback = self.node.publisher(EMOTIONAL_FEEDBACK, EmotionalFeedback)
+        self.set_state = self.node.publisher(SET_EMOTIONAL_STATE, String)
+        self.set_values = self.node.publisher(SET_EMOTIONAL_VALUES, EmotionalFeedback)
+        self.switch = self.node.publisher(EMOTIONAL_CONTROLLER, String)
 
     def _on_state(self, msg: EmotionalState, info: MessageInfo) -> None:
         self.states.append(msg)
@@ -110,7 +110,7 @@ def test_service_answers_current_state(system: EmbeddedSystem) -> None:
     emotion, probe = start(system)
     emotion.set_emotion("curious")
     reply = system.run(
-        probe.node.call(GET_STATE_SERVICE, EmotionalStateService, EmotionalStateServiceRequest())
+        probe.node.call(GET_EMOTIONAL_STATE, EmotionalStateService, EmotionalStateServiceRequest())
     )
     assert reply.emotional_state == "curious"
     assert reply.current_arousal == pytest.approx(0.62, abs=1e-6)

@@ -15,9 +15,9 @@ from typing import Any
 
 import pytest
 
-from cyborg.modules.speech import SAY_TOPIC
 from cyborg.msgs.cyborg_controller import StateMachineAction
 from cyborg.msgs.std_msgs import String
+from cyborg.names import TEXT_TO_SPEECH
 from cyborg.node.actions import ServerGoal
 from tests.faults.world import World
 
@@ -28,7 +28,7 @@ class StubbornMusic:
     def __init__(self, world: World) -> None:
         world.system.nodes["/cyborg_music"].kill()
         self.node = world.system.node("cyborg_music")
-        self.pub = self.node.publisher(SAY_TOPIC, String)
+        self.pub = self.node.publisher(TEXT_TO_SPEECH, String)
         self.cancels = 0
         self.node.action_server("/cyborg_music/music", StateMachineAction, self.execute)
 

@@ -12,7 +12,7 @@ system behaves normally.
 
 from __future__ import annotations
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.msgs.std_msgs import String
 from tests.faults.world import World
 
@@ -23,10 +23,10 @@ SECONDS = 5.0
 
 def test_a_10_khz_event_flood_is_bounded_and_survived(world: World) -> None:
     flooder = world.system.node("cyborg_flooder")
-    pub = flooder.publisher(topics.REGISTER_EVENT, String)
+    pub = flooder.publisher(names.REGISTER_EVENT, String)
     sent = 0
     # (joke_tell is valid in idle since issue 14: a request starts its state directly)
-    names = [
+    events = [
         "no_such_event",
         "navigation_feedback_completed",
         "BAD NAME",
@@ -37,7 +37,7 @@ def test_a_10_khz_event_flood_is_bounded_and_survived(world: World) -> None:
         nonlocal sent
         for _ in range(BURST):
             sent += 1
-            pub.publish(String("music_play" if sent % 1000 == 0 else names[sent % len(names)]))
+            pub.publish(String("music_play" if sent % 1000 == 0 else events[sent % len(events)]))
 
     emotion_updates_before = len(world.module("emotion").history)
     stats = world.controller.stats

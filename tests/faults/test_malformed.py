@@ -17,7 +17,7 @@ import time
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.msgs.base import MessageError
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -54,8 +54,8 @@ def timed_run(world: World, seconds: float) -> float:
 
 def test_nan_inf_and_absurd_pad_is_refused(world: World) -> None:
     rogue = world.system.node("rogue")
-    feedback = rogue.publisher(topics.EMOTIONAL_FEEDBACK, EmotionalFeedback)
-    values = rogue.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback)
+    feedback = rogue.publisher(names.EMOTIONAL_FEEDBACK, EmotionalFeedback)
+    values = rogue.publisher(names.SET_EMOTIONAL_VALUES, EmotionalFeedback)
     emotion = world.module("emotion")
     refused_before = emotion.rejected
     sent = 0
@@ -120,7 +120,7 @@ def test_garbage_emotion_names_and_switch_commands_are_refused(world: World) -> 
     refused_before = emotion.rejected
     for name in ("", "x" * MEGABYTE, "NEUTRAL?", "happy", "\x00"):
         world.launcher.set_emotion(name)
-    switch = world.system.node("rogue").publisher(topics.EMOTIONAL_CONTROLLER, String)
+    switch = world.system.node("rogue").publisher(names.EMOTIONAL_CONTROLLER, String)
     for command in ("", "maybe", "x" * MEGABYTE):
         switch.publish(String(command))
     assert timed_run(world, 1.0) < STALL_LIMIT
@@ -134,8 +134,8 @@ def test_garbage_emotion_names_and_switch_commands_are_refused(world: World) -> 
 def test_wrong_message_types_are_refused_with_a_clear_error(world: World) -> None:
     rogue = world.system.node("rogue")
     with pytest.raises(MessageError, match="emotional_feedback carries"):
-        rogue.publisher(topics.EMOTIONAL_FEEDBACK, String)
-    events = rogue.publisher(topics.REGISTER_EVENT, String)
+        rogue.publisher(names.EMOTIONAL_FEEDBACK, String)
+    events = rogue.publisher(names.REGISTER_EVENT, String)
     with pytest.raises(MessageError, match=r"register_event carries std_msgs/String"):
         events.publish(EmotionalFeedback(0.1, 0.1, 0.1))  # type: ignore[arg-type]
     with pytest.raises(MessageError, match="expected a string"):
@@ -143,9 +143,9 @@ def test_wrong_message_types_are_refused_with_a_clear_error(world: World) -> Non
     with pytest.raises(MessageError, match="takes"):
         rogue.action_client("/cyborg_idle/idle", StateMachineAction).send_goal(String("go"))
     with pytest.raises(MessageError, match="requests"):
-        world.system.run(rogue.call(topics.GET_EMOTIONAL_STATE, EmotionalStateService, String("x")))
+        world.system.run(rogue.call(names.GET_EMOTIONAL_STATE, EmotionalStateService, String("x")))
     with pytest.raises(ServiceError):
-        world.system.run(rogue.call(topics.GET_EMOTIONAL_STATE, Empty, EmptyRequest()))
+        world.system.run(rogue.call(names.GET_EMOTIONAL_STATE, Empty, EmptyRequest()))
     # a goal that names a state the module does not serve is still a well-typed goal
     client = rogue.action_client("/cyborg_music/music", StateMachineAction)
     handle = client.send_goal(StateMachineGoal("?", "?", "no_such_state", "BOGUS"))

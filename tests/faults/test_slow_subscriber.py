@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import time
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.msgs.cyborg_controller import Transition
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
@@ -29,11 +29,11 @@ def test_a_slow_subscriber_drops_its_oldest_messages_only(world: World) -> None:
         time.sleep(0.001)  # a slow disk
         got_events.append(msg.data)
 
-    events_sub = slow.subscribe(topics.REGISTER_EVENT, String, on_event, queue_size=QUEUE)
+    events_sub = slow.subscribe(names.REGISTER_EVENT, String, on_event, queue_size=QUEUE)
     slow.subscribe(
-        topics.TRANSITION, Transition, lambda m, i: got_transitions.append(m), queue_size=1
+        names.TRANSITION, Transition, lambda m, i: got_transitions.append(m), queue_size=1
     )
-    pub = world.system.node("cyborg_burster").publisher(topics.REGISTER_EVENT, String)
+    pub = world.system.node("cyborg_burster").publisher(names.REGISTER_EVENT, String)
     stats = world.controller.stats
     invalid_before = stats.dropped_invalid
     bursts, size = 20, 50

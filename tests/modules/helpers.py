@@ -6,15 +6,15 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.speaker_gate import speaker_gatekeeper
-from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.modules.text_to_speech import TextToSpeech
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import CUT, SPEAKING, SPOKEN
 from cyborg.node.api import MessageInfo
 
 
@@ -25,12 +25,12 @@ class Probe:
         self.spoken: list[tuple[float, str]] = []
         self.cut: list[str] = []
         self.states: list[SystemState] = []
-        self.node.subscribe(SPEAKING_TOPIC, String, lambda m, i: self.speaking.append(m.data))
-        self.node.subscribe(SPOKEN_TOPIC, String, self._spoken)
-        self.node.subscribe(CUT_TOPIC, String, lambda m, i: self.cut.append(m.data))
-        self.node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: self.states.append(m))
-        self.text = self.node.publisher(topics.TEXT_FROM_SPEECH, String)
-        self.events = self.node.publisher(topics.REGISTER_EVENT, String)
+        self.node.subscribe(SPEAKING, String, lambda m, i: self.speaking.append(m.data))
+        self.node.subscribe(SPOKEN, String, self._spoken)
+        self.node.subscribe(CUT, String, lambda m, i: self.cut.append(m.data))
+        self.node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: self.states.append(m))
+        self.text = self.node.publisher(names.TEXT_FROM_SPEECH, String)
+        self.events = self.node.publisher(names.REGISTER_EVENT, String)
 
     def _spoken(self, msg: String, info: MessageInfo) -> None:
         self.spoken.append((self.node.now(), msg.data))

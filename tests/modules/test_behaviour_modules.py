@@ -7,14 +7,13 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.conversation import ConversationModule
 from cyborg.modules.idle import IdleModule
 from cyborg.modules.music import MusicModule, write_clip
 from cyborg.modules.questions import QUESTIONS, QuestionModule
 from cyborg.modules.self_talk import LINES
-from cyborg.modules.speech import SAY_TOPIC
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -23,6 +22,7 @@ from cyborg.msgs.cyborg_controller import (
     SystemState,
 )
 from cyborg.msgs.std_msgs import String
+from cyborg.names import TEXT_TO_SPEECH
 from tests.modules.helpers import Probe, speech_rig
 
 
@@ -35,7 +35,7 @@ def _goal(system: EmbeddedSystem, action: str, event: str = "") -> Any:
 def _feedback(system: EmbeddedSystem) -> list[EmotionalFeedback]:
     seen: list[EmotionalFeedback] = []
     system.node("listener").subscribe(
-        topics.EMOTIONAL_FEEDBACK, EmotionalFeedback, lambda m, i: seen.append(m)
+        names.EMOTIONAL_FEEDBACK, EmotionalFeedback, lambda m, i: seen.append(m)
     )
     return seen
 
@@ -77,7 +77,7 @@ def test_music_says_a_short_line_as_it_starts(system: EmbeddedSystem, tmp_path: 
     """'play some music' got no reply: the music state holds the speaker, so it says one
     of its `music` lines (the sentences database's, else the defaults) as it starts."""
     said: list[str] = []
-    system.node("ear").subscribe(SAY_TOPIC, String, lambda m, i: said.append(m.data))
+    system.node("ear").subscribe(TEXT_TO_SPEECH, String, lambda m, i: said.append(m.data))
     MusicModule(system.node("cyborg_music"), tmp_path, duration=5.0)
     _goal(system, "/cyborg_music/music")
     system.run_for(0.5)
@@ -110,7 +110,7 @@ def test_each_question_is_said_then_succeeds(
     system: EmbeddedSystem, tmp_path: Path, name: str
 ) -> None:
     probe = Probe(system)
-    system.params[topics.STATE_RESOURCES] = {"speaker": [f"cyborg_{name}"]}
+    system.params[names.STATE_RESOURCES] = {"speaker": [f"cyborg_{name}"]}
     speech_rig(system, tmp_path)
     QuestionModule(system.node(f"cyborg_{name}"), name)
     goal = _goal(system, f"/cyborg_{name}/{name}")
@@ -128,7 +128,7 @@ def test_an_unknown_question_is_refused(system: EmbeddedSystem) -> None:
 class _States:
     def __init__(self, system: EmbeddedSystem) -> None:
         self.pub = system.node("fake_controller").publisher(
-            topics.STATE_CHANGE, SystemState, latch=True
+            names.STATE_CHANGE, SystemState, latch=True
         )
 
     def enter(self, state: str) -> None:
@@ -138,7 +138,7 @@ class _States:
 def test_speech_in_idle_or_music_starts_a_conversation(system: EmbeddedSystem) -> None:
     probe = Probe(system)
     events: list[str] = []
-    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    system.node("ctl").subscribe(names.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
     states = _States(system)
     ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2)
     for state in ("idle", "music"):
@@ -159,7 +159,7 @@ def test_words_another_module_acted_on_do_not_start_a_conversation(
 ) -> None:
     probe = Probe(system)
     events: list[str] = []
-    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    system.node("ctl").subscribe(names.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
     states = _States(system)
     ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2)
     states.enter("idle")
@@ -235,7 +235,7 @@ def test_silence_must_be_positive(system: EmbeddedSystem) -> None:
 def test_speech_while_wandering_starts_a_conversation(system: EmbeddedSystem) -> None:
     probe = Probe(system)
     events: list[str] = []
-    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    system.node("ctl").subscribe(names.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
     states = _States(system)
     ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2)
     states.enter("navigation_moving")
@@ -257,7 +257,7 @@ def test_with_the_thesis_profile_speech_starts_a_conversation_with_conversation_
 
     probe = Probe(system)
     events: list[str] = []
-    system.node("ctl").subscribe(topics.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
+    system.node("ctl").subscribe(names.REGISTER_EVENT, String, lambda m, i: events.append(m.data))
     options = get_profile("thesis").options["conversation"]
     ConversationModule(system.node("cyborg_conversation"), cue_delay=0.2, **options)
     _States(system).enter("idle")

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.speech import Speaker
 from cyborg.modules.voices import EspeakVoice, TimedVoice, choose_voice
@@ -20,7 +20,7 @@ needs_espeak = pytest.mark.skipif(shutil.which("espeak-ng") is None, reason="nee
 @needs_espeak
 def test_espeak_writes_a_wav_per_utterance_on_wall_time(tmp_path: Path) -> None:
     with EmbeddedSystem(simulated=False) as system:
-        system.params[topics.STATE_RESOURCES] = {"speaker": ["cyborg_joke"]}
+        system.params[names.STATE_RESOURCES] = {"speaker": ["cyborg_joke"]}
         tts, _ = speech_rig(system, tmp_path)
         tts.voice = choose_voice(tts.node, "wav", 175, tmp_path)
         assert isinstance(tts.voice, EspeakVoice)

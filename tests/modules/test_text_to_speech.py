@@ -7,20 +7,21 @@ from pathlib import Path
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.modules.speech import SAY_TOPIC, Speaker, speaking_time
+from cyborg.modules.speech import Speaker, speaking_time
 from cyborg.msgs.cyborg_controller import SystemState, Transition
 from cyborg.msgs.std_msgs import String
+from cyborg.names import TEXT_TO_SPEECH
 from tests.modules.helpers import Probe, speech_rig
 
 
 def _enter(system: EmbeddedSystem, event: str, speaker: list[str]) -> None:
     """Act as the controller: new resources, then the transition."""
     ctl = system.nodes.get("/fake_controller") or system.node("fake_controller")
-    system.params[topics.STATE_RESOURCES] = {"speaker": speaker}
-    ctl.publisher(topics.TRANSITION, Transition).publish(Transition(event=event))
-    ctl.publisher(topics.STATE_CHANGE, SystemState).publish(SystemState(event=event))
+    system.params[names.STATE_RESOURCES] = {"speaker": speaker}
+    ctl.publisher(names.TRANSITION, Transition).publish(Transition(event=event))
+    ctl.publisher(names.STATE_CHANGE, SystemState).publish(SystemState(event=event))
 
 
 def test_allowed_lines_are_spoken_in_order_and_take_their_time(
@@ -30,7 +31,7 @@ def test_allowed_lines_are_spoken_in_order_and_take_their_time(
     speech_rig(system, tmp_path)
     _enter(system, "joke_tell", ["cyborg_joke"])
     system.run_for(0.1)
-    joke = system.node("cyborg_joke").publisher(SAY_TOPIC, String)
+    joke = system.node("cyborg_joke").publisher(TEXT_TO_SPEECH, String)
     start = system.clock.now()
     joke.publish(String("one two three four"))
     joke.publish(String("five six"))
@@ -48,7 +49,7 @@ def test_a_node_the_state_does_not_allow_is_not_heard(
     speech_rig(system, tmp_path)
     _enter(system, "joke_tell", ["cyborg_joke"])
     system.run_for(0.1)
-    system.node("cyborg_music").publisher(SAY_TOPIC, String).publish(String("la la"))
+    system.node("cyborg_music").publisher(TEXT_TO_SPEECH, String).publish(String("la la"))
     system.run_for(5)
     assert probe.speaking == [] and probe.spoken == []
 
@@ -60,7 +61,7 @@ def test_preempting_the_owner_cuts_its_utterance_at_once(
     tts, _ = speech_rig(system, tmp_path)
     _enter(system, "conversation_detected", ["cyborg_conversation", "cyborg_navigation"])
     system.run_for(0.1)
-    conversation = system.node("cyborg_conversation").publisher(SAY_TOPIC, String)
+    conversation = system.node("cyborg_conversation").publisher(TEXT_TO_SPEECH, String)
     conversation.publish(String("a long sentence that takes the robot a while to say"))
     conversation.publish(String("and another one queued after it"))
     system.run_for(1.0)
@@ -83,7 +84,7 @@ def test_a_module_that_finished_by_itself_is_not_cut(
     speech_rig(system, tmp_path)
     _enter(system, "navigation_command", ["cyborg_navigation"])
     system.run_for(0.1)
-    system.node("cyborg_navigation").publisher(SAY_TOPIC, String).publish(
+    system.node("cyborg_navigation").publisher(TEXT_TO_SPEECH, String).publish(
         String("Human, this is cafeteria.")
     )
     system.run_for(0.5)
@@ -120,7 +121,7 @@ def test_a_visitor_line_cuts_the_sentence_being_said_and_keeps_the_queue(
     _rig = speech_rig(system, tmp_path)
     _enter(system, "conversation_detected", ["cyborg_conversation"])
     system.run_for(0.1)
-    talk = system.node("cyborg_conversation").publisher(SAY_TOPIC, String)
+    talk = system.node("cyborg_conversation").publisher(TEXT_TO_SPEECH, String)
     talk.publish(String("a long sentence the visitor does not want to hear out"))
     talk.publish(String("the answer"))
     system.run_for(0.5)

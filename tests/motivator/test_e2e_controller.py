@@ -19,7 +19,7 @@ from cyborg.controller.behaviour.model import Behaviour, StateSpec
 from cyborg.controller.node import ControllerNode
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.motivator.node import DECISION_TOPIC, Motivator
+from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -29,6 +29,7 @@ from cyborg.msgs.cyborg_controller import (
     Transition,
 )
 from cyborg.msgs.std_msgs import String
+from cyborg.names import DECISION
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
 
@@ -123,7 +124,7 @@ class Observer:
     def __init__(self, node: Node) -> None:
         self.decisions: list[dict[str, Any]] = []
         self.transitions: list[Transition] = []
-        node.subscribe(DECISION_TOPIC, String, self._on_decision)
+        node.subscribe(DECISION, String, self._on_decision)
         node.subscribe("/cyborg_controller/transition", Transition, self._on_transition)
 
     def _on_decision(self, msg: String, info: MessageInfo) -> None:

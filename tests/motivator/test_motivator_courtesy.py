@@ -7,7 +7,6 @@ from __future__ import annotations
 import pytest
 
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.modules.speech import SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.motivator.courtesy import (
     AFTER_SPEAKING,
     COOL_DOWN,
@@ -21,6 +20,7 @@ from cyborg.motivator.defaults import DEFAULT_EVENTS
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import SPEAKING, SPOKEN
 from tests.motivator.test_motivator_node import FakeController, start
 
 STATE_OF = {
@@ -92,11 +92,11 @@ def test_no_question_while_the_robot_speaks_nor_soon_after(
     controller, _, _ = start(system, store, period=1.0, user_quiet=0.0)
     robot = system.node("cyborg_text_to_speech")
     controller.enter("conversation")
-    robot.publisher(SPEAKING_TOPIC, String).publish(String("a long sentence"))
+    robot.publisher(SPEAKING, String).publish(String("a long sentence"))
     system.run_for(5.5)
     assert controller.events == []
     assert "still speaking" in controller.decisions[-1]["reason"]
-    robot.publisher(SPOKEN_TOPIC, String).publish(String("a long sentence"))  # at 5.5 s
+    robot.publisher(SPOKEN, String).publish(String("a long sentence"))  # at 5.5 s
     system.run_for(AFTER_SPEAKING - 0.05)  # the last decision N - 0.5 s after it
     assert controller.events == []
     assert "a question waits 8 s after" in controller.decisions[-1]["reason"]

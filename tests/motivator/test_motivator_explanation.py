@@ -7,9 +7,10 @@ from pathlib import Path
 
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.motivator.node import DECISION_TOPIC, Motivator
+from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.std_msgs import String
+from cyborg.names import DECISION
 from cyborg.node.api import MessageInfo
 from tests.motivator.test_motivator_node import FakeController
 
@@ -26,7 +27,7 @@ def test_a_decision_names_the_emotion_and_the_time(system: EmbeddedSystem, tmp_p
             clock = watcher.datetime().isoformat(timespec="seconds")
             seen.append((json.loads(msg.data), clock, motivator.emotion))
 
-        watcher.subscribe(DECISION_TOPIC, String, on_decision)
+        watcher.subscribe(DECISION, String, on_decision)
         controller.enter("idle")
         system.run_for(4.1)
     assert len(seen) == 2

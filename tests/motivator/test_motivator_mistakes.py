@@ -16,10 +16,11 @@ from hypothesis import strategies as st
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.motivator import defaults
-from cyborg.motivator.node import REGISTER_EVENT_TOPIC, STATE_CHANGE_TOPIC, Motivator
+from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore, MotivatorStoreError
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import REGISTER_EVENT, STATE_CHANGE
 from cyborg.navigation.database import NavigationDatabase
 from tests.cli import run_cli
 
@@ -134,8 +135,8 @@ def test_the_node_never_chooses_an_outcome(
     caplog.set_level(logging.WARNING)
     with EmbeddedSystem(seed=1) as system, MotivatorStore(path) as store:
         controller = system.node("fake_controller")
-        controller.subscribe(REGISTER_EVENT_TOPIC, String, lambda msg, info: sent.append(msg.data))
-        state = controller.publisher(STATE_CHANGE_TOPIC, SystemState, latch=True)
+        controller.subscribe(REGISTER_EVENT, String, lambda msg, info: sent.append(msg.data))
+        state = controller.publisher(STATE_CHANGE, SystemState, latch=True)
         state.publish(SystemState("", "", "idle"))
         motivator = Motivator(system.node("cyborg_motivator"), store, period=2.0)
         system.run_for(10.5)

@@ -13,16 +13,11 @@ import pytest
 from cyborg.controller.behaviour.model import Behaviour, StateSpec
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.motivator.node import (
-    DECISION_TOPIC,
-    FEEDBACK_TOPIC,
-    REGISTER_EVENT_TOPIC,
-    STATE_CHANGE_TOPIC,
-    Motivator,
-)
+from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import DECISION, EMOTIONAL_FEEDBACK, REGISTER_EVENT, STATE_CHANGE
 from cyborg.node.api import MessageInfo
 
 
@@ -36,13 +31,13 @@ class FakeController:
         self.node = system.node("fake_controller")
         self.takes_events = takes_events
         self.state = ""
-        self.state_pub = self.node.publisher(STATE_CHANGE_TOPIC, SystemState, latch=True)
+        self.state_pub = self.node.publisher(STATE_CHANGE, SystemState, latch=True)
         self.events: list[str] = []
         self.feedback: list[EmotionalFeedback] = []
         self.decisions: list[dict] = []
-        self.node.subscribe(REGISTER_EVENT_TOPIC, String, self._on_event)
-        self.node.subscribe(FEEDBACK_TOPIC, EmotionalFeedback, self._on_feedback)
-        self.node.subscribe(DECISION_TOPIC, String, self._on_decision)
+        self.node.subscribe(REGISTER_EVENT, String, self._on_event)
+        self.node.subscribe(EMOTIONAL_FEEDBACK, EmotionalFeedback, self._on_feedback)
+        self.node.subscribe(DECISION, String, self._on_decision)
 
     def enter(self, state: str, event: str = "") -> None:
         self.state = state

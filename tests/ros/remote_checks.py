@@ -18,21 +18,21 @@ from tests.greeter_walk import enter_greeter, leave_greeter, say
 def user() -> None:
     import rosgraph
 
-    from cyborg.controller import topics
+    from cyborg import names
     from cyborg.middleware.ros.node import RosProcess
-    from cyborg.modules.speech import SPEAK_TOPIC
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SPEAK
 
     process = RosProcess("cyborg_user", sim_time=False)
     node = process.node
     master = rosgraph.Master("/cyborg_user")
     states: list[SystemState] = []
     spoken: list[str] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
-    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
-    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-    event = node.publisher(topics.REGISTER_EVENT, String)
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(SPEAK, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(names.TEXT_FROM_SPEECH, String)
+    event = node.publisher(names.REGISTER_EVENT, String)
 
     def nodes() -> set[str]:
         publishers = master.getSystemState()[0]
@@ -57,11 +57,11 @@ def user() -> None:
 
 def talker() -> None:
     from cyborg.middleware.ros.node import RosProcess
-    from cyborg.modules.speech import SAY_TOPIC
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import TEXT_TO_SPEECH
 
     process = RosProcess("other_talker", sim_time=False)
-    pub = process.node.publisher(SAY_TOPIC, String)
+    pub = process.node.publisher(TEXT_TO_SPEECH, String)
     process.node.every(0.5, lambda: pub.publish(String("from other")))
     process.run_forever()
 

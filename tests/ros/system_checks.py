@@ -23,12 +23,11 @@ README_GREETING = [
 def walk(module: AddedModule) -> None:
     import rosgraph
 
-    from cyborg.controller import topics
-    from cyborg.emotion.node import SET_STATE_TOPIC
+    from cyborg import names
     from cyborg.middleware.ros.node import RosProcess
-    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SET_EMOTIONAL_STATE, SPEAK, TEXT_TO_SPEECH
 
     process = RosProcess("cyborg_user", sim_time=False)
     node = process.node
@@ -36,12 +35,12 @@ def walk(module: AddedModule) -> None:
     states: list[SystemState] = []
     said: list[tuple[str, str]] = []
     spoken: list[str] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
-    node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
-    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
-    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-    event = node.publisher(topics.REGISTER_EVENT, String)
-    emotion = node.publisher(SET_STATE_TOPIC, String)
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(TEXT_TO_SPEECH, String, lambda m, i: said.append((m.data, i.sender)))
+    node.subscribe(SPEAK, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(names.TEXT_FROM_SPEECH, String)
+    event = node.publisher(names.REGISTER_EVENT, String)
+    emotion = node.publisher(SET_EMOTIONAL_STATE, String)
 
     def listening(topic: str) -> set[str]:
         subscribers = master.getSystemState()[1]
@@ -51,16 +50,16 @@ def walk(module: AddedModule) -> None:
               "/cyborg_navigation", "/cyborg_gatekeeper_speaker", "/cyborg_emotion"}  # fmt: skip
 
     def up() -> set[str]:
-        heard = listening(topics.TEXT_FROM_SPEECH) | listening(topics.STATE_CHANGE)
-        return heard | listening(SAY_TOPIC) | listening(SET_STATE_TOPIC)
+        heard = listening(names.TEXT_FROM_SPEECH) | listening(names.STATE_CHANGE)
+        return heard | listening(TEXT_TO_SPEECH) | listening(SET_EMOTIONAL_STATE)
 
     def ready() -> bool:
         return wanted <= up()
 
     if not process.run_until(ready, 120, poll=0.2):
         raise SystemExit(f"the system did not come up: no {sorted(wanted - up())}")
-    process.run_until(lambda: f"/{module.node}" in listening(topics.TEXT_FROM_SPEECH), 30)
-    process.run_until(lambda: "/cyborg_controller" in listening(topics.REGISTER_EVENT), 30)
+    process.run_until(lambda: f"/{module.node}" in listening(names.TEXT_FROM_SPEECH), 30)
+    process.run_until(lambda: "/cyborg_controller" in listening(names.REGISTER_EVENT), 30)
     process.run_for(1.0)
 
     def ask_first() -> None:

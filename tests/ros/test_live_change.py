@@ -14,7 +14,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
 from tests.ros.conftest import REPO, ros_env
@@ -43,8 +43,8 @@ def test_a_state_added_with_behaviour_apply_takes_the_next_event(
                                 "controller"])  # fmt: skip
     states: list[SystemState] = []
     node = ros.node
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, _i: states.append(m))
-    speech = node.publisher(topics.TEXT_FROM_SPEECH, String)
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, _i: states.append(m))
+    speech = node.publisher(names.TEXT_FROM_SPEECH, String)
     assert ros.run_until(lambda: any(s.to_system_state == "idle" for s in states), 60.0)
     assert ros.run_until(lambda: speech.subscriber_count() >= 2, 10.0)  # conversation, waver
     ros.run_for(1.0)

@@ -27,8 +27,8 @@ def _process(name: str = "cyborg_check", sim_time: bool | None = None) -> Any:
 
 
 def _wait_peer(process: Any, timeout: float = 30.0) -> None:
-    names = lambda: {n for n, _ in process.node.rcl.get_node_names_and_namespaces()}  # noqa: E731
-    if not process.run_until(lambda: "cyborg_peer" in names(), timeout, poll=0.05):
+    node_names = lambda: {n for n, _ in process.node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    if not process.run_until(lambda: "cyborg_peer" in node_names(), timeout, poll=0.05):
         raise SystemExit("the peer did not come up")
 
 
@@ -296,28 +296,28 @@ def parameters() -> None:
 
 def gatekeeper() -> None:
     """As the controller: `allowed_talker` holds the speaker, `other_talker` does not."""
-    from cyborg.controller import topics
-    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg import names
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SPEAK, TEXT_TO_SPEECH
 
     process = _process("cyborg_controller")
     node = process.node
     heard: list[str] = []
-    node.subscribe(SPEAK_TOPIC, String, lambda m, i: heard.append(m.data))
-    state = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
-    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    node.subscribe(SPEAK, String, lambda m, i: heard.append(m.data))
+    state = node.publisher(names.STATE_CHANGE, SystemState, latch=True)
+    node_names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
     wanted = {"cyborg_gatekeeper_speaker", "allowed_talker", "other_talker"}
-    if not process.run_until(lambda: wanted <= names(), 60, poll=0.05):
-        raise SystemExit(f"missing nodes: {wanted - names()}")
-    process.run_until(lambda: node.rcl.count_publishers(SPEAK_TOPIC) > 0, 30, poll=0.05)
-    node.set_param(topics.STATE_RESOURCES, {"speaker": ["allowed_talker"]})
+    if not process.run_until(lambda: wanted <= node_names(), 60, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - node_names()}")
+    process.run_until(lambda: node.rcl.count_publishers(SPEAK) > 0, 30, poll=0.05)
+    node.set_param(names.STATE_RESOURCES, {"speaker": ["allowed_talker"]})
     state.publish(SystemState("go", "idle", "talking"))
     process.run_until(lambda: "from allowed" in heard, 30, poll=0.05)
     process.run_for(3.0)  # both talkers publish twice a second meanwhile
     say("HEARD", sorted(set(heard)))
     say("COUNT", len(heard))
-    say("INPUT_PUBLISHERS", node.rcl.count_publishers(SAY_TOPIC))
+    say("INPUT_PUBLISHERS", node.rcl.count_publishers(TEXT_TO_SPEECH))
     process.shutdown()
 
 
@@ -325,25 +325,25 @@ def greeter() -> None:
     """Beside `cyborg ros2 up` (controller, idle, speaker gatekeeper) and the plain rclpy
     greeter: greet, see it entered and speaking through the gatekeeper, then stop it with
     the valid event `greeter_stop`."""
-    from cyborg.controller import topics
-    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg import names
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SPEAK, TEXT_TO_SPEECH
 
     process = _process("cyborg_user")
     node = process.node
     states: list[SystemState] = []
     spoken: list[tuple[str, str]] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
     said: list[tuple[str, str]] = []
-    speak = node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append((m.data, i.sender)))
-    hear = node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
-    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-    event = node.publisher(topics.REGISTER_EVENT, String)
-    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    speak = node.subscribe(SPEAK, String, lambda m, i: spoken.append((m.data, i.sender)))
+    hear = node.subscribe(TEXT_TO_SPEECH, String, lambda m, i: said.append((m.data, i.sender)))
+    text = node.publisher(names.TEXT_FROM_SPEECH, String)
+    event = node.publisher(names.REGISTER_EVENT, String)
+    node_names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
     wanted = {"cyborg_greeter", "cyborg_controller", "cyborg_idle", "cyborg_gatekeeper_speaker"}
-    if not process.run_until(lambda: wanted <= names(), 90, poll=0.05):
-        raise SystemExit(f"missing nodes: {wanted - names()}")
+    if not process.run_until(lambda: wanted <= node_names(), 90, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - node_names()}")
 
     # our readers matched the gatekeeper's and the greeter's writers (discovery is done)
     def matched() -> bool:
@@ -362,11 +362,11 @@ def greeter() -> None:
 
     def connected() -> bool:
         return (
-            "cyborg_greeter" in endpoints(SAY_TOPIC, True)
-            and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
-            and "cyborg_greeter" in endpoints(topics.TEXT_FROM_SPEECH, False)
-            and "cyborg_greeter" in endpoints(topics.REGISTER_EVENT, True)
-            and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
+            "cyborg_greeter" in endpoints(TEXT_TO_SPEECH, True)
+            and "cyborg_gatekeeper_speaker" in endpoints(TEXT_TO_SPEECH, False)
+            and "cyborg_greeter" in endpoints(names.TEXT_FROM_SPEECH, False)
+            and "cyborg_greeter" in endpoints(names.REGISTER_EVENT, True)
+            and "cyborg_controller" in endpoints(names.REGISTER_EVENT, False)
         )
 
     process.run_until(connected, 30, poll=0.05)
@@ -388,7 +388,7 @@ def live_change() -> None:
     import tempfile
     from pathlib import Path
 
-    from cyborg.controller import topics
+    from cyborg import names
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
     from tests.ros2.netns import REPO
@@ -396,12 +396,12 @@ def live_change() -> None:
     process = _process("cyborg_user")
     node = process.node
     states: list[SystemState] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
-    speech = node.publisher(topics.TEXT_FROM_SPEECH, String)
-    names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    speech = node.publisher(names.TEXT_FROM_SPEECH, String)
+    node_names = lambda: {n for n, _ in node.rcl.get_node_names_and_namespaces()}  # noqa: E731
     wanted = {"cyborg_controller", "cyborg_idle", "cyborg_waver", "cyborg_conversation"}
-    if not process.run_until(lambda: wanted <= names(), 90, poll=0.05):
-        raise SystemExit(f"missing nodes: {wanted - names()}")
+    if not process.run_until(lambda: wanted <= node_names(), 90, poll=0.05):
+        raise SystemExit(f"missing nodes: {wanted - node_names()}")
     if not process.run_until(lambda: any(s.to_system_state == "idle" for s in states), 60):
         raise SystemExit("the controller did not enter idle")
     process.run_until(lambda: speech.subscriber_count() >= 2, 20, poll=0.05)
@@ -445,23 +445,22 @@ def whole_system(module: AddedModule) -> None:
     """Beside `cyborg ros2 up --add FRAGMENT` (every module, motivator included) and the
     example module (the plain rclpy greeter, or the node-API waver as a plugin): ask for
     its state wherever the robot is free to talk (`take_over_everywhere`)."""
-    from cyborg.controller import topics
-    from cyborg.emotion.node import SET_STATE_TOPIC
-    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
+    from cyborg import names
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SET_EMOTIONAL_STATE, SPEAK, TEXT_TO_SPEECH
 
     process = _process("cyborg_user")
     node = process.node
     states: list[SystemState] = []
     said: list[tuple[str, str]] = []
     spoken: list[str] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
-    node.subscribe(SAY_TOPIC, String, lambda m, i: said.append((m.data, i.sender)))
-    node.subscribe(SPEAK_TOPIC, String, lambda m, i: spoken.append(m.data))
-    text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-    event = node.publisher(topics.REGISTER_EVENT, String)
-    emotion = node.publisher(SET_STATE_TOPIC, String)
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m))
+    node.subscribe(TEXT_TO_SPEECH, String, lambda m, i: said.append((m.data, i.sender)))
+    node.subscribe(SPEAK, String, lambda m, i: spoken.append(m.data))
+    text = node.publisher(names.TEXT_FROM_SPEECH, String)
+    event = node.publisher(names.REGISTER_EVENT, String)
+    emotion = node.publisher(SET_EMOTIONAL_STATE, String)
 
     def endpoints(topic: str, publishers: bool) -> set[str]:
         rcl = node.rcl
@@ -472,14 +471,14 @@ def whole_system(module: AddedModule) -> None:
     def connected() -> bool:  # the greeter and the modules found each other and us
         return (
             {module.node, "cyborg_conversation", "cyborg_navigation"}
-            <= endpoints(topics.TEXT_FROM_SPEECH, False)
-            and module.node in endpoints(SAY_TOPIC, True)
-            and "cyborg_gatekeeper_speaker" in endpoints(SAY_TOPIC, False)
-            and "cyborg_gatekeeper_speaker" in endpoints(SPEAK_TOPIC, True)
-            and module.node in endpoints(topics.REGISTER_EVENT, True)
-            and "cyborg_controller" in endpoints(topics.REGISTER_EVENT, False)
-            and "cyborg_emotion" in endpoints(SET_STATE_TOPIC, False)
-            and "cyborg_motivator" in endpoints(topics.STATE_CHANGE, False)
+            <= endpoints(names.TEXT_FROM_SPEECH, False)
+            and module.node in endpoints(TEXT_TO_SPEECH, True)
+            and "cyborg_gatekeeper_speaker" in endpoints(TEXT_TO_SPEECH, False)
+            and "cyborg_gatekeeper_speaker" in endpoints(SPEAK, True)
+            and module.node in endpoints(names.REGISTER_EVENT, True)
+            and "cyborg_controller" in endpoints(names.REGISTER_EVENT, False)
+            and "cyborg_emotion" in endpoints(SET_EMOTIONAL_STATE, False)
+            and "cyborg_motivator" in endpoints(names.STATE_CHANGE, False)
         )
 
     if not process.run_until(connected, 150, poll=0.1):

@@ -92,7 +92,7 @@ def graph(nodes: str, settle: str = "3") -> None:
 def crash(music_pid: str) -> None:
     """Play music, SIGKILL the music module's process while it plays, then ask for music
     again; say what the controller reports each time and that idle still runs."""
-    from cyborg.controller import topics
+    from cyborg import names
     from cyborg.middleware.ros2.node import Ros2Process
     from cyborg.msgs.cyborg_controller import SystemState, Transition
     from cyborg.msgs.std_msgs import String
@@ -101,9 +101,9 @@ def crash(music_pid: str) -> None:
     node = process.node
     states: list[str] = []
     transitions: list[Transition] = []
-    node.subscribe(topics.STATE_CHANGE, SystemState, lambda m, i: states.append(m.to_system_state))
-    node.subscribe(topics.TRANSITION, Transition, lambda m, i: transitions.append(m))
-    event = node.publisher(topics.REGISTER_EVENT, String)
+    node.subscribe(names.STATE_CHANGE, SystemState, lambda m, i: states.append(m.to_system_state))
+    node.subscribe(names.TRANSITION, Transition, lambda m, i: transitions.append(m))
+    event = node.publisher(names.REGISTER_EVENT, String)
 
     def current() -> str:
         return states[-1] if states else ""

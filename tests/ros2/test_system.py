@@ -22,12 +22,12 @@ def netns(tmp_path: Path) -> Iterator[Namespace]:
 
 @pytest.mark.timeout(180)
 def test_the_gatekeeper_drops_speech_from_a_node_without_the_resource(netns: Namespace) -> None:
-    from cyborg.modules.speech import SAY_TOPIC
+    from cyborg.names import TEXT_TO_SPEECH
 
     netns.start(cyborg_argv("ros2", "node", "gatekeeper_speaker"), "gatekeeper.log")
-    netns.start(python_argv("peers.py", "talker", "allowed_talker", SAY_TOPIC, "from allowed"),
+    netns.start(python_argv("peers.py", "talker", "allowed_talker", TEXT_TO_SPEECH, "from allowed"),
                 "allowed.log")  # fmt: skip
-    netns.start(python_argv("peers.py", "talker", "other_talker", SAY_TOPIC, "from other"),
+    netns.start(python_argv("peers.py", "talker", "other_talker", TEXT_TO_SPEECH, "from other"),
                 "other.log")  # fmt: skip
     run = netns.run(python_argv("checks.py", "gatekeeper"), timeout=150)
     assert run.returncode == 0, run.stderr[-3000:] + netns.output("gatekeeper.log")[-2000:]

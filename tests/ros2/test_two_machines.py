@@ -26,7 +26,7 @@ def hosts(tmp_path: Path) -> Iterator[Hosts]:
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(300)
 def test_a_module_on_another_machine_is_entered_preempted_and_gated(hosts: Hosts) -> None:
-    from cyborg.modules.speech import SAY_TOPIC
+    from cyborg.names import TEXT_TO_SPEECH
 
     greeter = REPO / "examples" / "plain_rclpy_module"
     a, b = hosts.a, hosts.b
@@ -35,7 +35,7 @@ def test_a_module_on_another_machine_is_entered_preempted_and_gated(hosts: Hosts
     b.start(cyborg_argv("ros2", "node", "gatekeeper_speaker"), "gatekeeper.log")
     b.start([require_ros2(), str(greeter / "greeter.py"), "--ros-args", "-p", "duration:=60.0"],
             "greeter.log")  # fmt: skip
-    b.start(python_argv("peers.py", "talker", "other_talker", SAY_TOPIC, "from other"),
+    b.start(python_argv("peers.py", "talker", "other_talker", TEXT_TO_SPEECH, "from other"),
             "other.log")  # fmt: skip
     run = a.run(python_argv("remote_checks.py"), timeout=250)
     logs = a.output("up.log")[-2000:] + b.output("gatekeeper.log")[-2000:]

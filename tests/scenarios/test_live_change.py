@@ -89,8 +89,8 @@ def test_a_state_added_live_takes_the_next_matching_event(launcher: EmbeddedLaun
 def test_the_speaker_gatekeeper_follows_a_change_of_the_active_states_resources(
     launcher: EmbeddedLauncher, tmp_path: Path
 ) -> None:
-    from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC
     from cyborg.msgs.std_msgs import String
+    from cyborg.names import SPEAK, TEXT_TO_SPEECH
 
     grant = tmp_path / "grant.yaml"
     grant.write_text(
@@ -98,8 +98,8 @@ def test_the_speaker_gatekeeper_follows_a_change_of_the_active_states_resources(
     )
     tester = launcher.system.node("cyborg_tester")
     spoken: list[str] = []
-    tester.subscribe(SPEAK_TOPIC, String, lambda m, _i: spoken.append(m.data))
-    say = tester.publisher(SAY_TOPIC, String)
+    tester.subscribe(SPEAK, String, lambda m, _i: spoken.append(m.data))
+    say = tester.publisher(TEXT_TO_SPEECH, String)
     say.publish(String("before the change"))
     launcher.run_for(1.0)
     assert "before the change" not in spoken  # the conversation's speaker is not ours
@@ -175,13 +175,13 @@ def test_a_behaviour_without_the_active_state_is_refused_unless_told_where_to_go
 
 
 def test_a_malformed_request_is_answered_and_survived(launcher: EmbeddedLauncher) -> None:
-    from cyborg.controller import topics
+    from cyborg import names
     from cyborg.msgs.std_msgs import String
 
     node = launcher.system.node("cyborg_prankster")
     answers: list[str] = []
-    node.subscribe(topics.BEHAVIOUR_CHANGED, String, lambda m, _i: answers.append(m.data))
-    pub = node.publisher(topics.CHANGE_BEHAVIOUR, String)
+    node.subscribe(names.BEHAVIOUR_CHANGED, String, lambda m, _i: answers.append(m.data))
+    pub = node.publisher(names.CHANGE_BEHAVIOUR, String)
     for text in ("not json", '{"id": "a", "op": "explode"}', '{"id": "b", "op": "apply"}'):
         pub.publish(String(text))
     launcher.run_for(1.0)

@@ -16,20 +16,20 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.launch.config import SystemConfig
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import String
-from cyborg.navigation.operator import GO_TO_TOPIC
+from cyborg.names import GO_TO
 from tests.tools.demo_process import demo  # noqa: F401 (the fixture, for every module here)
 
 COMMAND_TOPICS: tuple[tuple[str, type[Any]], ...] = (
-    (topics.REGISTER_EVENT, String),
-    (topics.TEXT_FROM_SPEECH, String),
-    (topics.SET_EMOTIONAL_STATE, String),
-    (topics.SET_EMOTIONAL_VALUES, EmotionalFeedback),
-    (topics.EMOTIONAL_CONTROLLER, String),
-    (GO_TO_TOPIC, String),
+    (names.REGISTER_EVENT, String),
+    (names.TEXT_FROM_SPEECH, String),
+    (names.SET_EMOTIONAL_STATE, String),
+    (names.SET_EMOTIONAL_VALUES, EmotionalFeedback),
+    (names.EMOTIONAL_CONTROLLER, String),
+    (GO_TO, String),
 )
 ARTIFACTS = Path(__file__).resolve().parents[2] / "artifacts"
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"

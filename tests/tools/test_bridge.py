@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import EmotionalState, SystemState, Transition
@@ -54,8 +54,8 @@ def test_follows_the_controller_and_marks_the_last_transition(system: EmbeddedSy
     seen: list[list[Any]] = []
     bridge.add_listener(seen.append)
     ctl = system.node("cyborg_controller")
-    state_pub = ctl.publisher(topics.STATE_CHANGE, SystemState, latch=True)
-    trans_pub = ctl.publisher(topics.TRANSITION, Transition, latch=True)
+    state_pub = ctl.publisher(names.STATE_CHANGE, SystemState, latch=True)
+    trans_pub = ctl.publisher(names.TRANSITION, Transition, latch=True)
     state_pub.publish(SystemState("navigation_emotional", "idle", "navigation_planning"))
     trans_pub.publish(
         Transition("navigation_emotional", "/cyborg_motivator", ("idle",), ("navigation_planning",))
@@ -91,7 +91,7 @@ def test_every_transition_of_the_default_behaviour_maps_to_one_drawn_edge() -> N
 
 def test_keeps_a_pad_history_and_refuses_nan(system: EmbeddedSystem) -> None:
     bridge = make_bridge(system, history=5)
-    pub = system.node("cyborg_emotion").publisher(topics.EMOTIONAL_STATE, EmotionalState)
+    pub = system.node("cyborg_emotion").publisher(names.EMOTIONAL_STATE, EmotionalState)
     for i in range(7):
         pub.publish(EmotionalState("neutral", "elated", 0.1 * i, 0.0, 0.0))
     pub.publish(EmotionalState("elated", "angry", math.nan, 0.0, 0.0))
@@ -108,7 +108,7 @@ def test_decisions_utterances_and_bad_json(system: EmbeddedSystem) -> None:
     decisions.publish(String(json.dumps({"chosen": "music_play", "reason": "why"})))
     decisions.publish(String("not json {"))
     decisions.publish(String("[1, 2]"))
-    node.publisher(topics.TEXT_TO_SPEECH, String).publish(String("Hello!"))
+    node.publisher(names.TEXT_TO_SPEECH, String).publish(String("Hello!"))
     system.run_for(0.1)
     assert [d["chosen"] for d in bridge.decisions] == ["music_play"]
     assert [(u["kind"], u["text"]) for u in bridge.utterances] == [("say", "Hello!")]
@@ -135,10 +135,10 @@ def test_commands_publish_on_the_right_topics(system: EmbeddedSystem) -> None:
     probe = system.node("probe")
     got: list[tuple[str, Any]] = []
     for topic, kind in (
-        (topics.REGISTER_EVENT, String),
-        (topics.TEXT_FROM_SPEECH, String),
-        (topics.SET_EMOTIONAL_STATE, String),
-        (topics.EMOTIONAL_CONTROLLER, String),
+        (names.REGISTER_EVENT, String),
+        (names.TEXT_FROM_SPEECH, String),
+        (names.SET_EMOTIONAL_STATE, String),
+        (names.EMOTIONAL_CONTROLLER, String),
     ):
         probe.subscribe(topic, kind, lambda m, i, t=topic: got.append((t, m.data)))
     bridge.command({"cmd": "event", "name": "music_play"})
@@ -149,10 +149,10 @@ def test_commands_publish_on_the_right_topics(system: EmbeddedSystem) -> None:
         bridge.command({"cmd": "emotion", "name": "furious"})
     system.run_for(0.1)
     assert got == [
-        (topics.REGISTER_EVENT, "music_play"),
-        (topics.TEXT_FROM_SPEECH, "hi"),
-        (topics.SET_EMOTIONAL_STATE, "elated"),
-        (topics.EMOTIONAL_CONTROLLER, "off"),
+        (names.REGISTER_EVENT, "music_play"),
+        (names.TEXT_FROM_SPEECH, "hi"),
+        (names.SET_EMOTIONAL_STATE, "elated"),
+        (names.EMOTIONAL_CONTROLLER, "off"),
     ]
 
 
@@ -209,13 +209,13 @@ def test_go_to_a_place_is_refused_where_the_behaviour_takes_no_navigation_comman
 ) -> None:
     """The map's "go there" is the controller's navigation_command: in a state that does not
     take it (telling a joke) the operator is told so at once, and nothing is sent."""
-    from cyborg.navigation.operator import GO_TO_TOPIC
+    from cyborg.names import GO_TO
 
     bridge = make_bridge(system, geometry={"goals": [{"name": "cafeteria"}], "bounds": None})
     sent: list[str] = []
-    system.node("probe").subscribe(GO_TO_TOPIC, String, lambda m, _i: sent.append(m.data))
+    system.node("probe").subscribe(GO_TO, String, lambda m, _i: sent.append(m.data))
     ctl = system.node("cyborg_controller")
-    state_pub = ctl.publisher(topics.STATE_CHANGE, SystemState, latch=True)
+    state_pub = ctl.publisher(names.STATE_CHANGE, SystemState, latch=True)
     state_pub.publish(SystemState("joke_tell", "idle", "joke"))
     system.run_for(0.1)
     with pytest.raises(CommandError, match="navigation_command is not taken in joke"):

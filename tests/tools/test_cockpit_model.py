@@ -10,14 +10,15 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
 from cyborg.msgs.cyborg_controller import Transition
 from cyborg.msgs.std_msgs import String
+from cyborg.names import CUT, DECISION, SPOKEN
 from cyborg.tools.attach import emotion_table
-from cyborg.tools.bridge import CUT_TOPIC, DECISION_TOPIC, SPOKEN_TOPIC, Bridge
+from cyborg.tools.bridge import Bridge
 from cyborg.tools.clock_control import ClockControl
 from cyborg.tools.commands import CommandError, SteerClock, parse_command
 from cyborg.tools.state_stats import StateStats
@@ -56,9 +57,9 @@ def test_an_utterance_is_one_entry_whose_label_changes(system: EmbeddedSystem) -
     seen: list[Any] = []
     bridge.add_listener(seen.extend)
     tts = system.node("cyborg_text_to_speech")
-    say = system.node("cyborg_conversation").publisher(topics.TEXT_TO_SPEECH, String)
-    spoken = tts.publisher(SPOKEN_TOPIC, String)
-    cut = tts.publisher(CUT_TOPIC, String)
+    say = system.node("cyborg_conversation").publisher(names.TEXT_TO_SPEECH, String)
+    spoken = tts.publisher(SPOKEN, String)
+    cut = tts.publisher(CUT, String)
     say.publish(String("Hello!"))
     say.publish(String("Bye!"))
     system.run_for(0.1)
@@ -79,11 +80,11 @@ def test_an_utterance_is_one_entry_whose_label_changes(system: EmbeddedSystem) -
 
 def test_the_last_choice_and_log_fields(system: EmbeddedSystem) -> None:
     bridge = Bridge(system.node("cyborg_dashboard"), behaviour=BEHAVIOUR, emotions=emotion_table())
-    pub = system.node("cyborg_motivator").publisher(DECISION_TOPIC, String)
+    pub = system.node("cyborg_motivator").publisher(DECISION, String)
     pub.publish(String(json.dumps({"chosen": "music_play", "reason": "r"})))
     for _ in range(60):
         pub.publish(String(json.dumps({"chosen": None, "reason": "nothing"})))
-    dropped = system.node("cyborg_controller").publisher(topics.DROPPED_EVENT, Transition)
+    dropped = system.node("cyborg_controller").publisher(names.DROPPED_EVENT, Transition)
     dropped.publish(Transition(event="x", sender="/cyborg_user", note="not valid in idle"))
     system.run_for(0.1)
     snap = bridge.snapshot()

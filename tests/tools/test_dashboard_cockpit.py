@@ -11,7 +11,7 @@ import pytest
 
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.msgs.std_msgs import String
-from cyborg.tools.bridge import DECISION_TOPIC
+from cyborg.names import DECISION
 from tests.tools.conftest import ARTIFACTS, wait_for
 from tests.tools.test_dashboard_browser import NO_MOTIVATOR, active_states, browser, page
 
@@ -252,7 +252,7 @@ def test_repeated_decisions_collapse_and_the_last_choice_stays(live_system: Any,
     }
 
     def publish() -> None:
-        pub = system.launcher.user.publisher(DECISION_TOPIC, String)
+        pub = system.launcher.user.publisher(DECISION, String)
         pub.publish(String(json.dumps(chosen)))
         for i in range(14):
             pub.publish(String(json.dumps({**nothing, "stamp": 102.0 + 2 * i})))

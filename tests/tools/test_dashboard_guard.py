@@ -18,12 +18,12 @@ import pytest
 import websockets.sync.client
 from websockets.exceptions import ConnectionClosed, InvalidStatus
 
+from cyborg.names import TEXT_FROM_SPEECH
 from cyborg.tools.dashboard.guard import MAX_JSON_DEPTH, Addresses, RefusalLog, loads_limited
 from cyborg.tools.dashboard.limits import Limits
 from tests.tools.conftest import wait_for
 
 EMOTION_TOPIC = "/cyborg_controller/set_emotional_state"
-SPEECH_TOPIC = "/text_from_speech"
 
 
 def request(
@@ -86,7 +86,7 @@ def test_a_cross_origin_or_text_plain_command_is_refused_and_nothing_published(
         body=speech("go to the cafeteria"),
     )
     assert status == 415 and b"application/json" in body
-    assert system.published(SPEECH_TOPIC) == []
+    assert system.published(TEXT_FROM_SPEECH) == []
     # the page's own origin, as JSON, still works
     status, body = request(
         system,

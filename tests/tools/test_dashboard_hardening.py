@@ -22,7 +22,7 @@ import pytest
 import websockets.sync.client
 from websockets.exceptions import ConnectionClosed
 
-from cyborg.navigation.operator import GO_TO_TOPIC
+from cyborg.names import GO_TO
 from cyborg.tools import graph_view
 from cyborg.tools.dashboard import server as server_module
 from cyborg.tools.dashboard.graph_cache import GRAPH_INTERVAL
@@ -506,7 +506,7 @@ def test_the_maps_commands_refuse_malformed_input_with_a_400(
     assert answer["ok"] is False and message in answer["error"], answer
     base = system.launcher.modules["base"]
     assert system.call(lambda: base.mode) == "idle"
-    assert system.published(GO_TO_TOPIC) == []
+    assert system.published(GO_TO) == []
     # the guard is in front of them as of every command: another site's page is refused
     status, _ = request(
         system,

@@ -7,7 +7,7 @@ from __future__ import annotations
 from typing import Any
 
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-from cyborg.navigation.operator import GO_TO_TOPIC
+from cyborg.names import GO_TO
 from tests.tools.conftest import ARTIFACTS, wait_for
 from tests.tools.test_dashboard_browser import NO_MOTIVATOR, active_states, browser, page
 from tests.tools.test_dashboard_cockpit import OVERFLOWS, STATES_IN_VIEW, _click_state, details
@@ -189,7 +189,7 @@ def test_a_click_on_a_place_sends_the_robot_there_through_the_controller(
     assert "cafeteria" in page.text_content("#map-confirm-text")
     page.click("#map-go")
     wait_for(lambda: active_states(page) == ["navigation_moving"], timeout=20)
-    assert [m.data for m in system.published(GO_TO_TOPIC)] == ["cafeteria"]
+    assert [m.data for m in system.published(GO_TO)] == ["cafeteria"]
     sent = [(m.data, s) for t, m, s in system.received if t.endswith("register_event")]
     assert ("navigation_command", "/cyborg_navigation") in sent  # the controller's event
     _click_state(page, "navigation_moving")

@@ -7,10 +7,10 @@ from pathlib import Path
 
 import numpy as np
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.modules.speech import CUT_TOPIC, SPEAK_TOPIC, SPEAKING_TOPIC
 from cyborg.msgs.std_msgs import String
+from cyborg.names import CUT, SPEAK, SPEAKING
 from cyborg.node.api import MessageInfo
 from cyborg.voice.audio import FRAME_SAMPLES, RATE, frames, speech_bounds
 from cyborg.voice.module import SpeechRecognition
@@ -46,7 +46,7 @@ def _rig(system: EmbeddedSystem, home: Path) -> tuple[SpeechRecognition, list[st
     hearing = SpeechRecognition(system.node("cyborg_speech_recognition"), places=lambda: PLACES)
     heard: list[str] = []
     probe = system.node("probe")
-    probe.subscribe(topics.TEXT_FROM_SPEECH, String, lambda m, i: heard.append(m.data))
+    probe.subscribe(names.TEXT_FROM_SPEECH, String, lambda m, i: heard.append(m.data))
     return hearing, heard
 
 
@@ -68,8 +68,8 @@ def test_the_robots_own_speech_in_the_microphone_is_not_heard(
     def loopback(msg: String, info: MessageInfo) -> None:  # the speaker is next to the mic
         _play(system, hearing, _speech_only(msg.data))
 
-    probe.subscribe(SPEAKING_TOPIC, String, loopback)
-    say = system.node("fake_gatekeeper").publisher(SPEAK_TOPIC, String)
+    probe.subscribe(SPEAKING, String, loopback)
+    say = system.node("fake_gatekeeper").publisher(SPEAK, String)
     system.run_for(0.5)
     say.publish(String(LINE))
     system.run_for(1.0)
@@ -93,9 +93,9 @@ def test_with_barge_in_a_user_speaking_over_the_robot_cuts_its_line(
     probe = system.node("probe")
     cut: list[str] = []
     heard: list[str] = []
-    probe.subscribe(CUT_TOPIC, String, lambda m, i: cut.append(m.data))
-    probe.subscribe(topics.TEXT_FROM_SPEECH, String, lambda m, i: heard.append(m.data))
-    say = system.node("fake_gatekeeper").publisher(SPEAK_TOPIC, String)
+    probe.subscribe(CUT, String, lambda m, i: cut.append(m.data))
+    probe.subscribe(names.TEXT_FROM_SPEECH, String, lambda m, i: heard.append(m.data))
+    say = system.node("fake_gatekeeper").publisher(SPEAK, String)
     long_line = "I can tell you where a place is, tell you a joke or play some music for you."
     system.run_for(0.5)
     say.publish(String(long_line))

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from cyborg import names
 from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
 from cyborg.base.kinematics import (
     BaseLimits,
@@ -56,10 +57,10 @@ from cyborg.msgs.geometry_msgs import (
 from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from cyborg.msgs.nav_msgs import FREE, OCCUPIED, MapMetaData, OccupancyGrid
 from cyborg.msgs.std_msgs import Empty, EmptyResponse, Float64, Header, String
+
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
 
-MAP_TOPIC = "/map"
 PLANNING_PATH = "PLANNING_PATH"
 MOVING_TO_GOAL = "MOVING_TO_GOAL"
 REACHED_GOAL = "REACHED_GOAL"
@@ -153,15 +154,14 @@ class BaseSimulator:
         self._goal: _GoalRun | None = None
         self._wander = Wander(self.grid, self.limits, node.random)
         self._seq = 0
-        ns = "/rosarnl_node"
-        self._pose_pub = node.publisher(f"{ns}/amcl_pose", PoseWithCovarianceStamped)
-        self._goal_pub = node.publisher(f"{ns}/current_goal", Pose, latch=True)
-        self._state_pub = node.publisher(f"{ns}/arnl_path_state", String, latch=True)
-        self._battery_pub = node.publisher(f"{ns}/battery_status", Float64, latch=True)
-        node.subscribe(f"{ns}/goalname", String, self._on_goalname)
-        node.serve(f"{ns}/wander", Empty, self._on_wander)
-        node.serve(f"{ns}/stop", Empty, self._on_stop)
-        self._server = node.action_server(f"{ns}/move_base", MoveBaseAction, self._execute)
+        self._pose_pub = node.publisher(names.BASE_POSE, PoseWithCovarianceStamped)
+        self._goal_pub = node.publisher(names.BASE_GOAL, Pose, latch=True)
+        self._state_pub = node.publisher(names.BASE_PATH_STATE, String, latch=True)
+        self._battery_pub = node.publisher(names.BASE_BATTERY, Float64, latch=True)
+        node.subscribe(names.BASE_GOALNAME, String, self._on_goalname)
+        node.serve(names.BASE_WANDER, Empty, self._on_wander)
+        node.serve(names.BASE_STOP, Empty, self._on_stop)
+        self._server = node.action_server(names.BASE_MOVE, MoveBaseAction, self._execute)
         self._tick_count = 0
         self._ticks = ControlTicks(node, self.dt, self._tick, max(1, round(keepalive_s / self.dt)))
         self._publish_battery()
@@ -231,9 +231,9 @@ class BaseSimulator:
 
     def _publish_map(self) -> Any:
         try:
-            publisher = self.node.publisher(MAP_TOPIC, OccupancyGrid, latch=True)
+            publisher = self.node.publisher(names.MAP, OccupancyGrid, latch=True)
         except MessageError as exc:  # ROS 1 without python3-nav-msgs
-            self.node.log.warning("no %s: %s", MAP_TOPIC, exc)
+            self.node.log.warning("no %s: %s", names.MAP, exc)
             return None
         publisher.publish(self.map_message())
         return publisher

@@ -1,7 +1,7 @@
 """The simulated base's control ticks: 10 Hz while there is something to do, seldom at rest.
 
 A robot standing still with no goal computes the same pose every tick; ticking it at
-10 Hz made 25,012 of the 36,001 ticks of a seeded hour (issue 32). `ControlTicks` keeps
+10 Hz made 25,012 of the 36,001 ticks of a seeded hour. `ControlTicks` keeps
 one fixed grid of node time (tick `k` at `start + k * dt`, the first at once), runs
 every tick of it while the base is busy and, once `tick` reports the base at rest, only
 every `keepalive`-th tick until `wake()` says something may move it (a goal, wander).
@@ -28,7 +28,7 @@ class ControlTicks:
     """Runs `tick` on the grid of `dt` seconds of `node`'s loop time, skipping resting ticks.
 
     `keepalive` is how many grid ticks a resting base waits between two ticks (1: never
-    skip one, the base of issue 19 and the reference of the property test)."""
+    skip one, the base before ControlTicks and the reference of the property test)."""
 
     def __init__(self, node: Node, dt: float, tick: Tick, keepalive: int) -> None:
         if dt <= 0 or keepalive < 1:

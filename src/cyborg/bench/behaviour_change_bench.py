@@ -27,6 +27,7 @@ from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import StateMachineAction
 from cyborg.msgs.std_msgs import String
+from cyborg.names import REGISTER_EVENT
 from cyborg.node.actions import ServerGoal
 
 FRAGMENT = """version: 1
@@ -78,7 +79,7 @@ def measure(changes: int, events: int) -> tuple[list[float], float]:
 
         controller.on_transition(on_transition)
         controller.start()
-        pub = sim.node("bench_user").publisher("/cyborg_controller/register_event", String)
+        pub = sim.node("bench_user").publisher(REGISTER_EVENT, String)
         took: list[float] = []
 
         async def drive() -> None:

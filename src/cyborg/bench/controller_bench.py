@@ -19,6 +19,7 @@ from cyborg.controller.runner import LeafRunner
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import StateMachineAction, Transition
 from cyborg.msgs.std_msgs import String
+from cyborg.names import REGISTER_EVENT
 from cyborg.node.actions import ServerGoal
 
 
@@ -64,7 +65,7 @@ def measure_event_to_active(transitions: int) -> list[float]:
         controller.on_goal_active(on_active)
         controller.start()
         user = sim.node("bench_user")
-        pub = user.publisher("/cyborg_controller/register_event", String)
+        pub = user.publisher(REGISTER_EVENT, String)
         samples: list[float] = []
 
         async def drive() -> None:
@@ -133,7 +134,7 @@ def event_flood(quick: bool) -> list[Figure]:
 
         controller.on_transition(check)
         controller.start()
-        pub = sim.node("bench_flooder").publisher("/cyborg_controller/register_event", String)
+        pub = sim.node("bench_flooder").publisher(REGISTER_EVENT, String)
 
         async def flood() -> float:
             await controller.ready.wait()

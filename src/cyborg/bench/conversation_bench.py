@@ -89,7 +89,7 @@ def run_half(conversations: Sequence[Conversation]) -> tuple[list[Run], float]:
 
 @benchmark("conversation")
 def conversation_bench(quick: bool) -> list[Figure]:
-    """The conversation figures of issue 28: the test half; the dev half too unless quick
+    """The conversation figures: the test half; the dev half too unless quick
     (the whole test half takes about 15-30 s, so CI reports the real figure)."""
     if not (CONVERSATIONS / SPLIT_FILE).is_file():
         log.warning("conversation: no labelled set at %s (a source checkout has it)", CONVERSATIONS)

@@ -21,8 +21,8 @@ import threading
 import time
 from typing import Any
 
+from cyborg import names
 from cyborg.bench.registry import Figure, benchmark
-from cyborg.controller import topics
 from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import SystemState, Transition
@@ -59,8 +59,8 @@ class _Rig:
         with EmbeddedSystem(simulated=False) as system:
             self.loop = system.loop
             ctl = system.node("cyborg_controller")
-            self._state = ctl.publisher(topics.STATE_CHANGE, SystemState, latch=True)
-            self._transition = ctl.publisher(topics.TRANSITION, Transition, latch=True)
+            self._state = ctl.publisher(names.STATE_CHANGE, SystemState, latch=True)
+            self._transition = ctl.publisher(names.TRANSITION, Transition, latch=True)
             bridge = Bridge(
                 system.node("cyborg_dashboard"), behaviour=load_behaviour(default_behaviour_path())
             )

@@ -17,6 +17,7 @@ from cyborg.motivator.defaults import EventSpec
 from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore, StoredEvent
 from cyborg.msgs.cyborg_controller import SystemState
+from cyborg.names import STATE_CHANGE
 
 EVENTS = 10_000
 
@@ -78,7 +79,7 @@ def _full_decision(quick: bool) -> Figure:
         store.save_saturations((e.id, wanted[e.event]) for e in store.events())
         motivator = Motivator(system.node("cyborg_motivator"), store, period=3600.0)
         controller = system.node("bench_controller")
-        controller.publisher("/cyborg_controller/state_change", SystemState, latch=True).publish(
+        controller.publisher(STATE_CHANGE, SystemState, latch=True).publish(
             SystemState("", "", "idle")
         )
         system.run_for(0.01)

@@ -27,6 +27,7 @@ import time
 from typing import Any
 
 from cyborg.bench.ros_nodes import BEHAVIOUR, STATES, SWITCH_TIMEOUT, action_name
+from cyborg.names import PARAMETERS, REGISTER_EVENT, STATE_CHANGE, STATE_RESOURCES
 
 __all__ = ["BEHAVIOUR"]
 _EXECUTING = 2
@@ -106,8 +107,8 @@ def stock_controller() -> None:
     node = rclpy.create_node("cyborg_controller")
     group = ReentrantCallbackGroup()
     latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL)
-    state_pub = node.create_publisher(SystemState, "/cyborg_controller/state_change", latched)
-    params = node.create_publisher(String, "/cyborg/parameters", 10)
+    state_pub = node.create_publisher(SystemState, STATE_CHANGE, latched)
+    params = node.create_publisher(String, PARAMETERS, 10)
     clients = {s: ActionClient(node, StateMachine, action_name(s), callback_group=group)
                for s in STATES}  # fmt: skip
     for client in clients.values():
@@ -140,7 +141,7 @@ def stock_controller() -> None:
                 handle.get_result_async().add_done_callback(lambda _f: finished.set())
                 handle.cancel_goal_async()
                 finished.wait(SWITCH_TIMEOUT)
-            params.publish(String(data='{"name": "/state_resources", "value": {}}'))
+            params.publish(String(data=json.dumps({"name": STATE_RESOURCES, "value": {}})))
             state_pub.publish(
                 SystemState(event=msg.data, from_system_state=previous, to_system_state=target)
             )
@@ -148,7 +149,7 @@ def stock_controller() -> None:
 
     with lock:
         send("a", "", "")
-    node.create_subscription(String, "/cyborg_controller/register_event", on_event, 100,
+    node.create_subscription(String, REGISTER_EVENT, on_event, 100,
                              callback_group=group)  # fmt: skip
     _spin(node)
 
@@ -180,7 +181,7 @@ def driver(count: int) -> None:
             GoalStatusArray, action_name(state) + "/_action/status",
             lambda m, s=state: on_status(m, s), qos_profile_action_status_default,
         )  # fmt: skip
-    events = node.create_publisher(String, "/cyborg_controller/register_event", 100)
+    events = node.create_publisher(String, REGISTER_EVENT, 100)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     threading.Thread(target=executor.spin, daemon=True).start()

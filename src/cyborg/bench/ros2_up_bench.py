@@ -1,5 +1,5 @@
-"""ROS 2 memory and start-up: `cyborg ros2 up` with one process per module and composed
-(issue 35), and a bare rclpy process as the floor.
+"""ROS 2 memory and start-up: `cyborg ros2 up` with one process per module and composed,
+and a bare rclpy process as the floor.
 
 Each runs in a private network namespace made for the run (`cyborg.bench.ros2_bench`).
 `ros2 up` is started as a user starts it; its ready time is from starting the command to

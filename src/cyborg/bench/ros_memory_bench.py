@@ -1,4 +1,4 @@
-"""ROS 1 memory: what one module process and the whole `cyborg ros up` take (issue 19).
+"""ROS 1 memory: what one module process and the whole `cyborg ros up` take.
 
 A placeholder module (the joke) as its own node, `cyborg ros node joke`, on a
 private `rosmaster`: its resident memory once it registered its action server and
@@ -19,6 +19,7 @@ from pathlib import Path
 
 from cyborg.bench.registry import Figure, benchmark
 from cyborg.bench.ros_bench import _free_port, _Processes
+from cyborg.names import STATE_CHANGE
 
 log = logging.getLogger("cyborg.bench.ros")
 SETTLE_S = 3.0
@@ -95,7 +96,7 @@ def ros_up(uri: str, env: dict[str, str]) -> tuple[float, int]:
         line = proc.stdout.readline().decode()  # "cyborg: N nodes on URI; ..." once all started
         if "nodes on" not in line:
             raise RuntimeError(f"cyborg ros up did not start: {line.strip()!r}")
-        _wait_for(lambda: _node_up(uri, "/cyborg_controller/state_change"), 60.0, "no controller")
+        _wait_for(lambda: _node_up(uri, STATE_CHANGE), 60.0, "no controller")
         time.sleep(SETTLE_S)
         pids = descendants(proc.pid)
         return sum(rss_mb(pid) for pid in pids), len(pids)

@@ -26,6 +26,8 @@ import threading
 import time
 from typing import Any
 
+from cyborg.names import REGISTER_EVENT, STATE_CHANGE, STATE_RESOURCES
+
 STATES = ("a", "b")
 SWITCH_TIMEOUT = 2.0
 
@@ -104,9 +106,7 @@ def stock_controller() -> None:
     from cyborg_controller.msg import StateMachineAction, StateMachineGoal, SystemState
 
     rospy.init_node("cyborg_controller")
-    state_pub = rospy.Publisher(
-        "/cyborg_controller/state_change", SystemState, queue_size=10, latch=True
-    )
+    state_pub = rospy.Publisher(STATE_CHANGE, SystemState, queue_size=10, latch=True)
     clients = {s: actionlib.SimpleActionClient(action_name(s), StateMachineAction) for s in STATES}
     for client in clients.values():
         client.wait_for_server(rospy.Duration(10))
@@ -123,12 +123,12 @@ def stock_controller() -> None:
             clients[previous].cancel_goal()
             clients[previous].wait_for_result(rospy.Duration(SWITCH_TIMEOUT))
             # what the thesis's controller did on entering a state, as ours does
-            rospy.set_param("/state_resources", {})
+            rospy.set_param(STATE_RESOURCES, {})
             state_pub.publish(SystemState(msg.data, previous, target))
             clients[target].send_goal(StateMachineGoal(previous, msg.data, target, "EXECUTE"))
             current[0] = target
 
-    rospy.Subscriber("/cyborg_controller/register_event", String, on_event, queue_size=100)
+    rospy.Subscriber(REGISTER_EVENT, String, on_event, queue_size=100)
     rospy.spin()
 
 
@@ -141,7 +141,7 @@ def minimal_controller() -> None:
 
     process = RosProcess("cyborg_controller", sim_time=False)
     node = process.node
-    state_pub = node.publisher("/cyborg_controller/state_change", SystemState, latch=True)
+    state_pub = node.publisher(STATE_CHANGE, SystemState, latch=True)
     clients = {s: node.action_client(action_name(s), StateMachineAction) for s in STATES}
     current: dict[str, Any] = {}
     events: asyncio.Queue[str] = asyncio.Queue()
@@ -158,16 +158,14 @@ def minimal_controller() -> None:
             ((previous, goal),) = current.items()
             goal.cancel()
             await goal.wait_done(SWITCH_TIMEOUT)
-            node.set_param("/state_resources", {})
+            node.set_param(STATE_RESOURCES, {})
             state_pub.publish(SystemState(event, previous, target))
             current.clear()
             current[target] = clients[target].send_goal(
                 StateMachineGoal(previous, event, target, "EXECUTE")
             )
 
-    node.subscribe(
-        "/cyborg_controller/register_event", String, lambda m, i: events.put_nowait(m.data)
-    )
+    node.subscribe(REGISTER_EVENT, String, lambda m, i: events.put_nowait(m.data))
     node.spawn(run())
     process.run_forever()
 
@@ -194,7 +192,7 @@ def driver(count: int) -> None:
         rospy.Subscriber(
             action_name(state) + "/status", GoalStatusArray, on_status, state, tcp_nodelay=True
         )
-    events = rospy.Publisher("/cyborg_controller/register_event", String, queue_size=100)
+    events = rospy.Publisher(REGISTER_EVENT, String, queue_size=100)
     deadline = time.monotonic() + 30.0
     while not fresh["a"].is_set():  # the controller's first goal: the system is up
         if time.monotonic() > deadline or rospy.is_shutdown():

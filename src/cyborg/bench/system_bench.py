@@ -7,7 +7,7 @@ the system's alone, not that of the benchmark runner and its other figures.
 Run it alone: `python -m cyborg.bench.system_bench --seconds 3600`. (The demo's
 `demo.simulated_per_wall_second` is the same system without a user, for a minute.)
 
-The wall figure is the best of `RUNS` runs (issue 32), with the load average beside
+The wall figure is the best of `RUNS` runs, with the load average beside
 it: on a shared machine the best run is the one least disturbed by the other jobs.
 Two counts do not depend on the load: the loop's own iterations per simulated second
 (deterministic) and, where valgrind is installed, the instructions executed per

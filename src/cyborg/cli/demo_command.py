@@ -36,6 +36,7 @@ from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugins
 from cyborg.launch.recorder import Recorder
+from cyborg.names import WANDERING
 
 if TYPE_CHECKING:
     from cyborg.tools.dashboard import DashboardServer
@@ -239,7 +240,7 @@ class DemoSession:
                 self.view.print(f"> {line.strip()}")
             state = launcher.recorder.state
             spoken = line.strip() and not line.strip().startswith(("/", "#"))
-            wandering = launcher.system.params.get("/cyborg_navigation/wandering", False)
+            wandering = launcher.system.params.get(WANDERING, False)
             if spoken and state and state not in LISTENING and not wandering:
                 self._hint_unless_acted_on(state, line.strip())
             action = apply_line(line, launcher, self.emotions)

@@ -62,7 +62,7 @@ COMMAND_MODULE_OF: dict[str, str] = {
 }
 """Which module registers a command: `cyborg ros node joke` imports only `ros_commands`,
 not the dashboard's web stack or the map's scipy (a module process on a robot runs
-this entry, one per module, issue 19). A command missing here still works: an unknown
+this entry, one per module). A command missing here still works: an unknown
 first word imports every module, as `--help` does."""
 
 

@@ -25,7 +25,7 @@ def register(subparsers: Any) -> None:
     parser = subparsers.add_parser(
         "scenario",
         help="run a scenario (the thesis's A-D, or a listening one such as STOP) and check it",
-        description="Run a scenario of the thesis (digest section 9) on simulated time. "
+        description="Run a scenario of the thesis on simulated time. "
         + " ".join(f"{s.name}: {s.title}." for s in SCENARIOS.values()),
     )
     parser.add_argument(

@@ -34,7 +34,7 @@ import logging
 from collections import Counter, deque
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.msgs.base import Message
 from cyborg.msgs.cyborg_controller import SystemState
 from cyborg.msgs.std_msgs import String
@@ -77,7 +77,7 @@ class Gatekeeper:
         input_topic: str,
         output_topic: str,
         msg_type: type[Message],
-        resources_param: str = topics.STATE_RESOURCES,
+        resources_param: str = names.STATE_RESOURCES,
         aliases: tuple[str, ...] = (),
     ) -> None:
         self.node = node
@@ -101,9 +101,9 @@ class Gatekeeper:
         self._rl = RateLimitedLog(node.log, first=3, every=500)
         self._out = node.publisher(output_topic, msg_type)
         self._reload()
-        node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change)
-        node.subscribe(topics.STATE_RESOURCES_TOPIC, String, self._on_resources, queue_size=50)
-        node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
+        node.subscribe(names.STATE_CHANGE, SystemState, self._on_state_change)
+        node.subscribe(names.STATE_RESOURCES_TOPIC, String, self._on_resources, queue_size=50)
+        node.subscribe(names.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
         node.subscribe(input_topic, msg_type, self._on_message, queue_size=1000)
 
     def _reload(self) -> None:

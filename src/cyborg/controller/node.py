@@ -24,7 +24,7 @@ from collections import deque
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.diff import diff_behaviours
 from cyborg.controller.behaviour.dump import behaviour_to_text
 from cyborg.controller.behaviour.loader import load_behaviour_text
@@ -104,20 +104,20 @@ class ControllerNode:
         self._listeners: list[Callable[[Transition], None]] = []
         self._active_listeners: list[Callable[[LeafRunner], None]] = []
         self.history: deque[Transition] = deque(maxlen=1000)
-        self._state_pub = node.publisher(topics.STATE_CHANGE, SystemState, latch=True)
-        self._resources_pub = node.publisher(topics.STATE_RESOURCES_TOPIC, String, latch=True)
+        self._state_pub = node.publisher(names.STATE_CHANGE, SystemState, latch=True)
+        self._resources_pub = node.publisher(names.STATE_RESOURCES_TOPIC, String, latch=True)
         self._resources_written: dict[str, str | list[str]] | None = None
         """The `/state_resources` parameter as last written: a transition between states
         with the same resources writes it no more (an XML-RPC call on ROS 1, a parameter
         change and two publications on ROS 2, on the way to the next goal)."""
-        self._transition_pub = node.publisher(topics.TRANSITION, Transition, latch=True)
-        self._dropped_pub = node.publisher(topics.DROPPED_EVENT, Transition)
+        self._transition_pub = node.publisher(names.TRANSITION, Transition, latch=True)
+        self._dropped_pub = node.publisher(names.DROPPED_EVENT, Transition)
         self._sub = node.subscribe(
-            topics.REGISTER_EVENT, String, self._on_event, queue_size=queue_limit
+            names.REGISTER_EVENT, String, self._on_event, queue_size=queue_limit
         )
-        self._behaviour_pub = node.publisher(topics.BEHAVIOUR, String, latch=True)
-        self._changed_pub = node.publisher(topics.BEHAVIOUR_CHANGED, String, latch=True)
-        self._change_sub = node.subscribe(topics.CHANGE_BEHAVIOUR, String, self._on_change)
+        self._behaviour_pub = node.publisher(names.BEHAVIOUR, String, latch=True)
+        self._changed_pub = node.publisher(names.BEHAVIOUR_CHANGED, String, latch=True)
+        self._change_sub = node.subscribe(names.CHANGE_BEHAVIOUR, String, self._on_change)
         self._undo: list[Behaviour] = []
         self.revision = 0
         """How many live changes (undo included) the running behaviour is from the start."""
@@ -374,7 +374,7 @@ class ControllerNode:
         event = pending.event if pending else ""
         resources = state_resources(self._resources(now_leaves))
         if resources != self._resources_written:
-            node.set_param(topics.STATE_RESOURCES, resources)
+            node.set_param(names.STATE_RESOURCES, resources)
             self._resources_written = resources
         self._resources_pub.publish(String(json.dumps(resources)))
         from_name = join_states(step.exited_leaves)
@@ -491,7 +491,7 @@ class ControllerNode:
             self.behaviour, self.engine = new, engine
             resources = state_resources(self._resources(leaves))
             if resources != self._resources_written:
-                self.node.set_param(topics.STATE_RESOURCES, resources)
+                self.node.set_param(names.STATE_RESOURCES, resources)
                 self._resources_written = resources
                 self._resources_pub.publish(String(json.dumps(resources)))
         else:

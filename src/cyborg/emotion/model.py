@@ -1,4 +1,4 @@
-"""The PAD emotion model of the thesis (digest section 5), free of any middleware.
+"""The PAD emotion model of the thesis, free of any middleware.
 
 E = [P, A, D] in [-1, 1]^3. On each feedback dE:
 

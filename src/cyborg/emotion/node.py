@@ -1,4 +1,4 @@
-"""The emotion system as a node: feedback in, the emotional state out (digest sections 3 and 5).
+"""The emotion system as a node: feedback in, the emotional state out.
 
 Topics and services (absolute names, the robot's own):
 
@@ -32,17 +32,17 @@ from cyborg.msgs.cyborg_controller import (
     EmotionalStateServiceResponse,
 )
 from cyborg.msgs.std_msgs import Bool, String
+from cyborg.names import (
+    EMOTIONAL_CONTROLLER,
+    EMOTIONAL_CONTROLLER_ORIGINAL,
+    EMOTIONAL_CONTROLLER_STATUS,
+    EMOTIONAL_FEEDBACK,
+    EMOTIONAL_STATE,
+    GET_EMOTIONAL_STATE,
+    SET_EMOTIONAL_STATE,
+    SET_EMOTIONAL_VALUES,
+)
 from cyborg.node.api import MessageInfo, Node, Subscription, Timer
-
-FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
-STATE_TOPIC = "/cyborg_controller/emotional_state"
-GET_STATE_SERVICE = "/cyborg_controller/get_emotional_state"
-SET_STATE_TOPIC = "/cyborg_controller/set_emotional_state"
-SET_VALUES_TOPIC = "/cyborg_controller/set_emotional_values"
-SWITCH_TOPIC = "/cyborg_controller/emotional_controller"
-SWITCH_TOPIC_ORIGINAL = "/cyborg_controller/emotional_controler"
-"""The original controller's spelling of SWITCH_TOPIC (sic), kept as an alias."""
-STATUS_TOPIC = "/cyborg_controller/emotional_controller_status"
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,16 +71,16 @@ class EmotionSystem:
         self.ignored = 0
         """Feedback received while switched off."""
 
-        self._state_pub = node.publisher(STATE_TOPIC, EmotionalState, latch=True)
-        self._status_pub = node.publisher(STATUS_TOPIC, Bool, latch=True)
+        self._state_pub = node.publisher(EMOTIONAL_STATE, EmotionalState, latch=True)
+        self._status_pub = node.publisher(EMOTIONAL_CONTROLLER_STATUS, Bool, latch=True)
         self._subs: list[Subscription] = [
-            node.subscribe(FEEDBACK_TOPIC, EmotionalFeedback, self._on_feedback),
-            node.subscribe(SET_STATE_TOPIC, String, self._on_set_state),
-            node.subscribe(SET_VALUES_TOPIC, EmotionalFeedback, self._on_set_values),
-            node.subscribe(SWITCH_TOPIC, String, self._on_switch),
-            node.subscribe(SWITCH_TOPIC_ORIGINAL, String, self._on_switch),
+            node.subscribe(EMOTIONAL_FEEDBACK, EmotionalFeedback, self._on_feedback),
+            node.subscribe(SET_EMOTIONAL_STATE, String, self._on_set_state),
+            node.subscribe(SET_EMOTIONAL_VALUES, EmotionalFeedback, self._on_set_values),
+            node.subscribe(EMOTIONAL_CONTROLLER, String, self._on_switch),
+            node.subscribe(EMOTIONAL_CONTROLLER_ORIGINAL, String, self._on_switch),
         ]
-        self._service = node.serve(GET_STATE_SERVICE, EmotionalStateService, self._on_get_state)
+        self._service = node.serve(GET_EMOTIONAL_STATE, EmotionalStateService, self._on_get_state)
         self._timer: Timer | None = None
         if self.config.time_decay_period is not None:
             self._timer = node.every(self.config.time_decay_period, self._on_decay_tick)

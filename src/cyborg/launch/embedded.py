@@ -12,7 +12,7 @@ import datetime as dt
 from collections.abc import Callable, Iterable
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.errors import CyborgError
 from cyborg.launch.catalog import MODULES, ModuleSpec
 from cyborg.launch.config import SystemConfig
@@ -87,11 +87,11 @@ class EmbeddedLauncher:
                 self.shutdown()
                 raise
         user = self.system.node("cyborg_user")
-        self._text = user.publisher(topics.TEXT_FROM_SPEECH, String)
-        self._event = user.publisher(topics.REGISTER_EVENT, String)
-        self._set_emotion = user.publisher(topics.SET_EMOTIONAL_STATE, String)
-        self._set_values = user.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback)
-        self._switch = user.publisher(topics.EMOTIONAL_CONTROLLER, String)
+        self._text = user.publisher(names.TEXT_FROM_SPEECH, String)
+        self._event = user.publisher(names.REGISTER_EVENT, String)
+        self._set_emotion = user.publisher(names.SET_EMOTIONAL_STATE, String)
+        self._set_values = user.publisher(names.SET_EMOTIONAL_VALUES, EmotionalFeedback)
+        self._switch = user.publisher(names.EMOTIONAL_CONTROLLER, String)
         self.user = user
 
     def _prepare_motivator(self, reset: bool) -> None:

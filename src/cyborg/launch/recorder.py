@@ -31,19 +31,15 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any
 
-from cyborg.controller import topics
-from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
+from cyborg import names
 from cyborg.msgs.cyborg_controller import EmotionalState, Transition
 from cyborg.msgs.geometry_msgs import Pose, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import Bool, String
+from cyborg.names import BASE_GOAL, BASE_PATH_STATE, BASE_POSE, CUT, DECISION, SPEAKING, SPOKEN
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 from cyborg.scenarios.handle import EmotionRecord, PoseRecord, TransitionRecord, UtteranceRecord
 
-DECISION_TOPIC = "/cyborg_motivator/decision"
-POSE_TOPIC = "/rosarnl_node/amcl_pose"
-GOAL_TOPIC = "/rosarnl_node/current_goal"
-PATH_STATE_TOPIC = "/rosarnl_node/arnl_path_state"
 PAD_STEP = 0.01
 Listener = Callable[[dict[str, Any]], None]
 
@@ -123,19 +119,19 @@ class Recorder:
         self._pad_logged: tuple[float, tuple[float, float, float]] | None = None
         self._listeners: list[Listener] = []
         self._t0 = node.loop.time()
-        node.subscribe(topics.TRANSITION, Transition, self._on_transition)
-        node.subscribe(topics.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000)
-        node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion, queue_size=1000)
-        node.subscribe(SPEAKING_TOPIC, String, self._on_speaking)
-        node.subscribe(CUT_TOPIC, String, self._on_cut)
-        node.subscribe(SPOKEN_TOPIC, String, self._on_spoken)
-        node.subscribe(GOAL_TOPIC, Pose, self._on_goal)
-        node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state)
-        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
-        node.subscribe(DECISION_TOPIC, String, self._on_decision)
-        node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
-        node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
-        node.subscribe(topics.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_emotions_enabled)
+        node.subscribe(names.TRANSITION, Transition, self._on_transition)
+        node.subscribe(names.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000)
+        node.subscribe(names.EMOTIONAL_STATE, EmotionalState, self._on_emotion, queue_size=1000)
+        node.subscribe(SPEAKING, String, self._on_speaking)
+        node.subscribe(CUT, String, self._on_cut)
+        node.subscribe(SPOKEN, String, self._on_spoken)
+        node.subscribe(BASE_GOAL, Pose, self._on_goal)
+        node.subscribe(BASE_PATH_STATE, String, self._on_path_state)
+        node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_heard)
+        node.subscribe(DECISION, String, self._on_decision)
+        node.subscribe(BASE_POSE, PoseWithCovarianceStamped, self._on_pose, queue_size=1000)
+        node.subscribe(names.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed)
+        node.subscribe(names.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_emotions_enabled)
 
     def _keep(self, name: str, record: Any, limit: int | None = None) -> None:
         """Append `record` to the list `name`, within the count and time bounds."""

@@ -21,6 +21,7 @@ from urllib.parse import urlparse
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.launch.processes import NodeProcess, spawn, stop_group
+from cyborg.names import CLOCK
 from cyborg.node.api import Publisher
 
 log = logging.getLogger("cyborg.ros.launcher")
@@ -106,7 +107,7 @@ class Ros1Middleware:
 
     def clock_running(self) -> bool:
         publishers = dict(self._master().getSystemState()[0])
-        return "/cyborg_clock" in publishers.get("/clock", [])
+        return "/cyborg_clock" in publishers.get(CLOCK, [])
 
     def ready_argv(self, node_names: Sequence[str], node_args: Sequence[str], since: float) -> None:
         return None  # `ros up` says when its nodes are registered; no probe

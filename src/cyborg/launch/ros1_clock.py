@@ -14,7 +14,8 @@ import signal
 import time
 from typing import Any
 
-from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC, SimulatedClock
+from cyborg.launch.sim_clock import SimulatedClock
+from cyborg.names import CLOCK, CLOCK_SET_SPEED, CLOCK_SET_TIME
 
 
 def run_clock(start: float, speed: float = 1.0, rate: float = 100.0) -> None:
@@ -27,7 +28,7 @@ def run_clock(start: float, speed: float = 1.0, rate: float = 100.0) -> None:
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, lambda *_: rospy.signal_shutdown("clock stopped"))
     clock = SimulatedClock(start, speed)
-    pub = rospy.Publisher("/clock", Clock, queue_size=10, tcp_nodelay=True)
+    pub = rospy.Publisher(CLOCK, Clock, queue_size=10, tcp_nodelay=True)
 
     def on_set(msg: Any) -> None:
         clock.jump(float(msg.data))
@@ -35,8 +36,8 @@ def run_clock(start: float, speed: float = 1.0, rate: float = 100.0) -> None:
     def on_speed(msg: Any) -> None:
         clock.set_speed(float(msg.data))
 
-    rospy.Subscriber(SET_TIME_TOPIC, Float64, on_set, queue_size=10, tcp_nodelay=True)
-    rospy.Subscriber(SET_SPEED_TOPIC, Float64, on_speed, queue_size=10, tcp_nodelay=True)
+    rospy.Subscriber(CLOCK_SET_TIME, Float64, on_set, queue_size=10, tcp_nodelay=True)
+    rospy.Subscriber(CLOCK_SET_SPEED, Float64, on_speed, queue_size=10, tcp_nodelay=True)
     period = 1.0 / rate
     while not rospy.is_shutdown():
         pub.publish(Clock(clock=rospy.Time.from_sec(clock.now())))

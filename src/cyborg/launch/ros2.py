@@ -178,9 +178,10 @@ def run_clock(
     from rosgraph_msgs.msg import Clock
     from std_msgs.msg import Float64
 
-    from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC, SimulatedClock
-    from cyborg.middleware.ros2.qos import CLOCK_TOPIC, topic_qos
+    from cyborg.launch.sim_clock import SimulatedClock
+    from cyborg.middleware.ros2.qos import topic_qos
     from cyborg.middleware.ros2.spin import spin_until_shutdown
+    from cyborg.names import CLOCK, CLOCK_SET_SPEED, CLOCK_SET_TIME
 
     rclpy.init(signal_handler_options=rclpy.signals.SignalHandlerOptions.NO)
     node = rclpy.create_node("cyborg_clock")
@@ -188,9 +189,9 @@ def run_clock(
     for sig in (signal.SIGTERM, signal.SIGINT):
         signal.signal(sig, lambda *_: stop.set())
     clock = SimulatedClock(start, speed)
-    pub = node.create_publisher(Clock, CLOCK_TOPIC, topic_qos(CLOCK_TOPIC, publisher=True))
-    node.create_subscription(Float64, SET_TIME_TOPIC, lambda m: clock.jump(float(m.data)), 10)
-    node.create_subscription(Float64, SET_SPEED_TOPIC, lambda m: clock.set_speed(float(m.data)), 10)
+    pub = node.create_publisher(Clock, CLOCK, topic_qos(CLOCK, publisher=True))
+    node.create_subscription(Float64, CLOCK_SET_TIME, lambda m: clock.jump(float(m.data)), 10)
+    node.create_subscription(Float64, CLOCK_SET_SPEED, lambda m: clock.set_speed(float(m.data)), 10)
     executor = SingleThreadedExecutor()
     executor.add_node(node)
     spinner = threading.Thread(

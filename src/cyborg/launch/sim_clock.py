@@ -13,9 +13,6 @@ from __future__ import annotations
 import threading
 import time
 
-SET_TIME_TOPIC = "/cyborg_clock/set_time"
-SET_SPEED_TOPIC = "/cyborg_clock/set_speed"
-
 
 class SimulatedClock:
     """Simulated seconds = start + speed * elapsed wall time; speed 0 holds the clock."""

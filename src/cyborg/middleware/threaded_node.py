@@ -91,9 +91,12 @@ class ThreadedNode(MiddlewareNode):
         callback: MessageCallback[M],
         *,
         queue_size: int = 100,
+        latched: bool = False,
     ) -> Subscription:
         return self._keep(
-            self.subscription_class(self, self.resolve(topic), msg_type, callback, queue_size)
+            self.subscription_class(
+                self, self.resolve(topic), msg_type, callback, queue_size, latched
+            )
         )
 
     def serve(

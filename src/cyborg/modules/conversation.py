@@ -56,7 +56,7 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.errors import CyborgError
 from cyborg.modules.intents import Intent
 from cyborg.modules.questions import QUESTIONS, answer_to
@@ -73,6 +73,7 @@ from cyborg.msgs.cyborg_controller import (
     SystemState,
 )
 from cyborg.msgs.std_msgs import String
+from cyborg.names import DECISION, WANDERING
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
 
@@ -169,15 +170,11 @@ can you do?')."""
 GUIDE_ABILITIES = 2
 """'What can you do?' always names the first this many abilities (taking and telling the
 way: the guide's work), then one other."""
-DECISION_TOPIC = "/cyborg_motivator/decision"
-"""The motivator's decisions (JSON): the last chosen one answers 'why?'."""
 
 EARLY_WINDOW = 5.0
 """Seconds a sentence heard before the controller's first state is kept for it."""
 
 DETECT_IN = frozenset({"idle", "music"})
-WANDERING_PARAM = "/cyborg_navigation/wandering"
-"""Set by the navigation module while the robot wanders (it may then be interrupted)."""
 GREETING = re.compile(r"\b(hello|hi|hey|hiya|good (morning|afternoon|evening)|greetings)\b", re.I)
 
 
@@ -243,12 +240,12 @@ class ConversationModule:
         self.quiet_after = quiet_after
         self.quiet_period = quiet_period
         self.speaker = Speaker(node)
-        self._feedback = node.publisher(topics.EMOTIONAL_FEEDBACK, EmotionalFeedback)
-        self._events = node.publisher(topics.REGISTER_EVENT, String)
-        node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state)
-        node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion)
-        node.subscribe(DECISION_TOPIC, String, self._on_decision)
-        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_text)
+        self._feedback = node.publisher(names.EMOTIONAL_FEEDBACK, EmotionalFeedback)
+        self._events = node.publisher(names.REGISTER_EVENT, String)
+        node.subscribe(names.STATE_CHANGE, SystemState, self._on_state)
+        node.subscribe(names.EMOTIONAL_STATE, EmotionalState, self._on_emotion)
+        node.subscribe(DECISION, String, self._on_decision)
+        node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_text)
         self._server = node.action_server(
             "/cyborg_conversation/conversation", StateMachineAction, self.execute
         )
@@ -297,9 +294,9 @@ class ConversationModule:
         if state != "navigation_moving":
             return False
         try:
-            return bool(self.node.get_param(WANDERING_PARAM, False))
+            return bool(self.node.get_param(WANDERING, False))
         except Exception as exc:  # a parameter server that is gone must not kill the module
-            self.node.log.warning("cannot read %s: %s", WANDERING_PARAM, exc)
+            self.node.log.warning("cannot read %s: %s", WANDERING, exc)
             return False
 
     def _on_text(self, msg: String, info: MessageInfo) -> None:
@@ -375,7 +372,7 @@ class ConversationModule:
     def _some_abilities(self, rng: random.Random) -> str:
         """The answer to 'what can you do?': the guide's first GUIDE_ABILITIES abilities and
         one other by a seeded choice. The full list of nine was 45 words (about 15 s of
-        speech, the kind of speech issue 28 asks to end); each asking names another one."""
+        speech, the kind of speech a visitor tires of); each asking names another one."""
         intents = [i for i in self.understander.intents if i.ability and i.name != "stop"]
         core = [i.ability for i in intents[:GUIDE_ABILITIES]]
         others = [i.ability for i in intents[GUIDE_ABILITIES:]]

@@ -19,10 +19,9 @@ from collections.abc import Sequence
 from typing import Any
 
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, StateMachineAction, StateMachineResult
+from cyborg.names import EMOTIONAL_FEEDBACK
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
-
-FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 
 
 class IdleModule:
@@ -42,7 +41,7 @@ class IdleModule:
         self.delta = values
         self.period = period
         self.updates = 0
-        self._feedback = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+        self._feedback = node.publisher(EMOTIONAL_FEEDBACK, EmotionalFeedback)
         self._server = node.action_server("/cyborg_idle/idle", StateMachineAction, self.execute)
 
     async def execute(self, goal: ServerGoal[Any, Any, Any]) -> StateMachineResult | None:

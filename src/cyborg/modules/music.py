@@ -26,10 +26,10 @@ from cyborg.modules.self_talk import line
 from cyborg.modules.speech import Speaker
 from cyborg.modules.voices import has_sound_device
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, StateMachineAction, StateMachineResult
+from cyborg.names import EMOTIONAL_FEEDBACK
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
 
-FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
 INTENTS = (
     Intent(
         "music_play",
@@ -104,7 +104,7 @@ class MusicModule:
         self.clip = Path(clip) if clip else home / "music" / "clip.wav"
         self.plays = 0
         self.stopped = 0
-        self._feedback_pub = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+        self._feedback_pub = node.publisher(EMOTIONAL_FEEDBACK, EmotionalFeedback)
         self.home = home
         self.speaker = Speaker(node)
         self._server = node.action_server("/cyborg_music/music", StateMachineAction, self.execute)

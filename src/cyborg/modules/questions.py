@@ -25,7 +25,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.errors import CyborgError
 from cyborg.modules.intents import Intent
 from cyborg.modules.speech import Speaker
@@ -188,9 +188,9 @@ class QuestionModule:
         self._heard: list[tuple[float, str]] = []
         self._listening: list[tuple[float, str]] | None = None
         self.speaker = Speaker(node)
-        self._feedback = node.publisher(topics.EMOTIONAL_FEEDBACK, EmotionalFeedback)
-        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_text)
-        node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion)
+        self._feedback = node.publisher(names.EMOTIONAL_FEEDBACK, EmotionalFeedback)
+        node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_text)
+        node.subscribe(names.EMOTIONAL_STATE, EmotionalState, self._on_emotion)
         self._acts: dict[str, Callable[[], Any]] = {
             "joke": self._joke,
             "weather": self._weather,

@@ -1,4 +1,4 @@
-"""How heard words move the robot's pleasure: praise up, insults down (issue #14).
+"""How heard words move the robot's pleasure: praise up, insults down.
 
 The score is VADER's compound value (vaderSentiment, a rule-based lexicon that ships in
 its wheel): -1 (very negative) to +1 (very positive), 0 for neutral words. The pleasure

@@ -8,10 +8,11 @@ the original controller's name of it).
 from __future__ import annotations
 
 from cyborg.controller.gatekeeper import Gatekeeper
-from cyborg.modules.speech import SAY_TOPIC, SPEAK_TOPIC, SPEAKER, SPEAKER_ALIASES
+from cyborg.modules.speech import SPEAKER, SPEAKER_ALIASES
 from cyborg.msgs.std_msgs import String
+from cyborg.names import SPEAK, TEXT_TO_SPEECH
 from cyborg.node.api import Node
 
 
 def speaker_gatekeeper(node: Node) -> Gatekeeper:
-    return Gatekeeper(node, SPEAKER, SAY_TOPIC, SPEAK_TOPIC, String, aliases=SPEAKER_ALIASES)
+    return Gatekeeper(node, SPEAKER, TEXT_TO_SPEECH, SPEAK, String, aliases=SPEAKER_ALIASES)

@@ -12,24 +12,13 @@ import asyncio
 from collections.abc import Callable
 
 from cyborg.msgs.std_msgs import String
+from cyborg.names import CUT, SPOKEN, TEXT_TO_SPEECH
 from cyborg.node.api import MessageInfo, Node
 
-SAY_TOPIC = "/cyborg_text_to_speech/text_to_speech"
-"""Where modules send text (the speaker gatekeeper's input)."""
-SPEAK_TOPIC = "/cyborg_text_to_speech/speak"
-"""What the speaker gatekeeper let through (the TTS node's input)."""
 SPEAKER = "speaker"
 """The resource a state names for the nodes that may speak (`resources: {speaker: ...}`)."""
 SPEAKER_ALIASES = ("trollface",)
 """Other names of the speaker resource: the robot's original controller called it `trollface`."""
-SPOKEN_TOPIC = "/cyborg_text_to_speech/spoken"
-"""Each utterance once it has been spoken completely."""
-SPEAKING_TOPIC = "/cyborg_text_to_speech/speaking"
-"""Each utterance when it starts."""
-CUT_TOPIC = "/cyborg_text_to_speech/cut"
-"""Each utterance that was cut off or dropped (its owner was preempted)."""
-BARGE_IN_TOPIC = "/cyborg_text_to_speech/barge_in"
-"""A user started speaking over the robot: the utterance being spoken stops (barge-in)."""
 
 WORDS_PER_MINUTE = 160.0
 
@@ -45,10 +34,10 @@ class Speaker:
 
     def __init__(self, node: Node) -> None:
         self.node = node
-        self._pub = node.publisher(SAY_TOPIC, String)
+        self._pub = node.publisher(TEXT_TO_SPEECH, String)
         self._waiting: dict[str, list[asyncio.Future[bool]]] = {}
-        node.subscribe(SPOKEN_TOPIC, String, self._on_done(True))
-        node.subscribe(CUT_TOPIC, String, self._on_done(False))
+        node.subscribe(SPOKEN, String, self._on_done(True))
+        node.subscribe(CUT, String, self._on_done(False))
 
     def say(self, text: str) -> None:
         self.node.log.info("say %r", text)

@@ -33,23 +33,14 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.gatekeeper import allowed_nodes
-from cyborg.modules.speech import (
-    BARGE_IN_TOPIC,
-    CUT_TOPIC,
-    SAY_TOPIC,
-    SPEAK_TOPIC,
-    SPEAKER,
-    SPEAKER_ALIASES,
-    SPEAKING_TOPIC,
-    SPOKEN_TOPIC,
-    WORDS_PER_MINUTE,
-)
+from cyborg.modules.speech import SPEAKER, SPEAKER_ALIASES, WORDS_PER_MINUTE
 from cyborg.modules.stop import STOP_EVENT
 from cyborg.modules.voices import Voice, choose_voice
 from cyborg.msgs.cyborg_controller import Transition
 from cyborg.msgs.std_msgs import String
+from cyborg.names import BARGE_IN, CUT, SPEAK, SPEAKING, SPOKEN, TEXT_TO_SPEECH
 from cyborg.node.api import MessageInfo, Node
 from cyborg.node.names import base_name
 
@@ -86,20 +77,20 @@ class TextToSpeech:
         self._state_allowed: frozenset[str] = frozenset()
         self._wakeup = asyncio.Event()
         self._speaking_task: asyncio.Task[None] | None = None
-        self._speaking_pub = node.publisher(SPEAKING_TOPIC, String)
-        self._spoken_pub = node.publisher(SPOKEN_TOPIC, String)
-        self._cut_pub = node.publisher(CUT_TOPIC, String)
-        node.subscribe(SAY_TOPIC, String, self._on_request, queue_size=1000)
-        node.subscribe(SPEAK_TOPIC, String, self._on_speak, queue_size=1000)
-        node.subscribe(topics.TRANSITION, Transition, self._on_transition)
-        node.subscribe(BARGE_IN_TOPIC, String, self._on_barge_in)
-        node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard)
+        self._speaking_pub = node.publisher(SPEAKING, String)
+        self._spoken_pub = node.publisher(SPOKEN, String)
+        self._cut_pub = node.publisher(CUT, String)
+        node.subscribe(TEXT_TO_SPEECH, String, self._on_request, queue_size=1000)
+        node.subscribe(SPEAK, String, self._on_speak, queue_size=1000)
+        node.subscribe(names.TRANSITION, Transition, self._on_transition)
+        node.subscribe(BARGE_IN, String, self._on_barge_in)
+        node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_heard)
         node.log.info("text to speech: %s", self.voice.description)
         self._worker = node.spawn(self._work(), name="tts")
 
     # -- inputs ----------------------------------------------------------------
     def _allowed(self) -> frozenset[str]:
-        resources: Any = self.node.get_param(topics.STATE_RESOURCES, {})
+        resources: Any = self.node.get_param(names.STATE_RESOURCES, {})
         return allowed_nodes(resources, (RESOURCE, *SPEAKER_ALIASES))
 
     def _on_request(self, msg: String, info: MessageInfo) -> None:

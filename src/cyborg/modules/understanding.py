@@ -232,7 +232,7 @@ class Understander:
         """What `text` means. Every line heard is parsed by the conversation, navigation
         and the motivator alike: without `places` the parse depends on the text alone,
         so the last `RECENT` results are kept and handed out again (a copy of the one
-        mutable part, `slots`): a third of the parsing of a seeded hour (issue 32)."""
+        mutable part, `slots`): a third of the parsing of a seeded hour."""
         if not (isinstance(places, tuple) and not places):
             return self._parse(text, places)
         kept = self._recent.get(text)

@@ -32,7 +32,7 @@ from cyborg.modules.stop import is_stop
 COOL_DOWN = 30.0
 """Seconds after "stop" or "no" in which the motivator starts nothing."""
 AFTER_SPEAKING = 8.0
-"""Seconds after the robot's last sentence before it asks a question (N of issue 28):
+"""Seconds after the robot's last sentence before it asks a question:
 the time a question module gives a visitor to answer it, given to every sentence."""
 STAY = 20.0
 """Seconds the robot waits for its visitor after a trip before it acts on its own."""

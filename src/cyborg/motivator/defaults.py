@@ -4,7 +4,7 @@ Rewards are PAD deltas. `navigation_emotional` is the thesis's own (0, +0.05, -0
 `music_play` gives a little less at neutral (R 0.011 against 0.015) so that, as
 in the thesis's scenario A, the robot first wanders and then plays music. The
 five conversation questions shared one reward (0, +0.03, -0.025), so every
-choice between them was a tie broken at random; since issue 28 each has a reward
+choice between them was a tie broken at random; now each has a reward
 of its own around it (a joke cheers the robot up a little, Simon says is the
 liveliest, the weather the calmest), so the mood and the saturations decide and
 the explanation names that. Each keeps the character of the proof-of-concept
@@ -31,7 +31,7 @@ class EventSpec:
 
 
 _QUESTION = (0.0, 0.03, -0.025)
-"""The questions' common reward before issue 28, kept by `selfie_take`."""
+"""The questions' common reward of old, kept by `selfie_take`."""
 
 DEFAULT_EVENTS: tuple[EventSpec, ...] = (
     EventSpec(

@@ -1,4 +1,4 @@
-"""The motivator's formulas (digest section 6, after Konidaris & Barto), vectorised with numpy.
+"""The motivator's formulas (after Konidaris & Barto), vectorised with numpy.
 
 Drives are the PAD values on [0, 1]: s_i = (E_i + 1) / 2, with priority
 p_i = 1 - s_i^2. Applying an event's reward dE moves the drives to

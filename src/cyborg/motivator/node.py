@@ -9,7 +9,7 @@ with its breakdown to `/cyborg_motivator/decision` (std_msgs/String holding the
 JSON of `cyborg.motivator.decision`), to the log, to memory and to the database.
 
 It decides at its period only when the decision could come out otherwise than the
-last (issue 32): after a decision in a state without motivational events, not again
+last: after a decision in a state without motivational events, not again
 until the state changes; after one held back by a wait (a user who spoke, an answer
 awaited, the visitor's courtesy rules), not again before every reason to wait has
 lapsed. An input that may change either (a state change, speech, the robot speaking
@@ -28,8 +28,6 @@ from collections import deque
 from typing import Any
 
 from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
-from cyborg.controller.topics import BEHAVIOUR as BEHAVIOUR_TOPIC
-from cyborg.modules.speech import CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.courtesy import QUESTION_STATE, Courtesy
 from cyborg.motivator.decision import LISTED, EventTable, decide
@@ -37,24 +35,30 @@ from cyborg.motivator.store import MotivatorStore, MotivatorStoreError, StoredEv
 from cyborg.motivator.writes import GroupedWrites
 from cyborg.msgs.cyborg_controller import EmotionalFeedback, EmotionalState, SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import BEHAVIOUR as BEHAVIOUR_TOPIC
+from cyborg.names import (
+    CUT,
+    DECISION,
+    EMOTIONAL_FEEDBACK,
+    EMOTIONAL_STATE,
+    REGISTER_EVENT,
+    SPEAKING,
+    SPOKEN,
+    STATE_CHANGE,
+    TEXT_FROM_SPEECH,
+)
 from cyborg.node.api import MessageInfo, Node, Subscription, Timer
 from cyborg.node.ratelimit import RateLimitedLog
 
-REGISTER_EVENT_TOPIC = "/cyborg_controller/register_event"
-STATE_CHANGE_TOPIC = "/cyborg_controller/state_change"
-EMOTIONAL_STATE_TOPIC = "/cyborg_controller/emotional_state"
-FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
-DECISION_TOPIC = "/cyborg_motivator/decision"
-TEXT_FROM_SPEECH_TOPIC = "/text_from_speech"
 USER_QUIET = 10.0
 """Seconds of quiet after a user spoke before the motivator acts: a user who talks wants
-the robot's attention, and the motivator is for when nobody does (digest section 2)."""
+the robot's attention, and the motivator is for when nobody does."""
 
 
 ANSWER_WAIT = 20.0
 """Seconds the motivator waits after an activity it started ended (a question asked),
-so the user has time to answer before the next one. 6 s until issue 28: a silent
-visitor then heard three questions a minute; with 20 s it is one every half minute."""
+so the user has time to answer before the next one. With 6 s a silent
+visitor heard three questions a minute; with 20 s it is one every half minute."""
 
 LEAVE_ALONE = 120.0
 """Seconds after a user said goodbye in which the motivator starts no conversation and
@@ -123,16 +127,16 @@ class Motivator:
         self.table = EventTable([])
         self.reload()
 
-        self._event_pub = node.publisher(REGISTER_EVENT_TOPIC, String)
-        self._feedback_pub = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
-        self._decision_pub = node.publisher(DECISION_TOPIC, String)
+        self._event_pub = node.publisher(REGISTER_EVENT, String)
+        self._feedback_pub = node.publisher(EMOTIONAL_FEEDBACK, EmotionalFeedback)
+        self._decision_pub = node.publisher(DECISION, String)
         self._subs: list[Subscription] = [
-            node.subscribe(STATE_CHANGE_TOPIC, SystemState, self._on_state_change),
-            node.subscribe(EMOTIONAL_STATE_TOPIC, EmotionalState, self._on_emotional_state),
-            node.subscribe(TEXT_FROM_SPEECH_TOPIC, String, self._on_speech),
-            node.subscribe(SPEAKING_TOPIC, String, self._on_speaking),
-            node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
-            node.subscribe(CUT_TOPIC, String, self._on_spoken),
+            node.subscribe(STATE_CHANGE, SystemState, self._on_state_change),
+            node.subscribe(EMOTIONAL_STATE, EmotionalState, self._on_emotional_state),
+            node.subscribe(TEXT_FROM_SPEECH, String, self._on_speech),
+            node.subscribe(SPEAKING, String, self._on_speaking),
+            node.subscribe(SPOKEN, String, self._on_spoken),
+            node.subscribe(CUT, String, self._on_spoken),
             node.subscribe(BEHAVIOUR_TOPIC, String, self._on_behaviour),
         ]
         self._quiet_until = -math.inf

@@ -1,4 +1,4 @@
-"""The robot's own `cyborg_controller` types (digest section 3) and the project's additions."""
+"""The robot's own `cyborg_controller` types (the thesis's interfaces) and the project's additions."""
 
 from __future__ import annotations
 

@@ -14,9 +14,6 @@ from typing import ClassVar
 from cyborg.msgs.base import ActionSpec, Message
 from cyborg.msgs.geometry_msgs import PoseStamped
 
-ACTION_NAME = "/navigate_to_pose"
-"""Where Nav2's bt_navigator serves NavigateToPose (its default name, no namespace)."""
-
 
 @dataclass(frozen=True, slots=True)
 class NavigateToPoseGoal(Message):

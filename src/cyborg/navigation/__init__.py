@@ -1,2 +1,2 @@
 """Navigation: known places, a schedule, speech understanding and the planning,
-moving and talking states of the robot (digest section 8)."""
+moving and talking states of the robot."""

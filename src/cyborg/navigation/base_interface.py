@@ -26,9 +26,8 @@ from cyborg.errors import CyborgError
 from cyborg.msgs.base import ActionSpec, Message
 from cyborg.msgs.geometry_msgs import PoseStamped
 from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseGoal
-from cyborg.msgs.nav2_msgs import ACTION_NAME, NavigateToPoseAction, NavigateToPoseGoal
-
-MAP_TOPIC = "/map"
+from cyborg.msgs.nav2_msgs import NavigateToPoseAction, NavigateToPoseGoal
+from cyborg.names import BASE_MOVE, BASE_POSE, BASE_STOP, BASE_WANDER, MAP, NAV2_NAVIGATE_TO_POSE
 
 
 @dataclass(frozen=True)
@@ -68,24 +67,24 @@ class BaseInterface:
 ROSARNL = BaseInterface(
     name="rosarnl",
     label="the base",
-    move_action="/rosarnl_node/move_base",
+    move_action=BASE_MOVE,
     action_type=MoveBaseAction,
     goal=MoveBaseGoal,
-    pose_topic="/rosarnl_node/amcl_pose",
-    wander_service="/rosarnl_node/wander",
-    stop_service="/rosarnl_node/stop",
+    pose_topic=BASE_POSE,
+    wander_service=BASE_WANDER,
+    stop_service=BASE_STOP,
     map_topic=None,
 )
 NAV2 = BaseInterface(
     name="nav2",
     label="Nav2",
-    move_action=ACTION_NAME,
+    move_action=NAV2_NAVIGATE_TO_POSE,
     action_type=NavigateToPoseAction,
     goal=lambda pose: NavigateToPoseGoal(pose, ""),
     pose_topic="/amcl_pose",
     wander_service=None,
     stop_service=None,
-    map_topic=MAP_TOPIC,
+    map_topic=MAP,
 )
 BASES: dict[str, BaseInterface] = {b.name: b for b in (ROSARNL, NAV2)}
 

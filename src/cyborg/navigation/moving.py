@@ -34,6 +34,7 @@ from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import StateMachineResult
 from cyborg.msgs.geometry_msgs import Pose, PoseStamped
 from cyborg.msgs.std_msgs import Empty, EmptyRequest, Header
+from cyborg.names import WANDERING
 from cyborg.navigation.base_interface import ROSARNL, BaseInterface
 from cyborg.navigation.context import NavigationContext, Outputs
 from cyborg.navigation.models import Location
@@ -42,9 +43,6 @@ from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node, ServiceError
 
 WANDERING_COMPLETED = "navigation_wandering_completed"
-WANDERING_PARAM = "/cyborg_navigation/wandering"
-"""True while the robot wanders: it is only passing time, so a user may interrupt it
-(the conversation module reads this before it reports `conversation_detected`)."""
 MIN_WANDER = 15.0
 """Seconds a wander lasts at least, whatever the emotion does meanwhile. The reward of
 choosing to wander often lifts the mood out of bored / unconcerned at once; without a
@@ -195,7 +193,7 @@ class MovingServer:
         except ServiceError as exc:
             return self._abort(goal, f"the base cannot wander: {exc}")
         stopped = False
-        self.node.set_param(WANDERING_PARAM, True)
+        self.node.set_param(WANDERING, True)
         try:
             last_feedback = began = self.node.now()
             while self.ctx.emotion in WANDER_EMOTIONS or self.node.now() - began < self.min_wander:
@@ -212,7 +210,7 @@ class MovingServer:
             await self.node.sleep(self.handover_timeout)
             return self._abort(goal, f"the controller did not take {WANDERING_COMPLETED}")
         finally:
-            self.node.set_param(WANDERING_PARAM, False)
+            self.node.set_param(WANDERING, False)
             if not stopped:
                 self.node.spawn(self._stop(), name="navigation:stop-wander")
 

@@ -33,6 +33,15 @@ from cyborg.msgs.cyborg_controller import (
 from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
 from cyborg.msgs.nav_msgs import OccupancyGrid
 from cyborg.msgs.std_msgs import String
+from cyborg.names import (
+    EMOTIONAL_FEEDBACK,
+    EMOTIONAL_STATE,
+    GO_TO,
+    REGISTER_EVENT,
+    STATE_CHANGE,
+    TEXT_FROM_SPEECH,
+    TEXT_TO_SPEECH,
+)
 from cyborg.navigation.base_interface import ROSARNL, BaseInterface, base_interface
 from cyborg.navigation.clock import tell
 from cyborg.navigation.context import NavigationContext
@@ -42,7 +51,6 @@ from cyborg.navigation.map_topic import route_check_from_message
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
-from cyborg.navigation.operator import GO_TO_TOPIC
 from cyborg.navigation.planning import PlanningServer
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.scheduler import EVENT as SCHEDULER_EVENT
@@ -64,10 +72,6 @@ from cyborg.navigation.understanding import (
 from cyborg.node.api import MessageInfo, Node
 
 NODE_NAME = "cyborg_navigation"
-EVENTS_TOPIC = "/cyborg_controller/register_event"
-FEEDBACK_TOPIC = "/cyborg_controller/emotional_feedback"
-SPEECH_TOPIC = "/cyborg_text_to_speech/text_to_speech"
-TEXT_TOPIC = "/text_from_speech"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
 ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
@@ -81,9 +85,9 @@ moving only in these."""
 class _Outputs:
     def __init__(self, node: Node) -> None:
         self.log = node.log
-        self._events = node.publisher(EVENTS_TOPIC, String)
-        self._speech = node.publisher(SPEECH_TOPIC, String)
-        self._feedback = node.publisher(FEEDBACK_TOPIC, EmotionalFeedback)
+        self._events = node.publisher(REGISTER_EVENT, String)
+        self._speech = node.publisher(TEXT_TO_SPEECH, String)
+        self._feedback = node.publisher(EMOTIONAL_FEEDBACK, EmotionalFeedback)
 
     def emit(self, event: str) -> None:
         self.log.info("event %s", event)
@@ -186,11 +190,11 @@ class NavigationModule:
             node.action_server(f"{prefix}/moving", StateMachineAction, self.moving.execute),
             node.action_server(f"{prefix}/talking", StateMachineAction, self.talking.execute),
         ]
-        node.subscribe(TEXT_TOPIC, String, self._on_text)
-        node.subscribe(GO_TO_TOPIC, String, self._on_go_to)
-        node.subscribe(EVENTS_TOPIC, String, self._on_event)
-        node.subscribe("/cyborg_controller/emotional_state", EmotionalState, self._on_emotion)
-        node.subscribe("/cyborg_controller/state_change", SystemState, self._on_state)
+        node.subscribe(TEXT_FROM_SPEECH, String, self._on_text)
+        node.subscribe(GO_TO, String, self._on_go_to)
+        node.subscribe(REGISTER_EVENT, String, self._on_event)
+        node.subscribe(EMOTIONAL_STATE, EmotionalState, self._on_emotion)
+        node.subscribe(STATE_CHANGE, SystemState, self._on_state)
         node.subscribe(base.pose_topic, PoseWithCovarianceStamped, self._on_pose)
         if base.map_topic is not None:
             node.subscribe(base.map_topic, OccupancyGrid, self._on_map)

@@ -1,6 +1,6 @@
 """The planning state: where to go, by the event that led here and the emotion.
 
-The decision table of the thesis (fig. 7.2, digest section 8); dominance
+The decision table of the thesis (its figure 7.2); dominance
 feedback in brackets: a command is obeyed (D--: bossed around); a scheduled
 event is kept (D--) unless angry, then a quiet place (D++); the motivator's
 `navigation_emotional` picks by emotion: angry / fear / sad -> a quiet place

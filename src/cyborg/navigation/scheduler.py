@@ -9,7 +9,7 @@ was not taken by the controller (no state change with that event) within
 `retry_after` seconds. Emissions happen only in `ready_states` (idle), where
 the event is a valid transition, and not within `stay` seconds of the end of a
 trip (`arrived`): the robot stays with the visitor it just brought, as the
-motivator's courtesy makes it stay for its own ideas (issue 28). The calendar does
+motivator's courtesy makes it stay for its own ideas. The calendar does
 not override the stay: an event lasts minutes, so going 20 s later costs little,
 while leaving 0.6 s after "Here we are" walks away from the visitor's "thank you".
 """

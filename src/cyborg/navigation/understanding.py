@@ -263,7 +263,7 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(FEEDBACK, ("any", "good"), 0, True, before=True, needs_place=True),
     _Rule(INFORMATION, ("point", "me"), 3, True),
     _Rule(INFORMATION, ("get", "to"), 3, True, needs_place=True),
-    # issue 28's labelled forms: 'in which direction is the waiting room', 'is this the
+    # forms from the labelled conversations: 'in which direction is the waiting room', 'is this the
     # lift' (said on arriving: told it is right here), 'what about the cafeteria' (after
     # an opinion of another place: an opinion of this one)
     _Rule(INFORMATION, ("which", "direction"), 3, True),
@@ -323,7 +323,7 @@ _DECLINE_PHRASES = (
     ("i", "can", "see", "it"),
 )
 """Answers to 'shall I show you the way?' that decline without a 'no': 'thanks, I will go
-myself', 'just curious, thanks' (issue 28's labelled conversations: said after a 'where is')."""
+myself', 'just curious, thanks' (from the labelled conversations: said after a 'where is')."""
 _LEAD_PHRASES = (
     ("take", "me"),
     ("walk", "me"),

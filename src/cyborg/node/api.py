@@ -1,7 +1,7 @@
 """The abstract node API: what a module may use, on every middleware.
 
-Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros`) implement the
-abstract methods; the loop helpers (timers, sleep, tasks) are shared because
+Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros`,
+`cyborg.middleware.ros2`) implement the abstract methods; the loop helpers (timers, sleep, tasks) are shared because
 every adapter runs a node's callbacks on an asyncio event loop.
 """
 
@@ -133,7 +133,7 @@ class Timer:
     """A periodic callback on the node clock; callbacks never overlap.
 
     Driven by loop callbacks, not a task: a tick costs no task step and no sleep
-    future, and (since issue 32) no extra loop turn either: the loop's timer calls the
+    future, and no extra loop turn either: the loop's timer calls the
     callback itself, where a task sleeping between ticks woke one turn before it ran.
     The first tick runs on the loop's first turn. A tick whose callback returns an
     awaitable goes on in a task that awaits it."""
@@ -233,8 +233,16 @@ class Node(ABC):
         callback: MessageCallback[M],
         *,
         queue_size: int = 100,
+        latched: bool = False,
     ) -> Subscription:
-        """Call `callback(msg, info)` for each message; the oldest are dropped past `queue_size`."""
+        """Call `callback(msg, info)` for each message; the oldest are dropped past `queue_size`.
+
+        `latched=True` asks for the last message a latching publisher (`latch=True`) kept,
+        on joining late. Say it where the publisher latches: ROS 2 hands a kept message
+        only to a reader that asks for it (and a reader that asks does not hear a publisher
+        that does not latch); embedded and ROS 1 hand it to every subscriber. The
+        controller's, the emotion's and the base's latched topics are known to every
+        adapter (`cyborg.names`): there the flag may be left out."""
 
     @abstractmethod
     def serve(

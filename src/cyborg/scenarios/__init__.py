@@ -1,1 +1,1 @@
-"""The thesis's observed scenarios A-D (digest section 9) as scripts on simulated time."""
+"""The thesis's observed scenarios A-D as scripts on simulated time."""

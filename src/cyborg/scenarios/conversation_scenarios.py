@@ -1,4 +1,4 @@
-"""Issue 28's conversation scenarios: the robot talks about itself, hears a request as
+"""The conversation scenarios: the robot talks about itself, hears a request as
 the answer to its offer, cools down after "stop", and stays with its visitor after a
 trip. Scripts and checks use only the `ScenarioHandle`, so each runs embedded, over
 ROS 1 (`cyborg ros scenario NAME`) and over ROS 2 (`cyborg scenario NAME --ros2`).

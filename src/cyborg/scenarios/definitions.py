@@ -1,5 +1,5 @@
-"""The four scenarios of the thesis (digest section 9, thesis 10.2) as scripts,
-and the listening scenarios (issue 14: a robot that is stopped, answers, acts).
+"""The four scenarios of the thesis (its section 10.2) as scripts,
+and the listening scenarios (a robot that is stopped, answers, acts).
 
 Each has a start time, optional calendar entries, a script driving a
 `ScenarioHandle`, the transition sequence it must contain (in order, other
@@ -631,4 +631,4 @@ SCENARIOS: dict[str, Scenario] = {
     ),
 }
 
-SCENARIOS.update(conversation_scenarios())  # issue 28's, in a file of their own
+SCENARIOS.update(conversation_scenarios())  # in a file of their own

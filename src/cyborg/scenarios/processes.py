@@ -25,14 +25,14 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.errors import CyborgError
 from cyborg.launch.catalog import MODULES
 from cyborg.launch.processes import ProcessLauncher, ProcessMiddleware
 from cyborg.launch.recorder import Recorder
-from cyborg.launch.sim_clock import SET_SPEED_TOPIC, SET_TIME_TOPIC
 from cyborg.msgs.cyborg_controller import EmotionalFeedback
 from cyborg.msgs.std_msgs import Float64, String
+from cyborg.names import CLOCK_SET_SPEED, CLOCK_SET_TIME
 from cyborg.scenarios.handle import ScenarioHandle
 
 DEFAULT_SPEED = 10.0
@@ -53,12 +53,12 @@ class ProcessScenarioHandle(ScenarioHandle):
         self.utterances = self.recorder.utterances
         self.emotions = self.recorder.emotions
         self.poses = self.recorder.poses
-        self._text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-        self._event = node.publisher(topics.REGISTER_EVENT, String)
-        self._set_emotion = node.publisher(topics.SET_EMOTIONAL_STATE, String)
-        self._set_values = node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback)
-        self._clock_time = node.publisher(SET_TIME_TOPIC, Float64)
-        self._clock_speed = node.publisher(SET_SPEED_TOPIC, Float64)
+        self._text = node.publisher(names.TEXT_FROM_SPEECH, String)
+        self._event = node.publisher(names.REGISTER_EVENT, String)
+        self._set_emotion = node.publisher(names.SET_EMOTIONAL_STATE, String)
+        self._set_values = node.publisher(names.SET_EMOTIONAL_VALUES, EmotionalFeedback)
+        self._clock_time = node.publisher(CLOCK_SET_TIME, Float64)
+        self._clock_speed = node.publisher(CLOCK_SET_SPEED, Float64)
         self._servers: list[Any] | None = None
 
     def start(self, modules: list[str], timeout: float = STARTUP_TIMEOUT) -> None:

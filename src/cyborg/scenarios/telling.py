@@ -1,4 +1,4 @@
-"""Scenario WAY: a visitor asks where things are and what time it is (issue 28).
+"""Scenario WAY: a visitor asks where things are and what time it is.
 
 The robot tells the way to a named place and to a place given by what it is for
 ("how do I get upstairs"), each with the distance along its route and the side

@@ -17,7 +17,7 @@ from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.dump import behaviour_to_text
 from cyborg.controller.behaviour.loader import load_behaviour
 from cyborg.controller.behaviour.model import Behaviour
@@ -80,13 +80,13 @@ async def send_change(
         if result.id == request.id and not answered.done():
             answered.set_result(result)
 
-    subscription = node.subscribe(topics.BEHAVIOUR_CHANGED, String, on_answer)
-    publisher = node.publisher(topics.CHANGE_BEHAVIOUR, String)
+    subscription = node.subscribe(names.BEHAVIOUR_CHANGED, String, on_answer)
+    publisher = node.publisher(names.CHANGE_BEHAVIOUR, String)
     try:
         deadline = node.loop.time() + timeout
         while publisher.subscriber_count() == 0:  # the controller's subscription, on ROS
             if node.loop.time() > deadline:
-                raise NoAnswer("no controller listens on " + topics.CHANGE_BEHAVIOUR)
+                raise NoAnswer("no controller listens on " + names.CHANGE_BEHAVIOUR)
             await asyncio.sleep(0.05)
         publisher.publish(String(request.to_json()))
         try:

@@ -19,10 +19,9 @@ from collections import deque
 from collections.abc import Callable
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.controller.behaviour.model import Behaviour
 from cyborg.controller.change_request import change_log_line
-from cyborg.launch.sim_clock import SET_SPEED_TOPIC
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -32,8 +31,17 @@ from cyborg.msgs.cyborg_controller import (
 )
 from cyborg.msgs.geometry_msgs import Pose, PoseStamped, PoseWithCovarianceStamped
 from cyborg.msgs.std_msgs import Bool, Empty, EmptyRequest, Float64, Header, String
+from cyborg.names import (
+    BASE_GOAL,
+    BASE_PATH_STATE,
+    BASE_POSE,
+    CLOCK_SET_SPEED,
+    CUT,
+    DECISION,
+    GO_TO,
+    SPOKEN,
+)
 from cyborg.navigation.base_interface import ROSARNL
-from cyborg.navigation.operator import GO_TO_TOPIC
 from cyborg.navigation.understanding import COMMAND as NAVIGATION_COMMAND
 from cyborg.node.actions import ClientGoal
 from cyborg.node.api import ActionClient, MessageInfo, Node, Publisher, ServiceError
@@ -58,12 +66,6 @@ from cyborg.tools.commands import (
 from cyborg.tools.route import RouteProvider, RouteTracker
 from cyborg.tools.state_stats import StateStats, describe
 
-DECISION_TOPIC = "/cyborg_motivator/decision"
-SPOKEN_TOPIC = "/cyborg_text_to_speech/spoken"
-CUT_TOPIC = "/cyborg_text_to_speech/cut"
-POSE_TOPIC = "/rosarnl_node/amcl_pose"
-GOAL_TOPIC = "/rosarnl_node/current_goal"
-PATH_STATE_TOPIC = "/rosarnl_node/arnl_path_state"
 OUTCOMES = frozenset({"succeeded", "aborted"})
 TRAIL_STEP_M = 0.15
 """A trail point is kept each time the robot has moved this far."""
@@ -131,12 +133,12 @@ class Bridge:
         self._routes = RouteTracker(route_provider, arnl_map)
         self.graph: dict[str, Any] = self._draw(behaviour, behaviour_error)
         self._pubs: dict[str, Publisher[Any]] = {
-            "event": node.publisher(topics.REGISTER_EVENT, String),
-            "speech": node.publisher(topics.TEXT_FROM_SPEECH, String),
-            "emotion": node.publisher(topics.SET_EMOTIONAL_STATE, String),
-            "pad": node.publisher(topics.SET_EMOTIONAL_VALUES, EmotionalFeedback),
-            "switch": node.publisher(topics.EMOTIONAL_CONTROLLER, String),
-            "go": node.publisher(GO_TO_TOPIC, String),
+            "event": node.publisher(names.REGISTER_EVENT, String),
+            "speech": node.publisher(names.TEXT_FROM_SPEECH, String),
+            "emotion": node.publisher(names.SET_EMOTIONAL_STATE, String),
+            "pad": node.publisher(names.SET_EMOTIONAL_VALUES, EmotionalFeedback),
+            "switch": node.publisher(names.EMOTIONAL_CONTROLLER, String),
+            "go": node.publisher(GO_TO, String),
         }
         self.base = ROSARNL
         """The base the map's direct goals and its stop button drive (the names: one place)."""
@@ -145,22 +147,22 @@ class Bridge:
         self.base_goal: dict[str, Any] | None = None
         """The operator's direct goal and how it stands (the page shows it under the map)."""
         self._subs = [
-            node.subscribe(topics.STATE_CHANGE, SystemState, self._on_state_change),
-            node.subscribe(topics.TRANSITION, Transition, self._on_transition),
-            node.subscribe(topics.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000),
-            node.subscribe(topics.REGISTER_EVENT, String, self._on_event),
-            node.subscribe(topics.TEXT_FROM_SPEECH, String, self._on_heard),
-            node.subscribe(topics.EMOTIONAL_STATE, EmotionalState, self._on_emotion),
-            node.subscribe(topics.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_switch_status),
-            node.subscribe(DECISION_TOPIC, String, self._on_decision),
-            node.subscribe(topics.TEXT_TO_SPEECH, String, self._on_say),
-            node.subscribe(SPOKEN_TOPIC, String, self._on_spoken),
-            node.subscribe(CUT_TOPIC, String, self._on_cut),
-            node.subscribe(POSE_TOPIC, PoseWithCovarianceStamped, self._on_pose),
-            node.subscribe(GOAL_TOPIC, Pose, self._on_goal),
-            node.subscribe(PATH_STATE_TOPIC, String, self._on_path_state),
-            node.subscribe(topics.BEHAVIOUR, String, self._on_behaviour),
-            node.subscribe(topics.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed),
+            node.subscribe(names.STATE_CHANGE, SystemState, self._on_state_change),
+            node.subscribe(names.TRANSITION, Transition, self._on_transition),
+            node.subscribe(names.DROPPED_EVENT, Transition, self._on_dropped, queue_size=1000),
+            node.subscribe(names.REGISTER_EVENT, String, self._on_event),
+            node.subscribe(names.TEXT_FROM_SPEECH, String, self._on_heard),
+            node.subscribe(names.EMOTIONAL_STATE, EmotionalState, self._on_emotion),
+            node.subscribe(names.EMOTIONAL_CONTROLLER_STATUS, Bool, self._on_switch_status),
+            node.subscribe(DECISION, String, self._on_decision),
+            node.subscribe(names.TEXT_TO_SPEECH, String, self._on_say),
+            node.subscribe(SPOKEN, String, self._on_spoken),
+            node.subscribe(CUT, String, self._on_cut),
+            node.subscribe(BASE_POSE, PoseWithCovarianceStamped, self._on_pose),
+            node.subscribe(BASE_GOAL, Pose, self._on_goal),
+            node.subscribe(BASE_PATH_STATE, String, self._on_path_state),
+            node.subscribe(names.BEHAVIOUR, String, self._on_behaviour),
+            node.subscribe(names.BEHAVIOUR_CHANGED, String, self._on_behaviour_changed),
         ]
         self._clock_timer = node.every(1.0, self._tick)
 
@@ -219,7 +221,7 @@ class Bridge:
         """On ROS simulated time: a way to tell the clock process its speed."""
         if not isinstance(node.loop, SimTimeLoop):
             return None
-        publisher = node.publisher(SET_SPEED_TOPIC, Float64)
+        publisher = node.publisher(CLOCK_SET_SPEED, Float64)
         return lambda speed: publisher.publish(Float64(speed))
 
     # -- viewers -------------------------------------------------------------

@@ -22,10 +22,10 @@ from collections.abc import Callable, Iterable
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller import topics
+from cyborg import names
 from cyborg.errors import CyborgError
-from cyborg.modules.speech import BARGE_IN_TOPIC, CUT_TOPIC, SPEAKING_TOPIC, SPOKEN_TOPIC
 from cyborg.msgs.std_msgs import String
+from cyborg.names import BARGE_IN, CUT, HEARD, SPEAKING, SPOKEN
 from cyborg.navigation.understanding import NamedPlace
 from cyborg.node.api import MessageInfo, Node
 from cyborg.voice.audio import Samples
@@ -36,8 +36,6 @@ from cyborg.voice.sources import FileSource, MicrophoneSource, open_source
 NODE_NAME = "cyborg_speech_recognition"
 SOURCE_PARAM = f"/{NODE_NAME}/source"
 """Where the node listens when started without a source: 'microphone' or a WAV path."""
-HEARD_TOPIC = "/cyborg_speech_recognition/heard"
-"""Each utterance as JSON (transcript, confidence, event, place), for tools."""
 
 
 class SpeechRecognition:
@@ -68,13 +66,13 @@ class SpeechRecognition:
         self._speaking = 0
         self._reopen: Any = None
         self.barge_in = barge_in
-        self._barge_in = node.publisher(BARGE_IN_TOPIC, String)
+        self._barge_in = node.publisher(BARGE_IN, String)
         self.listener.on_start = self._on_utterance_start
-        self._text = node.publisher(topics.TEXT_FROM_SPEECH, String)
-        self._json = node.publisher(HEARD_TOPIC, String)
-        node.subscribe(SPEAKING_TOPIC, String, self._on_speaking, queue_size=100)
-        node.subscribe(SPOKEN_TOPIC, String, self._on_spoken, queue_size=100)
-        node.subscribe(CUT_TOPIC, String, self._on_spoken, queue_size=100)
+        self._text = node.publisher(names.TEXT_FROM_SPEECH, String)
+        self._json = node.publisher(HEARD, String)
+        node.subscribe(SPEAKING, String, self._on_speaking, queue_size=100)
+        node.subscribe(SPOKEN, String, self._on_spoken, queue_size=100)
+        node.subscribe(CUT, String, self._on_spoken, queue_size=100)
         if places is not None and places_every > 0:
             node.every(places_every, self._refresh_places)
         self.source: FileSource | MicrophoneSource | None = None

@@ -1,4 +1,4 @@
-# Navigation (digest section 8): plan where to go, move there (or wander),
+# Navigation: plan where to go, move there (or wander),
 # then talk about the place. Included by default.yaml.
 #
 # The three states sit in the compound state `navigation`, whose

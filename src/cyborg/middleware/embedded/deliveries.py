@@ -3,7 +3,7 @@ order allows.
 
 A publish never runs a subscriber inline: each delivery is a loop callback. One callback
 per subscription and message (the pose alone went to four subscribers at 10 Hz) cost a
-loop handle each (issue 32). `Deliveries` keeps the deliveries in the order they were
+loop handle each. `Deliveries` keeps the deliveries in the order they were
 asked for, in batches: a delivery joins the last batch while that batch's callback is
 still the last one waiting in the loop's ready queue, so nothing else (a task step, an
 action's status, another node's timer) was scheduled between them and one callback

@@ -305,7 +305,10 @@ class EmbeddedNode(MiddlewareNode):
         callback: MessageCallback[M],
         *,
         queue_size: int = 100,
+        latched: bool = False,
     ) -> Subscription:
+        # every subscriber gets a latched channel's last message, as on ROS 1: `latched`
+        # is what ROS 2 needs to be told
         channel = self.system._topic(self.resolve(topic), msg_type)
         sub = _EmbeddedSubscription(self, channel, callback, queue_size)
         channel.subscriptions.append(sub)

@@ -5,6 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from cyborg.middleware.sim_loop import SimTimeLoop
+from cyborg.names import CLOCK
 
 
 def follow_clock(loop: SimTimeLoop) -> Any:
@@ -15,4 +16,4 @@ def follow_clock(loop: SimTimeLoop) -> Any:
     def on_clock(msg: Any) -> None:
         loop.advance(msg.clock.to_sec())
 
-    return rospy.Subscriber("/clock", ClockMsg, on_clock, queue_size=1, tcp_nodelay=True)
+    return rospy.Subscriber(CLOCK, ClockMsg, on_clock, queue_size=1, tcp_nodelay=True)

@@ -51,7 +51,7 @@ def _without_numpy() -> Iterator[None]:
 
     genpy imports numpy only to accept numpy scalars in float fields, and goes on
     without it; our messages reach it with plain floats (`cyborg.msgs` coerces them).
-    numpy is a fifth of a placeholder module's process (issue 19); a module that
+    numpy is a fifth of a placeholder module's process; a module that
     uses numpy (the base, the motivator) imports it itself later, as usual."""
     if "numpy" in sys.modules:
         yield

@@ -60,7 +60,10 @@ class RosSubscription(Subscription):
         msg_type: type[Message],
         callback: MessageCallback[Any],
         queue_size: int,
+        latched: bool = False,
     ) -> None:
+        """`latched` is not needed here: a latching rospy publisher hands its last message
+        to every subscriber that connects."""
         import rospy
 
         self.topic = topic

@@ -38,13 +38,14 @@ from typing import Any, TypeVar
 from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
 from cyborg.middleware.ros2.convert import service_class
-from cyborg.middleware.ros2.qos import CLOCK_TOPIC, PARAMETER_TOPIC, topic_qos
+from cyborg.middleware.ros2.qos import topic_qos
 from cyborg.middleware.ros2.services import Ros2ServiceServer, call_service
 from cyborg.middleware.ros2.spin import spin_until_shutdown
 from cyborg.middleware.ros2.topics import Ros2Publisher, Ros2Subscription, SenderNames
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.middleware.threaded_node import ThreadedNode
 from cyborg.msgs.base import ServiceSpec
+from cyborg.names import CLOCK, PARAMETERS
 from cyborg.node.api import _MISSING
 
 T = TypeVar("T")
@@ -98,13 +99,13 @@ class Ros2Node(ThreadedNode):
         self._param_clients: dict[str, Any] = {}
         self._params_lock = threading.Lock()
         self._param_pub = self.rcl.create_publisher(
-            _string_class(), PARAMETER_TOPIC, topic_qos(PARAMETER_TOPIC, publisher=True)
+            _string_class(), PARAMETERS, topic_qos(PARAMETERS, publisher=True)
         )
         self._param_sub = self.rcl.create_subscription(
             _string_class(),
-            PARAMETER_TOPIC,
+            PARAMETERS,
             self._on_param,
-            topic_qos(PARAMETER_TOPIC, publisher=False),
+            topic_qos(PARAMETERS, publisher=False),
             callback_group=process.in_order,
         )
 
@@ -245,7 +246,7 @@ class Ros2Node(ThreadedNode):
     def _params_unsettled(self) -> bool:
         """Some parameter writer the graph knows has not matched our reader yet."""
         try:
-            known = self.rcl.count_publishers(PARAMETER_TOPIC)
+            known = self.rcl.count_publishers(PARAMETERS)
             return bool(self._param_sub.get_publisher_count() < known)
         except Exception:  # shutting down
             return False
@@ -435,9 +436,9 @@ class Ros2Process(LoopProcess):
 
         self._clock_sub = self.rcl.create_subscription(
             ClockMsg,
-            CLOCK_TOPIC,
+            CLOCK,
             on_clock,
-            topic_qos(CLOCK_TOPIC, publisher=False),
+            topic_qos(CLOCK, publisher=False),
             callback_group=self.in_order,
         )
 

@@ -136,6 +136,7 @@ class Ros2Subscription(Subscription):
         msg_type: type[Message],
         callback: MessageCallback[Any],
         queue_size: int,
+        latched: bool = False,
     ) -> None:
         self.topic = topic
         self._node = node
@@ -149,7 +150,7 @@ class Ros2Subscription(Subscription):
         )
         """Messages whose writer the graph did not know yet, oldest first (the resolver's)."""
         self._unnamed_lock = threading.Lock()
-        qos = topic_qos(topic, depth=self._queue.size, publisher=False)
+        qos = topic_qos(topic, latch=latched, depth=self._queue.size, publisher=False)
         self._sub = node.rcl.create_subscription(
             ros2_class(msg_type._type),
             topic,
