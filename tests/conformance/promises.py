@@ -1,0 +1,181 @@
+"""The node API's promises, written once over the node API and run on every adapter.
+
+Each promise is a function of a running process (`run`, `run_for`, `run_until`) and one
+of its nodes; it raises AssertionError when the adapter breaks the promise. Embedded
+runs them in the test's process (tests/middleware), ROS 1 against the suite's rosmaster
+(tests/ros), ROS 2 in a ROS 2 interpreter in a private network namespace (tests/ros2,
+through `run_promises.py`). A difference a middleware forces is listed in `EXCEPTIONS`
+with its reason, not papered over in a promise.
+
+Names are under `/conformance/` and carry the promise's name, so promises run one
+after another in one process do not hear each other.
+"""
+
+from __future__ import annotations
+
+import asyncio
+from collections.abc import Callable
+from typing import Any, Protocol
+
+from cyborg.msgs.actionlib_msgs import GoalStatus
+from cyborg.msgs.cyborg_controller import (
+    EmotionalStateService,
+    EmotionalStateServiceRequest,
+    EmotionalStateServiceResponse,
+    StateMachineAction,
+    StateMachineGoal,
+    StateMachineResult,
+)
+from cyborg.msgs.std_msgs import String
+from cyborg.node.api import MessageInfo, Node, ServiceUnavailable
+
+WAIT = 10.0
+"""Seconds a promise waits for what it expects (discovery on ROS 2 takes the most)."""
+
+
+class Process(Protocol):
+    """What a promise needs of a process (every adapter's LoopProcess and the embedded
+    system have it)."""
+
+    def run(self, coro: Any) -> Any: ...
+    def run_for(self, seconds: float) -> None: ...
+    def run_until(
+        self, predicate: Callable[[], bool], timeout: float, poll: float = ...
+    ) -> bool: ...
+
+
+def _heard(node: Node, topic: str, **options: Any) -> tuple[list[tuple[str, MessageInfo]], Any]:
+    got: list[tuple[str, MessageInfo]] = []
+    sub = node.subscribe(topic, String, lambda m, i: got.append((m.data, i)), **options)
+    return got, sub
+
+
+def latched_topic_reaches_a_late_subscriber(process: Process, node: Node) -> None:
+    """A module's own latched topic hands its last message to a subscriber that comes
+    later and asks for it, as the controller's latched topics do."""
+    pub = node.publisher("/conformance/latched/status", String, latch=True)
+    pub.publish(String("first"))
+    pub.publish(String("last"))
+    process.run_for(0.2)
+    got, sub = _heard(node, "/conformance/latched/status", latched=True)
+    assert process.run_until(lambda: bool(got), WAIT), "the late subscriber got nothing"
+    process.run_for(0.3)
+    assert [text for text, _ in got] == ["last"], got
+    sub.close()
+    pub.close()
+
+
+def messages_of_one_sender_arrive_in_order(process: Process, node: Node) -> None:
+    """What one publisher sends, a subscriber gets, all of it and in order, with the
+    sender's node name and the topic."""
+    got, sub = _heard(node, "/conformance/order/words")
+    pub = node.publisher("/conformance/order/words", String)
+    assert process.run_until(lambda: pub.subscriber_count() >= 1, WAIT), "no match"
+    sent = [f"word {n}" for n in range(50)]
+    for text in sent:
+        pub.publish(String(text))
+    assert process.run_until(lambda: len(got) >= len(sent), WAIT), len(got)
+    assert [text for text, _ in got] == sent
+    info = got[0][1]
+    assert (info.sender, info.topic) == (node.name, "/conformance/order/words"), info
+    sub.close()
+    pub.close()
+
+
+def a_service_answers_and_a_missing_one_is_unavailable(process: Process, node: Node) -> None:
+    """A call reaches the handler and its answer comes back; a call to a service nobody
+    serves ends in ServiceUnavailable within its timeout."""
+
+    def answer(request: Any) -> EmotionalStateServiceResponse:
+        return EmotionalStateServiceResponse(f"echo:{request.nothing}", 0.25, -0.5, 0.0)
+
+    server = node.serve("/conformance/service/echo", EmotionalStateService, answer)
+    request = EmotionalStateServiceRequest("x")
+    response = process.run(node.call("/conformance/service/echo", EmotionalStateService, request))
+    assert (response.emotional_state, response.current_pleasure) == ("echo:x", 0.25), response
+    try:
+        process.run(
+            node.call("/conformance/service/nobody", EmotionalStateService, request, timeout=1.0)
+        )
+    except ServiceUnavailable:
+        pass
+    else:
+        raise AssertionError("a call to a missing service did not end in ServiceUnavailable")
+    server.close()
+
+
+def a_goal_succeeds_is_preempted_and_is_canceled(process: Process, node: Node) -> None:
+    """An action goal runs to its result; a newer goal preempts the active one; a cancel
+    preempts it; `cancel_all` preempts whatever the client had open."""
+
+    async def execute(goal: Any) -> StateMachineResult:
+        await asyncio.sleep(float(goal.goal.event))
+        return StateMachineResult("succeeded", f"after {goal.goal.event}")
+
+    node.action_server("/conformance/action/act", StateMachineAction, execute)
+    client = node.action_client("/conformance/action/act", StateMachineAction)
+    assert process.run(client.wait_for_server(WAIT)), "no server"
+
+    def goal(seconds: float) -> StateMachineGoal:
+        return StateMachineGoal("", str(seconds), "s", "EXECUTE")
+
+    done = client.send_goal(goal(0.2))
+    assert process.run(done.wait_done(WAIT))
+    assert (done.status, getattr(done.result, "status", None)) == (
+        GoalStatus.SUCCEEDED,
+        "succeeded",
+    ), (done.status, done.result)
+
+    first = client.send_goal(goal(60))
+    assert process.run(first.wait_active(WAIT)), first.status
+    second = client.send_goal(goal(60))
+    assert process.run(second.wait_active(WAIT)), second.status
+    assert process.run(first.wait_done(WAIT)) and first.status is GoalStatus.PREEMPTED
+    second.cancel()
+    assert process.run(second.wait_done(WAIT)) and second.status is GoalStatus.PREEMPTED
+
+    third = client.send_goal(goal(60))
+    assert process.run(third.wait_active(WAIT)), third.status
+    client.cancel_all()
+    assert process.run(third.wait_done(WAIT)) and third.status is GoalStatus.PREEMPTED
+
+
+def a_parameter_set_is_read_back(process: Process, node: Node) -> None:
+    """A parameter set by a node is what a later read of it returns, structure kept;
+    an unset one reads as the default."""
+    value = {"speaker": ["cyborg_conversation"], "weights": [0.5, 1]}
+    node.set_param("/conformance/parameter/resources", value)
+    assert process.run_until(
+        lambda: node.get_param("/conformance/parameter/resources", None) == value, WAIT
+    ), node.get_param("/conformance/parameter/resources", None)
+    assert node.get_param("/conformance/parameter/unset", "default") == "default"
+
+
+PROMISES: dict[str, Callable[[Process, Node], None]] = {
+    "latched": latched_topic_reaches_a_late_subscriber,
+    "order": messages_of_one_sender_arrive_in_order,
+    "services": a_service_answers_and_a_missing_one_is_unavailable,
+    "actions": a_goal_succeeds_is_preempted_and_is_canceled,
+    "parameters": a_parameter_set_is_read_back,
+}
+"""Every promise by a short name (the tests' ids)."""
+
+EXCEPTIONS: dict[tuple[str, str], str] = {}
+"""(adapter, promise) -> why the middleware cannot keep it (none today)."""
+
+
+def run_all(process: Process, node: Node, only: list[str] | None = None) -> dict[str, str]:
+    """Run the promises one after another: name -> "kept" or why not."""
+    verdicts = {}
+    for name, promise in PROMISES.items():
+        if only and name not in only:
+            continue
+        try:
+            promise(process, node)
+        except AssertionError as exc:
+            verdicts[name] = f"broken: {exc}"
+        except Exception as exc:  # an adapter that raises breaks the promise too
+            verdicts[name] = f"broken: {type(exc).__name__}: {exc}"
+        else:
+            verdicts[name] = "kept"
+    return verdicts

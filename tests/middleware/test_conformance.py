@@ -1,0 +1,13 @@
+"""The node API's promises (tests/conformance/promises.py) on the embedded middleware."""
+
+from __future__ import annotations
+
+import pytest
+
+from cyborg.middleware.embedded import EmbeddedSystem
+from tests.conformance.promises import PROMISES
+
+
+@pytest.mark.parametrize("name", list(PROMISES))
+def test_the_embedded_middleware_keeps_the_promise(system: EmbeddedSystem, name: str) -> None:
+    PROMISES[name](system, system.node("cyborg_conformance"))
