@@ -29,7 +29,7 @@ BEHAVIOUR = "/cyborg_controller/behaviour"
 """The behaviour the controller runs, latched, as JSON {"revision", "text"} (self-contained
 YAML): republished after every live change so tools and the motivator follow it."""
 CHANGE_BEHAVIOUR = "/cyborg_controller/change_behaviour"
-"""Requests to change the running behaviour, JSON (`cyborg.controller.change_request`)."""
+"""Requests to change the running behaviour, JSON (`cyborg.behaviour.change_request`)."""
 BEHAVIOUR_CHANGED = "/cyborg_controller/behaviour_changed"
 """The answer to each request, JSON with the request's id: applied or refused, and why;
 latched, so a client that subscribed late still reads the answer to its request."""

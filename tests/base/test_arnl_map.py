@@ -9,7 +9,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.arnl_map import (
+from cyborg.errors import CyborgError
+from cyborg.maps.arnl_map import (
     ArnlMap,
     Cairn,
     MapError,
@@ -19,7 +20,6 @@ from cyborg.base.arnl_map import (
     read_map,
     write_map,
 )
-from cyborg.errors import CyborgError
 
 BASIC = """2D-Map
 MinPos: -1000 -2000

@@ -14,8 +14,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.arnl_map import parse_cairn, parse_map
-from cyborg.base.cairn_words import split_words
+from cyborg.maps.arnl_map import parse_cairn, parse_map
+from cyborg.maps.cairn_words import split_words
 
 MEGABYTES_4 = 4_000_000
 QUOTING = st.sampled_from(list(" \t\r\n\v'\"\\"))

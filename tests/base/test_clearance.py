@@ -8,9 +8,9 @@ import math
 import numpy as np
 import pytest
 
-from cyborg.base.arnl_map import ArnlMap
-from cyborg.base.occupancy import Footprint, GridError, grid_from_map
-from cyborg.base.planner import PlanningError, plan_route
+from cyborg.maps.arnl_map import ArnlMap
+from cyborg.maps.occupancy import Footprint, GridError, grid_from_map
+from cyborg.maps.planner import PlanningError, plan_route
 
 
 def _two_rooms(door_m: float) -> ArnlMap:

@@ -11,16 +11,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.arnl_map import ArnlMap
-from cyborg.base.default_map import load_default_map
-from cyborg.base.occupancy import (
+from cyborg.errors import CyborgError
+from cyborg.maps.arnl_map import ArnlMap
+from cyborg.maps.default_map import load_default_map
+from cyborg.maps.occupancy import (
     GridError,
     GridTooLargeError,
     grid_from_map,
     smallest_resolution,
 )
-from cyborg.base.planner import PlanningError, plan_route
-from cyborg.errors import CyborgError
+from cyborg.maps.planner import PlanningError, plan_route
 
 
 def _box(width_mm: float, height_mm: float, x0: float = 0.0, y0: float = 0.0) -> ArnlMap:

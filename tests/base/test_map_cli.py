@@ -8,10 +8,10 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base.arnl_map import format_map, read_map
-from cyborg.base.default_map import DEFAULT_MAP_PATH, build_glassgarden
-from cyborg.base.occupancy import grid_from_map
-from cyborg.base.planner import plan_route
+from cyborg.maps.arnl_map import format_map, read_map
+from cyborg.maps.default_map import DEFAULT_MAP_PATH, build_glassgarden
+from cyborg.maps.occupancy import grid_from_map
+from cyborg.maps.planner import plan_route
 from tests.cli import run_cli
 
 GOALS = [

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
 from tests.cli import run_cli
 
 Capsys = pytest.CaptureFixture[str]

@@ -13,7 +13,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.arnl_map import (
+from cyborg.maps.arnl_map import (
     MAX_MAP_BYTES,
     ArnlMap,
     Cairn,
@@ -64,7 +64,7 @@ def test_read_errors_name_the_file(tmp_path: Path) -> None:
 def test_a_map_of_exactly_the_size_bound_is_read_and_one_byte_more_is_not(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import cyborg.base.arnl_map as arnl_map
+    import cyborg.maps.arnl_map as arnl_map
 
     body = "2D-Map\nDATA\n1 2\n"
     monkeypatch.setattr(arnl_map, "MAX_MAP_BYTES", len(body))
@@ -208,13 +208,13 @@ def test_an_unknown_goal_lists_the_known_ones_or_none() -> None:
 
 
 def test_the_size_refusal_says_both_sizes_in_megabytes() -> None:
-    from cyborg.base.arnl_map import _too_big
+    from cyborg.maps.arnl_map import _too_big
 
     assert _too_big(350_000_000) == "file is 350 MB, more than the 200 MB a map may have"
 
 
 def test_undecodable_bytes_are_named_by_line_and_the_codec_used() -> None:
-    from cyborg.base.arnl_map import decode_map_bytes
+    from cyborg.maps.arnl_map import decode_map_bytes
 
     assert decode_map_bytes(b"\xef\xbb\xbf2D-Map\n") == ("2D-Map\n", None)  # UTF-8, BOM dropped
     assert decode_map_bytes(b"\n\xd8") == (
@@ -267,7 +267,7 @@ def test_rows_are_written_as_integers_when_every_value_is_one() -> None:
 def test_a_written_map_is_utf8_replaces_the_old_file_and_leaves_no_temporary(
     tmp_path: Path,
 ) -> None:
-    from cyborg.base.arnl_map import write_map
+    from cyborg.maps.arnl_map import write_map
 
     path = tmp_path / "m.map"
     path.write_text("old", encoding="utf-8")
@@ -281,7 +281,7 @@ def test_a_written_map_is_utf8_replaces_the_old_file_and_leaves_no_temporary(
 
 
 def test_with_cairns_copies_the_cairn_list_and_the_header() -> None:
-    from cyborg.base.arnl_map import with_cairns
+    from cyborg.maps.arnl_map import with_cairns
 
     amap = parse_map('2D-Map\nKey: v\nCairn: Goal 0 0 0 "" ICON "a"\nDATA\n1 2\n')
     goal = Cairn("Goal", 5, 5, 0, label="b")
@@ -293,7 +293,7 @@ def test_with_cairns_copies_the_cairn_list_and_the_header() -> None:
 
 
 def test_without_a_file_name_errors_say_map() -> None:
-    from cyborg.base.arnl_map import parse_cairn
+    from cyborg.maps.arnl_map import parse_cairn
 
     with pytest.raises(MapError) as caught:
         parse_map("")
@@ -354,8 +354,8 @@ def test_a_file_that_grew_past_the_bound_after_its_size_was_checked_is_refused(
 ) -> None:
     import os
 
-    import cyborg.base.arnl_map as arnl_map
-    from cyborg.base.arnl_map import _too_big
+    import cyborg.maps.arnl_map as arnl_map
+    from cyborg.maps.arnl_map import _too_big
 
     body = "2D-Map\nDATA\n1 2\n"
     monkeypatch.setattr(arnl_map, "MAX_MAP_BYTES", len(body))

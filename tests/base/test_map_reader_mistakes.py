@@ -8,9 +8,9 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base import arnl_map
-from cyborg.base.arnl_map import MAX_COORDINATE_MM, MapError, parse_map, read_map
-from cyborg.base.default_map import DEFAULT_MAP_PATH
+from cyborg.maps import arnl_map
+from cyborg.maps.arnl_map import MAX_COORDINATE_MM, MapError, parse_map, read_map
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
 
 GOALS = 'Cairn: Goal 1000 1000 0 "" ICON "a"\nCairn: Goal 3000 3000 0 "" ICON "b"\n'
 

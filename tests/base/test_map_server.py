@@ -11,11 +11,11 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH, DEFAULT_MAP_SERVER_PATH
-from cyborg.base.map_files import load_map, save_map, wall_agreement
-from cyborg.base.map_server import read_occupancy
-from cyborg.base.occupancy import grid_from_map
-from cyborg.base.planner import plan_route
+from cyborg.maps.default_map import DEFAULT_MAP_PATH, DEFAULT_MAP_SERVER_PATH
+from cyborg.maps.map_files import load_map, save_map, wall_agreement
+from cyborg.maps.map_server import read_occupancy
+from cyborg.maps.occupancy import grid_from_map
+from cyborg.maps.planner import plan_route
 from tests.cli import run_cli
 
 Capsys = pytest.CaptureFixture[str]
@@ -135,7 +135,7 @@ def test_the_shipped_map_server_files_are_the_conversion_of_the_arnl_map(
     for name in ("glassgarden.yaml", "glassgarden.pgm", "glassgarden.places.yaml"):
         shipped = DEFAULT_MAP_PATH.parent / name
         assert shipped.read_bytes() == (tmp_path / name).read_bytes(), (
-            f"{name} is stale: run python -m cyborg.base.default_map"
+            f"{name} is stale: run python -m cyborg.maps.default_map"
         )
 
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from cyborg.base.default_map import load_default_map
 from cyborg.base.simulator import BaseSimulator
+from cyborg.maps.default_map import load_default_map
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.nav_msgs import OCCUPIED, OccupancyGrid
 from cyborg.names import MAP

@@ -11,9 +11,9 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.arnl_map import ArnlMap, Cairn
-from cyborg.base.occupancy import OccupancyGrid, grid_from_map
-from cyborg.base.planner import (
+from cyborg.maps.arnl_map import ArnlMap, Cairn
+from cyborg.maps.occupancy import OccupancyGrid, grid_from_map
+from cyborg.maps.planner import (
     PlanningError,
     grid_shortest_path,
     plan_route,

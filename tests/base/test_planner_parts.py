@@ -13,13 +13,13 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.occupancy import Footprint, OccupancyGrid
-from cyborg.base.planner import (
+from cyborg.maps.occupancy import Footprint, OccupancyGrid
+from cyborg.maps.planner import (
     BOXED_IN_M2,
     PlanningError,
-    _labels_for,
     cells_length,
     component_labels,
+    free_regions,
     grid_shortest_path,
     nearest_free_cell,
     octile,
@@ -86,7 +86,7 @@ def test_grid_path_errors_name_the_end_and_the_reason() -> None:
 def test_a_goal_in_another_component_is_refused_without_searching(
     monkeypatch: pytest.MonkeyPatch,
 ) -> None:
-    import cyborg.base.planner as planner
+    import cyborg.maps.planner as planner
 
     searched: list[object] = []
     search = planner._search_within
@@ -247,14 +247,14 @@ def test_the_nearest_free_cell_is_the_nearest_within_the_radius(
 
 def test_component_labels_are_cached_per_grid_until_it_changes() -> None:
     first, second = free_grid(10, 10), free_grid(12, 12)
-    labels = _labels_for(first)
-    assert _labels_for(second) is not labels
-    assert _labels_for(first) is labels  # each grid keeps its own
+    labels = free_regions(first)
+    assert free_regions(second) is not labels
+    assert free_regions(first) is labels  # each grid keeps its own
     first.add_disc(0.5, 0.5, 0.1)
-    changed = _labels_for(first)
+    changed = free_regions(first)
     assert changed is not labels and changed[5, 5] == 0
     first.blocked = first.blocked.copy()  # a layer swapped without a version bump
-    assert _labels_for(first) is not changed
+    assert free_regions(first) is not changed
 
 
 def test_route_errors_are_one_reason_each() -> None:

@@ -9,11 +9,11 @@ from typing import Any
 
 import pytest
 
-from cyborg.base.arnl_map import ArnlMap
-from cyborg.base.default_map import load_default_map
-from cyborg.base.geometry import map_geometry
 from cyborg.base.kinematics import footprint_collides
 from cyborg.base.simulator import BaseSimulator
+from cyborg.maps.arnl_map import ArnlMap
+from cyborg.maps.default_map import load_default_map
+from cyborg.maps.geometry import map_geometry
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.geometry_msgs import Pose, PoseStamped, PoseWithCovarianceStamped

@@ -15,8 +15,8 @@ from typing import Any
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base.default_map import load_default_map
 from cyborg.base.simulator import BaseSimulator
+from cyborg.maps.default_map import load_default_map
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.geometry_msgs import Pose, PoseStamped, PoseWithCovarianceStamped
 from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseGoal

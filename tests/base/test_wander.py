@@ -12,9 +12,9 @@ import math
 import numpy as np
 from scipy import ndimage
 
-from cyborg.base.default_map import load_default_map
-from cyborg.base.occupancy import PIONEER_LX_LENGTH, PIONEER_LX_WIDTH
 from cyborg.base.simulator import BaseSimulator
+from cyborg.maps.default_map import load_default_map
+from cyborg.maps.occupancy import PIONEER_LX_LENGTH, PIONEER_LX_WIDTH
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.std_msgs import Empty, EmptyRequest
 

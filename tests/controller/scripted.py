@@ -9,7 +9,7 @@ import asyncio
 from dataclasses import dataclass, field
 from typing import Any
 
-from cyborg.controller.behaviour.model import Behaviour, Limits, StateSpec
+from cyborg.behaviour.model import Behaviour, Limits, StateSpec
 from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineResult
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.loader import load_behaviour
-from cyborg.controller.behaviour.problems import BehaviourError, Problem
+from cyborg.behaviour.loader import load_behaviour
+from cyborg.behaviour.problems import BehaviourError, Problem
 
 BROKEN = Path(__file__).parent.parent / "data" / "broken"
 

@@ -28,7 +28,7 @@ def test_check_valid_file(capsys: pytest.CaptureFixture[str]) -> None:
 def test_check_a_folder_checks_its_fragments_with_the_files_that_include_them(
     capsys: pytest.CaptureFixture[str],
 ) -> None:
-    from cyborg.controller.behaviour.loader import default_behaviour_path
+    from cyborg.behaviour.loader import default_behaviour_path
 
     folder = default_behaviour_path().parent  # default.yaml includes navigation.yaml
     assert main(["check", str(folder)]) == 0

@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.problems import BehaviourError
 
 REPO = Path(__file__).resolve().parents[2]
 ROOT = """\
@@ -145,8 +145,8 @@ def test_the_default_behaviour_defines_the_documented_groups() -> None:
 
 
 def test_a_behaviour_written_back_keeps_its_groups_and_merged_transitions(tmp_path: Path) -> None:
-    from cyborg.controller.behaviour.dump import behaviour_to_text
-    from cyborg.controller.behaviour.loader import load_behaviour_text
+    from cyborg.behaviour.dump import behaviour_to_text
+    from cyborg.behaviour.loader import load_behaviour_text
 
     fragment = REPO / "examples" / "plain_rospy_module" / "greeter.yaml"
     first = load_behaviour(default_behaviour_path(), [fragment])

@@ -7,14 +7,14 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.generate import generate_behaviour_text
-from cyborg.controller.behaviour.loader import (
+from cyborg.behaviour.generate import generate_behaviour_text
+from cyborg.behaviour.loader import (
     default_behaviour_path,
     load_behaviour,
     load_behaviour_text,
 )
-from cyborg.controller.behaviour.model import Limits
-from cyborg.controller.behaviour.problems import BehaviourError, Problem
+from cyborg.behaviour.model import Limits
+from cyborg.behaviour.problems import BehaviourError, Problem
 
 VALID = Path(__file__).parent.parent / "data" / "valid"
 

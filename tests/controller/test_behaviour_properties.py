@@ -10,10 +10,10 @@ import yaml
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from cyborg.controller.behaviour.dump import behaviour_to_text
-from cyborg.controller.behaviour.loader import load_behaviour_text
-from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
+from cyborg.behaviour.dump import behaviour_to_text
+from cyborg.behaviour.loader import load_behaviour_text
+from cyborg.behaviour.model import Behaviour
+from cyborg.behaviour.problems import BehaviourError
 from tests.controller.behaviour_strategies import behaviours
 
 SETTINGS = settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])

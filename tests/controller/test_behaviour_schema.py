@@ -8,8 +8,8 @@ from typing import Any
 import pytest
 import yaml
 
-from cyborg.controller.behaviour.loader import default_behaviour_path
-from cyborg.controller.behaviour.schema import json_schema
+from cyborg.behaviour.loader import default_behaviour_path
+from cyborg.behaviour.schema import json_schema
 
 jsonschema = pytest.importorskip("jsonschema")
 

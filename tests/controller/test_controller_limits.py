@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import pytest
 
-from cyborg.controller.behaviour.model import Limits
+from cyborg.behaviour.model import Limits
 from cyborg.controller.node import ControllerNode
 from cyborg.controller.runner import Outcome
 from cyborg.middleware.embedded import EmbeddedSystem

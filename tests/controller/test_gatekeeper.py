@@ -8,8 +8,8 @@ import logging
 import pytest
 
 from cyborg import names
-from cyborg.controller.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, LIST_WAIT, Gatekeeper
 from cyborg.controller.node import ControllerNode
+from cyborg.gatekeeper import HOLD_LIMIT, HOLD_SECONDS, LIST_WAIT, Gatekeeper
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
@@ -353,7 +353,7 @@ def test_held_messages_with_send_times_are_judged_by_the_parameter_without_lists
 def test_only_the_last_past_lists_lists_are_kept_and_copies_do_not_push_them_out(
     system: EmbeddedSystem,
 ) -> None:
-    from cyborg.controller.gatekeeper import PAST_LISTS
+    from cyborg.gatekeeper import PAST_LISTS
 
     lists = _Lists(system)
     lists.controller.set_param("/state_resources", {"speaker": "cyborg_param"})
@@ -416,8 +416,8 @@ def test_messages_are_held_again_when_the_parameter_goes_away(system: EmbeddedSy
 def test_gatekeeper_follows_a_live_change_of_the_active_states_resources(
     system: EmbeddedSystem,
 ) -> None:
-    from cyborg.controller.behaviour.dump import behaviour_to_text
-    from cyborg.controller.change_request import ChangeRequest
+    from cyborg.behaviour.change_request import ChangeRequest
+    from cyborg.behaviour.dump import behaviour_to_text
 
     ScriptedModule(system.node("cyborg_idle"), "/cyborg_idle/idle", Script("run"))
     controller = ControllerNode(system.node("cyborg_controller"), build(SPEC, "idle"))

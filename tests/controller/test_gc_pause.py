@@ -6,9 +6,9 @@ import gc
 
 import pytest
 
-from cyborg.controller.behaviour.loader import load_behaviour_text
-from cyborg.controller.behaviour.problems import BehaviourError
-from cyborg.controller.gc_pause import paused_gc
+from cyborg.behaviour.loader import load_behaviour_text
+from cyborg.behaviour.problems import BehaviourError
+from cyborg.gc_pause import paused_gc
 
 
 def test_paused_then_restored_and_nesting_keeps_the_outer_pause() -> None:

@@ -8,8 +8,8 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.cli.main import main
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.graph import LAST_TRANSITION_COLOR, behaviour_to_dot, render
 from cyborg.errors import CyborgError, NotAvailableError
 

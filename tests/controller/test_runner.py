@@ -7,7 +7,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller.behaviour.model import Limits, StateSpec
+from cyborg.behaviour.model import Limits, StateSpec
 from cyborg.controller.runner import LeafRunner, Outcome, state_machine_client
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import StateMachineGoal

@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.base.map_files import load_map, save_map
 from cyborg.cli.main import main
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
+from cyborg.maps.map_files import load_map, save_map
 from tests.cli import run_cli
 
 TRIP = "/until idle 30\ngo to the cafeteria\n/until idle 300\n"
@@ -80,7 +80,7 @@ def test_ros_up_passes_a_yaml_map_to_its_nodes_as_an_absolute_path(
     import argparse
     import importlib
 
-    from cyborg.base.arnl_map import MapError
+    from cyborg.maps.arnl_map import MapError
 
     node_args = importlib.import_module(f"cyborg.cli.{module}")._node_args
     save_map(load_map(DEFAULT_MAP_PATH), tmp_path / "mine.yaml")

@@ -13,10 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH
+from cyborg.behaviour import loader
+from cyborg.behaviour.loader import default_behaviour_path
 from cyborg.cli.output_files import HomeLock
-from cyborg.controller.behaviour import loader
-from cyborg.controller.behaviour.loader import default_behaviour_path
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
 from tests.cli import run_cli
 
 

@@ -7,7 +7,7 @@ import hashlib
 from dataclasses import dataclass, field
 from typing import Any
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.controller.invariants import (
     configuration_problems,
     resource_problems,

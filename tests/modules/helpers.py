@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg import names
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.modules.speaker_gate import speaker_gatekeeper

@@ -8,7 +8,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.modules.corpus import read_corpus, score
 from cyborg.modules.understanding import Understander, robot_intents
 from cyborg.navigation.database import NavigationDatabase

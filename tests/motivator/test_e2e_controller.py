@@ -15,7 +15,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.behaviour.model import Behaviour, StateSpec
 from cyborg.controller.node import ControllerNode
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.behaviour.model import Behaviour, StateSpec
 from cyborg.emotion.node import EmotionSystem
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.motivator.node import Motivator

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.behaviour.model import Behaviour, StateSpec
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.motivator.node import Motivator
 from cyborg.motivator.store import MotivatorStore

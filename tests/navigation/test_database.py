@@ -11,8 +11,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base import arnl_map
 from cyborg.errors import CyborgError
+from cyborg.maps import arnl_map
 from cyborg.navigation.database import MIGRATIONS, SCHEMA_VERSION, NavigationDatabase
 from cyborg.navigation.defaults import PLACES
 from cyborg.navigation.map_places import DEFAULT_MAP

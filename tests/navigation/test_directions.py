@@ -14,8 +14,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.base.planner import plan_route
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
+from cyborg.maps.planner import plan_route
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.directions import direction, find_way, spoken_distance, where
 from cyborg.navigation.models import Location

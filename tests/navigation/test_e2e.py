@@ -17,11 +17,11 @@ from typing import Any
 
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH, load_default_map
 from cyborg.base.simulator import BaseSimulator
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.controller.node import ControllerNode
 from cyborg.emotion.node import EmotionSystem
+from cyborg.maps.default_map import DEFAULT_MAP_PATH, load_default_map
 from cyborg.middleware.embedded.system import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import StateMachineAction, SystemState
 from cyborg.msgs.std_msgs import String

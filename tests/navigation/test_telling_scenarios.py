@@ -16,9 +16,9 @@ from typing import Any
 
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.base.planner import plan_route
 from cyborg.cli.main import main
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
+from cyborg.maps.planner import plan_route
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.reach import RouteCheck
 

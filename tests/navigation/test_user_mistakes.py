@@ -18,8 +18,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from cyborg.base import arnl_map
 from cyborg.errors import CyborgError
+from cyborg.maps import arnl_map
 from cyborg.navigation import database as database_module
 from cyborg.navigation import map_places
 from cyborg.navigation.database import SCHEMA_VERSION, NavigationDatabase, parse_time

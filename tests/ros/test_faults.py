@@ -19,8 +19,8 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.controller.invariants import (
     configuration_problems,
     resource_problems,

@@ -9,9 +9,9 @@ from typing import Any
 import numpy as np
 import pytest
 
-from cyborg.base.default_map import DEFAULT_MAP_SERVER_PATH
-from cyborg.base.map_files import load_map
-from cyborg.base.occupancy import grid_from_map
+from cyborg.maps.default_map import DEFAULT_MAP_SERVER_PATH
+from cyborg.maps.map_files import load_map
+from cyborg.maps.occupancy import grid_from_map
 from cyborg.msgs.geometry_msgs import PoseWithCovarianceStamped
 from cyborg.msgs.nav_msgs import OCCUPIED, OccupancyGrid
 

@@ -35,7 +35,7 @@ def test_the_thesis_profile_runs_the_original_graph_with_the_original_names(
 ) -> None:
     import rosgraph
 
-    from cyborg.controller.behaviour.loader import load_behaviour
+    from cyborg.behaviour.loader import load_behaviour
     from cyborg.launch.profiles import get_profile
 
     node = ros.node

@@ -15,9 +15,9 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.controller.behaviour.loader import default_behaviour_path
-from cyborg.controller.behaviour.problems import BehaviourError
-from cyborg.controller.change_request import ChangeRequest, ChangeResult
+from cyborg.behaviour.change_request import ChangeRequest, ChangeResult
+from cyborg.behaviour.loader import default_behaviour_path
+from cyborg.behaviour.problems import BehaviourError
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.launch.plugins import parse_plugin

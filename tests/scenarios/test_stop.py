@@ -6,8 +6,8 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.cli.demo_input import apply_line
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.modules.self_talk import GREETINGS

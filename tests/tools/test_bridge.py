@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from cyborg import names
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import EmotionalState, SystemState, Transition
 from cyborg.msgs.geometry_msgs import (

@@ -11,7 +11,7 @@ from typing import Any
 import pytest
 
 from cyborg import names
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.middleware.embedded.virtual_loop import VirtualTimeLoop
 from cyborg.msgs.cyborg_controller import Transition

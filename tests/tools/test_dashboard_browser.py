@@ -263,7 +263,7 @@ def node_titles(page: Any) -> list[str]:
 def test_a_live_behaviour_change_redraws_the_graph_and_is_logged(
     live_system: Any, page: Any, tmp_path: Path
 ) -> None:
-    from cyborg.controller.behaviour.loader import default_behaviour_path
+    from cyborg.behaviour.loader import default_behaviour_path
     from cyborg.tools.behaviour_change import apply_request, send_change
 
     system = _in_idle(live_system, page)

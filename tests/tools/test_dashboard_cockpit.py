@@ -9,7 +9,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.msgs.std_msgs import String
 from cyborg.names import DECISION
 from tests.tools.conftest import ARTIFACTS, wait_for

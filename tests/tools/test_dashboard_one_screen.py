@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.names import GO_TO
 from tests.tools.conftest import ARTIFACTS, wait_for
 from tests.tools.test_dashboard_browser import NO_MOTIVATOR, active_states, browser, page

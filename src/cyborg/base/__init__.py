@@ -1,1 +1,2 @@
-"""The simulated Pioneer LX base: ARNL maps, occupancy, planning and the rosarnl_node stand-in."""
+"""The simulated Pioneer LX base behind the rosarnl_node interface: its motion model,
+its wander behaviour and its control ticks, on the maps of `cyborg.maps`."""

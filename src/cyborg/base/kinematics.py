@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from cyborg.base.occupancy import OccupancyGrid
+from cyborg.maps.occupancy import OccupancyGrid
 
 Pose2D = tuple[float, float, float]
 """x (m), y (m), yaw (rad) in the map frame."""

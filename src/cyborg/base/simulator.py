@@ -33,7 +33,6 @@ from typing import Any
 import numpy as np
 
 from cyborg import names
-from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
 from cyborg.base.kinematics import (
     BaseLimits,
     PathFollower,
@@ -43,10 +42,11 @@ from cyborg.base.kinematics import (
     integrate,
     wrap_angle,
 )
-from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
-from cyborg.base.planner import PlanningError, Route, plan_route, segment_clear
 from cyborg.base.ticks import ControlTicks
 from cyborg.base.wander import Wander
+from cyborg.maps.arnl_map import ArnlMap, Cairn, MapError, start_pose
+from cyborg.maps.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, grid_from_map
+from cyborg.maps.planner import PlanningError, Route, plan_route, segment_clear
 from cyborg.msgs.base import MessageError
 from cyborg.msgs.geometry_msgs import (
     Pose,
@@ -57,7 +57,6 @@ from cyborg.msgs.geometry_msgs import (
 from cyborg.msgs.move_base_msgs import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 from cyborg.msgs.nav_msgs import FREE, OCCUPIED, MapMetaData, OccupancyGrid
 from cyborg.msgs.std_msgs import Empty, EmptyResponse, Float64, Header, String
-
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import Node
 
@@ -95,22 +94,6 @@ class BaseStats:
     goals_succeeded: int = 0
     goals_failed: int = 0
     trace: list[Pose2D] = field(default_factory=list)
-
-
-def start_pose(arnl_map: ArnlMap) -> Pose2D:
-    """Where the robot starts by default: the information desk, else home, else the
-    first goal, else the map's centre (metres, radians)."""
-    for label in ("information desk", "home"):
-        try:
-            cairn = arnl_map.goal(label)
-        except MapError:
-            continue
-        return cairn.x / 1000, cairn.y / 1000, math.radians(cairn.theta)
-    goals = arnl_map.goals()
-    if goals:
-        return goals[0].x / 1000, goals[0].y / 1000, math.radians(goals[0].theta)
-    x0, y0, x1, y1 = arnl_map.bounds()
-    return (x0 + x1) / 2000, (y0 + y1) / 2000, 0.0
 
 
 class BaseSimulator:

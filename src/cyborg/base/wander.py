@@ -17,7 +17,7 @@ import math
 import random
 
 from cyborg.base.kinematics import BaseLimits, Pose2D, wrap_angle
-from cyborg.base.occupancy import OccupancyGrid
+from cyborg.maps.occupancy import OccupancyGrid
 
 
 class Wander:

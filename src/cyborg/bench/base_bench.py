@@ -8,11 +8,11 @@ import time
 
 import numpy as np
 
-from cyborg.base.arnl_map import ArnlMap, format_map, parse_map
-from cyborg.base.default_map import load_default_map
-from cyborg.base.occupancy import grid_from_map
-from cyborg.base.planner import plan_route
 from cyborg.bench.registry import Figure, benchmark
+from cyborg.maps.arnl_map import ArnlMap, format_map, parse_map
+from cyborg.maps.default_map import load_default_map
+from cyborg.maps.occupancy import grid_from_map
+from cyborg.maps.planner import plan_route
 
 
 def office_block(width_m: float = 100.0, height_m: float = 50.0, room: float = 10.0) -> ArnlMap:
@@ -88,7 +88,7 @@ def _map_server_load(quick: bool) -> Figure:
     import tempfile
     from pathlib import Path
 
-    from cyborg.base.map_files import load_map, save_map
+    from cyborg.maps.map_files import load_map, save_map
 
     with tempfile.TemporaryDirectory(prefix="cyborg-bench-") as tmp:
         path = Path(tmp) / "office.yaml"

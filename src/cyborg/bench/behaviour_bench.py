@@ -6,13 +6,13 @@ import statistics
 import time
 from collections.abc import Callable
 
-from cyborg.bench.registry import Figure, benchmark
-from cyborg.controller.behaviour.generate import generate_behaviour_text
-from cyborg.controller.behaviour.loader import (
+from cyborg.behaviour.generate import generate_behaviour_text
+from cyborg.behaviour.loader import (
     default_behaviour_path,
     load_behaviour,
     load_behaviour_text,
 )
+from cyborg.bench.registry import Figure, benchmark
 
 
 def _median_s(run: Callable[[], object], repeats: int) -> float:

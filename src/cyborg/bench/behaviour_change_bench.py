@@ -20,9 +20,9 @@ import uuid
 from pathlib import Path
 from typing import Any
 
+from cyborg.behaviour.change_request import APPLY, UNDO, ChangeRequest
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.bench.registry import Figure, benchmark
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
-from cyborg.controller.change_request import APPLY, UNDO, ChangeRequest
 from cyborg.controller.node import ControllerNode
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import StateMachineAction
@@ -50,7 +50,7 @@ async def _until_preempted(goal: ServerGoal[Any, Any, Any]) -> None:
 
 def _fragment_text() -> str:
     """The default behaviour with the fragment, as one text (what a tool sends)."""
-    from cyborg.controller.behaviour.dump import behaviour_to_text
+    from cyborg.behaviour.dump import behaviour_to_text
 
     with tempfile.TemporaryDirectory() as tmp:
         fragment = Path(tmp) / "waver.yaml"

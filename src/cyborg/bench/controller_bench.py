@@ -8,10 +8,10 @@ import statistics
 import time
 from typing import Any
 
+from cyborg.behaviour.generate import generate_behaviour_text
+from cyborg.behaviour.loader import load_behaviour_text
+from cyborg.behaviour.model import Behaviour, StateSpec
 from cyborg.bench.registry import Figure, benchmark
-from cyborg.controller.behaviour.generate import generate_behaviour_text
-from cyborg.controller.behaviour.loader import load_behaviour_text
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
 from cyborg.controller.engine import StatechartEngine
 from cyborg.controller.invariants import configuration_problems, resource_problems
 from cyborg.controller.node import ControllerNode

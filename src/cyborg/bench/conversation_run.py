@@ -40,7 +40,7 @@ class Run:
 
 def route_lengths(map_path: Path) -> RouteLength:
     """Route length (m) between two points on the map the base drives on, None without one."""
-    from cyborg.base.planner import PlanningError, plan_route
+    from cyborg.maps.planner import PlanningError, plan_route
     from cyborg.navigation.reach import RouteCheck
 
     grid = RouteCheck.from_map_file(map_path).grid

@@ -22,8 +22,8 @@ import time
 from typing import Any
 
 from cyborg import names
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.bench.registry import Figure, benchmark
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.middleware.embedded import EmbeddedSystem
 from cyborg.msgs.cyborg_controller import SystemState, Transition
 from cyborg.tools.bridge import Bridge

@@ -14,11 +14,11 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from cyborg.behaviour.change_request import ChangeRequest, ChangeResult
+from cyborg.behaviour.diff import diff_behaviours
+from cyborg.behaviour.loader import load_behaviour
+from cyborg.behaviour.problems import BehaviourError
 from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.controller.behaviour.diff import diff_behaviours
-from cyborg.controller.behaviour.loader import load_behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
-from cyborg.controller.change_request import ChangeRequest, ChangeResult
 from cyborg.errors import CyborgError
 
 OPERATOR_NODE = "cyborg_behaviour_change"
@@ -77,7 +77,7 @@ def run_diff(args: argparse.Namespace) -> int:
 
 
 def run_apply(args: argparse.Namespace) -> int:
-    from cyborg.controller.behaviour.loader import default_behaviour_path
+    from cyborg.behaviour.loader import default_behaviour_path
     from cyborg.tools.behaviour_change import apply_request
 
     if args.file is None:

@@ -9,13 +9,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour, read_raw
+from cyborg.behaviour.model import Behaviour
+from cyborg.behaviour.problems import BehaviourError, Problem
+from cyborg.behaviour.reach import added_entries, entry_warnings
+from cyborg.behaviour.schema import json_schema
 from cyborg.cli.output_files import guarded_output
 from cyborg.cli.plugin_options import add_fragment_option
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour, read_raw
-from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.behaviour.problems import BehaviourError, Problem
-from cyborg.controller.behaviour.reach import added_entries, entry_warnings
-from cyborg.controller.behaviour.schema import json_schema
 from cyborg.errors import CyborgError
 
 

@@ -435,7 +435,7 @@ def run_demo(args: argparse.Namespace) -> int:
         raise CyborgError("--allow-origin is for the dashboard: add --dashboard")
     map_path = None
     if getattr(args, "map", None):
-        from cyborg.base.map_files import checked_map_path
+        from cyborg.maps.map_files import checked_map_path
 
         map_path = checked_map_path(args.map)  # a bad map: one line, before anything starts
     kind = _stdin_kind()

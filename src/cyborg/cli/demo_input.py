@@ -13,7 +13,7 @@ import re
 from dataclasses import dataclass
 from typing import Any
 
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS
+from cyborg.behaviour.model import OUTCOME_EVENTS
 from cyborg.launch.embedded import EmbeddedLauncher
 
 EVENT_NAME = re.compile(r"^[a-z][a-z0-9_]{0,127}$")

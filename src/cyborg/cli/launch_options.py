@@ -70,7 +70,7 @@ def map_and_fragment_args(args: argparse.Namespace) -> list[str]:
     """The node arguments naming `--map` (checked first) and every `--add` fragment."""
     out: list[str] = []
     if args.map:
-        from cyborg.base.map_files import checked_map_path
+        from cyborg.maps.map_files import checked_map_path
 
         out += ["--map", str(checked_map_path(args.map))]
     for fragment in args.add:

@@ -20,10 +20,12 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-from cyborg.base.arnl_map import ArnlMap, MapError
-from cyborg.base.default_map import DEFAULT_MAP_PATH
-from cyborg.base.map_files import is_map_server, load_map
-from cyborg.base.occupancy import (
+from cyborg.cli.output_files import guarded_output, in_use, refuse_live
+from cyborg.errors import CyborgError
+from cyborg.maps.arnl_map import ArnlMap, MapError
+from cyborg.maps.default_map import DEFAULT_MAP_PATH
+from cyborg.maps.map_files import is_map_server, load_map
+from cyborg.maps.occupancy import (
     DEFAULT_INFLATION,
     DEFAULT_RESOLUTION,
     MAX_GRID_CELLS,
@@ -32,9 +34,7 @@ from cyborg.base.occupancy import (
     GridError,
     grid_from_map,
 )
-from cyborg.base.planner import PlanningError, Route, plan_route
-from cyborg.cli.output_files import guarded_output, in_use, refuse_live
-from cyborg.errors import CyborgError
+from cyborg.maps.planner import PlanningError, Route, plan_route
 
 
 def register(subparsers: Any) -> None:
@@ -327,7 +327,7 @@ def cmd_route(args: argparse.Namespace) -> int:
 
 
 def cmd_render(args: argparse.Namespace) -> int:
-    from cyborg.base.render import check_output, render_map  # matplotlib only here
+    from cyborg.maps.render import check_output, render_map  # matplotlib only here
 
     output = check_output(args.output)  # before the work, not after it
     map_file = Path(args.file) if args.file else DEFAULT_MAP_PATH
@@ -388,8 +388,8 @@ def _check_convert_target(source: Path, target: Path, force: bool) -> None:
 
 
 def cmd_convert(args: argparse.Namespace) -> int:
-    from cyborg.base.map_files import save_map, wall_agreement
-    from cyborg.base.places_file import places_path
+    from cyborg.maps.map_files import save_map, wall_agreement
+    from cyborg.maps.places_file import places_path
 
     source, target = Path(args.input), Path(args.output)
     if target.suffix.lower() not in (".map", ".yaml", ".yml"):

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
 from cyborg.errors import CyborgError
 from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.explain import render_decisions

@@ -72,10 +72,10 @@ def _robot_map(args: argparse.Namespace) -> tuple[Any, Any]:
     robot's start (metres): where the simulated base is docked."""
     from pathlib import Path
 
-    from cyborg.base.default_map import DEFAULT_MAP_PATH
-    from cyborg.base.map_files import load_map
-    from cyborg.base.occupancy import grid_from_map
-    from cyborg.base.simulator import start_pose
+    from cyborg.maps.arnl_map import start_pose
+    from cyborg.maps.default_map import DEFAULT_MAP_PATH
+    from cyborg.maps.map_files import load_map
+    from cyborg.maps.occupancy import grid_from_map
 
     amap = load_map(Path(args.map) if args.map else DEFAULT_MAP_PATH)
     x, y, _ = start_pose(amap)
@@ -83,7 +83,7 @@ def _robot_map(args: argparse.Namespace) -> tuple[Any, Any]:
 
 
 def _places_add(args: argparse.Namespace) -> int:
-    from cyborg.base.reachability import reach_problem
+    from cyborg.maps.reachability import reach_problem
 
     problem = None
     if math.isfinite(args.x) and math.isfinite(args.y):  # else the database says why
@@ -119,7 +119,7 @@ def _places_add(args: argparse.Namespace) -> int:
 
 
 def _places_check(args: argparse.Namespace) -> int:
-    from cyborg.base.reachability import reach_problem
+    from cyborg.maps.reachability import reach_problem
 
     grid, start = _robot_map(args)
     with _db(args, read_only=True) as db:

@@ -47,7 +47,7 @@ _IMAGE_MAGIC = {
 
 def in_use(home: Path, behaviour: Path | None = None, extra: Iterable[Any] = ()) -> list[Path]:
     """The files a system on `home` reads or keeps: never an output."""
-    from cyborg.controller.behaviour.loader import default_behaviour_path
+    from cyborg.behaviour.loader import default_behaviour_path
 
     files = [home / "navigation.db", home / "motivator.db", behaviour or default_behaviour_path()]
     files += [Path(p) for p in extra if p is not None]

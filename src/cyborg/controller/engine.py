@@ -16,8 +16,8 @@ from typing import Any
 from statemachine.io import create_machine_class_from_definition
 from statemachine.orderedset import OrderedSet
 
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour, StateSpec
-from cyborg.controller.gc_pause import paused_gc
+from cyborg.behaviour.model import OUTCOME_EVENTS, Behaviour, StateSpec
+from cyborg.gc_pause import paused_gc
 
 _STATE_PREFIX = "st_"
 _EVENT_PREFIX = "ev_"

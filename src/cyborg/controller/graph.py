@@ -15,7 +15,7 @@ from pathlib import Path
 
 import graphviz
 
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.behaviour.model import Behaviour, StateSpec
 from cyborg.errors import CyborgError, NotAvailableError
 
 ACTIVE_FILL = "#ffd54f"

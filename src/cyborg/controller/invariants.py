@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.msgs.cyborg_controller import Transition
 
 

@@ -25,18 +25,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from cyborg import names
-from cyborg.controller.behaviour.diff import diff_behaviours
-from cyborg.controller.behaviour.dump import behaviour_to_text
-from cyborg.controller.behaviour.loader import load_behaviour_text
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
-from cyborg.controller.change_request import (
+from cyborg.behaviour.change_request import (
     UNDO,
     BadRequest,
     ChangeRequest,
     ChangeResult,
     parse_request,
 )
+from cyborg.behaviour.diff import diff_behaviours
+from cyborg.behaviour.dump import behaviour_to_text
+from cyborg.behaviour.loader import load_behaviour_text
+from cyborg.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.behaviour.problems import BehaviourError
 from cyborg.controller.engine import StatechartEngine, Step
 from cyborg.controller.runner import LeafRunner, Outcome, state_machine_client
 from cyborg.controller.swap import SwapRefused, entry_configuration, kept_configuration

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from cyborg.controller.behaviour.model import StateSpec
+from cyborg.behaviour.model import StateSpec
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineGoal
 from cyborg.node.actions import ClientGoal

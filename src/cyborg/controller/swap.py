@@ -8,7 +8,7 @@ the controller leaves the active states and enters that one.
 
 from __future__ import annotations
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.errors import CyborgError
 
 

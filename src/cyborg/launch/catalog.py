@@ -77,8 +77,8 @@ def start_motivator(node: Node, config: SystemConfig) -> Any:
 
 
 def start_base(node: Node, config: SystemConfig) -> Any:
-    from cyborg.base.map_files import load_map
     from cyborg.base.simulator import BaseSimulator
+    from cyborg.maps.map_files import load_map
 
     arnl_map = load_map(config.map_path)
     for warning in arnl_map.warnings:  # skipped far points, a Latin-1 file, counts that differ

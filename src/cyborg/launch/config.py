@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 from cyborg.home import home_dir
 
 if TYPE_CHECKING:
-    from cyborg.controller.behaviour.model import Behaviour
+    from cyborg.behaviour.model import Behaviour
 
 
 def default_map_path() -> Path:
@@ -22,7 +22,7 @@ class SystemConfig:
 
     home: Path = field(default_factory=home_dir)
     behaviour_path: Path | None = None
-    """None: the default behaviour (cyborg.controller.behaviour.loader.default_behaviour_path)."""
+    """None: the default behaviour (cyborg.behaviour.loader.default_behaviour_path)."""
     fragments: tuple[Path, ...] = ()
     """Behaviour fragments read as if the behaviour included them (`--add FILE`)."""
     map_path: Path = field(default_factory=default_map_path)
@@ -35,7 +35,7 @@ class SystemConfig:
 
     def load_behaviour(self) -> Behaviour:
         """The behaviour of this system, with its added fragments (validated)."""
-        from cyborg.controller.behaviour.loader import load_behaviour
+        from cyborg.behaviour.loader import load_behaviour
         from cyborg.launch.profiles import get_profile
 
         path = self.behaviour_path or get_profile(self.profile).behaviour_path()

@@ -31,7 +31,7 @@ class Profile:
     """Per-module keyword options, by module name (as SystemConfig.options)."""
 
     def behaviour_path(self) -> Path:
-        from cyborg.controller.behaviour.loader import default_behaviour_path
+        from cyborg.behaviour.loader import default_behaviour_path
 
         return default_behaviour_path().with_name(self.behaviour)
 

@@ -7,7 +7,7 @@ the original controller's name of it).
 
 from __future__ import annotations
 
-from cyborg.controller.gatekeeper import Gatekeeper
+from cyborg.gatekeeper import Gatekeeper
 from cyborg.modules.speech import SPEAKER, SPEAKER_ALIASES
 from cyborg.msgs.std_msgs import String
 from cyborg.names import SPEAK, TEXT_TO_SPEECH

@@ -34,7 +34,7 @@ from pathlib import Path
 from typing import Any
 
 from cyborg import names
-from cyborg.controller.gatekeeper import allowed_nodes
+from cyborg.gatekeeper import allowed_nodes
 from cyborg.modules.speech import SPEAKER, SPEAKER_ALIASES, WORDS_PER_MINUTE
 from cyborg.modules.stop import STOP_EVENT
 from cyborg.modules.voices import Voice, choose_voice

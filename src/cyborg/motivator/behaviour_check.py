@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.behaviour.model import OUTCOME_EVENTS, Behaviour
 
 
 def transition_problem(state: str, event: str, behaviour: Behaviour) -> str | None:

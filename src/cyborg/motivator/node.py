@@ -27,7 +27,7 @@ import math
 from collections import deque
 from typing import Any
 
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS, Behaviour
+from cyborg.behaviour.model import OUTCOME_EVENTS, Behaviour
 from cyborg.motivator.behaviour_check import transition_problem
 from cyborg.motivator.courtesy import QUESTION_STATE, Courtesy
 from cyborg.motivator.decision import LISTED, EventTable, decide
@@ -172,8 +172,8 @@ class Motivator:
         are judged against the new one (revision 0 is the one this motivator was given)."""
         if self.behaviour is None:
             return
-        from cyborg.controller.behaviour.problems import BehaviourError
-        from cyborg.controller.change_request import running_behaviour
+        from cyborg.behaviour.change_request import running_behaviour
+        from cyborg.behaviour.problems import BehaviourError
 
         try:
             behaviour = running_behaviour(msg.data)

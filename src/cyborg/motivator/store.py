@@ -24,8 +24,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller.behaviour.document import NAME_PATTERN
-from cyborg.controller.behaviour.model import OUTCOME_EVENTS
+from cyborg.behaviour.document import NAME_PATTERN
+from cyborg.behaviour.model import OUTCOME_EVENTS
 from cyborg.errors import CyborgError
 from cyborg.home import home_dir
 from cyborg.motivator.defaults import DEFAULT_EVENTS, EventSpec

@@ -1,4 +1,5 @@
-"""The robot's own `cyborg_controller` types (the thesis's interfaces) and the project's additions."""
+"""The robot's own `cyborg_controller` types (the thesis's interfaces) and the project's
+additions."""
 
 from __future__ import annotations
 

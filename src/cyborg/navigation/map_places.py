@@ -1,4 +1,4 @@
-"""Places from the goals of an ARNL `.map` file (read by `cyborg.base.arnl_map`)."""
+"""Places from the goals of an ARNL `.map` file (read by `cyborg.maps.arnl_map`)."""
 
 from __future__ import annotations
 
@@ -43,9 +43,9 @@ def read_map_goals(path: Path | str) -> tuple[list[MapGoal], list[str]]:
     if not path.is_file():
         raise CyborgError(f"map file {path} does not exist")
     try:
-        map_files = importlib.import_module("cyborg.base.map_files")
+        map_files = importlib.import_module("cyborg.maps.map_files")
     except ModuleNotFoundError as exc:
-        raise NotAvailableError("the map reader (cyborg.base.map_files) is not installed") from exc
+        raise NotAvailableError("the map reader (cyborg.maps.map_files) is not installed") from exc
     try:
         read = map_files.load_map(path)  # ARNL .map or map_server .yaml
         goals = list(read.goals())

@@ -15,8 +15,8 @@ import math
 
 import numpy as np
 
-from cyborg.base.occupancy import DEFAULT_INFLATION, OccupancyGrid
 from cyborg.errors import CyborgError
+from cyborg.maps.occupancy import DEFAULT_INFLATION, OccupancyGrid
 from cyborg.msgs import nav_msgs
 from cyborg.navigation.reach import RouteCheck
 

@@ -31,7 +31,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from cyborg.base.kinematics import BaseLimits
-from cyborg.base.planner import PlanningError, plan_route
+from cyborg.maps.planner import PlanningError, plan_route
 from cyborg.navigation.context import NavigationContext, Outputs
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.reach import RouteCheck

@@ -14,9 +14,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
-from cyborg.base.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, OccupancyGrid
-from cyborg.base.planner import PlanningError, plan_route
-from cyborg.base.reachability import reach_problem
+from cyborg.maps.occupancy import DEFAULT_INFLATION, DEFAULT_RESOLUTION, OccupancyGrid
+from cyborg.maps.planner import PlanningError, plan_route
+from cyborg.maps.reachability import reach_problem
 
 
 @dataclass
@@ -50,9 +50,9 @@ class RouteCheck:
         inflation: float = DEFAULT_INFLATION,
     ) -> RouteCheck:
         """The check on the map at `path`, with the base's grid settings."""
-        from cyborg.base.map_files import load_map
-        from cyborg.base.occupancy import grid_from_map
-        from cyborg.base.simulator import start_pose
+        from cyborg.maps.arnl_map import start_pose
+        from cyborg.maps.map_files import load_map
+        from cyborg.maps.occupancy import grid_from_map
 
         amap = load_map(path)
         x, y, theta = start_pose(amap)

@@ -1,8 +1,9 @@
 """The abstract node API: what a module may use, on every middleware.
 
 Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros`,
-`cyborg.middleware.ros2`) implement the abstract methods; the loop helpers (timers, sleep, tasks) are shared because
-every adapter runs a node's callbacks on an asyncio event loop.
+`cyborg.middleware.ros2`) implement the abstract methods; the loop helpers (timers,
+sleep, tasks) are shared because every adapter runs a node's callbacks on an asyncio
+event loop.
 """
 
 from __future__ import annotations

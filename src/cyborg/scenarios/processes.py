@@ -90,7 +90,7 @@ class ProcessScenarioHandle(ScenarioHandle):
         reachable: a node shows in the graph before its module has made its servers (the
         navigation module loads its map first), and the controller gives a server 5 s."""
         if self._servers is None:
-            from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+            from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
             from cyborg.msgs.cyborg_controller import StateMachineAction
 
             node = self.process.node

@@ -46,7 +46,7 @@ def load_behaviour_or_error(
     path: str | Path | None, fragments: Sequence[str | Path] = ()
 ) -> tuple[Any, str]:
     """(behaviour, "") or (None, the loader's message listing every problem)."""
-    from cyborg.controller.behaviour.loader import default_behaviour_path, load_behaviour
+    from cyborg.behaviour.loader import default_behaviour_path, load_behaviour
     from cyborg.errors import CyborgError
 
     try:
@@ -71,9 +71,9 @@ def make_bridge(
     behaviour_path: str | Path | None = None,
     map_path: str | Path | None = None,
 ) -> Bridge:
-    from cyborg.base.geometry import map_geometry
-    from cyborg.base.map_files import load_map
     from cyborg.launch.config import default_map_path
+    from cyborg.maps.geometry import map_geometry
+    from cyborg.maps.map_files import load_map
 
     modules = _modules(target) if target is not None else []
     config = getattr(target, "config", None)

@@ -18,11 +18,11 @@ from dataclasses import replace
 from pathlib import Path
 
 from cyborg import names
-from cyborg.controller.behaviour.dump import behaviour_to_text
-from cyborg.controller.behaviour.loader import load_behaviour
-from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.behaviour.problems import BehaviourError
-from cyborg.controller.change_request import APPLY, UNDO, ChangeRequest, ChangeResult
+from cyborg.behaviour.change_request import APPLY, UNDO, ChangeRequest, ChangeResult
+from cyborg.behaviour.dump import behaviour_to_text
+from cyborg.behaviour.loader import load_behaviour
+from cyborg.behaviour.model import Behaviour
+from cyborg.behaviour.problems import BehaviourError
 from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo, Node
 

@@ -20,8 +20,8 @@ from collections.abc import Callable
 from typing import Any
 
 from cyborg import names
-from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.change_request import change_log_line
+from cyborg.behaviour.change_request import change_log_line
+from cyborg.behaviour.model import Behaviour
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.msgs.cyborg_controller import (
     EmotionalFeedback,
@@ -182,8 +182,8 @@ class Bridge:
     def _on_behaviour(self, msg: String, _info: MessageInfo) -> None:
         """A live change: draw, describe and judge by the behaviour the controller now runs
         (revision 0 is the one it started with, which this bridge was given)."""
-        from cyborg.controller.behaviour.problems import BehaviourError
-        from cyborg.controller.change_request import running_behaviour
+        from cyborg.behaviour.change_request import running_behaviour
+        from cyborg.behaviour.problems import BehaviourError
 
         try:
             behaviour = running_behaviour(msg.data)
@@ -319,10 +319,10 @@ class Bridge:
         """Check a fragment against the running behaviour (problems with the fragment's
         name and line), or send the change or an undo to the controller; its answer comes
         back on behaviour_changed and into the log."""
-        from cyborg.controller.behaviour.diff import diff_behaviours
-        from cyborg.controller.behaviour.dump import behaviour_to_text
-        from cyborg.controller.behaviour.problems import BehaviourError
-        from cyborg.controller.change_request import APPLY, ChangeRequest
+        from cyborg.behaviour.change_request import APPLY, ChangeRequest
+        from cyborg.behaviour.diff import diff_behaviours
+        from cyborg.behaviour.dump import behaviour_to_text
+        from cyborg.behaviour.problems import BehaviourError
         from cyborg.tools.behaviour_change import undo_request, with_fragment
 
         if cmd.action == "undo":
@@ -359,10 +359,10 @@ class Bridge:
         here first (removing `aborted` from a module's state, say, is refused with why)."""
         import dataclasses
 
-        from cyborg.controller.behaviour.dump import behaviour_to_text
-        from cyborg.controller.behaviour.loader import load_behaviour_text
-        from cyborg.controller.behaviour.problems import BehaviourError
-        from cyborg.controller.change_request import APPLY, ChangeRequest
+        from cyborg.behaviour.change_request import APPLY, ChangeRequest
+        from cyborg.behaviour.dump import behaviour_to_text
+        from cyborg.behaviour.loader import load_behaviour_text
+        from cyborg.behaviour.problems import BehaviourError
 
         spec = self.behaviour.states.get(state) if self.behaviour is not None else None
         if self.behaviour is None or spec is None or event not in spec.transitions:

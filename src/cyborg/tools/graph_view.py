@@ -15,7 +15,7 @@ from typing import Any
 
 import graphviz
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.controller.graph import behaviour_to_dot, cluster_name
 
 

@@ -39,8 +39,8 @@ class RouteTracker:
         """Plan to `goal` when there is no simulator to ask (needs the map)."""
         if self._provider is not None or self._map is None or pose is None:
             return
-        from cyborg.base.occupancy import grid_from_map
-        from cyborg.base.planner import PlanningError, plan_route
+        from cyborg.maps.occupancy import grid_from_map
+        from cyborg.maps.planner import PlanningError, plan_route
 
         if self._grid is None:
             self._grid = grid_from_map(self._map)

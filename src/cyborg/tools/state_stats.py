@@ -12,7 +12,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from typing import Any
 
-from cyborg.controller.behaviour.model import Behaviour
+from cyborg.behaviour.model import Behaviour
 from cyborg.tools import graph_view
 
 OUTCOMES = ("succeeded", "aborted")

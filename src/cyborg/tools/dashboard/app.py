@@ -117,7 +117,7 @@ def create_app(
 
     async def behaviour_yaml(request: Request) -> Response:
         """The behaviour the robot runs now, as one self-contained file to keep."""
-        from cyborg.controller.behaviour.dump import behaviour_to_text
+        from cyborg.behaviour.dump import behaviour_to_text
 
         behaviour = getattr(bridge, "behaviour", None)
         if behaviour is None:

@@ -23,9 +23,9 @@ def load_replay(
 ) -> ReplaySource:
     """The recorded run in `log`, drawn on the behaviour and map it ran with (the shipped
     ones unless given: a log names neither); `warn` hears of a cut last line."""
-    from cyborg.base.arnl_map import read_map
-    from cyborg.base.geometry import map_geometry
     from cyborg.launch.config import default_map_path
+    from cyborg.maps.arnl_map import read_map
+    from cyborg.maps.geometry import map_geometry
     from cyborg.tools.attach import emotion_table, load_behaviour_or_error
 
     records = read_log(log, warn)

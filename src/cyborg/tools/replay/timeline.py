@@ -17,8 +17,8 @@ from collections import deque
 from collections.abc import Sequence
 from typing import Any
 
-from cyborg.controller.behaviour.model import Behaviour
-from cyborg.controller.change_request import change_log_line
+from cyborg.behaviour.change_request import change_log_line
+from cyborg.behaviour.model import Behaviour
 from cyborg.tools import graph_view
 from cyborg.tools.bridge import empty_emotion, empty_state
 from cyborg.tools.replay.log_file import LogRecords

@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
-from cyborg.base.cairn_words import split_words
 from cyborg.errors import CyborgError
+from cyborg.maps.cairn_words import split_words
 
 MAGICS = ("2D-Map", "2D-Map-Ex", "2D-Map-Ex2")
 GOAL_TYPES = ("Goal", "GoalWithHeading", "RobotHome", "Dock")
@@ -506,3 +506,19 @@ def write_map(amap: ArnlMap, path: str | Path) -> None:
 def with_cairns(amap: ArnlMap, cairns: list[Cairn]) -> ArnlMap:
     """A copy of `amap` with other cairns (the arrays are shared)."""
     return replace(amap, cairns=list(cairns), header=list(amap.header))
+
+
+def start_pose(arnl_map: ArnlMap) -> tuple[float, float, float]:
+    """Where the robot starts by default: the information desk, else home, else the
+    first goal, else the map's centre (metres, radians)."""
+    for label in ("information desk", "home"):
+        try:
+            cairn = arnl_map.goal(label)
+        except MapError:
+            continue
+        return cairn.x / 1000, cairn.y / 1000, math.radians(cairn.theta)
+    goals = arnl_map.goals()
+    if goals:
+        return goals[0].x / 1000, goals[0].y / 1000, math.radians(goals[0].theta)
+    x0, y0, x1, y1 = arnl_map.bounds()
+    return (x0 + x1) / 2000, (y0 + y1) / 2000, 0.0

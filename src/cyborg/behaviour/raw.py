@@ -6,10 +6,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from cyborg.controller.behaviour.document import ExtensionDoc, LimitsDoc, StateDoc
-from cyborg.controller.behaviour.model import StateKind
-from cyborg.controller.behaviour.problems import Problem
-from cyborg.controller.behaviour.yaml_source import LineTable, Path_
+from cyborg.behaviour.document import ExtensionDoc, LimitsDoc, StateDoc
+from cyborg.behaviour.model import StateKind
+from cyborg.behaviour.problems import Problem
+from cyborg.behaviour.yaml_source import LineTable, Path_
 
 
 @dataclass(slots=True)

@@ -6,8 +6,8 @@ and `cyborg places check` (list the places the robot cannot reach from its start
 
 from __future__ import annotations
 
-from cyborg.base.occupancy import OccupancyGrid
-from cyborg.base.planner import PlanningError, _labels_for, nearest_free_cell, plan_route
+from cyborg.maps.occupancy import OccupancyGrid
+from cyborg.maps.planner import PlanningError, free_regions, nearest_free_cell, plan_route
 
 
 def standing_problem(grid: OccupancyGrid, x: float, y: float) -> str | None:
@@ -41,7 +41,7 @@ def reach_problem(
     start_cell = nearest_free_cell(grid, start[0], start[1], 0.3)  # as plan_route does
     if (
         start_cell is not None
-        and _labels_for(grid)[start_cell] == _labels_for(grid)[grid.cell_of(x, y)]
+        and free_regions(grid)[start_cell] == free_regions(grid)[grid.cell_of(x, y)]
     ):
         return None  # one free 8-connected region: a route exists (no search needed)
     try:

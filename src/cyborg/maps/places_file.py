@@ -14,7 +14,7 @@ from typing import Any
 
 import yaml
 
-from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
+from cyborg.maps.arnl_map import ArnlMap, Cairn, MapError
 from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 SUFFIX = ".places.yaml"

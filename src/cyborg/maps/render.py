@@ -12,9 +12,9 @@ from matplotlib.backend_bases import FigureCanvasBase
 from matplotlib.collections import LineCollection
 from matplotlib.patches import Polygon
 
-from cyborg.base.arnl_map import ArnlMap
-from cyborg.base.planner import Route
 from cyborg.errors import CyborgError, NotAvailableError
+from cyborg.maps.arnl_map import ArnlMap
+from cyborg.maps.planner import Route
 
 
 def image_formats() -> list[str]:

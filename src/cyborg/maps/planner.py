@@ -1,7 +1,7 @@
 """Cheapest collision-free paths on an occupancy grid.
 
 The grid's cells cost 1 far from obstacles and more near them (costmap-style
-inflation, see `cyborg.base.occupancy`); blocked cells are impassable. The search
+inflation, see `cyborg.maps.occupancy`); blocked cells are impassable. The search
 is scikit-image's `MCP_Geometric` (Dijkstra in Cython over the 8-connected grid, a
 step costs the mean of its two cells times its length, sqrt(2) cells diagonally),
 limited to an ellipse-like region around start and goal that is
@@ -28,8 +28,8 @@ import numpy.typing as npt
 from scipy import ndimage
 from skimage.graph import MCP_Geometric
 
-from cyborg.base.occupancy import BoolGrid, FloatGrid, OccupancyGrid
 from cyborg.errors import CyborgError
+from cyborg.maps.occupancy import BoolGrid, FloatGrid, OccupancyGrid
 
 Cell = tuple[int, int]
 
@@ -270,8 +270,10 @@ def nearest_free_cell(grid: OccupancyGrid, x: float, y: float, radius: float) ->
 _LABELS: dict[int, tuple[int, BoolGrid, npt.NDArray[np.int32]]] = {}
 
 
-def _labels_for(grid: OccupancyGrid) -> npt.NDArray[np.int32]:
-    """Component labels of the grid's current state, cached (one entry per grid)."""
+def free_regions(grid: OccupancyGrid) -> npt.NDArray[np.int32]:
+    """The connected free regions of the grid's current state, as one label per cell
+    (cached, one entry per grid): two cells with the same label are reachable from each
+    other."""
     key = id(grid)
     cached = _LABELS.get(key)
     if cached is not None and cached[0] == grid.version and cached[1] is grid.blocked:
@@ -305,7 +307,7 @@ def plan_route(
     start_cell = nearest_free_cell(grid, start[0], start[1], start_tolerance)
     if start_cell is None:
         raise PlanningError("start is not in free space (the robot is boxed in)")
-    labels = _labels_for(grid)
+    labels = free_regions(grid)
     if labels[start_cell] != labels[goal_cell]:
         area = np.count_nonzero(labels == labels[start_cell]) * grid.resolution**2
         if area < BOXED_IN_M2:

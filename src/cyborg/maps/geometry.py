@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from cyborg.base.arnl_map import ArnlMap
+from cyborg.maps.arnl_map import ArnlMap
 
 
 def map_geometry(arnl_map: ArnlMap, max_points: int = 5000) -> dict[str, Any]:

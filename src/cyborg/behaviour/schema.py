@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cyborg.controller.behaviour.document import ExtensionDoc, FragmentDoc, RootDoc, StateDoc
+from cyborg.behaviour.document import ExtensionDoc, FragmentDoc, RootDoc, StateDoc
 
 
 def json_schema(fragment: bool = False) -> dict[str, Any]:

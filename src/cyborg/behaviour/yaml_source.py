@@ -15,7 +15,7 @@ from typing import Any
 
 import yaml
 
-from cyborg.controller.behaviour.problems import Problem
+from cyborg.behaviour.problems import Problem
 from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 Path_ = tuple[Any, ...]

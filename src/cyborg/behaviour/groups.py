@@ -18,10 +18,10 @@ from __future__ import annotations
 import re
 from collections.abc import Iterable
 
-from cyborg.controller.behaviour.checks import check_resource_names, suggest_name
-from cyborg.controller.behaviour.document import NAME_PATTERN
-from cyborg.controller.behaviour.problems import Problem, did_you_mean
-from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawState
+from cyborg.behaviour.checks import check_resource_names, suggest_name
+from cyborg.behaviour.document import NAME_PATTERN
+from cyborg.behaviour.problems import Problem, did_you_mean
+from cyborg.behaviour.raw import RawBehaviour, RawExtension, RawState
 
 _NAME = re.compile(NAME_PATTERN)
 

@@ -21,8 +21,8 @@ import numpy.typing as npt
 from scipy import ndimage
 from skimage.draw import polygon as fill_polygon
 
-from cyborg.base.arnl_map import ArnlMap
 from cyborg.errors import CyborgError
+from cyborg.maps.arnl_map import ArnlMap
 
 BoolGrid = npt.NDArray[np.bool_]
 FloatGrid = npt.NDArray[np.float64]

@@ -15,8 +15,8 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from cyborg.controller.behaviour.checks import check_all
-from cyborg.controller.behaviour.document import (
+from cyborg.behaviour.checks import check_all
+from cyborg.behaviour.document import (
     EXTENSION_KEYS,
     EXTENSION_PREFIX,
     FRAGMENT_KEYS,
@@ -28,14 +28,14 @@ from cyborg.controller.behaviour.document import (
     RootDoc,
     StateDoc,
 )
-from cyborg.controller.behaviour.extensions import apply_extensions
-from cyborg.controller.behaviour.groups import members
-from cyborg.controller.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
-from cyborg.controller.behaviour.problems import BehaviourError, Problem
-from cyborg.controller.behaviour.raw import RawBehaviour, RawExtension, RawGroup, RawState
-from cyborg.controller.behaviour.shape_messages import shape_problems, yaml_kind
-from cyborg.controller.behaviour.yaml_source import LineTable, Path_, read_yaml
-from cyborg.controller.gc_pause import paused_gc
+from cyborg.behaviour.extensions import apply_extensions
+from cyborg.behaviour.groups import members
+from cyborg.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
+from cyborg.behaviour.problems import BehaviourError, Problem
+from cyborg.behaviour.raw import RawBehaviour, RawExtension, RawGroup, RawState
+from cyborg.behaviour.shape_messages import shape_problems, yaml_kind
+from cyborg.behaviour.yaml_source import LineTable, Path_, read_yaml
+from cyborg.gc_pause import paused_gc
 
 ADDED = "<added>"
 """How a fragment given with `fragments` (not by an include) is marked while it is read."""

@@ -1,7 +1,7 @@
 """One loader for every place a map is taken: ARNL `.map` or map_server `.yaml`.
 
 The rest of cyborg works on `ArnlMap` (mm); a map_server map is read into one
-(`cyborg.base.map_server`). `save_map` writes either format by the suffix, which
+(`cyborg.maps.map_server`). `save_map` writes either format by the suffix, which
 is what `cyborg map convert IN OUT` does.
 """
 
@@ -9,9 +9,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cyborg.base import arnl_map as _arnl
-from cyborg.base.arnl_map import ArnlMap, MapError, write_map
-from cyborg.base.occupancy import DEFAULT_RESOLUTION
+from cyborg.maps import arnl_map as _arnl
+from cyborg.maps.arnl_map import ArnlMap, MapError, write_map
+from cyborg.maps.occupancy import DEFAULT_RESOLUTION
 
 YAML_SUFFIXES = (".yaml", ".yml")
 
@@ -24,7 +24,7 @@ def load_map(path: str | Path) -> ArnlMap:
     """The map at `path`: map_server YAML by its suffix, else ARNL. MapError (a
     CyborgError, one line naming the file) on any problem."""
     if is_map_server(path):
-        from cyborg.base.map_server import read_map_server
+        from cyborg.maps.map_server import read_map_server
 
         return read_map_server(path)
     if Path(path).suffix.lower() in (".pgm", ".png"):
@@ -35,7 +35,7 @@ def load_map(path: str | Path) -> ArnlMap:
 def wall_agreement(a: ArnlMap, b: ArnlMap, resolution: float = DEFAULT_RESOLUTION) -> float:
     """The share of cells (0..1) on which `a` and `b` agree about walls and obstacles,
     on one grid of `resolution` over both maps' bounds (as the planner lays it out)."""
-    from cyborg.base.occupancy import obstacle_layer
+    from cyborg.maps.occupancy import obstacle_layer
 
     ax0, ay0, ax1, ay1 = a.bounds()
     bx0, by0, bx1, by1 = b.bounds()
@@ -58,7 +58,7 @@ def save_map(amap: ArnlMap, path: str | Path, resolution: float = DEFAULT_RESOLU
     written (`resolution` is the cell size of a map_server image)."""
     path = Path(path)
     if is_map_server(path):
-        from cyborg.base.map_server import write_map_server
+        from cyborg.maps.map_server import write_map_server
 
         out = write_map_server(amap, path, resolution)
         rows, cols = out.shape

@@ -12,9 +12,9 @@ from collections import deque
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
-from cyborg.controller.behaviour.document import GRAPH_NAME_PATTERN, NAME_PATTERN
-from cyborg.controller.behaviour.problems import Problem, did_you_mean
-from cyborg.controller.behaviour.raw import RawBehaviour, RawState
+from cyborg.behaviour.document import GRAPH_NAME_PATTERN, NAME_PATTERN
+from cyborg.behaviour.problems import Problem, did_you_mean
+from cyborg.behaviour.raw import RawBehaviour, RawState
 
 _NAME = re.compile(NAME_PATTERN)
 _GRAPH_NAME = re.compile(GRAPH_NAME_PATTERN)

@@ -14,7 +14,7 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, field_validator
 from pydantic.config import JsonDict
 
-from cyborg.controller.behaviour.model import OUTCOME_SPELLINGS, Limits
+from cyborg.behaviour.model import OUTCOME_SPELLINGS, Limits
 
 NAME_PATTERN = r"^[a-z][a-z0-9_]*$"
 """State and event names (and resource names)."""

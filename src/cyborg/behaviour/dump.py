@@ -11,7 +11,7 @@ from typing import Any
 
 import yaml
 
-from cyborg.controller.behaviour.model import Behaviour, StateSpec
+from cyborg.behaviour.model import Behaviour, StateSpec
 
 
 def behaviour_to_text(behaviour: Behaviour) -> str:

@@ -13,9 +13,9 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from cyborg.controller.behaviour.document import LIMIT_KEYS
-from cyborg.controller.behaviour.problems import Problem, did_you_mean
-from cyborg.controller.behaviour.yaml_source import LineTable, Path_
+from cyborg.behaviour.document import LIMIT_KEYS
+from cyborg.behaviour.problems import Problem, did_you_mean
+from cyborg.behaviour.yaml_source import LineTable, Path_
 
 _EXPECTED = {
     "transitions": "a mapping of event: target state",

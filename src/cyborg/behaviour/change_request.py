@@ -102,7 +102,7 @@ def parse_request(text: str) -> ChangeRequest:
 def running_behaviour(text: str) -> Any:
     """The Behaviour in a message of `topics.BEHAVIOUR`, or None for revision 0 (the one a
     follower was started with); raises ValueError (or BehaviourError) when unreadable."""
-    from cyborg.controller.behaviour.loader import load_behaviour_text
+    from cyborg.behaviour.loader import load_behaviour_text
 
     data = json.loads(text)
     if not isinstance(data, dict):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Literal
 
-from cyborg.controller.behaviour.problems import Problem
+from cyborg.behaviour.problems import Problem
 
 StateKind = Literal["leaf", "compound", "parallel"]
 

@@ -13,8 +13,8 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
-from cyborg.controller.behaviour.model import Behaviour, SourceRef
-from cyborg.controller.behaviour.problems import Problem
+from cyborg.behaviour.model import Behaviour, SourceRef
+from cyborg.behaviour.problems import Problem
 
 
 @dataclass(frozen=True, slots=True)

@@ -5,6 +5,6 @@
 with its file and line; `schema` exports a JSON Schema of the format.
 """
 
-from cyborg.controller.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
+from cyborg.behaviour.model import Behaviour, Limits, SourceRef, StateSpec
 
 __all__ = ["Behaviour", "Limits", "SourceRef", "StateSpec"]

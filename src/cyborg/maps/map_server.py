@@ -12,7 +12,7 @@ cell's centre, so the planner's grid at the image's resolution has exactly the
 image's walls. Unknown cells are not obstacles (as the ROS planners' default
 `allow_unknown`). What an image cannot hold (goals, forbidden areas and lines,
 ARNL header lines) lives in `<stem>.places.yaml` beside the YAML file
-(`cyborg.base.places_file`).
+(`cyborg.maps.places_file`).
 """
 
 from __future__ import annotations
@@ -27,8 +27,8 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 
-from cyborg.base.arnl_map import ArnlMap, Cairn, MapError
-from cyborg.base.occupancy import DEFAULT_RESOLUTION, MAX_GRID_CELLS, obstacle_layer
+from cyborg.maps.arnl_map import ArnlMap, Cairn, MapError
+from cyborg.maps.occupancy import DEFAULT_RESOLUTION, MAX_GRID_CELLS, obstacle_layer
 from cyborg.nesting import MAX_DEPTH, yaml_too_deep
 
 MODES = ("trinary", "scale", "raw")
@@ -236,7 +236,7 @@ def cell_centres(occ: Occupancy, mask: npt.NDArray[np.bool_]) -> npt.NDArray[np.
 def read_map_server(path: str | Path) -> ArnlMap:
     """A map_server map (YAML) as an ArnlMap: occupied cells as points (mm), and the
     goals and forbidden areas of the places file beside it, if there is one."""
-    from cyborg.base.places_file import places_path, read_places
+    from cyborg.maps.places_file import places_path, read_places
 
     path = Path(path)
     occ = read_occupancy(path)
@@ -279,7 +279,7 @@ def write_map_server(
     `<stem>.places.yaml`. The grid is laid out as the planner's is."""
     from PIL import Image
 
-    from cyborg.base.places_file import places_path, write_places
+    from cyborg.maps.places_file import places_path, write_places
 
     path = Path(path)
     origin, layer = obstacle_layer(amap, resolution, margin)
