@@ -11,7 +11,7 @@ from cyborg.navigation.planning import (
     D_MINUS_MINUS,
     D_PLUS,
     D_PLUS_PLUS,
-    PlanningError,
+    NoPlanError,
     plan,
 )
 
@@ -131,7 +131,7 @@ def test_no_place_of_the_kind_falls_back_to_another_then_to_wandering() -> None:
 def test_impossible_plans_raise(
     event: str, commanded: Location | None, scheduled: Location | None
 ) -> None:
-    with pytest.raises(PlanningError):
+    with pytest.raises(NoPlanError):
         plan(
             event,
             "neutral",

@@ -1,1 +1,2 @@
-"""The controller: behaviour files, the statechart engine, the controller node, gatekeepers."""
+"""The controller: the statechart engine over a behaviour, the node that runs it, its
+runners of states' goals and its live changes."""

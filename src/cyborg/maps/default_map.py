@@ -22,7 +22,6 @@ DEFAULT_MAP_PATH = Path(__file__).resolve().parent.parent / "data" / "maps" / "g
 DEFAULT_MAP_SERVER_PATH = DEFAULT_MAP_PATH.with_suffix(".yaml")
 """The same map as a ROS map_server map (+ .pgm, + .places.yaml), converted from the
 ARNL file by `main` (tests check that the shipped files are that conversion)."""
-START_GOAL = "information desk"
 
 # walls in metres: (x1, y1, x2, y2)
 _WALLS: list[tuple[float, float, float, float]] = [

@@ -31,8 +31,6 @@ DEFAULT_RESOLUTION = 0.1
 """Cell size in metres."""
 PIONEER_LX_LENGTH = 0.70
 PIONEER_LX_WIDTH = 0.50
-PIONEER_LX_RADIUS = math.hypot(PIONEER_LX_LENGTH / 2, PIONEER_LX_WIDTH / 2)
-"""Circumscribed radius of the Pioneer LX footprint (0.43 m)."""
 DEFAULT_INFLATION = 1.0
 """Inflation radius (m): beyond it a cell costs nothing extra. A 3 m corridor has a
 1 m wide band in its middle at the base cost."""
@@ -202,9 +200,6 @@ class OccupancyGrid:
         if not self.inside(row, col):
             return math.inf
         return float(self.costs[row, col])
-
-    def free_share(self) -> float:
-        return float((~self.blocked).mean())
 
 
 def cost_of_clearance(clearance: FloatGrid, inscribed: float, inflation: float) -> FloatGrid:

@@ -58,7 +58,7 @@ HERE_RADIUS = 1.0
 """metres: a place this close is where the robot already is"""
 
 
-class PlanningError(Exception):
+class NoPlanError(Exception):
     """No plan possible (e.g. a command without a place)."""
 
 
@@ -84,7 +84,7 @@ def plan(
     """The plan for `event`; places picked by mood are among the `reachable` ones."""
     if event == COMMAND:
         if commanded is None:
-            raise PlanningError("a command without a place")
+            raise NoPlanError("a command without a place")
         return Plan(False, commanded, D_MINUS_MINUS, "command: the commanded place")
     if event in SCHEDULERS:
         if emotion == "angry":
@@ -92,7 +92,7 @@ def plan(
                 False, places, here, rng, D_PLUS_PLUS, "scheduler, angry: a quiet place", reachable
             )
         if scheduled is None:
-            raise PlanningError("a scheduler event without a place")
+            raise NoPlanError("a scheduler event without a place")
         return Plan(False, scheduled, D_MINUS_MINUS, "scheduler: the calendar event's place")
     if event == EMOTIONAL:
         if emotion in ALONE_EMOTIONS:
@@ -116,7 +116,7 @@ def plan(
             f"emotional, {emotion}: a crowded place",
             reachable,
         )
-    raise PlanningError(f"planning does not handle the event {event!r}")
+    raise NoPlanError(f"planning does not handle the event {event!r}")
 
 
 def _pick(
@@ -185,7 +185,7 @@ class PlanningServer:
                 reachable=lambda place: self._unreachable(place) is None,
             )
             why = None if decision.place is None else self._unreachable(decision.place)
-        except Exception as exc:  # PlanningError or an unusable database
+        except Exception as exc:  # NoPlanError or an unusable database
             goal.abort(StateMachineResult("aborted", str(exc)), str(exc))
             return None
         if why is not None and decision.place is not None:  # a command or the schedule

@@ -17,10 +17,11 @@ import graphviz
 
 from cyborg.behaviour.model import Behaviour
 from cyborg.controller.graph import behaviour_to_dot, cluster_name
+from cyborg.errors import NotAvailableError
 
 
-class GraphUnavailable(RuntimeError):
-    """The graph cannot be drawn; the message says why."""
+class GraphUnavailable(NotAvailableError):
+    """The graph cannot be drawn (graphviz missing or failing); the message says why."""
 
 
 def render_svg(dot: str) -> str:

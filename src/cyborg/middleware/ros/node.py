@@ -16,6 +16,7 @@ import sys
 from collections.abc import Iterator
 from typing import Any
 
+from cyborg.errors import NotAvailableError
 from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
 from cyborg.middleware.ros.clock import follow_clock
@@ -30,8 +31,9 @@ _PROCESS: Any = None
 """The process's RosProcess once rospy.init_node ran (there can be only one)."""
 
 
-class RosUnavailable(RuntimeError):
-    """ROS is not installed here, or no master answers at the URI."""
+class RosUnavailable(NotAvailableError):
+    """ROS is not installed here, or no master answers at the URI: a user's to fix, so
+    the CLI prints it as one line."""
 
 
 def ros_installed() -> bool:

@@ -35,6 +35,7 @@ import time
 from collections.abc import Coroutine
 from typing import Any, TypeVar
 
+from cyborg.errors import NotAvailableError
 from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
 from cyborg.middleware.ros2.convert import service_class
@@ -56,8 +57,9 @@ PARAMETER_SETTLE_TIMEOUT = 1.0
 """Longest `get_param` of an unknown name waits for parameter writers still being matched."""
 
 
-class Ros2Unavailable(RuntimeError):
-    """rclpy is not importable here (not the ROS 2 venv), or the node cannot start."""
+class Ros2Unavailable(NotAvailableError):
+    """rclpy is not importable here (not the ROS 2 venv), or the node cannot start: a
+    user's to fix, so the CLI prints it as one line."""
 
 
 def ros2_installed() -> bool:
