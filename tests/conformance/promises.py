@@ -14,6 +14,7 @@ after another in one process do not hear each other.
 from __future__ import annotations
 
 import asyncio
+import time
 from collections.abc import Callable
 from typing import Any, Protocol
 
@@ -80,6 +81,72 @@ def messages_of_one_sender_arrive_in_order(process: Process, node: Node) -> None
     assert (info.sender, info.topic) == (node.name, "/conformance/order/words"), info
     sub.close()
     pub.close()
+
+
+def _burst(process: Process, node: Node, topic: str) -> tuple[list[str], Any]:
+    """200 messages at once to a subscriber of queue size 5 that is busy with the first
+    until the rest are in (or 5 s have passed): what it got, and its subscription."""
+    burst, size = BURST
+    got: list[str] = []
+
+    def slow(msg: String, info: MessageInfo) -> None:
+        if not got:
+            deadline = time.monotonic() + 5.0
+            while sub.dropped < burst - size - 1 and time.monotonic() < deadline:
+                time.sleep(0.01)
+        got.append(msg.data)
+
+    sub = node.subscribe(topic, String, slow, queue_size=size)
+    pub = node.publisher(topic, String)
+    assert process.run_until(lambda: pub.subscriber_count() >= 1, WAIT), "no match"
+    for n in range(burst):
+        pub.publish(String(str(n)))
+    newest = [str(n) for n in range(burst - size, burst)]
+    process.run_until(lambda: got[-size:] == newest, WAIT)
+    process.run_for(0.2)
+    pub.close()
+    return got, sub
+
+
+BURST = (200, 5)
+"""(messages sent at once, the subscriber's queue size)"""
+
+
+def a_slow_subscriber_keeps_the_newest_of_its_queue(process: Process, node: Node) -> None:
+    """A subscriber that cannot keep up loses the oldest messages, not the newest: it
+    gets the last `queue_size` in order, and at most the one it was busy with besides."""
+    burst, size = BURST
+    got, sub = _burst(process, node, "/conformance/queue/burst")
+    sub.close()
+    assert got[-size:] == [str(n) for n in range(burst - size, burst)], got
+    assert len(got) <= size + 1, got
+
+
+def a_slow_subscriber_counts_what_it_lost(process: Process, node: Node) -> None:
+    """What a slow subscriber lost shows in its `dropped` count (and in one log line),
+    so a module that cannot keep up is seen."""
+    got, sub = _burst(process, node, "/conformance/queue_counted/burst")
+    sub.close()
+    assert sub.dropped >= 1, (sub.dropped, got)
+
+
+def a_goal_whose_server_closes_is_aborted(process: Process, node: Node) -> None:
+    """A goal whose action server closes while it runs ends ABORTED at the client (the
+    server says it is shutting down), not pending forever. (A server that dies without a
+    word: LOST, after the adapter's status timeout; each adapter's own tests.)"""
+
+    async def execute(goal: Any) -> StateMachineResult:
+        await asyncio.sleep(60)
+        return StateMachineResult("succeeded", "")
+
+    server = node.action_server("/conformance/server_closes/act", StateMachineAction, execute)
+    client = node.action_client("/conformance/server_closes/act", StateMachineAction)
+    assert process.run(client.wait_for_server(WAIT)), "no server"
+    goal = client.send_goal(StateMachineGoal("", "60", "s", "EXECUTE"))
+    assert process.run(goal.wait_active(WAIT)), goal.status
+    server.close()
+    assert process.run(goal.wait_done(WAIT)), goal.status
+    assert goal.status is GoalStatus.ABORTED, goal.status
 
 
 def a_service_answers_and_a_missing_one_is_unavailable(process: Process, node: Node) -> None:
@@ -154,14 +221,34 @@ def a_parameter_set_is_read_back(process: Process, node: Node) -> None:
 PROMISES: dict[str, Callable[[Process, Node], None]] = {
     "latched": latched_topic_reaches_a_late_subscriber,
     "order": messages_of_one_sender_arrive_in_order,
+    "queue": a_slow_subscriber_keeps_the_newest_of_its_queue,
+    "queue_counted": a_slow_subscriber_counts_what_it_lost,
     "services": a_service_answers_and_a_missing_one_is_unavailable,
     "actions": a_goal_succeeds_is_preempted_and_is_canceled,
+    "server_closes": a_goal_whose_server_closes_is_aborted,
     "parameters": a_parameter_set_is_read_back,
 }
 """Every promise by a short name (the tests' ids)."""
 
-EXCEPTIONS: dict[tuple[str, str], str] = {}
-"""(adapter, promise) -> why the middleware cannot keep it (none today)."""
+EXCEPTIONS: dict[tuple[str, str], str] = {
+    ("ros2", "queue_counted"): (
+        "a ROS 2 reader keeps its last queue_size samples in DDS (KEEP_LAST) and replaces "
+        "older ones there, silently: the newest are kept, as promised, but what DDS "
+        "replaced never reaches the adapter to be counted"
+    ),
+}
+"""(adapter, promise) -> why the middleware cannot keep it. Its test expects the promise
+broken (a strict xfail): an adapter that starts keeping it fails, and the entry goes."""
+
+
+def expected(adapter: str, name: str) -> Any:
+    """The promise's test id on `adapter`: a strict xfail where EXCEPTIONS lists it."""
+    import pytest
+
+    why = EXCEPTIONS.get((adapter, name))
+    if why is None:
+        return name
+    return pytest.param(name, marks=pytest.mark.xfail(reason=why, strict=True))
 
 
 def run_all(process: Process, node: Node, only: list[str] | None = None) -> dict[str, str]:

@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from cyborg.middleware.embedded import EmbeddedSystem
-from tests.conformance.promises import PROMISES
+from tests.conformance.promises import PROMISES, expected
 
 
-@pytest.mark.parametrize("name", list(PROMISES))
+@pytest.mark.parametrize("name", [expected("embedded", name) for name in PROMISES])
 def test_the_embedded_middleware_keeps_the_promise(system: EmbeddedSystem, name: str) -> None:
     PROMISES[name](system, system.node("cyborg_conformance"))

@@ -7,11 +7,11 @@ from typing import Any
 
 import pytest
 
-from tests.conformance.promises import PROMISES
+from tests.conformance.promises import PROMISES, expected
 
 pytestmark = pytest.mark.ros
 
 
-@pytest.mark.parametrize("name", list(PROMISES))
+@pytest.mark.parametrize("name", [expected("ros1", name) for name in PROMISES])
 def test_ros1_keeps_the_promise(ros: Any, name: str) -> None:
     PROMISES[name](ros, ros.node)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conformance.promises import PROMISES
+from tests.conformance.promises import PROMISES, expected
 from tests.ros2.netns import namespace, python_argv
 
 pytestmark = pytest.mark.timeout(240)
@@ -24,6 +24,6 @@ def verdicts(tmp_path_factory: pytest.TempPathFactory) -> dict[str, str]:
     raise AssertionError("no namespace")
 
 
-@pytest.mark.parametrize("name", list(PROMISES))
+@pytest.mark.parametrize("name", [expected("ros2", name) for name in PROMISES])
 def test_ros2_keeps_the_promise(verdicts: dict[str, str], name: str) -> None:
     assert verdicts[name] == "kept", verdicts[name]

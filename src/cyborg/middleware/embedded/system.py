@@ -534,20 +534,32 @@ class EmbeddedSystem:
         if self.action_servers.get(server.name) is not server:
             return
         del self.action_servers[server.name]
+        active = server.core.active
+        task = active.task if active is not None else None
         if abrupt:
             server.transport.alive = False
             server.core.closed = True
-            if server.core.active is not None and server.core.active.task is not None:
-                server.core.active.task.cancel()
+            if task is not None:
+                task.cancel()
         else:
+            # a server that closes says how its goal ended (ABORTED: shutting down), as
+            # ROS 1's and ROS 2's do; what it leaves open is lost once its task is done
             server.core.close()
-        # goals still open can never finish: tell their clients now
+            if task is not None and not task.done():
+                task.add_done_callback(
+                    lambda _done: self.loop.call_soon(self._lose_goals_of, server.name)
+                )
+                return
+        self._lose_goals_of(server.name)
+
+    def _lose_goals_of(self, name: str) -> None:
+        """Goals still open on a server that is gone can never finish: tell their clients."""
         for client in self.action_clients:
-            if client.name != server.name:
+            if client.name != name:
                 continue
             for goal_id, handle in list(client.goals.items()):
                 if not handle.done:
-                    self.loop.call_soon(handle.lost, f"action server {server.name} went away")
+                    self.loop.call_soon(handle.lost, f"action server {name} went away")
                 client.goals.pop(goal_id, None)
 
     def topic_names(self) -> list[str]:
