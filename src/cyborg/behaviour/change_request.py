@@ -38,6 +38,7 @@ class ChangeRequest:
     go_to: str | None = None
 
     def to_json(self) -> str:
+        """The request as sent on `CHANGE_BEHAVIOUR`; `parse_request` reads it back."""
         return json.dumps(
             {"id": self.id, "op": self.op, "text": self.text, "name": self.name,
              "go_to": self.go_to}
@@ -61,6 +62,7 @@ class ChangeResult:
     sender: str = ""
 
     def to_json(self) -> str:
+        """The answer as sent on `BEHAVIOUR_CHANGED`; `from_json` reads it back."""
         return json.dumps(
             {"id": self.id, "op": self.op, "applied": self.applied, "reason": self.reason,
              "problems": self.problems, "changes": self.changes, "lines": self.lines,
@@ -70,6 +72,8 @@ class ChangeResult:
 
     @classmethod
     def from_json(cls, text: str) -> ChangeResult:
+        """Read `to_json`'s text; unknown keys are ignored. ValueError on bad JSON, TypeError
+        when it is not an object or lacks `id`, `op` or `applied`."""
         data = json.loads(text)
         return cls(**{k: data[k] for k in cls.__dataclass_fields__ if k in data})
 

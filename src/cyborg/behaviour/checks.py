@@ -22,6 +22,8 @@ _NAME_RULE = "names are lower-case letters, digits and '_', starting with a lett
 
 
 def check_all(raw: RawBehaviour) -> list[Problem]:
+    """Every cross-state problem of `raw` (none: valid). The graph checks run only when the
+    structure and shapes are sound, so one bad target does not flood the report."""
     problems: list[Problem] = []
     check_names(raw, problems)
     structure_ok = check_structure(raw, problems)
@@ -38,6 +40,7 @@ def check_all(raw: RawBehaviour) -> list[Problem]:
 
 
 def suggest_name(name: str) -> str:
+    """The hint for an invalid name: the naming rule, with a corrected spelling where one exists."""
     fixed = re.sub(r"[^a-z0-9_]+", "_", name.strip().lower()).strip("_")
     if fixed and not fixed[0].isalpha():
         fixed = f"s_{fixed}"
@@ -45,6 +48,7 @@ def suggest_name(name: str) -> str:
 
 
 def check_names(raw: RawBehaviour, problems: list[Problem]) -> None:
+    """Append a problem for each invalid state, event, action, resource or node name."""
     for state in raw.states.values():
         if not _NAME.match(state.name):
             problems.append(
@@ -205,6 +209,7 @@ def check_structure(raw: RawBehaviour, problems: list[Problem]) -> bool:
 
 
 def check_initial(raw: RawBehaviour, problems: list[Problem]) -> bool:
+    """Whether `initial` names a top-level state; False (reported here or already) if not."""
     initial = raw.initial
     if initial is None:
         return False  # missing 'initial' was reported with the root file's shape
@@ -240,6 +245,7 @@ def _outermost(raw: RawBehaviour, name: str) -> str:
 
 
 def check_targets(raw: RawBehaviour, problems: list[Problem]) -> bool:
+    """Whether every transition target is a known state; each unknown one is reported."""
     ok = True
     for state in raw.states.values():
         for event, target in state.transitions.items():
@@ -268,6 +274,7 @@ def inherited_transitions(raw: RawBehaviour, name: str) -> dict[str, str]:
 
 
 def check_aborted(raw: RawBehaviour, problems: list[Problem]) -> None:
+    """Report leaves with an action but no `aborted` transition of their own or inherited."""
     back = raw.initial if raw.initial in raw.states else "idle"
     for state in raw.states.values():
         if state.doc is None or not state.doc.action or state.kind != "leaf":
@@ -285,6 +292,7 @@ def check_aborted(raw: RawBehaviour, problems: list[Problem]) -> None:
 
 
 def check_parallel_resources(raw: RawBehaviour, problems: list[Problem]) -> None:
+    """Report a resource given to states in two regions of one parallel state."""
     for state in raw.states.values():
         if state.kind != "parallel":
             continue
@@ -331,6 +339,7 @@ class StateGraph:
         self._entry: dict[str, frozenset[str]] = {}
 
     def default_entry(self, name: str) -> list[str]:
+        """`name`, then the states entered with it by default: initial children, all regions."""
         state = self.raw.states[name]
         out = [name]
         if state.kind == "compound" and state.doc is not None and state.doc.initial:
@@ -341,6 +350,8 @@ class StateGraph:
         return out
 
     def entry(self, name: str) -> frozenset[str]:
+        """Every state active after a transition to `name`: its default entry, its ancestors and
+        the default entry of the other regions of parallel ancestors (cached)."""
         cached = self._entry.get(name)
         if cached is not None:
             return cached
@@ -359,9 +370,11 @@ class StateGraph:
         return result
 
     def leaf_targets(self, leaf: str) -> Iterable[str]:
+        """Targets of every transition that can fire in `leaf`, its own and inherited."""
         return inherited_transitions(self.raw, leaf).values()
 
     def reachable(self) -> set[str]:
+        """States active at some point after the start; needs a valid `initial` (check_initial)."""
         assert self.raw.initial is not None
         reached = set(self.entry(self.raw.initial))
         queue = deque(n for n in reached if self.raw.states[n].kind == "leaf")
@@ -419,6 +432,7 @@ class StateGraph:
 
 
 def check_unreachable(raw: RawBehaviour, reached: set[str], problems: list[Problem]) -> None:
+    """Report states never reached; one inside an unreachable state is covered by its parent."""
     for state in raw.states.values():
         if state.name in reached:
             continue
@@ -443,6 +457,7 @@ def check_unreachable(raw: RawBehaviour, reached: set[str], problems: list[Probl
 def check_way_back(
     raw: RawBehaviour, graph: StateGraph, reached: set[str], problems: list[Problem]
 ) -> None:
+    """Report reached leaves from which the initial state can never become active again."""
     returning = graph.returning_leaves()
     for state in raw.states.values():
         if state.kind != "leaf" or state.name in returning or state.name not in reached:

@@ -31,6 +31,7 @@ class BehaviourDiff:
 
     @property
     def empty(self) -> bool:
+        """True when nothing changed (`lines()` is empty)."""
         return not (
             self.added_states
             or self.removed_states

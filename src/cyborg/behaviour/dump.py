@@ -15,6 +15,8 @@ from cyborg.behaviour.model import Behaviour, StateSpec
 
 
 def behaviour_to_text(behaviour: Behaviour) -> str:
+    """Self-contained YAML that `load_behaviour_text` reads back as the same model: what a
+    live change sends and what tools write."""
     document: dict[str, Any] = {
         "version": 1,
         "initial": behaviour.initial,

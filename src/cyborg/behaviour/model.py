@@ -50,6 +50,8 @@ class Limits:
 
 @dataclass(slots=True)
 class StateSpec:
+    """One state of a validated behaviour; `transitions` are its own (see `transitions_of`)."""
+
     name: str
     kind: StateKind
     action: str | None = None
@@ -105,9 +107,11 @@ class Behaviour:
         return merged
 
     def leaves(self) -> Iterator[StateSpec]:
+        """The leaf states (the only ones with actions), in document order."""
         return (s for s in self.states.values() if s.kind == "leaf")
 
     def top_level(self) -> Iterator[StateSpec]:
+        """The states without a parent, in document order; `initial` is one of them."""
         return (s for s in self.states.values() if s.parent is None)
 
     def events(self) -> set[str]:

@@ -14,6 +14,9 @@ from cyborg.behaviour.yaml_source import LineTable, Path_
 
 @dataclass(slots=True)
 class RawState:
+    """One state as read, not yet checked: `doc` may be None and targets may not exist;
+    what other files' `extend:` added is kept apart with its file and line."""
+
     name: str
     file: Path
     lines: LineTable
@@ -32,6 +35,7 @@ class RawState:
 
     @property
     def kind(self) -> StateKind:
+        """From `parallel:` and child states; known even when `doc` is None."""
         if self.doc is not None and self.doc.parallel:
             return "parallel"
         if self.children or (self.doc is not None and self.doc.states is not None):
@@ -39,6 +43,7 @@ class RawState:
         return "leaf"
 
     def line(self, *sub: Any) -> int:
+        """The line of `sub` under the state's key (or its nearest written ancestor's)."""
         return self.lines.line_of(self.path + sub)
 
     @property
@@ -85,6 +90,7 @@ class RawExtension:
     doc: ExtensionDoc
 
     def line(self, *sub: Any) -> int:
+        """The line of `sub` in this `extend:` entry (or its nearest written ancestor's)."""
         return self.lines.line_of(("extend", self.state, *sub))
 
 
@@ -98,6 +104,7 @@ class RawGroup:
     members: list[str]
 
     def line(self, *sub: Any) -> int:
+        """The line of `sub` in this group's list (or its nearest written ancestor's)."""
         return self.lines.line_of(("groups", self.name, *sub))
 
 

@@ -172,6 +172,7 @@ def _describe(
 
 
 def error_text(kind: str) -> str:
+    """Pydantic's error type as words ('dict_type' -> 'dict type'), when no better text exists."""
     return kind.replace("_", " ")
 
 

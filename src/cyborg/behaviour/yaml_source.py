@@ -46,6 +46,8 @@ class LineTable:
 
 @dataclass(slots=True)
 class YamlDocument:
+    """What `read_yaml` returns: the data, the line of every path, and the problems found."""
+
     data: Any
     """Plain Python data (None for an empty document)."""
     lines: LineTable
@@ -54,6 +56,8 @@ class YamlDocument:
 
 
 def read_yaml(text: str, file: Path) -> YamlDocument:
+    """Read `text` (called `file` in problems) without raising: bad syntax, duplicate keys and
+    documents too deep or too large become problems; fatal ones leave `data` None."""
     table = LineTable()
     problems: list[Problem] = []
     deep = yaml_too_deep(text)

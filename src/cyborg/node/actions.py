@@ -49,11 +49,14 @@ class InvalidGoalTransition(RuntimeError):
 class ServerTransport(Protocol):
     """How a server core reaches the goal's client."""
 
-    def send_status(self, goal: ServerGoal[Any, Any, Any]) -> None: ...
+    def send_status(self, goal: ServerGoal[Any, Any, Any]) -> None:
+        """Tell the client a new non-terminal status; terminal ones go with `send_result`."""
 
-    def send_feedback(self, goal: ServerGoal[Any, Any, Any], feedback: Message) -> None: ...
+    def send_feedback(self, goal: ServerGoal[Any, Any, Any], feedback: Message) -> None:
+        """Deliver `feedback` to the goal's client; only called while the goal is not done."""
 
-    def send_result(self, goal: ServerGoal[Any, Any, Any], result: Message) -> None: ...
+    def send_result(self, goal: ServerGoal[Any, Any, Any], result: Message) -> None:
+        """Deliver the terminal status (`goal.status`) and `result`: once per goal, never None."""
 
 
 class ServerGoal(Generic[G, R, F]):
@@ -79,20 +82,25 @@ class ServerGoal(Generic[G, R, F]):
 
     @property
     def is_active(self) -> bool:
+        """True while the goal executes, including while a cancel is pending (PREEMPTING)."""
         return self.status in (GoalStatus.ACTIVE, GoalStatus.PREEMPTING)
 
     @property
     def done(self) -> bool:
+        """True once the goal has a terminal status: its outcome can no longer change."""
         return self.status.is_terminal
 
     def publish_feedback(self, feedback: F) -> None:
+        """Send `feedback` to the client; silently ignored once the goal is done."""
         if not self.done:
             self._core.transport.send_feedback(self, feedback)
 
     def succeed(self, result: R | None = None, text: str = "") -> None:
+        """End the goal SUCCEEDED (empty result if None); InvalidGoalTransition if it has ended."""
         self._core.finish(self, GoalStatus.SUCCEEDED, result, text)
 
     def abort(self, result: R | None = None, text: str = "") -> None:
+        """End the goal ABORTED (empty result if None); InvalidGoalTransition if it has ended."""
         self._core.finish(self, GoalStatus.ABORTED, result, text)
 
     def preempted(self, result: R | None = None, text: str = "") -> None:
@@ -130,6 +138,8 @@ class ActionServerCore:
 
     # -- from the wire -------------------------------------------------------
     def receive_goal(self, goal_id: str, goal: Message, sender: str, reply_to: Any) -> None:
+        """A goal from the wire: rejected if of the wrong type, ignored once closed; it replaces
+        a pending goal (RECALLED) and preempts the active one, then starts when that ends."""
         if self.closed:
             return
         handle: ServerGoal[Any, Any, Any] = ServerGoal(self, goal_id, goal, sender, reply_to)
@@ -150,6 +160,8 @@ class ActionServerCore:
             self._start_pending()
 
     def receive_cancel(self, goal_id: str) -> None:
+        """Cancel from the wire: a pending goal is recalled, an active one preempted; unknown or
+        finished goals are ignored (a cancel may cross the result on the wire)."""
         handle = self.goals.get(goal_id)
         if handle is None or handle.done:
             return
@@ -163,6 +175,7 @@ class ActionServerCore:
             self._request_preempt(handle, "cancel requested")
 
     def receive_cancel_all(self) -> None:
+        """Cancel every goal the server holds, pending and active (actionlib's empty GoalID)."""
         for goal_id in list(self.goals):  # the active goal too: it is listed until it ends
             self.receive_cancel(goal_id)
 
@@ -218,6 +231,8 @@ class ActionServerCore:
         result: Message | None,
         text: str,
     ) -> None:
+        """Give the goal its terminal `status` and send the result; stops the execute task when
+        called from outside it. InvalidGoalTransition if the goal ended or cannot go there."""
         if handle.done:
             raise InvalidGoalTransition(
                 f"{self.name}: goal {handle.goal_id} is already {handle.status.name}"
@@ -317,10 +332,12 @@ class ClientGoal(Generic[G, R, F]):
 
     @property
     def done(self) -> bool:
+        """True once the result (or LOST) arrived: the status no longer changes."""
         return self.status.is_terminal
 
     @property
     def was_active(self) -> bool:
+        """Whether the server ever started the goal; stays True after it ends."""
         return self.active_at is not None
 
     def cancel(self) -> None:
@@ -344,6 +361,7 @@ class ClientGoal(Generic[G, R, F]):
         self._notify()
 
     def update_feedback(self, feedback: F) -> None:
+        """Record feedback and call `on_feedback`; ignored once done, callback errors are logged."""
         if self.done:
             return
         self.feedback = feedback
@@ -354,6 +372,8 @@ class ClientGoal(Generic[G, R, F]):
                 logging.getLogger("cyborg.actions").exception("feedback callback failed")
 
     def update_result(self, status: GoalStatus, result: R | None, text: str = "") -> None:
+        """Apply the terminal status and result; later updates are ignored. A finished outcome
+        without an ACTIVE update before it still counts the goal as having been active."""
         if self.done:
             return
         if status in (GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.PREEMPTED) and (
@@ -381,6 +401,9 @@ class ClientGoal(Generic[G, R, F]):
 
     # -- waiting -------------------------------------------------------------
     async def wait_for(self, predicate: Callable[[], bool], timeout: float | None) -> bool:
+        """True once `predicate()` holds, rechecked on each status change; after `timeout`
+        seconds, whatever it says then. `timeout` None waits forever."""
+
         async def waiter() -> None:
             while not predicate():
                 self._changed.clear()
@@ -399,6 +422,7 @@ class ClientGoal(Generic[G, R, F]):
         )
 
     async def wait_done(self, timeout: float | None = None) -> bool:
+        """True once the goal has a terminal status; False if `timeout` passes first."""
         return await self.wait_for(lambda: self.done, timeout)
 
     def __repr__(self) -> str:

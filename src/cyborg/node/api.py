@@ -56,6 +56,8 @@ MessageCallback = Callable[[M, MessageInfo], "Awaitable[None] | None"]
 
 
 class Publisher(ABC, Generic[M]):
+    """Messages of one type out on one topic; made by `Node.publisher`."""
+
     topic: str
     msg_type: type[M]
 
@@ -64,13 +66,18 @@ class Publisher(ABC, Generic[M]):
         """Send `msg` to every subscriber; raises MessageError on a wrong type."""
 
     @abstractmethod
-    def subscriber_count(self) -> int: ...
+    def subscriber_count(self) -> int:
+        """Subscribers connected now. On ROS they connect a while after subscribing: poll this
+        before a publish that must not be lost."""
 
     @abstractmethod
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Stop publishing; `publish` raises RuntimeError afterwards. Safe to call twice."""
 
 
 class Subscription(ABC):
+    """A live subscription made by `Node.subscribe`; close it to stop the callbacks."""
+
     topic: str
 
     @property
@@ -79,14 +86,18 @@ class Subscription(ABC):
         """Messages dropped because the queue was full (a slow subscriber)."""
 
     @abstractmethod
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Stop delivery, queued messages included; safe to call twice."""
 
 
 class ServiceServer(ABC):
+    """A service being answered, made by `Node.serve`."""
+
     name: str
 
     @abstractmethod
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Stop answering; later calls to the service find no server."""
 
 
 class ActionServer(ABC):
@@ -96,13 +107,17 @@ class ActionServer(ABC):
 
     @property
     @abstractmethod
-    def active_goal(self) -> ServerGoal[Any, Any, Any] | None: ...
+    def active_goal(self) -> ServerGoal[Any, Any, Any] | None:
+        """The goal executing now, or None when the server is idle."""
 
     @abstractmethod
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Stop taking goals: a pending goal is recalled, the active one is stopped (ABORTED)."""
 
 
 class ActionClient(ABC):
+    """Sends goals to one action server, made by `Node.action_client`; the server may come later."""
+
     name: str
 
     @abstractmethod
@@ -111,7 +126,8 @@ class ActionClient(ABC):
 
     @property
     @abstractmethod
-    def server_available(self) -> bool: ...
+    def server_available(self) -> bool:
+        """Whether a server is reachable right now, without waiting (see `wait_for_server`)."""
 
     @abstractmethod
     def send_goal(
@@ -127,7 +143,8 @@ class ActionClient(ABC):
         raise NotImplementedError
 
     @abstractmethod
-    def close(self) -> None: ...
+    def close(self) -> None:
+        """Release the client; goals still open are not cancelled by it (cancel them first)."""
 
 
 class Timer:
@@ -152,6 +169,7 @@ class Timer:
         self._handle = node.loop.call_soon(self._begin)
 
     def cancel(self) -> None:
+        """Stop the timer, cancelling a tick still awaiting its callback; safe to call twice."""
         self._cancelled = True
         if self._handle is not None:
             self._handle.cancel()
@@ -160,6 +178,7 @@ class Timer:
 
     @property
     def active(self) -> bool:
+        """False once cancelled or the node is closed: no more ticks will run."""
         return not self._cancelled and not self._node.closed
 
     def _begin(self) -> None:
@@ -220,7 +239,8 @@ class Node(ABC):
     # -- transport-specific ------------------------------------------------
     @property
     @abstractmethod
-    def loop(self) -> asyncio.AbstractEventLoop: ...
+    def loop(self) -> asyncio.AbstractEventLoop:
+        """The event loop all of this node's callbacks run on; its time drives timers and sleep."""
 
     @abstractmethod
     def publisher(self, topic: str, msg_type: type[M], *, latch: bool = False) -> Publisher[M]:
@@ -275,17 +295,20 @@ class Node(ABC):
         execute code watches `goal.cancel_requested` and ends the goal itself."""
 
     @abstractmethod
-    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient: ...
+    def action_client(self, name: str, action_type: type[ActionSpec]) -> ActionClient:
+        """A client of action server `name` (resolved for this node), which need not exist yet."""
 
     @abstractmethod
     def get_param(self, name: str, default: Any = _MISSING) -> Any:
         """A parameter's value (a copy); KeyError when missing and no default is given."""
 
     @abstractmethod
-    def set_param(self, name: str, value: Any) -> None: ...
+    def set_param(self, name: str, value: Any) -> None:
+        """Store `value` under `name` (resolved for this node); `get_param` then returns copies."""
 
     @abstractmethod
-    def delete_param(self, name: str) -> None: ...
+    def delete_param(self, name: str) -> None:
+        """Remove a parameter; deleting one that does not exist is not an error."""
 
     @abstractmethod
     def resolve(self, name: str) -> str:
@@ -301,6 +324,7 @@ class Node(ABC):
         return self.clock.datetime()
 
     async def sleep(self, seconds: float) -> None:
+        """Sleep `seconds` of node time (simulated or wall); a negative delay does not wait."""
         await asyncio.sleep(max(0.0, seconds))
 
     def spawn(self, coro: Coroutine[Any, Any, T], name: str | None = None) -> asyncio.Task[T]:
@@ -330,6 +354,8 @@ class Node(ABC):
         return Timer(self, period, callback, period if delay is None else delay)
 
     def call_later(self, delay: float, callback: Callable[[], Any]) -> asyncio.TimerHandle:
+        """Call `callback` once after `delay` seconds of node time; its errors are logged and a
+        returned coroutine is spawned. Cancel with the returned handle."""
         return self.loop.call_later(max(0.0, delay), self._guarded, callback)
 
     def _guarded(self, callback: Callable[[], Any]) -> None:
@@ -352,6 +378,7 @@ class Node(ABC):
 
     @property
     def closed(self) -> bool:
+        """True once `shutdown` began; `spawn` cancels new tasks from then on."""
         return self._closed
 
     def shutdown(self) -> None:
@@ -380,6 +407,7 @@ class Node(ABC):
 
 @contextlib.contextmanager
 def suppress_cancel() -> Any:  # pragma: no cover - convenience for modules
+    """A `with` block that ends quietly when its task is cancelled: the cancel is swallowed."""
     try:
         yield
     except asyncio.CancelledError:

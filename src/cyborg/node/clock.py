@@ -23,6 +23,7 @@ class Clock:
         self._offset = start - loop.time()
 
     def now(self) -> float:
+        """Seconds since the epoch: advances with the loop's time, jumps only on `set_datetime`."""
         return self._loop.time() + self._offset
 
     def datetime(self) -> _dt.datetime:
@@ -35,6 +36,8 @@ class Clock:
 
 
 class WallClock(Clock):
+    """The real time of day: a real-time loop's clock set to the epoch at creation."""
+
     simulated = False
 
 
