@@ -86,7 +86,7 @@ EXPECT: dict[str, Expect] = {
     ),
     # README.md: ROS 1
     "cyborg scenario A --ros": Expect(shows=("PASSED",), timeout=600),
-    "cyborg ros up": Expect(ready="nodes on ROS 1, master http://localhost:11311"),
+    "cyborg up --ros": Expect(ready="nodes on ROS 1, master http://localhost:11311"),
     'eval "$(cyborg ros env)"': Expect(then="echo $PYTHONPATH", shows=("ros_overlay/python",)),
     "rostopic echo /cyborg_controller/state_change": Expect(until="to_system_state:"),
     "cyborg record --log live.jsonl": Expect(
@@ -106,22 +106,24 @@ EXPECT: dict[str, Expect] = {
     "cyborg console": Expect(
         skip="a full-screen terminal app beside `cyborg dashboard`: tests/tools/test_console.py "
         "drives it with textual's pilot, tests/tools/test_dashboard_ros.py checks it finds "
-        "the dashboard `ros up`'s system runs"
+        "the dashboard `up --ros`'s system runs"
     ),
     # README.md: ROS 2
     "cyborg ros2 setup": Expect(shows=("ROS 2 Jazzy env ready",), timeout=900),
     "cyborg scenario B --ros2": Expect(shows=("PASSED",), timeout=900),
-    "cyborg ros2 up": Expect(ready="nodes on ROS 2 domain 0", timeout=300),
+    "cyborg up --ros2": Expect(ready="nodes on ROS 2 domain 0", timeout=300),
     "cyborg ros2 list": Expect(shows=("/cyborg_controller",)),
     "cyborg ros2 echo /cyborg_controller/state_change": Expect(until="to_system_state"),
     # examples/plain_rospy_module/README.md
-    "cyborg ros up --add examples/plain_rospy_module/greeter.yaml": Expect(ready="nodes on ROS 1"),
+    "cyborg up --ros --add examples/plain_rospy_module/greeter.yaml": Expect(
+        ready="nodes on ROS 1"
+    ),
     "python examples/plain_rospy_module/greeter.py _duration:=2.0": Expect(ready="greeter ready"),
     "rostopic pub -1 /text_from_speech std_msgs/String \"data: 'good morning'\"": Expect(
         watch="greeter_ros1"
     ),
     # examples/plain_rclpy_module/README.md
-    "cyborg ros2 up --add examples/plain_rclpy_module/greeter.yaml": Expect(
+    "cyborg up --ros2 --add examples/plain_rclpy_module/greeter.yaml": Expect(
         ready="nodes on ROS 2", timeout=300
     ),
     "cyborg ros2 run examples/plain_rclpy_module/greeter.py --ros-args -p duration:=2.0": (

@@ -19,7 +19,7 @@ def _scenario(name: str, ros_tmp: Path, tmp_path: Path, speed: float) -> dict[st
     uri = f"http://localhost:{free_port()}"
     env = ros_env(uri, ros_tmp)
     env["CYBORG_HOME"] = str(tmp_path / "home")
-    argv = [sys.executable, "-m", "cyborg.cli.main", "ros", "scenario", name]
+    argv = [sys.executable, "-m", "cyborg.cli.main", "scenario", name, "--ros"]
     run = subprocess.run(
         [*argv, "--master", uri, "--json", "--speed", str(speed)],
         env=env, capture_output=True, text=True, timeout=400, check=False,

@@ -271,7 +271,7 @@ def _scenario_over_ros(
     env = ros_env(uri, ros_tmp)
     env["CYBORG_HOME"] = str(tmp_path / "home")
     run = subprocess.run(
-        cyborg("ros", "scenario", name, "--master", uri, "--json", "--speed", str(speed)),
+        cyborg("scenario", name, "--ros", "--master", uri, "--json", "--speed", str(speed)),
         env=env, capture_output=True, text=True, timeout=560, check=False,
     )  # fmt: skip
     assert run.stdout.strip(), run.stderr[-2000:]

@@ -56,10 +56,10 @@ def register(subparsers: argparse._SubParsersAction[argparse.ArgumentParser]) ->
 
 
 def _attach_options(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--ros2", action="store_true", help="the robot runs on ROS 2 (else ROS 1 or the run file)"
-    )
-    parser.add_argument("--domain-id", type=int, metavar="N", help="ROS 2 domain of the robot")
+    from cyborg.cli.middleware_options import add_middleware_options
+    from cyborg.launch.middlewares import PROCESS_MIDDLEWARES
+
+    add_middleware_options(parser, PROCESS_MIDDLEWARES, default="the robot running on this machine")
 
 
 def run_diff(args: argparse.Namespace) -> int:
@@ -101,42 +101,22 @@ def run_undo(args: argparse.Namespace) -> int:
 
 
 def _send(args: argparse.Namespace, request: ChangeRequest) -> int:
-    from cyborg.cli.attach_target import START_ONE, require_target
+    from cyborg.cli.attach_target import START_ONE, attach, require_target
+    from cyborg.cli.middleware_options import chosen_middleware
 
     target = require_target(
-        args.ros2,
+        chosen_middleware(args),
         args.domain_id,
         f"no running robot found: {START_ONE}; an embedded robot runs in one process: change "
         "it from its dashboard (`cyborg demo --dashboard`, the Behaviour panel)",
+        args.master,
     )
-    assert target.middleware is not None
-    if target.found:
-        print(f"cyborg: {target.found}")
-    process = _process(target.middleware, target.domain_id)
+    process = attach(target, OPERATOR_NODE)
     try:
         result = process.run(_await_answer(process.node, request))
     finally:
         process.shutdown()
     return _report(result)
-
-
-def _process(middleware: str, domain_id: int | None) -> Any:
-    if middleware == "ros1":
-        from cyborg.middleware.ros.node import RosProcess, RosUnavailable
-
-        try:
-            return RosProcess(OPERATOR_NODE)
-        except RosUnavailable as exc:
-            raise CyborgError(f"ROS 1: {exc}") from exc
-    from cyborg.cli.ros2_system_commands import in_ros2_env
-
-    in_ros2_env()
-    from cyborg.middleware.ros2.node import Ros2Process, Ros2Unavailable
-
-    try:
-        return Ros2Process(OPERATOR_NODE, domain_id=domain_id)
-    except Ros2Unavailable as exc:
-        raise CyborgError(f"--ros2: {exc}") from exc
 
 
 async def _await_answer(node: Any, request: ChangeRequest) -> ChangeResult:

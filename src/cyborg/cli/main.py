@@ -30,6 +30,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "cyborg.cli.navigation_commands",
     "cyborg.cli.tools_commands",
     "cyborg.cli.scenario_command",
+    "cyborg.cli.up_command",
     "cyborg.cli.replay_command",
     "cyborg.cli.record_command",
     "cyborg.cli.ros_commands",
@@ -54,6 +55,7 @@ COMMAND_MODULE_OF: dict[str, str] = {
     "dashboard": "cyborg.cli.tools_commands",
     "console": "cyborg.cli.tools_commands",
     "scenario": "cyborg.cli.scenario_command",
+    "up": "cyborg.cli.up_command",
     "replay": "cyborg.cli.replay_command",
     "record": "cyborg.cli.record_command",
     "ros": "cyborg.cli.ros_commands",
@@ -93,13 +95,7 @@ def build_parser(command: str | None = None) -> argparse.ArgumentParser:
     subparsers = parser.add_subparsers(dest="command", metavar="COMMAND")
     only = COMMAND_MODULE_OF.get(command or "")
     for module_name in COMMAND_MODULES if only is None else (only,):
-        try:
-            module = importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name != module_name:
-                raise
-            continue  # a part not built yet
-        module.register(subparsers)
+        importlib.import_module(module_name).register(subparsers)
     return parser
 
 

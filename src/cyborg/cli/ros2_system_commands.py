@@ -1,7 +1,8 @@
 """`cyborg ros2 up|node|clock|list|echo`: the system on ROS 2 (see docs/ros2.md).
 
 - `ros2 up`: every module as its own ROS 2 node, one process each (`--compose`: the
-  nodes in one process or in named groups), started from this venv with the ROS 2
+  nodes in one process or in named groups; `cyborg up --ros2`, the same command:
+  `cyborg.cli.up_command`), started from this venv with the ROS 2
   env's interpreter (`cyborg ros2 setup` makes it); it reports when every action
   server is reachable (the `ros2 ready` probe, `cyborg.launch.ros2_ready`).
 - `ros2 node MODULE[,MODULE...]`: one module of the catalog (or NODE=TARGET) as a ROS
@@ -28,57 +29,37 @@ from pathlib import Path
 from typing import Any
 
 from cyborg.cli.launch_options import (
-    add_compose_option,
     add_module_argument,
     add_node_options,
-    add_up_options,
     map_and_fragment_args,
     run_up,
 )
+from cyborg.cli.middleware_options import add_domain_option, check_domain_id
+from cyborg.cli.up_command import add_base_option, add_sim_time_option, add_up_command_options
 from cyborg.errors import CyborgError
-
-
-def _domain_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--domain-id", type=int, metavar="N", help="ROS_DOMAIN_ID (default: the environment's)"
-    )
-
-
-def _base_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument(
-        "--base",
-        choices=("rosarnl", "nav2"),
-        default="rosarnl",
-        help="the base navigation drives: rosarnl (the simulated Pioneer, started by up) "
-        "or nav2 (a running Nav2: /navigate_to_pose, /map, /amcl_pose; up leaves the "
-        "simulated base out)",
-    )
 
 
 def register_into(sub: Any) -> None:
     up = sub.add_parser(
-        "up", help="start every module as its own ROS 2 node (or composed); Ctrl-C stops all"
+        "up",
+        help="start every module as its own ROS 2 node (or composed; = cyborg up --ros2); "
+        "Ctrl-C stops all",
     )
-    _domain_option(up)
-    up.add_argument("--sim-time", action="store_true", help="simulated time (/clock)")
-    add_compose_option(up)
-    add_up_options(up)
-    add_node_options(up)
-    _base_option(up)
-    up.set_defaults(func=_up)
+    add_domain_option(up)
+    add_up_command_options(up, "ros2")
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS 2 node")
     add_module_argument(node, groups=True)
-    _domain_option(node)
-    node.add_argument("--sim-time", action="store_true", help="follow /clock (use_sim_time)")
+    add_domain_option(node)
+    add_sim_time_option(node)
     add_node_options(node)
-    _base_option(node)
+    add_base_option(node)
     node.set_defaults(func=_node)
 
     ready = sub.add_parser(
         "ready", help="wait until every action server of the behaviour's states is reachable"
     )
-    _domain_option(ready)
+    add_domain_option(ready)
     ready.add_argument(
         "--nodes", metavar="A,B", help="only the states these nodes serve (default: the catalog's)"
     )
@@ -96,7 +77,7 @@ def register_into(sub: Any) -> None:
     clock.set_defaults(func=_clock)
 
     listing = sub.add_parser("list", help="nodes, topics, services and actions with types")
-    _domain_option(listing)
+    add_domain_option(listing)
     listing.add_argument(
         "--wait", type=float, default=2.0, help="seconds of discovery before listing (default 2)"
     )
@@ -104,7 +85,7 @@ def register_into(sub: Any) -> None:
 
     echo = sub.add_parser("echo", help="print the messages published on a topic")
     echo.add_argument("topic")
-    _domain_option(echo)
+    add_domain_option(echo)
     echo.add_argument("--count", type=int, default=0, help="stop after N messages (0: never)")
     echo.add_argument(
         "--timeout", type=float, default=0.0, help="give up after S seconds (0: never)"
@@ -140,8 +121,7 @@ def in_ros2_env() -> None:
 
 def _apply_domain(args: argparse.Namespace) -> None:
     if getattr(args, "domain_id", None) is not None:
-        if not 0 <= args.domain_id <= 232:
-            raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
+        check_domain_id(args.domain_id)
         os.environ["ROS_DOMAIN_ID"] = str(args.domain_id)
 
 
@@ -169,7 +149,8 @@ def up_modules(base: str, modules: str | None) -> str | None:
     return modules
 
 
-def _up(args: argparse.Namespace) -> int:
+def up_ros2(args: argparse.Namespace) -> int:
+    """`cyborg up --ros2`: every module its own ROS 2 node, in a process each or composed."""
     from cyborg.launch.ros2 import Ros2Middleware
 
     _apply_domain(args)

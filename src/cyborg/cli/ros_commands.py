@@ -1,10 +1,10 @@
 """`cyborg ros ...`: the system on ROS 1 (see docs/ros.md).
 
-- `ros up [--master URI] [--sim-time]`: every module as its own node, a master if none runs.
+- `ros up [--master URI] [--sim-time]`: every module as its own node, a master if none
+  runs (`cyborg up --ros`, the same command: `cyborg.cli.up_command`).
 - `ros node MODULE`: one module of the catalog as a node (what `up` and roslaunch start).
 - `ros genmsgs [--check]`: regenerate the cyborg_controller Python types (CI: --check).
 - `ros env`: ROS_PACKAGE_PATH and PYTHONPATH for Debian's rostopic/rosmsg/roslaunch.
-- `ros scenario A|B|C|D`: a thesis scenario with every module its own process.
 - `ros clock`: the simulated clock `up --sim-time` runs.
 """
 
@@ -18,30 +18,16 @@ from typing import Any
 from cyborg.cli.launch_options import (
     add_module_argument,
     add_node_options,
-    add_up_options,
     map_and_fragment_args,
     run_up,
 )
+from cyborg.cli.up_command import add_profile_option, add_sim_time_option, add_up_command_options
 from cyborg.errors import CyborgError
 
 
-def _node_options(parser: argparse.ArgumentParser) -> None:
-    add_node_options(parser)
-    parser.add_argument(
-        "--profile",
-        default="default",
-        metavar="NAME",
-        help="the names the modules answer to: default, or thesis (the robot's original "
-        "controller's action servers, spellings and resources; see docs/ros.md)",
-    )
-
-
-def _master_options(parser: argparse.ArgumentParser) -> None:
+def _master_option(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--master", metavar="URI", help="ROS master (default: $ROS_MASTER_URI or localhost:11311)"
-    )
-    parser.add_argument(
-        "--sim-time", action="store_true", help="use simulated time (/clock, use_sim_time)"
     )
 
 
@@ -49,16 +35,18 @@ def register(subparsers: Any) -> None:
     ros = subparsers.add_parser("ros", help="run the system on ROS 1 (one process per module)")
     sub = ros.add_subparsers(dest="ros_command", metavar="ROS_COMMAND", required=True)
 
-    up = sub.add_parser("up", help="start every module as its own ROS node; Ctrl-C stops all")
-    _master_options(up)
-    add_up_options(up)
-    _node_options(up)
-    up.set_defaults(func=_up)
+    up = sub.add_parser(
+        "up", help="start every module as its own ROS node (= cyborg up --ros); Ctrl-C stops all"
+    )
+    _master_option(up)
+    add_up_command_options(up, "ros1")
 
     node = sub.add_parser("node", help="run one module of the catalog as a ROS node")
     add_module_argument(node)
-    _master_options(node)
-    _node_options(node)
+    _master_option(node)
+    add_sim_time_option(node)
+    add_node_options(node)
+    add_profile_option(node)
     node.set_defaults(func=_node)
 
     gen = sub.add_parser("genmsgs", help="generate the cyborg_controller Python message types")
@@ -71,16 +59,6 @@ def register(subparsers: Any) -> None:
         'the project\'s packages and types (eval "$(cyborg ros env)")',
     )
     env.set_defaults(func=_env)
-
-    scen = sub.add_parser(
-        "scenario", help="run a thesis scenario (A-D) with every module its own ROS process"
-    )
-    scen.add_argument("name", metavar="A|B|C|D")
-    scen.add_argument("--master", metavar="URI", help="ROS master (started when none runs)")
-    scen.add_argument("--speed", type=float, default=10.0, help="simulated seconds per second")
-    scen.add_argument("--seed", type=int, default=0)
-    scen.add_argument("--json", action="store_true", help="one JSON document on stdout")
-    scen.set_defaults(func=_scenario)
 
     clock = sub.add_parser("clock", help="publish a simulated /clock")
     clock.add_argument("--speed", type=float, default=1.0, help="0: held until set_speed")
@@ -98,7 +76,8 @@ def _node_args(args: argparse.Namespace) -> list[str]:
     return out + map_and_fragment_args(args)
 
 
-def _up(args: argparse.Namespace) -> int:
+def up_ros1(args: argparse.Namespace) -> int:
+    """`cyborg up --ros`: every module its own ROS 1 node, a master if none runs."""
     from cyborg.launch.ros1 import Ros1Middleware
 
     return run_up(args, lambda: Ros1Middleware(args.master), _node_args)
@@ -137,19 +116,6 @@ def _env(args: argparse.Namespace) -> int:
     print(f"export ROS_PACKAGE_PATH={shlex.quote(package_path(overlay))}")
     print(f"export PYTHONPATH={shlex.quote(python_path(overlay))}")
     return 0
-
-
-def _scenario(args: argparse.Namespace) -> int:
-    import logging
-
-    from cyborg.cli.scenario_command import report
-    from cyborg.scenarios.processes import run_scenario_ros
-
-    if not getattr(args, "verbose", 0):
-        logging.getLogger("cyborg").setLevel(logging.ERROR)
-        logging.getLogger("rospy").setLevel(logging.ERROR)
-    result = run_scenario_ros(args.name, seed=args.seed, speed=args.speed, master_uri=args.master)
-    return report(result, args.json, " over ROS")
 
 
 def _clock(args: argparse.Namespace) -> int:

@@ -1,4 +1,5 @@
-"""`cyborg scenario A|B|C|D [--json] [--seed N]`: run one of the thesis's scenarios.
+"""`cyborg scenario A|B|C|D [--json] [--seed N] [--middleware embedded|ros1|ros2]`: run one
+of the thesis's scenarios, in this process or with every module its own process.
 
 Prints the trace and the verdict; exit status 0 only when the observed
 transitions contain the expected sequence and every check held.
@@ -13,7 +14,7 @@ import sys
 from typing import TYPE_CHECKING, Any
 
 from cyborg.cli.demo_view import format_record
-from cyborg.cli.ros2_distro import add_distro_option
+from cyborg.cli.middleware_options import add_middleware_options, chosen_middleware
 from cyborg.errors import CyborgError
 from cyborg.scenarios.definitions import SCENARIOS
 
@@ -33,13 +34,8 @@ def register(subparsers: Any) -> None:
     )
     parser.add_argument("--json", action="store_true", help="one JSON document on stdout")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
-    parser.add_argument(
-        "--ros", action="store_true", help="over ROS 1: every module its own process"
-    )
-    parser.add_argument(
-        "--ros2", action="store_true", help="over ROS 2: every module its own process"
-    )
-    add_distro_option(parser)
+    add_middleware_options(parser, default="embedded, in this process; over ROS 1 or 2 "
+                           "every module is its own process")  # fmt: skip
     parser.add_argument(
         "--compose",
         nargs="?",
@@ -66,40 +62,45 @@ def run_scenario_command(args: argparse.Namespace) -> int:
     from cyborg.scenarios.runner import run_scenario, scenario
 
     spec = scenario(args.name)  # a CyborgError for an unknown name
-    if args.ros and args.ros2:
-        raise CyborgError("--ros and --ros2 exclude each other: choose one middleware")
-    if args.speed is not None and not (args.ros or args.ros2):
+    middleware = chosen_middleware(args) or "embedded"
+    if args.speed is not None and middleware == "embedded":
         raise CyborgError("--speed is for --ros/--ros2 (the embedded run paces itself)")
-    if args.compose is not None and not args.ros2:
+    if args.compose is not None and middleware != "ros2":
         raise CyborgError("--compose is for --ros2 (rospy runs one node per process)")
     if not getattr(args, "verbose", 0):
         logging.getLogger("cyborg").setLevel(logging.ERROR)
+        logging.getLogger("rospy").setLevel(logging.ERROR)
     speed = 10.0 if args.speed is None else args.speed
     log = _open_log(args)
     record = log.write if log is not None else None
 
     try:
-        if args.ros:
-            from cyborg.scenarios.processes import run_scenario_ros
-
-            result = run_scenario_ros(spec.name, seed=args.seed, speed=speed, record=record)
-        elif args.ros2:
-            from cyborg.cli.ros2_system_commands import in_ros2_env
-            from cyborg.scenarios.processes import run_scenario_ros2
-
-            in_ros2_env()
-            result = run_scenario_ros2(
-                spec.name, seed=args.seed, speed=speed, record=record, compose=args.compose
-            )
-        else:
+        if middleware == "embedded":
             result = run_scenario(spec.name, seed=args.seed, record=record)
+        else:
+            result = _over_processes(args, spec.name, middleware, speed, record)
     finally:
         if log is not None:
             log.close()
-    where = " over ROS" if args.ros else " over ROS 2" if args.ros2 else ""
+    where = {"embedded": "", "ros1": " over ROS", "ros2": " over ROS 2"}[middleware]
     if args.compose is not None:
         where += " (composed)"
     return report(result, args.json, where)
+
+
+def _over_processes(
+    args: argparse.Namespace, name: str, middleware: str, speed: float, record: Any
+) -> Any:
+    """The scenario with every module its own process over `middleware`."""
+    from cyborg.launch.middlewares import process_middleware
+    from cyborg.scenarios.processes import run_scenario_processes
+
+    if middleware == "ros2":
+        from cyborg.cli.ros2_system_commands import in_ros2_env
+
+        in_ros2_env()
+    over = process_middleware(middleware, master=args.master, domain_id=args.domain_id)
+    return run_scenario_processes(name, over, args.seed, speed, record, args.compose)
 
 
 def _open_log(args: argparse.Namespace) -> RecordLog | None:

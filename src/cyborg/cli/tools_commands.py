@@ -1,10 +1,10 @@
 """`cyborg dashboard` and `cyborg console`: the operator tools.
 
-`cyborg dashboard` serves the web dashboard. With `--ros2` it runs the bridge as
-the ROS 2 node `cyborg_dashboard` (see docs/ros2-machines.md); with `ROS_MASTER_URI`
-set, as the ROS node `cyborg_dashboard`; with neither, on the system `cyborg ros up`
-or `ros2 up` runs on this machine (its run file, `cyborg.cli.attach_target`);
-without one, it starts the embedded demo system in-process, paced at `--speed`
+`cyborg dashboard` serves the web dashboard. Attached to a ROS system (the one
+`--ros`/`--ros2` names, or ROS_MASTER_URI, or the one `cyborg ros up` or `ros2 up` runs
+on this machine: `cyborg.cli.attach_target`) it runs the bridge as that system's node
+`cyborg_dashboard` (see docs/ros2-machines.md); with `--middleware embedded`, or
+when no system runs, it starts the embedded demo system in-process, paced at `--speed`
 simulated seconds per wall second, and serves it. `cyborg console` attaches to a
 running dashboard's websocket (`cyborg demo --dashboard`, `cyborg dashboard`): the
 one that announced itself in its run file, unless `--url` names one.
@@ -16,14 +16,17 @@ import argparse
 import asyncio
 import contextlib
 import signal
-import sys
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from cyborg.cli.ros2_distro import add_distro_option
+from cyborg.cli.middleware_options import add_middleware_options, chosen_middleware
 from cyborg.errors import CyborgError
 from cyborg.launch import run_file
 from cyborg.tools.dashboard.server import DEFAULT_HOST, DEFAULT_PORT, DashboardServer
 from cyborg.tools.token_source import TOKEN_ENV, console_hint, given_token
+
+if TYPE_CHECKING:
+    from cyborg.cli.attach_target import Target
 
 DEFAULT_URL = f"ws://{DEFAULT_HOST}:{DEFAULT_PORT}/ws"
 
@@ -33,8 +36,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         "dashboard",
         help="serve the live web dashboard",
         description="Serve the live web dashboard: on the ROS system `cyborg ros up` or "
-        "`cyborg ros2 up` runs on this machine (or the one ROS_MASTER_URI or --ros2 names), "
-        "else on the embedded demo system run in this process.",
+        "`cyborg ros2 up` runs on this machine (or the one ROS_MASTER_URI, --ros or --ros2 "
+        "names), else on the embedded demo system run in this process.",
     )
     dash.add_argument(
         "--host",
@@ -61,19 +64,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         default=1.0,
         help="simulated seconds per wall second of the embedded demo (default 1)",
     )
-    dash.add_argument(
-        "--ros2",
-        action="store_true",
-        help="attach to a ROS 2 system: the bridge runs as the ROS 2 node cyborg_dashboard "
-        "(in the env `cyborg ros2 setup` makes)",
-    )
-    dash.add_argument(
-        "--domain-id",
-        type=int,
-        metavar="N",
-        help="with --ros2: ROS_DOMAIN_ID (default: the environment's)",
-    )
-    add_distro_option(dash)
+    add_middleware_options(dash, default="the ROS system running on this machine, else embedded")
     dash.set_defaults(func=run_dashboard)
 
     console = subparsers.add_parser(
@@ -125,16 +116,11 @@ def run_dashboard(args: argparse.Namespace) -> int:
         raise CyborgError(f"--speed must be positive, got {args.speed}")
     if args.behaviour is not None and not args.behaviour.is_file():
         raise CyborgError(f"no behaviour file at '{args.behaviour}'")
-    if args.domain_id is not None and not args.ros2:
-        raise CyborgError("--domain-id is for ROS 2: give --ros2 too")
     from cyborg.cli.attach_target import find_target
 
-    target = find_target(args.ros2, args.domain_id)
-    if target.middleware == "ros2":
-        args.domain_id = target.domain_id
-        return _dashboard_on_ros2(args, target.found)
-    if target.middleware == "ros1":
-        return _dashboard_on_ros(args, target.found)
+    target = find_target(chosen_middleware(args), args.domain_id, args.master)
+    if target.middleware is not None:
+        return _dashboard_attached(args, target)
     from cyborg.launch.config import SystemConfig
     from cyborg.launch.embedded import EmbeddedLauncher
     from cyborg.tools.dashboard import serve_embedded
@@ -155,17 +141,13 @@ def run_dashboard(args: argparse.Namespace) -> int:
     return 0
 
 
-def _dashboard_on_ros(args: argparse.Namespace, found: str) -> int:
-    """The bridge as its own ROS node `cyborg_dashboard`, serving on that node's loop."""
-    _say(found)
-    from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+def _dashboard_attached(args: argparse.Namespace, target: Target) -> int:
+    """The bridge as its own node `cyborg_dashboard` of `target`'s system, serving on that
+    node's loop."""
+    from cyborg.cli.attach_target import attach
     from cyborg.tools.attach import BRIDGE_NODE, make_bridge
-    from cyborg.tools.dashboard import DashboardServer
 
-    try:
-        process = RosProcess(BRIDGE_NODE)
-    except RosUnavailable as exc:
-        raise CyborgError(f"ROS_MASTER_URI is set, but: {exc}") from exc
+    process = attach(target, BRIDGE_NODE)
     try:
         bridge = make_bridge(process.node, behaviour_path=args.behaviour)
         server = DashboardServer(
@@ -183,48 +165,6 @@ def _dashboard_on_ros(args: argparse.Namespace, found: str) -> int:
         run_file.remove(run_file.DASHBOARD)
         process.shutdown()
     return 0
-
-
-def _dashboard_on_ros2(args: argparse.Namespace, found: str) -> int:
-    """The bridge as its own ROS 2 node `cyborg_dashboard`, serving on that node's loop;
-    re-run with the ROS 2 env's interpreter when this one has no rclpy."""
-    from cyborg.cli.ros2_system_commands import in_ros2_env
-
-    if args.domain_id is not None and not 0 <= args.domain_id <= 232:
-        raise CyborgError(f"--domain-id must be 0-232, got {args.domain_id}")
-    in_ros2_env()
-    _say(found)
-    from cyborg.middleware.ros2.node import Ros2Process, Ros2Unavailable
-    from cyborg.tools.attach import BRIDGE_NODE, make_bridge
-    from cyborg.tools.dashboard import DashboardServer
-
-    try:
-        process = Ros2Process(BRIDGE_NODE, domain_id=args.domain_id)
-    except Ros2Unavailable as exc:
-        raise CyborgError(f"--ros2: {exc}") from exc
-    try:
-        bridge = make_bridge(process.node, behaviour_path=args.behaviour)
-        server = DashboardServer(
-            bridge,
-            process.loop,
-            args.host,
-            args.port,
-            given_token(args.token),
-            tuple(args.allow_origin),
-        )
-        server.start()
-        process.run(_announce(server))
-        process.run_forever()
-    finally:
-        run_file.remove(run_file.DASHBOARD)
-        process.shutdown()
-    return 0
-
-
-def _say(found: str) -> None:
-    """How the system was found (see cyborg.cli.attach_target), when it was not named."""
-    if found:
-        print(f"cyborg: {found}", file=sys.stderr, flush=True)
 
 
 async def _announce(server: DashboardServer) -> None:

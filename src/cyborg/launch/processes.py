@@ -16,6 +16,7 @@ SIGKILL after a grace period) and then whatever the middleware started.
 
 from __future__ import annotations
 
+import asyncio
 import contextlib
 import ctypes
 import logging
@@ -77,6 +78,12 @@ class NodeProcess(Protocol):
 
     @property
     def node(self) -> Node: ...
+
+    @property
+    def loop(self) -> asyncio.AbstractEventLoop:
+        """The loop the node runs on: a server of the process's own (the dashboard's) is
+        started on it."""
+        ...
 
     def run(self, coro: Coroutine[Any, Any, T]) -> T: ...
 

@@ -1,7 +1,7 @@
 """The conversation scenarios: the robot talks about itself, hears a request as
 the answer to its offer, cools down after "stop", and stays with its visitor after a
 trip. Scripts and checks use only the `ScenarioHandle`, so each runs embedded, over
-ROS 1 (`cyborg ros scenario NAME`) and over ROS 2 (`cyborg scenario NAME --ros2`).
+ROS 1 and over ROS 2 (`cyborg scenario NAME --ros`, `--ros2`).
 """
 
 from __future__ import annotations

@@ -196,30 +196,3 @@ def run_scenario_processes(
                 handle.close()
         finally:
             launcher.stop()
-
-
-def run_scenario_ros(
-    name: str,
-    seed: int = 0,
-    speed: float = DEFAULT_SPEED,
-    master_uri: str | None = None,
-    record: Callable[[dict[str, Any]], None] | None = None,
-) -> Any:
-    """Scenario `name` over ROS 1 (`cyborg scenario X --ros`, `cyborg ros scenario X`)."""
-    from cyborg.launch.ros1 import Ros1Middleware
-
-    return run_scenario_processes(name, Ros1Middleware(master_uri), seed, speed, record)
-
-
-def run_scenario_ros2(
-    name: str,
-    seed: int = 0,
-    speed: float = DEFAULT_SPEED,
-    record: Callable[[dict[str, Any]], None] | None = None,
-    compose: str | None = None,
-) -> Any:
-    """Scenario `name` over ROS 2 (`cyborg scenario X --ros2 [--compose]`); run in the ROS 2
-    env."""
-    from cyborg.launch.ros2 import Ros2Middleware
-
-    return run_scenario_processes(name, Ros2Middleware(), seed, speed, record, compose)
