@@ -9,6 +9,8 @@ from pathlib import Path
 import cyborg
 
 SRC = Path(cyborg.__file__).resolve().parent
+TEXT_SUFFIXES = {".py", ".yaml", ".js", ".html", ".css", ".md", ".tsv", ".txt", ".msg", ".srv"}
+"""The package's text files: code, behaviours, the page, data and interface definitions."""
 OUTSIDE = re.compile(r"digest section|thesis-digest|\b[Ii]ssues? #?[0-9]+")
 
 
@@ -20,7 +22,7 @@ def outside_pointers(text: str) -> list[int]:
 def test_no_source_points_outside_the_repository() -> None:
     found = []
     for path in sorted(SRC.rglob("*")):
-        if path.is_file() and path.suffix in {".py", ".yaml", ".js", ".html", ".md"}:
+        if path.is_file() and path.suffix in TEXT_SUFFIXES:
             text = path.read_text(encoding="utf-8", errors="replace")
             found += [f"{path.relative_to(SRC)}:{n}" for n in outside_pointers(text)]
     assert not found, found

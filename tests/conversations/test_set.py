@@ -19,8 +19,9 @@ from cyborg.bench.conversation_set import (
 from cyborg.errors import CyborgError
 from cyborg.navigation.database import NavigationDatabase
 
-SPLIT_SHA256 = "b19178dd029e5c2d501bb44df04e1109c68664a52f6a4fd9c36b46f9bab7e18d"
-"""split.tsv as made once: changing it (re-splitting after looking at the test half) fails."""
+SPLIT_ROWS_SHA256 = "2838494a62efee62d70b222e2ac2e41d1ea3176f6f25850e413ddf9a4662c42f"
+"""split.tsv's rows as made once: changing them (re-splitting after looking at the test
+half) fails; its comment lines may be reworded."""
 
 
 def test_at_least_150_multi_sentence_conversations() -> None:
@@ -31,8 +32,10 @@ def test_at_least_150_multi_sentence_conversations() -> None:
 
 
 def test_the_split_is_the_one_made_once() -> None:
-    data = (CONVERSATIONS / SPLIT_FILE).read_bytes()
-    assert hashlib.sha256(data).hexdigest() == SPLIT_SHA256
+    lines = (CONVERSATIONS / SPLIT_FILE).read_bytes().splitlines(keepends=True)
+    rows = b"".join(line for line in lines if not line.startswith(b"#"))
+    assert rows.count(b"\n") >= 150
+    assert hashlib.sha256(rows).hexdigest() == SPLIT_ROWS_SHA256
 
 
 def test_every_conversation_is_in_exactly_one_half_and_the_halves_are_even() -> None:
