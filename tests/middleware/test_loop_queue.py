@@ -122,6 +122,30 @@ def test_closing_stops_delivery_even_within_a_batch() -> None:
     assert got == [0, 1] and queue.closed
 
 
+def test_what_waits_behind_a_slow_delivery_stays_in_the_bounded_queue() -> None:
+    """Items that arrive while one is delivered push out the oldest waiting ones: the
+    subscriber gets the newest `size`, never a batch taken out beside the queue."""
+    loop = Loop()
+    got: list[int] = []
+    holder: list[LoopQueue[int]] = []
+
+    def deliver(item: int) -> None:
+        got.append(item)
+        if item == 0:  # busy with the first while ten more arrive
+            for i in range(10, 20):
+                holder[0].put(i)
+
+    queue: LoopQueue[int] = LoopQueue("/t", 3, LOG, loop.schedule, deliver)
+    holder.append(queue)
+    for i in range(3):
+        queue.put(i)
+    loop.turn()
+    assert got == [0, 17, 18] and queue.dropped == 9
+    assert len(loop.scheduled) == 1  # the newcomer waits for the next turn of the loop
+    loop.turn()
+    assert got == [0, 17, 18, 19] and not loop.scheduled
+
+
 def test_close_empties_the_queue() -> None:
     queue, loop, got = make()
     queue.put(1)

@@ -3,7 +3,8 @@
 Every middleware keeps a subscription's messages in a queue of `queue_size` that
 drops the oldest when full, counts the drops and warns at the 1st, 10th, 100th,
 1000th and every 10000th. `LoopQueue` adds the ROS adapters' hand-off: filled
-on the middleware's threads, drained on the loop with one scheduled call per batch.
+on the middleware's threads, drained on the loop with one scheduled call per batch,
+each item leaving the queue only when it is delivered.
 """
 
 from __future__ import annotations
@@ -66,14 +67,24 @@ class LoopQueue(DropOldest[T]):
         self._schedule(self.drain)
 
     def drain(self) -> None:  # the loop
+        """Deliver what is queued now, taking each item off the queue only when its turn
+        comes: what waits stays in the bounded queue, so a slow callback makes the queue
+        drop its oldest, not a batch taken out beside it (that held up to twice
+        `queue_size`). Items that arrive meanwhile wait for the next scheduled call, so a
+        busy topic never keeps the loop from its other work."""
         with self._lock:
-            batch = list(self.items)
-            self.items.clear()
-            self._scheduled = False
-        for item in batch:
-            if self.closed:
-                return
+            turn = len(self.items)
+        for _ in range(turn):
+            with self._lock:
+                if self.closed or not self.items:
+                    break
+                item = self.items.popleft()
             self._deliver(item)
+        with self._lock:
+            again = bool(self.items) and not self.closed
+            self._scheduled = again
+        if again:
+            self._schedule(self.drain)
 
     def close(self) -> None:
         self.closed = True
