@@ -32,8 +32,8 @@ TARGETS=(
   "dashboard-auth       src/cyborg/tools/dashboard/guard.py     tests/tools/test_guard_parts.py tests/tools/test_dashboard_guard.py tests/tools/test_server.py"
   "goal-handling        src/cyborg/node/actions.py              tests/node"
   "loop-queue           src/cyborg/middleware/loop_queue.py     tests/middleware"
-  "ros-topics           src/cyborg/middleware/ros/topics.py     tests/ros/test_adapter.py"
-  "ros-actions          src/cyborg/middleware/ros/actions.py    tests/ros/test_action_wire.py tests/ros/test_adapter.py"
+  "ros-topics           src/cyborg/middleware/ros1/topics.py     tests/ros/test_adapter.py"
+  "ros-actions          src/cyborg/middleware/ros1/actions.py    tests/ros/test_action_wire.py tests/ros/test_adapter.py"
 )
 # the ROS adapters' tests make the test process a rospy node, and rospy allows one per
 # process: their mutants run from mutmut's fork server, which forks each worker from a

@@ -21,8 +21,8 @@ from cyborg.cli.main import build_parser, command_word
 argv = ["ros", "node", MODULE]
 build_parser(command_word(argv)).parse_args(argv)
 from cyborg.launch.module_runner import make_config, module_spec  # what `ros node` runs
-from cyborg.launch.ros1 import process_opener
-from cyborg.middleware.ros.node import ros_installed
+from cyborg.middleware.ros1.system import process_opener
+from cyborg.middleware.ros1.node import ros_installed
 
 ros = ros_installed()  # imports rospy, genpy and the ROS messages where ROS 1 is installed
 from cyborg.middleware.embedded.system import EmbeddedSystem

@@ -29,3 +29,39 @@ def test_unknown_area_is_a_clear_error(capsys: pytest.CaptureFixture[str]) -> No
     assert main(["bench", "nonsense"]) == 1
     err = capsys.readouterr().err
     assert "unknown benchmark area nonsense" in err and "controller" in err
+
+
+@pytest.mark.parametrize(
+    ("options", "areas"),
+    [
+        (["--ros"], {"ros"}),
+        (["--middleware", "ros2"], {"ros2"}),
+        (["--ros2", "--distro", "kilted"], {"ros2"}),
+    ],
+)
+def test_the_middleware_option_picks_its_areas(
+    capsys: pytest.CaptureFixture[str], options: list[str], areas: set[str]
+) -> None:
+    assert main(["bench", "--list", *options]) == 0
+    listed = {line.split()[0] for line in capsys.readouterr().out.splitlines()}
+    assert listed == areas
+
+
+def test_embedded_lists_every_area_but_the_ros_ones(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["bench", "--list"]) == 0
+    every = {line.split()[0] for line in capsys.readouterr().out.splitlines()}
+    assert main(["bench", "--list", "--middleware", "embedded"]) == 0
+    embedded = {line.split()[0] for line in capsys.readouterr().out.splitlines()}
+    assert {"controller", "dashboard", "system"} <= embedded
+    assert embedded == every - {"ros", "ros2"}
+
+
+def test_an_area_of_another_middleware_is_a_clear_error(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    assert main(["bench", "ros", "--ros2"]) == 1
+    err = capsys.readouterr().err.strip()
+    assert (
+        err
+        == "cyborg: error: benchmark area ros runs on ROS 1, not ROS 2: leave out one of the two"
+    )

@@ -81,10 +81,10 @@ def test_ros1_in_a_venv_that_cannot_see_debians_packages(
 def test_ros2_without_its_module_or_venv_says_run_setup(
     monkeypatch: pytest.MonkeyPatch, tmp_path: Path
 ) -> None:
-    monkeypatch.setitem(sys.modules, "cyborg.ros2env", None)  # the module is absent
+    monkeypatch.setitem(sys.modules, "cyborg.middleware.ros2.env", None)  # the module is absent
     [absent] = checks.check_ros2()
     assert (absent.ok, absent.detail, absent.fix) == (False, "not set up", "cyborg ros2 setup")
-    monkeypatch.delitem(sys.modules, "cyborg.ros2env")
+    monkeypatch.delitem(sys.modules, "cyborg.middleware.ros2.env")
     monkeypatch.delenv("CYBORG_ROS2_ENV", raising=False)
     monkeypatch.delenv("CYBORG_ROS2_DISTRO", raising=False)
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))

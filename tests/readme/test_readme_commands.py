@@ -123,7 +123,7 @@ def machine(tmp_path_factory: pytest.TempPathFactory) -> dict[str, object]:
         PY=sys.executable,
         CLONE=str(clone),
     )
-    from cyborg import ros2env
+    from cyborg.middleware.ros2 import env as ros2env
 
     shared = ros2env.venv_dir()
     if ros2env.python(shared).is_file():

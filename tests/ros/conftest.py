@@ -126,7 +126,7 @@ def master(ros_tmp: Path) -> Iterator[str]:
 @pytest.fixture(scope="session")
 def ros(master: str, ros_tmp: Path) -> Iterator[object]:
     """This test process as the ROS node /cyborg_test (rospy allows one node per process)."""
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
 
     for key, value in ros_env(master, ros_tmp).items():
         if key.startswith("ROS_"):

@@ -24,7 +24,7 @@ import threading
 
 
 def echo(*flags: str) -> None:
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.cyborg_controller import (
         StateMachineAction,
         StateMachineResult,

@@ -19,7 +19,7 @@ def user() -> None:
     import rosgraph
 
     from cyborg import names
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
     from cyborg.names import SPEAK
@@ -56,7 +56,7 @@ def user() -> None:
 
 
 def talker() -> None:
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.std_msgs import String
     from cyborg.names import TEXT_TO_SPEECH
 

@@ -24,7 +24,7 @@ def walk(module: AddedModule) -> None:
     import rosgraph
 
     from cyborg import names
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.cyborg_controller import SystemState
     from cyborg.msgs.std_msgs import String
     from cyborg.names import SET_EMOTIONAL_STATE, SPEAK, TEXT_TO_SPEECH

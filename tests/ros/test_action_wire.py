@@ -12,8 +12,8 @@ from typing import Any
 
 import pytest
 
-from cyborg.middleware.ros import actions as ros_actions
-from cyborg.middleware.ros.convert import from_ros, ros_action_classes, to_ros
+from cyborg.middleware.ros1 import actions as ros_actions
+from cyborg.middleware.ros1.convert import from_ros, ros_action_classes, to_ros
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.base import MessageError
 from cyborg.msgs.cyborg_controller import (
@@ -362,7 +362,7 @@ def test_a_malformed_result_aborts_the_goal(ros: Any, caplog: pytest.LogCaptureF
 
 
 def test_a_result_with_a_status_that_is_not_final_ends_the_goal_aborted(ros: Any) -> None:
-    from cyborg.middleware.ros.convert import to_ros as convert
+    from cyborg.middleware.ros1.convert import to_ros as convert
 
     with started_goal(ros, "/wire_not_final") as (client, goal):
         result = convert(StateMachineResult("odd", "x"))

@@ -12,7 +12,7 @@ from typing import Any
 
 import pytest
 
-from cyborg.middleware.ros.actions import STATUS_TIMEOUT
+from cyborg.middleware.ros1.actions import STATUS_TIMEOUT
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.cyborg_controller import (
     EmotionalStateService,
@@ -353,7 +353,7 @@ def test_a_malformed_message_is_dropped_and_logged_with_its_topic(
 ) -> None:
     from std_msgs.msg import Int32
 
-    from cyborg.middleware.ros.convert import from_ros
+    from cyborg.middleware.ros1.convert import from_ros
     from cyborg.msgs.base import MessageError
 
     with pytest.raises(MessageError) as why:
@@ -371,7 +371,7 @@ def test_a_malformed_message_is_dropped_and_logged_with_its_topic(
 
 
 def test_the_sender_is_the_connection_headers_callerid() -> None:
-    from cyborg.middleware.ros.topics import sender_of
+    from cyborg.middleware.ros1.topics import sender_of
 
     class Received:
         _connection_header = {"callerid": "/talker", "type": "std_msgs/String"}

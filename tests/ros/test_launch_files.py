@@ -20,7 +20,7 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
     import rosgraph
 
     from cyborg.launch.catalog import MODULES
-    from cyborg.ros1build.overlay import build_overlay
+    from cyborg.middleware.ros1.build.overlay import build_overlay
 
     uri = f"http://localhost:{free_port()}"
     env = ros_env(uri, ros_tmp)
@@ -72,7 +72,7 @@ def test_roslaunch_controller_launch_starts_the_system(ros_tmp: Path, tmp_path: 
 
 
 def test_controller_launch_passes_the_thesis_profile_to_the_nodes(tmp_path: Path) -> None:
-    from cyborg.ros1build.overlay import build_overlay
+    from cyborg.middleware.ros1.build.overlay import build_overlay
 
     overlay = build_overlay(tmp_path / "overlay", REPO)
     env = dict(ros_env("http://localhost:1", tmp_path), ROS_PACKAGE_PATH=str(overlay))

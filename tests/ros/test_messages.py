@@ -35,13 +35,13 @@ def test_md5sums_equal_the_robots() -> None:
 
 
 def test_committed_files_are_up_to_date() -> None:
-    from cyborg.ros1build.genmsgs import check
+    from cyborg.middleware.ros1.build.genmsgs import check
 
     assert check(REPO) == []
 
 
 def test_rosmsg_finds_the_types_through_the_overlay(tmp_path: Path) -> None:
-    from cyborg.ros1build.overlay import build_overlay
+    from cyborg.middleware.ros1.build.overlay import build_overlay
 
     overlay = build_overlay(tmp_path / "overlay", REPO)
     env = {"ROS_PACKAGE_PATH": str(overlay), "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
@@ -108,7 +108,7 @@ def test_conversion_round_trips_through_the_wire(
 ) -> None:
     from io import BytesIO
 
-    from cyborg.middleware.ros.convert import from_ros, to_ros
+    from cyborg.middleware.ros1.convert import from_ros, to_ros
 
     for msg in (state, emotion, goal, transition):
         buffer = BytesIO()
@@ -119,7 +119,7 @@ def test_conversion_round_trips_through_the_wire(
 
 
 def test_a_nan_survives_conversion() -> None:
-    from cyborg.middleware.ros.convert import from_ros, to_ros
+    from cyborg.middleware.ros1.convert import from_ros, to_ros
 
     back = from_ros(to_ros(EmotionalState("a", "b", math.nan, 0.0, 0.0)), EmotionalState)
     assert math.isnan(back.current_pleasure)
@@ -128,7 +128,7 @@ def test_a_nan_survives_conversion() -> None:
 def test_check_reports_stale_and_missing_files(tmp_path: Path) -> None:
     import shutil
 
-    from cyborg.ros1build.genmsgs import check, generate
+    from cyborg.middleware.ros1.build.genmsgs import check, generate
 
     shutil.copytree(REPO / "ros", tmp_path / "ros")
     shutil.copytree(REPO / "src" / "cyborg_controller", tmp_path / "src" / "cyborg_controller")

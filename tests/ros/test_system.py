@@ -248,7 +248,7 @@ def _alive(pid: int) -> bool:
 
 def test_the_launch_file_starts_every_catalog_module(tmp_path: Path) -> None:
     from cyborg.launch.catalog import MODULES
-    from cyborg.ros1build.overlay import build_overlay
+    from cyborg.middleware.ros1.build.overlay import build_overlay
 
     overlay = build_overlay(tmp_path / "overlay", REPO)
     env = dict(os.environ, ROS_PACKAGE_PATH=str(overlay), ROS_HOME=str(tmp_path))

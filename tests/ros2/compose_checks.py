@@ -149,7 +149,7 @@ def imports(modules: str) -> None:
     argv = ["ros2", "node", modules]
     build_parser(command_word(argv)).parse_args(argv)
     from cyborg.launch.module_runner import make_config, module_spec  # what `ros2 node` runs
-    from cyborg.launch.ros2 import process_opener
+    from cyborg.middleware.ros2.system import process_opener
 
     names = modules.split(",")
     config = make_config(None, None, 0)

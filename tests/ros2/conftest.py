@@ -1,6 +1,6 @@
 """Fixtures of the ROS 2 suite: the ROS 2 env (made once per session by `ensure()`, cached
-across sessions in `cyborg.ros2env.venv_dir()`), and running commands in a private network
-namespace so that no DDS traffic leaves this machine's loopback.
+across sessions in `cyborg.middleware.ros2.env.venv_dir()`), and running commands in a private
+network namespace so that no DDS traffic leaves this machine's loopback.
 
 ROS 2 cannot be set up (no compiler, no wheels, no namespaces): the tests that need it skip
 with the reason, except in CI (`CI=true`) where they fail.
@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg import ros2env
+from cyborg.middleware.ros2 import env as ros2env
 
 HERE = Path(__file__).resolve().parent
 IN_CI = os.environ.get("CI", "").lower() == "true"

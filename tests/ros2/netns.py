@@ -25,7 +25,7 @@ REPO = HERE.parents[1]
 
 def ros2_python() -> str | None:
     """The ROS 2 interpreter, or None when ROS 2 is not set up here."""
-    from cyborg.launch.ros2 import ros2_python as find
+    from cyborg.middleware.ros2.system import ros2_python as find
 
     python = find()
     probe = subprocess.run(

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg import ros2env
+from cyborg.middleware.ros2 import env as ros2env
 from tests.ros2.ament_toolchain import ToolchainError, build_env, ensure_toolchain
 from tests.ros2.conftest import Ros2Env, missing
 

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.ros2env.distro import DISTROS, ENV_VAR, selected
+from cyborg.middleware.ros2.env.distro import DISTROS, ENV_VAR, selected
 from tests.ros2.netns import REPO, Namespace, cyborg_argv, namespace, require_ros2
 
 HERE = Path(__file__).resolve().parent

@@ -10,7 +10,7 @@ import re
 import subprocess
 from pathlib import Path
 
-from cyborg import ros2env
+from cyborg.middleware.ros2 import env as ros2env
 from tests.ros2.conftest import Ros2Env
 
 REPO = Path(__file__).resolve().parents[2]

@@ -12,11 +12,11 @@ from typing import Any
 
 import pytest
 
-from cyborg import ros2env
 from cyborg.cli.main import build_parser
 from cyborg.cli.ros2_system_commands import up_modules
 from cyborg.errors import CyborgError
 from cyborg.launch.embedded import ordered_modules, with_plugins
+from cyborg.middleware.ros2 import env as ros2env
 
 LAUNCH = ros2env.interfaces_dir() / "cyborg_controller" / "launch" / "cyborg.launch.py"
 

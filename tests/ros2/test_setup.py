@@ -8,8 +8,8 @@ import subprocess
 import sys
 from pathlib import Path
 
-from cyborg import ros2env
-from cyborg.ros2env.distro import ENV_VAR as DISTRO_VAR
+from cyborg.middleware.ros2 import env as ros2env
+from cyborg.middleware.ros2.env.distro import ENV_VAR as DISTRO_VAR
 from tests.ros2.conftest import Ros2Env
 
 PROBE = "cyborg_probe_msgs"

@@ -19,8 +19,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.ros2env.common import _site_packages
-from cyborg.ros2env.distro import ENV_VAR, selected
+from cyborg.middleware.ros2.env.common import _site_packages
+from cyborg.middleware.ros2.env.distro import ENV_VAR, selected
 from tests.ros2.netns import Namespace, cyborg_argv, namespace
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(1500)]

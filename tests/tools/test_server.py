@@ -14,7 +14,7 @@ import websockets.sync.client
 from cyborg.cli.main import main
 from cyborg.errors import CyborgError
 from cyborg.middleware.embedded import EmbeddedSystem
-from cyborg.middleware.ros import node as ros_node
+from cyborg.middleware.ros1 import node as ros_node
 from cyborg.tools.dashboard import serve_embedded
 from cyborg.tools.dashboard.server import choose_token, is_loopback
 

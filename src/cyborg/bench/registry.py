@@ -44,21 +44,29 @@ class Figure:
 
 BenchFn = Callable[[bool], Iterable[Figure]]
 _REGISTRY: dict[str, list[tuple[str, BenchFn]]] = {}
+_MIDDLEWARE: dict[str, str] = {}
 
 
-def benchmark(area: str) -> Callable[[BenchFn], BenchFn]:
+def benchmark(area: str, middleware: str = "embedded") -> Callable[[BenchFn], BenchFn]:
+    """Register a benchmark under `area`; `middleware` is what the systems it measures run
+    over (`cyborg bench --ros2` runs the areas of ROS 2), the same for a whole area."""
+
     def register(fn: BenchFn) -> BenchFn:
+        known = _MIDDLEWARE.setdefault(area, middleware)
+        if known != middleware:
+            raise ValueError(f"benchmark area {area} runs on {known}, not {middleware}")
         _REGISTRY.setdefault(area, []).append((fn.__name__, fn))
         return fn
 
     return register
 
 
+def middleware_of(area: str) -> str:
+    """The middleware the benchmarks of `area` run over."""
+    return _MIDDLEWARE[area]
+
+
 def load_all() -> dict[str, list[tuple[str, BenchFn]]]:
     for module_name in BENCH_MODULES:
-        try:
-            importlib.import_module(module_name)
-        except ModuleNotFoundError as exc:
-            if exc.name != module_name:
-                raise
+        importlib.import_module(module_name)
     return _REGISTRY

@@ -5,7 +5,7 @@ network namespace made for the run (`unshare -n`, loopback up: DDS traffic never
 the machine; needs root). Ours is the real controller node on the ROS 2 adapter with two
 adapter action servers (separate processes, and composed: the three nodes in one
 process); stock is a minimal `rclpy.action.ActionClient` controller with two
-`rclpy.action.ActionServer`s (see `cyborg.bench.ros2_nodes`). The same plain rclpy driver
+`rclpy.action.ActionServer`s (see `cyborg.middleware.ros2.bench_nodes`). The same plain rclpy driver
 times both in the same run. Without ROS 2 (or root) it yields no figures and logs why.
 """
 
@@ -25,7 +25,7 @@ from pathlib import Path
 from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros2")
-NODES = "cyborg.bench.ros2_nodes"
+NODES = "cyborg.middleware.ros2.bench_nodes"
 COMPOSED_NOTE = (
     "{} switches, the controller and the two servers composed in one process (the driver "
     "apart), private netns (loopback)"
@@ -83,7 +83,7 @@ class _Namespace:
 
 def _usable() -> str | None:
     """The ROS 2 interpreter, or None (with the reason logged)."""
-    from cyborg.launch.ros2 import ros2_python
+    from cyborg.middleware.ros2.system import ros2_python
 
     if os.geteuid() != 0 or shutil.which("unshare") is None or shutil.which("nsenter") is None:
         log.warning("ROS 2 benchmark: needs root and unshare/nsenter (private netns): no figures")
@@ -107,7 +107,7 @@ def _run_variant(
             space.start([python, "-m", NODES, "stock_servers"])
             space.start([python, "-m", NODES, "stock_controller"])
         else:
-            from cyborg.bench.ros_nodes import BEHAVIOUR
+            from cyborg.middleware.ros1.bench_nodes import BEHAVIOUR
 
             behaviour = home / "bench.yaml"
             behaviour.write_text(BEHAVIOUR)
@@ -131,8 +131,8 @@ def _run_variant(
 def _other_distributions() -> list[tuple[str, str]]:
     """(name, interpreter) of every other ROS 2 distribution whose env is set up here
     (none when `$CYBORG_ROS2_ENV` names the one env to use)."""
-    from cyborg import ros2env
-    from cyborg.ros2env.distro import DISTROS, selected
+    from cyborg.middleware.ros2 import env as ros2env
+    from cyborg.middleware.ros2.env.distro import DISTROS, selected
 
     if os.environ.get("CYBORG_ROS2_ENV"):
         return []
@@ -145,11 +145,11 @@ def _other_distributions() -> list[tuple[str, str]]:
     return found
 
 
-@benchmark("ros2")
+@benchmark("ros2", middleware="ros2")
 def event_to_active(quick: bool) -> list[Figure]:
     """Ours against stock rclpy.action on the chosen distribution (`ros2.event_to_active_*`)
     and, in the same run, on every other distribution set up here (`ros2.DISTRO.*`)."""
-    from cyborg.ros2env.distro import selected
+    from cyborg.middleware.ros2.env.distro import selected
 
     python = _usable()
     if python is None:

@@ -4,7 +4,7 @@ and a bare rclpy process as the floor.
 Each runs in a private network namespace made for the run (`cyborg.bench.ros2_bench`).
 `ros2 up` is started as a user starts it; its ready time is from starting the command to
 its line "ready in", printed once every action server of the behaviour's states is
-reachable (`cyborg.launch.ros2_ready`). Memory is the resident memory summed over the
+reachable (`cyborg.middleware.ros2.ready`). Memory is the resident memory summed over the
 launcher and every process below it, `SETTLE_S` after ready (the probe has ended by
 then). The bare process imports rclpy, makes one node and spins it: what any ROS 2
 Python process costs here before it does anything. Without ROS 2 (or root) it yields
@@ -23,7 +23,7 @@ from pathlib import Path
 from cyborg.bench.registry import Figure, benchmark
 from cyborg.bench.ros2_bench import _Namespace, _usable
 from cyborg.bench.ros_memory_bench import descendants, rss_mb
-from cyborg.launch.ros2_ready import READY_LINE
+from cyborg.middleware.ros2.ready import READY_LINE
 
 SETTLE_S = 3.0
 """Seconds a system gets after it is ready before it is measured."""
@@ -76,7 +76,7 @@ def ros2_up(space: _Namespace, extra: list[str]) -> tuple[float, float, int, str
         space.stop_all()
 
 
-@benchmark("ros2")
+@benchmark("ros2", middleware="ros2")
 def up_memory_and_ready(quick: bool) -> list[Figure]:
     python = _usable()
     if python is None:

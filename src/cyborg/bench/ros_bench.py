@@ -1,7 +1,7 @@
 """ROS benchmark: event -> next goal ACTIVE over real ROS on loopback, ours against stock.
 
 Each system runs as separate processes on a private `rosmaster` (see
-`cyborg.bench.ros_nodes`): ours is the real controller node on the
+`cyborg.middleware.ros1.bench_nodes`): ours is the real controller node on the
 ROS adapter with two adapter action servers; stock is a minimal
 SimpleActionClient controller with two SimpleActionServers; "minimal" runs that
 minimal controller's steps on our adapter (isolating the actionlib
@@ -26,7 +26,7 @@ from pathlib import Path
 from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros")
-NODES = "cyborg.bench.ros_nodes"
+NODES = "cyborg.middleware.ros1.bench_nodes"
 
 
 def _free_port() -> int:
@@ -75,7 +75,7 @@ def _run_variant(variant: str, count: int, uri: str, home: Path) -> tuple[list[f
             procs.start([python, "-m", NODES, "our_servers"])
             procs.start([python, "-m", NODES, "minimal_controller"])
         else:
-            from cyborg.bench.ros_nodes import BEHAVIOUR
+            from cyborg.middleware.ros1.bench_nodes import BEHAVIOUR
 
             behaviour = home / "bench.yaml"
             behaviour.write_text(BEHAVIOUR)
@@ -94,9 +94,9 @@ def _run_variant(variant: str, count: int, uri: str, home: Path) -> tuple[list[f
         procs.stop()
 
 
-@benchmark("ros")
+@benchmark("ros", middleware="ros1")
 def event_to_active(quick: bool) -> list[Figure]:
-    from cyborg.middleware.ros.node import master_online, ros_installed
+    from cyborg.middleware.ros1.node import master_online, ros_installed
 
     if not ros_installed():
         log.warning("ROS 1 is not installed: no ros figures (see docs/ros.md)")

@@ -104,9 +104,9 @@ def ros_up(uri: str, env: dict[str, str]) -> tuple[float, int]:
         procs.stop()
 
 
-@benchmark("ros")
+@benchmark("ros", middleware="ros1")
 def module_memory(quick: bool) -> list[Figure]:
-    from cyborg.middleware.ros.node import master_online, ros_installed
+    from cyborg.middleware.ros1.node import master_online, ros_installed
 
     if not ros_installed():
         log.warning("ROS 1 is not installed: no ros memory figures (see docs/ros.md)")

@@ -119,7 +119,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.home:
         os.environ["CYBORG_HOME"] = os.path.abspath(args.home)
     if getattr(args, "distro", None):
-        from cyborg.ros2env.distro import choose
+        from cyborg.middleware.ros2.env.distro import choose
 
         choose(args.distro)
     if not getattr(args, "func", None):

@@ -65,10 +65,15 @@ def check_domain_id(domain: int | None) -> None:
 
 
 def add_middleware_options(
-    parser: Any, choices: tuple[str, ...] = MIDDLEWARES, default: str = "embedded"
+    parser: Any,
+    choices: tuple[str, ...] = MIDDLEWARES,
+    default: str = "embedded",
+    *,
+    attach: bool = True,
 ) -> None:
     """`--middleware` among `choices` (`default`: what the command does without one, for
-    its help), its short spellings, and the options of the ROS middlewares among them."""
+    its help), its short spellings, and (`attach`) the options that say where a ROS
+    system runs: not for a command that starts its own private ones (`bench`)."""
     parser.add_argument(
         "--middleware",
         choices=choices,
@@ -86,13 +91,13 @@ def add_middleware_options(
                 const=name,
                 help=f"the same as --middleware {name}",
             )
-    if "ros1" in choices:
+    if attach and "ros1" in choices:
         parser.add_argument(
             "--master",
             metavar="URI",
             help="with ROS 1: the master (default: $ROS_MASTER_URI, else localhost:11311)",
         )
-    if "ros2" in choices:
+    if attach and "ros2" in choices:
         add_domain_option(parser)
         add_distro_option(parser)
 
@@ -109,9 +114,10 @@ def check_belongs(chosen: str | None, options: Sequence[tuple[str, object, objec
             raise CyborgError(f"{option} is for {LABELS[belongs]}: give {SHORT[belongs]} too")
 
 
-def chosen_middleware(args: argparse.Namespace) -> str | None:
+def chosen_middleware(args: argparse.Namespace, *, distro_alone: bool = False) -> str | None:
     """The middleware `args` name (None: none named); a CyborgError for two of them, or
-    for an option of another middleware than the one named."""
+    for an option of another middleware than the one named (`distro_alone`: `--distro`
+    may come without `--ros2`, where the command's other arguments name ROS 2)."""
     spelled: dict[str, str] = getattr(args, _SPELLED, None) or {}
     if len(spelled) > 1:
         first, second = list(spelled.values())[:2]
@@ -122,7 +128,7 @@ def chosen_middleware(args: argparse.Namespace) -> str | None:
         [
             ("--master", getattr(args, "master", None), None, "ros1"),
             ("--domain-id", getattr(args, "domain_id", None), None, "ros2"),
-            ("--distro", getattr(args, "distro", None), None, "ros2"),
+            ("--distro", None if distro_alone else getattr(args, "distro", None), None, "ros2"),
         ],
     )
     check_domain_id(getattr(args, "domain_id", None))

@@ -55,7 +55,7 @@ def register(subparsers: Any) -> None:
 
 
 def _setup(args: argparse.Namespace) -> int:
-    from cyborg import ros2env
+    from cyborg.middleware.ros2 import env as ros2env
 
     if args.check:
         ready, detail = ros2env.status()
@@ -90,8 +90,8 @@ def _run(args: argparse.Namespace) -> int:
     import os
     from pathlib import Path
 
-    from cyborg import ros2env
-    from cyborg.launch.ros2 import ros2_python
+    from cyborg.middleware.ros2 import env as ros2env
+    from cyborg.middleware.ros2.system import ros2_python
 
     path = Path(args.file)
     if not path.is_file():

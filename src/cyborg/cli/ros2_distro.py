@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from cyborg.ros2env.distro import DEFAULT, DISTROS, ENV_VAR
+from cyborg.middleware.ros2.env.distro import DEFAULT, DISTROS, ENV_VAR
 
 
 def add_distro_option(parser: Any) -> None:

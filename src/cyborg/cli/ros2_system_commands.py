@@ -4,7 +4,7 @@
   nodes in one process or in named groups; `cyborg up --ros2`, the same command:
   `cyborg.cli.up_command`), started from this venv with the ROS 2
   env's interpreter (`cyborg ros2 setup` makes it); it reports when every action
-  server is reachable (the `ros2 ready` probe, `cyborg.launch.ros2_ready`).
+  server is reachable (the `ros2 ready` probe, `cyborg.middleware.ros2.ready`).
 - `ros2 node MODULE[,MODULE...]`: one module of the catalog (or NODE=TARGET) as a ROS
   2 node; several: one process with a node each.
 - `ros2 ready`: wait until every state's action server is reachable (what `up` runs
@@ -95,15 +95,15 @@ def register_into(sub: Any) -> None:
 
 def in_ros2_env() -> None:
     """Re-run this command with the ROS 2 env's interpreter unless rclpy is here."""
-    from cyborg.launch.ros2 import rclpy_here, ros2_python
-    from cyborg.ros2env.sourced import needs_reexec, sourced
+    from cyborg.middleware.ros2.env.sourced import needs_reexec, sourced
+    from cyborg.middleware.ros2.system import rclpy_here, ros2_python
 
     if rclpy_here():
         install = sourced()
         if install is None or not needs_reexec(install):
             return
         # a sourced ROS 2: start again with cyborg's interface overlay on the path
-        from cyborg import ros2env
+        from cyborg.middleware.ros2 import env as ros2env
 
         sys.stdout.flush()
         sys.stderr.flush()
@@ -112,7 +112,7 @@ def in_ros2_env() -> None:
     python = ros2_python()
     if python == sys.executable or not Path(python).is_file():
         raise CyborgError("ROS 2 (rclpy) is not installed: run `cyborg ros2 setup` first")
-    from cyborg import ros2env
+    from cyborg.middleware.ros2 import env as ros2env
 
     sys.stdout.flush()
     sys.stderr.flush()
@@ -151,7 +151,7 @@ def up_modules(base: str, modules: str | None) -> str | None:
 
 def up_ros2(args: argparse.Namespace) -> int:
     """`cyborg up --ros2`: every module its own ROS 2 node, in a process each or composed."""
-    from cyborg.launch.ros2 import Ros2Middleware
+    from cyborg.middleware.ros2.system import Ros2Middleware
 
     _apply_domain(args)
     args.modules = up_modules(args.base, args.modules)
@@ -166,7 +166,7 @@ def _node(args: argparse.Namespace) -> int:
         module_spec(name)  # an unknown module is a one-line error before any re-run
     _apply_domain(args)
     in_ros2_env()
-    from cyborg.launch.ros2 import process_opener
+    from cyborg.middleware.ros2.system import process_opener
 
     config = make_config(args.behaviour, args.map, args.seed, args.add)
     config.options.setdefault("navigation", {})["base"] = args.base
@@ -185,7 +185,7 @@ def _ready(args: argparse.Namespace) -> int:
     since = time.monotonic() if args.since is None else args.since
     _apply_domain(args)
     in_ros2_env()
-    from cyborg.launch.ros2_ready import wait_ready
+    from cyborg.middleware.ros2.ready import wait_ready
 
     config = make_config(args.behaviour, args.map, args.seed, args.add)
     nodes = args.nodes.split(",") if args.nodes else [s.node_name for s in MODULES.values()]
@@ -196,7 +196,7 @@ def _clock(args: argparse.Namespace) -> int:
     if not args.speed >= 0:
         raise CyborgError(f"--speed must not be negative, got {args.speed}")
     in_ros2_env()
-    from cyborg.launch.ros2 import run_clock
+    from cyborg.middleware.ros2.system import run_clock
 
     run_clock(time.time() if args.start is None else args.start, args.speed, ready=args.ready_file)
     return 0

@@ -78,14 +78,14 @@ def _node_args(args: argparse.Namespace) -> list[str]:
 
 def up_ros1(args: argparse.Namespace) -> int:
     """`cyborg up --ros`: every module its own ROS 1 node, a master if none runs."""
-    from cyborg.launch.ros1 import Ros1Middleware
+    from cyborg.middleware.ros1.system import Ros1Middleware
 
     return run_up(args, lambda: Ros1Middleware(args.master), _node_args)
 
 
 def _node(args: argparse.Namespace) -> int:
     from cyborg.launch.module_runner import make_config, run_module
-    from cyborg.launch.ros1 import process_opener
+    from cyborg.middleware.ros1.system import process_opener
 
     return run_module(
         args.module,
@@ -95,7 +95,7 @@ def _node(args: argparse.Namespace) -> int:
 
 
 def _genmsgs(args: argparse.Namespace) -> int:
-    from cyborg.ros1build.genmsgs import GenerationError, check, generate
+    from cyborg.middleware.ros1.build.genmsgs import GenerationError, check, generate
 
     try:
         paths = check() if args.check else generate()
@@ -109,8 +109,8 @@ def _genmsgs(args: argparse.Namespace) -> int:
 
 
 def _env(args: argparse.Namespace) -> int:
-    from cyborg.launch.ros1 import overlay_dir
-    from cyborg.ros1build.overlay import build_overlay, package_path, python_path
+    from cyborg.middleware.ros1.build.overlay import build_overlay, package_path, python_path
+    from cyborg.middleware.ros1.system import overlay_dir
 
     overlay = build_overlay(overlay_dir())
     print(f"export ROS_PACKAGE_PATH={shlex.quote(package_path(overlay))}")
@@ -119,7 +119,7 @@ def _env(args: argparse.Namespace) -> int:
 
 
 def _clock(args: argparse.Namespace) -> int:
-    from cyborg.launch.ros1_clock import run_clock
+    from cyborg.middleware.ros1.sim_clock import run_clock
 
     if not args.speed >= 0:
         raise CyborgError(f"--speed must not be negative, got {args.speed}")

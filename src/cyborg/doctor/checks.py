@@ -98,8 +98,8 @@ def check_ros1() -> Check:
 def check_ros2() -> list[Check]:
     """One line per ROS 2 distribution: whether its env is set up (rclpy imports there)."""
     try:  # imported here: the ROS 2 environment's module is optional
-        ros2env = importlib.import_module("cyborg.ros2env")
-        distros = importlib.import_module("cyborg.ros2env.distro")
+        ros2env = importlib.import_module("cyborg.middleware.ros2.env")
+        distros = importlib.import_module("cyborg.middleware.ros2.env.distro")
     except ImportError:
         return [Check("ROS 2", False, "not set up", "cyborg ros2 setup")]
     checks = []

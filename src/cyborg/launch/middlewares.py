@@ -20,11 +20,11 @@ def process_middleware(
     """The middleware `name` ("ros1" or "ros2"); `master` is ROS 1's, `domain_id` ROS 2's
     (each: default the environment's)."""
     if name == "ros1":
-        from cyborg.launch.ros1 import Ros1Middleware
+        from cyborg.middleware.ros1.system import Ros1Middleware
 
         return Ros1Middleware(master)
     if name == "ros2":
-        from cyborg.launch.ros2 import Ros2Middleware
+        from cyborg.middleware.ros2.system import Ros2Middleware
 
         return Ros2Middleware(domain_id)
     raise ValueError(f"no middleware '{name}': one of {', '.join(PROCESS_MIDDLEWARES)}")

@@ -1,7 +1,7 @@
 """Run one module of the catalog as its own node (one process, one node), on any middleware.
 
 Used by `cyborg ros node MODULE`, `cyborg ros2 node MODULE` and, through the
-ROS 1 overlay's `cyborg_node` script, by roslaunch (`cyborg.launch.roslaunch_node`).
+ROS 1 overlay's `cyborg_node` script, by roslaunch (`cyborg.middleware.ros1.roslaunch_node`).
 The module's start function is the same one the embedded launcher calls: module
 code does not know where it runs.
 """

@@ -3,7 +3,7 @@
 `ProcessLauncher` is written once; what differs between middlewares (a master
 to start, the environment of the children, how `use_sim_time` is set, the
 command that runs one module, how to see that `/clock` runs) is a
-`ProcessMiddleware` passed in (`cyborg.launch.ros1.Ros1Middleware`, ...).
+`ProcessMiddleware` passed in (`cyborg.middleware.ros1.system.Ros1Middleware`, ...).
 
 Optionally the simulated clock starts first, then every catalog module as its
 own process (or, `compose`, in groups of nodes sharing a process: ROS 2 only),

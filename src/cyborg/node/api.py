@@ -1,6 +1,6 @@
 """The abstract node API: what a module may use, on every middleware.
 
-Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros`,
+Adapters (`cyborg.middleware.embedded`, `cyborg.middleware.ros1`,
 `cyborg.middleware.ros2`) implement the abstract methods; the loop helpers (timers,
 sleep, tasks) are shared because every adapter runs a node's callbacks on an asyncio
 event loop.

@@ -7,7 +7,7 @@ node): this process is the node `cyborg_scenario`, which records with the same
 (`/text_from_speech`, `register_event`, ...). The clock is held at the
 scenario's start time until every node is up and connected, then runs at
 `speed` simulated seconds per second, so slow process start-up costs no
-simulated time. The middleware (`cyborg.launch.ros1.Ros1Middleware`, ...) is a
+simulated time. The middleware (`cyborg.middleware.ros1.system.Ros1Middleware`, ...) is a
 parameter; nothing here knows which one runs.
 
 Limits: `set_time` jumps `/clock` for every node (periodic timers catch up on

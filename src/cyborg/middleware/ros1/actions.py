@@ -18,8 +18,8 @@ from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from cyborg.middleware.goal_client import GoalClient
-from cyborg.middleware.ros.convert import from_ros, ros_action_classes, to_ros
-from cyborg.middleware.ros.topics import sender_of
+from cyborg.middleware.ros1.convert import from_ros, ros_action_classes, to_ros
+from cyborg.middleware.ros1.topics import sender_of
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.msgs.base import ActionSpec, Message, MessageError
 from cyborg.node.actions import (
@@ -32,7 +32,7 @@ from cyborg.node.actions import (
 from cyborg.node.api import ActionServer
 
 if TYPE_CHECKING:
-    from cyborg.middleware.ros.node import RosNode
+    from cyborg.middleware.ros1.node import RosNode
 
 STATUS_PERIOD = 0.2
 """Heartbeat of a server's status topic (actionlib's default 5 Hz)."""

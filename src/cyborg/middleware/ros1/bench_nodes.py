@@ -49,7 +49,7 @@ states:
 
 
 def our_servers() -> None:
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.cyborg_controller import StateMachineAction
 
     process = RosProcess("cyborg_bench_servers", sim_time=False)
@@ -135,7 +135,7 @@ def stock_controller() -> None:
 def minimal_controller() -> None:
     """The stock controller's steps on the node API's adapter: isolates the actionlib
     implementation from the real controller's own work."""
-    from cyborg.middleware.ros.node import RosProcess
+    from cyborg.middleware.ros1.node import RosProcess
     from cyborg.msgs.cyborg_controller import StateMachineAction, StateMachineGoal, SystemState
     from cyborg.msgs.std_msgs import String
 

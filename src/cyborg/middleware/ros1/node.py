@@ -18,11 +18,11 @@ from typing import Any
 
 from cyborg.errors import NotAvailableError
 from cyborg.middleware.loop_process import LoopProcess
-from cyborg.middleware.ros.actions import RosActionClient, RosActionServer
-from cyborg.middleware.ros.clock import follow_clock
-from cyborg.middleware.ros.log_noise import quiet_closed_before_header
-from cyborg.middleware.ros.services import RosServiceServer, call_service
-from cyborg.middleware.ros.topics import RosPublisher, RosSubscription
+from cyborg.middleware.ros1.actions import RosActionClient, RosActionServer
+from cyborg.middleware.ros1.clock import follow_clock
+from cyborg.middleware.ros1.log_noise import quiet_closed_before_header
+from cyborg.middleware.ros1.services import RosServiceServer, call_service
+from cyborg.middleware.ros1.topics import RosPublisher, RosSubscription
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.middleware.threaded_node import ThreadedNode
 from cyborg.node.api import _MISSING

@@ -13,7 +13,7 @@ import sys
 
 from cyborg.errors import CyborgError
 from cyborg.launch.module_runner import make_config, run_module
-from cyborg.launch.ros1 import process_opener
+from cyborg.middleware.ros1.system import process_opener
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,14 +13,14 @@ import threading
 from typing import TYPE_CHECKING, Any
 
 from cyborg.middleware.loop_service import LoopServiceServer, check_request, read_answer
-from cyborg.middleware.ros.convert import from_ros, ros_service_class, to_ros
+from cyborg.middleware.ros1.convert import from_ros, ros_service_class, to_ros
 from cyborg.msgs.base import Message, ServiceSpec
 from cyborg.node.api import ServiceError, ServiceUnavailable
 
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from cyborg.middleware.ros.node import RosNode
+    from cyborg.middleware.ros1.node import RosNode
 
 HANDLER_TIMEOUT = 30.0
 """Longest a service handler may take before rospy's thread gives up on it."""

@@ -3,7 +3,7 @@
 Starts a master when none answers at the URI (`rosmaster --core`), points the
 children at it and at the package overlay, sets `/use_sim_time` on the
 parameter server, runs each module as `cyborg ros node NAME` and the clock as
-`cyborg ros clock`. The node API itself is `cyborg.middleware.ros`.
+`cyborg ros clock`. The node API itself is `cyborg.middleware.ros1`.
 """
 
 from __future__ import annotations
@@ -51,19 +51,19 @@ class Ros1Middleware:
         return {"middleware": "ros1", "master_uri": self.uri}
 
     def check(self) -> None:
-        from cyborg.middleware.ros.node import ros_installed
+        from cyborg.middleware.ros1.node import ros_installed
 
         if not ros_installed():
             raise CyborgError("ROS 1 is not installed here; see docs/ros.md for apt-get install")
 
     def prepare(self, env: dict[str, str]) -> None:
-        from cyborg.ros1build.overlay import build_overlay, package_path
+        from cyborg.middleware.ros1.build.overlay import build_overlay, package_path
 
         env["ROS_MASTER_URI"] = self.uri
         env["ROS_PACKAGE_PATH"] = package_path(build_overlay(overlay_dir()))
 
     def start_infrastructure(self, env: dict[str, str], timeout: float = 10.0) -> None:
-        from cyborg.middleware.ros.node import master_online
+        from cyborg.middleware.ros1.node import master_online
 
         if master_online(self.uri):
             log.info("using the master at %s", self.uri)
@@ -113,7 +113,7 @@ class Ros1Middleware:
         return None  # `ros up` says when its nodes are registered; no probe
 
     def open_process(self, node_name: str, *, sim_time: bool | None, seed: int) -> NodeProcess:
-        from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+        from cyborg.middleware.ros1.node import RosProcess, RosUnavailable
 
         try:
             return RosProcess(node_name, master_uri=self.uri, sim_time=sim_time, seed=seed)
@@ -133,7 +133,7 @@ def process_opener(master_uri: str | None = None, sim_time: bool | None = None) 
     """For `run_module`: (node name, seed) -> this process as that ROS 1 node."""
 
     def open_process(node_name: str, seed: int) -> NodeProcess:
-        from cyborg.middleware.ros.node import RosProcess, RosUnavailable
+        from cyborg.middleware.ros1.node import RosProcess, RosUnavailable
 
         try:
             return RosProcess(node_name, master_uri=master_uri, sim_time=sim_time, seed=seed)

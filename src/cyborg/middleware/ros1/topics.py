@@ -13,12 +13,12 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from cyborg.middleware.loop_queue import LoopQueue
 from cyborg.middleware.publish_check import check_publish
-from cyborg.middleware.ros.convert import from_ros, ros_class, to_ros
+from cyborg.middleware.ros1.convert import from_ros, ros_class, to_ros
 from cyborg.msgs.base import Message, MessageError
 from cyborg.node.api import MessageCallback, MessageInfo, Publisher, Subscription
 
 if TYPE_CHECKING:
-    from cyborg.middleware.ros.node import RosNode
+    from cyborg.middleware.ros1.node import RosNode
 
 M = TypeVar("M", bound=Message)
 

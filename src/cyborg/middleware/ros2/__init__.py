@@ -1,7 +1,10 @@
-"""The node API on ROS 2 (rclpy): one rclpy node per process, callbacks on an asyncio loop.
+"""The node API on ROS 2 (rclpy), callbacks on an asyncio loop, and everything that runs
+the system on it.
 
-Only the mapping of the node API onto rclpy lives here; launching, scenarios
-and benchmarks over ROS 2 are in `cyborg.launch`, `cyborg.scenarios` and
-`cyborg.bench`. rclpy is imported lazily: it exists only in the ROS 2 venv
-(`cyborg ros2 setup`), never in the main one.
+`node`, `topics`, `services`, `actions`, `qos`, `spin`, `convert`: the mapping of the
+node API onto rclpy. `system`: the `ProcessMiddleware` (a process per module, or
+composed); `ready`: the probe that says when every action server answers; `env`: the
+ROS 2 env (`cyborg ros2 setup`: a venv of a distribution's wheels, or a sourced install,
+with the project's interfaces built in); `bench_nodes`: the benchmark's processes.
+rclpy is imported lazily: it exists only in the ROS 2 env, never in the main one.
 """

@@ -1,8 +1,8 @@
 """Processes of the ROS 2 benchmark (`cyborg bench ros2`): `python -m ... KIND [ARGS]`,
 run with the ROS 2 env's interpreter inside the benchmark's private network namespace.
 
-As the ROS 1 benchmark (`cyborg.bench.ros_nodes`): two states `a` and `b`, each an action
-server whose goal runs until it is canceled; the event `to_b` / `to_a` switches. The
+As the ROS 1 benchmark (`cyborg.middleware.ros1.bench_nodes`): two states `a` and `b`,
+each an action server whose goal runs until it is canceled; the event `to_b` / `to_a` switches. The
 driver (plain rclpy, the same for both systems) publishes the event and times, on its own
 monotonic clock, until the other server's status shows a new goal EXECUTING.
 
@@ -26,7 +26,7 @@ import threading
 import time
 from typing import Any
 
-from cyborg.bench.ros_nodes import BEHAVIOUR, STATES, SWITCH_TIMEOUT, action_name
+from cyborg.middleware.ros1.bench_nodes import BEHAVIOUR, STATES, SWITCH_TIMEOUT, action_name
 from cyborg.names import PARAMETERS, REGISTER_EVENT, STATE_CHANGE, STATE_RESOURCES
 
 __all__ = ["BEHAVIOUR"]

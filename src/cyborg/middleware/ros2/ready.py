@@ -38,7 +38,7 @@ def wait_ready(
     """Block until every state server of `node_names` is reachable; print the ready line
     (seconds since `since`, a `time.monotonic()` of the launcher) and return 0, or say
     which are missing after `timeout` seconds and return 1."""
-    from cyborg.launch.ros2 import process_opener
+    from cyborg.middleware.ros2.system import process_opener
     from cyborg.msgs.cyborg_controller import StateMachineAction
 
     process = process_opener()("cyborg_ready_probe", 0)

@@ -2,7 +2,7 @@
 `cyborg scenario X --ros2`).
 
 No master: nodes find each other by DDS discovery in their `ROS_DOMAIN_ID`.
-Every process runs with the ROS 2 venv's interpreter (`cyborg.ros2env.python()`,
+Every process runs with the ROS 2 venv's interpreter (`cyborg.middleware.ros2.env.python()`,
 made by `cyborg ros2 setup`), so the launcher itself may run in the main venv.
 ROS 2 has no global `use_sim_time`: each node gets `--sim-time`. The clock
 process writes a ready file once `/clock` runs, which is how a launcher without
@@ -34,7 +34,7 @@ def ros2_python() -> str:
     explicit = os.environ.get("CYBORG_ROS2_PYTHON")
     if explicit:
         return explicit
-    from cyborg import ros2env
+    from cyborg.middleware.ros2 import env as ros2env
 
     return str(ros2env.python())
 
@@ -70,7 +70,7 @@ class Ros2Middleware:
             raise CyborgError(
                 f"no ROS 2 environment at {self.python}: run `cyborg ros2 setup` first"
             )
-        from cyborg import ros2env
+        from cyborg.middleware.ros2 import env as ros2env
 
         probe = subprocess.run(
             [self.python, "-c", "import rclpy, rclpy.action, cyborg"],
@@ -85,7 +85,7 @@ class Ros2Middleware:
             raise CyborgError(f"the ROS 2 environment is not usable ({last}): `cyborg ros2 setup`")
 
     def prepare(self, env: dict[str, str]) -> None:
-        from cyborg import ros2env
+        from cyborg.middleware.ros2 import env as ros2env
 
         # without PYTHONPATH (another tree, ROS 1's, would shadow ROS 2); on a sourced
         # install its paths with cyborg's interface overlay first

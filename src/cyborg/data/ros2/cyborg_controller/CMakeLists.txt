@@ -1,5 +1,5 @@
 # The cyborg_controller interfaces as an ament package, for a robot's colcon workspace:
-#   ln -s "$(python -c 'import cyborg.ros2env as e; print(e.interfaces_dir())')/cyborg_controller" ~/ros2_ws/src/
+#   ln -s "$(python -c 'import cyborg.middleware.ros2.env as e; print(e.interfaces_dir())')/cyborg_controller" ~/ros2_ws/src/
 #   cd ~/ros2_ws && colcon build --packages-select cyborg_controller
 # These definition files are the ones `cyborg ros2 setup` builds into its own env; a test
 # builds this package through CMake (configure, build, install, as colcon does) and checks

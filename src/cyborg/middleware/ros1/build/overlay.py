@@ -25,7 +25,7 @@ import shlex
 import sys
 from pathlib import Path
 
-from cyborg.ros1build.genmsgs import PACKAGE, default_root
+from cyborg.middleware.ros1.build.genmsgs import PACKAGE, default_root
 
 MESSAGE_PACKAGES = (
     "std_msgs",
@@ -74,8 +74,8 @@ def build_overlay(dest: Path, root: Path | None = None, python: str | None = Non
             _link(source / sub, pkg / sub)
     interpreter = shlex.quote(python or sys.executable)
     for script, module, what in (
-        ("cyborg_node", "cyborg.launch.roslaunch_node", "one cyborg module as a ROS node"),
-        ("cyborg_clock", "cyborg.launch.ros1_clock", "the simulated /clock"),
+        ("cyborg_node", "cyborg.middleware.ros1.roslaunch_node", "one cyborg module as a ROS node"),
+        ("cyborg_clock", "cyborg.middleware.ros1.sim_clock", "the simulated /clock"),
     ):
         _write(
             pkg / script,

@@ -20,7 +20,7 @@ the ROS 2 packages win every name clash. A process of the system on ROS 2 is sta
 
 from __future__ import annotations
 
-from cyborg.ros2env.build import (
+from cyborg.middleware.ros2.env.build import (
     INTERFACE_PACKAGES,
     SetupReport,
     ensure,
@@ -31,7 +31,7 @@ from cyborg.ros2env.build import (
     status,
     venv_dir,
 )
-from cyborg.ros2env.common import Ros2SetupError
+from cyborg.middleware.ros2.env.common import Ros2SetupError
 
 __all__ = [
     "INTERFACE_PACKAGES",

@@ -29,8 +29,8 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from cyborg.ros2env import interfaces as _interfaces_module
-from cyborg.ros2env.common import (
+from cyborg.middleware.ros2.env import interfaces as _interfaces_module
+from cyborg.middleware.ros2.env.common import (
     Ros2SetupError,
     _extension,
     _interface_files,
@@ -39,10 +39,10 @@ from cyborg.ros2env.common import (
     _run,
     _site_packages,
 )
-from cyborg.ros2env.distro import DISTRO_FILE, Distro, selected
-from cyborg.ros2env.interfaces import _remove_package, build_package
-from cyborg.ros2env.sourced import Install, overlay_dir, provided, sourced
-from cyborg.ros2env.sourced import process_env as sourced_process_env
+from cyborg.middleware.ros2.env.distro import DISTRO_FILE, Distro, selected
+from cyborg.middleware.ros2.env.interfaces import _remove_package, build_package
+from cyborg.middleware.ros2.env.sourced import Install, overlay_dir, provided, sourced
+from cyborg.middleware.ros2.env.sourced import process_env as sourced_process_env
 
 INTERFACE_PACKAGES: tuple[str, ...] = ("cyborg_controller", "nav2_msgs")
 MAIN_ENV_PTH = "zzz_cyborg_main_env.pth"

@@ -18,7 +18,7 @@ import os
 from dataclasses import dataclass
 from pathlib import Path
 
-from cyborg.ros2env.common import Ros2SetupError
+from cyborg.middleware.ros2.env.common import Ros2SetupError
 
 ENV_VAR = "CYBORG_ROS2_DISTRO"
 DISTRO_FILE = ".cyborg-distro"

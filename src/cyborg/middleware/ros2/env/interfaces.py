@@ -19,7 +19,7 @@ from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
-from cyborg.ros2env.common import (
+from cyborg.middleware.ros2.env.common import (
     _INTERFACE_SUFFIXES,
     Ros2SetupError,
     _extension,

@@ -19,7 +19,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from cyborg.ros2env.common import _site_packages
+from cyborg.middleware.ros2.env.common import _site_packages
 
 OVERLAY_VAR = "CYBORG_ROS2_OVERLAY"
 
