@@ -218,6 +218,35 @@ def a_parameter_set_is_read_back(process: Process, node: Node) -> None:
     assert node.get_param("/conformance/parameter/unset", "default") == "default"
 
 
+EARLY = 0.02
+"""Seconds of slack for 'not early': the node clock and the loop's timer clock are read
+apart (on ROS they are two clocks, wall time and the loop's monotonic one)."""
+
+
+def sleep_and_timers_never_come_early(process: Process, node: Node) -> None:
+    """Node time drives sleeping and timers (simulated or wall, whichever the node
+    follows): a sleep returns no earlier than asked by `now()`, a timer's k-th tick no
+    earlier than k periods after it started (ticks keep to their grid: a late one is
+    followed by its next on time), a `call_later` no sooner than its delay, and a
+    canceled timer stops. Late is allowed (a loaded machine); early never."""
+    ticks: list[float] = []
+    later: list[float] = []
+    start = node.now()
+    timer = node.every(0.1, lambda: ticks.append(node.now()))
+    node.call_later(0.15, lambda: later.append(node.now()))
+    process.run(node.sleep(0.35))
+    slept = node.now() - start
+    assert slept >= 0.35 - EARLY, slept
+    assert ticks and later, (ticks, later)
+    early = [k for k, tick in enumerate(ticks, 1) if tick - start < k * 0.1 - EARLY]
+    assert not early, (start, ticks)
+    assert later[0] - start >= 0.15 - EARLY, (start, later)
+    timer.cancel()
+    seen = len(ticks)
+    process.run(node.sleep(0.25))
+    assert len(ticks) == seen and not timer.active, (seen, ticks)
+
+
 PROMISES: dict[str, Callable[[Process, Node], None]] = {
     "latched": latched_topic_reaches_a_late_subscriber,
     "order": messages_of_one_sender_arrive_in_order,
@@ -227,6 +256,7 @@ PROMISES: dict[str, Callable[[Process, Node], None]] = {
     "actions": a_goal_succeeds_is_preempted_and_is_canceled,
     "server_closes": a_goal_whose_server_closes_is_aborted,
     "parameters": a_parameter_set_is_read_back,
+    "time": sleep_and_timers_never_come_early,
 }
 """Every promise by a short name (the tests' ids)."""
 
