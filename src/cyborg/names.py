@@ -80,6 +80,13 @@ interrupt it (the conversation module reads this before it reports
 GO_TO = "/cyborg_navigation/go_to"
 """std_msgs/String: an operator's direct goal, the name of a place in the navigation
 database."""
+TALKING_STATE = "navigation_talking"
+"""The default behaviour's state in which navigation talks about a place and offers to
+show the way; the conversation keeps what the visitor says there that is not navigation's
+(a request, a question) and answers it once it is back."""
+FEEDBACK_COMPLETED = "navigation_feedback_completed"
+"""The event navigation sends when it has told about a place or its offer has ended:
+the default behaviour goes back to the conversation on it."""
 
 # -- the base (the simulated Pioneer LX behind the rosarnl_node interface) ----------------
 BASE_NAMESPACE = "/rosarnl_node"

@@ -73,7 +73,7 @@ from cyborg.msgs.cyborg_controller import (
     SystemState,
 )
 from cyborg.msgs.std_msgs import String
-from cyborg.names import DECISION, WANDERING
+from cyborg.names import DECISION, FEEDBACK_COMPLETED, TALKING_STATE, WANDERING
 from cyborg.node.actions import ServerGoal
 from cyborg.node.api import MessageInfo, Node
 
@@ -317,7 +317,7 @@ class ConversationModule:
             self._events.publish(String(STOP_EVENT))  # at once: the behaviour decides
             return
         heard = self.understander.parse(text)
-        if self.state in QUESTIONS:
+        if self.state in QUESTIONS or self.state == TALKING_STATE:
             self._aside = [*self._aside[-4:], (self.state, text)]  # see _after_question
         if heard.event is not None and not heard.event.startswith("navigation"):
             self._events.publish(String(heard.event))  # a request, in any state
@@ -438,7 +438,7 @@ class ConversationModule:
             self.episode_start = entered  # back from a question: the same conversation
         self._said_goodbye = False
         aside, self._aside = self._aside, []
-        if event in ("succeeded", "succeded"):
+        if event in ("succeeded", "succeded", FEEDBACK_COMPLETED):
             self._after_question(aside)
         if event == STOP_EVENT:
             self.node.spawn(self._say_stopped(), name="conversation-stopped")
@@ -461,6 +461,8 @@ class ConversationModule:
             heard = self.understander.parse(text)
             if answer_to(question, heard) is not None:
                 continue  # the question took it
+            if question == TALKING_STATE and (heard.intent or "").startswith("navigation"):
+                continue  # a place, a way, a time: navigation's, answered there
             if heard.event is not None and not heard.event.startswith("navigation"):
                 self._events.publish(String(heard.event))
                 return  # its state answers; the rest is for after it

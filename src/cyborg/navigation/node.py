@@ -309,6 +309,12 @@ class NavigationModule:
             meant = changed_mind(msg.data, places) if answer.event is None else None
             if meant is not None:  # 'no, I mean el5': asked about el5 instead
                 answer = replace(answer, event=INFORMATION, place=meant, intent=INFORMATION)
+            if answer.answer is None and answer.event is None:
+                asked = default_understander().parse(msg.data).intent
+                if asked is not None and not asked.startswith("navigation"):
+                    # 'tell me a joke', 'who are you?': the visitor moved on, and the
+                    # offer ends at once (talking.moved_on); the conversation takes the line
+                    answer = replace(answer, intent=asked)
             self.ctx.answers.put_nowait(answer)
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander

@@ -8,6 +8,9 @@ By the event that led here and the emotion:
 - `navigation_information`: asks whether to show the way; "yes" (or a command
   naming a place) -> "At once." and `navigation_command` with that place;
   "no" or silence -> `navigation_feedback_completed` (back to the conversation);
+  something else the robot understands ("tell me a joke", "who are you?") ends the
+  offer at once without a word: the visitor moved on, and the conversation, back,
+  takes the line (a request is sent again, a question answered);
 - `navigation_command`: refused when angry, otherwise "At once." and
   `navigation_command` on to planning.
 
@@ -25,6 +28,7 @@ from collections.abc import Awaitable, Callable, Sequence
 from typing import Any
 
 from cyborg.msgs.cyborg_controller import StateMachineResult
+from cyborg.names import FEEDBACK_COMPLETED
 from cyborg.navigation.context import NavigationContext, Outputs
 from cyborg.navigation.directions import WHERE, Way, where
 from cyborg.navigation.models import Location, Sentence
@@ -32,7 +36,16 @@ from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, Understanding
 from cyborg.node.actions import ServerGoal
 
-FEEDBACK_COMPLETED = "navigation_feedback_completed"
+
+def moved_on(heard: Understanding) -> bool:
+    """Whether a line heard during the offer is about something else the robot knows
+    (not an answer, not a place): the visitor has moved on, so the robot stops asking."""
+    return (
+        heard.answer is None
+        and heard.event is None
+        and heard.intent is not None
+        and not heard.intent.startswith("navigation")
+    )
 
 
 class TalkingServer:
@@ -168,6 +181,9 @@ class TalkingServer:
                 ctx.awaiting_answer = False
             if answer is None:
                 break
+            if moved_on(answer):  # no "maybe later": the conversation answers the line
+                await self._hand_over(goal, FEEDBACK_COMPLETED)
+                return
             named = self._find_place(answer.place) if answer.place is not None else None
             if answer.event == INFORMATION and named is not None:
                 place = ctx.topic = named
@@ -190,7 +206,7 @@ class TalkingServer:
         await self._hand_over(goal, COMMAND)
 
     async def _answer(self) -> Understanding | None:
-        """The first answer that says yes, no or names a place; None on silence."""
+        """The first line that says yes, no, names a place or moves on; None on silence."""
         loop = asyncio.get_running_loop()
         deadline = loop.time() + self.answer_timeout
         while (left := deadline - loop.time()) > 0:
@@ -199,5 +215,7 @@ class TalkingServer:
             except TimeoutError:
                 return None
             if heard.answer is not None or heard.event in (COMMAND, INFORMATION):
+                return heard
+            if moved_on(heard):
                 return heard
         return None
