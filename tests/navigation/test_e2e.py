@@ -138,6 +138,30 @@ def test_where_is_the_cafeteria_then_yes_shows_the_way(world: World) -> None:
     assert ("navigation_moving", "succeeded", "navigation_talking") in world.path()
 
 
+def test_a_place_it_does_not_know_is_asked_at_the_information_desk(world: World) -> None:
+    """Away from the desk, 'where is the toilet?' (not on the map) gets the truth and a
+    way to an answer: the robot does not know it, they can tell at the information desk,
+    the way there and an offer to lead; a 'yes' takes the visitor there."""
+    world.say("go to the cafeteria")
+    assert world.system.run_until(lambda: world.distance_to("cafeteria") <= TOLERANCE, 300)
+    assert world.wait_state("idle", 10)
+    world.event("conversation_detected")
+    assert world.wait_state("conversation", 5)
+    since = len(world.speech)
+    world.say("where is the toilet?")
+    assert world.wait_said("Shall I show you the way?", 10) or world.wait_said(
+        "Would you like me to show you the way?", 1
+    )
+    (said,) = world.speech[since:]
+    assert said.startswith(
+        "I do not know that place, but they can tell you at the information desk."
+    ), said
+    assert "metres away" in said, said
+    world.say("yes")
+    assert world.wait_said("Here we are, this is the information desk.", 300)
+    assert world.distance_to("information desk") <= TOLERANCE
+
+
 def test_go_to_entrance_2_from_idle(world: World) -> None:
     world.say("go to entrance 2")
     assert world.wait_state("navigation_moving", 10)

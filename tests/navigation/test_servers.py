@@ -382,7 +382,22 @@ def test_a_held_question_survives_a_repeated_state(h: Harness) -> None:
     assert h.rec.events == ["navigation_information"]
 
 
-def test_an_unknown_place_in_conversation_gets_a_polite_answer(h: Harness) -> None:
+def test_an_unknown_place_in_conversation_leads_to_the_help_desk(h: Harness) -> None:
+    """'Where is the library?' on a map without one: the robot says it does not know
+    the place and talks about the information desk, where they can tell (talking then
+    says so and offers the way: tests/navigation/test_e2e.py)."""
+    h.state("conversation", "conversation_detected")
+    h.say("where is the library")
+    assert h.wait_event("navigation_information")
+    assert h.ctx.topic == h.place("information desk") and h.ctx.asked_unknown
+    h.say("go to the moon")
+    assert h.rec.events == ["navigation_information"] * 2 and h.rec.speech == []
+
+
+def test_an_unknown_place_on_a_map_without_a_help_desk_gets_a_polite_answer(
+    h: Harness,
+) -> None:
+    h.db.remove_location("information desk", force=True)
     h.state("conversation", "conversation_detected")
     h.say("where is the library")
     h.say("go to the moon")

@@ -129,6 +129,8 @@ def test_unknown_place_keeps_the_intent(
         ("I will find it myself", "no"),
         ("do not take me", "no"),
         ("ok, I see it", "no"),  # it needs no leading: not the 'ok' of a yes
+        ("ok thanks bye", "no"),  # leaving: never led away
+        ("sure, goodbye", "no"),
     ],
 )
 def test_answers(places: list[Location], text: str, answer: str | None) -> None:

@@ -37,6 +37,9 @@ class NavigationContext:
     """the place of the last scheduler emission"""
     topic: Location | None = None
     """the place of the last information / feedback question"""
+    asked_unknown: bool = False
+    """the question was about a place the robot does not know: `topic` is the help desk,
+    and talking says so before the way there"""
     show_way: bool = False
     """the command asks to show a user the way (arrival names the place)"""
     target: Location | None = None

@@ -171,6 +171,8 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("I am stuck, I cannot get to the LOCATION.", "stuck", None),
     ("I know where the LOCATION is, but I cannot get there from here.", "unreachable", None),
     ("Sorry, I do not know that place yet.", "unknown_place", None),
+    ("I do not know that place, but they can tell you at the LOCATION.", "ask_there", None),
+    ("I do not know that place, but they can tell you here, at the LOCATION.", "ask_here", None),
     ("Why did the robot go on holiday? It needed to recharge its batteries.", "joke", None),
     ("What is a robot's favourite music? Heavy metal.", "joke", None),
     ("Why was the robot so tired after the trip? It had a hard drive.", "joke", None),

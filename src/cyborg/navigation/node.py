@@ -82,6 +82,11 @@ TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
 moving only in these."""
 
 
+HELP_DESK = "information desk"
+"""Where a visitor can ask about a place the robot does not know: the robot says so and
+offers the way there (a place named so, or with that alias, on the map)."""
+
+
 class _Outputs:
     def __init__(self, node: Node) -> None:
         self.log = node.log
@@ -399,7 +404,12 @@ class NavigationModule:
             self.ctx.topic = place
             self.out.emit(intent)
         elif place is None and intent in (INFORMATION, COMMAND):
-            self._say("unknown_place", heard.place_text)
+            desk = self.find_place(HELP_DESK)
+            if desk is None:  # a map without one: say so, and the conversation goes on
+                self._say("unknown_place", heard.place_text)
+                return
+            self.ctx.topic, self.ctx.asked_unknown = desk, True  # where to ask instead
+            self.out.emit(INFORMATION)
 
     def _say(self, purpose: str, place: str | None) -> None:
         try:

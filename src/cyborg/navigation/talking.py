@@ -94,17 +94,21 @@ class TalkingServer:
             choose(sentences, purpose, self.ctx.emotion, self.rng), place.name if place else None
         )
 
-    def tell_way(self, place: Location | None) -> bool:
+    def tell_way(self, place: Location | None, unknown: bool = False) -> bool:
         """Say where `place` is from here (distance, side, landmarks) and offer to lead, in
-        one utterance; False when the robot is there already (it says so, no offer)."""
+        one utterance; False when the robot is there already (it says so, no offer).
+        `unknown`: `place` is the help desk, for a place the robot does not know, and
+        the utterance says that first."""
         way = self._way(place) if place is not None else None
         if way is not None and way.here:
-            self.say("here", place)
+            self.say("ask_here" if unknown else "here", place)
             return False
         offer = self.sentence("ask_show_way", place)
         if way is not None:
             told = self.sentence("directions", place).replace(WHERE, where(way))
             offer = f"{told} {offer}" if told else offer
+        if unknown:
+            offer = f"{self.sentence('ask_there', place)} {offer}".strip()
         self.out.say(offer)
         return True
 
@@ -166,13 +170,20 @@ class TalkingServer:
         while not ctx.answers.empty():
             ctx.answers.get_nowait()  # stale answers of an earlier question
         chosen: Location | None = None
+        unknown, ctx.asked_unknown = ctx.asked_unknown, False
         for _ in range(3):  # a new 'where is ...' instead of an answer asks again
+            if unknown and place is not None and self._unreachable(place) is not None:
+                self.say("unknown_place", None)  # no way to the desk either: no offer
+                await self._hand_over(goal, FEEDBACK_COMPLETED)
+                return
             if self.cannot_reach(place):  # no offer it cannot keep
                 await self._hand_over(goal, FEEDBACK_COMPLETED)
                 return
             ctx.awaiting_answer = True
             try:
-                if not self.tell_way(place):  # it is there: nowhere to lead
+                told = self.tell_way(place, unknown)
+                unknown = False  # said once: a new question is about a place it knows
+                if not told:  # it is there: nowhere to lead
                     ctx.awaiting_answer = False
                     await self._hand_over(goal, FEEDBACK_COMPLETED)
                     return

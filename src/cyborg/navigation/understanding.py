@@ -338,6 +338,9 @@ _YES = _words(
     "definitely affirmative indeed gladly correct right"
 )
 _NO = _words("no nope nah not never cancel negative")
+_LEAVING = _words("bye goodbye farewell")
+"""A visitor who says goodbye declines an offer, whatever else the line says ('ok thanks
+bye'): the robot must not lead away someone who is leaving."""
 
 
 MAX_TEXT_CHARS = 2000
@@ -560,6 +563,8 @@ def _answer(words: list[str]) -> Answer | None:
     if any(has(p) for p in _YES_PHRASES):
         return "yes"
     if any(has(p) for p in (*_NO_PHRASES, *_DECLINE_PHRASES)) or any(w in _NO for w in squeezed):
+        return "no"
+    if _LEAVING & {*words, *squeezed}:
         return "no"
     if any(has(p) for p in _LEAD_PHRASES):
         return "yes"
