@@ -367,3 +367,24 @@ def test_every_field_is_filled_with_a_known_place_and_without(places: list[str])
 def test_the_place_is_reported_as_heard() -> None:
     heard = understand("go to the waitng area", ["waiting area"])
     assert (heard.place, heard.place_text, heard.typos) == ("waiting area", "waitng area", 1)
+
+
+@pytest.mark.parametrize(
+    ("text", "asked"),
+    [
+        ("I need a toilet", "toilet"),
+        ("is there a pharmacy here", "pharmacy"),
+        ("are there lockers", "lockers"),
+        ("I want a bathroom", "bathroom"),
+        ("I don't need a toilet", None),
+        ("the toilet was dirty", None),  # no need: not a question about a place
+    ],
+)
+def test_a_need_for_a_facility_the_map_lacks_is_a_place_question(
+    places: list[Location], text: str, asked: str | None
+) -> None:
+    heard = understand(text, places)
+    if asked is None:
+        assert heard.intent is None, heard
+        return
+    assert (heard.intent, heard.event, heard.place_text) == ("navigation_information", None, asked)

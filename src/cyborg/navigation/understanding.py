@@ -610,6 +610,9 @@ def understand(
         if found is None and tag is not None:
             found = _needing_rule(words, matches)
     if found is None:
+        facility = _facility_asked(words)
+        if facility is not None:  # a place it may not know: navigation says where to ask
+            return Understanding(None, None, answer, INFORMATION, facility)
         return Understanding(None, None, answer)
     end, rule, match = found
     if match is None and tag is not None and blind:  # navigation will know which place
@@ -676,6 +679,26 @@ def _names_one(words: list[str], at: int, rule: _Rule) -> bool:
     if rule.before:
         return "the" in words[max(0, at - rule.gap - 3) : at - 1]
     return words[at : at + 1] == ["the"] and len(words) > at + 1
+
+
+_FACILITIES = _words(
+    "toilet toilets restroom restrooms bathroom bathrooms wc loo lavatory pharmacy shop "
+    "kiosk atm library printer cloakroom locker lockers"
+)
+"""What visitors look for in a building that a map may not have. Asked for with a need
+('I need a toilet', 'is there a pharmacy here'), it is a question about a place; when the
+map has no such place, navigation says so and where to ask."""
+
+
+def _facility_asked(words: list[str]) -> str | None:
+    """The facility a need asks for ('i need a toilet': 'toilet'), or None."""
+    named = [w for w in words if w in _FACILITIES]
+    if not named:
+        return None
+    pairs = set(zip(words, words[1:], strict=False))
+    if _needing_rule(words, []) is None and not pairs & {("is", "there"), ("are", "there")}:
+        return None
+    return named[0]
 
 
 def _needing_rule(words: list[str], matches: list[_Match]) -> tuple[int, _Rule, None] | None:
