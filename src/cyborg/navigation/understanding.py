@@ -9,6 +9,7 @@ distance (numbers must match exactly), and yes/no answers. A pure function.
 
 from __future__ import annotations
 
+import itertools
 import re
 import unicodedata
 from collections.abc import Iterable
@@ -695,7 +696,7 @@ def _facility_asked(words: list[str]) -> str | None:
     named = [w for w in words if w in _FACILITIES]
     if not named:
         return None
-    pairs = set(zip(words, words[1:], strict=False))
+    pairs = set(itertools.pairwise(words))
     if _needing_rule(words, []) is None and not pairs & {("is", "there"), ("are", "there")}:
         return None
     return named[0]
