@@ -19,7 +19,14 @@ from cyborg.navigation.on_the_way import (
     distance_words,
     duration_words,
 )
-from cyborg.navigation.trip_talk import CANCEL, HOW_FAR, HOW_LONG, WHERE_TO, hear_trip_talk
+from cyborg.navigation.trip_talk import (
+    CANCEL,
+    DOING,
+    HOW_FAR,
+    HOW_LONG,
+    WHERE_TO,
+    hear_trip_talk,
+)
 from cyborg.navigation.understanding import COMMAND, understand
 
 from .harness import Harness
@@ -42,6 +49,7 @@ from .harness import Harness
         ("is it far?", HOW_FAR),
         ("where are we going?", WHERE_TO),
         ("Where are you taking me", WHERE_TO),
+        ("what are you doing?", DOING),
     ],
 )
 def test_what_a_visitor_says_on_the_way_is_heard(text: str, kind: str) -> None:
@@ -241,7 +249,7 @@ def test_never_mind_ends_the_trip_politely(h: Harness) -> None:
 @pytest.mark.parametrize(
     ("text", "expected"),
     [("how long will it take", "We will be there in"), ("how far is it", "from here"),
-     ("where are we going", "We are going to el6")],
+     ("where are we going", "We are going to el6"), ("what are you doing?", "We are going to el6")],
 )  # fmt: skip
 def test_questions_on_the_way_are_answered_from_the_route(
     h: Harness, text: str, expected: str
@@ -268,6 +276,8 @@ def test_while_wandering_it_says_it_goes_nowhere_in_particular(h: Harness) -> No
     h.say("how long will it take")
     assert h.rec.events == []
     assert len(h.rec.speech) == 2 and all("Nowhere in particular" in t for t in h.rec.speech)
+    h.say("what are you doing?")  # the conversation's to answer: why it wanders
+    assert len(h.rec.speech) == 2
     h.state("conversation", "conversation_detected", "navigation_moving")
     h.system.run_for(5.0)
     assert h.rec.speech[2:] == []  # not taken for a place called "going"

@@ -36,7 +36,14 @@ from cyborg.navigation.context import NavigationContext, Outputs
 from cyborg.navigation.models import Location, Sentence
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.speech import choose, fill
-from cyborg.navigation.trip_talk import CANCEL, HOW_FAR, HOW_LONG, WHERE_TO, hear_trip_talk
+from cyborg.navigation.trip_talk import (
+    CANCEL,
+    DOING,
+    HOW_FAR,
+    HOW_LONG,
+    WHERE_TO,
+    hear_trip_talk,
+)
 from cyborg.navigation.understanding import COMMAND, FEEDBACK, INFORMATION, Understanding
 
 CANCEL_EVENT = "navigation_cancel"
@@ -50,7 +57,12 @@ ARRIVAL_S = 5.0
 turning to the place's heading. Measured on the default map: the simulated base
 arrived 5 to 6 s after `metres / SPEED_M_S` from 20, 25 and 31 m out."""
 
-_ANSWERS = {HOW_LONG: "trip_how_long", HOW_FAR: "trip_how_far", WHERE_TO: "trip_where_to"}
+_ANSWERS = {
+    HOW_LONG: "trip_how_long",
+    HOW_FAR: "trip_how_far",
+    WHERE_TO: "trip_where_to",
+    DOING: "trip_where_to",
+}
 
 
 @dataclass(frozen=True, slots=True)
@@ -148,7 +160,7 @@ class OnTheWay:
             self.out.emit(CANCEL_EVENT)
             return True
         if self.ctx.wander:
-            if talk in _ANSWERS:  # said so; the conversation module then takes the visitor
+            if talk in _ANSWERS and talk != DOING:  # said so; the conversation then takes them
                 self.say("trip_wandering", None)
                 return True
             return False  # other words while wandering are the conversation's

@@ -11,7 +11,8 @@ Kinds:
   "I will find it myself", "don't bother", "cancel that").
 - `HOW_LONG`, `HOW_FAR`, `WHERE_TO`: questions about the trip, answered from
   the route that is left ("how long will it take", "are we there yet", "how far
-  is it", "where are we going").
+  is it", "where are we going");
+- `DOING`: "what are you doing?", on a trip answered as `WHERE_TO`.
 """
 
 from __future__ import annotations
@@ -20,11 +21,14 @@ from typing import Literal
 
 from cyborg.navigation.understanding import normalise
 
-TripTalk = Literal["cancel", "how_long", "how_far", "where_to"]
+TripTalk = Literal["cancel", "how_long", "how_far", "where_to", "doing"]
 CANCEL: TripTalk = "cancel"
 HOW_LONG: TripTalk = "how_long"
 HOW_FAR: TripTalk = "how_far"
 WHERE_TO: TripTalk = "where_to"
+DOING: TripTalk = "doing"
+"""'What are you doing?': on a trip it is answered as where it goes; while wandering it
+is the conversation's (which tells why it wandered)."""
 
 _PHRASES: tuple[tuple[TripTalk, tuple[str, ...]], ...] = (
     (
@@ -74,6 +78,7 @@ _PHRASES: tuple[tuple[TripTalk, tuple[str, ...]], ...] = (
             "where do we go",
         ),
     ),
+    (DOING, ("what are you doing", "what are we doing")),
 )
 """Each kind's phrases, as normalised words ("don't" is read as "do not")."""
 
