@@ -4,18 +4,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from cyborg.launch.config import SystemConfig
 from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
+from tests.scenarios.visitor import greeted
 
 
 def _asked(tmp_path: Path, event: str, question: str) -> tuple[EmbeddedLauncher, EmbeddedHandle]:
-    launcher = EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0))
-    handle = EmbeddedHandle(launcher)
-    assert handle.wait_state("idle", 10)
-    handle.say("hello")
-    assert handle.wait_state("conversation", 5)
-    handle.run_for(3.0)
+    launcher, handle = greeted(tmp_path)
     since = len(handle.utterances)
     launcher.send_event(event)
     assert handle.wait_said(question, 10, since=since)
@@ -54,13 +49,8 @@ def test_a_request_for_something_else_during_a_question_is_carried_out(
 
 
 def test_an_answer_said_over_the_question_cuts_it_and_is_taken(tmp_path: Path) -> None:
-    launcher = EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0))
-    handle = EmbeddedHandle(launcher)
+    launcher, handle = greeted(tmp_path)
     with launcher:
-        assert handle.wait_state("idle", 10)
-        handle.say("hello")
-        assert handle.wait_state("conversation", 5)
-        handle.run_for(3.0)
         launcher.send_event("selfie_take")
         assert handle.wait_state("selfie", 3)
         handle.run_for(0.8)  # mid-question

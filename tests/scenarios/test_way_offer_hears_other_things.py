@@ -13,9 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from cyborg.launch.config import SystemConfig
-from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
+from tests.scenarios.visitor import greeted
 
 OFFER = "Shall I show you the way?"
 DECLINED = "maybe another time"
@@ -24,13 +23,8 @@ DECLINED = "maybe another time"
 @pytest.fixture
 def offered(tmp_path: Path) -> Iterator[EmbeddedHandle]:
     """The robot has told the way to the cafeteria and waits for a yes or no."""
-    launcher = EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0))
-    handle = EmbeddedHandle(launcher)
+    launcher, handle = greeted(tmp_path)
     with launcher:
-        assert handle.wait_state("idle", 10)
-        handle.say("hello")
-        assert handle.wait_state("conversation", 5)
-        handle.run_for(3.0)
         handle.say("where can I get coffee?")
         assert handle.wait_said("metres away", 10)
         assert handle.wait_state("navigation_talking", 1)
