@@ -11,7 +11,9 @@ import cyborg
 SRC = Path(cyborg.__file__).resolve().parent
 TEXT_SUFFIXES = {".py", ".yaml", ".js", ".html", ".css", ".md", ".tsv", ".txt", ".msg", ".srv"}
 """The package's text files: code, behaviours, the page, data and interface definitions."""
-OUTSIDE = re.compile(r"digest section|thesis-digest|\b[Ii]ssues? #?[0-9]+")
+OUTSIDE = re.compile(
+    r"digest section|digest's section|\(digest\s*$|digest [0-9]|thesis-digest|\b[Ii]ssues? #?[0-9]+"
+)
 
 
 def outside_pointers(text: str) -> list[int]:
@@ -29,5 +31,8 @@ def test_no_source_points_outside_the_repository() -> None:
 
 
 def test_the_scan_sees_both_kinds() -> None:
-    text = "a\n(digest section 9)\nsince issue 28\nissues are fine\nan issue of taste\n"
-    assert outside_pointers(text) == [2, 3]
+    text = (
+        "a\n(digest section 9)\nsince issue 28\nissues are fine\nan issue of taste\n"
+        "the thesis (digest\n(digest 6)\nthe digest's section 4\nhashlib's hexdigest()\n"
+    )
+    assert outside_pointers(text) == [2, 3, 6, 7, 8]

@@ -1,6 +1,6 @@
 """The controller node: runs a behaviour, starting and preempting modules' actions.
 
-Exactly the digest's section 4, event-driven: on entering a state it writes
+The thesis's controller, event-driven: on entering a state it writes
 `/state_resources`, publishes `state_change`, sends the module's goal
 (previous_state, event, current_state, EXECUTE) and waits for an outcome or a
 valid event; a valid event cancels the running goal and waits (bounded) for

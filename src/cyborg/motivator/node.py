@@ -1,4 +1,4 @@
-"""The motivator node: makes the robot do things when no module wants control (digest 6).
+"""The motivator node: makes the robot do things when no module wants control.
 
 It follows `/cyborg_controller/state_change` (the current state is
 `to_system_state`) and `/cyborg_controller/emotional_state`, decides every

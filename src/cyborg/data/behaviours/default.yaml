@@ -1,5 +1,5 @@
-# The default behaviour of the cyborg: the state graph of the thesis (digest
-# section 8), with the navigation states in their own file. That file plugs
+# The default behaviour of the cyborg: the state graph of the thesis, with the
+# navigation states in their own file. That file plugs
 # itself in: its `extend:` adds the transitions from idle and conversation into
 # navigation, so removing the include removes navigation cleanly.
 #
