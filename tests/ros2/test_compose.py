@@ -149,7 +149,13 @@ def test_composed_or_not_the_graph_is_the_same(netns: Namespace) -> None:
 
 @pytest.mark.slow  # minutes of multi-process wall time: CI's long step
 @pytest.mark.timeout(600)
-@pytest.mark.parametrize(("name", "speed"), [("A", 2.5), ("B", 5.0), ("C", 5.0), ("D", 10.0)])
+# Speeds: a behaviour's limits are simulated seconds (a module gets 2 s to confirm a
+# preemption), so at N times real time they shrink to 1/N in wall time, while the
+# middleware's round trips stay wall time. At 5x and 10x a loaded 2-core CI machine's
+# round trips came near those limits (scenario C's preemption, D's question order), so
+# C and D run at 2.5x here, as A does, where every limit stays well above them: these
+# tests check behaviour, and speed is `cyborg bench`'s to measure.
+@pytest.mark.parametrize(("name", "speed"), [("A", 2.5), ("B", 5.0), ("C", 2.5), ("D", 2.5)])
 def test_the_scenarios_pass_over_ros2_composed(netns: Namespace, name: str, speed: float) -> None:
     run = netns.run(
         cyborg_argv("scenario", name, "--ros2", "--compose", "--json", "--speed", str(speed)),

@@ -62,17 +62,27 @@ def script_offer_request(handle: ScenarioHandle) -> None:
     wait_for(handle, "succeeded", "conversation", 40)
 
 
+ARRIVAL_SLACK = 1.0
+"""Seconds an utterance may be recorded before the state change that led to it: over ROS
+the module's words and the controller's state change travel on different topics from
+different processes, so the recorder can hear the first question before its state."""
+
+
 def _joke_after_request(handle: ScenarioHandle) -> bool:
     """The question, then a joke in the same visit of the joke state (the request was
-    its answer, not a new request that started the state again)."""
-    told = [u.text for u in handle.utterances if u.state == "joke"]
+    its answer, not a new request that started the state again). The visit is told by
+    the times of the transitions into and out of it, not by the state the recorder had
+    when each utterance arrived."""
     visits = [t for t in handle.transitions if t.to_state == "joke"]
-    return (
-        len(visits) == 1
-        and len(told) >= 2
-        and "hear a joke" in told[0]
-        and not told[-1].endswith("?")
+    if len(visits) != 1:
+        return False
+    start = visits[0].stamp
+    end = next(
+        (t.stamp for t in handle.transitions if t.from_state == "joke" and t.stamp >= start),
+        handle.now(),
     )
+    told = [u.text for u in handle.utterances if start - ARRIVAL_SLACK <= u.stamp <= end]
+    return len(told) >= 2 and "hear a joke" in told[0] and not told[-1].endswith("?")
 
 
 def script_cool_down(handle: ScenarioHandle) -> None:
