@@ -63,26 +63,35 @@ def script_offer_request(handle: ScenarioHandle) -> None:
 
 
 ARRIVAL_SLACK = 1.0
-"""Seconds an utterance may be recorded before the state change that led to it: over ROS
-the module's words and the controller's state change travel on different topics from
-different processes, so the recorder can hear the first question before its state."""
+"""Seconds an utterance may be recorded before the state change that led to it."""
 
 
 def _joke_after_request(handle: ScenarioHandle) -> bool:
     """The question, then a joke in the same visit of the joke state (the request was
-    its answer, not a new request that started the state again). The visit is told by
-    the times of the transitions into and out of it, not by the state the recorder had
-    when each utterance arrived."""
+    its answer, not a new request that started the state again).
+
+    Which words belong to the visit is read two ways, and either will do: by the state the
+    recorder had when each utterance arrived, or by the times of the transitions into and
+    out of the visit. Over ROS 2 the first words arrived before their state change (they
+    travel on another topic from another process), which defeats the first; over ROS 1 the
+    second failed once in CI (the transitions carry the controller's stamps, the utterances
+    the recorder's time of arrival). Neither lets through a second visit or a visit
+    without a joke."""
     visits = [t for t in handle.transitions if t.to_state == "joke"]
     if len(visits) != 1:
         return False
+
+    def question_then_joke(told: list[str]) -> bool:
+        return len(told) >= 2 and "hear a joke" in told[0] and not told[-1].endswith("?")
+
+    by_state = [u.text for u in handle.utterances if u.state == "joke"]
     start = visits[0].stamp
     end = next(
         (t.stamp for t in handle.transitions if t.from_state == "joke" and t.stamp >= start),
         handle.now(),
     )
-    told = [u.text for u in handle.utterances if start - ARRIVAL_SLACK <= u.stamp <= end]
-    return len(told) >= 2 and "hear a joke" in told[0] and not told[-1].endswith("?")
+    by_time = [u.text for u in handle.utterances if start - ARRIVAL_SLACK <= u.stamp <= end]
+    return question_then_joke(by_state) or question_then_joke(by_time)
 
 
 def script_cool_down(handle: ScenarioHandle) -> None:
