@@ -107,7 +107,13 @@ def test_a_composed_process_imports_only_what_its_modules_use(netns: Namespace) 
     assert _heavy(netns, everything) == ["scipy", "skimage"]
 
 
-NAVIGATION_PARAMETERS = "/cyborg_navigation/get_parameters ['rcl_interfaces/srv/GetParameters']"
+def _on_first_call() -> set[str]:
+    """The base's services navigation calls only when it first wanders or stops: a service
+    client is made at its first call, and whether that falls before the snapshot is the
+    robot's doing, not the form's."""
+    from cyborg.names import BASE_STOP, BASE_WANDER
+
+    return {f"{BASE_WANDER} ['std_srvs/srv/Empty']", f"{BASE_STOP} ['std_srvs/srv/Empty']"}
 
 
 def _graph(ns: Namespace, args: list[str]) -> dict[str, Any]:
@@ -135,13 +141,10 @@ def test_composed_or_not_the_graph_is_the_same(netns: Namespace) -> None:
     separate = _graph(netns, [])
     composed = _graph(netns, ["--compose"])
     assert separate.keys() == composed.keys()
+    lazy = _on_first_call()
     for graph in (separate, composed):
         for seen in graph.values():
-            # a node makes its GetParameters client to another when that one's first
-            # parameter message arrives; navigation's (`wandering`) comes when it first
-            # wanders, and whether that falls before the snapshot is the robot's doing, not
-            # the form's (the controller's `/state_resources` comes at start, in both)
-            seen["clients"] = [c for c in seen["clients"] if c != NAVIGATION_PARAMETERS]
+            seen["clients"] = [c for c in seen["clients"] if c not in lazy]
     for node, seen in separate.items():
         assert composed[node] == seen, node
     assert any(k.startswith("pub ") for k in separate["/cyborg_controller"]["topics"])

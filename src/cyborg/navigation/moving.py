@@ -75,6 +75,9 @@ class MovingServer:
         self._places = places
         self.base = base
         self.client = node.action_client(base.move_action, base.action_type)
+        # known from the start, so a reader (the conversation, `rosparam get`) finds it
+        # before the first wander, and the node's parameters do not change with its history
+        node.set_param(WANDERING, False)
         self.server_timeout = server_timeout
         self.handover_timeout = handover_timeout
         self.feedback_period = feedback_period
