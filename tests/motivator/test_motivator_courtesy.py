@@ -128,13 +128,14 @@ def test_the_default_questions_are_chosen_for_their_rewards_not_by_a_coin(
     assert first["tie_break"] == "" and "tie" not in first["reason"]
 
 
+@pytest.mark.parametrize("asked_in", ["conversation", "idle"])  # idle: also kept on a trip
 def test_a_question_the_visitor_asked_for_saturates_as_if_chosen(
-    system: EmbeddedSystem, store: MotivatorStore
+    system: EmbeddedSystem, store: MotivatorStore, asked_in: str
 ) -> None:
     controller, _, motivator = start(system, store, period=1.0, user_quiet=0.0)
     controller.takes_events = False
-    controller.enter("conversation")
-    controller.state_pub.publish(SystemState("joke_tell", "conversation", "joke"))  # asked for
+    controller.enter(asked_in)
+    controller.state_pub.publish(SystemState("joke_tell", asked_in, "joke"))  # asked for
     system.run_for(0.5)
     saturation = dict(zip(motivator.table.names, motivator.table.saturations, strict=True))
     assert saturation["joke_tell"] == pytest.approx(0.33)

@@ -12,6 +12,7 @@ import pytest
 
 from cyborg.msgs.actionlib_msgs import GoalStatus
 from cyborg.navigation.defaults import PLACES, SENTENCES
+from cyborg.navigation.models import HELP_DESK
 from cyborg.navigation.on_the_way import (
     ARRIVAL_S,
     SPEED_M_S,
@@ -100,6 +101,9 @@ def h(tmp_path: Path) -> Iterator[Harness]:
     harness = Harness(tmp_path)
     yield harness
     harness.close()
+
+
+ASK_AT_THE_DESK = "I do not know that place, but they can tell you at the information desk."
 
 
 def _on_a_trip(h: Harness, place: str = "cafeteria") -> object:
@@ -230,6 +234,14 @@ def test_the_same_destination_is_acknowledged_and_the_trip_goes_on(h: Harness) -
 def test_an_unknown_place_on_the_way_is_answered_and_the_trip_goes_on(h: Harness) -> None:
     trip = _on_a_trip(h)
     h.say("take me to the moon instead")
+    assert h.rec.events == [] and h.rec.speech == [ASK_AT_THE_DESK]
+    assert not trip.done  # type: ignore[attr-defined]
+
+
+def test_an_unknown_place_on_the_way_without_a_desk_on_the_map_is_unknown(h: Harness) -> None:
+    h.db.remove_location(HELP_DESK, force=True)
+    trip = _on_a_trip(h)
+    h.say("take me to the moon instead")
     assert h.rec.events == [] and h.rec.speech == ["Sorry, I do not know that place yet."]
     assert not trip.done  # type: ignore[attr-defined]
 
@@ -324,7 +336,7 @@ def test_an_opinion_on_the_way_and_an_unknown_place(h: Harness) -> None:
         for t, p, e in SENTENCES
         if p == "opinion" and e == "neutral"
     }
-    assert h.rec.speech[1] == "Sorry, I do not know that place yet."
+    assert h.rec.speech[1] == ASK_AT_THE_DESK
     assert not trip.done  # type: ignore[attr-defined]
 
 

@@ -209,8 +209,8 @@ class DemoSession:
                 self.view.print(
                     f"  (busy in {state}, nothing came of {line!r}: the robot answers anything "
                     "in idle, music and conversation; on the way it takes a new place, 'never "
-                    "mind' and questions about the trip; a place question is kept for the "
-                    "conversation)"
+                    "mind', questions about the trip and small talk; a place question is kept "
+                    "for the conversation)"
                 )
 
         task = asyncio.ensure_future(hint())

@@ -429,14 +429,12 @@ class Motivator:
             self.node.log.info("%s was not taken by the controller: no reward", name)
 
     def _saturate_requested(self, msg: SystemState) -> None:
-        """A question the visitor asked for ('tell me a joke') saturates as if the
-        motivator had chosen it: offering a joke right after one is nagging, whoever
-        started the first."""
+        """A question the visitor asked for ('tell me a joke', in a conversation, in idle,
+        or on a trip and sent on arrival) saturates as if the motivator had chosen it:
+        offering a joke right after one is nagging, whoever started the first."""
         pending = self._pending_reward
-        if (
-            msg.from_system_state != QUESTION_STATE
-            or msg.to_system_state == QUESTION_STATE
-            or (pending is not None and pending[0] == msg.event)
+        if msg.to_system_state in (QUESTION_STATE, msg.from_system_state) or (
+            pending is not None and pending[0] == msg.event
         ):
             return
         for index in self.table.of_state(QUESTION_STATE):

@@ -26,6 +26,8 @@ class NavigationContext:
     three servers so that each state continues where the previous one left off."""
 
     emotion: str = "neutral"
+    pad: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    """the emotion system's last PAD point (pleasure, arousal, dominance)"""
     state: str = "idle"
     position: tuple[float, float] | None = None
     """the robot's last known position (metres, map frame)"""
@@ -53,5 +55,7 @@ class NavigationContext:
     visitor_at: float | None = None
     """node time the robot last dealt with a visitor (a line heard, a guided arrival);
     None once it said goodbye: a trip of its own soon after starts with a goodbye"""
+    kept_request: str | None = None
+    """an event a visitor asked for on a trip ('tell me a joke'), sent as the trip ends"""
     awaiting_answer: bool = False
     answers: asyncio.Queue[Understanding] = field(default_factory=asyncio.Queue)

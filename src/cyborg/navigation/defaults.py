@@ -198,5 +198,14 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
         "trip_wandering",
         None,
     ),
+    # small talk on the way (cyborg.navigation.trip_chat)
+    ("Hello! We are on our way to the LOCATION.", "trip_hello", None),
+    (
+        "On the way, ask me how far it is, or name another place and we go there instead.",
+        "trip_abilities",
+        None,
+    ),
+    ("Gladly, once we are at the LOCATION.", "trip_later", None),
+    ("Let us get to the LOCATION first, then I will ask you again.", "trip_later", None),
     *CONVERSATION_SENTENCES,
 )

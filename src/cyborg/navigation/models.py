@@ -47,11 +47,19 @@ PURPOSES: dict[str, str] = {
     "trip_where_to": "on the way, 'where are we going?': LOCATION and the route left",
     "trip_where_is": "on the way, 'where is X?' for another place: DISTANCE from here",
     "trip_wandering": "while wandering, 'where are we going?' or 'how long?'",
+    "trip_hello": "on the way, a visitor's hello: LOCATION is where the trip goes",
+    "trip_abilities": "on the way, 'what can you do?': what a visitor can ask while walking",
+    "trip_later": "on the way, a request for another activity ('tell me a joke'), done on "
+    "arrival: LOCATION is where the trip goes",
     **CONVERSATION_PURPOSES,
 }
 """What a sentence is for; `LOCATION` in its text is replaced by the place's name, and
 on the way `DISTANCE` and `DURATION` by what is left of the route ("about 15 metres",
 "about 20 seconds")."""
+
+HELP_DESK = "information desk"
+"""Where a visitor can ask about a place the robot does not know: the robot says so and
+offers the way there (a place named so, or with that alias, on the map)."""
 
 RECURRENCES: tuple[str, ...] = ("daily", "weekdays", "weekly")
 

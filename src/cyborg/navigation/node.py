@@ -21,6 +21,7 @@ from dataclasses import replace
 from typing import Any
 
 from cyborg.errors import CyborgError
+from cyborg.modules.self_talk import Situation
 from cyborg.modules.stop import STOP_EVENT, is_stop
 from cyborg.modules.understanding import default_understander
 from cyborg.motivator.courtesy import ARRIVAL
@@ -48,7 +49,7 @@ from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.directions import Way, find_way
 from cyborg.navigation.map_topic import route_check_from_message
-from cyborg.navigation.models import Location, Sentence
+from cyborg.navigation.models import HELP_DESK, Location, Sentence
 from cyborg.navigation.moving import MovingServer
 from cyborg.navigation.on_the_way import OnTheWay, RouteLeft, route_left
 from cyborg.navigation.planning import PlanningServer
@@ -58,6 +59,7 @@ from cyborg.navigation.scheduler import EVENTS as SCHEDULER_EVENTS
 from cyborg.navigation.scheduler import Scheduler
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.talking import TalkingServer
+from cyborg.navigation.trip_chat import reply_on_the_way
 from cyborg.navigation.trip_talk import HOW_FAR, HOW_LONG, hear_trip_talk
 from cyborg.navigation.understanding import (
     CLOCK_INTENTS,
@@ -80,11 +82,8 @@ ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
 TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
 """States a change of destination passes through: the old goal may keep the base
 moving only in these."""
-
-
-HELP_DESK = "information desk"
-"""Where a visitor can ask about a place the robot does not know: the robot says so and
-offers the way there (a place named so, or with that alias, on the map)."""
+TRIP_ENDS = frozenset({"idle", "conversation"})
+"""Where a trip ends (arrived, or 'never mind'): a request kept on the way is sent there."""
 
 
 class _Outputs:
@@ -257,6 +256,7 @@ class NavigationModule:
     def _on_emotion(self, msg: EmotionalState, info: MessageInfo) -> None:
         if msg.to_emotional_state:
             self.ctx.emotion = msg.to_emotional_state
+        self.ctx.pad = (msg.current_pleasure, msg.current_arousal, msg.current_dominance)
 
     def _on_pose(self, msg: PoseWithCovarianceStamped, info: MessageInfo) -> None:
         position = msg.pose.pose.position
@@ -282,6 +282,15 @@ class NavigationModule:
             self.scheduler.arrived(self.node.now())
         if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
             self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
+        kept = self.ctx.kept_request
+        if (
+            kept is not None
+            and msg.from_system_state.startswith("navigation")
+            and msg.to_system_state in TRIP_ENDS
+        ):
+            self.ctx.kept_request = None  # the trip is over: what the visitor asked for now
+            self.log.info("the trip is over: %s, asked for on the way", kept)
+            self.out.emit(kept)
         if unchanged:  # e.g. the start's `-> idle` after the first line, heard in idle
             return  # a question held for the coming conversation stays held
         pending, self._held_question = self._held_question, None
@@ -294,12 +303,14 @@ class NavigationModule:
 
     def _on_event(self, msg: String, info: MessageInfo) -> None:
         if msg.data == STOP_EVENT:
+            self.ctx.kept_request = None  # "stop" ends what was promised too
             self.moving.halt()
 
     def _on_text(self, msg: String, info: MessageInfo) -> None:
         self.ctx.visitor_at = self.node.now()  # someone is there: a goodbye if it leaves
         if is_stop(msg.data):
             self.log.info("heard a stop: the base stops")
+            self.ctx.kept_request = None
             self.moving.halt()
             return
         try:
@@ -339,6 +350,8 @@ class NavigationModule:
             changed_to = changed_mind(msg.data, places) if heard.intent is None else None
             if self.on_the_way.hear(msg.data, heard, changed_to):
                 return
+            if not wandering and self._chat_on_the_way(msg.data):
+                return
         if self.ctx.state not in LISTEN_STATES and not wandering:
             if heard.intent in ANSWERED and not self.ctx.state.startswith(
                 "navigation"
@@ -348,6 +361,22 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    def _chat_on_the_way(self, text: str) -> bool:
+        """Small talk on a trip ('what is your name?', 'tell me a joke'), answered walking
+        (`cyborg.navigation.trip_chat`); False when the robot has nothing to say to it."""
+        ctx = self.ctx
+        mood = Situation(ctx.state, pad=ctx.pad, emotion=ctx.emotion)
+        reply = reply_on_the_way(default_understander().parse(text), mood, self.node.random)
+        if reply is None:
+            return False
+        if reply.request is not None:
+            ctx.kept_request = reply.request
+        if reply.purpose is not None:
+            self.on_the_way.say(reply.purpose, ctx.target)
+        else:
+            self.out.say(reply.text)
+        return True
 
     def _on_go_to(self, msg: String, info: MessageInfo) -> None:
         """An operator's "go there" (the dashboard's map): taken as a spoken command to

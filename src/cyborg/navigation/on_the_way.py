@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from cyborg.base.kinematics import BaseLimits
 from cyborg.maps.planner import PlanningError, plan_route
 from cyborg.navigation.context import NavigationContext, Outputs
-from cyborg.navigation.models import Location, Sentence
+from cyborg.navigation.models import HELP_DESK, Location, Sentence
 from cyborg.navigation.reach import RouteCheck
 from cyborg.navigation.speech import choose, fill
 from cyborg.navigation.trip_talk import (
@@ -171,7 +171,8 @@ class OnTheWay:
         if heard.intent in (INFORMATION, FEEDBACK) and heard.place is not None:
             return self._about_a_place(heard.intent, heard.place)
         if heard.intent in (COMMAND, INFORMATION) and heard.place_text:
-            self.say("unknown_place", None)  # "take me to the moon instead"
+            desk = self._find_place(HELP_DESK)  # where they can ask, if the map has one
+            self.say("unknown_place" if desk is None else "ask_there", desk)  # "the moon"
             return True
         return False
 

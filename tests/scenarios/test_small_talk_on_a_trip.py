@@ -1,0 +1,92 @@
+"""A visitor talks to the guide while it takes them somewhere: the whole robot embedded on
+simulated time. Small talk is answered walking, a request for another activity is
+promised for the arrival and started there, and a stop forgets it."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from cyborg.modules.self_talk import LINES
+from cyborg.navigation.defaults import SENTENCES
+from cyborg.scenarios.embedded_handle import EmbeddedHandle
+from cyborg.scenarios.handle import TransitionRecord
+from tests.scenarios.visitor import greeted
+
+
+def _lines(purpose: str) -> set[str]:
+    return {text for text, p, _ in SENTENCES if p == purpose}
+
+
+def _reply_to(handle: EmbeddedHandle, text: str) -> str:
+    since = len(handle.utterances)
+    handle.say(text)
+    assert handle.run_until(lambda: len(handle.utterances) > since, timeout=2.0), text
+    return handle.utterances[since].text
+
+
+def _on_a_trip(handle: EmbeddedHandle) -> None:
+    handle.say("take me to the cafeteria")
+    assert handle.wait_state("navigation_moving", 10)
+    handle.run_for(4.0)  # "Follow me to the cafeteria." is said
+
+
+def test_small_talk_on_the_way_is_answered_without_leaving_the_trip(tmp_path: Path) -> None:
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        _on_a_trip(handle)
+        assert _reply_to(handle, "what is your name?") in LINES["name"]
+        assert _reply_to(handle, "thank you so much") in LINES["thanks"]
+        handle.set_emotion("elated")
+        handle.run_for(0.5)
+        assert "elated" in _reply_to(handle, "how are you?")
+        hello = _reply_to(handle, "hello")
+        assert "on our way to the cafeteria" in hello, hello
+        assert handle.state == "navigation_moving"  # nothing of it stopped the trip
+
+
+def test_a_joke_asked_for_on_the_way_is_promised_and_offered_on_arrival(
+    tmp_path: Path,
+) -> None:
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        _on_a_trip(handle)
+        promise = _reply_to(handle, "tell me a joke")
+        assert promise in {t.replace("LOCATION", "cafeteria") for t in _lines("trip_later")}
+        assert handle.state == "navigation_moving"
+        assert handle.run_until(lambda: _joke_visits(handle) != [], 120)
+        arrival, joke = handle.transitions[-2:]
+        assert (arrival.from_state, arrival.to_state) == ("navigation_talking", "idle")
+        assert (joke.event, joke.from_state, joke.sender) == (
+            "joke_tell",
+            "idle",
+            "cyborg_navigation",
+        ), joke
+        handle.run_for(60.0)
+        by_navigation = [t for t in _joke_visits(handle) if t.sender == "cyborg_navigation"]
+        assert len(by_navigation) == 1  # sent once, not again after the joke's question
+
+
+def _joke_visits(handle: EmbeddedHandle) -> list[TransitionRecord]:
+    return [t for t in handle.transitions if t.to_state == "joke"]
+
+
+def test_a_stop_on_the_way_forgets_the_promised_joke(tmp_path: Path) -> None:
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        _on_a_trip(handle)
+        _reply_to(handle, "tell me a joke")
+        handle.say("stop")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(5.0)
+        assert _joke_visits(handle) == []
+
+
+def test_a_place_it_does_not_know_on_the_way_names_the_information_desk(
+    tmp_path: Path,
+) -> None:
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        _on_a_trip(handle)
+        said = _reply_to(handle, "where is the swimming pool?")
+        assert "information desk" in said, said
+        assert handle.state == "navigation_moving"
