@@ -8,6 +8,7 @@ from pathlib import Path
 
 from cyborg.modules.self_talk import LINES
 from cyborg.navigation.defaults import SENTENCES
+from cyborg.navigation.speech import fill
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 from cyborg.scenarios.handle import TransitionRecord
 from tests.scenarios.visitor import greeted
@@ -89,4 +90,15 @@ def test_a_place_it_does_not_know_on_the_way_names_the_information_desk(
         _on_a_trip(handle)
         said = _reply_to(handle, "where is the swimming pool?")
         assert "information desk" in said, said
+        assert handle.state == "navigation_moving"
+
+
+def test_on_the_way_it_tells_its_favourite_place_and_where_it_lives(tmp_path: Path) -> None:
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        _on_a_trip(handle)
+        favourite = {fill(t, "cafeteria") for t in _lines("favourite")}
+        assert _reply_to(handle, "what is your favourite place here?") in favourite
+        assert _reply_to(handle, "where do you live?") in LINES["home"]
+        assert _reply_to(handle, "do you like your job?") in _lines("no_opinion")
         assert handle.state == "navigation_moving"

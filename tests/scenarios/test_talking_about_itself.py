@@ -9,6 +9,7 @@ from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.modules.self_talk import FALLBACK_WORDS, GREETINGS, LINES
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.defaults import SENTENCES
+from cyborg.navigation.speech import fill
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
 
 
@@ -98,3 +99,42 @@ def test_a_laugh_and_an_insult_get_a_feeling_not_a_fallback(tmp_path: Path) -> N
         assert _reply_to(handle, "haha") in LINES["pleased"]
         handle.run_for(0.5)
         assert _reply_to(handle, "you are useless") in LINES["hurt"]
+
+
+def _said_for(purpose: str, place: str | None = None) -> set[str]:
+    texts = {t for t, p, _ in SENTENCES if p == purpose}
+    return {fill(t, place) for t in texts} if place else texts
+
+
+def test_its_favourite_place_is_the_pleasantest_on_its_map(tmp_path: Path) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        with NavigationDatabase(tmp_path / "navigation.db") as db:
+            best = max(db.locations(), key=lambda p: p.pleasantness).name
+            el5 = db.location("el5")
+            assert el5 is not None
+            db.add_location("el5", el5.x, el5.y, pleasantness=0.9, replace=True)  # liked now
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        assert best == "cafeteria"
+        assert _reply_to(handle, "which place do you like best?") in _said_for("favourite", "el5")
+        assert handle.state == "conversation"  # told at once, no trip and no offer
+
+
+def test_where_it_lives_and_what_it_thinks_of_its_job_are_not_places(
+    tmp_path: Path,
+) -> None:
+    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
+        handle = EmbeddedHandle(launcher)
+        assert handle.wait_state("idle", 10)
+        handle.say("hello")
+        assert handle.wait_state("conversation", 5)
+        handle.run_for(3.0)
+        assert _reply_to(handle, "where do you live?") in LINES["home"]
+        handle.run_for(3.0)
+        assert _reply_to(handle, "do you like your job?") in _said_for("no_opinion")
+        handle.run_for(3.0)
+        assert [t.to_state for t in handle.transitions][-1] == "conversation"
+        assert all(t.to_state != "navigation_talking" for t in handle.transitions)

@@ -161,6 +161,12 @@ INTENTS = (
         ("how old are you", "what is your age", "when were you born"),
         cues=("how old are you", "your age", "you born"),
     ),
+    Intent(
+        "home",
+        None,
+        ("where do you live", "where do you sleep", "where do you go at night"),
+        cues=("you live", "you sleep", "you stay at night"),
+    ),
 )
 """What the conversation module answers by itself."""
 

@@ -170,6 +170,10 @@ LINES: dict[str, tuple[str, ...]] = {
         "Old enough to know my way around.",
         "Too young for birthdays, old enough to guide.",
     ),
+    "home": (
+        "Right here, in this building. At night I rest at my charging station.",
+        "I live here! My charging station is my bed.",
+    ),
     "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
     "pleased": ("Glad to hear it!", "Ha, thank you!", "That makes me happy."),
     "hurt": ("Oh. Sorry, I am still learning.", "I will try to do better."),
@@ -195,6 +199,7 @@ PURPOSES: dict[str, str] = {
     "welcome": "the conversation's answer to a visitor's hello",
     "name": "the answer to 'what is your name?'",
     "age": "the answer to 'how old are you?'",
+    "home": "the answer to 'where do you live?'",
     "thanks": "the answer to a visitor's thanks",
     "pleased": "the answer to a kind word or a laugh it did not otherwise understand",
     "hurt": "the answer to an unkind word it did not otherwise understand",
@@ -206,7 +211,13 @@ PURPOSES: dict[str, str] = {
 }
 """The sentence purposes of the conversation (added to the sentences database's)."""
 
-ANSWERS: dict[str, str] = {"greeting": "welcome", "name": "name", "age": "age", "thanks": "thanks"}
+ANSWERS: dict[str, str] = {
+    "greeting": "welcome",
+    "name": "name",
+    "age": "age",
+    "home": "home",
+    "thanks": "thanks",
+}
 """Intent -> the purpose of the sentences that answer it."""
 
 SENTENCES: tuple[tuple[str, str, None], ...] = tuple(

@@ -179,6 +179,10 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("How does a robot eat its dinner? In megabytes.", "joke", None),
     ("Why did the robot cross the road? It was programmed to.", "joke", None),
     ("What do you call a robot that takes the long way round? R2 detour.", "joke", None),
+    ("My favourite place here is the LOCATION.", "favourite", None),
+    ("I like the LOCATION best. I always enjoy going there.", "favourite", None),
+    ("I cannot say much about that. I do like showing people around, though.", "no_opinion", None),
+    ("Hmm, I have no opinion on that. Ask me about a place here!", "no_opinion", None),
     # on the way (cyborg.navigation.on_the_way)
     ("All right, the LOCATION instead. It is DISTANCE from here.", "new_destination", None),
     ("Of course, let us go to the LOCATION instead.", "new_destination", None),

@@ -30,6 +30,8 @@ PURPOSES: dict[str, str] = {
     "here": "the answer to 'where is ...' when the robot is at that place",
     "time": "the answer to 'what time is it?': TIME becomes the time ('3:05 in the afternoon')",
     "date": "the answer to 'what day is it?': DATE becomes the day ('Monday, 14 December')",
+    "favourite": "the answer to 'what is your favourite place?': LOCATION is the pleasantest",
+    "no_opinion": "'what do you think of ...?' about something that is not a place it knows",
     "confirm": "accepts a command ('At once.')",
     "refuse": "refuses a command (when angry)",
     "declined": "answer to a 'no' after the show-the-way question",

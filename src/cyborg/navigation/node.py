@@ -64,6 +64,7 @@ from cyborg.navigation.trip_talk import HOW_FAR, HOW_LONG, hear_trip_talk
 from cyborg.navigation.understanding import (
     CLOCK_INTENTS,
     COMMAND,
+    FAVOURITE,
     FEEDBACK,
     INFORMATION,
     TIME,
@@ -76,7 +77,10 @@ from cyborg.node.api import MessageInfo, Node
 NODE_NAME = "cyborg_navigation"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
-ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *CLOCK_INTENTS)
+OWN_ANSWERS = (*CLOCK_INTENTS, FAVOURITE)
+"""Questions navigation answers at once, by itself, without a place named: the clock and
+its favourite place."""
+ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *OWN_ANSWERS)
 """What the module answers in a conversation (kept for it when heard elsewhere)."""
 
 TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
@@ -334,17 +338,9 @@ class NavigationModule:
             self.ctx.answers.put_nowait(answer)
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
-        heard = understand(msg.data, places)
-        if heard.intent is None:  # perhaps 'what time is it', as the robot's parser reads it
-            asked = default_understander().parse(msg.data).intent
-            if asked in CLOCK_INTENTS:
-                heard = replace(heard, intent=asked)
-        if (
-            self.ctx.state == "navigation_moving"
-            and not wandering
-            and heard.intent in CLOCK_INTENTS
-        ):
-            self._tell_clock("time" if heard.intent == TIME else "date")  # on the way
+        heard = self._read_with_the_robots_parser(msg.data, understand(msg.data, places))
+        if self.ctx.state == "navigation_moving" and not wandering and heard.intent in OWN_ANSWERS:
+            self._tell(heard.intent)  # on the way
             return
         if self.ctx.state == "navigation_moving":
             changed_to = changed_mind(msg.data, places) if heard.intent is None else None
@@ -361,6 +357,21 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    @staticmethod
+    def _read_with_the_robots_parser(text: str, heard: Understanding) -> Understanding:
+        """`heard` (the place parser's reading) as the robot's one parser corrects it when
+        no known place was named: 'what time is it' and 'which place do you like best' are
+        navigation's own questions; 'where do you live' is the conversation's, not a
+        question about a place called 'live' (navigation then leaves it alone)."""
+        if heard.place is not None:
+            return heard
+        asked = default_understander().parse(text).intent
+        if asked in OWN_ANSWERS:
+            return replace(heard, intent=asked, event=None)
+        if asked is not None and heard.intent is not None and not asked.startswith("navigation"):
+            return Understanding(None, None, heard.answer)
+        return heard
 
     def _chat_on_the_way(self, text: str) -> bool:
         """Small talk on a trip ('what is your name?', 'tell me a joke'), answered walking
@@ -426,8 +437,11 @@ class NavigationModule:
             return
         if state != "conversation":
             return
-        if intent in CLOCK_INTENTS:
-            self._tell_clock("time" if intent == TIME else "date")
+        if intent in OWN_ANSWERS:
+            self._tell(intent)
+            return
+        if place is None and intent == FEEDBACK:  # 'do you like your job?'
+            self._say("no_opinion", None)
             return
         if place is not None and intent in (INFORMATION, FEEDBACK):
             self.ctx.topic = place
@@ -448,6 +462,27 @@ class NavigationModule:
         text = fill(choose(sentences, purpose, self.ctx.emotion, self.node.random), place)
         if text:
             self.out.say(text)
+
+    def _tell(self, intent: str) -> None:
+        """Answer one of navigation's own questions (`OWN_ANSWERS`)."""
+        if intent == FAVOURITE:
+            self._tell_favourite()
+        else:
+            self._tell_clock("time" if intent == TIME else "date")
+
+    def _tell_favourite(self) -> None:
+        """'What is your favourite place?': the pleasantest place on its map (the same
+        pleasantness that cheers it up when it passes there)."""
+        try:
+            places = self.places()
+        except CyborgError as exc:
+            self.log.error("cannot read the places: %s", exc)
+            places = []
+        if not places:
+            self._say("no_opinion", None)
+            return
+        best = max(places, key=lambda p: (p.pleasantness, p.name))
+        self._say("favourite", best.name)
 
     def _tell_clock(self, purpose: str) -> None:
         """Say the time or the day from the node's clock (simulated in the embedded system)."""

@@ -170,6 +170,9 @@ class OnTheWay:
             return True
         if heard.intent in (INFORMATION, FEEDBACK) and heard.place is not None:
             return self._about_a_place(heard.intent, heard.place)
+        if heard.intent == FEEDBACK and heard.place is None:
+            self.say("no_opinion", None)  # 'do you like your job?'
+            return True
         if heard.intent in (COMMAND, INFORMATION) and heard.place_text:
             desk = self._find_place(HELP_DESK)  # where they can ask, if the map has one
             self.say("unknown_place" if desk is None else "ask_there", desk)  # "the moon"

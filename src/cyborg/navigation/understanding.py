@@ -29,6 +29,9 @@ DATE = "navigation_date"
 CLOCK_INTENTS = (TIME, DATE)
 """Questions the navigation module answers from the (simulated) clock: it keeps the
 calendar, so it is the module that knows the time."""
+FAVOURITE = "navigation_favourite"
+"""'What is your favourite place?': answered from the places' pleasantness, which only
+navigation keeps."""
 
 INTENTS = (
     Intent(
@@ -64,9 +67,29 @@ INTENTS = (
         ("what day is it", "what is the date", "what is today", "which day is it today"),
         cues=("what day", "what date", "which day", "the date$", "is today$"),
     ),
+    Intent(
+        FAVOURITE,
+        None,
+        (
+            "what is your favourite place",
+            "which place do you like best",
+            "where do you like to be",
+            "what is your favorite spot here",
+        ),
+        cues=(
+            "favourite place",
+            "favorite place",
+            "favourite spot",
+            "favorite spot",
+            "like best",
+            "like most",
+            "like the most",
+        ),
+    ),
 )
 """Navigation's intents: the place ones read by the keyword rules below, the clock ones
-by their example phrases (the robot's parser, `cyborg.modules.understanding`)."""
+and the favourite place by their example phrases (the robot's parser,
+`cyborg.modules.understanding`)."""
 
 Answer = Literal["yes", "no"]
 
