@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from cyborg.launch.embedded import EmbeddedLauncher
 from cyborg.modules.self_talk import LINES
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.speech import fill
@@ -25,16 +26,18 @@ def _reply_to(handle: EmbeddedHandle, text: str) -> str:
     return handle.utterances[since].text
 
 
-def _on_a_trip(handle: EmbeddedHandle) -> None:
+def _on_a_trip(tmp_path: Path) -> tuple[EmbeddedLauncher, EmbeddedHandle]:
+    """The robot, greeted, taking its visitor to the cafeteria (its "Follow me" said)."""
+    launcher, handle = greeted(tmp_path)
     handle.say("take me to the cafeteria")
     assert handle.wait_state("navigation_moving", 10)
-    handle.run_for(4.0)  # "Follow me to the cafeteria." is said
+    handle.run_for(4.0)
+    return launcher, handle
 
 
 def test_small_talk_on_the_way_is_answered_without_leaving_the_trip(tmp_path: Path) -> None:
-    launcher, handle = greeted(tmp_path)
+    launcher, handle = _on_a_trip(tmp_path)
     with launcher:
-        _on_a_trip(handle)
         assert _reply_to(handle, "what is your name?") in LINES["name"]
         assert _reply_to(handle, "thank you so much") in LINES["thanks"]
         handle.set_emotion("elated")
@@ -48,9 +51,8 @@ def test_small_talk_on_the_way_is_answered_without_leaving_the_trip(tmp_path: Pa
 def test_a_joke_asked_for_on_the_way_is_promised_and_offered_on_arrival(
     tmp_path: Path,
 ) -> None:
-    launcher, handle = greeted(tmp_path)
+    launcher, handle = _on_a_trip(tmp_path)
     with launcher:
-        _on_a_trip(handle)
         promise = _reply_to(handle, "tell me a joke")
         assert promise in {t.replace("LOCATION", "cafeteria") for t in _lines("trip_later")}
         assert handle.state == "navigation_moving"
@@ -72,9 +74,8 @@ def _joke_visits(handle: EmbeddedHandle) -> list[TransitionRecord]:
 
 
 def test_a_stop_on_the_way_forgets_the_promised_joke(tmp_path: Path) -> None:
-    launcher, handle = greeted(tmp_path)
+    launcher, handle = _on_a_trip(tmp_path)
     with launcher:
-        _on_a_trip(handle)
         _reply_to(handle, "tell me a joke")
         handle.say("stop")
         assert handle.wait_state("conversation", 5)
@@ -85,18 +86,16 @@ def test_a_stop_on_the_way_forgets_the_promised_joke(tmp_path: Path) -> None:
 def test_a_place_it_does_not_know_on_the_way_names_the_information_desk(
     tmp_path: Path,
 ) -> None:
-    launcher, handle = greeted(tmp_path)
+    launcher, handle = _on_a_trip(tmp_path)
     with launcher:
-        _on_a_trip(handle)
         said = _reply_to(handle, "where is the swimming pool?")
         assert "information desk" in said, said
         assert handle.state == "navigation_moving"
 
 
 def test_on_the_way_it_tells_its_favourite_place_and_where_it_lives(tmp_path: Path) -> None:
-    launcher, handle = greeted(tmp_path)
+    launcher, handle = _on_a_trip(tmp_path)
     with launcher:
-        _on_a_trip(handle)
         favourite = {fill(t, "cafeteria") for t in _lines("favourite")}
         assert _reply_to(handle, "what is your favourite place here?") in favourite
         assert _reply_to(handle, "where do you live?") in LINES["home"]

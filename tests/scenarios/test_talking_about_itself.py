@@ -11,6 +11,7 @@ from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.defaults import SENTENCES
 from cyborg.navigation.speech import fill
 from cyborg.scenarios.embedded_handle import EmbeddedHandle
+from tests.scenarios.visitor import greeted
 
 
 def _reply_to(handle: EmbeddedHandle, text: str, within: float = 2.0) -> str:
@@ -107,17 +108,13 @@ def _said_for(purpose: str, place: str | None = None) -> set[str]:
 
 
 def test_its_favourite_place_is_the_pleasantest_on_its_map(tmp_path: Path) -> None:
-    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
-        handle = EmbeddedHandle(launcher)
-        assert handle.wait_state("idle", 10)
+    launcher, handle = greeted(tmp_path)
+    with launcher:
         with NavigationDatabase(tmp_path / "navigation.db") as db:
             best = max(db.locations(), key=lambda p: p.pleasantness).name
             el5 = db.location("el5")
             assert el5 is not None
             db.add_location("el5", el5.x, el5.y, pleasantness=0.9, replace=True)  # liked now
-        handle.say("hello")
-        assert handle.wait_state("conversation", 5)
-        handle.run_for(3.0)
         assert best == "cafeteria"
         assert _reply_to(handle, "which place do you like best?") in _said_for("favourite", "el5")
         assert handle.state == "conversation"  # told at once, no trip and no offer
@@ -126,12 +123,8 @@ def test_its_favourite_place_is_the_pleasantest_on_its_map(tmp_path: Path) -> No
 def test_where_it_lives_and_what_it_thinks_of_its_job_are_not_places(
     tmp_path: Path,
 ) -> None:
-    with EmbeddedLauncher(SystemConfig(home=tmp_path, seed=0)) as launcher:
-        handle = EmbeddedHandle(launcher)
-        assert handle.wait_state("idle", 10)
-        handle.say("hello")
-        assert handle.wait_state("conversation", 5)
-        handle.run_for(3.0)
+    launcher, handle = greeted(tmp_path)
+    with launcher:
         assert _reply_to(handle, "where do you live?") in LINES["home"]
         handle.run_for(3.0)
         assert _reply_to(handle, "do you like your job?") in _said_for("no_opinion")
