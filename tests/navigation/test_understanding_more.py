@@ -151,3 +151,36 @@ def test_the_robots_parser_leaves_these_to_navigation(text: str, intent: str) ->
 @pytest.mark.parametrize("text", ["how is it going", "how is the weather", "i need help"])
 def test_the_robots_parser_keeps_the_rest(text: str) -> None:
     assert not (Understander().parse(text).intent or "").startswith("navigation")
+
+
+@pytest.mark.parametrize(
+    ("text", "event", "place"),
+    [
+        ("i need the cafeteria", INFO, "cafeteria"),  # told where, as 'i need a coffee'
+        ("we need the lift now", INFO, "elevator"),
+        ("I need to go to el6", CMD, "el6"),  # the motion verb still makes it a command
+        ("the waiting area, please", CMD, "waiting area"),
+        ("el6 please", CMD, "el6"),
+        ("not the cafeteria, the waiting area please", CMD, "waiting area"),
+        ("no, the lift please", CMD, "elevator"),  # a 'no' that opens a correction
+    ],
+)
+def test_a_need_or_a_please_that_names_a_place(
+    places: list[Location], text: str, event: str, place: str
+) -> None:
+    heard = understand(text, places)
+    assert (heard.event, heard.place) == (event, place)
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "i do not need the cafeteria",
+        "I dont need the lift",
+        "not the cafeteria please",
+        "the cafeteria is nice, please tell me more",
+        "yes please",
+    ],
+)
+def test_a_refused_need_or_place_is_no_request(places: list[Location], text: str) -> None:
+    assert understand(text, places).event is None

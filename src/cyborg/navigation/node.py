@@ -343,7 +343,9 @@ class NavigationModule:
             self._tell(heard.intent)  # on the way
             return
         if self.ctx.state == "navigation_moving":
-            changed_to = changed_mind(msg.data, places) if heard.intent is None else None
+            # 'no, I meant el6', 'change of plan, I need the lift': another destination
+            mind = heard.intent in (None, INFORMATION)
+            changed_to = changed_mind(msg.data, places) if mind else None
             if self.on_the_way.hear(msg.data, heard, changed_to):
                 return
             if not wandering and self._chat_on_the_way(msg.data):

@@ -143,13 +143,14 @@ class OnTheWay:
 
     def hear(self, text: str, heard: Understanding, changed_to: str | None = None) -> bool:
         """Acts on `text` (read by the place parser as `heard`; `changed_to` is a place
-        it names as a change of mind without a request verb, 'I meant el6'); False when
+        it names as a change of mind without a request verb, 'I meant el6', 'I need the
+        lift'); False when
         the words are not about the trip (the node then treats them as usual)."""
         if heard.intent == COMMAND and heard.place is not None:
             place = self._find_place(heard.place)
             if place is not None:
                 return self._new_destination(place, heard.show_way)
-        if heard.intent is None and changed_to is not None and not self.ctx.wander:
+        if changed_to is not None and not self.ctx.wander:
             place = self._find_place(changed_to)
             if place is not None:
                 return self._new_destination(place, False)

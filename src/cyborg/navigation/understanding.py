@@ -224,6 +224,9 @@ class _Rule:
     not 'how is it going'; 'i need a coffee' but not 'i need help')"""
 
 
+_NEED = ("need",)
+"""A need is negated as a command is ('i do not need the cafeteria')."""
+
 _RULES: tuple[_Rule, ...] = (
     # commands: a motion verb, then (fillers and) the place
     *(
@@ -274,6 +277,11 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(COMMAND, ("lead", "the", "way"), 3, True, True),
     _Rule(COMMAND, ("show", "the", "way"), 3, True, True),
     _Rule(INFORMATION, ("find",), 3, True),
+    # a need that names the place ('i need the cafeteria'): told where it is, as a need
+    # that only describes it is ('i need a coffee')
+    _Rule(INFORMATION, _NEED, 2, True, needs_place=True),
+    # a place and 'please', alone ('the waiting area, please'): a request to go there
+    _Rule(COMMAND, ("please",), 2, True, before=True, needs_place=True),
     # opinions
     _Rule(FEEDBACK, ("think", "of"), 3, True),
     _Rule(FEEDBACK, ("think", "about"), 3, True),
@@ -506,10 +514,17 @@ def _rule_hits(words: list[str], rule: _Rule, matches: list[_Match]) -> list[int
     for start in range(0, len(words) - size + 1):
         window = words[start : start + size]
         if all(k in ("*", w) for k, w in zip(rule.words, window, strict=True)):
-            if rule.intent == COMMAND and _negated(words, start, matches):
+            negatable = rule.intent == COMMAND or rule.words == _NEED
+            if negatable and _negated(words, start, matches):
                 continue
             hits.append(start if rule.before else start + size)
     return hits
+
+
+def _place_negated(words: list[str], place: _Match) -> bool:
+    """'not the cafeteria': the place itself refused (a 'no' opens a correction instead:
+    'no, the lift please')."""
+    return any(w in ("not", "never") for w in words[max(0, place.start - 2) : place.start])
 
 
 def _negated(words: list[str], start: int, matches: list[_Match]) -> bool:
@@ -618,6 +633,8 @@ def understand(
     for rule in _RULES:
         for end in _rule_hits(words, rule, matches):
             place = _place_near(words, end, rule, matches)
+            if place is not None and rule.before and _place_negated(words, place):
+                continue  # 'not the cafeteria, please'
             if place is None and rule.needs_place and not (blind and _names_one(words, end, rule)):
                 continue
             # a known place first, then the earliest keyword, then the longest there
