@@ -49,6 +49,12 @@ def test_a_place_described_by_what_it_is_for(
         "what do you think of the weather",
         "wait",
         "i need help",
+        # a refused need or place ('i need the cafeteria' and 'el6 please' are requests)
+        "i do not need the cafeteria",
+        "I dont need the lift",
+        "not the cafeteria please",
+        "the cafeteria is nice, please tell me more",
+        "yes please",
     ],
 )
 def test_a_tag_alone_is_not_a_request(places: list[Location], text: str) -> None:
@@ -170,17 +176,3 @@ def test_a_need_or_a_please_that_names_a_place(
 ) -> None:
     heard = understand(text, places)
     assert (heard.event, heard.place) == (event, place)
-
-
-@pytest.mark.parametrize(
-    "text",
-    [
-        "i do not need the cafeteria",
-        "I dont need the lift",
-        "not the cafeteria please",
-        "the cafeteria is nice, please tell me more",
-        "yes please",
-    ],
-)
-def test_a_refused_need_or_place_is_no_request(places: list[Location], text: str) -> None:
-    assert understand(text, places).event is None
