@@ -101,3 +101,33 @@ def test_on_the_way_it_tells_its_favourite_place_and_where_it_lives(tmp_path: Pa
         assert _reply_to(handle, "where do you live?") in LINES["home"]
         assert _reply_to(handle, "do you like your job?") in _lines("no_opinion")
         assert handle.state == "navigation_moving"
+
+
+def test_lines_the_way_offer_took_are_not_answered_again_after_the_trip(
+    tmp_path: Path,
+) -> None:
+    """'How far is it?' and 'yes please' to the way offer led to a trip: back in the
+    conversation after it, nothing answers them again (it said "Sorry? I can tell you a
+    joke." to the old lines)."""
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        handle.say("where can I get a coffee?")
+        assert handle.wait_state("navigation_talking", 5)
+        handle.run_for(1.0)
+        handle.say("how far is it?")
+        handle.run_for(1.0)
+        handle.say("yes please")
+        assert handle.wait_state("navigation_moving", 5)
+        handle.run_for(3.0)
+        handle.say("tell me a joke")  # offered on arrival: the conversation follows it
+        assert handle.run_until(lambda: _joke_visits(handle) != [], 120)  # arrived
+        joke = _joke_visits(handle)[0]
+        handle.run_for(30.0)  # the joke's question, unanswered, and back to the conversation
+        assert any(
+            t.to_state == "conversation" and t.stamp > joke.stamp for t in handle.transitions
+        )
+        later = [u.text for u in handle.utterances if u.stamp > joke.stamp]
+        assert not [t for t in later if t.startswith(FALLBACK_STARTS)], later
+
+
+FALLBACK_STARTS = tuple(f.split("ABILITY")[0].strip() for f in LINES["fallback"] if f[0] != "I")

@@ -260,6 +260,10 @@ class ConversationModule:
         first = not self.state
         self._changes += 1
         self.state = msg.to_system_state
+        if msg.to_system_state not in ("conversation", *QUESTIONS, TALKING_STATE):
+            # a question that led elsewhere ('yes please' to the way offer: a trip) took
+            # what was said during it; nothing is left to answer after it
+            self._aside = []
         if msg.event in ("succeeded", "succeded") and msg.to_system_state == "conversation":
             # back from a question: the conversation goes on, and so does its reason
             self.situation = replace(self.situation, state=msg.to_system_state)
