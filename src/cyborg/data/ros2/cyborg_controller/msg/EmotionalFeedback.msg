@@ -1,3 +1,1 @@
-float32 delta_pleasure
-float32 delta_arousal
-float32 delta_dominance
+../../../ros/cyborg_controller/msg/EmotionalFeedback.msg

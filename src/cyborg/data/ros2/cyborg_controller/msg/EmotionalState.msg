@@ -1,5 +1,1 @@
-string from_emotional_state
-string to_emotional_state
-float32 current_pleasure
-float32 current_arousal
-float32 current_dominance
+../../../ros/cyborg_controller/msg/EmotionalState.msg

@@ -1,3 +1,1 @@
-string event
-string from_system_state
-string to_system_state
+../../../ros/cyborg_controller/msg/SystemState.msg
