@@ -75,6 +75,18 @@ def test_wheel_ships_every_runtime_file(wheel: Path) -> None:
     assert not missing, f"missing from the wheel: {missing}"
 
 
+def test_wheel_ships_the_ros1_classes_inside_cyborg_and_nothing_beside_it(wheel: Path) -> None:
+    """The generated rospy classes come with cyborg, but not as a top-level
+    `cyborg_controller` that would shadow the robot's own catkin package."""
+    with zipfile.ZipFile(wheel) as archive:
+        shipped = archive.namelist()
+    tops = {name.split("/", 1)[0] for name in shipped}
+    assert {t for t in tops if not t.endswith(".dist-info")} == {"cyborg"}
+    generated = "cyborg/data/ros1/python/cyborg_controller/"
+    assert generated + "msg/_SystemState.py" in shipped
+    assert generated + "srv/_EmotionalStateService.py" in shipped
+
+
 def test_wheel_ships_no_bytecode(wheel: Path) -> None:
     with zipfile.ZipFile(wheel) as archive:
         assert not [n for n in archive.namelist() if "__pycache__" in n or n.endswith(".pyc")]

@@ -47,6 +47,9 @@ def dashboard_drop() -> int:
 def greeter_ros1(timeout: float = 40.0) -> int:
     import rospy
 
+    from cyborg.middleware.ros1.build.generated import use_generated_classes
+
+    use_generated_classes()
     from cyborg_controller.msg import SystemState
 
     seen: list[str] = []

@@ -19,6 +19,8 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.middleware.ros1.build.generated import python_dir
+
 HERE = Path(__file__).resolve().parent
 REPO = HERE.parents[1]
 
@@ -88,7 +90,8 @@ def ros_env(uri: str, tmp: Path) -> dict[str, str]:
         ROS_LOG_DIR=str(tmp / "ros_log"),
         ROS_PACKAGE_PATH=str(REPO / "ros"),
         ROS_HOSTNAME="localhost",
-        PYTHONPATH=os.pathsep.join([str(REPO / "src"), str(REPO)]),
+        # the generated cyborg_controller classes as `cyborg ros env` puts them on the path
+        PYTHONPATH=os.pathsep.join([str(REPO / "src"), str(REPO), str(python_dir())]),
         CYBORG_HOME=str(tmp / "cyborg_home"),
     )
     return env

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.middleware.ros1.build.generated import package_dir
 from tests.ros.conftest import REPO
 
 PACKAGE = REPO / "ros" / "cyborg_controller"
@@ -110,6 +111,6 @@ def test_debian_catkin_builds_the_package_into_the_types_cyborg_uses(tmp_path: P
     assert build.returncode == 0, build.stdout[-3000:] + build.stderr[-3000:]
     built = ws / "devel" / "lib" / "python3" / "dist-packages" / "cyborg_controller"
     for kind in ("msg", "srv"):
-        ours = _md5sums(REPO / "src" / "cyborg_controller" / kind)
+        ours = _md5sums(package_dir() / kind)
         assert ours, f"no committed {kind} types"
         assert _md5sums(built / kind) == ours, kind

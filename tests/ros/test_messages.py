@@ -10,6 +10,7 @@ from pathlib import Path
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from cyborg.middleware.ros1.build.generated import PACKAGE, use_generated_classes
 from cyborg.msgs.cyborg_controller import (
     EmotionalState,
     StateMachineGoal,
@@ -17,6 +18,8 @@ from cyborg.msgs.cyborg_controller import (
     Transition,
 )
 from tests.ros.conftest import REPO
+
+GENERATED = Path("src", "cyborg", "data", "ros1", "python", PACKAGE)
 
 ROBOT_MD5 = {
     "SystemState": "33e4fca93c330d18c8a8d3b755c771c5",
@@ -27,6 +30,7 @@ ROBOT_MD5 = {
 
 
 def test_md5sums_equal_the_robots() -> None:
+    use_generated_classes()
     import cyborg_controller.msg as msg
     import cyborg_controller.srv as srv
 
@@ -44,7 +48,12 @@ def test_rosmsg_finds_the_types_through_the_overlay(tmp_path: Path) -> None:
     from cyborg.middleware.ros1.build.overlay import build_overlay
 
     overlay = build_overlay(tmp_path / "overlay", REPO)
-    env = {"ROS_PACKAGE_PATH": str(overlay), "PATH": "/usr/bin:/bin", "HOME": str(tmp_path)}
+    env = {  # what `cyborg ros env` exports, and nothing of the venv
+        "ROS_PACKAGE_PATH": str(overlay),
+        "PYTHONPATH": str(overlay / "python"),
+        "PATH": "/usr/bin:/bin",
+        "HOME": str(tmp_path),
+    }
     out = subprocess.run(
         [sys.executable, "/usr/bin/rosmsg", "md5", "cyborg_controller/SystemState"],
         capture_output=True,
@@ -131,11 +140,11 @@ def test_check_reports_stale_and_missing_files(tmp_path: Path) -> None:
     from cyborg.middleware.ros1.build.genmsgs import check, generate
 
     shutil.copytree(REPO / "ros", tmp_path / "ros")
-    shutil.copytree(REPO / "src" / "cyborg_controller", tmp_path / "src" / "cyborg_controller")
+    shutil.copytree(REPO / GENERATED, tmp_path / GENERATED)
     assert check(tmp_path) == []
     definition = tmp_path / "ros" / "cyborg_controller" / "msg" / "SystemState.msg"
     definition.write_text(definition.read_text() + "string extra\n")
-    (tmp_path / "src" / "cyborg_controller" / "srv" / "_EmotionalStateService.py").unlink()
+    (tmp_path / GENERATED / "srv" / "_EmotionalStateService.py").unlink()
     stale = {p.name for p in check(tmp_path)}
     assert {"_SystemState.py", "_EmotionalStateService.py"} <= stale
     generate(tmp_path)

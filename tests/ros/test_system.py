@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import shlex
 import subprocess
 import sys
 import time
@@ -93,6 +94,27 @@ def _wait_for_line(log: Path, words: str, proc: subprocess.Popen[bytes]) -> None
         time.sleep(0.2)
 
 
+def _ros_env_exports(env: dict[str, str]) -> dict[str, str]:
+    """What `eval "$(cyborg ros env)"` sets, run from a shell whose PYTHONPATH does not
+    hold the generated message classes yet (so the plain rospy module finds them only
+    through what the README says to do)."""
+    from cyborg.middleware.ros1.build.generated import python_dir
+
+    base = dict(env)
+    base["PYTHONPATH"] = os.pathsep.join(
+        p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p != str(python_dir())
+    )
+    out = subprocess.run(
+        cyborg("ros", "env"), env=base, capture_output=True, text=True, timeout=60, check=True
+    )
+    exports = {}
+    for line in out.stdout.splitlines():
+        name, _, value = line.removeprefix("export ").partition("=")
+        exports[name] = shlex.split(value)[0]
+    assert set(exports) == {"ROS_PACKAGE_PATH", "PYTHONPATH"}, out.stdout
+    return exports
+
+
 WHOLE_SYSTEM = {
     "greeter": [
         cyborg("ros", "up", "--add", "examples/plain_rospy_module/greeter.yaml"),
@@ -119,6 +141,7 @@ def test_an_example_module_takes_the_whole_robot_as_documented(
     uri = f"http://localhost:{free_port()}"
     env = ros_env(uri, ros_tmp)
     env["CYBORG_HOME"] = str(tmp_path / "home")
+    env.update(_ros_env_exports(env))  # the README's `eval "$(cyborg ros env)"`
     started = []
     try:
         for index, argv in enumerate(WHOLE_SYSTEM[module]):

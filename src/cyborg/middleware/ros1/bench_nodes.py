@@ -26,6 +26,7 @@ import threading
 import time
 from typing import Any
 
+from cyborg.middleware.ros1.build.generated import use_generated_classes
 from cyborg.names import REGISTER_EVENT, STATE_CHANGE, STATE_RESOURCES
 
 STATES = ("a", "b")
@@ -69,6 +70,7 @@ class _StockServer:
     def __init__(self, state: str) -> None:
         import actionlib
 
+        use_generated_classes()
         from cyborg_controller.msg import StateMachineAction
 
         self._preempted = threading.Event()
@@ -80,7 +82,6 @@ class _StockServer:
 
     def execute(self, goal: Any) -> None:
         import rospy
-
         from cyborg_controller.msg import StateMachineResult
 
         while not self.server.is_preempt_requested() and not rospy.is_shutdown():
@@ -103,6 +104,7 @@ def stock_controller() -> None:
     import rospy
     from std_msgs.msg import String
 
+    use_generated_classes()
     from cyborg_controller.msg import StateMachineAction, StateMachineGoal, SystemState
 
     rospy.init_node("cyborg_controller")

@@ -4,7 +4,9 @@ Both sides name their fields as the `.msg` files do, so the conversion walks
 `_slot_types`: primitives pass through, `time`/`duration` become genpy
 `Time`/`Duration` (floats of seconds on our side), arrays become lists (tuples
 on our side) and nested messages convert recursively. genpy classes are found
-by type name (`pkg/Name` -> `pkg.msg.Name`, or `pkg.srv.Name` for service parts).
+by type name (`pkg/Name` -> `pkg.msg.Name`, or `pkg.srv.Name` for service parts);
+`cyborg_controller`'s are the robot's own package where one is importable, else the
+generated ones cyborg carries (`build.generated`).
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ import functools
 import importlib
 from typing import Any, TypeVar
 
+from cyborg.middleware.ros1.build.generated import use_generated_classes
 from cyborg.msgs.base import ActionSpec, Message, MessageError, ServiceSpec
 
 M_ = TypeVar("M_", bound=Message)
@@ -23,6 +26,9 @@ _PRIMITIVES = frozenset(
         "float32", "float64", "string", "byte", "char",
     }
 )  # fmt: skip
+
+
+use_generated_classes()
 
 
 @functools.cache

@@ -10,7 +10,8 @@ with no `package.xml`, so `rosmsg`/`roslaunch` cannot find them as packages.
   starts) and `cyborg_clock` (the simulated clock);
 - a `package.xml` plus a `msg`/`srv` link for each Debian message package found;
 - `python/cyborg_controller`, a link to the generated message package this
-  install imports, for `PYTHONPATH`: Debian's `rostopic`, `rosservice` and
+  install carries (`generated.package_dir()`), for `PYTHONPATH`: a plain rospy module
+  started from the venv imports it from there, and Debian's `rostopic`, `rosservice` and
   `rosmsg` run under `/usr/bin/python3`, which does not see the venv, and find a
   type's class by importing `<package>.msg` (roslib's `get_message_class`).
   Only that one package is put on their path, not the venv's site-packages, so
@@ -19,13 +20,13 @@ with no `package.xml`, so `rosmsg`/`roslaunch` cannot find them as packages.
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import shlex
 import sys
 from pathlib import Path
 
-from cyborg.middleware.ros1.build.genmsgs import PACKAGE, default_root
+from cyborg.middleware.ros1.build.generated import PACKAGE, package_dir
+from cyborg.middleware.ros1.build.genmsgs import default_root
 
 MESSAGE_PACKAGES = (
     "std_msgs",
@@ -100,11 +101,11 @@ def build_overlay(dest: Path, root: Path | None = None, python: str | None = Non
 
 
 def message_package() -> Path:
-    """The folder of the `cyborg_controller` Python package this install imports."""
-    spec = importlib.util.find_spec(PACKAGE)
-    if spec is None or not spec.submodule_search_locations:
-        raise FileNotFoundError(f"the {PACKAGE} Python package is not installed with cyborg")
-    return Path(next(iter(spec.submodule_search_locations))).resolve()
+    """The folder of the generated `cyborg_controller` Python package this install carries."""
+    folder = package_dir()
+    if not (folder / "msg" / "__init__.py").is_file():
+        raise FileNotFoundError(f"the generated {PACKAGE} classes are missing at {folder}")
+    return folder.resolve()
 
 
 def python_path(overlay: Path) -> str:
