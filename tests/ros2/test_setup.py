@@ -208,3 +208,23 @@ def test_the_wheel_ships_the_interface_definitions(tmp_path: Path) -> None:
     }
     assert "cyborg/data/ros2/nav2_msgs/action/NavigateToPose.action" in expected
     assert shipped == expected
+
+
+def test_a_ros2_process_imports_the_cyborg_that_started_it(
+    ros2_env: Ros2Env, tmp_path: Path
+) -> None:
+    """Two checkouts share one env, and its `.pth` names the site of the last one that ran
+    setup: a process started by the other must still run the other's code (and one whose
+    checkout is gone must not fail with "No module named 'cyborg'")."""
+    other = tmp_path / "other-site"
+    (other / "cyborg").mkdir(parents=True)
+    (other / "cyborg" / "__init__.py").write_text("WHERE = 'the other checkout'\n")
+    where = "import cyborg; print(getattr(cyborg, 'WHERE', cyborg.__file__))"
+    started_here = ros2_env.run(where)
+    assert started_here.returncode == 0, started_here.stderr
+    assert started_here.stdout.strip() == str(Path(ros2env.__file__).parents[3] / "__init__.py")
+    env = ros2env.process_env()
+    env[ros2env.build.MAIN_SITE_VAR] = str(other)
+    started_there = ros2_env.run(where, env=env)
+    assert started_there.returncode == 0, started_there.stderr
+    assert started_there.stdout.strip() == "the other checkout"

@@ -100,7 +100,21 @@ def process_env(base: Mapping[str, str] | None = None) -> dict[str, str]:
         return sourced_process_env(install, env)
     for name in ("PYTHONPATH", "PYTHONHOME"):
         env.pop(name, None)
+    if MAIN_SITE_VAR not in env and not _is_ros2_env(Path(sys.prefix)):
+        env[MAIN_SITE_VAR] = os.pathsep.join(_main_site_dirs())
     return env
+
+
+MAIN_SITE_VAR = "CYBORG_MAIN_SITE"
+"""The starting cyborg's site directories, for the env's `.pth` (`process_env` sets it):
+a ROS 2 process imports the cyborg that started it, not the one whose `setup` wrote the
+`.pth` last (two checkouts share one env; a deleted checkout would leave it pointing at
+nothing). Without it, the `.pth` falls back to the directories recorded at setup."""
+
+
+def _is_ros2_env(prefix: Path) -> bool:
+    """True in a ROS 2 env made by setup (its children inherit the variable instead)."""
+    return (_site_packages(prefix) / MAIN_ENV_PTH).is_file()
 
 
 def interfaces_dir() -> Path:
@@ -260,11 +274,16 @@ def _main_site_dirs() -> list[str]:
 
 
 def _pth_text() -> str:
+    recorded = os.pathsep.join(_main_site_dirs())
     lines = [
-        "# Made by `cyborg ros2 setup`: the running cyborg's site directories, after this",
-        "# venv's own, so `import cyborg` works and the ROS 2 packages win name clashes.",
+        "# Made by `cyborg ros2 setup`: the starting cyborg's site directories (from",
+        f"# ${MAIN_SITE_VAR}, else those of the cyborg that ran setup), after this venv's",
+        "# own, so `import cyborg` works and the ROS 2 packages win name clashes.",
+        # one statement, no comprehension: site runs the line with exec() in a function,
+        # whose names a comprehension's own scope would not see
+        f"import os, site; list(map(site.addsitedir, filter(None, (os.environ.get("
+        f"{MAIN_SITE_VAR!r}) or {recorded!r}).split(os.pathsep))))",
     ]
-    lines += [f"import site; site.addsitedir({d!r})" for d in _main_site_dirs()]
     return "\n".join(lines) + "\n"
 
 
