@@ -5,9 +5,11 @@ from __future__ import annotations
 import pytest
 
 from cyborg.middleware.embedded import EmbeddedSystem
-from tests.conformance.promises import PROMISES, expected
+from tests.conformance.peer import NodePeer
+from tests.conformance.promises import PROMISES, Host, expected
 
 
 @pytest.mark.parametrize("name", [expected("embedded", name) for name in PROMISES])
 def test_the_embedded_middleware_keeps_the_promise(system: EmbeddedSystem, name: str) -> None:
-    PROMISES[name](system, system.node("cyborg_conformance"))
+    host = Host(system, system.node, lambda peer: NodePeer(system.node(peer)))
+    PROMISES[name](host, system.node("cyborg_conformance"))

@@ -8,11 +8,13 @@ import sys
 
 def main(only: list[str]) -> None:
     from cyborg.middleware.ros2.node import Ros2Process
-    from tests.conformance.promises import run_all
+    from tests.conformance.peer import ProcessPeer
+    from tests.conformance.promises import Host, run_all
 
     process = Ros2Process("cyborg_conformance", sim_time=False)
+    host = Host(process, process.add_node, lambda peer: ProcessPeer("ros2", peer))
     try:
-        for name, verdict in run_all(process, process.node, only or None).items():
+        for name, verdict in run_all(host, process.node, only or None).items():
             print(name, verdict.replace("\n", " "), flush=True)
     finally:
         process.shutdown()

@@ -355,10 +355,13 @@ class Node(ABC):
 
     def call_later(self, delay: float, callback: Callable[[], Any]) -> asyncio.TimerHandle:
         """Call `callback` once after `delay` seconds of node time; its errors are logged and a
-        returned coroutine is spawned. Cancel with the returned handle."""
+        returned coroutine is spawned. Cancel with the returned handle; a shutdown of the
+        node cancels it too."""
         return self.loop.call_later(max(0.0, delay), self._guarded, callback)
 
     def _guarded(self, callback: Callable[[], Any]) -> None:
+        if self._closed:  # a shut-down node does nothing more, as its timers do
+            return
         try:
             out = callback()
             if inspect.iscoroutine(out):
