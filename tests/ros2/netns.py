@@ -17,6 +17,7 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.middleware.ros2 import env as ros2env
 from tests.netns_hosts import Host, holder
 
 HERE = Path(__file__).resolve().parent
@@ -60,11 +61,12 @@ def require_ros2() -> str:
 
 
 def environment(home: Path) -> dict[str, str]:
-    env = dict(os.environ)
+    # what cyborg gives a ROS 2 process (its DDS profile, this checkout's site), and the
+    # repository for `tests` (not src/: the ROS 2 env imports cyborg through the main
+    # env's site directories, after its own packages)
+    env = ros2env.process_env(os.environ)
     env.update(
         CYBORG_HOME=str(home),
-        # not src/: its ROS 1 cyborg_controller would shadow the ROS 2 one (the ROS 2 env
-        # imports cyborg through the main env's site directories, after its own packages)
         PYTHONPATH=str(REPO),
         ROS_LOG_DIR=str(home / "ros_log"),
         CYBORG_ROS2_PYTHON=require_ros2(),

@@ -38,6 +38,18 @@ def _percentile(values: list[float], q: float) -> float:
     return statistics.quantiles(values, n=100, method="inclusive")[int(q) - 1]
 
 
+def bench_env(home: Path, **extra: str) -> dict[str, str]:
+    """The environment of a benchmark's processes: this one's, with its own home and log
+    folder, any ROS_DOMAIN_ID left out (the namespace is private), `extra` (the distribution
+    to run), and what a ROS 2 process needs (`process_env`: no PYTHONPATH, this cyborg's
+    site for the env, the DDS profile)."""
+    from cyborg.middleware.ros2 import env as ros2env
+
+    env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"), **extra)
+    env.pop("ROS_DOMAIN_ID", None)
+    return ros2env.process_env(env)
+
+
 class _Namespace:
     """A private network namespace held by a sleeping process; processes join with nsenter."""
 
@@ -184,10 +196,7 @@ def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list
     per_block = count // (len(BLOCKS) // 2 * rounds)
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
         home = Path(tmp)
-        env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
-        env.pop("PYTHONPATH", None)  # src/'s ROS 1 cyborg_controller must not shadow ROS 2's
-        env.pop("ROS_DOMAIN_ID", None)
-        env.update(CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
+        env = bench_env(home, CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
         runs: dict[str, tuple[list[float], int]] = {"ours": ([], 0), "composed": ([], 0)}
         for variant in BLOCKS * rounds:
             values, missed = _in_fresh_namespace(home, env, python, variant, per_block)

@@ -21,7 +21,7 @@ import time
 from pathlib import Path
 
 from cyborg.bench.registry import Figure, benchmark
-from cyborg.bench.ros2_bench import _Namespace, _usable
+from cyborg.bench.ros2_bench import _Namespace, _usable, bench_env
 from cyborg.bench.ros_memory_bench import descendants, rss_mb
 from cyborg.middleware.ros2.ready import READY_LINE
 
@@ -83,9 +83,7 @@ def up_memory_and_ready(quick: bool) -> list[Figure]:
         return []
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-up-bench-") as tmp:
         home = Path(tmp)
-        env = dict(os.environ, CYBORG_HOME=str(home), ROS_LOG_DIR=str(home / "ros_log"))
-        env.pop("PYTHONPATH", None)  # src/'s ROS 1 cyborg_controller must not shadow ROS 2's
-        env.pop("ROS_DOMAIN_ID", None)
+        env = bench_env(home)
         load = os.getloadavg()[0]
         space = _Namespace(home, env)
         try:

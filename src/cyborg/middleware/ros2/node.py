@@ -55,6 +55,10 @@ PARAMETER_FETCH_TIMEOUT = 0.2
 """Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
 PARAMETER_SETTLE_TIMEOUT = 1.0
 """Longest `get_param` of an unknown name waits for parameter writers still being matched."""
+DISCOVERY_GRACE = 1.0
+"""Wall seconds from a process's start in which an unknown parameter is not yet taken for
+unset: before its participant has found the others, no writer is even known to wait for
+(a module reading at its start what the controller set long before got the default)."""
 
 
 class Ros2Unavailable(NotAvailableError):
@@ -163,7 +167,7 @@ class Ros2Node(ThreadedNode):
         resolved = self.resolve(name)
         with self._params_lock:
             origin = self._origins.get(resolved)
-        if origin is None and self._params_unsettled():
+        if origin is None and (self._params_unsettled() or self._discovering()):
             # a setter's transient-local values are on their way (discovery lags at start-up)
             self._wait_for_params(resolved)
             with self._params_lock:
@@ -245,6 +249,10 @@ class Ros2Node(ThreadedNode):
         except ValueError:
             return _MISSING
 
+    def _discovering(self) -> bool:
+        """The process is in its `DISCOVERY_GRACE`: writers may exist it does not know yet."""
+        return time.monotonic() < self.process.started + DISCOVERY_GRACE
+
     def _params_unsettled(self) -> bool:
         """Some parameter writer the graph knows has not matched our reader yet."""
         try:
@@ -255,14 +263,16 @@ class Ros2Node(ThreadedNode):
 
     def _wait_for_params(self, resolved: str) -> None:
         """Block (at most PARAMETER_SETTLE_TIMEOUT wall seconds) until `resolved` arrives
-        or every known parameter writer has matched and had a moment to deliver."""
-        deadline = time.monotonic() + PARAMETER_SETTLE_TIMEOUT
+        or every known parameter writer has matched and had a moment to deliver, and the
+        process is past its `DISCOVERY_GRACE`."""
+        grace_ends = self.process.started + DISCOVERY_GRACE
+        deadline = max(time.monotonic() + PARAMETER_SETTLE_TIMEOUT, grace_ends)
         settled_at: float | None = None
         while time.monotonic() < deadline:
             with self._params_lock:
                 if resolved in self._origins:
                     return
-            if not self._params_unsettled():
+            if time.monotonic() >= grace_ends and not self._params_unsettled():
                 settled_at = settled_at or time.monotonic()
                 if time.monotonic() - settled_at > 0.05:  # matched: the history follows
                     return
@@ -358,6 +368,8 @@ class Ros2Process(LoopProcess):
 
         from cyborg.middleware.ros2.writer_info import executor_class
 
+        self.started = time.monotonic()
+        """When this process's participant began discovering the others (`DISCOVERY_GRACE`)."""
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
         simulated = bool(sim_time)

@@ -39,6 +39,7 @@ from cyborg.middleware.ros2.env.common import (
     _run,
     _site_packages,
 )
+from cyborg.middleware.ros2.env.dds import with_participant_profile
 from cyborg.middleware.ros2.env.distro import DISTRO_FILE, Distro, selected
 from cyborg.middleware.ros2.env.interfaces import _remove_package, build_package
 from cyborg.middleware.ros2.env.sourced import Install, overlay_dir, provided, sourced
@@ -93,16 +94,17 @@ def process_env(base: Mapping[str, str] | None = None) -> dict[str, str]:
     """The environment for a process started with `python()`: `base` (default: this
     process's) without PYTHONPATH and PYTHONHOME, which would put another Python tree (a
     ROS 1 install's, typically) ahead of the ROS 2 packages. On a sourced install: the
-    user's environment, the overlay first (`sourced.process_env`)."""
+    user's environment, the overlay first (`sourced.process_env`). Either way with cyborg's
+    DDS participant profile (`dds`: a crashed process leaves the graph within seconds)."""
     env = dict(os.environ if base is None else base)
     install = sourced()
     if install is not None:
-        return sourced_process_env(install, env)
+        return with_participant_profile(sourced_process_env(install, env), install.distro)
     for name in ("PYTHONPATH", "PYTHONHOME"):
         env.pop(name, None)
     if MAIN_SITE_VAR not in env and not _is_ros2_env(Path(sys.prefix)):
         env[MAIN_SITE_VAR] = os.pathsep.join(_main_site_dirs())
-    return env
+    return with_participant_profile(env)
 
 
 MAIN_SITE_VAR = "CYBORG_MAIN_SITE"

@@ -33,6 +33,9 @@ class Distro:
     end_of_life: dt.date
     python_range: tuple[tuple[int, int], tuple[int, int]]
     """CPython versions its wheels are built for (inclusive)."""
+    profiles_var: str = "FASTDDS_DEFAULT_PROFILES_FILE"
+    """The variable its Fast DDS reads an XML profile file from (Fast DDS 2, Jazzy's:
+    FASTRTPS_...; Fast DDS 3 reads FASTDDS_... and warns about the old name)."""
 
     def wheels(self) -> tuple[str, ...]:
         """The wheels of its env; the rosidl generators come with rclpy's dependencies."""
@@ -61,7 +64,9 @@ class Distro:
 
 
 DISTROS: dict[str, Distro] = {
-    "jazzy": Distro("jazzy", dt.date(2029, 5, 31), ((3, 10), (3, 14))),
+    "jazzy": Distro(
+        "jazzy", dt.date(2029, 5, 31), ((3, 10), (3, 14)), "FASTRTPS_DEFAULT_PROFILES_FILE"
+    ),
     "kilted": Distro("kilted", dt.date(2026, 12, 31), ((3, 10), (3, 14))),
 }
 DEFAULT = "jazzy"
