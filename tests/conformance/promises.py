@@ -532,11 +532,6 @@ last, on a node nothing needs afterwards (ROS 1: a process of their own, as the 
 one node serves every other ROS 1 test)."""
 
 EXCEPTIONS: dict[tuple[str, str], str] = {
-    ("ros2", "queue_counted"): (
-        "a ROS 2 reader keeps its last queue_size samples in DDS (KEEP_LAST) and replaces "
-        "older ones there, silently: the newest are kept, as promised, but what DDS "
-        "replaced never reaches the adapter to be counted"
-    ),
     ("ros2", "service_errors"): (
         "a ROS 2 service has no error reply, only the response: a failing handler answers "
         "the empty response (docs/ros2.md), which the caller cannot tell from an answer; "

@@ -10,8 +10,8 @@
   tick matters; it matches a reliable or best-effort clock publisher), RELIABLE
   KEEP_LAST 10 for our clock publisher;
 - everything else (events, speech, feedback, commands): RELIABLE, VOLATILE,
-  KEEP_LAST of the subscriber's queue size (100 by default), like a ROS 1 topic
-  with its queue;
+  KEEP_LAST of the depth asked for (a subscriber asks for its queue size, 100 by
+  default, plus `topics.READER_HEADROOM`), like a ROS 1 topic with its queue;
 - actions and services: rclpy's defaults (`rclpy.action` status is
   transient-local).
 """

@@ -4,8 +4,8 @@ rclpy calls a subscription callback that takes two parameters with a
 `MessageInfo` dict whose `publisher_gid` identifies the writer; the graph
 (`get_publishers_info_by_topic`) maps endpoint gids to node names, which is the
 sender the gatekeepers check. Messages are handed to the loop through a bounded
-queue (oldest dropped, counted) and one `call_soon_threadsafe` per batch, as on
-ROS 1.
+queue (oldest dropped, counted; DDS keeps `READER_HEADROOM` more, so that the queue is
+where a burst is dropped) and one `call_soon_threadsafe` per batch, as on ROS 1.
 """
 
 from __future__ import annotations
@@ -33,6 +33,13 @@ SENDER_LOOKUP_TIMEOUT = 1.0
 UNKNOWN_NODE = "_NODE_NAME_UNKNOWN_"
 FIRST_MESSAGE_WAIT = 1.0
 """Longest a publisher's first message waits for readers the graph knows to match it."""
+READER_HEADROOM = 100
+"""How many messages a reader's DDS history holds beyond the subscription's queue size.
+The queue (oldest dropped, counted in `dropped`) is where a slow subscriber loses
+messages; a DDS history of only the queue's size would replace them first, silently,
+whenever a burst came in faster than the executor takes it. Past the headroom (a burst
+of more than queue size + 100 within one turn of the executor) DDS still replaces
+uncounted."""
 
 
 class SenderNames:
@@ -150,7 +157,8 @@ class Ros2Subscription(Subscription):
         )
         """Messages whose writer the graph did not know yet, oldest first (the resolver's)."""
         self._unnamed_lock = threading.Lock()
-        qos = topic_qos(topic, latch=latched, depth=self._queue.size, publisher=False)
+        depth = self._queue.size + READER_HEADROOM
+        qos = topic_qos(topic, latch=latched, depth=depth, publisher=False)
         self._sub = node.rcl.create_subscription(
             ros2_class(msg_type._type),
             topic,
