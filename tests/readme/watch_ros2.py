@@ -8,11 +8,10 @@ import sys
 import time
 
 import rclpy
+from cyborg_controller.msg import SystemState
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, QoSProfile
 from std_msgs.msg import String
-
-from cyborg_controller.msg import SystemState
 
 
 def main(timeout: float = 60.0) -> int:

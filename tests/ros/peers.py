@@ -51,7 +51,6 @@ def echo(*flags: str) -> None:
 def stock_server() -> None:
     import actionlib
     import rospy
-
     from cyborg_controller.msg import StateMachineAction, StateMachineResult
 
     rospy.init_node("stock_peer")
@@ -75,7 +74,6 @@ def stock_server() -> None:
 def stock_client(action: str, seconds: str = "0.05") -> None:
     import actionlib
     import rospy
-
     from cyborg_controller.msg import StateMachineAction, StateMachineGoal
 
     rospy.init_node("stock_client_peer")
@@ -101,7 +99,6 @@ def forgetful() -> None:
 
     import rospy
     from actionlib_msgs.msg import GoalID, GoalStatus, GoalStatusArray
-
     from cyborg_controller.msg import (
         StateMachineActionFeedback,
         StateMachineActionGoal,
@@ -139,9 +136,8 @@ def forgetful() -> None:
 def thesis_module(node: str, action: str, line: str) -> None:
     import actionlib
     import rospy
-    from std_msgs.msg import String
-
     from cyborg_controller.msg import StateMachineAction, StateMachineResult
+    from std_msgs.msg import String
 
     rospy.init_node(node)
     say = rospy.Publisher("/cyborg_text_to_speech/text_to_speech", String, queue_size=10)

@@ -14,9 +14,8 @@ import sys
 import time
 
 import rclpy
-from rclpy.node import Node
-
 from cyborg_controller.msg import SystemState, Transition
+from rclpy.node import Node
 
 PING = "/roundtrip/ping"
 PONG = "/roundtrip/pong"

@@ -72,7 +72,8 @@ def _wait_for_nodes(ns: Namespace, env: dict[str, str], expected: set[str], log:
         listed = run.stdout
         section = listed.split("topics:")[0]
         nodes = {line.strip() for line in section.splitlines()[1:] if line.strip()}
-    assert expected <= nodes, (expected - nodes, ns.output(log)[-3000:])
+    missing = sorted(expected - nodes)
+    assert not missing, f"missing {missing}; {log}:\n{ns.output(log)[-6000:]}"
     return listed
 
 

@@ -190,7 +190,9 @@ def test_ros2_up_starts_separate_nodes_lists_them_and_stops_them_all(netns: Name
         assert listed.returncode == 0, listed.stderr[-2000:]
         section = listed.stdout.split("topics:")[0]
         nodes = {line.strip() for line in section.splitlines()[1:] if line.strip()}
-    assert expected <= nodes, (expected - nodes, netns.output("up.log")[-3000:])
+    assert expected <= nodes, (
+        f"missing {sorted(expected - nodes)}; up.log:\n{netns.output('up.log')[-6000:]}"
+    )
     assert "/cyborg_controller/state_change [cyborg_controller/msg/SystemState]" in listed.stdout
     actions = listed.stdout.split("actions:")[1]
     assert "/cyborg_idle/idle [cyborg_controller/action/StateMachine]" in actions

@@ -96,12 +96,11 @@ def stock_servers() -> None:
 def stock_controller() -> None:
     import rclpy
     from cyborg_controller.action import StateMachine
+    from cyborg_controller.msg import SystemState
     from rclpy.action import ActionClient
     from rclpy.callback_groups import ReentrantCallbackGroup
     from rclpy.qos import DurabilityPolicy, QoSProfile
     from std_msgs.msg import String
-
-    from cyborg_controller.msg import SystemState
 
     rclpy.init()
     node = rclpy.create_node("cyborg_controller")

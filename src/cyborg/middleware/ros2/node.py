@@ -55,10 +55,13 @@ PARAMETER_FETCH_TIMEOUT = 0.2
 """Longest `get_param` asks the value's setter for it (wall seconds), else the cached value."""
 PARAMETER_SETTLE_TIMEOUT = 1.0
 """Longest `get_param` of an unknown name waits for parameter writers still being matched."""
-DISCOVERY_GRACE = 1.0
-"""Wall seconds from a process's start in which an unknown parameter is not yet taken for
-unset: before its participant has found the others, no writer is even known to wait for
-(a module reading at its start what the controller set long before got the default)."""
+DISCOVERY_GRACE = 2.0
+"""Wall seconds from a process's first node in which an unknown parameter is not yet taken
+for unset: before its participant has found the others, no writer is even known to wait for
+(a module reading at its start what the controller set long before got the default). A
+newcomer finds a running participant by that one's next announcement, once a second with
+cyborg's DDS profile: measured in a private namespace, up to 1.1 s after the first node was
+made (idle or with the cores busy); two announcement periods leave a margin."""
 
 
 class Ros2Unavailable(NotAvailableError):
@@ -368,8 +371,6 @@ class Ros2Process(LoopProcess):
 
         from cyborg.middleware.ros2.writer_info import executor_class
 
-        self.started = time.monotonic()
-        """When this process's participant began discovering the others (`DISCOVERY_GRACE`)."""
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
         simulated = bool(sim_time)
@@ -380,6 +381,9 @@ class Ros2Process(LoopProcess):
         except Ros2Unavailable:
             self.context.try_shutdown()
             raise
+        self.started = time.monotonic()
+        """When this process's participant (made with its first node) began discovering the
+        others (`DISCOVERY_GRACE`)."""
         self.node_name = self.rcl.get_fully_qualified_name()
         self.action_servers: list[Ros2ActionServer] = []
         self.in_order = MutuallyExclusiveCallbackGroup()
