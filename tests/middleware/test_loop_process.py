@@ -37,3 +37,36 @@ def test_a_second_signal_during_the_shutdown_does_not_break_it() -> None:
     process.loop.call_later(0.05, lambda: os.kill(os.getpid(), signal.SIGINT))
     process.run_forever()  # before: RuntimeError('Event loop stopped before Future completed.')
     assert process.cleaned
+
+
+HANGS = """
+import asyncio, os, signal, time
+from cyborg.middleware.loop_process import LoopProcess
+
+class Hangs(LoopProcess):
+    shutdown_limit = 0.5
+
+    def __init__(self):
+        self.loop = asyncio.new_event_loop()
+        self.node = None
+
+    def shutdown(self):
+        time.sleep(3600)  # as a middleware that deadlocks in its clean-up
+
+process = Hangs()
+process.loop.call_later(0.05, lambda: os.kill(os.getpid(), signal.SIGTERM))
+process.run_forever()
+"""
+
+
+def test_a_shutdown_that_hangs_ends_the_process_after_its_limit() -> None:
+    import subprocess
+    import sys
+
+    from cyborg.middleware.loop_process import HUNG_EXIT
+
+    run = subprocess.run(
+        [sys.executable, "-c", HANGS], capture_output=True, text=True, timeout=30, check=False
+    )
+    assert run.returncode == HUNG_EXIT, run.stderr
+    assert "did not finish within 0.5 s" in run.stderr

@@ -11,6 +11,7 @@ times both in the same run. Without ROS 2 (or root) it yields no figures and log
 
 from __future__ import annotations
 
+import contextlib
 import json
 import logging
 import os
@@ -86,8 +87,27 @@ class _Namespace:
             stop_group(proc, grace=3.0)
         self.procs.clear()
 
+    def members(self) -> list[int]:
+        """Every process in the namespace but its holder: a launcher killed before it stopped
+        its children leaves them in their own sessions, where only the namespace knows them."""
+        try:
+            ours = os.readlink(f"/proc/{self.holder.pid}/ns/net")
+        except OSError:
+            return []
+        found = []
+        for entry in Path("/proc").iterdir():
+            if not entry.name.isdigit() or int(entry.name) == self.holder.pid:
+                continue
+            with contextlib.suppress(OSError):
+                if os.readlink(entry / "ns" / "net") == ours:
+                    found.append(int(entry.name))
+        return found
+
     def close(self) -> None:
         self.stop_all()
+        for pid in self.members():  # nothing of a benchmark outlives it
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGKILL)
         if self.holder.poll() is None:
             os.killpg(self.holder.pid, signal.SIGKILL)
             self.holder.wait(timeout=5)

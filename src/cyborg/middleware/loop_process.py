@@ -9,7 +9,10 @@ from __future__ import annotations
 
 import asyncio
 import contextlib
+import os
 import signal
+import sys
+import threading
 from abc import ABC, abstractmethod
 from collections.abc import Awaitable, Callable, Coroutine
 from typing import Any, TypeVar
@@ -18,6 +21,8 @@ from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.node.api import Node
 
 T = TypeVar("T")
+HUNG_EXIT = 3
+"""The exit status of a process whose shutdown hung (`LoopProcess.shutdown_limit`)."""
 
 
 class LoopProcess(ABC):
@@ -27,6 +32,11 @@ class LoopProcess(ABC):
     node: Node
     shutting_down: bool = False
     """Set once `run_forever` has begun to shut down: a second signal then changes nothing."""
+    shutdown_limit: float = 10.0
+    """Wall seconds `run_forever`'s shutdown may take before the process exits regardless
+    (`HUNG_EXIT`): the shutdown ignores further signals, so a middleware that deadlocks in
+    it (seen: Fast DDS 2.14 destroying an action server's service) would otherwise keep the
+    process, its node in the graph, for ever once its launcher was gone."""
 
     @abstractmethod
     def shutdown(self) -> None: ...
@@ -53,7 +63,24 @@ class LoopProcess(ABC):
             self.loop.run_forever()
         finally:
             self.shutting_down = True
-            self.shutdown()
+            watchdog = threading.Timer(self.shutdown_limit, self._exit_hung)
+            watchdog.daemon = True
+            watchdog.start()
+            try:
+                self.shutdown()
+            finally:
+                watchdog.cancel()
+
+    def _exit_hung(self) -> None:
+        """The shutdown did not end in time: leave now, saying so (no clean-up is left that
+        could run: it is what hangs)."""
+        print(
+            f"cyborg: the shutdown did not finish within {self.shutdown_limit:g} s (the "
+            "middleware hung in it); exiting",
+            file=sys.stderr,
+            flush=True,
+        )
+        os._exit(HUNG_EXIT)
 
     def stop(self) -> None:
         """Stop the loop; ignored once the shutdown runs (a second Ctrl-C, or SIGTERM after
