@@ -11,6 +11,7 @@ from typing import Any
 import pytest
 
 from tests.ros.conftest import free_port, ros_env
+from tests.scenario_report import why
 
 pytestmark = pytest.mark.ros
 
@@ -26,7 +27,7 @@ def _scenario(name: str, ros_tmp: Path, tmp_path: Path, speed: float) -> dict[st
     )  # fmt: skip
     assert run.stdout.strip(), run.stderr[-2000:]
     result: dict[str, Any] = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-2000:])
+    assert result["passed"], why(result, run.stderr, 2000)
     assert run.returncode == 0
     return result
 

@@ -17,6 +17,7 @@ from cyborg.msgs.std_msgs import String
 from cyborg.node.api import MessageInfo
 from tests.greeter_walk import FREE_TO_TALK
 from tests.ros.conftest import REPO, free_port, ros_env, stop_group
+from tests.scenario_report import why
 
 pytestmark = pytest.mark.ros
 STATE_CHANGE = "/cyborg_controller/state_change"
@@ -299,7 +300,7 @@ def _scenario_over_ros(
     )  # fmt: skip
     assert run.stdout.strip(), run.stderr[-2000:]
     result: dict[str, Any] = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-2000:])
+    assert result["passed"], why(result, run.stderr, 2000)
     assert run.returncode == 0
     return result
 

@@ -14,6 +14,7 @@ from typing import Any
 import pytest
 
 from tests.ros2.netns import Namespace, cyborg_argv, namespace, python_argv
+from tests.scenario_report import why
 
 
 @pytest.fixture
@@ -166,7 +167,7 @@ def test_the_scenarios_pass_over_ros2_composed(netns: Namespace, name: str, spee
     )
     assert run.stdout.strip(), run.stderr[-3000:]
     result: dict[str, Any] = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-3000:])
+    assert result["passed"], why(result, run.stderr, 3000)
     assert run.returncode == 0
 
 

@@ -23,6 +23,7 @@ import pytest
 
 from cyborg.middleware.ros2.env.distro import DISTROS, ENV_VAR, selected
 from tests.ros2.netns import REPO, Namespace, cyborg_argv, namespace, require_ros2
+from tests.scenario_report import why
 
 HERE = Path(__file__).resolve().parent
 OTHER = next(name for name in DISTROS if name != selected().name)
@@ -99,13 +100,17 @@ def test_the_other_distribution_sets_up_runs_the_system_and_scenario_a(
     assert "/cyborg_idle/idle [cyborg_controller/action/StateMachine]" in listed
     os.killpg(up.pid, signal.SIGTERM)
     up.wait(timeout=60)
+    # 2.5x, as the other scenarios over processes (tests/ros2/test_system.py says why): at
+    # the default 10x a behaviour's 2-s preemption limit is 0.2 s of wall time, near a
+    # loaded 2-core machine's round trips (a loaded CI run failed this scenario at 10x);
+    # speed is the bench's to measure
     run = netns.run(
-        cyborg_argv("scenario", "A", "--ros2", "--distro", OTHER, "--json"),
+        cyborg_argv("scenario", "A", "--ros2", "--distro", OTHER, "--speed", "2.5", "--json"),
         timeout=600,
         env=env,
     )
     result = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-3000:])
+    assert result["passed"], why(result, run.stderr, 3000)
 
 
 @pytest.mark.slow  # two distributions' envs and a system

@@ -22,6 +22,7 @@ import pytest
 from cyborg.middleware.ros2.env.common import _site_packages
 from cyborg.middleware.ros2.env.distro import ENV_VAR, selected
 from tests.ros2.netns import Namespace, cyborg_argv, namespace
+from tests.scenario_report import why
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(1500)]
 
@@ -100,7 +101,7 @@ def test_the_system_runs_on_a_sourced_install_with_only_an_interface_overlay(
     run = netns.run(cyborg_argv("scenario", "A", "--ros2", "--json"), timeout=600, env=env)
     assert run.stdout.strip(), run.stderr[-3000:]
     result = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-3000:])
+    assert result["passed"], why(result, run.stderr, 3000)
     made = sorted(p.name for p in (cache / "cyborg").iterdir() if p.is_dir())
     assert made == [overlay.name], made  # no venv of cyborg's own
 

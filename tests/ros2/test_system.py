@@ -13,6 +13,7 @@ import pytest
 
 from tests.greeter_walk import FREE_TO_TALK
 from tests.ros2.netns import Namespace, cyborg_argv, namespace, python_argv
+from tests.scenario_report import why
 
 
 @pytest.fixture
@@ -123,7 +124,7 @@ def _scenario(ns: Namespace, name: str, speed: float) -> dict[str, Any]:
     )
     assert run.stdout.strip(), run.stderr[-3000:]
     result: dict[str, Any] = json.loads(run.stdout)
-    assert result["passed"], (result["found"], result["checks"], run.stderr[-3000:])
+    assert result["passed"], why(result, run.stderr, 3000)
     assert run.returncode == 0
     return result
 
