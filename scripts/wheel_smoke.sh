@@ -134,5 +134,6 @@ assert lines, "no figures"
 print(len(lines), "benchmark figures")
 PY
 check_stderr "$work/err" "cyborg bench"
+cat "$work/bench.json"  # the figures, for the log (CI reads them here)
 
 printf '\nwheel smoke: all steps passed\n'
