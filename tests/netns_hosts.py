@@ -28,6 +28,8 @@ from pathlib import Path
 
 import pytest
 
+from cyborg.launch.processes import processes_in_namespace
+
 SUBNET_PREFIX = 30
 ADDRESS_A = "10.213.0.1"
 ADDRESS_B = "10.213.0.2"
@@ -114,21 +116,11 @@ class Host:
         return [cmdline for _, cmdline in self._member_pids()]
 
     def _member_pids(self) -> list[tuple[int, str]]:
-        try:
-            ours = os.readlink(self.netns)
-        except OSError:
-            return []  # the holder is gone: so is its namespace's identity
         found = []
-        for entry in Path("/proc").iterdir():
-            if not entry.name.isdigit() or int(entry.name) == self.holder.pid:
-                continue
-            try:
-                if os.readlink(entry / "ns" / "net") != ours:
-                    continue
-                cmdline = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
-            except OSError:
-                continue
-            found.append((int(entry.name), cmdline))
+        for pid in processes_in_namespace(self.holder.pid):
+            with contextlib.suppress(OSError):
+                cmdline = Path(f"/proc/{pid}/cmdline").read_bytes().replace(b"\0", b" ")
+                found.append((pid, cmdline.decode()))
         return found
 
     def close(self) -> None:

@@ -13,6 +13,7 @@ from pathlib import Path
 import pytest
 
 from cyborg.bench.ros2_bench import _Namespace
+from cyborg.launch.processes import processes_in_namespace
 
 ORPHAN = (
     "import subprocess; p = subprocess.Popen(['sleep', '600'], start_new_session=True); "
@@ -39,7 +40,7 @@ def test_closing_the_namespace_ends_a_process_in_a_session_of_its_own(tmp_path: 
         orphan = int(starter.stdout.readline())
         starter.wait(timeout=10)
         assert _alive(orphan)
-        assert orphan in space.members()
+        assert orphan in processes_in_namespace(space.holder.pid)
     finally:
         space.close()
     deadline = time.monotonic() + 5

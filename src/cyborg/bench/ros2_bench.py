@@ -87,25 +87,11 @@ class _Namespace:
             stop_group(proc, grace=3.0)
         self.procs.clear()
 
-    def members(self) -> list[int]:
-        """Every process in the namespace but its holder: a launcher killed before it stopped
-        its children leaves them in their own sessions, where only the namespace knows them."""
-        try:
-            ours = os.readlink(f"/proc/{self.holder.pid}/ns/net")
-        except OSError:
-            return []
-        found = []
-        for entry in Path("/proc").iterdir():
-            if not entry.name.isdigit() or int(entry.name) == self.holder.pid:
-                continue
-            with contextlib.suppress(OSError):
-                if os.readlink(entry / "ns" / "net") == ours:
-                    found.append(int(entry.name))
-        return found
-
     def close(self) -> None:
+        from cyborg.launch.processes import processes_in_namespace
+
         self.stop_all()
-        for pid in self.members():  # nothing of a benchmark outlives it
+        for pid in processes_in_namespace(self.holder.pid):  # nothing of a bench outlives it
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pid, signal.SIGKILL)
         if self.holder.poll() is None:

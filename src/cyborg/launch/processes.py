@@ -73,6 +73,24 @@ def stop_group(proc: subprocess.Popen[bytes], grace: float = GRACE) -> None:
         proc.wait(timeout=grace)
 
 
+def processes_in_namespace(holder: int) -> list[int]:
+    """Every process in the network namespace of process `holder`, but the holder: a
+    launcher killed before it stopped its children leaves them in sessions of their own,
+    where only their namespace still knows them. Empty once the holder is gone."""
+    try:
+        ours = os.readlink(f"/proc/{holder}/ns/net")
+    except OSError:
+        return []
+    found = []
+    for entry in Path("/proc").iterdir():
+        if not entry.name.isdigit() or int(entry.name) == holder:
+            continue
+        with contextlib.suppress(OSError):
+            if os.readlink(entry / "ns" / "net") == ours:
+                found.append(int(entry.name))
+    return found
+
+
 class NodeProcess(Protocol):
     """One process's node on a middleware (RosProcess, Ros2Process)."""
 
