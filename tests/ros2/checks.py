@@ -6,6 +6,7 @@ Each prints one line per observation ("KEY value") for the test to judge, and ex
 from __future__ import annotations
 
 import sys
+import threading
 import time
 from typing import Any
 
@@ -87,7 +88,39 @@ def callback_fails() -> None:
         process.run_until(lambda: len(got) >= 3, 0.5, poll=0.01)
     say("FAILURES", len(failures) >= 3)
     say("HEARD", len(got) >= 3)
-    say("SPINNING", process._spinner.is_alive())
+    say("SPINNING", process.node.spin.thread.is_alive())
+    process.shutdown()
+
+
+def composed_apart() -> None:
+    """Two nodes of one process: while a callback of one is busy, the other still hears
+    (each node has its own executor, as it would in a process of its own)."""
+    from std_msgs.msg import String as RosString
+
+    from cyborg.msgs.std_msgs import String
+
+    process = _process()
+    other = process.add_node("cyborg_check_other")
+    busy = threading.Event()
+
+    def hold(msg: object) -> None:
+        busy.set()
+        time.sleep(2.0)
+
+    process.node.rcl.create_subscription(RosString, "/check/busy", hold, 10)
+    heard: list[float] = []
+    other.subscribe("/check/ping", String, lambda m, i: heard.append(time.monotonic()))
+    to_busy = other.rcl.create_publisher(RosString, "/check/busy", 10)
+    ping = process.node.publisher("/check/ping", String)
+    matched = lambda: to_busy.get_subscription_count() > 0 and ping.subscriber_count() > 0  # noqa: E731
+    process.run_until(matched, 20, poll=0.05)
+    to_busy.publish(RosString(data="hold"))
+    process.run_until(busy.is_set, 5, poll=0.01)
+    sent = time.monotonic()
+    ping.publish(String("hi"))
+    process.run_until(lambda: bool(heard), 1.5, poll=0.01)
+    say("BUSY", busy.is_set())
+    say("HEARD_WHILE_BUSY", bool(heard) and heard[0] - sent < 1.0)
     process.shutdown()
 
 
@@ -501,6 +534,7 @@ if __name__ == "__main__":
     {
         "topics": topics,
         "callback_fails": callback_fails,
+        "composed_apart": composed_apart,
         "slow_requests": slow_requests,
         "services": services,
         "busy": busy,

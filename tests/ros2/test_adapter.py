@@ -45,6 +45,14 @@ def test_a_failing_callback_does_not_leave_the_node_deaf(netns: Namespace) -> No
     assert seen == {"FAILURES": "True", "HEARD": "True", "SPINNING": "True"}
 
 
+def test_a_busy_node_of_a_composed_process_holds_up_none_of_the_others(
+    netns: Namespace,
+) -> None:
+    run = netns.run(python_argv("checks.py", "composed_apart"), timeout=150)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert run.stdout.split() == ["BUSY", "True", "HEARD_WHILE_BUSY", "True"], run.stdout
+
+
 def test_services_answer_and_a_missing_one_is_unavailable(netns: Namespace) -> None:
     seen = _observed(netns, "services")
     assert seen["ANSWER"] == "echo:x 0.25 -0.5"

@@ -110,7 +110,7 @@ class Ros2ActionServer(ActionServer):
             goal_callback=self._on_goal_request,
             handle_accepted_callback=self._on_accepted,
             cancel_callback=self._on_cancel_request,
-            callback_group=node.process.reentrant,
+            callback_group=node.spin.reentrant,
             result_timeout=RESULT_KEPT_SIMULATED if node.process.simulated else RESULT_KEPT_SECONDS,
         )
 
@@ -134,7 +134,7 @@ class Ros2ActionServer(ActionServer):
     def _on_accepted(self, handle: Any) -> None:
         goal_id = str(uuid.UUID(bytes=bytes(handle.goal_id.uuid)))
         goal = from_ros2(handle.request, self.action_type.Goal)
-        entry = _Goal(handle, self._node.process.rcl_future())
+        entry = _Goal(handle, self._node.spin.future())
         # rclpy answers the goal request before it calls this, so the client's cancel can
         # be taken first (another executor task): the lock orders the two on the loop
         with self._lock:
@@ -211,7 +211,7 @@ class Ros2ActionServer(ActionServer):
         except MessageError as exc:
             self._node.log.warning("%s: result not converted: %s", self.name, exc)
             payload = self._cls.Result()
-        self._node.process.settle(entry.outcome, (goal.status, payload))
+        self._node.spin.settle(entry.outcome, (goal.status, payload))
         if not entry.executed:  # recalled (or refused) before it ran: rclpy still needs
             entry.executed = True  # the execute callback to give the client its result
             try:
@@ -234,7 +234,7 @@ class Ros2ActionServer(ActionServer):
         with self._lock:
             entries = list(self._goals.values())
         for entry in entries:
-            self._node.process.settle(entry.outcome, (GoalStatus.ABORTED, self._cls.Result()))
+            self._node.spin.settle(entry.outcome, (GoalStatus.ABORTED, self._cls.Result()))
 
 
 class _Client:
@@ -370,7 +370,7 @@ class Ros2ActionClient(GoalClient):
             action_class(action_type),
             name,
             lambda msg: node.call_threadsafe(self._receive_status, msg),
-            callback_group=node.process.reentrant,
+            callback_group=node.spin.reentrant,
         )
         self._stop_watchdog = node.ticker.every(min(0.1, status_timeout / 4), self._check_alive)
 

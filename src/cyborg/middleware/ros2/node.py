@@ -1,9 +1,10 @@
 """The node API on ROS 2: one process, one rclpy context, executor and asyncio loop.
 
-`Ros2Process` creates the rclpy context and node once per process and spins a
-`SingleThreadedExecutor` on one background thread. A composed process (`cyborg
-ros2 up --compose`) adds more nodes to it (`add_node`): each its own rclpy node
-in the graph, all on the one context (one DDS participant), executor and loop.
+`Ros2Process` creates the rclpy context and node once per process and spins the
+node's `SingleThreadedExecutor` on a background thread (`NodeExecutor`). A composed
+process (`cyborg ros2 up --compose`) adds more nodes to it (`add_node`): each its own
+rclpy node in the graph with its own executor, all on the one context (one DDS
+participant) and loop.
 Everything rclpy delivers (messages, service requests, action traffic, `/clock`)
 is handed to the loop with `call_soon_threadsafe`, so module code runs exactly as
 on the embedded middleware and on ROS 1.
@@ -39,9 +40,9 @@ from cyborg.errors import NotAvailableError
 from cyborg.middleware.loop_process import LoopProcess
 from cyborg.middleware.ros2.actions import Ros2ActionClient, Ros2ActionServer
 from cyborg.middleware.ros2.convert import service_class
+from cyborg.middleware.ros2.node_executor import NodeExecutor
 from cyborg.middleware.ros2.qos import topic_qos
 from cyborg.middleware.ros2.services import Ros2ServiceServer, call_service
-from cyborg.middleware.ros2.spin import spin_until_shutdown
 from cyborg.middleware.ros2.topics import Ros2Publisher, Ros2Subscription, SenderNames
 from cyborg.middleware.sim_loop import SimTimeLoop
 from cyborg.middleware.threaded_node import ThreadedNode
@@ -85,8 +86,8 @@ def split_name(name: str) -> tuple[str, str]:
 
 
 class Ros2Node(ThreadedNode):
-    """A node of a ROS 2 process: its own rclpy node on the process's context, executor and
-    loop (a process has one; a composed process one per module, `Ros2Process.add_node`)."""
+    """A node of a ROS 2 process: its own rclpy node and executor on the process's context
+    and loop (a process has one; a composed process one per module, `Ros2Process.add_node`)."""
 
     publisher_class = Ros2Publisher
     subscription_class = Ros2Subscription
@@ -95,11 +96,12 @@ class Ros2Node(ThreadedNode):
     action_client_class = Ros2ActionClient
     _call_service = staticmethod(call_service)
 
-    def __init__(self, process: Ros2Process, seed: int, rcl: Any = None) -> None:
-        rcl = process.rcl if rcl is None else rcl
+    def __init__(self, process: Ros2Process, seed: int, rcl: Any, spin: NodeExecutor) -> None:
         super().__init__(process, rcl.get_fully_qualified_name(), rcl.get_namespace(), seed)
         self.process: Ros2Process = process
         self.rcl = rcl
+        self.spin = spin
+        """This node's executor and callback groups (`in_order`, `reentrant`)."""
         self.senders = SenderNames(self.rcl)
         self._clients: dict[str, Any] = {}
         self._params: dict[str, Any] = {}
@@ -115,17 +117,17 @@ class Ros2Node(ThreadedNode):
             PARAMETERS,
             self._on_param,
             topic_qos(PARAMETERS, publisher=False),
-            callback_group=process.in_order,
+            callback_group=spin.in_order,
         )
 
     # -- threads ------------------------------------------------------------
     async def await_loop(self, coro: Coroutine[Any, Any, T]) -> T:
         """From an executor callback (a coroutine): run `coro` on the loop and await its
         result without holding the executor's thread."""
-        done = self.process.rcl_future()
+        done = self.spin.future()
 
         def settle(loop_future: concurrent.futures.Future[T]) -> None:
-            self.process.settle(done, loop_future)
+            self.spin.settle(done, loop_future)
 
         asyncio.run_coroutine_threadsafe(coro, self.loop).add_done_callback(settle)
         result: T = await done  # rclpy's future raises the coroutine's error here
@@ -160,7 +162,7 @@ class Ros2Node(ThreadedNode):
         client = self._clients.get(name)
         if client is None:
             client = self.rcl.create_client(
-                service_class(srv_type), name, callback_group=self.process.reentrant
+                service_class(srv_type), name, callback_group=self.spin.reentrant
             )
             self._clients[name] = client
         return client
@@ -291,7 +293,7 @@ class Ros2Node(ThreadedNode):
                 client = self.rcl.create_client(
                     GetParameters,
                     f"{origin}/get_parameters",
-                    callback_group=self.process.reentrant,
+                    callback_group=self.spin.reentrant,
                 )
                 self._param_clients[origin] = client
         return client
@@ -366,16 +368,14 @@ class Ros2Process(LoopProcess):
                 "its interpreter (see docs/ros2.md)"
             )
         import rclpy
-        from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
         from rclpy.context import Context
-
-        from cyborg.middleware.ros2.writer_info import executor_class
 
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
         simulated = bool(sim_time)
         self._sim_time = simulated
         self._rcl_nodes: list[Any] = []
+        self._spins: list[NodeExecutor] = []
         try:
             self.rcl = self._create_rcl(node_name)
         except Ros2Unavailable:
@@ -386,19 +386,16 @@ class Ros2Process(LoopProcess):
         others (`DISCOVERY_GRACE`)."""
         self.node_name = self.rcl.get_fully_qualified_name()
         self.action_servers: list[Ros2ActionServer] = []
-        self.in_order = MutuallyExclusiveCallbackGroup()
-        self.reentrant = ReentrantCallbackGroup()
         self.loop: asyncio.AbstractEventLoop
         if simulated:
             loop = SimTimeLoop()
             self.loop = loop
-            self._follow_clock(loop)
         else:
             self.loop = asyncio.new_event_loop()
-        self.executor = executor_class()(context=self.context)
-        self.executor.add_node(self.rcl)
-        self._spinner = threading.Thread(target=self._spin, name="rclpy executor", daemon=True)
-        self._spinner.start()
+        first = NodeExecutor(self.context, self.rcl)
+        self._spins.append(first)
+        if simulated:
+            self._follow_clock(loop, first)
         if simulated and not loop.ticking.wait(clock_timeout):
             self._stop_rclpy()
             # starting at time 0 and jumping to the first stamp later would make every
@@ -407,7 +404,7 @@ class Ros2Process(LoopProcess):
                 f"use_sim_time is set but nothing published /clock within "
                 f"{clock_timeout:.0f} s (start `cyborg ros2 clock` or a simulator)"
             )
-        self.node: Ros2Node = Ros2Node(self, seed)
+        self.node: Ros2Node = Ros2Node(self, seed, self.rcl, first)
         self.nodes: list[Ros2Node] = [self.node]
         """Every node of this process, the first one `node` (more: `add_node`)."""
         self._stopping = False
@@ -435,10 +432,12 @@ class Ros2Process(LoopProcess):
 
     def add_node(self, node_name: str, seed: int = 0) -> Ros2Node:
         """Another node in this process (composition): its own name, topics, services,
-        actions and parameters in the graph, on this process's context, executor and loop."""
+        actions and parameters in the graph, and its own executor, on this process's context
+        and loop."""
         rcl = self._create_rcl(node_name)
-        self.executor.add_node(rcl)
-        node = Ros2Node(self, seed, rcl)
+        spin = NodeExecutor(self.context, rcl)
+        self._spins.append(spin)
+        node = Ros2Node(self, seed, rcl, spin)
         self.nodes.append(node)
         return node
 
@@ -446,7 +445,7 @@ class Ros2Process(LoopProcess):
         """The node of this process with the fully qualified `name`, if there is one."""
         return next((n for n in self.nodes if n.name == name), None)
 
-    def _follow_clock(self, loop: SimTimeLoop) -> None:
+    def _follow_clock(self, loop: SimTimeLoop, spin: NodeExecutor) -> None:
         from rosgraph_msgs.msg import Clock as ClockMsg
 
         def on_clock(msg: Any) -> None:
@@ -457,46 +456,19 @@ class Ros2Process(LoopProcess):
             CLOCK,
             on_clock,
             topic_qos(CLOCK, publisher=False),
-            callback_group=self.in_order,
+            callback_group=spin.in_order,
         )
 
-    def _spin(self) -> None:
-        spin_until_shutdown(self.executor, self.context)
-
-    # -- handing results to executor coroutines -------------------------------------
-    def rcl_future(self) -> Any:
-        """An rclpy future an executor coroutine awaits and another thread completes."""
-        from rclpy.task import Future
-
-        return Future(executor=self.executor)
-
-    def settle(self, future: Any, outcome: concurrent.futures.Future[Any] | Any) -> None:
-        """Complete `future` (from any thread) with a value, or with a finished
-        `concurrent.futures.Future`'s result or error, and wake the executor: rclpy
-        resumes a waiting coroutine only when its executor wakes."""
-        if future.done():
-            return
-        if isinstance(outcome, concurrent.futures.Future):
-            if outcome.cancelled():
-                future.set_exception(concurrent.futures.CancelledError())
-            elif outcome.exception() is not None:
-                future.set_exception(outcome.exception())
-            else:
-                future.set_result(outcome.result())
-        else:
-            future.set_result(outcome)
-        with contextlib.suppress(Exception):  # shutting down: nothing waits any more
-            self.executor.wake()
-
     def _stop_rclpy(self) -> None:
-        with contextlib.suppress(Exception):
-            self.executor.shutdown(timeout_sec=2.0)
+        for spin in self._spins:
+            spin.shutdown()
         for rcl in reversed(self._rcl_nodes):
             with contextlib.suppress(Exception):
                 rcl.destroy_node()
         with contextlib.suppress(Exception):
             self.context.try_shutdown()
-        self._spinner.join(timeout=2.0)
+        for spin in self._spins:
+            spin.join(timeout=2.0)
 
     def shutdown(self) -> None:
         """Close the node, let cancellations run, stop rclpy and close the loop."""

@@ -37,7 +37,7 @@ class Ros2ServiceServer(LoopServiceServer):
         super().__init__(node, name, srv_type, handler)
         self._node: Ros2Node = node
         self._service = node.rcl.create_service(
-            service_class(srv_type), name, self._on_request, callback_group=node.process.reentrant
+            service_class(srv_type), name, self._on_request, callback_group=node.spin.reentrant
         )
 
     async def _on_request(self, ros_request: Any, ros_response: Any) -> Any:  # the executor

@@ -164,7 +164,7 @@ class Ros2Subscription(Subscription):
             topic,
             self._on_ros,
             qos,
-            callback_group=node.process.in_order,
+            callback_group=node.spin.in_order,
         )
         want_writer(self._sub)  # the sender is the writer's node (Jazzy: writer_info)
 
