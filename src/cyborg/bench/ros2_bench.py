@@ -3,10 +3,11 @@
 Both systems run as separate processes with the ROS 2 env's interpreter inside a private
 network namespace made for the run (`unshare -n`, loopback up: DDS traffic never leaves
 the machine; needs root). Ours is the real controller node on the ROS 2 adapter with two
-adapter action servers (separate processes, and composed: the three nodes in one
-process); stock is a minimal `rclpy.action.ActionClient` controller with two
-`rclpy.action.ActionServer`s (see `cyborg.middleware.ros2.bench_nodes`). The same plain rclpy driver
-times both in the same run. Without ROS 2 (or root) it yields no figures and logs why.
+adapter action servers (separate processes, and composed: the three nodes in one process
+with twelve idle module nodes beside them, the fifteen nodes of a composed robot); stock
+is a minimal `rclpy.action.ActionClient` controller with two `rclpy.action.ActionServer`s
+(see `cyborg.middleware.ros2.bench_nodes`). The same plain rclpy driver times both in the
+same run. Without ROS 2 (or root) it yields no figures and logs why.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import contextlib
 import json
 import logging
 import os
+import random
 import shutil
 import signal
 import statistics
@@ -27,10 +29,23 @@ from cyborg.bench.registry import Figure, benchmark
 
 log = logging.getLogger("cyborg.bench.ros2")
 NODES = "cyborg.middleware.ros2.bench_nodes"
+COMPOSED_NODES = 15
+"""Nodes in the composed variant's process: as many as `cyborg ros2 up --compose` puts in
+its one process (the fifteen modules). The switch involves three of them; the others are
+idle, but what a process holds is part of what a composed switch costs (rclpy's executor
+once walked every entity of every node on each wake)."""
 COMPOSED_NOTE = (
-    "{} switches, the controller and the two servers composed in one process (the driver "
-    "apart), private netns (loopback)"
+    "{} switches, the controller and the two servers composed in one process of "
+    f"{COMPOSED_NODES} nodes (the others idle; the driver apart), private netns (loopback)"
 )
+INTERVAL_DRAWS = 1000
+
+
+def composed_modules() -> str:
+    """The composed variant's `ros2 node` argument: the servers, the controller, and idle
+    modules up to `COMPOSED_NODES`."""
+    idle = [f"cyborg_bench_idle_{i}={NODES}:idle_module" for i in range(COMPOSED_NODES - 2)]
+    return ",".join([f"cyborg_bench_servers={NODES}:start_servers", "controller", *idle])
 
 
 def _percentile(values: list[float], q: float) -> float:
@@ -131,7 +146,7 @@ def _run_variant(
             behaviour.write_text(BEHAVIOUR)
             module = "controller"
             if variant == "composed":  # the servers' node in the controller's process
-                module = f"cyborg_bench_servers={NODES}:start_servers,controller"
+                module = composed_modules()
             else:
                 space.start([python, "-m", NODES, "our_servers"])
             space.start([python, "-m", "cyborg.cli.main", "ros2", "node", module,
@@ -197,9 +212,30 @@ def _in_fresh_namespace(
         space.close()
 
 
+def ratio_interval(
+    separate: list[list[float]], composed: list[list[float]], q: float, draws: int = INTERVAL_DRAWS
+) -> tuple[float, float]:
+    """The 95 % interval of (composed's q-th percentile / separate's) by a block bootstrap:
+    each draw takes each form's runs with replacement, then the values within each run, so
+    the spread between runs (the machine's drift) counts as well as that within them."""
+    rng = random.Random(0)
+
+    def draw(blocks: list[list[float]]) -> list[float]:
+        values: list[float] = []
+        for block in rng.choices(blocks, k=len(blocks)):
+            values += rng.choices(block, k=len(block))
+        return values
+
+    ratios = sorted(
+        _percentile(draw(composed), q) / _percentile(draw(separate), q) for _ in range(draws)
+    )
+    return ratios[int(0.025 * draws)], ratios[int(0.975 * draws) - 1]
+
+
 def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list[Figure]:
-    rounds = 1 if count < 100 else 2  # ABBA once (quick) or twice
+    rounds = 1 if count < 100 else 4  # ABBA once (quick) or four times
     per_block = count // (len(BLOCKS) // 2 * rounds)
+    blocks: dict[str, list[list[float]]] = {"ours": [], "composed": []}
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
         home = Path(tmp)
         env = bench_env(home, CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
@@ -207,6 +243,8 @@ def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list
         for variant in BLOCKS * rounds:
             values, missed = _in_fresh_namespace(home, env, python, variant, per_block)
             runs[variant] = (runs[variant][0] + values, runs[variant][1] + missed)
+            if values:
+                blocks[variant].append(values)
         runs["stock"] = _in_fresh_namespace(home, env, python, "stock", count)
     separate = f"{count} switches, separate processes, private netns (loopback), {distro}"
     composed_note = f"{COMPOSED_NOTE.format(count)}, {distro}"
@@ -236,12 +274,19 @@ def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list
             table.get(f"{area}.composed_event_to_active"),
         )
         if ours and composed is not None:
+            prefix = f"{area}.composed_event_to_active_{name}_vs_separate"
             figures.append(
-                Figure(f"{area}.composed_event_to_active_{name}_vs_separate",
-                       round(composed / ours, 3), "ratio",
+                Figure(prefix, round(composed / ours, 3), "ratio",
                        f"composed {name} / separate {name}, runs alternating (ABBA) in the same "
                        f"run, {distro}; target <= 1")
             )  # fmt: skip
+            low, high = ratio_interval(blocks["ours"], blocks["composed"], float(name[1:]))
+            how = f"95 % interval of that ratio (block bootstrap over {len(blocks['ours'])} runs"
+            figures += [
+                Figure(f"{prefix}_ci95_low", round(low, 3), "ratio",
+                       f"{how} each), {distro}; at most 1: not measurably worse"),
+                Figure(f"{prefix}_ci95_high", round(high, 3), "ratio", f"{how} each), {distro}"),
+            ]  # fmt: skip
     ours, stock = p99.get(f"{area}.event_to_active"), p99.get(f"{area}.stock_rclpy_event_to_active")
     if ours is not None and stock:
         figures.append(

@@ -8,7 +8,7 @@ monotonic clock, until the other server's status shows a new goal EXECUTING.
 
 - `our_servers`: the two servers on the node API's ROS 2 adapter (the real controller
   node runs beside them: `cyborg ros2 node controller --behaviour bench.yaml`); composed,
-  `start_servers` is a plugin in the controller's process.
+  `start_servers` is a plugin in the controller's process, with `idle_module`s beside.
 - `stock_servers`: the two servers with plain `rclpy.action.ActionServer`.
 - `stock_controller`: a minimal controller on `rclpy.action.ActionClient` doing what the
   thesis's controller did per transition: cancel, wait for the result, publish the state
@@ -45,6 +45,14 @@ def start_servers(node: Any) -> list[Any]:
         node.action_server(action_name(state), StateMachineAction, run_until_canceled)
         for state in STATES
     ]
+
+
+def idle_module(node: Any) -> list[Any]:
+    """A module that does nothing (a plugin's start function): the composed variant fills
+    its process with these up to the fifteen nodes of a composed robot, each with what
+    every node has (parameter services, the parameter topic), so the process's executors
+    hold what they would on a robot."""
+    return []
 
 
 def our_servers() -> None:
