@@ -72,4 +72,6 @@ class NodeExecutor:
             self.executor.shutdown(timeout_sec=2.0)
 
     def join(self, timeout: float) -> None:
+        """Wait (at most `timeout`) for the spinner to end: after the context is shut down,
+        so a callback still running is not cut off by the interpreter's exit."""
         self.thread.join(timeout=timeout)
