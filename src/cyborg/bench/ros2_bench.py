@@ -236,16 +236,19 @@ def _event_to_active_on(python: str, count: int, area: str, distro: str) -> list
     rounds = 1 if count < 100 else 4  # ABBA once (quick) or four times
     per_block = count // (len(BLOCKS) // 2 * rounds)
     blocks: dict[str, list[list[float]]] = {"ours": [], "composed": []}
+    """Each form's runs, one list of latencies per run (the interval resamples runs)."""
+    missed_by = {"ours": 0, "composed": 0}
     with tempfile.TemporaryDirectory(prefix="cyborg-ros2-bench-") as tmp:
         home = Path(tmp)
         env = bench_env(home, CYBORG_ROS2_PYTHON=python, CYBORG_ROS2_DISTRO=distro)
-        runs: dict[str, tuple[list[float], int]] = {"ours": ([], 0), "composed": ([], 0)}
         for variant in BLOCKS * rounds:
-            values, missed = _in_fresh_namespace(home, env, python, variant, per_block)
-            runs[variant] = (runs[variant][0] + values, runs[variant][1] + missed)
+            values, lost = _in_fresh_namespace(home, env, python, variant, per_block)
+            missed_by[variant] += lost
             if values:
                 blocks[variant].append(values)
-        runs["stock"] = _in_fresh_namespace(home, env, python, "stock", count)
+        stock_run = _in_fresh_namespace(home, env, python, "stock", count)
+    runs = {v: ([x for block in blocks[v] for x in block], missed_by[v]) for v in blocks}
+    runs["stock"] = stock_run
     separate = f"{count} switches, separate processes, private netns (loopback), {distro}"
     composed_note = f"{COMPOSED_NOTE.format(count)}, {distro}"
     figures: list[Figure] = []

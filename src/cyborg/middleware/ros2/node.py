@@ -1,4 +1,4 @@
-"""The node API on ROS 2: one process, one rclpy context, executor and asyncio loop.
+"""The node API on ROS 2: one process, one rclpy context and asyncio loop, an executor per node.
 
 `Ros2Process` creates the rclpy context and node once per process and spins the
 node's `SingleThreadedExecutor` on a background thread (`NodeExecutor`). A composed
@@ -96,7 +96,8 @@ class Ros2Node(ThreadedNode):
     action_client_class = Ros2ActionClient
     _call_service = staticmethod(call_service)
 
-    def __init__(self, process: Ros2Process, seed: int, rcl: Any, spin: NodeExecutor) -> None:
+    def __init__(self, process: Ros2Process, seed: int, spin: NodeExecutor) -> None:
+        rcl = spin.rcl
         super().__init__(process, rcl.get_fully_qualified_name(), rcl.get_namespace(), seed)
         self.process: Ros2Process = process
         self.rcl = rcl
@@ -374,13 +375,14 @@ class Ros2Process(LoopProcess):
         rclpy.init(context=self.context, domain_id=domain_id, signal_handler_options=_no_signals())
         simulated = bool(sim_time)
         self._sim_time = simulated
-        self._rcl_nodes: list[Any] = []
         self._spins: list[NodeExecutor] = []
+        """Every node's executor, in the order the nodes were made (each holds its node)."""
         try:
-            self.rcl = self._create_rcl(node_name)
+            first = self._open_node(node_name)
         except Ros2Unavailable:
             self.context.try_shutdown()
             raise
+        self.rcl = first.rcl
         self.started = time.monotonic()
         """When this process's participant (made with its first node) began discovering the
         others (`DISCOVERY_GRACE`)."""
@@ -392,8 +394,6 @@ class Ros2Process(LoopProcess):
             self.loop = loop
         else:
             self.loop = asyncio.new_event_loop()
-        first = NodeExecutor(self.context, self.rcl)
-        self._spins.append(first)
         if simulated:
             self._follow_clock(loop, first)
         if simulated and not loop.ticking.wait(clock_timeout):
@@ -404,14 +404,15 @@ class Ros2Process(LoopProcess):
                 f"use_sim_time is set but nothing published /clock within "
                 f"{clock_timeout:.0f} s (start `cyborg ros2 clock` or a simulator)"
             )
-        self.node: Ros2Node = Ros2Node(self, seed, self.rcl, first)
+        self.node: Ros2Node = Ros2Node(self, seed, first)
         self.nodes: list[Ros2Node] = [self.node]
         """Every node of this process, the first one `node` (more: `add_node`)."""
         self._stopping = False
 
-    def _create_rcl(self, node_name: str) -> Any:
+    def _open_node(self, node_name: str) -> NodeExecutor:
         """An rclpy node on this process's context, with the parameters and services every
-        node of the system has (`use_sim_time`, the parameter services)."""
+        node of the system has (`use_sim_time`, the parameter services), spinning on its
+        own executor."""
         import rclpy
         from rclpy.parameter import Parameter
 
@@ -427,17 +428,15 @@ class Ros2Process(LoopProcess):
             )
         except Exception as exc:
             raise Ros2Unavailable(f"cannot create the ROS 2 node {node_name!r}: {exc}") from exc
-        self._rcl_nodes.append(rcl)
-        return rcl
+        spin = NodeExecutor(self.context, rcl)
+        self._spins.append(spin)
+        return spin
 
     def add_node(self, node_name: str, seed: int = 0) -> Ros2Node:
         """Another node in this process (composition): its own name, topics, services,
         actions and parameters in the graph, and its own executor, on this process's context
         and loop."""
-        rcl = self._create_rcl(node_name)
-        spin = NodeExecutor(self.context, rcl)
-        self._spins.append(spin)
-        node = Ros2Node(self, seed, rcl, spin)
+        node = Ros2Node(self, seed, self._open_node(node_name))
         self.nodes.append(node)
         return node
 
@@ -462,9 +461,9 @@ class Ros2Process(LoopProcess):
     def _stop_rclpy(self) -> None:
         for spin in self._spins:
             spin.shutdown()
-        for rcl in reversed(self._rcl_nodes):
+        for spin in reversed(self._spins):
             with contextlib.suppress(Exception):
-                rcl.destroy_node()
+                spin.rcl.destroy_node()
         with contextlib.suppress(Exception):
             self.context.try_shutdown()
         for spin in self._spins:

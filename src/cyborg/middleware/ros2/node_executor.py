@@ -19,7 +19,7 @@ from cyborg.middleware.ros2.spin import spin_until_shutdown
 
 
 class NodeExecutor:
-    """The executor, spinner thread and callback groups of one rclpy node.
+    """One rclpy node with its executor, spinner thread and callback groups.
 
     `in_order` keeps a node's messages in their order (one at a time); `reentrant` lets
     service and action coroutines wait for the loop without holding the others up."""
@@ -30,6 +30,8 @@ class NodeExecutor:
         from cyborg.middleware.ros2.writer_info import executor_class
 
         self.context = context
+        self.rcl = rcl
+        """The rclpy node this executor spins (the process destroys it)."""
         self.in_order = MutuallyExclusiveCallbackGroup()
         self.reentrant = ReentrantCallbackGroup()
         self.executor = executor_class()(context=context)
