@@ -23,8 +23,9 @@ from cyborg.controller.node import ControllerNode
 from cyborg.emotion.node import EmotionSystem
 from cyborg.maps.default_map import DEFAULT_MAP_PATH, load_default_map
 from cyborg.middleware.embedded.system import EmbeddedSystem
-from cyborg.msgs.cyborg_controller import StateMachineAction, SystemState
+from cyborg.msgs.cyborg_controller import EmotionalState, StateMachineAction, SystemState
 from cyborg.msgs.std_msgs import String
+from cyborg.names import EMOTIONAL_STATE
 from cyborg.navigation.database import NavigationDatabase
 from cyborg.navigation.node import NavigationModule
 from cyborg.navigation.reach import RouteCheck
@@ -228,3 +229,29 @@ def test_a_trip_that_fails_on_the_way_says_so_once_after_the_confirmation(
     confirmed = [i for i, s in enumerate(world.speech) if "At once." in s]
     assert len(stuck) == 1 and len(confirmed) == 1 and confirmed[0] < stuck[0]
     assert not any(CANNOT in s for s in world.speech)
+
+
+def test_an_appointment_ends_a_wander_through_the_controller(tmp_path: Path) -> None:
+    """The wander ends and the schedule's event follows it: the real controller takes
+    both in order (moving -> idle -> planning) and the robot goes to its appointment."""
+    start = dt.datetime(2026, 12, 14, 15, 29, 50)
+    with (
+        EmbeddedSystem(seed=3, start=start) as system,
+        NavigationDatabase(tmp_path / "nav.db") as db,
+    ):
+        db.add_event("cafeteria", "2026-12-14T15:30", "2026-12-14T15:59")
+        world = World(system, db)
+        mood = world.user.publisher(EMOTIONAL_STATE, EmotionalState, latch=True)
+        mood.publish(EmotionalState("neutral", "curious", 0.0, 0.0, 0.0))  # it wanders
+        world.event("navigation_emotional")
+        assert world.wait_state("navigation_moving", 5)
+        assert world.navigation.ctx.wander
+        wandered = ("navigation_moving", "navigation_wandering_completed", "idle")
+        assert system.run_until(lambda: wandered in world.path(), 30)
+        # ended by the appointment (a check every 5 s, a wander's poll every 0.5 s), not
+        # by itself: begun at 15:29:51.5, it would last MIN_WANDER, until 15:30:06.5
+        assert world.user.datetime() < start + dt.timedelta(seconds=13)
+        assert system.run_until(lambda: world.distance_to("cafeteria") <= TOLERANCE, 300)
+        path = world.path()
+        ended = path.index(wandered)
+        assert path[ended + 1] == ("idle", "navigation_scheduler", "navigation_planning")

@@ -447,6 +447,47 @@ def test_the_scheduler_stays_with_the_visitor_after_a_trip(tmp_path: Path) -> No
         harness.close()
 
 
+def test_the_schedule_is_checked_as_the_stay_ends(tmp_path: Path) -> None:
+    """The appointment comes before the robot's own ideas: the motivator decides at its
+    period once the same stay is over, so a check only at the scheduler's period (here a
+    minute) would let a wander of its own go first."""
+    start = dt.datetime(2026, 12, 14, 15, 29)
+    harness = Harness(tmp_path, start=start, check_period=60.0)
+    try:
+        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
+        harness.state("idle", "succeeded", "navigation_talking")
+        arrived = harness.test.now()
+        assert harness.wait_event("navigation_scheduler", STAY + 1.0)
+        assert harness.test.now() - arrived >= STAY
+    finally:
+        harness.close()
+
+
+@pytest.mark.parametrize("wander", [True, False], ids=["a wander ends", "a trip does not"])
+def test_an_appointment_that_starts_on_the_way(tmp_path: Path, wander: bool) -> None:
+    """Wandering is passing time: the calendar ends it, and the scheduler's event follows
+    the wander's end, so the controller takes it from idle (the thesis's behaviour has no
+    other way out of moving for it). A trip someone asked for is kept."""
+    start = dt.datetime(2026, 12, 14, 15, 29, 50)
+    harness = Harness(tmp_path, start=start, check_period=1.0)
+    try:
+        harness.db.add_event("cafeteria", "2026-12-14T15:30", "2026-12-14T15:59")
+        harness.emotion("curious")  # a wander goes on while curious
+        harness.ctx.wander = wander
+        harness.ctx.target = None if wander else harness.place("el6")
+        harness.base.travel = 60.0
+        handle = harness.goal("moving", "navigation_start_moving", "navigation_planning")
+        harness.state("navigation_moving", "navigation_start_moving", "navigation_planning")
+        assert harness.wait_event("navigation_scheduler", 20.0) == wander
+        if wander:  # in that order, one of each
+            assert harness.rec.events == ["navigation_wandering_completed", "navigation_scheduler"]
+            assert "stop" in harness.base.calls
+        else:
+            assert not handle.done
+    finally:
+        harness.close()
+
+
 def test_a_broken_database_is_survived(h: Harness) -> None:
     h.state("idle")
     h.db.close()  # every read now fails

@@ -59,3 +59,9 @@ class NavigationContext:
     """an event a visitor asked for on a trip ('tell me a joke'), sent as the trip ends"""
     awaiting_answer: bool = False
     answers: asyncio.Queue[Understanding] = field(default_factory=asyncio.Queue)
+
+    @property
+    def wandering(self) -> bool:
+        """The robot is passing time on a wander of its own (not on a trip): it listens and
+        keeps its schedule there as in idle."""
+        return self.state == "navigation_moving" and self.wander

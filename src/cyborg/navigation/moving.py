@@ -92,6 +92,8 @@ class MovingServer:
         self.halts = 0
         self.coasting: Any = None
         """The old trip's goal, left running after a new destination was asked for."""
+        self._after_wander: str | None = None
+        """The event that ends the current wander early, sent right after it ends."""
 
     def halt(self) -> None:
         """Stop the base now: cancel the trip's goal and call the base's stop service."""
@@ -104,6 +106,13 @@ class MovingServer:
                 handle.cancel()
         self.coasting = None
         self.node.spawn(self._stop(), name="navigation:halt")
+
+    def end_wander(self, then: str) -> None:
+        """End the current wander now and send `then` right after its
+        `navigation_wandering_completed`: the controller takes both in order (idle, then
+        `then` from idle), so nothing of the robot's own gets in between. The schedule
+        uses it: an appointment ends passing time, with the behaviour's own transitions."""
+        self._after_wander = then
 
     def stop_coasting(self) -> None:
         """The behaviour did not go on to a new trip after a change of destination:
@@ -196,10 +205,13 @@ class MovingServer:
         except ServiceError as exc:
             return self._abort(goal, f"the base cannot wander: {exc}")
         stopped = False
+        self._after_wander = None
         self.node.set_param(WANDERING, True)
         try:
             last_feedback = began = self.node.now()
-            while self.ctx.emotion in WANDER_EMOTIONS or self.node.now() - began < self.min_wander:
+            while self._after_wander is None and (
+                self.ctx.emotion in WANDER_EMOTIONS or self.node.now() - began < self.min_wander
+            ):
                 if self._was_halted():
                     stopped = True  # halt() stopped the base
                     return await self._halted_result(goal)
@@ -210,6 +222,9 @@ class MovingServer:
             await self._stop()
             stopped = True
             self.out.emit(WANDERING_COMPLETED)
+            then, self._after_wander = self._after_wander, None
+            if then is not None:
+                self.out.emit(then)
             await self.node.sleep(self.handover_timeout)
             return self._abort(goal, f"the controller did not take {WANDERING_COMPLETED}")
         finally:

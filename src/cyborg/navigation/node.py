@@ -86,6 +86,9 @@ ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *OWN_ANSWERS)
 TRIP_STATES = frozenset({"navigation_planning", "navigation_moving"})
 """States a change of destination passes through: the old goal may keep the base
 moving only in these."""
+STAY_MARGIN = 0.05
+"""Seconds after the stay's end at which the schedule is checked: past it, whatever the
+clock's rounding."""
 TRIP_ENDS = frozenset({"idle", "conversation"})
 """Where a trip ends (arrived, or 'never mind'): a request kept on the way is sent there."""
 
@@ -284,6 +287,9 @@ class NavigationModule:
             self.scheduler.taken()
         if (msg.from_system_state, msg.to_system_state) == ARRIVAL:
             self.scheduler.arrived(self.node.now())
+            # the first moment the stay allows, before the robot's own ideas (the motivator
+            # decides at its period after the same stay): an appointment comes first
+            self.node.call_later(self.scheduler.stay + STAY_MARGIN, self.check_schedule)
         if (msg.from_system_state, msg.to_system_state) == ("conversation", "idle"):
             self.ctx.visitor_at = None  # the conversation said its own goodbye as it ended
         kept = self.ctx.kept_request
@@ -503,15 +509,23 @@ class NavigationModule:
         except CyborgError as exc:
             self.log.error("schedule check skipped: %s", exc)
             return
+        # an appointment ends a wander: wandering is passing time, the calendar is an
+        # obligation (a robot that went wandering after its stay kept its appointment only
+        # when the wander happened to end); a trip someone asked for is kept
+        wandering = self.ctx.wandering
+        state = "idle" if wandering else self.ctx.state
         due = self.scheduler.check(
-            self.node.datetime(), self.node.now(), self.ctx.position, self.ctx.state, events, places
+            self.node.datetime(), self.node.now(), self.ctx.position, state, events, places
         )
         if due is not None:
             self.log.info(
                 "scheduled at %s (%s): %s", due.place.name, due.occurrence.start, due.reason
             )
             self.ctx.scheduled = due.place
-            self.out.emit(self.scheduler_event)
+            if wandering:
+                self.moving.end_wander(then=self.scheduler_event)
+            else:
+                self.out.emit(self.scheduler_event)
 
     def close(self) -> None:
         self.timer.cancel()
