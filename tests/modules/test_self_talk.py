@@ -70,6 +70,8 @@ def test_questions_about_the_robot_are_told_from_questions_about_other_things() 
         "how are you feeling": "feeling",
         "how old are you": "age",
         "when were you born": "age",
+        "who made you": "origin",
+        "where do you come from": "origin",
     }
     for text, intent in asked.items():
         assert parser.parse(text).intent == intent, text

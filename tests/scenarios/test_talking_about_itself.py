@@ -131,3 +131,17 @@ def test_where_it_lives_and_what_it_thinks_of_its_job_are_not_places(
         handle.run_for(3.0)
         assert [t.to_state for t in handle.transitions][-1] == "conversation"
         assert all(t.to_state != "navigation_talking" for t in handle.transitions)
+
+
+def test_who_made_it_and_where_it_comes_from_are_told_not_taken_for_places(
+    tmp_path: Path,
+) -> None:
+    """'Where do you come from?' was a question about a place called 'come from': the
+    robot said it did not know that place and offered the information desk."""
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        assert _reply_to(handle, "who made you?") in LINES["origin"]
+        handle.run_for(3.0)
+        assert _reply_to(handle, "where do you come from?") in LINES["origin"]
+        handle.run_for(3.0)
+        assert all(t.to_state != "navigation_talking" for t in handle.transitions)

@@ -167,6 +167,26 @@ INTENTS = (
         ("where do you live", "where do you sleep", "where do you go at night"),
         cues=("you live", "you sleep", "you stay at night"),
     ),
+    Intent(
+        "origin",
+        None,
+        (
+            "who made you",
+            "who built you",
+            "who created you",
+            "where do you come from",
+            "where are you from",
+        ),
+        cues=(
+            "made you",
+            "built you",
+            "created you",
+            "designed you",
+            "you come from",
+            "are you from",
+            "who owns you",
+        ),
+    ),
 )
 """What the conversation module answers by itself."""
 

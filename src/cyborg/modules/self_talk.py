@@ -174,6 +174,12 @@ LINES: dict[str, tuple[str, ...]] = {
         "Right here, in this building. At night I rest at my charging station.",
         "I live here! My charging station is my bed.",
     ),
+    "origin": (
+        "I was built in the NTNU Cyborg project, at the Norwegian University of Science "
+        "and Technology.",
+        "Students of the NTNU Cyborg project made me, at NTNU, the Norwegian University "
+        "of Science and Technology.",
+    ),
     "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
     "pleased": ("Glad to hear it!", "Ha, thank you!", "That makes me happy."),
     "hurt": ("Oh. Sorry, I am still learning.", "I will try to do better."),
@@ -200,6 +206,8 @@ PURPOSES: dict[str, str] = {
     "name": "the answer to 'what is your name?'",
     "age": "the answer to 'how old are you?'",
     "home": "the answer to 'where do you live?'",
+    "origin": "the answer to 'who made you?' and 'where do you come from?' (an operator "
+    "whose robot has another story tells it here)",
     "thanks": "the answer to a visitor's thanks",
     "pleased": "the answer to a kind word or a laugh it did not otherwise understand",
     "hurt": "the answer to an unkind word it did not otherwise understand",
@@ -216,6 +224,7 @@ ANSWERS: dict[str, str] = {
     "name": "name",
     "age": "age",
     "home": "home",
+    "origin": "origin",
     "thanks": "thanks",
 }
 """Intent -> the purpose of the sentences that answer it."""
