@@ -160,3 +160,29 @@ def test_a_sentence_heard_by_several_modules_is_parsed_once_and_each_gets_its_ow
     assert second == real("where is the cafeteria?", ())
     parser.parse("where is the cafeteria?", ["cafeteria"])  # with places: parsed again
     assert len(parsed) == 2
+
+
+@pytest.mark.parametrize(
+    ("text", "intent"),
+    [
+        ("where am i?", "navigation_where_we_are"),
+        ("where are we now", "navigation_where_we_are"),
+        ("what is this place?", "navigation_where_we_are"),
+        ("where is this place", "navigation_where_we_are"),
+        ("i'm lost", "navigation_where_we_are"),
+        ("where are you?", "navigation_where_we_are"),
+        ("who made you?", "origin"),
+        ("where are you from", "origin"),
+        ("where is the cafeteria", "navigation_information"),
+        ("how far is the cafeteria?", "navigation_information"),
+        ("is el6 far from here", "navigation_information"),
+        ("which place do you like best", "navigation_favourite"),
+    ],
+)
+def test_where_we_are_and_who_made_it_are_not_place_questions(
+    places: list[object], text: str, intent: str
+) -> None:
+    """'Where am I?' was a question about a place called 'am', 'what is this place?' one
+    about the robot's age, 'where do you come from?' one about a place 'come from', and
+    'how far is the cafeteria?' was not understood at all."""
+    assert PARSER.parse(text, places).intent == intent

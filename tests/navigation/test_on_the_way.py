@@ -353,3 +353,20 @@ def test_a_change_of_mind_opening_with_no_is_a_command(text: str, place: str) ->
 @pytest.mark.parametrize("text", ["no do not go to the cafeteria", "never go to the cafeteria"])
 def test_a_no_that_negates_the_verb_still_does(text: str) -> None:
     assert understand(text, PLACES).event is None
+
+
+@pytest.mark.parametrize(
+    ("text", "named"),
+    [("how far is the cafeteria?", "cafeteria"), ("how far is it?", "el6")],
+)
+def test_how_far_on_the_way_is_told_of_the_place_asked_about(
+    h: Harness, text: str, named: str
+) -> None:
+    """On the way to el6, 'how far is the cafeteria?' was told as 'the el6 is ... from
+    here': the trip's own place, not the one asked about."""
+    _on_a_trip(h, "el6")
+    h.say(text)
+    assert h.system.run_until(lambda: len(h.rec.speech) == 1, 2.0)
+    told = h.rec.speech[0].lower()
+    assert named in told and ({"el6", "cafeteria"} - {named}).pop() not in told, told
+    assert h.rec.events == []  # drives on

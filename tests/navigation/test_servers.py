@@ -515,3 +515,37 @@ def test_with_the_thesis_profile_it_serves_planing_and_sends_navigation_schedual
         assert "navigation_scheduler" not in harness.rec.events
     finally:
         harness.close()
+
+
+def test_where_we_are_is_told_from_the_pose_and_the_places(h: Harness) -> None:
+    """'Where am I?' names the place the robot stands at, else the nearest one and which
+    way it lies; 'where are we going' stays a question about the trip."""
+    cafeteria = h.place("cafeteria")
+    h.state("conversation", "conversation_detected")
+    h.base.put(cafeteria.x, cafeteria.y)
+    h.system.run_for(0.2)
+    h.say("where am i?")
+    assert h.system.run_until(lambda: len(h.rec.speech) == 1, 2.0)
+    assert h.rec.speech[-1] == fill("This is the LOCATION, right here.", "cafeteria")
+    h.base.put(cafeteria.x, cafeteria.y + 12.0, yaw=0.0)  # facing +x: it lies to the right
+    h.system.run_for(0.2)
+    h.say("what is this place?")
+    assert h.system.run_until(lambda: len(h.rec.speech) == 2, 2.0)
+    others = [p for p in h.db.locations() if p.name not in ("home", "cafeteria")]
+    assert all(math.dist((p.x, p.y), (cafeteria.x, cafeteria.y + 12.0)) > 12.0 for p in others)
+    told = h.rec.speech[-1]
+    assert "cafeteria" in told and "about 10 metres away, to my right" in told, told
+    assert h.rec.events == []  # told at once: no trip, no state change
+
+
+def test_where_we_are_without_a_pose_or_places_says_it_does_not_know(tmp_path: Path) -> None:
+    harness = Harness(tmp_path)
+    try:
+        for place in harness.db.locations():
+            harness.db.remove_location(place.name, force=True)
+        harness.state("conversation", "conversation_detected")
+        harness.say("where are we?")
+        assert harness.system.run_until(lambda: len(harness.rec.speech) == 1, 2.0)
+        assert harness.rec.speech[-1] == "I am not sure where we are just now, sorry."
+    finally:
+        harness.close()

@@ -17,6 +17,7 @@ to `OnTheWay`: a new destination, "never mind", and questions about the trip.
 from __future__ import annotations
 
 import logging
+import math
 from dataclasses import replace
 from typing import Any
 
@@ -47,7 +48,7 @@ from cyborg.navigation.base_interface import ROSARNL, BaseInterface, base_interf
 from cyborg.navigation.clock import tell
 from cyborg.navigation.context import NavigationContext
 from cyborg.navigation.database import NavigationDatabase
-from cyborg.navigation.directions import Way, find_way
+from cyborg.navigation.directions import NOT_LANDMARKS, WHERE, Way, find_way, where
 from cyborg.navigation.map_topic import route_check_from_message
 from cyborg.navigation.models import HELP_DESK, Location, Sentence
 from cyborg.navigation.moving import MovingServer
@@ -68,6 +69,7 @@ from cyborg.navigation.understanding import (
     FEEDBACK,
     INFORMATION,
     TIME,
+    WHERE_WE_ARE,
     Understanding,
     changed_mind,
     understand,
@@ -77,7 +79,7 @@ from cyborg.node.api import MessageInfo, Node
 NODE_NAME = "cyborg_navigation"
 LISTEN_STATES = frozenset({"idle", "conversation", "music"})
 """States in which a place command is sent at once (music: a user's command ends it)."""
-OWN_ANSWERS = (*CLOCK_INTENTS, FAVOURITE)
+OWN_ANSWERS = (*CLOCK_INTENTS, FAVOURITE, WHERE_WE_ARE)
 """Questions navigation answers at once, by itself, without a place named: the clock and
 its favourite place."""
 ANSWERED = (INFORMATION, FEEDBACK, COMMAND, *OWN_ANSWERS)
@@ -475,6 +477,8 @@ class NavigationModule:
         """Answer one of navigation's own questions (`OWN_ANSWERS`)."""
         if intent == FAVOURITE:
             self._tell_favourite()
+        elif intent == WHERE_WE_ARE:
+            self._tell_where_we_are()
         else:
             self._tell_clock("time" if intent == TIME else "date")
 
@@ -491,6 +495,34 @@ class NavigationModule:
             return
         best = max(places, key=lambda p: (p.pleasantness, p.name))
         self._say("favourite", best.name)
+
+    def _tell_where_we_are(self) -> None:
+        """'Where am I?': the place the robot stands at, else the nearest one it knows and
+        which way that lies (straight, from its pose: a visitor asking wants bearings, not
+        a route). The robot's own dock is no place to a visitor."""
+        try:
+            places = [p for p in self.places() if p.name not in NOT_LANDMARKS]
+        except CyborgError as exc:
+            self.log.error("cannot read the places: %s", exc)
+            places = []
+        here = self.ctx.position
+        if here is None and self.route_check is not None:
+            here = self.route_check.start
+        if here is None or not places:
+            self._say("lost", None)
+            return
+        at = here
+        nearest = min(places, key=lambda p: (math.dist(at, (p.x, p.y)), p.name))
+        way = find_way(nearest, here, self.ctx.heading or 0.0, (), None)
+        if way.here:
+            self._say("here", nearest.name)
+            return
+        try:
+            sentences: list[Sentence] = self.sentences()
+        except CyborgError:
+            sentences = []
+        chosen = choose(sentences, "nearest", self.ctx.emotion, self.node.random)
+        self.out.say(fill(chosen, nearest.name).replace(WHERE, where(way)))
 
     def _tell_clock(self, purpose: str) -> None:
         """Say the time or the day from the node's clock (simulated in the embedded system)."""

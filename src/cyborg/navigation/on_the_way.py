@@ -166,9 +166,11 @@ class OnTheWay:
                 return True
             return False  # other words while wandering are the conversation's
         target = self.ctx.target
-        if talk in _ANSWERS and target is not None:
+        other = heard.place is not None and (target is None or heard.place != target.name)
+        if talk in _ANSWERS and target is not None and not other:
             self.say(_ANSWERS[talk], target, self._route(target))
             return True
+        # 'how far is the cafeteria?' on the way to el6: about the cafeteria (below)
         if heard.intent in (INFORMATION, FEEDBACK) and heard.place is not None:
             return self._about_a_place(heard.intent, heard.place)
         if heard.intent == FEEDBACK and heard.place is None:

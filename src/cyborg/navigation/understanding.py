@@ -32,6 +32,9 @@ calendar, so it is the module that knows the time."""
 FAVOURITE = "navigation_favourite"
 """'What is your favourite place?': answered from the places' pleasantness, which only
 navigation keeps."""
+WHERE_WE_ARE = "navigation_where_we_are"
+"""'Where am I?', 'what is this place?': answered from the robot's position and the
+places, which only navigation keeps."""
 
 INTENTS = (
     Intent(
@@ -84,6 +87,33 @@ INTENTS = (
             "like best",
             "like most",
             "like the most",
+        ),
+    ),
+    Intent(
+        WHERE_WE_ARE,
+        None,
+        (
+            "where am i",
+            "where are we",
+            "where are we now",
+            "what is this place",
+            "what place is this",
+            "what is this building",
+            "i am lost",
+        ),
+        cues=(
+            "where am i$",
+            "where are we$",
+            "where are you$",
+            "where is this$",
+            "where is this place",
+            "where are we now",
+            "what is this place",
+            "what place is this",
+            "this building$",
+            "i am lost",
+            "i got lost",
+            "i m lost",
         ),
     ),
 )
@@ -155,6 +185,7 @@ _CONTRACTIONS = {
     "didn't": "did not",
     "i'd": "i would",
     "i'm": "i am",
+    "im": "i am",
     "you're": "you are",
     "it's": "it is",
     "that's": "that is",
@@ -277,6 +308,10 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(COMMAND, ("lead", "the", "way"), 3, True, True),
     _Rule(COMMAND, ("show", "the", "way"), 3, True, True),
     _Rule(INFORMATION, ("find",), 3, True),
+    # how far a place is: told with the way ('how far is it to the cafeteria', 'is el6 far')
+    _Rule(INFORMATION, ("how", "far"), 4, False, needs_place=True),
+    _Rule(INFORMATION, ("how", "long", "to"), 2, True, needs_place=True),
+    _Rule(INFORMATION, ("far",), 1, True, before=True, needs_place=True),
     # a need that names the place ('i need the cafeteria'): told where it is, as a need
     # that only describes it is ('i need a coffee')
     _Rule(INFORMATION, _NEED, 2, True, needs_place=True),
