@@ -128,8 +128,8 @@ INTENTS = (
     Intent(
         "name",
         None,
-        ("what is your name", "who are you", "tell me about yourself"),
-        cues=("name", "yourself"),
+        ("what is your name", "who are you", "tell me about yourself", "are you a robot"),
+        cues=("name", "yourself", "are you a robot", "what is your job", "you work here"),
     ),
     Intent(
         "doing",
