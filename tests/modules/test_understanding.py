@@ -189,3 +189,21 @@ def test_where_we_are_and_who_made_it_are_not_place_questions(
     about the robot's age, 'where do you come from?' one about a place 'come from', and
     'how far is the cafeteria?' was not understood at all."""
     assert PARSER.parse(text, places).intent == intent
+
+
+@pytest.mark.parametrize(
+    ("text", "intent", "place"),
+    [
+        ("I need to be in el5 in five minutes, help", "navigation_information", "el5"),
+        ("i do not need to be in el5", None, None),
+        ("can I follow you to entrance two", "navigation_command", "entrance 2"),
+        ("follow me", "follower_follow", None),
+        ("oh, so this is it?", "navigation_where_we_are", None),
+    ],
+)
+def test_forms_of_the_dev_half_that_got_the_fallback_or_the_wrong_module(
+    places: list[object], text: str, intent: str | None, place: str | None
+) -> None:
+    """'Can I follow you to entrance two' made the robot offer to follow the visitor."""
+    heard = PARSER.parse(text, places)
+    assert (heard.intent, heard.slots.get("place")) == (intent, place)

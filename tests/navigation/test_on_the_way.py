@@ -48,6 +48,7 @@ from .harness import Harness
         ("when will we get there?", HOW_LONG),
         ("how far is it", HOW_FAR),
         ("is it far?", HOW_FAR),
+        ("is it much further?", HOW_FAR),
         ("where are we going?", WHERE_TO),
         ("Where are you taking me", WHERE_TO),
         ("what are you doing?", DOING),

@@ -65,7 +65,18 @@ _PHRASES: tuple[tuple[TripTalk, tuple[str, ...]], ...] = (
             "when will we arrive",
         ),
     ),
-    (HOW_FAR, ("how far", "how many metres", "how many meters", "is it far")),
+    (
+        HOW_FAR,
+        (
+            "how far",
+            "how many metres",
+            "how many meters",
+            "is it far",
+            "much further",
+            "much farther",
+            "is it further",
+        ),
+    ),
     (
         WHERE_TO,
         (

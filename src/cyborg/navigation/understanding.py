@@ -110,6 +110,8 @@ INTENTS = (
             "what is near here",
             "what is around here",
             "what is nearby",
+            "this is it$",
+            "is this it$",
             "where are we now",
             "what is this place",
             "what place is this",
@@ -260,6 +262,8 @@ class _Rule:
 
 _NEED = ("need",)
 """A need is negated as a command is ('i do not need the cafeteria')."""
+_TO_BE = ("to", "be")
+"""Where the visitor must be ('I need to be in el5'), negated as a need is."""
 
 _RULES: tuple[_Rule, ...] = (
     # commands: a motion verb, then (fillers and) the place
@@ -309,6 +313,8 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(INFORMATION, ("which", "way"), 4, True),
     _Rule(INFORMATION, ("way", "to"), 3, True),
     _Rule(COMMAND, ("lead", "the", "way"), 3, True, True),
+    # the visitor follows the robot there ('can I follow you to entrance two'): led
+    _Rule(COMMAND, ("follow", "you"), 3, True, True),
     _Rule(COMMAND, ("show", "the", "way"), 3, True, True),
     _Rule(INFORMATION, ("find",), 3, True),
     # how far a place is: told with the way ('how far is it to the cafeteria', 'is el6 far')
@@ -318,6 +324,8 @@ _RULES: tuple[_Rule, ...] = (
     # a need that names the place ('i need the cafeteria'): told where it is, as a need
     # that only describes it is ('i need a coffee')
     _Rule(INFORMATION, _NEED, 2, True, needs_place=True),
+    # where the visitor must be ('I need to be in el5 in five minutes'): told where it is
+    _Rule(INFORMATION, _TO_BE, 2, True, needs_place=True),
     # a place and 'please', alone ('the waiting area, please'): a request to go there
     _Rule(COMMAND, ("please",), 2, True, before=True, needs_place=True),
     # opinions
@@ -552,7 +560,7 @@ def _rule_hits(words: list[str], rule: _Rule, matches: list[_Match]) -> list[int
     for start in range(0, len(words) - size + 1):
         window = words[start : start + size]
         if all(k in ("*", w) for k, w in zip(rule.words, window, strict=True)):
-            negatable = rule.intent == COMMAND or rule.words == _NEED
+            negatable = rule.intent == COMMAND or rule.words in (_NEED, _TO_BE)
             if negatable and _negated(words, start, matches):
                 continue
             hits.append(start if rule.before else start + size)
