@@ -433,31 +433,25 @@ def test_the_scheduler_sends_the_robot(tmp_path: Path) -> None:
         harness.close()
 
 
-def test_the_scheduler_stays_with_the_visitor_after_a_trip(tmp_path: Path) -> None:
-    """Scenario C set off 0.6 s after "Here we are": a trip's end starts the stay."""
+@pytest.mark.parametrize(
+    ("check_period", "within"),
+    [(1.0, STAY + 5.0), (60.0, STAY + 1.0)],
+    ids=["the stay holds", "checked as the stay ends"],
+)
+def test_the_scheduler_stays_with_the_visitor_after_a_trip(
+    tmp_path: Path, check_period: float, within: float
+) -> None:
+    """Scenario C set off 0.6 s after "Here we are": a trip's end starts the stay. And the
+    appointment comes before the robot's own ideas as the stay ends: the motivator decides
+    at its period once the same stay is over, so a check only at the scheduler's period
+    (a minute here) would let a wander of its own go first."""
     start = dt.datetime(2026, 12, 14, 15, 29)
-    harness = Harness(tmp_path, start=start, check_period=1.0)
+    harness = Harness(tmp_path, start=start, check_period=check_period)
     try:
         harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
         harness.state("idle", "succeeded", "navigation_talking")
         arrived = harness.test.now()
-        assert harness.wait_event("navigation_scheduler", STAY + 5.0)
-        assert harness.test.now() - arrived >= STAY
-    finally:
-        harness.close()
-
-
-def test_the_schedule_is_checked_as_the_stay_ends(tmp_path: Path) -> None:
-    """The appointment comes before the robot's own ideas: the motivator decides at its
-    period once the same stay is over, so a check only at the scheduler's period (here a
-    minute) would let a wander of its own go first."""
-    start = dt.datetime(2026, 12, 14, 15, 29)
-    harness = Harness(tmp_path, start=start, check_period=60.0)
-    try:
-        harness.db.add_event("cafeteria", "2026-12-14T15:00", "2026-12-14T15:59")
-        harness.state("idle", "succeeded", "navigation_talking")
-        arrived = harness.test.now()
-        assert harness.wait_event("navigation_scheduler", STAY + 1.0)
+        assert harness.wait_event("navigation_scheduler", within)
         assert harness.test.now() - arrived >= STAY
     finally:
         harness.close()
