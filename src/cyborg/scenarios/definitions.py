@@ -27,7 +27,7 @@ from cyborg.scenarios.checks import (
 )
 from cyborg.scenarios.conversation_scenarios import conversation_scenarios
 from cyborg.scenarios.handle import ScenarioHandle
-from cyborg.scenarios.steps import follow_the_way, say_in, transition_after, wait_for
+from cyborg.scenarios.steps import ask_the_way, say_in, transition_after, wait_for
 from cyborg.scenarios.telling import WAY_CHECKS, WAY_EXPECTED, script_way
 from cyborg.scenarios.trips import (
     ANSWER_WITHIN,
@@ -104,8 +104,7 @@ def script_a(handle: ScenarioHandle) -> None:
         return
     if say_in(handle, "What do you think of el6?", ("conversation",), "navigation_feedback"):
         handle.wait_state("conversation", 30)
-    if say_in(handle, "Where is the cafeteria?", ("conversation",), "navigation_information"):
-        follow_the_way(handle)
+    ask_the_way(handle, ("the cafeteria", "el6"))
     if say_in(handle, "go to entrance 2", ("idle",), "navigation_command"):
         handle.wait_transition("succeeded", "idle", 400)
 
@@ -136,8 +135,8 @@ def script_b(handle: ScenarioHandle) -> None:
         return
     if not _hello_interrupts_music(handle):
         return
-    if say_in(handle, "Where is el6?", ("conversation",), "navigation_information"):
-        follow_the_way(handle)
+    # over ROS a wander may end at el6 itself: then the visitor asks for el5
+    ask_the_way(handle, ("el6", "el5"))
 
 
 # -- C ------------------------------------------------------------------------
@@ -150,8 +149,7 @@ def script_c(handle: ScenarioHandle) -> None:
         return
     if not _greet(handle):
         return
-    if say_in(handle, "Where is el6?", ("conversation",), "navigation_information"):
-        follow_the_way(handle)
+    ask_the_way(handle, ("el6", "el5"))
     if wait_for(handle, "navigation_scheduler", "navigation_planning", 400):
         handle.wait_transition("succeeded", "idle", 400)
 

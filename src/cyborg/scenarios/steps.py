@@ -7,7 +7,8 @@ exact second the motivator leaves a gap.
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
+from functools import partial
 
 from cyborg.scenarios.handle import ScenarioHandle
 
@@ -73,3 +74,26 @@ def follow_the_way(handle: ScenarioHandle, timeout: float = 400.0) -> bool:
     if not handle.wait_said("this is", timeout, since=since):
         return False
     return handle.wait_state("idle", 30)
+
+
+RIGHT_HERE = "right here"
+"""What the robot's answer says when it stands at the place asked for ('This is el6,
+right here.'): it offers no way there."""
+
+
+def ask_the_way(handle: ScenarioHandle, places: Sequence[str], timeout: float = 400.0) -> bool:
+    """'Where is PLACE?' in a conversation, then the way shown (`follow_the_way`). A robot
+    standing at the place (a wander of its own can end there) says it is right here and
+    offers no way: the visitor then asks for the next of `places`, as one would."""
+    for place in places:
+        since = len(handle.utterances)
+        if not say_in(handle, f"Where is {place}?", ("conversation",), "navigation_information"):
+            return False
+        handle.run_until(partial(_told, handle, since, ("show you", RIGHT_HERE)), 15)
+        if not _told(handle, since, (RIGHT_HERE,)):
+            return follow_the_way(handle, timeout)
+    return False
+
+
+def _told(handle: ScenarioHandle, since: int, fragments: Sequence[str]) -> bool:
+    return any(f in u.text.lower() for u in handle.utterances[since:] for f in fragments)
