@@ -464,12 +464,15 @@ class NavigationModule:
             self.ctx.topic, self.ctx.asked_unknown = desk, True  # where to ask instead
             self.out.emit(INFORMATION)
 
-    def _say(self, purpose: str, place: str | None) -> None:
+    def _say(self, purpose: str, place: str | None, way: Way | None = None) -> None:
+        """Say a sentence of `purpose` about `place`; WHERE told from `way` when given."""
         try:
             sentences: list[Sentence] = self.sentences()
         except CyborgError:
             sentences = []
         text = fill(choose(sentences, purpose, self.ctx.emotion, self.node.random), place)
+        if way is not None:
+            text = text.replace(WHERE, where(way))
         if text:
             self.out.say(text)
 
@@ -511,18 +514,13 @@ class NavigationModule:
         if here is None or not places:
             self._say("lost", None)
             return
-        at = here
-        nearest = min(places, key=lambda p: (math.dist(at, (p.x, p.y)), p.name))
+        origin = here
+        nearest = min(places, key=lambda p: (math.dist(origin, (p.x, p.y)), p.name))
         way = find_way(nearest, here, self.ctx.heading or 0.0, (), None)
         if way.here:
             self._say("here", nearest.name)
-            return
-        try:
-            sentences: list[Sentence] = self.sentences()
-        except CyborgError:
-            sentences = []
-        chosen = choose(sentences, "nearest", self.ctx.emotion, self.node.random)
-        self.out.say(fill(chosen, nearest.name).replace(WHERE, where(way)))
+        else:
+            self._say("nearest", nearest.name, way)
 
     def _tell_clock(self, purpose: str) -> None:
         """Say the time or the day from the node's clock (simulated in the embedded system)."""
