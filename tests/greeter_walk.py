@@ -83,6 +83,12 @@ def _enter_from(
     _wait(process, lambda: any(into(s) for s in states[seen:]), 20)
     first = next((s for s in states[seen:] if into(s)), None)
     say(key, f"{first.event} {first.from_system_state}" if first else "no")
+    if first is None:  # what the robot did instead, for the reader of a failure
+        moves = [f"{s.event}:{s.from_system_state}->{s.to_system_state}" for s in states[seen:]]
+        say(f"{key}_INSTEAD", ",".join(moves) or "nothing")
+        say(f"{key}_SPOKEN", False)
+        say(f"{key}_LEFT", "no")
+        return ""
     own = lambda: [t for t, sender in said[heard:] if sender.strip("/") == module.node]  # noqa: E731
     _wait(process, lambda: any(t in spoken for t in own()), 20)
     say(f"{key}_SPOKEN", any(t in spoken for t in own()))
@@ -105,8 +111,10 @@ def take_over_everywhere(
     wandering: Any,
     module: AddedModule = GREETER,
 ) -> None:
-    """With the whole system running, ask for the module's state: once with `ask_first`
-    (the README's command) wherever the robot is free to talk (FROM_README), then in the
+    """With the whole system running, ask for the module's state: with `ask_first` (the
+    README's command) wherever the robot is free to talk (FROM_README; said again, up to
+    three times, when the robot had moved on to a state that drops it, such as a trip the
+    motivator starts in the second the command takes to start), then in the
     conversation the module leads to (FROM_CONVERSATION), then in idle (FROM_IDLE: the
     conversation ended by a goodbye; asked at once, since the motivator leaves idle within
     seconds; retried as a person would when the robot moved on first), then while it
@@ -120,8 +128,11 @@ def take_over_everywhere(
         return state() in FREE_TO_TALK[:3] or (state() == "navigation_moving" and wandering())
 
     say("FIRST", state() if _wait(process, lambda: bool(states), 60) else "nothing")
-    _wait(process, free, 60)
-    _enter_from(process, states, said, spoken, ask_first, "FROM_README", module)
+    for attempt in range(1, 4):  # as a user does when the robot had just moved on to a trip
+        _wait(process, free, 60)
+        say("FROM_README_ATTEMPTS", attempt)
+        if _enter_from(process, states, said, spoken, ask_first, "FROM_README", module):
+            break
     _wait(process, lambda: state() == "conversation", 20)
     process.run_for(1.0)
     ask = lambda: text.publish(String(module.request))  # noqa: E731
