@@ -5,6 +5,7 @@ Each prints one line per observation ("KEY value") for the test to judge, and ex
 
 from __future__ import annotations
 
+import asyncio
 import sys
 import threading
 import time
@@ -121,6 +122,63 @@ def composed_apart() -> None:
     process.run_until(lambda: bool(heard), 1.5, poll=0.01)
     say("BUSY", busy.is_set())
     say("HEARD_WHILE_BUSY", bool(heard) and heard[0] - sent < 1.0)
+    process.shutdown()
+
+
+def executing_at_once() -> None:
+    """A goal to a server that holds no other is EXECUTING without the loop (busy with the
+    rest of a composed process's modules: here not run at all); a goal that must preempt
+    the active one first waits for the core, on the loop."""
+    from action_msgs.msg import GoalStatusArray
+    from rclpy.action import ActionClient
+    from rclpy.action.client import qos_profile_action_status_default
+
+    from cyborg.middleware.ros2.convert import action_class
+    from cyborg.msgs.cyborg_controller import StateMachineAction
+
+    process = _process()
+    client_node = process.add_node("cyborg_check_client")
+    started: list[str] = []
+
+    async def run_until_canceled(goal: Any) -> None:
+        started.append(goal.goal.current_state)
+        await asyncio.Event().wait()
+
+    process.node.action_server("/check/act", StateMachineAction, run_until_canceled)
+    executing: set[bytes] = set()
+
+    def on_status(msg: Any) -> None:
+        executing.update(bytes(s.goal_info.goal_id.uuid) for s in msg.status_list if s.status == 2)
+
+    client_node.rcl.create_subscription(
+        GoalStatusArray, "/check/act/_action/status", on_status, qos_profile_action_status_default
+    )
+    ros_action = action_class(StateMachineAction)
+    client = ActionClient(client_node.rcl, ros_action, "/check/act")
+    process.run_until(lambda: client.server_is_ready(), 20, poll=0.05)
+
+    def send(state: str) -> bytes:
+        goal = ros_action.Goal(current_state=state)
+        future = client.send_goal_async(goal)
+        deadline = time.monotonic() + 10
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.01)  # the loop does not run: only the executors' threads
+        return bytes(future.result().goal_id.uuid)
+
+    def seen_without_loop(goal_id: bytes, seconds: float) -> bool:
+        deadline = time.monotonic() + seconds
+        while goal_id not in executing and time.monotonic() < deadline:
+            time.sleep(0.01)
+        return goal_id in executing
+
+    first = send("first")
+    say("FIRST_EXECUTING_WITHOUT_LOOP", seen_without_loop(first, 3.0))
+    say("FIRST_STARTED_WITHOUT_LOOP", bool(started))
+    process.run_until(lambda: started == ["first"], 5, poll=0.01)
+    second = send("second")
+    say("SECOND_EXECUTING_WITHOUT_LOOP", seen_without_loop(second, 1.0))
+    process.run_until(lambda: second in executing and started == ["first", "second"], 5)
+    say("SECOND_EXECUTING_AFTER", second in executing and started == ["first", "second"])
     process.shutdown()
 
 
@@ -535,6 +593,7 @@ if __name__ == "__main__":
         "topics": topics,
         "callback_fails": callback_fails,
         "composed_apart": composed_apart,
+        "executing_at_once": executing_at_once,
         "slow_requests": slow_requests,
         "services": services,
         "busy": busy,

@@ -53,6 +53,19 @@ def test_a_busy_node_of_a_composed_process_holds_up_none_of_the_others(
     assert run.stdout.split() == ["BUSY", "True", "HEARD_WHILE_BUSY", "True"], run.stdout
 
 
+def test_a_goal_to_a_free_server_executes_without_waiting_for_the_loop(
+    netns: Namespace,
+) -> None:
+    run = netns.run(python_argv("checks.py", "executing_at_once"), timeout=150)
+    assert run.returncode == 0, run.stderr[-3000:]
+    assert run.stdout.split() == [
+        "FIRST_EXECUTING_WITHOUT_LOOP", "True",  # as rclpy's own server reports it
+        "FIRST_STARTED_WITHOUT_LOOP", "False",  # the module's execute runs on the loop
+        "SECOND_EXECUTING_WITHOUT_LOOP", "False",  # the first must be preempted first
+        "SECOND_EXECUTING_AFTER", "True",
+    ], run.stdout  # fmt: skip
+
+
 def test_services_answer_and_a_missing_one_is_unavailable(netns: Namespace) -> None:
     seen = _observed(netns, "services")
     assert seen["ANSWER"] == "echo:x 0.25 -0.5"

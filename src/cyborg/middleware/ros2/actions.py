@@ -8,7 +8,7 @@ decisions are mapped onto ROS 2's goal states:
 | core                 | ROS 2 goal state                                  |
 |----------------------|---------------------------------------------------|
 | PENDING              | ACCEPTED                                          |
-| ACTIVE               | EXECUTING (`goal_handle.execute()`)               |
+| ACTIVE               | EXECUTING (`goal_handle.execute()`; at accept when no other goal is held) |
 | PREEMPTING/RECALLING | CANCELING                                         |
 | SUCCEEDED / ABORTED  | SUCCEEDED / ABORTED                               |
 | PREEMPTED / RECALLED | CANCELED (the client tells them apart: was it ever EXECUTING?) |
@@ -138,11 +138,26 @@ class Ros2ActionServer(ActionServer):
         # rclpy answers the goal request before it calls this, so the client's cancel can
         # be taken first (another executor task): the lock orders the two on the loop
         with self._lock:
+            starts_at_once = not self._goals and not self._closed
             self._goals[goal_id] = entry
+            entry.executed = starts_at_once
             self._node.call_threadsafe(self.core.receive_goal, goal_id, goal, "", entry)
+            if starts_at_once:
+                self._execute_now(entry)
             if goal_id in self._early_cancels:
                 self._early_cancels.discard(goal_id)
                 self._node.call_threadsafe(self.core.receive_cancel, goal_id)
+
+    def _execute_now(self, entry: _Goal) -> None:
+        """EXECUTING at once, from the executor's thread, as rclpy's own server does: the
+        server holds no other goal (every goal the core has not ended is in `_goals`), so
+        the core starts this one as soon as the loop takes it. Waiting for the loop to say
+        so cost the composed robot its latency: the loop is shared by every module of the
+        process, and the hop waited for whatever else it ran."""
+        try:
+            entry.handle.execute()
+        except Exception as exc:  # the goal was ended meanwhile (shutdown)
+            self._node.log.debug("%s: status not set: %r", self.name, exc)
 
     def _on_cancel_request(self, handle: Any) -> Any:
         from rclpy.action import CancelResponse

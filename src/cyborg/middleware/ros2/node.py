@@ -31,6 +31,7 @@ import contextlib
 import copy
 import json
 import signal
+import sys
 import threading
 import time
 from collections.abc import Coroutine
@@ -347,6 +348,15 @@ def _string_class() -> Any:
     return String
 
 
+COMPOSED_SWITCH_INTERVAL = 0.0005
+"""The interpreter's thread switch interval, in seconds, in a process of more than one node
+(Python's default is 0.005). A composed process runs a thread per node's executor beside
+the loop, and a message's way from the wire to a module and back hops between them several
+times; a thread woken by rcl while another holds the GIL waits up to the interval for it.
+In one composed process those waits add up where separate processes run side by side:
+`cyborg bench ros2`'s composed event-to-active p99 (docs/ros2.md, "Composition")."""
+
+
 class Ros2Process(LoopProcess):
     """rclpy's node for this process, its executor's thread and the asyncio loop.
 
@@ -438,6 +448,8 @@ class Ros2Process(LoopProcess):
         and loop."""
         node = Ros2Node(self, seed, self._open_node(node_name))
         self.nodes.append(node)
+        if sys.getswitchinterval() > COMPOSED_SWITCH_INTERVAL:
+            sys.setswitchinterval(COMPOSED_SWITCH_INTERVAL)
         return node
 
     def node_named(self, name: str) -> Ros2Node | None:
