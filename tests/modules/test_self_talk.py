@@ -72,6 +72,9 @@ def test_questions_about_the_robot_are_told_from_questions_about_other_things() 
         "when were you born": "age",
         "who made you": "origin",
         "where do you come from": "origin",
+        "what are you made of": "body",  # was its age ("what is your age", fuzzily)
+        "what is inside you": "body",
+        "can you see me": "body",
     }
     for text, intent in asked.items():
         assert parser.parse(text).intent == intent, text

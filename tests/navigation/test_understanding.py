@@ -361,7 +361,30 @@ def test_every_field_is_filled_with_a_known_place_and_without(places: list[str])
         "show_way": True,
         "typos": 0,
         "reason": "'kitchen' is the place's name" if known else None,
+        "hours": False,
     }
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "is the cafeteria open?",
+        "is the cafeteria still open",
+        "when does the cafeteria close?",
+        "what are the opening hours of the cafeteria",
+        "is the cafeteria closed today",
+    ],
+)
+def test_when_a_place_is_open_is_a_question_about_that_place(text: str) -> None:
+    heard = understand(text, ["cafeteria", "lift"])
+    assert (heard.event, heard.place, heard.hours) == (INFO, "cafeteria", True), text
+
+
+def test_open_and_close_alone_ask_no_hours() -> None:
+    assert understand("where is the cafeteria", ["cafeteria"]).hours is False
+    near = understand("is the cafeteria close?", ["cafeteria"])  # near, not shut
+    assert (near.event, near.place, near.hours) == (INFO, "cafeteria", False)
+    assert understand("can you open the door", ["cafeteria"]).event is None
 
 
 def test_the_place_is_reported_as_heard() -> None:

@@ -145,3 +145,25 @@ def test_who_made_it_and_where_it_comes_from_are_told_not_taken_for_places(
         assert _reply_to(handle, "where do you come from?") in LINES["origin"]
         handle.run_for(3.0)
         assert all(t.to_state != "navigation_talking" for t in handle.transitions)
+
+
+def test_what_it_is_made_of_is_told_not_its_age(tmp_path: Path) -> None:
+    """'What are you made of?' was its age ('Old enough to know my way around.'): the
+    example 'what is your age' matched it fuzzily."""
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        assert _reply_to(handle, "what are you made of?") in LINES["body"]
+
+
+def test_when_a_place_is_open_is_answered_with_what_it_knows_and_the_way(
+    tmp_path: Path,
+) -> None:
+    """'Is the cafeteria open?' got the fallback ('Sorry? I can tell you a joke.'). The
+    robot keeps no opening hours: it says so, then the way, and offers to lead."""
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        line = _reply_to(handle, "is the cafeteria open?")
+        no_hours = [fill(t, "cafeteria") for t, purpose, _ in SENTENCES if purpose == "no_hours"]
+        assert any(line.startswith(t) for t in no_hours), line
+        assert "metres" in line and line.rstrip().endswith("?"), line  # the way, the offer
+        assert handle.wait_state("navigation_talking", 2)

@@ -187,6 +187,17 @@ INTENTS = (
             "who owns you",
         ),
     ),
+    Intent(
+        "body",
+        None,
+        (
+            "what are you made of",
+            "what is inside you",
+            "what parts do you have",
+            "can you see me",
+        ),
+        cues=("made of", "inside you", "your parts", "parts do you have", "can you see me"),
+    ),
 )
 """What the conversation module answers by itself."""
 

@@ -180,6 +180,12 @@ LINES: dict[str, tuple[str, ...]] = {
         "Students of the NTNU Cyborg project made me, at NTNU, the Norwegian University "
         "of Science and Technology.",
     ),
+    "body": (
+        "A Pioneer LX base on wheels, a laser scanner to find my way, a screen for my face, "
+        "a speaker, a microphone and a computer. No camera, so I cannot see you.",
+        "Wheels, a laser scanner, a face on a screen, a speaker and a microphone, and a "
+        "computer running my modules. I have no camera.",
+    ),
     "thanks": ("You are welcome!", "My pleasure.", "Any time!"),
     "pleased": ("Glad to hear it!", "Ha, thank you!", "That makes me happy."),
     "hurt": ("Oh. Sorry, I am still learning.", "I will try to do better."),
@@ -208,6 +214,8 @@ PURPOSES: dict[str, str] = {
     "home": "the answer to 'where do you live?'",
     "origin": "the answer to 'who made you?' and 'where do you come from?' (an operator "
     "whose robot has another story tells it here)",
+    "body": "the answer to 'what are you made of?' and 'can you see me?' (what the robot "
+    "has: an operator whose robot has more, a camera say, tells it here)",
     "thanks": "the answer to a visitor's thanks",
     "pleased": "the answer to a kind word or a laugh it did not otherwise understand",
     "hurt": "the answer to an unkind word it did not otherwise understand",
@@ -225,6 +233,7 @@ ANSWERS: dict[str, str] = {
     "age": "age",
     "home": "home",
     "origin": "origin",
+    "body": "body",
     "thanks": "thanks",
 }
 """Intent -> the purpose of the sentences that answer it."""

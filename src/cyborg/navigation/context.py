@@ -42,6 +42,9 @@ class NavigationContext:
     asked_unknown: bool = False
     """the question was about a place the robot does not know: `topic` is the help desk,
     and talking says so before the way there"""
+    asked_hours: bool = False
+    """the question was when `topic` is open: talking says it keeps no opening hours
+    before the way there"""
     show_way: bool = False
     """the command asks to show a user the way (arrival names the place)"""
     target: Location | None = None

@@ -175,6 +175,8 @@ SENTENCES: tuple[tuple[str, str, str | None], ...] = (
     ("I know where the LOCATION is, but I cannot get there from here.", "unreachable", None),
     ("Sorry, I do not know that place yet.", "unknown_place", None),
     ("I do not know that place, but they can tell you at the LOCATION.", "ask_there", None),
+    ("I do not know when the LOCATION is open, sorry.", "no_hours", None),
+    ("I keep no opening hours, sorry, but here is the way.", "no_hours", None),
     ("I do not know that place, but they can tell you here, at the LOCATION.", "ask_here", None),
     ("Why did the robot go on holiday? It needed to recharge its batteries.", "joke", None),
     ("What is a robot's favourite music? Heavy metal.", "joke", None),

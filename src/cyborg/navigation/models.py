@@ -42,6 +42,8 @@ PURPOSES: dict[str, str] = {
     "unreachable": "the robot knows the place but has no route to it from where it is",
     "unknown_place": "a question about a place the robot does not know (and no help desk)",
     "ask_there": "before the way to the help desk, for a place the robot does not know",
+    "no_hours": "before the way to a place whose opening hours the visitor asked: the robot "
+    "keeps none",
     "ask_here": "for a place the robot does not know, standing at the help desk",
     "joke": "a joke the joke module tells (LOCATION is not replaced)",
     "new_destination": "on the way, a new place replaces the current one (DISTANCE, DURATION)",

@@ -455,6 +455,7 @@ class NavigationModule:
             return
         if place is not None and intent in (INFORMATION, FEEDBACK):
             self.ctx.topic = place
+            self.ctx.asked_hours = heard.hours and intent == INFORMATION
             self.out.emit(intent)
         elif place is None and intent in (INFORMATION, COMMAND):
             desk = self.find_place(HELP_DESK)

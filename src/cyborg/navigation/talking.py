@@ -94,14 +94,17 @@ class TalkingServer:
             choose(sentences, purpose, self.ctx.emotion, self.rng), place.name if place else None
         )
 
-    def tell_way(self, place: Location | None, unknown: bool = False) -> bool:
+    def tell_way(self, place: Location | None, unknown: bool = False, hours: bool = False) -> bool:
         """Say where `place` is from here (distance, side, landmarks) and offer to lead, in
         one utterance; False when the robot is there already (it says so, no offer).
         `unknown`: `place` is the help desk, for a place the robot does not know, and
-        the utterance says that first."""
+        the utterance says that first; `hours`: the visitor asked when `place` is open,
+        and the utterance first says the robot does not know."""
+        first = self.sentence("no_hours", place) if hours else ""
         way = self._way(place) if place is not None else None
         if way is not None and way.here:
-            self.say("ask_here" if unknown else "here", place)
+            here = self.sentence("ask_here" if unknown else "here", place)
+            self.out.say(f"{first} {here}".strip())
             return False
         offer = self.sentence("ask_show_way", place)
         if way is not None:
@@ -109,7 +112,7 @@ class TalkingServer:
             offer = f"{told} {offer}" if told else offer
         if unknown:
             offer = f"{self.sentence('ask_there', place)} {offer}".strip()
-        self.out.say(offer)
+        self.out.say(f"{first} {offer}".strip())
         return True
 
     def cannot_reach(self, place: Location | None) -> bool:
@@ -171,6 +174,7 @@ class TalkingServer:
             ctx.answers.get_nowait()  # stale answers of an earlier question
         chosen: Location | None = None
         unknown, ctx.asked_unknown = ctx.asked_unknown, False
+        hours, ctx.asked_hours = ctx.asked_hours, False
         for _ in range(3):  # a new 'where is ...' instead of an answer asks again
             if unknown and place is not None and self._unreachable(place) is not None:
                 self.say("unknown_place", None)  # no way to the desk either: no offer
@@ -181,8 +185,8 @@ class TalkingServer:
                 return
             ctx.awaiting_answer = True
             try:
-                told = self.tell_way(place, unknown)
-                unknown = False  # said once: a new question is about a place it knows
+                told = self.tell_way(place, unknown, hours)
+                unknown = hours = False  # said once: a new question is about a place it knows
                 if not told:  # it is there: nowhere to lead
                     ctx.awaiting_answer = False
                     await self._hand_over(goal, FEEDBACK_COMPLETED)

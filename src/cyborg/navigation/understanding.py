@@ -159,6 +159,9 @@ class Understanding:
     reason: str | None = None
     """why this place: its name, an alias, a tag it is known by, or a correction
     ('the cafeteria is tagged coffee')"""
+    hours: bool = False
+    """the visitor asked when the place is open ('is the cafeteria open?'): the robot
+    keeps no opening hours, says so, and tells the way"""
 
     def to_dict(self) -> dict[str, object]:
         return {
@@ -170,6 +173,7 @@ class Understanding:
             "show_way": self.show_way,
             "typos": self.typos,
             "reason": self.reason,
+            "hours": self.hours,
         }
 
 
@@ -258,6 +262,8 @@ class _Rule:
     needs_place: bool = False
     """the keyword means this intent only with a known place ('how is the cafeteria' but
     not 'how is it going'; 'i need a coffee' but not 'i need help')"""
+    hours: bool = False
+    """the keyword asks when the place is open (`Understanding.hours`)"""
 
 
 _NEED = ("need",)
@@ -326,6 +332,16 @@ _RULES: tuple[_Rule, ...] = (
     _Rule(INFORMATION, _NEED, 2, True, needs_place=True),
     # where the visitor must be ('I need to be in el5 in five minutes'): told where it is
     _Rule(INFORMATION, _TO_BE, 2, True, needs_place=True),
+    # when a place is open ('is the cafeteria open?', 'when does the cafeteria close',
+    # 'opening hours of the cafeteria'): the robot has no hours to tell, only the way
+    *(
+        _Rule(INFORMATION, (word,), 2, False, before=True, needs_place=True, hours=True)
+        for word in ("open", "opens", "closes", "closed")
+    ),
+    # 'is el6 close?' is how far it is (told with the way); 'when does it close' its hours
+    _Rule(INFORMATION, ("close",), 2, True, before=True, needs_place=True),
+    _Rule(INFORMATION, ("opening", "hours"), 3, True, needs_place=True, hours=True),
+    _Rule(INFORMATION, ("opening", "times"), 3, True, needs_place=True, hours=True),
     # a place and 'please', alone ('the waiting area, please'): a request to go there
     _Rule(COMMAND, ("please",), 2, True, before=True, needs_place=True),
     # opinions
@@ -715,6 +731,7 @@ def understand(
             rule.show_way,
             0,
             f"the {tag.place} is known for {tag.tag!r}",
+            rule.hours,
         )
     if match is None:
         rest = [w for w in words[end:] if w not in _STOP][:3]
@@ -734,6 +751,7 @@ def understand(
         rule.show_way,
         match.typos,
         reason,
+        rule.hours or (rule.words == ("close",) and "when" in words[: match.start]),
     )
 
 
@@ -837,7 +855,7 @@ def _place_near(words: list[str], at: int, rule: _Rule, matches: list[_Match]) -
             if match.end > at:
                 continue
             gap = words[match.end : at]
-            if len(gap) > rule.gap or any(w not in _FILLER for w in gap):
+            if len(gap) > rule.gap or (rule.filler_only and any(w not in _FILLER for w in gap)):
                 return None
             return match
         return None
