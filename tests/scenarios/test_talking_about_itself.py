@@ -167,3 +167,17 @@ def test_when_a_place_is_open_is_answered_with_what_it_knows_and_the_way(
         assert any(line.startswith(t) for t in no_hours), line
         assert "metres" in line and line.rstrip().endswith("?"), line  # the way, the offer
         assert handle.wait_state("navigation_talking", 2)
+
+
+def test_where_is_it_asks_about_the_place_the_robot_just_spoke_of(tmp_path: Path) -> None:
+    """'What is your favourite place?' ... 'Where is it?' got the favourite place again
+    ('where', once its filler words went, was the example 'where do you like to be')."""
+    launcher, handle = greeted(tmp_path)
+    with launcher:
+        favourite = _reply_to(handle, "what is your favourite place?")
+        assert "cafeteria" in favourite, favourite
+        handle.run_for(1.0)
+        way = _reply_to(handle, "where is it?")
+        assert "cafeteria" in way and "metres" in way and way.rstrip().endswith("?"), way
+        assert way != favourite
+        assert handle.wait_state("navigation_talking", 2)

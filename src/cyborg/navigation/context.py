@@ -42,6 +42,9 @@ class NavigationContext:
     asked_unknown: bool = False
     """the question was about a place the robot does not know: `topic` is the help desk,
     and talking says so before the way there"""
+    spoken_of: tuple[float, Location] | None = None
+    """when (node time) and of which place the robot last spoke to a visitor (the way, an
+    opinion, its favourite, the nearest place): 'where is it?' asks about it"""
     asked_hours: bool = False
     """the question was when `topic` is open: talking says it keeps no opening hours
     before the way there"""

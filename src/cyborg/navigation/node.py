@@ -72,6 +72,7 @@ from cyborg.navigation.understanding import (
     WHERE_WE_ARE,
     Understanding,
     changed_mind,
+    normalise,
     understand,
 )
 from cyborg.node.api import MessageInfo, Node
@@ -92,6 +93,11 @@ STAY_MARGIN = 0.05
 """Seconds after the stay's end at which the schedule is checked: past it, whatever the
 clock's rounding."""
 TRIP_ENDS = frozenset({"idle", "conversation"})
+REFERRAL_WINDOW = 60.0
+"""Seconds after the robot spoke of a place in which 'where is it?' / 'how do I get
+there?' is about that place (a visitor asks it of the last place they heard of)."""
+REFERRING = frozenset({"it", "that", "there"})
+"""The words that refer to that place; without one ('where are we?') nothing is referred to."""
 """Where a trip ends (arrived, or 'never mind'): a request kept on the way is sent there."""
 
 
@@ -346,7 +352,8 @@ class NavigationModule:
             self.ctx.answers.put_nowait(answer)
             return
         wandering = self.ctx.state == "navigation_moving" and self.ctx.wander
-        heard = self._read_with_the_robots_parser(msg.data, understand(msg.data, places))
+        heard = self._referred(msg.data, understand(msg.data, places))
+        heard = self._read_with_the_robots_parser(msg.data, heard)
         if self.ctx.state == "navigation_moving" and not wandering and heard.intent in OWN_ANSWERS:
             self._tell(heard.intent)  # on the way
             return
@@ -367,6 +374,27 @@ class NavigationModule:
         self.log.debug("heard %r: %s", msg.data, heard)
         # while wandering the robot listens as in idle: it is only passing time
         self._act(heard, "idle" if wandering else self.ctx.state)
+
+    def _referred(self, text: str, heard: Understanding) -> Understanding:
+        """'Where is it?', 'how do I get there?' in a conversation, soon after the robot
+        spoke of a place ('My favourite place here is the cafeteria.'): a question about
+        that place. Without this it named no place, and the robot's parser took the bare
+        'where' for another question (its favourite place, where we are)."""
+        spoken = self.ctx.spoken_of
+        if (
+            spoken is None
+            or self.ctx.state != "conversation"
+            or heard.intent != INFORMATION
+            or heard.place is not None
+            or heard.place_text is not None
+            or self.node.now() - spoken[0] > REFERRAL_WINDOW
+            or not REFERRING & set(normalise(text))
+        ):
+            return heard
+        return replace(heard, event=INFORMATION, place=spoken[1].name, reason="spoken of")
+
+    def _spoke_of(self, place: Location) -> None:
+        self.ctx.spoken_of = (self.node.now(), place)
 
     @staticmethod
     def _read_with_the_robots_parser(text: str, heard: Understanding) -> Understanding:
@@ -455,6 +483,7 @@ class NavigationModule:
             return
         if place is not None and intent in (INFORMATION, FEEDBACK):
             self.ctx.topic = place
+            self._spoke_of(place)
             self.ctx.asked_hours = heard.hours and intent == INFORMATION
             self.out.emit(intent)
         elif place is None and intent in (INFORMATION, COMMAND):
@@ -499,6 +528,7 @@ class NavigationModule:
             return
         best = max(places, key=lambda p: (p.pleasantness, p.name))
         self._say("favourite", best.name)
+        self._spoke_of(best)
 
     def _tell_where_we_are(self) -> None:
         """'Where am I?': the place the robot stands at, else the nearest one it knows and
@@ -522,6 +552,7 @@ class NavigationModule:
             self._say("here", nearest.name)
         else:
             self._say("nearest", nearest.name, way)
+            self._spoke_of(nearest)
 
     def _tell_clock(self, purpose: str) -> None:
         """Say the time or the day from the node's clock (simulated in the embedded system)."""

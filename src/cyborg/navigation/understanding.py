@@ -76,7 +76,6 @@ INTENTS = (
         (
             "what is your favourite place",
             "which place do you like best",
-            "where do you like to be",
             "what is your favorite spot here",
         ),
         cues=(
@@ -87,6 +86,10 @@ INTENTS = (
             "like best",
             "like most",
             "like the most",
+            # a cue, not an example: as an example it was 'where' once its filler words
+            # went, and caught every 'where is it?'
+            "where do you like to be",
+            "where do you like to go",
         ),
     ),
     Intent(
